@@ -1,0 +1,153 @@
+#include "algorithms/grasping/grasp_execution.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tb {
+namespace {
+
+// A failed device call ends the trial: a fault is a sim error (or hardware fault), a safety limit
+// is an unreachable pose.
+bool Failed(const Status& s, ExecutionLog* log) {
+  if (s.ok()) return false;
+  log->outcome = s.code() == StatusCode::kLimitExceeded ? Outcome::kUnreachable : Outcome::kSimError;
+  log->detail = s.ToString();
+  return true;
+}
+
+bool MoveFailed(const MoveResult& r, ExecutionLog* log) {
+  if (r.stop == MoveStop::kReached) return false;
+  log->stop_reason = ToString(r.stop);
+  switch (r.stop) {
+    case MoveStop::kFault: log->outcome = Outcome::kSimError; break;
+    case MoveStop::kSafetyLimit:
+      log->outcome = r.status.message().find("workspace") != std::string::npos ? Outcome::kUnreachable
+                                                                                : Outcome::kEarlyContact;
+      break;
+    case MoveStop::kTimeout: log->outcome = Outcome::kUnreachable; break;
+    default: log->outcome = Outcome::kEarlyContact; break;
+  }
+  log->detail = r.status.ok() ? std::string("stopped: ") + ToString(r.stop) : r.status.ToString();
+  return true;
+}
+
+bool Holding(Robot& robot, const ExecutionParams& p, double width_after_close, double* width) {
+  Result<GripperState> g = robot.gripper->read();
+  if (!g.ok()) return false;
+  *width = g.value.width;
+  if (g.value.width <= p.empty_width) return false;
+  if (width_after_close - g.value.width > p.drop_width_delta) return false;
+  if (robot.tactile != nullptr) {
+    Result<TactileFrame> t = robot.tactile->read();
+    if (!t.ok()) return false;
+    for (const QuadrantReading& tip : t.value.tips) {
+      if (tip.sum() < p.hold_touch) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+ExecutionLog ExecuteGrasp(Robot& robot, const GraspPlan& plan, const ExecutionParams& p,
+                          ExecutionObserver* observer) {
+  ExecutionLog log;
+  auto phase = [&](Phase ph) {
+    if (observer != nullptr) observer->OnPhase(ph);
+  };
+  phase(Phase::kStart);
+  const SafetyLimits& lim = robot.arm->limits();
+  const Vec3 approach = plan.X_WE.linear().col(2);
+  Pose pre = plan.X_WE;
+  pre.translation() -= p.pregrasp_distance * approach;
+  Pose lift = plan.X_WE;
+  lift.translation().z() += p.lift_height;
+  for (const Pose* X : std::initializer_list<const Pose*>{&pre, &plan.X_WE, &lift}) {
+    if (!lim.workspace.contains(X->translation())) {
+      log.outcome = Outcome::kUnreachable;
+      log.detail = "a waypoint lies outside the workspace";
+      return log;
+    }
+  }
+  const GripperInfo jaw = robot.gripper->info();
+  if (plan.opening < jaw.min_width || plan.opening > jaw.max_width) {
+    log.outcome = Outcome::kUnreachable;
+    log.detail = "initial opening outside the jaw range";
+    return log;
+  }
+
+  // Pre-shape the jaws, then transfer to the pre-grasp; contact on the way is an early failure.
+  GripResult pre_shape = GripperMoveAndWait(robot, {plan.opening, std::min(0.1, lim.max_finger_speed), p.grip_force});
+  if (Failed(pre_shape.status, &log)) return log;
+  Guard transfer;
+  transfer.max_force = p.approach_max_force;
+  transfer.max_touch = p.approach_max_touch;
+  transfer.settle_timeout = 2.0;
+  transfer.tolerance = 0.005;
+  if (MoveFailed(MoveLinear(robot, pre, p.transfer_speed, transfer), &log)) return log;
+  phase(Phase::kTransferred);
+
+  // Guarded approach along the approach direction.
+  Guard approach_guard = transfer;
+  approach_guard.tolerance = 0.002;
+  const MoveResult appr = MoveLinear(robot, plan.X_WE, p.approach_speed, approach_guard);
+  log.approach_travel = appr.travelled;
+  log.peak_force = appr.peak_force;
+  log.stop_reason = ToString(appr.stop);
+  if (MoveFailed(appr, &log)) return log;
+  phase(Phase::kApproached);
+
+  // Close on (or open against) the object with the force limit.
+  const double goal = plan.close ? jaw.min_width : jaw.max_width;
+  GripResult grip = GripperMoveAndWait(robot, {goal, p.close_speed, p.grip_force}, 4.0);
+  if (grip.status.code() != StatusCode::kTimeout && Failed(grip.status, &log)) return log;
+  log.width_after_close = grip.state.width;
+  phase(Phase::kGripped);
+  if (plan.close) {
+    if (grip.state.width <= p.empty_width) {
+      log.outcome = Outcome::kClosedEmpty;
+      log.detail = "jaws closed to " + std::to_string(grip.state.width * 1000) + " mm";
+      log.width_final = grip.state.width;
+      return log;
+    }
+    if (plan.pinch && p.max_pinch_width > 0 && grip.state.width > p.max_pinch_width) {
+      log.outcome = Outcome::kTooWide;
+      log.detail = "pinch stopped at " + std::to_string(grip.state.width * 1000) + " mm";
+      log.width_final = grip.state.width;
+      return log;
+    }
+  } else if (grip.state.width >= jaw.max_width - p.empty_width) {
+    log.outcome = Outcome::kOpenedNoContact;
+    log.detail = "jaws opened fully without contact";
+    log.width_final = grip.state.width;
+    return log;
+  }
+
+  // Lift and hold; any move failure now is reported, contact guards are off (we carry a load).
+  Guard carry;
+  carry.max_force = 0.0;
+  carry.max_touch = 0.0;
+  carry.settle_timeout = 1.0;
+  carry.tolerance = 0.005;
+  if (MoveFailed(MoveLinear(robot, lift, p.lift_speed, carry), &log)) return log;
+  phase(Phase::kLifted);
+  if (Failed(Wait(robot, p.hold_time), &log)) return log;
+  phase(Phase::kHeld);
+  if (p.shake) {
+    for (int i = 0; i < p.shake_cycles; ++i) {
+      for (double side : {1.0, -1.0}) {
+        Pose X = lift;
+        X.translation() += side * p.shake_amplitude * lift.linear().col(0);
+        if (MoveFailed(MoveLinear(robot, X, p.shake_speed, carry), &log)) return log;
+      }
+    }
+    if (MoveFailed(MoveLinear(robot, lift, p.shake_speed, carry), &log)) return log;
+  }
+  const bool held = Holding(robot, p, log.width_after_close, &log.width_final);
+  log.outcome = held ? Outcome::kSuccess : Outcome::kLost;
+  if (!held) log.detail = "width/touch lost after lifting";
+  phase(Phase::kDone);
+  return log;
+}
+
+}  // namespace tb

@@ -1,0 +1,64 @@
+// Executes one grasp through the device layer only, and judges it with the robot's own signals
+// (finger width, fingertip touch, wrist force): approach -> close (or open) -> lift -> hold [-> shake].
+// Contract: Execute() never reads the simulator. It reports the robot's verdict as an Outcome and
+// calls the observer at phase boundaries, so a referee (ground truth) can take its own snapshots.
+#pragma once
+
+#include <string>
+
+#include "algorithms/grasping/outcome.h"
+#include "devices/motion.h"
+#include "devices/robot.h"
+
+namespace tb {
+
+struct GraspPlan {
+  Pose X_WE = Pose::Identity();  // TCP pose at grasp time (z = approach, y = closing line)
+  double opening = 0.08;         // m, initial jaw width
+  bool close = true;             // false: an opening grasp (opens against the object from inside)
+  bool pinch = false;            // a pinch: too wide a stop is a failure (R_ft)
+};
+
+struct ExecutionParams {
+  double pregrasp_distance = 0.10;  // m
+  double transfer_speed = 0.15;     // m/s
+  double approach_speed = 0.05;     // m/s
+  double approach_max_force = 4.0;  // N
+  double approach_max_touch = 0.3;  // N
+  double grip_force = 20.0;         // N per jaw
+  double close_speed = 0.05;        // m/s
+  double lift_height = 0.15;        // m
+  double lift_speed = 0.10;         // m/s
+  double hold_time = 2.0;           // s
+  bool shake = false;
+  double shake_amplitude = 0.03;    // m
+  int shake_cycles = 2;
+  double shake_speed = 0.2;         // m/s
+  double empty_width = 0.004;       // m: closed to this or less = nothing held
+  double max_pinch_width = 0.0;     // m: pinch stopping wider = too wide (0: no check)
+  double drop_width_delta = 0.004;  // m: width shrinking more than this after closing = lost
+  double hold_touch = 0.2;          // N: each tip must read at least this while holding (if tactile)
+};
+
+enum class Phase { kStart, kTransferred, kApproached, kGripped, kLifted, kHeld, kDone };
+
+class ExecutionObserver {
+ public:
+  virtual ~ExecutionObserver() = default;
+  virtual void OnPhase(Phase phase) = 0;
+};
+
+struct ExecutionLog {
+  Outcome outcome = Outcome::kSimError;
+  std::string stop_reason;        // MoveStop of the approach (or of the move that ended the trial)
+  std::string detail;             // human-readable why, for failures
+  double width_after_close = 0.0;
+  double width_final = 0.0;
+  double approach_travel = 0.0;
+  double peak_force = 0.0;
+};
+
+ExecutionLog ExecuteGrasp(Robot& robot, const GraspPlan& plan, const ExecutionParams& params,
+                          ExecutionObserver* observer = nullptr);
+
+}  // namespace tb

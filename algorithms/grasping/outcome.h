@@ -1,0 +1,28 @@
+// Outcome classes of a grasp trial as the robot itself judges them (finger width, touch, force).
+// ToString/ParseOutcome are implemented in campaign/outcome_names.cc.
+#pragma once
+
+#include <string>
+
+namespace tb {
+
+// The robot's own verdict, from finger width and touch only. The paper's classes (spec 1, §2.5):
+// kEarlyContact = R_fe, kClosedEmpty = R_fl, kTooWide = R_ft, kOpenedNoContact = R_fh,
+// kNoSideContact = R_fc, kSuccess = R_g.
+enum class Outcome {
+  kSuccess,          // holding something after lift and hold
+  kEarlyContact,     // contact (wrist force or touch) before reaching the grasp pose
+  kClosedEmpty,      // jaws closed to (near) zero: nothing between them
+  kTooWide,          // stopped wider than a pinch allows
+  kOpenedNoContact,  // opening grasp reached full width with no contact
+  kNoSideContact,    // opening grasp without contact on the finger sides
+  kLost,             // had it after closing, lost it during lift/hold/shake (width collapsed)
+  kUnreachable,      // the pose violates the workspace or could not be reached
+  kSimError,         // the simulation diverged (NaN / MuJoCo warning); no verdict
+};
+const char* ToString(Outcome outcome);
+// Parses ToString's output; returns false on an unknown name.
+bool ParseOutcome(const std::string& text, Outcome* outcome);
+inline bool IsRobotSuccess(Outcome o) { return o == Outcome::kSuccess; }
+
+}  // namespace tb

@@ -1,0 +1,204 @@
+// testbed: the command-line entry point. Thin: parses arguments and calls campaign/ and sim/.
+//   testbed run SCENARIO...      run (or resume) campaigns, then write the report
+//   testbed report               regenerate tables from the results database
+//   testbed validate SCENARIO... check scenario files and their scenes, print them resolved
+//   testbed campaigns            list the campaigns in a database
+//   testbed bench                campaign-runner benchmark (trials/s against raw mj_step)
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include "apps/bench.h"
+#include "campaign/campaign_runner.h"
+#include "campaign/report.h"
+#include "campaign/results_store.h"
+#include "campaign/scenario_yaml.h"
+#include "campaign/trial_runner.h"
+
+namespace {
+
+std::atomic<bool> g_interrupt{false};
+void OnSignal(int /*sig*/) { g_interrupt.store(true); }
+
+// The campaigns a report covers by default: the latest finished campaign of each distinct scenario.
+std::vector<tb::CampaignInfo> DefaultCampaigns(tb::ResultsStore& store) {
+  std::map<std::string, tb::CampaignInfo> latest;
+  for (const tb::CampaignInfo& c : store.Campaigns()) {
+    if (!c.finished) continue;
+    auto it = latest.find(c.scenario_hash);
+    if (it == latest.end() || it->second.id < c.id) latest[c.scenario_hash] = c;
+  }
+  std::vector<tb::CampaignInfo> out;
+  for (auto& [h, c] : latest) out.push_back(c);
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+  return out;
+}
+
+// TEMPORARY: one header for several campaigns until report.h takes a list.
+tb::CampaignInfo Merge(const std::vector<tb::CampaignInfo>& cs) {
+  tb::CampaignInfo m;
+  for (const tb::CampaignInfo& c : cs) {
+    m.name += (m.name.empty() ? "" : " + ") + c.name;
+    m.scene += (m.scene.empty() ? "" : ", ") + c.scene;
+    m.scenario_yaml += "---\n" + c.scenario_yaml;
+    m.scenario_hash += (m.scenario_hash.empty() ? "" : ",") + c.scenario_hash;
+    if (m.code_version.find(c.code_version) == std::string::npos) {
+      m.code_version += (m.code_version.empty() ? "" : ",") + c.code_version;
+    }
+    m.total_trials += c.total_trials;
+    m.created_at = c.created_at;
+  }
+  m.seed = cs.front().seed;
+  return m;
+}
+
+void Report(tb::ResultsStore& store, const std::vector<tb::CampaignInfo>& campaigns, const std::string& out) {
+  std::vector<tb::TrialRecord> all;
+  for (const tb::CampaignInfo& c : campaigns) {
+    std::vector<tb::TrialRecord> t = store.Trials(c.id);
+    all.insert(all.end(), t.begin(), t.end());
+  }
+  tb::WriteReport(tb::BuildReport(all), campaigns.size() == 1 ? campaigns[0] : Merge(campaigns), out);
+  std::fprintf(stderr, "report: %zu campaign(s), %zu trials -> %s/report.md\n", campaigns.size(), all.size(),
+               out.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Headless grasp testbed: scripted grasp campaigns on MuJoCo scenes, success-rate tables."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", tb::CodeVersion());
+
+  // run
+  std::vector<std::string> run_scenarios;
+  tb::CampaignOptions run_opts;
+  std::string run_report = "results/report";
+  bool no_report = false, quiet = false;
+  CLI::App* run = app.add_subcommand("run", "Run (or resume) one campaign per scenario file, then report");
+  run->add_option("scenarios", run_scenarios, "Scenario YAML files")->required()->check(CLI::ExistingFile);
+  run->add_option("--db", run_opts.db_path, "SQLite results database (created if missing)")
+      ->capture_default_str();
+  run->add_option("--workers,-j", run_opts.workers, "Parallel workers (threads)")->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  run->add_flag("--fresh", run_opts.fresh, "Start new campaigns even if unfinished matching ones exist");
+  run->add_option("--report", run_report, "Directory for the report of the campaigns just run")
+      ->capture_default_str();
+  run->add_flag("--no-report", no_report, "Do not write a report");
+  run->add_flag("--quiet,-q", quiet, "No progress output");
+  run->add_option("--stop-after", run_opts.stop_after, "Stop after this many new trials (testing resume)");
+
+  // report
+  std::string rep_db = "results.sqlite", rep_out = "results/report";
+  std::vector<int64_t> rep_ids;
+  bool rep_all = false;
+  CLI::App* rep = app.add_subcommand("report", "Regenerate tables (Markdown, CSV, PNG) from a results database");
+  rep->add_option("--db", rep_db, "SQLite results database")->capture_default_str()->check(CLI::ExistingFile);
+  rep->add_option("--campaign,-c", rep_ids, "Campaign id (repeatable); default: latest finished per scenario");
+  rep->add_flag("--all", rep_all, "Every campaign in the database, finished or not");
+  rep->add_option("--out,-o", rep_out, "Output directory")->capture_default_str();
+
+  // validate
+  std::vector<std::string> val_scenarios;
+  CLI::App* val = app.add_subcommand("validate", "Check scenario files and their scenes; print them resolved");
+  val->add_option("scenarios", val_scenarios, "Scenario YAML files")->required()->check(CLI::ExistingFile);
+
+  // campaigns
+  std::string list_db = "results.sqlite";
+  CLI::App* list = app.add_subcommand("campaigns", "List the campaigns in a results database");
+  list->add_option("--db", list_db, "SQLite results database")->capture_default_str()->check(CLI::ExistingFile);
+
+  // bench
+  tb::BenchOptions bench_opts;
+  CLI::App* bench = app.add_subcommand("bench", "Benchmark the campaign runner against raw mj_step");
+  bench->add_option("--scenario", bench_opts.scenario, "Scenario to benchmark")->capture_default_str();
+  bench->add_option("--trials", bench_opts.trials, "Trials to run")->capture_default_str();
+  bench->add_option("--workers", bench_opts.workers, "Workers for the parallel run")->capture_default_str();
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (*run) {
+      std::signal(SIGINT, OnSignal);
+      std::signal(SIGTERM, OnSignal);
+      run_opts.interrupt = &g_interrupt;
+      run_opts.progress = !quiet;
+      // Parse and validate every file first, so a bad one stops the run before anything is written.
+      std::vector<tb::Scenario> scenarios;
+      for (const std::string& f : run_scenarios) scenarios.push_back(tb::LoadScenario(f));
+      for (const tb::Scenario& s : scenarios) tb::TrialRunner check(s);
+      std::vector<int64_t> ids;
+      bool all_finished = true;
+      for (const tb::Scenario& s : scenarios) {
+        const tb::CampaignSummary r = tb::RunCampaign(s, run_opts);
+        ids.push_back(r.campaign_id);
+        all_finished &= r.finished;
+        if (!quiet) {
+          std::fprintf(stderr, "campaign %lld: %d/%d stored; success ground truth %d, robot %d, sim_error %d (%.1f s)\n",
+                       static_cast<long long>(r.campaign_id), r.already_done + r.ran, r.total, r.gt_success,
+                       r.robot_success, r.sim_errors, r.wall_seconds);
+        }
+        if (!r.finished) break;
+      }
+      if (!all_finished) {
+        std::fprintf(stderr, "interrupted: every finished trial is stored in %s; run the same command again to resume\n",
+                     run_opts.db_path.c_str());
+        return 130;
+      }
+      if (!no_report) {
+        tb::ResultsStore store = tb::ResultsStore::Open(run_opts.db_path);
+        std::vector<tb::CampaignInfo> infos;
+        for (int64_t id : ids) infos.push_back(*store.FindCampaign(id));
+        Report(store, infos, run_report);
+      }
+      return 0;
+    }
+    if (*rep) {
+      tb::ResultsStore store = tb::ResultsStore::Open(rep_db);
+      std::vector<tb::CampaignInfo> infos;
+      if (rep_all) {
+        infos = store.Campaigns();
+      } else if (!rep_ids.empty()) {
+        for (int64_t id : rep_ids) {
+          std::optional<tb::CampaignInfo> c = store.FindCampaign(id);
+          if (!c) throw std::runtime_error(rep_db + ": --campaign: no campaign with id " + std::to_string(id));
+          infos.push_back(*c);
+        }
+      } else {
+        infos = DefaultCampaigns(store);
+      }
+      if (infos.empty()) throw std::runtime_error(rep_db + ": no finished campaign to report (try --all)");
+      Report(store, infos, rep_out);
+      return 0;
+    }
+    if (*val) {
+      for (const std::string& f : val_scenarios) {
+        const tb::Scenario s = tb::LoadScenario(f);
+        tb::TrialRunner runner(s);
+        std::cout << "# " << f << ": ok, " << runner.total_trials() << " trials, hash " << tb::ScenarioHash(s)
+                  << "\n" << tb::ResolvedScenarioYaml(s) << "\n";
+      }
+      return 0;
+    }
+    if (*list) {
+      tb::ResultsStore store = tb::ResultsStore::Open(list_db);
+      std::printf("%4s  %-24s %-8s %-20s %-22s %s\n", "id", "name", "trials", "created", "code", "finished");
+      for (const tb::CampaignInfo& c : store.Campaigns()) {
+        const size_t n = store.CompletedTrials(c.id).size();
+        std::printf("%4lld  %-24s %3zu/%-4d %-20s %-22s %s\n", static_cast<long long>(c.id), c.name.c_str(), n,
+                    c.total_trials, c.created_at.c_str(), c.code_version.c_str(), c.finished ? "yes" : "no");
+      }
+      return 0;
+    }
+    if (*bench) return tb::RunBenchmark(bench_opts);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

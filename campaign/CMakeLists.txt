@@ -1,0 +1,15 @@
+# Campaign data: scenario files, the SQLite results store, reports. No simulator dependency, so the
+# reporting side builds and tests without MuJoCo.
+tb_add_library(tb_campaign_data
+  SOURCES scenario_yaml.cc results_store.cc report.cc wilson.cc outcome_names.cc
+  DEPS yaml-cpp PkgConfig::SQLITE3 nlohmann_json::nlohmann_json Eigen3::Eigen)
+
+# ---------------------------------------------------------------------------------------------
+# LEAD: the campaign runner library `tb_campaign` (trial_runner.cc, campaign_runner.cc, ...) goes
+# here, linking tb_campaign_data.
+# ---------------------------------------------------------------------------------------------
+
+# The campaign runner: trials on simulated rigs, layouts, grasp sources.
+tb_add_library(tb_campaign
+  SOURCES layout.cc grasp_source.cc trial_runner.cc campaign_runner.cc
+  DEPS tb_campaign_data tb_sim tb_grasping tb_version Threads::Threads)

@@ -1,0 +1,164 @@
+#include "campaign/campaign_runner.h"
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <set>
+#include <thread>
+#include <vector>
+
+#include "campaign/results_store.h"
+#include "campaign/scenario_yaml.h"
+#include "campaign/trial_runner.h"
+#include "tb_version.h"
+
+namespace tb {
+
+std::string CodeVersion() { return TB_CODE_VERSION; }
+
+namespace {
+
+long PeakRssKb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+class Progress {
+ public:
+  Progress(bool enabled, int total, int done)
+      : enabled_(enabled), tty_(isatty(2) != 0), total_(total), done_(done) {
+    start_ = std::chrono::steady_clock::now();
+  }
+  void Update(int ran, int gt_ok, int robot_ok, int errors, bool final_line = false) {
+    if (!enabled_) return;
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    // On a terminal redraw in place; in a log print at most every 5 s.
+    if (!tty_ && !final_line && el - last_print_ < 5.0) return;
+    last_print_ = el;
+    const int done = done_ + ran;
+    const double rate = el > 0 ? ran / el : 0.0;
+    const double eta = rate > 0 ? (total_ - done) / rate : 0.0;
+    std::fprintf(stderr,
+                 "%s[%5d/%5d] %5.1f%%  %6.1f trials/s  ETA %5.0f s  success gt %d robot %d  sim_error %d%s",
+                 tty_ ? "\r" : "", done, total_, 100.0 * done / std::max(1, total_), rate, eta, gt_ok,
+                 robot_ok, errors, tty_ && !final_line ? "" : "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  bool enabled_, tty_;
+  int total_, done_;
+  double last_print_ = -1e9;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (options.workers < 1) throw std::runtime_error("--workers: expected at least 1");
+
+  // Validate everything before touching the store: the scene loads, the names resolve.
+  auto first = std::make_unique<TrialRunner>(scenario);
+  const int total = first->total_trials();
+
+  ResultsStore store = ResultsStore::Open(options.db_path);
+  const std::string yaml = ResolvedScenarioYaml(scenario);
+  const std::string hash = ScenarioHash(scenario);
+  CampaignSummary sum;
+  sum.total = total;
+  std::optional<CampaignInfo> info;
+  if (!options.fresh) info = store.FindResumable(hash);
+  if (info) {
+    if (info->code_version != CodeVersion()) {
+      throw std::runtime_error(options.db_path + ": campaign " + std::to_string(info->id) +
+                               " for this scenario was run by code " + info->code_version + ", this is " +
+                               CodeVersion() + "; use --fresh to start a new campaign");
+    }
+    sum.resumed = true;
+  } else {
+    CampaignInfo c;
+    c.name = scenario.name;
+    c.scenario_yaml = yaml;
+    c.scenario_hash = hash;
+    c.code_version = CodeVersion();
+    c.seed = scenario.seed;
+    c.scene = scenario.scene;
+    c.total_trials = total;
+    c.created_at = NowIso8601Utc();
+    c.id = store.CreateCampaign(c);
+    info = c;
+  }
+  sum.campaign_id = info->id;
+  const std::set<int> done = store.CompletedTrials(info->id);
+  sum.already_done = static_cast<int>(done.size());
+  std::vector<int> pending;
+  for (int i = 0; i < total; ++i) {
+    if (!done.count(i)) pending.push_back(i);
+  }
+  if (options.progress) {
+    std::fprintf(stderr, "%s campaign %lld '%s': %d trials (%d stored, %d to run) on %d worker%s\n",
+                 sum.resumed ? "resuming" : "starting", static_cast<long long>(info->id),
+                 scenario.name.c_str(), total, sum.already_done, static_cast<int>(pending.size()),
+                 options.workers, options.workers > 1 ? "s" : "");
+  }
+
+  // Work queue: an index into `pending`. Each worker claims the next trial and stores it itself.
+  std::atomic<size_t> next{0};
+  std::atomic<int> launched{0};
+  std::mutex mu;  // guards the store, the summary and the progress line
+  std::string fatal;
+  Progress progress(options.progress, total, sum.already_done);
+  const int nworkers = std::min<int>(options.workers, std::max<size_t>(1, pending.size()));
+
+  auto stop_requested = [&] {
+    return (options.interrupt != nullptr && options.interrupt->load()) ||
+           (options.stop_after >= 0 && launched.load() >= options.stop_after);
+  };
+  auto work = [&](TrialRunner* runner) {
+    while (!stop_requested()) {
+      const size_t k = next.fetch_add(1);
+      if (k >= pending.size()) return;
+      if (options.stop_after >= 0 && launched.fetch_add(1) >= options.stop_after) return;
+      TrialRecord rec = runner->Run(pending[k]);
+      rec.campaign_id = info->id;
+      std::lock_guard<std::mutex> lock(mu);
+      try {
+        store.InsertTrial(rec);
+      } catch (const std::exception& e) {
+        if (fatal.empty()) fatal = e.what();
+        return;
+      }
+      ++sum.ran;
+      sum.robot_success += rec.outcome == Outcome::kSuccess;
+      sum.gt_success += rec.gt_success;
+      sum.sim_errors += rec.outcome == Outcome::kSimError;
+      sum.steps += rec.steps;
+      sum.step_seconds += rec.step_time;
+      sum.trial_wall_seconds += rec.wall_time;
+      progress.Update(sum.ran, sum.gt_success, sum.robot_success, sum.sim_errors);
+    }
+  };
+
+  std::vector<std::unique_ptr<TrialRunner>> runners;
+  runners.push_back(std::move(first));
+  for (int w = 1; w < nworkers; ++w) runners.push_back(std::make_unique<TrialRunner>(scenario));
+  std::vector<std::thread> threads;
+  for (int w = 1; w < nworkers; ++w) threads.emplace_back(work, runners[w].get());
+  work(runners[0].get());
+  for (std::thread& t : threads) t.join();
+  progress.Update(sum.ran, sum.gt_success, sum.robot_success, sum.sim_errors, true);
+  if (!fatal.empty()) throw std::runtime_error(options.db_path + ": " + fatal);
+
+  sum.finished = sum.already_done + sum.ran == total;
+  if (sum.finished) store.MarkFinished(info->id);
+  sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  sum.peak_rss_kb = PeakRssKb();
+  return sum;
+}
+
+}  // namespace tb

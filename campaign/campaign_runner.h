@@ -1,0 +1,51 @@
+// Runs a campaign: validates the scenario against its scene, opens (or resumes) the campaign in the
+// results store, runs the pending trials on N workers (threads, one SimRig each), stores each trial
+// in its own transaction as soon as it finishes, and shows progress.
+// Contract:
+//  - nothing is written to the store until the scenario and scene have been validated;
+//  - trial i's result does not depend on the worker count or order (seeded by layout index);
+//  - an interrupted campaign (signal, kill) keeps every stored trial; running the same scenario
+//    against the same store again resumes it, running only the missing trial indices;
+//  - a trial whose simulation diverges is stored as sim_error and the campaign goes on.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "campaign/scenario.h"
+
+namespace tb {
+
+struct CampaignOptions {
+  std::string db_path = "results.sqlite";
+  int workers = 1;
+  bool fresh = false;          // start a new campaign even if an unfinished one matches
+  bool progress = true;        // progress line on stderr
+  int stop_after = -1;         // stop (as if interrupted) after this many new trials; -1 = never
+  const std::atomic<bool>* interrupt = nullptr;  // set by a signal handler to stop cleanly
+};
+
+struct CampaignSummary {
+  int64_t campaign_id = 0;
+  bool resumed = false;
+  bool finished = false;       // every trial is stored
+  int total = 0;
+  int already_done = 0;        // stored before this run (resume)
+  int ran = 0;                 // run and stored now
+  int robot_success = 0, gt_success = 0, sim_errors = 0;  // among `ran`
+  double wall_seconds = 0.0;
+  double step_seconds = 0.0;   // inside mj_step, all workers
+  int64_t steps = 0;
+  double trial_wall_seconds = 0.0;  // sum of per-trial wall time, all workers
+  long peak_rss_kb = 0;
+};
+
+// The code version this binary was built from (git describe).
+std::string CodeVersion();
+
+// Throws std::runtime_error with a message naming the file and field on bad input.
+CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& options);
+
+}  // namespace tb

@@ -1,0 +1,485 @@
+#include "campaign/results_store.h"
+
+#include <sqlite3.h>
+
+#include <charconv>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+
+namespace tb {
+namespace {
+
+// Tripwire: a field added to TrialRecord must also get a column below (kTrialColumns, the schema,
+// InsertTrialsLocked, Trials) and a check in the round-trip test; then update this size.
+#if defined(__x86_64__) && defined(__GLIBCXX__)
+static_assert(sizeof(TrialRecord) == 432, "TrialRecord changed: store the new field in results_store.cc");
+#endif
+
+// The trials table, one column per TrialRecord field, in the order they are bound and read.
+constexpr const char* kTrialColumns[] = {"campaign_id",
+                                         "trial_index",
+                                         "layout_index",
+                                         "grasp_index",
+                                         "trial_seed",
+                                         "scene",
+                                         "grasp_name",
+                                         "grasp_type",
+                                         "target",
+                                         "layout_json",
+                                         "gx",
+                                         "gy",
+                                         "gz",
+                                         "qw",
+                                         "qx",
+                                         "qy",
+                                         "qz",
+                                         "opening",
+                                         "outcome",
+                                         "stop_reason",
+                                         "width_after_close",
+                                         "width_final",
+                                         "approach_travel",
+                                         "peak_force",
+                                         "gt_lifted",
+                                         "gt_held",
+                                         "gt_success",
+                                         "gt_lift",
+                                         "gt_slip",
+                                         "sim_time",
+                                         "wall_time",
+                                         "steps",
+                                         "step_time",
+                                         "error"};
+constexpr int kTrialColumnCount = static_cast<int>(sizeof(kTrialColumns) / sizeof(kTrialColumns[0]));
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE campaigns (
+  id            INTEGER PRIMARY KEY AUTOINCREMENT,
+  name          TEXT NOT NULL,
+  scenario_yaml TEXT NOT NULL,
+  scenario_hash TEXT NOT NULL,
+  code_version  TEXT NOT NULL,
+  seed          TEXT NOT NULL,      -- uint64 as decimal text
+  scene         TEXT NOT NULL,
+  total_trials  INTEGER NOT NULL,
+  created_at    TEXT NOT NULL,      -- ISO 8601 UTC
+  finished      INTEGER NOT NULL DEFAULT 0
+);
+CREATE INDEX campaigns_by_hash ON campaigns(scenario_hash, finished);
+CREATE TABLE trials (
+  campaign_id       INTEGER NOT NULL REFERENCES campaigns(id),
+  trial_index       INTEGER NOT NULL,
+  layout_index      INTEGER NOT NULL,
+  grasp_index       INTEGER NOT NULL,
+  trial_seed        TEXT NOT NULL,  -- uint64 as decimal text
+  scene             TEXT NOT NULL,
+  grasp_name        TEXT NOT NULL,
+  grasp_type        TEXT NOT NULL,
+  target            TEXT NOT NULL,
+  layout_json       TEXT NOT NULL,
+  gx REAL, gy REAL, gz REAL,        -- grasp position, world, m
+  qw REAL, qx REAL, qy REAL, qz REAL,  -- grasp orientation, world
+  opening           REAL,
+  outcome           TEXT NOT NULL,  -- ToString(Outcome)
+  stop_reason       TEXT NOT NULL,
+  width_after_close REAL,
+  width_final       REAL,
+  approach_travel   REAL,
+  peak_force        REAL,
+  gt_lifted         INTEGER NOT NULL,
+  gt_held           INTEGER NOT NULL,
+  gt_success        INTEGER NOT NULL,
+  gt_lift           REAL,
+  gt_slip           REAL,
+  sim_time          REAL,
+  wall_time         REAL,
+  steps             INTEGER NOT NULL,
+  step_time         REAL,
+  error             TEXT NOT NULL,
+  UNIQUE (campaign_id, trial_index)
+);
+)sql";
+
+constexpr const char* kCampaignColumns =
+    "id, name, scenario_yaml, scenario_hash, code_version, seed, scene, total_trials, created_at, finished";
+
+// RAII prepared statement with 1-based binders and 0-based readers.
+class Stmt {
+ public:
+  Stmt(sqlite3* db, const std::string& sql, const std::string& db_path) : db_(db), path_(db_path) {
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s_, nullptr) != SQLITE_OK)
+      throw std::runtime_error(path_ + ": preparing query: " + sqlite3_errmsg(db));
+  }
+  Stmt(const Stmt&) = delete;
+  Stmt& operator=(const Stmt&) = delete;
+  ~Stmt() { sqlite3_finalize(s_); }
+
+  void Bind(int i, int64_t v) { Check(sqlite3_bind_int64(s_, i, v)); }
+  void Bind(int i, int v) { Check(sqlite3_bind_int64(s_, i, v)); }
+  void Bind(int i, bool v) { Check(sqlite3_bind_int(s_, i, v ? 1 : 0)); }
+  void Bind(int i, double v) {
+    Check(std::isnan(v) ? sqlite3_bind_null(s_, i) : sqlite3_bind_double(s_, i, v));
+  }
+  void Bind(int i, const std::string& v) {
+    Check(sqlite3_bind_text(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+  }
+  void BindU64(int i, uint64_t v) { Bind(i, std::to_string(v)); }
+
+  // Returns true while there is a row; throws on error. The caller turns `rc` into a message.
+  bool Step(int* rc) {
+    *rc = sqlite3_step(s_);
+    return *rc == SQLITE_ROW;
+  }
+
+  int64_t Int(int c) const { return sqlite3_column_int64(s_, c); }
+  double Real(int c) const {
+    return sqlite3_column_type(s_, c) == SQLITE_NULL ? std::numeric_limits<double>::quiet_NaN()
+                                                     : sqlite3_column_double(s_, c);
+  }
+  std::string Text(int c) const {
+    const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(s_, c));
+    return p ? std::string(p, static_cast<size_t>(sqlite3_column_bytes(s_, c))) : std::string();
+  }
+  uint64_t U64(int c) const {
+    const std::string t = Text(c);
+    uint64_t v = 0;
+    const auto res = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size())
+      throw std::runtime_error(path_ + ": reading an unsigned 64-bit value: expected decimal digits, got '" +
+                               t + "'");
+    return v;
+  }
+
+ private:
+  void Check(int rc) {
+    if (rc != SQLITE_OK) throw std::runtime_error(path_ + ": binding a value: " + sqlite3_errmsg(db_));
+  }
+  sqlite3* db_;
+  std::string path_;
+  sqlite3_stmt* s_ = nullptr;
+};
+
+CampaignInfo ReadCampaign(const Stmt& st) {
+  CampaignInfo c;
+  c.id = st.Int(0);
+  c.name = st.Text(1);
+  c.scenario_yaml = st.Text(2);
+  c.scenario_hash = st.Text(3);
+  c.code_version = st.Text(4);
+  c.seed = st.U64(5);
+  c.scene = st.Text(6);
+  c.total_trials = static_cast<int>(st.Int(7));
+  c.created_at = st.Text(8);
+  c.finished = st.Int(9) != 0;
+  return c;
+}
+
+}  // namespace
+
+std::string NowIso8601Utc() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return buf;
+}
+
+ResultsStore ResultsStore::Open(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty()) throw std::runtime_error("results store: expected a database path, got ''");
+  const fs::path parent = fs::absolute(fs::path(path)).parent_path();
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec) throw std::runtime_error(path + ": creating directory " + parent.string() + ": " + ec.message());
+
+  sqlite3* db = nullptr;
+  const int rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  if (rc != SQLITE_OK) {
+    const std::string msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
+    sqlite3_close_v2(db);
+    throw std::runtime_error(path + ": opening results database: " + msg);
+  }
+  ResultsStore store(path, db);  // owns db from here on
+  sqlite3_extended_result_codes(db, 1);
+  sqlite3_busy_timeout(db, 10000);
+
+  // The first statement that reads the file is where a non-database shows itself.
+  {
+    char* err = nullptr;
+    const int wal_rc = sqlite3_exec(db, "PRAGMA journal_mode=WAL", nullptr, nullptr, &err);
+    const std::string msg = err ? err : sqlite3_errmsg(db);
+    sqlite3_free(err);
+    if ((wal_rc & 0xff) == SQLITE_NOTADB)
+      throw std::runtime_error(path + ": not an SQLite results database (" + msg + ")");
+    if (wal_rc != SQLITE_OK) throw std::runtime_error(path + ": setting WAL journal mode: " + msg);
+  }
+  store.Exec("PRAGMA synchronous=NORMAL", "setting synchronous mode");
+  store.Exec("PRAGMA foreign_keys=ON", "enabling foreign keys");
+
+  // Create or check the schema inside a write transaction, so two processes creating the same new
+  // file do not both create it.
+  store.Exec("BEGIN IMMEDIATE", "starting schema transaction");
+  try {
+    int version = 0;
+    int tables = 0;
+    {
+      Stmt st(db, "PRAGMA user_version", path);
+      int step_rc = 0;
+      if (st.Step(&step_rc))
+        version = static_cast<int>(st.Int(0));
+      else
+        store.Fail("reading schema version");
+    }
+    {
+      Stmt st(db, "SELECT count(*) FROM sqlite_master WHERE type = 'table'", path);
+      int step_rc = 0;
+      if (st.Step(&step_rc))
+        tables = static_cast<int>(st.Int(0));
+      else
+        store.Fail("listing tables");
+    }
+    if (version == 0 && tables == 0) {
+      store.Exec(kSchema, "creating schema");
+      store.Exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str(), "setting schema version");
+    } else if (version == 0) {
+      throw std::runtime_error(path + ": not a results database: it has " + std::to_string(tables) +
+                               " table(s) but no schema version (PRAGMA user_version = 0)");
+    } else if (version != kSchemaVersion) {
+      throw std::runtime_error(path + ": results database schema version " + std::to_string(version) +
+                               ", this build reads version " + std::to_string(kSchemaVersion));
+    }
+    store.Exec("COMMIT", "committing schema");
+  } catch (...) {
+    sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+  return store;
+}
+
+ResultsStore::ResultsStore(ResultsStore&& other) noexcept : path_(std::move(other.path_)), db_(other.db_) {
+  other.db_ = nullptr;
+}
+
+ResultsStore& ResultsStore::operator=(ResultsStore&& other) noexcept {
+  if (this != &other) {
+    sqlite3_close_v2(db_);
+    path_ = std::move(other.path_);
+    db_ = other.db_;
+    other.db_ = nullptr;
+  }
+  return *this;
+}
+
+ResultsStore::~ResultsStore() { sqlite3_close_v2(db_); }
+
+void ResultsStore::Fail(const std::string& what) const {
+  throw std::runtime_error(path_ + ": " + what + ": " + sqlite3_errmsg(db_));
+}
+
+void ResultsStore::Exec(const char* sql, const char* what) const {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string msg = err ? err : sqlite3_errmsg(db_);
+    sqlite3_free(err);
+    throw std::runtime_error(path_ + ": " + what + ": " + msg);
+  }
+}
+
+int64_t ResultsStore::CreateCampaign(const CampaignInfo& info) {
+  Stmt st(
+      db_,
+      "INSERT INTO campaigns (name, scenario_yaml, scenario_hash, code_version, seed, scene, total_trials,"
+      " created_at, finished) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+      path_);
+  st.Bind(1, info.name);
+  st.Bind(2, info.scenario_yaml);
+  st.Bind(3, info.scenario_hash);
+  st.Bind(4, info.code_version);
+  st.BindU64(5, info.seed);
+  st.Bind(6, info.scene);
+  st.Bind(7, info.total_trials);
+  st.Bind(8, info.created_at.empty() ? NowIso8601Utc() : info.created_at);
+  st.Bind(9, info.finished);
+  int rc = 0;
+  st.Step(&rc);
+  if (rc != SQLITE_DONE) Fail("creating campaign '" + info.name + "'");
+  return sqlite3_last_insert_rowid(db_);
+}
+
+std::vector<CampaignInfo> ResultsStore::QueryCampaigns(const char* sql, const std::string* text_arg,
+                                                       std::optional<int64_t> int_arg) const {
+  Stmt st(db_, std::string("SELECT ") + kCampaignColumns + " FROM campaigns " + sql, path_);
+  if (text_arg) st.Bind(1, *text_arg);
+  if (int_arg) st.Bind(1, *int_arg);
+  std::vector<CampaignInfo> out;
+  int rc = 0;
+  while (st.Step(&rc)) out.push_back(ReadCampaign(st));
+  if (rc != SQLITE_DONE) Fail("reading campaigns");
+  return out;
+}
+
+std::optional<CampaignInfo> ResultsStore::FindCampaign(int64_t id) const {
+  auto v = QueryCampaigns("WHERE id = ?1", nullptr, id);
+  if (v.empty()) return std::nullopt;
+  return v.front();
+}
+
+std::optional<CampaignInfo> ResultsStore::LatestCampaign() const {
+  auto v = QueryCampaigns("ORDER BY id DESC LIMIT 1", nullptr, std::nullopt);
+  if (v.empty()) return std::nullopt;
+  return v.front();
+}
+
+std::optional<CampaignInfo> ResultsStore::FindResumable(const std::string& scenario_hash) const {
+  auto v = QueryCampaigns("WHERE scenario_hash = ?1 AND finished = 0 ORDER BY id DESC LIMIT 1",
+                          &scenario_hash, std::nullopt);
+  if (v.empty()) return std::nullopt;
+  return v.front();
+}
+
+std::vector<CampaignInfo> ResultsStore::Campaigns() const {
+  return QueryCampaigns("ORDER BY id", nullptr, std::nullopt);
+}
+
+void ResultsStore::MarkFinished(int64_t campaign_id) {
+  Stmt st(db_, "UPDATE campaigns SET finished = 1 WHERE id = ?", path_);
+  st.Bind(1, campaign_id);
+  int rc = 0;
+  st.Step(&rc);
+  if (rc != SQLITE_DONE) Fail("marking campaign " + std::to_string(campaign_id) + " finished");
+  if (sqlite3_changes(db_) == 0)
+    throw std::runtime_error(path_ + ": marking campaign " + std::to_string(campaign_id) +
+                             " finished: no such campaign");
+}
+
+std::set<int> ResultsStore::CompletedTrials(int64_t campaign_id) const {
+  Stmt st(db_, "SELECT trial_index FROM trials WHERE campaign_id = ?", path_);
+  st.Bind(1, campaign_id);
+  std::set<int> out;
+  int rc = 0;
+  while (st.Step(&rc)) out.insert(static_cast<int>(st.Int(0)));
+  if (rc != SQLITE_DONE) Fail("reading completed trials of campaign " + std::to_string(campaign_id));
+  return out;
+}
+
+void ResultsStore::InsertTrial(const TrialRecord& record) { InsertTrials({record}); }
+
+void ResultsStore::InsertTrials(const std::vector<TrialRecord>& records) {
+  Exec("BEGIN IMMEDIATE", "starting trial insert");
+  try {
+    InsertTrialsLocked(records);
+    Exec("COMMIT", "committing trials");
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+void ResultsStore::InsertTrialsLocked(const std::vector<TrialRecord>& records) {
+  std::string sql = "INSERT INTO trials (";
+  for (int i = 0; i < kTrialColumnCount; ++i) sql += std::string(i ? ", " : "") + kTrialColumns[i];
+  sql += ") VALUES (";
+  for (int i = 0; i < kTrialColumnCount; ++i) sql += i ? ", ?" : "?";
+  sql += ")";
+  for (const TrialRecord& r : records) {
+    Stmt st(db_, sql, path_);
+    int c = 0;
+    st.Bind(++c, r.campaign_id);
+    st.Bind(++c, r.trial_index);
+    st.Bind(++c, r.layout_index);
+    st.Bind(++c, r.grasp_index);
+    st.BindU64(++c, r.trial_seed);
+    st.Bind(++c, r.scene);
+    st.Bind(++c, r.grasp_name);
+    st.Bind(++c, r.grasp_type);
+    st.Bind(++c, r.target);
+    st.Bind(++c, r.layout_json);
+    for (int k = 0; k < 3; ++k) st.Bind(++c, r.grasp_position[k]);
+    for (int k = 0; k < 4; ++k) st.Bind(++c, r.grasp_quat[k]);
+    st.Bind(++c, r.opening);
+    st.Bind(++c, std::string(ToString(r.outcome)));
+    st.Bind(++c, r.stop_reason);
+    st.Bind(++c, r.width_after_close);
+    st.Bind(++c, r.width_final);
+    st.Bind(++c, r.approach_travel);
+    st.Bind(++c, r.peak_force);
+    st.Bind(++c, r.gt_lifted);
+    st.Bind(++c, r.gt_held);
+    st.Bind(++c, r.gt_success);
+    st.Bind(++c, r.gt_lift);
+    st.Bind(++c, r.gt_slip);
+    st.Bind(++c, r.sim_time);
+    st.Bind(++c, r.wall_time);
+    st.Bind(++c, r.steps);
+    st.Bind(++c, r.step_time);
+    st.Bind(++c, r.error);
+    if (c != kTrialColumnCount) throw std::logic_error("ResultsStore: trial column count mismatch");
+    int rc = 0;
+    st.Step(&rc);
+    if (rc == SQLITE_DONE) continue;
+    const std::string what =
+        "inserting trial " + std::to_string(r.trial_index) + " of campaign " + std::to_string(r.campaign_id);
+    if (rc == SQLITE_CONSTRAINT_UNIQUE || rc == SQLITE_CONSTRAINT_PRIMARYKEY)
+      throw std::runtime_error(path_ + ": " + what + ": that trial is already stored (" +
+                               sqlite3_errmsg(db_) + ")");
+    if (rc == SQLITE_CONSTRAINT_FOREIGNKEY)
+      throw std::runtime_error(path_ + ": " + what + ": no such campaign (" + sqlite3_errmsg(db_) + ")");
+    Fail(what);
+  }
+}
+
+std::vector<TrialRecord> ResultsStore::Trials(int64_t campaign_id) const {
+  std::string sql = "SELECT ";
+  for (int i = 0; i < kTrialColumnCount; ++i) sql += std::string(i ? ", " : "") + kTrialColumns[i];
+  sql += " FROM trials WHERE campaign_id = ? ORDER BY trial_index";
+  Stmt st(db_, sql, path_);
+  st.Bind(1, campaign_id);
+  std::vector<TrialRecord> out;
+  int rc = 0;
+  while (st.Step(&rc)) {
+    TrialRecord r;
+    int c = 0;
+    r.campaign_id = st.Int(c++);
+    r.trial_index = static_cast<int>(st.Int(c++));
+    r.layout_index = static_cast<int>(st.Int(c++));
+    r.grasp_index = static_cast<int>(st.Int(c++));
+    r.trial_seed = st.U64(c++);
+    r.scene = st.Text(c++);
+    r.grasp_name = st.Text(c++);
+    r.grasp_type = st.Text(c++);
+    r.target = st.Text(c++);
+    r.layout_json = st.Text(c++);
+    for (int k = 0; k < 3; ++k) r.grasp_position[k] = st.Real(c++);
+    for (int k = 0; k < 4; ++k) r.grasp_quat[k] = st.Real(c++);
+    r.opening = st.Real(c++);
+    const std::string outcome = st.Text(c++);
+    if (!ParseOutcome(outcome, &r.outcome))
+      throw std::runtime_error(path_ + ": trial " + std::to_string(r.trial_index) + " of campaign " +
+                               std::to_string(campaign_id) + ": outcome: expected an outcome name, got '" +
+                               outcome + "'");
+    r.stop_reason = st.Text(c++);
+    r.width_after_close = st.Real(c++);
+    r.width_final = st.Real(c++);
+    r.approach_travel = st.Real(c++);
+    r.peak_force = st.Real(c++);
+    r.gt_lifted = st.Int(c++) != 0;
+    r.gt_held = st.Int(c++) != 0;
+    r.gt_success = st.Int(c++) != 0;
+    r.gt_lift = st.Real(c++);
+    r.gt_slip = st.Real(c++);
+    r.sim_time = st.Real(c++);
+    r.wall_time = st.Real(c++);
+    r.steps = st.Int(c++);
+    r.step_time = st.Real(c++);
+    r.error = st.Text(c++);
+    out.push_back(std::move(r));
+  }
+  if (rc != SQLITE_DONE) Fail("reading trials of campaign " + std::to_string(campaign_id));
+  return out;
+}
+
+}  // namespace tb

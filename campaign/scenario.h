@@ -1,0 +1,102 @@
+// A campaign scenario: which scene, how to randomise it, which grasps to try, how to execute and
+// judge them. Loaded from YAML (campaign/scenario_yaml.h), validated, and written back out fully
+// resolved (every default filled in) next to the results so a logged run can be reproduced.
+// Units: metres, seconds, newtons; angles in the YAML are degrees, here radians.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace tb {
+
+// Uniform perturbation of one object's nominal pose (the scene's keyframe "home", else its MJCF pose).
+struct ObjectRandomisation {
+  std::string body;          // MJCF body name of a free-floating object
+  Eigen::Vector2d xy{0, 0};  // m, half-ranges: x += U(-xy.x, xy.x), y += U(-xy.y, xy.y)
+  double yaw = 0.0;          // rad, half-range of a rotation about world z
+  // Optional colour randomisation: each RGB channel of the body's geoms is drawn in [lo, hi].
+  bool colour = false;
+  double colour_lo = 0.1, colour_hi = 0.9;
+};
+
+// One scripted grasp: the TCP pose at grasp time (see devices/types.h for the TCP frame) and the
+// jaw opening to start from. `frame` is "world" or the name of an object body: the grasp is then
+// given in that body's frame and follows the randomised pose (the experimenter places the grasp
+// with ground truth, as a human would; the robot's verdict still uses only its own signals).
+struct ScriptedGrasp {
+  std::string name;
+  std::string type = "pinch";     // free label, reported per type: pinch, wide, top, side, ...
+  std::string frame = "world";
+  Eigen::Vector3d position{0, 0, 0};
+  Eigen::Vector3d approach{0, 0, -1};
+  Eigen::Vector3d closing{0, 1, 0};
+  double opening = 0.08;          // m, initial jaw width
+  // "close": start at `opening` and close on the object (pinch, wide grasp);
+  // "open": start at `opening` (small) and open against the object from inside (EGA2/EGA4 style).
+  std::string mode = "close";
+  std::string target;             // object body the grasp is meant to lift ("" = frame if an object)
+};
+
+// A plug-in grasp source (see campaign/grasp_source.h), e.g. "scripted" or, later, "ega".
+struct GeneratorSpec {
+  std::string name;
+  std::map<std::string, std::string> params;
+};
+
+struct ExecutionSettings {
+  double pregrasp_distance = 0.10;  // m, stand-off along -approach before the guarded approach
+  double transfer_speed = 0.15;     // m/s, free moves to the pre-grasp
+  double approach_speed = 0.05;     // m/s, guarded approach
+  double approach_max_force = 4.0;  // N, guard on wrist contact force during the approach
+  double approach_max_touch = 0.3;  // N, guard on fingertip/side touch during the approach
+  double grip_force = 20.0;         // N, per jaw
+  double close_speed = 0.05;        // m/s
+  double lift_height = 0.15;        // m
+  double lift_speed = 0.10;         // m/s
+  double hold_time = 2.0;           // s
+  bool shake = false;               // shake after the hold: +-shake_amplitude along y, shake_cycles
+  double shake_amplitude = 0.03;    // m
+  int shake_cycles = 2;
+  double shake_speed = 0.2;         // m/s
+};
+
+// Ground-truth success: the target rose at least min_lift above its start at the end of the lift
+// and was still at least min_lift up, having slipped less than max_slip relative to the TCP, at the
+// end of the hold (and shake).
+struct SuccessCriteria {
+  double min_lift = 0.10;   // m
+  double max_slip = 0.02;   // m
+};
+
+// Thresholds of the robot's own verdict (campaign/outcome.h).
+struct VerdictSettings {
+  double empty_width = 0.004;   // m: closed to or below this = nothing in the jaws
+  double max_pinch_width = 0.0; // m: a pinch that stops wider than this is "too wide"; 0 = no check
+  double drop_width_delta = 0.004;  // m: width shrinking by more than this during lift/hold = lost it
+};
+
+struct Scenario {
+  std::string name;
+  std::string source_path;     // the YAML file it came from ("" if built in code)
+  std::string scene;           // MJCF path, resolved to absolute when loaded
+  uint64_t seed = 1;
+  int trials = 10;             // randomised layouts; each grasp is tried once on each layout
+  double settle_time = 0.3;    // s of physics after randomising, before the trial starts
+  double timestep = 0.0;       // s; 0 = the scene's own
+  std::vector<ObjectRandomisation> randomise;
+  std::vector<ScriptedGrasp> grasps;
+  std::optional<GeneratorSpec> generator;
+  ExecutionSettings execution;
+  SuccessCriteria success;
+  VerdictSettings verdict;
+
+  int grasp_count() const { return static_cast<int>(grasps.size()); }
+  int total_trials() const { return trials * grasp_count(); }
+};
+
+}  // namespace tb

@@ -1,0 +1,617 @@
+#include "campaign/scenario_yaml.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Geometry>  // cross()
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+namespace tb {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Tripwire: a field added to a scenario struct must also be read, written and documented here (and
+// in scenarios/README.md, and compared in the round-trip test); then update the sizes.
+#if defined(__x86_64__) && defined(__GLIBCXX__)
+static_assert(sizeof(Scenario) == 416 && sizeof(ScriptedGrasp) == 240 && sizeof(ObjectRandomisation) == 80 &&
+                  sizeof(ExecutionSettings) == 112 && sizeof(SuccessCriteria) == 16 &&
+                  sizeof(VerdictSettings) == 24 && sizeof(GeneratorSpec) == 80,
+              "a scenario struct changed: read/write the new field in scenario_yaml.cc");
+#endif
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegToRad = kPi / 180.0;
+constexpr double kRadToDeg = 180.0 / kPi;
+
+// ---------------------------------------------------------------------------------------------
+// Error reporting
+
+std::string Describe(const YAML::Node& n) {
+  if (!n.IsDefined()) return "nothing (missing required key)";
+  switch (n.Type()) {
+    case YAML::NodeType::Null:
+      return "null";
+    case YAML::NodeType::Scalar:
+      return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence:
+      return "a list of " + std::to_string(n.size()) + " item" + (n.size() == 1 ? "" : "s");
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Undefined:
+      break;
+  }
+  return "nothing";
+}
+
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t subst = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, subst});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+// Carries the file name and the YAML path of the node being read, for error messages.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& at, const std::string& path, const std::string& what) const {
+    std::string where = file_;
+    if (at.IsDefined()) {
+      const YAML::Mark mark = at.Mark();
+      if (!mark.is_null()) where += ":" + std::to_string(mark.line + 1);
+    }
+    throw std::runtime_error(where + ": " + (path.empty() ? "(top level)" : path) + ": " + what);
+  }
+  [[noreturn]] void Expected(const YAML::Node& n, const YAML::Node& mark_at, const std::string& path,
+                             const std::string& what) const {
+    Fail(n.IsDefined() ? n : mark_at, path, "expected " + what + ", got " + Describe(n));
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+std::string Join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+// A YAML map with its keys checked against an allow-list (typos are errors) and duplicates rejected.
+class MapView {
+ public:
+  MapView(const Reader& r, const YAML::Node& node, std::string path, const YAML::Node& mark_at,
+          const std::vector<std::string>& allowed)
+      : r_(r), node_(node), path_(std::move(path)) {
+    if (!node.IsDefined() || !node.IsMap()) r.Expected(node, mark_at, path_, "a map");
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node key = it->first;
+      if (!key.IsScalar()) r.Expected(key, node, path_, "a plain key");
+      const std::string name = key.Scalar();
+      if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+        std::string msg = "unknown key '" + name + "'";
+        std::string best;
+        size_t best_d = std::numeric_limits<size_t>::max();
+        for (const auto& a : allowed) {
+          const size_t d = EditDistance(name, a);
+          if (d < best_d) best_d = d, best = a;
+        }
+        if (best_d <= std::max<size_t>(2, name.size() / 3)) msg += " (did you mean '" + best + "'?)";
+        msg += "; allowed keys:";
+        for (size_t i = 0; i < allowed.size(); ++i) msg += (i ? ", " : " ") + allowed[i];
+        r.Fail(key, Join(path_, name), msg);
+      }
+      for (const auto& e : entries_) {
+        if (e.first == name) r.Fail(key, Join(path_, name), "duplicate key");
+      }
+      entries_.emplace_back(name, it->second);
+    }
+  }
+
+  // The value of `key`, or an undefined node if absent.
+  YAML::Node Get(const std::string& key) const {
+    for (const auto& e : entries_) {
+      if (e.first == key) return e.second;
+    }
+    return YAML::Node(YAML::NodeType::Undefined);
+  }
+  bool Has(const std::string& key) const { return Get(key).IsDefined(); }
+  std::string PathOf(const std::string& key) const { return Join(path_, key); }
+  const std::vector<std::pair<std::string, YAML::Node>>& entries() const { return entries_; }
+  const YAML::Node& node() const { return node_; }
+
+  // Typed readers. Opt* leave *out unchanged when the key is absent; Req* fail.
+  void OptDouble(const std::string& key, double* out) const {
+    const YAML::Node n = Get(key);
+    if (n.IsDefined()) *out = ToDouble(n, PathOf(key));
+  }
+  void OptInt(const std::string& key, int* out) const {
+    const YAML::Node n = Get(key);
+    if (!n.IsDefined()) return;
+    const int64_t v = ToInt64(n, PathOf(key));
+    if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+      r_.Expected(n, node_, PathOf(key), "an integer that fits in 32 bits");
+    *out = static_cast<int>(v);
+  }
+  void OptUint64(const std::string& key, uint64_t* out) const {
+    const YAML::Node n = Get(key);
+    if (!n.IsDefined()) return;
+    if (!n.IsScalar()) r_.Expected(n, node_, PathOf(key), "an unsigned integer");
+    const std::string t = StripPlus(n.Scalar());
+    uint64_t v = 0;
+    const auto res = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size())
+      r_.Expected(n, node_, PathOf(key), "an unsigned 64-bit integer");
+    *out = v;
+  }
+  void OptBool(const std::string& key, bool* out) const {
+    const YAML::Node n = Get(key);
+    if (!n.IsDefined()) return;
+    bool v = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v))
+      r_.Expected(n, node_, PathOf(key), "a boolean (true/false)");
+    *out = v;
+  }
+  void OptString(const std::string& key, std::string* out) const {
+    const YAML::Node n = Get(key);
+    if (n.IsDefined()) *out = ToString(n, PathOf(key));
+  }
+  std::string ReqString(const std::string& key) const {
+    const YAML::Node n = Get(key);
+    if (!n.IsDefined()) r_.Expected(n, node_, PathOf(key), "a string");
+    return ToString(n, PathOf(key));
+  }
+  template <int N>
+  void OptVector(const std::string& key, Eigen::Matrix<double, N, 1>* out) const {
+    const YAML::Node n = Get(key);
+    if (n.IsDefined()) *out = ToVector<N>(n, PathOf(key));
+  }
+  template <int N>
+  Eigen::Matrix<double, N, 1> ReqVector(const std::string& key) const {
+    const YAML::Node n = Get(key);
+    if (!n.IsDefined()) r_.Expected(n, node_, PathOf(key), "a list of " + std::to_string(N) + " numbers");
+    return ToVector<N>(n, PathOf(key));
+  }
+
+  double ToDouble(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) r_.Expected(n, node_, path, "a number");
+    const std::string t = StripPlus(n.Scalar());
+    double v = 0;
+    const auto res = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size() || !std::isfinite(v))
+      r_.Expected(n, node_, path, "a finite number");
+    return v;
+  }
+  int64_t ToInt64(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) r_.Expected(n, node_, path, "an integer");
+    const std::string t = StripPlus(n.Scalar());
+    int64_t v = 0;
+    const auto res = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size())
+      r_.Expected(n, node_, path, "an integer");
+    return v;
+  }
+  std::string ToString(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) r_.Expected(n, node_, path, "a string");
+    return n.Scalar();
+  }
+  template <int N>
+  Eigen::Matrix<double, N, 1> ToVector(const YAML::Node& n, const std::string& path) const {
+    const std::string what = "a list of " + std::to_string(N) + " numbers";
+    if (!n.IsSequence() || n.size() != static_cast<size_t>(N)) r_.Expected(n, node_, path, what);
+    Eigen::Matrix<double, N, 1> v;
+    for (int i = 0; i < N; ++i)
+      v[i] = ToDouble(n[static_cast<size_t>(i)], path + "[" + std::to_string(i) + "]");
+    return v;
+  }
+
+  // Range checks on an already-read value; the message names the key and its node.
+  void RequirePositive(const std::string& key, double v) const {
+    if (!(v > 0)) r_.Fail(At(key), PathOf(key), "expected a number > 0, got " + Num(v));
+  }
+  void RequireNonNegative(const std::string& key, double v) const {
+    if (!(v >= 0)) r_.Fail(At(key), PathOf(key), "expected a number >= 0, got " + Num(v));
+  }
+  YAML::Node At(const std::string& key) const {
+    const YAML::Node n = Get(key);
+    return n.IsDefined() ? n : node_;
+  }
+
+  static std::string Num(double v) {
+    char buf[64];
+    const auto res = std::to_chars(buf, buf + sizeof(buf), v);
+    return std::string(buf, res.ptr);
+  }
+
+ private:
+  static std::string StripPlus(const std::string& t) {
+    return (t.size() > 1 && t[0] == '+') ? t.substr(1) : t;
+  }
+
+  const Reader& r_;
+  YAML::Node node_;
+  std::string path_;
+  std::vector<std::pair<std::string, YAML::Node>> entries_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Section readers
+
+std::string ResolveScene(const Reader& r, const YAML::Node& at, const std::string& scene,
+                         const std::string& base_dir) {
+  if (scene.empty()) r.Fail(at, "scene", "expected a path to an MJCF file, got ''");
+  const fs::path p(scene);
+  std::vector<fs::path> tried;
+  if (p.is_absolute()) {
+    tried.push_back(p);
+  } else {
+    const fs::path base = base_dir.empty() ? fs::current_path() : fs::absolute(fs::path(base_dir));
+    tried.push_back(base / p);
+    if (const char* root = std::getenv("TB_MODELS_ROOT"); root != nullptr && *root != '\0')
+      tried.push_back(fs::absolute(fs::path(root)) / p);
+  }
+  for (const auto& t : tried) {
+    std::error_code ec;
+    if (fs::is_regular_file(t, ec)) return t.lexically_normal().string();
+  }
+  std::string msg = "expected an existing MJCF file, got '" + scene + "'; tried:";
+  for (size_t i = 0; i < tried.size(); ++i) msg += (i ? ", " : " ") + tried[i].lexically_normal().string();
+  if (!p.is_absolute() && std::getenv("TB_MODELS_ROOT") == nullptr)
+    msg += " (relative paths are taken from the scenario file's directory, then $TB_MODELS_ROOT)";
+  r.Fail(at, "scene", msg);
+}
+
+ObjectRandomisation ReadRandomisation(const Reader& r, const std::string& body, const YAML::Node& node,
+                                      const std::string& path, const YAML::Node& parent) {
+  const MapView m(r, node, path, parent, {"xy", "yaw_deg", "colour", "colour_range"});
+  ObjectRandomisation o;
+  o.body = body;
+  m.OptVector<2>("xy", &o.xy);
+  if (!(o.xy.x() >= 0 && o.xy.y() >= 0))
+    r.Fail(m.At("xy"), m.PathOf("xy"),
+           "expected half-ranges >= 0, got [" + MapView::Num(o.xy.x()) + ", " + MapView::Num(o.xy.y()) + "]");
+  double yaw_deg = 0.0;
+  m.OptDouble("yaw_deg", &yaw_deg);
+  if (!(yaw_deg >= 0 && yaw_deg <= 180))
+    r.Fail(m.At("yaw_deg"), m.PathOf("yaw_deg"),
+           "expected a half-range in [0, 180] degrees, got " + MapView::Num(yaw_deg));
+  o.yaw = yaw_deg * kDegToRad;
+  m.OptBool("colour", &o.colour);
+  Eigen::Vector2d range(o.colour_lo, o.colour_hi);
+  m.OptVector<2>("colour_range", &range);
+  if (!(range[0] >= 0 && range[0] <= range[1] && range[1] <= 1))
+    r.Fail(m.At("colour_range"), m.PathOf("colour_range"),
+           "expected [lo, hi] with 0 <= lo <= hi <= 1, got [" + MapView::Num(range[0]) + ", " +
+               MapView::Num(range[1]) + "]");
+  o.colour_lo = range[0];
+  o.colour_hi = range[1];
+  return o;
+}
+
+ScriptedGrasp ReadGrasp(const Reader& r, const YAML::Node& node, const std::string& path,
+                        const YAML::Node& parent) {
+  const MapView m(r, node, path, parent,
+                  {"name", "type", "frame", "position", "approach", "closing", "opening", "mode", "target"});
+  ScriptedGrasp g;
+  g.name = m.ReqString("name");
+  if (g.name.empty()) r.Fail(m.At("name"), m.PathOf("name"), "expected a non-empty name, got ''");
+  m.OptString("type", &g.type);
+  if (g.type.empty()) r.Fail(m.At("type"), m.PathOf("type"), "expected a non-empty type label, got ''");
+  m.OptString("frame", &g.frame);
+  if (g.frame.empty())
+    r.Fail(m.At("frame"), m.PathOf("frame"), "expected 'world' or an object body name, got ''");
+  g.position = m.ReqVector<3>("position");
+  m.OptVector<3>("approach", &g.approach);
+  m.OptVector<3>("closing", &g.closing);
+  const double na = g.approach.norm(), nc = g.closing.norm();
+  if (!(na > 1e-9))
+    r.Fail(m.At("approach"), m.PathOf("approach"), "expected a non-zero direction, got [0, 0, 0]");
+  if (!(nc > 1e-9))
+    r.Fail(m.At("closing"), m.PathOf("closing"), "expected a non-zero direction, got [0, 0, 0]");
+  const double sin_angle = g.approach.cross(g.closing).norm() / (na * nc);
+  if (sin_angle < 0.1)
+    r.Fail(m.At("closing"), m.PathOf("closing"),
+           "expected a direction not parallel to approach (angle >= ~5.7 deg), got one at " +
+               MapView::Num(std::asin(std::min(1.0, sin_angle)) * kRadToDeg) + " deg from the approach line");
+  m.OptDouble("opening", &g.opening);
+  m.RequirePositive("opening", g.opening);
+  m.OptString("mode", &g.mode);
+  if (g.mode != "close" && g.mode != "open")
+    r.Fail(m.At("mode"), m.PathOf("mode"), "expected 'close' or 'open', got '" + g.mode + "'");
+  m.OptString("target", &g.target);
+  if (g.target.empty() && g.frame != "world") g.target = g.frame;
+  return g;
+}
+
+GeneratorSpec ReadGenerator(const Reader& r, const YAML::Node& node, const YAML::Node& parent) {
+  const MapView m(r, node, "generator", parent, {"name", "params"});
+  GeneratorSpec gen;
+  gen.name = m.ReqString("name");
+  if (gen.name.empty()) r.Fail(m.At("name"), m.PathOf("name"), "expected a non-empty generator name, got ''");
+  if (m.Has("params")) {
+    const MapView p(r, m.Get("params"), m.PathOf("params"), m.node(), {});
+    for (const auto& [key, value] : p.entries()) {
+      if (!value.IsScalar()) r.Expected(value, p.node(), p.PathOf(key), "a scalar value");
+      gen.params[key] = value.Scalar();
+    }
+  }
+  return gen;
+}
+
+ExecutionSettings ReadExecution(const Reader& r, const YAML::Node& node, const YAML::Node& parent) {
+  const MapView m(r, node, "execution", parent,
+                  {"pregrasp_distance", "transfer_speed", "approach_speed", "approach_max_force",
+                   "approach_max_touch", "grip_force", "close_speed", "lift_height", "lift_speed",
+                   "hold_time", "shake", "shake_amplitude", "shake_cycles", "shake_speed"});
+  ExecutionSettings e;
+  m.OptDouble("pregrasp_distance", &e.pregrasp_distance);
+  m.RequireNonNegative("pregrasp_distance", e.pregrasp_distance);
+  m.OptDouble("transfer_speed", &e.transfer_speed);
+  m.RequirePositive("transfer_speed", e.transfer_speed);
+  m.OptDouble("approach_speed", &e.approach_speed);
+  m.RequirePositive("approach_speed", e.approach_speed);
+  m.OptDouble("approach_max_force", &e.approach_max_force);
+  m.RequirePositive("approach_max_force", e.approach_max_force);
+  m.OptDouble("approach_max_touch", &e.approach_max_touch);
+  m.RequirePositive("approach_max_touch", e.approach_max_touch);
+  m.OptDouble("grip_force", &e.grip_force);
+  m.RequirePositive("grip_force", e.grip_force);
+  m.OptDouble("close_speed", &e.close_speed);
+  m.RequirePositive("close_speed", e.close_speed);
+  m.OptDouble("lift_height", &e.lift_height);
+  m.RequireNonNegative("lift_height", e.lift_height);
+  m.OptDouble("lift_speed", &e.lift_speed);
+  m.RequirePositive("lift_speed", e.lift_speed);
+  m.OptDouble("hold_time", &e.hold_time);
+  m.RequireNonNegative("hold_time", e.hold_time);
+  m.OptBool("shake", &e.shake);
+  m.OptDouble("shake_amplitude", &e.shake_amplitude);
+  m.RequireNonNegative("shake_amplitude", e.shake_amplitude);
+  m.OptInt("shake_cycles", &e.shake_cycles);
+  m.RequireNonNegative("shake_cycles", e.shake_cycles);
+  m.OptDouble("shake_speed", &e.shake_speed);
+  m.RequirePositive("shake_speed", e.shake_speed);
+  return e;
+}
+
+SuccessCriteria ReadSuccess(const Reader& r, const YAML::Node& node, const YAML::Node& parent) {
+  const MapView m(r, node, "success", parent, {"min_lift", "max_slip"});
+  SuccessCriteria s;
+  m.OptDouble("min_lift", &s.min_lift);
+  m.RequirePositive("min_lift", s.min_lift);
+  m.OptDouble("max_slip", &s.max_slip);
+  m.RequirePositive("max_slip", s.max_slip);
+  return s;
+}
+
+VerdictSettings ReadVerdict(const Reader& r, const YAML::Node& node, const YAML::Node& parent) {
+  const MapView m(r, node, "verdict", parent, {"empty_width", "max_pinch_width", "drop_width_delta"});
+  VerdictSettings v;
+  m.OptDouble("empty_width", &v.empty_width);
+  m.RequireNonNegative("empty_width", v.empty_width);
+  m.OptDouble("max_pinch_width", &v.max_pinch_width);
+  m.RequireNonNegative("max_pinch_width", v.max_pinch_width);
+  m.OptDouble("drop_width_delta", &v.drop_width_delta);
+  m.RequirePositive("drop_width_delta", v.drop_width_delta);
+  return v;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writing
+
+std::string Num(double v) { return MapView::Num(v); }  // shortest text that parses back exactly
+
+std::string Deg(double rad) {
+  // 12 significant digits: parse(write(x)) then write again gives the same text (see header).
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof(buf), rad * kRadToDeg, std::chars_format::general, 12);
+  std::string s(buf, res.ptr);
+  return s == "-0" ? "0" : s;
+}
+
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '"') {
+      out += "\\\"";
+    } else if (c == '\\') {
+      out += "\\\\";
+    } else if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof(buf), "\\x%02x", c);
+      out += buf;
+    } else {
+      out += ch;
+    }
+  }
+  return out + "\"";
+}
+
+template <int N>
+std::string Vec(const Eigen::Matrix<double, N, 1>& v) {
+  std::string s = "[";
+  for (int i = 0; i < N; ++i) s += (i ? ", " : "") + Num(v[i]);
+  return s + "]";
+}
+
+}  // namespace
+
+uint64_t Fnv1a64(const std::string& bytes) {
+  uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name,
+                       const std::string& base_dir) {
+  const Reader r(source_name);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    std::string where = source_name;
+    if (!e.mark.is_null()) where += ":" + std::to_string(e.mark.line + 1);
+    throw std::runtime_error(where + ": YAML syntax error: " + e.msg);
+  }
+  const MapView top(r, root, "", root,
+                    {"name", "scene", "seed", "trials", "settle_time", "timestep", "randomise", "grasps",
+                     "generator", "execution", "success", "verdict"});
+  Scenario s;
+  s.source_path = source_name;
+  s.name = fs::path(source_name).stem().string();
+  top.OptString("name", &s.name);
+  if (s.name.empty()) r.Fail(top.At("name"), "name", "expected a non-empty name, got ''");
+  s.scene = ResolveScene(r, top.At("scene"), top.ReqString("scene"), base_dir);
+  top.OptUint64("seed", &s.seed);
+  top.OptInt("trials", &s.trials);
+  if (s.trials < 1)
+    r.Fail(top.At("trials"), "trials", "expected an integer >= 1, got " + std::to_string(s.trials));
+  top.OptDouble("settle_time", &s.settle_time);
+  top.RequireNonNegative("settle_time", s.settle_time);
+  top.OptDouble("timestep", &s.timestep);
+  top.RequireNonNegative("timestep", s.timestep);
+
+  if (top.Has("randomise")) {
+    const MapView bodies(r, top.Get("randomise"), "randomise", root, {});
+    for (const auto& [body, settings] : bodies.entries()) {
+      if (body.empty()) r.Fail(settings, "randomise", "expected a body name, got ''");
+      s.randomise.push_back(ReadRandomisation(r, body, settings, bodies.PathOf(body), bodies.node()));
+    }
+  }
+  if (top.Has("grasps")) {
+    const YAML::Node list = top.Get("grasps");
+    if (!list.IsSequence()) r.Expected(list, root, "grasps", "a list of grasps");
+    std::set<std::string> names;
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string path = "grasps[" + std::to_string(i) + "]";
+      ScriptedGrasp g = ReadGrasp(r, list[i], path, list);
+      if (!names.insert(g.name).second)
+        r.Fail(list[i], path + ".name", "expected a unique grasp name, got '" + g.name + "' a second time");
+      s.grasps.push_back(std::move(g));
+    }
+  }
+  if (top.Has("generator")) s.generator = ReadGenerator(r, top.Get("generator"), root);
+  if (top.Has("execution")) s.execution = ReadExecution(r, top.Get("execution"), root);
+  if (top.Has("success")) s.success = ReadSuccess(r, top.Get("success"), root);
+  if (top.Has("verdict")) s.verdict = ReadVerdict(r, top.Get("verdict"), root);
+  // Last, so that a typo in a section is reported before this consequence of it.
+  if (s.grasps.empty() && !s.generator)
+    r.Fail(root, "grasps", "expected at least one grasp (or a `generator`), got none");
+  return s;
+}
+
+Scenario LoadScenario(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw std::runtime_error(path + ": error reading scenario file");
+  const fs::path abs = fs::absolute(fs::path(path)).lexically_normal();
+  Scenario s = ParseScenario(text.str(), abs.string(), abs.parent_path().string());
+  return s;
+}
+
+std::string ResolvedScenarioYaml(const Scenario& s) {
+  std::ostringstream o;
+  o << "# Resolved scenario: every setting with defaults filled in (angles in degrees).\n";
+  o << "name: " << Quote(s.name) << "\n";
+  o << "scene: " << Quote(s.scene) << "\n";
+  o << "seed: " << s.seed << "\n";
+  o << "trials: " << s.trials << "\n";
+  o << "settle_time: " << Num(s.settle_time) << "\n";
+  o << "timestep: " << Num(s.timestep) << "\n";
+  if (s.randomise.empty()) {
+    o << "randomise: {}\n";
+  } else {
+    o << "randomise:\n";
+    for (const auto& b : s.randomise) {
+      o << "  " << Quote(b.body) << ":\n";
+      o << "    xy: " << Vec<2>(b.xy) << "\n";
+      o << "    yaw_deg: " << Deg(b.yaw) << "\n";
+      o << "    colour: " << (b.colour ? "true" : "false") << "\n";
+      o << "    colour_range: [" << Num(b.colour_lo) << ", " << Num(b.colour_hi) << "]\n";
+    }
+  }
+  if (s.grasps.empty()) {
+    o << "grasps: []\n";
+  } else {
+    o << "grasps:\n";
+    for (const auto& g : s.grasps) {
+      o << "  - name: " << Quote(g.name) << "\n";
+      o << "    type: " << Quote(g.type) << "\n";
+      o << "    frame: " << Quote(g.frame) << "\n";
+      o << "    position: " << Vec<3>(g.position) << "\n";
+      o << "    approach: " << Vec<3>(g.approach) << "\n";
+      o << "    closing: " << Vec<3>(g.closing) << "\n";
+      o << "    opening: " << Num(g.opening) << "\n";
+      o << "    mode: " << Quote(g.mode) << "\n";
+      o << "    target: " << Quote(g.target) << "\n";
+    }
+  }
+  if (s.generator) {
+    o << "generator:\n";
+    o << "  name: " << Quote(s.generator->name) << "\n";
+    if (s.generator->params.empty()) {
+      o << "  params: {}\n";
+    } else {
+      o << "  params:\n";
+      for (const auto& [k, v] : s.generator->params) o << "    " << Quote(k) << ": " << Quote(v) << "\n";
+    }
+  }
+  const ExecutionSettings& e = s.execution;
+  o << "execution:\n";
+  o << "  pregrasp_distance: " << Num(e.pregrasp_distance) << "\n";
+  o << "  transfer_speed: " << Num(e.transfer_speed) << "\n";
+  o << "  approach_speed: " << Num(e.approach_speed) << "\n";
+  o << "  approach_max_force: " << Num(e.approach_max_force) << "\n";
+  o << "  approach_max_touch: " << Num(e.approach_max_touch) << "\n";
+  o << "  grip_force: " << Num(e.grip_force) << "\n";
+  o << "  close_speed: " << Num(e.close_speed) << "\n";
+  o << "  lift_height: " << Num(e.lift_height) << "\n";
+  o << "  lift_speed: " << Num(e.lift_speed) << "\n";
+  o << "  hold_time: " << Num(e.hold_time) << "\n";
+  o << "  shake: " << (e.shake ? "true" : "false") << "\n";
+  o << "  shake_amplitude: " << Num(e.shake_amplitude) << "\n";
+  o << "  shake_cycles: " << e.shake_cycles << "\n";
+  o << "  shake_speed: " << Num(e.shake_speed) << "\n";
+  o << "success:\n";
+  o << "  min_lift: " << Num(s.success.min_lift) << "\n";
+  o << "  max_slip: " << Num(s.success.max_slip) << "\n";
+  o << "verdict:\n";
+  o << "  empty_width: " << Num(s.verdict.empty_width) << "\n";
+  o << "  max_pinch_width: " << Num(s.verdict.max_pinch_width) << "\n";
+  o << "  drop_width_delta: " << Num(s.verdict.drop_width_delta) << "\n";
+  return o.str();
+}
+
+std::string ScenarioHash(const Scenario& s) {
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx",
+                static_cast<unsigned long long>(Fnv1a64(ResolvedScenarioYaml(s))));
+  return buf;
+}
+
+}  // namespace tb

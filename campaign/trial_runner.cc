@@ -1,0 +1,228 @@
+#include "campaign/trial_runner.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "algorithms/grasping/grasp_execution.h"
+#include "sim/mujoco_errors.h"
+
+namespace tb {
+namespace {
+
+class TruthView : public ExperimenterView {
+ public:
+  explicit TruthView(const GroundTruth& t) : t_(t) {}
+  bool HasObject(const std::string& body) const override { return t_.HasObject(body); }
+  Pose ObjectPose(const std::string& body) const override { return t_.BodyPose(body); }
+  std::vector<std::string> Objects() const override { return t_.Objects(); }
+
+ private:
+  const GroundTruth& t_;
+};
+
+// The referee: ground-truth snapshots at the executor's phase boundaries.
+class Referee : public ExecutionObserver {
+ public:
+  Referee(const GroundTruth& truth, std::string target) : truth_(truth), target_(std::move(target)) {}
+  void OnPhase(Phase phase) override {
+    if (target_.empty()) return;
+    const Pose X_WO = truth_.BodyPose(target_);
+    switch (phase) {
+      case Phase::kStart:
+        z0_ = X_WO.translation().z();
+        break;
+      case Phase::kLifted:
+        lifted_ = true;
+        rise_lift_ = X_WO.translation().z() - z0_;
+        p_EO_hold_ = truth_.TcpPose().inverse() * X_WO.translation();
+        break;
+      case Phase::kDone:
+        done_ = true;
+        rise_end_ = X_WO.translation().z() - z0_;
+        slip_ = (truth_.TcpPose().inverse() * X_WO.translation() - p_EO_hold_).norm();
+        break;
+      default:
+        break;
+    }
+  }
+  bool lifted_ = false, done_ = false;
+  double z0_ = 0, rise_lift_ = 0, rise_end_ = 0, slip_ = 0;
+  Vec3 p_EO_hold_ = Vec3::Zero();
+
+ private:
+  const GroundTruth& truth_;
+  std::string target_;
+};
+
+ExecutionParams ToParams(const Scenario& s) {
+  ExecutionParams p;
+  const ExecutionSettings& e = s.execution;
+  p.pregrasp_distance = e.pregrasp_distance;
+  p.transfer_speed = e.transfer_speed;
+  p.approach_speed = e.approach_speed;
+  p.approach_max_force = e.approach_max_force;
+  p.approach_max_touch = e.approach_max_touch;
+  p.grip_force = e.grip_force;
+  p.close_speed = e.close_speed;
+  p.lift_height = e.lift_height;
+  p.lift_speed = e.lift_speed;
+  p.hold_time = e.hold_time;
+  p.shake = e.shake;
+  p.shake_amplitude = e.shake_amplitude;
+  p.shake_cycles = e.shake_cycles;
+  p.shake_speed = e.shake_speed;
+  p.empty_width = s.verdict.empty_width;
+  p.max_pinch_width = s.verdict.max_pinch_width;
+  p.drop_width_delta = s.verdict.drop_width_delta;
+  return p;
+}
+
+std::string LayoutJson(const GroundTruth& truth) {
+  std::ostringstream o;
+  o.precision(6);
+  o << std::fixed << "{";
+  bool first = true;
+  for (const std::string& b : truth.Objects()) {
+    const Pose X = truth.BodyPose(b);
+    const Quat q(X.linear());
+    o << (first ? "" : ",") << "\"" << b << "\":[" << X.translation().x() << "," << X.translation().y() << ","
+      << X.translation().z() << "," << q.w() << "," << q.x() << "," << q.y() << "," << q.z() << "]";
+    first = false;
+  }
+  o << "}";
+  return o.str();
+}
+
+// Nearest object to a point: the target of a world-frame grasp that names none.
+std::string NearestObject(const GroundTruth& truth, const Vec3& p) {
+  std::string best;
+  double best_d = 1e9;
+  for (const std::string& b : truth.Objects()) {
+    const double d = (truth.BodyPose(b).translation() - p).head<2>().norm();
+    if (d < best_d) best_d = d, best = b;
+  }
+  return best;
+}
+
+}  // namespace
+
+TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
+  SimRigOptions opts;
+  opts.timestep = scenario.timestep;
+  try {
+    rig_ = std::make_unique<SimRig>(scenario.scene, opts);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(scenario.source_path + ": scene: " + e.what());
+  }
+  const GroundTruth& truth = rig_->truth();
+  std::string objects;
+  for (const std::string& o : truth.Objects()) objects += (objects.empty() ? "" : ", ") + o;
+  auto require_object = [&](const std::string& field, const std::string& body) {
+    if (!truth.HasObject(body)) {
+      throw std::runtime_error(scenario.source_path + ": " + field + ": no free-floating object '" + body +
+                               "' in " + scenario.scene + " (objects: " + objects + ")");
+    }
+  };
+  for (const ObjectRandomisation& r : scenario.randomise) require_object("randomise." + r.body, r.body);
+  for (const ScriptedGrasp& g : scenario.grasps) {
+    if (g.frame != "world") require_object("grasps." + g.name + ".frame", g.frame);
+    if (!g.target.empty()) require_object("grasps." + g.name + ".target", g.target);
+  }
+  layout_ = std::make_unique<LayoutRandomiser>(&rig_->world(), scenario.randomise);
+  source_ = MakeGraspSource(scenario);
+  scene_stem_ = std::filesystem::path(scenario.scene).stem().string();
+}
+
+TrialRunner::~TrialRunner() = default;
+
+TrialRecord TrialRunner::Run(int index) {
+  using WallClock = std::chrono::steady_clock;
+  const auto wall0 = WallClock::now();
+  SimWorld& world = rig_->world();
+  const int64_t steps0 = world.step_count();
+  const double step_s0 = world.step_seconds();
+
+  TrialRecord rec;
+  rec.trial_index = index;
+  rec.layout_index = index / slots();
+  rec.grasp_index = index % slots();
+  rec.trial_seed = LayoutSeed(scenario_.seed, rec.layout_index);
+  rec.scene = scene_stem_;
+  auto finish = [&](TrialRecord& r) -> TrialRecord& {
+    r.sim_time = world.time();
+    r.steps = world.step_count() - steps0;
+    r.step_time = world.step_seconds() - step_s0;
+    r.wall_time = std::chrono::duration<double>(WallClock::now() - wall0).count();
+    return r;
+  };
+
+  try {
+    if (Status s = rig_->Reset(); !s.ok()) throw std::runtime_error(s.ToString());
+    layout_->Apply(rec.trial_seed);
+    if (Status s = rig_->Resync(); !s.ok()) throw std::runtime_error(s.ToString());
+    if (Status s =
+            world.Step(std::max(1, static_cast<int>(std::lround(scenario_.settle_time / world.timestep()))));
+        !s.ok()) {
+      rec.outcome = Outcome::kSimError;
+      rec.error = "settling: " + s.message();
+      return finish(rec);
+    }
+    rec.layout_json = LayoutJson(rig_->truth());
+
+    // The plan depends only on the layout; a source may be expensive (perception), so plan once.
+    // Reusing the plan across slots is valid because every slot starts from the same settled state.
+    if (planned_layout_ != rec.layout_index) {
+      TruthView view(rig_->truth());
+      plan_ = source_->Plan(rig_->robot(), view);
+      planned_layout_ = rec.layout_index;
+    }
+    if (rec.grasp_index >= static_cast<int>(plan_.size())) {
+      rec.outcome = Outcome::kUnreachable;
+      rec.error = "the grasp source produced no grasp for this slot";
+      return finish(rec);
+    }
+    const PlannedGrasp& g = plan_[rec.grasp_index];
+    rec.grasp_name = g.name;
+    rec.grasp_type = g.type;
+    rec.target = g.target.empty() ? NearestObject(rig_->truth(), g.X_WE.translation()) : g.target;
+    rec.grasp_position = g.X_WE.translation();
+    const Quat q(g.X_WE.linear());
+    rec.grasp_quat = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+    rec.opening = g.opening;
+
+    GraspPlan plan;
+    plan.X_WE = g.X_WE;
+    plan.opening = g.opening;
+    plan.close = g.close;
+    plan.pinch = g.pinch;
+    Referee referee(rig_->truth(), rec.target);
+    const ExecutionLog log = ExecuteGrasp(rig_->robot(), plan, ToParams(scenario_), &referee);
+    rec.outcome = log.outcome;
+    rec.stop_reason = log.stop_reason;
+    rec.width_after_close = log.width_after_close;
+    rec.width_final = log.width_final;
+    rec.approach_travel = log.approach_travel;
+    rec.peak_force = log.peak_force;
+    rec.error = log.detail;
+    rec.gt_lifted = referee.lifted_ && referee.rise_lift_ >= scenario_.success.min_lift;
+    rec.gt_lift = referee.done_ ? referee.rise_end_ : (referee.lifted_ ? referee.rise_lift_ : 0.0);
+    rec.gt_slip = referee.slip_;
+    rec.gt_held = referee.done_ && referee.rise_end_ >= scenario_.success.min_lift &&
+                  referee.slip_ <= scenario_.success.max_slip;
+    rec.gt_success = rec.gt_lifted && rec.gt_held;
+    if (world.diverged()) {
+      rec.outcome = Outcome::kSimError;
+      rec.error = world.divergence();
+      rec.gt_lifted = rec.gt_held = rec.gt_success = false;
+    }
+  } catch (const std::exception& e) {
+    rec.outcome = Outcome::kSimError;
+    rec.error = e.what();
+    rec.gt_lifted = rec.gt_held = rec.gt_success = false;
+  }
+  return finish(rec);
+}
+
+}  // namespace tb

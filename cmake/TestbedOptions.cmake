@@ -1,0 +1,33 @@
+# Warnings, sanitizers and the one helper every library and test uses.
+
+add_library(tb_warnings INTERFACE)
+target_compile_options(tb_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
+  -Woverloaded-virtual -Wnull-dereference -Wformat=2 -Wimplicit-fallthrough
+  $<$<BOOL:${TB_WERROR}>:-Werror>)
+
+if(TB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# tb_add_library(name SOURCES ... DEPS ...): a static library rooted at the repo top, warnings on.
+function(tb_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE tb_warnings ${ARG_PRIVATE_DEPS})
+endfunction()
+
+# tb_add_test(name SOURCES ... DEPS ... [LABELS ...]): one Catch2 executable, its cases discovered by ctest.
+function(tb_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} Catch2::Catch2WithMain tb_warnings)
+  target_compile_definitions(${name} PRIVATE TB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             TB_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  set(labels ${ARG_LABELS})
+  catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+                       PROPERTIES LABELS "${labels}" TIMEOUT 600)
+endfunction()

@@ -1,0 +1,12 @@
+execute_process(COMMAND git -C "${SRC}" describe --always --dirty=+dirty --abbrev=12
+                OUTPUT_VARIABLE desc OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0 OR desc STREQUAL "")
+  set(desc "${FALLBACK}-nogit")
+endif()
+set(content "#pragma once\n// Generated at build time; do not edit.\n#define TB_CODE_VERSION \"${desc}\"\n")
+if(EXISTS "${OUT}")
+  file(READ "${OUT}" old)
+endif()
+if(NOT "${old}" STREQUAL "${content}")
+  file(WRITE "${OUT}" "${content}")
+endif()

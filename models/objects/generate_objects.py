@@ -1,0 +1,250 @@
+#!/usr/bin/env python3
+"""Writes the MJCF of the objects built from many segments: cup, plate and bottle.
+
+The XML files are generated because their geometry (N wall or rim segments around a circle, foot
+rings, per-geom masses that add up to a target) is tedious and error-prone to write by hand.
+Edit the dimensions here, run `python3 models/objects/generate_objects.py`, and commit both.
+Units: metres, kilograms. Object frame: origin at the centre of the bottom, z up.
+Only the Python standard library is used.
+"""
+
+import math
+import os
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def fmt(*values):
+    """Formats numbers compactly for MJCF attributes (0.1 mm / 1 mg resolution is far exceeded)."""
+    out = []
+    for v in values:
+        s = "%.6f" % v
+        s = s.rstrip("0").rstrip(".")
+        if s in ("-0", ""):
+            s = "0"
+        out.append(s)
+    return " ".join(out)
+
+
+class Geom:
+    """One MJCF geom with its volume, so that masses can be shared out by volume."""
+
+    def __init__(self, name, gtype, size, volume, **attrs):
+        self.name = name
+        self.gtype = gtype
+        self.size = size
+        self.volume = volume
+        self.attrs = attrs
+        self.mass = None
+
+    def xml(self):
+        parts = ['name="%s"' % self.name, 'type="%s"' % self.gtype, 'size="%s"' % fmt(*self.size)]
+        for key, value in self.attrs.items():
+            parts.append('%s="%s"' % (key, value if isinstance(value, str) else fmt(*value)))
+        if self.mass is not None:
+            parts.append('mass="%s"' % fmt(self.mass))
+        return "<geom %s/>" % " ".join(parts)
+
+
+def box(name, half, **attrs):
+    return Geom(name, "box", half, 8.0 * half[0] * half[1] * half[2], **attrs)
+
+
+def cylinder(name, radius, half_height, **attrs):
+    return Geom(name, "cylinder", (radius, half_height), math.pi * radius ** 2 * 2 * half_height, **attrs)
+
+
+def capsule(name, radius, p0, p1, **attrs):
+    length = math.dist(p0, p1)
+    g = Geom(name, "capsule", (radius,), math.pi * radius ** 2 * length + 4.0 / 3.0 * math.pi * radius ** 3,
+             **attrs)
+    g.attrs["fromto"] = tuple(p0) + tuple(p1)
+    return g
+
+
+def share_mass(geoms, total):
+    """Uniform density: each geom gets total * its volume / the sum of volumes."""
+    vol = sum(g.volume for g in geoms)
+    for g in geoms:
+        g.mass = total * g.volume / vol
+    return total / vol  # the effective density, kg/m^3
+
+
+def ring_segments(prefix, n, apothem, thickness, z0, z1, **attrs):
+    """N boxes whose outer faces form a regular N-gon with the given apothem (a prism wall).
+
+    Neighbouring boxes meet at the outer polygon vertices and overlap inside, so the wall has no
+    gaps. Box i is centred at angle 2*pi*i/n. Orientations are quaternions (and xyaxes or fromto
+    elsewhere), which do not depend on the including model's <compiler angle>.
+    """
+    # 2% wider than the exact N-gon side: neighbours then overlap past the vertex (by < 0.02 mm
+    # radially), so no gap opens at any viewing angle
+    half_width = 1.02 * apothem * math.tan(math.pi / n)
+    r = apothem - thickness / 2.0
+    out = []
+    for i in range(n):
+        phi = 2.0 * math.pi * i / n
+        out.append(box("%s%02d" % (prefix, i), (thickness / 2.0, half_width, (z1 - z0) / 2.0),
+                       pos=(r * math.cos(phi), r * math.sin(phi), (z0 + z1) / 2.0),
+                       quat=(math.cos(phi / 2.0), 0.0, 0.0, math.sin(phi / 2.0)), **attrs))
+    return out
+
+
+def prism_slabs(prefix, n, apothem, z0, z1, **attrs):
+    """A SOLID regular 2n-gon prism from n boxes crossing at the axis, rotated by pi/n each.
+
+    Box i spans +-apothem along its axis and +-apothem*tan(pi/(2n)) across it; its two end faces are
+    two opposite facets of the 2n-gon, and the union of the n boxes is exactly the 2n-gon. Why: n
+    geoms instead of 2n wall segments halves the geom pairs the broad phase must test.
+    """
+    half_width = apothem * math.tan(math.pi / (2 * n))
+    out = []
+    for i in range(n):
+        phi = math.pi * i / n
+        out.append(box("%s%02d" % (prefix, i), (apothem, half_width, (z1 - z0) / 2.0),
+                       pos=(0.0, 0.0, (z0 + z1) / 2.0),
+                       quat=(math.cos(phi / 2.0), 0.0, 0.0, math.sin(phi / 2.0)), **attrs))
+    return out
+
+
+def foot_ring(prefix, n, radius, tube, **attrs):
+    """A ring of n capsules (an n-gon of tube radius `tube`) lying on z = 0 with vertex radius `radius`.
+
+    Why: MuJoCo 2.2.2 collides a cylinder with a box (the table top) through a single convex
+    contact point, so a flat cylinder base wobbles and a thin disc can even sink into the table.
+    Capsule-box gives two contacts per capsule, so a ring of capsules stands like a real foot ring.
+    """
+    out = []
+    for i in range(n):
+        a0 = 2.0 * math.pi * (i + 0.5) / n
+        a1 = 2.0 * math.pi * (i + 1.5) / n
+        p0 = (radius * math.cos(a0), radius * math.sin(a0), tube)
+        p1 = (radius * math.cos(a1), radius * math.sin(a1), tube)
+        out.append(capsule("%s%02d" % (prefix, i), tube, p0, p1, **attrs))
+    return out
+
+
+def write(name, header, body_lines):
+    os.makedirs(os.path.join(HERE, name), exist_ok=True)
+    path = os.path.join(HERE, name, name + ".xml")
+    with open(path, "w") as f:
+        f.write("<!-- GENERATED by models/objects/generate_objects.py: edit the script, not this file.\n")
+        for line in header:
+            f.write("     " + line + "\n")
+        f.write("-->\n<mujoco>\n")
+        for line in body_lines:
+            f.write("  " + line + "\n")
+        f.write("</mujoco>\n")
+    print("wrote", path)
+
+
+def make_cup():
+    """Ceramic cup: 80 mm outer diameter, 95 mm tall, 4 mm wall, 6 mm bottom, handle, 150 g."""
+    rgba = "0.18 0.34 0.68 1"
+    common = dict(rgba=rgba, friction=(0.6, 0.005, 0.0001))
+    n_wall = 32
+    outer_r, wall, height, bottom = 0.040, 0.004, 0.095, 0.006
+    geoms = []
+    # the foot ring carries the cup; the wall ends 1 mm above the table
+    geoms += foot_ring("cup_foot", 8, 0.035, 0.002, **common)
+    geoms.append(cylinder("cup_bottom", outer_r - wall + 0.0005, (bottom - 0.002) / 2.0,
+                          pos=(0, 0, (bottom + 0.002) / 2.0), **common))
+    geoms += ring_segments("cup_wall", n_wall, outer_r, wall, 0.001, height, **common)
+    # handle on +x: two struts from the wall and a vertical grip, 10 mm wide
+    geoms.append(box("cup_handle_top", (0.0125, 0.005, 0.004), pos=(0.0505, 0, 0.078), **common))
+    geoms.append(box("cup_handle_bottom", (0.0125, 0.005, 0.004), pos=(0.0505, 0, 0.028), **common))
+    geoms.append(box("cup_handle_grip", (0.004, 0.005, 0.029), pos=(0.061, 0, 0.053), **common))
+    density = share_mass(geoms, 0.150)
+    header = [
+        "Cup: outer diameter %.0f mm (wall apothem), height %.0f mm, wall %.0f mm, bottom %.0f mm," % (
+            2000 * outer_r, 1000 * height, 1000 * wall, 1000 * bottom),
+        "%d wall segments, 8-capsule foot ring, handle on +x; mass 0.150 kg (%.0f kg/m^3 effective)." % (
+            n_wall, density),
+    ]
+    write("cup", header, [g.xml() for g in geoms])
+
+
+def make_plate():
+    """Ceramic plate: 200 mm diameter, 22 mm tall, flat base and a 45-degree rim, 350 g."""
+    rgba = "0.94 0.93 0.89 1"
+    common = dict(rgba=rgba, friction=(0.6, 0.005, 0.0001))
+    n_rim = 40
+    geoms = []
+    geoms += foot_ring("plate_foot", 12, 0.058, 0.002, **common)
+    base_r, base_z0, base_z1 = 0.083, 0.002, 0.006
+    geoms.append(cylinder("plate_base", base_r, (base_z1 - base_z0) / 2.0,
+                          pos=(0, 0, (base_z0 + base_z1) / 2.0), **common))
+    # rim: tilted boxes (thickness t, slope alpha). The outer edge sits at radius r_max and the top at
+    # z_max; the inner end dips into the base disc. In the radial plane the box's +z (its normal)
+    # is (-sin a, cos a), so the outermost point is the lower outer corner, the top the upper one.
+    t, alpha = 0.004, math.radians(45.0)
+    r_max, z_max, z_inner = 0.100, 0.022, 0.004
+    r1 = r_max - 0.5 * t * math.sin(alpha)
+    z1 = z_max - 0.5 * t * math.cos(alpha)
+    length = (z1 - z_inner) / math.sin(alpha)
+    rc = r1 - 0.5 * length * math.cos(alpha)
+    zc = z1 - 0.5 * length * math.sin(alpha)
+    # neighbours meet at the outermost edge and overlap further in
+    half_w = r_max * math.tan(math.pi / n_rim)
+    for i in range(n_rim):
+        phi = 2.0 * math.pi * i / n_rim
+        c, s = math.cos(phi), math.sin(phi)
+        xa = (c * math.cos(alpha), s * math.cos(alpha), math.sin(alpha))  # up the slope
+        ya = (-s, c, 0.0)  # tangential
+        geoms.append(box("plate_rim%02d" % i, (length / 2.0, half_w, t / 2.0), pos=(rc * c, rc * s, zc),
+                         xyaxes=xa + ya, **common))
+    density = share_mass(geoms, 0.350)
+    top_r, top_z = r_max, z_max
+    header = [
+        "Plate: outer diameter %.1f mm, height %.1f mm; base disc r %.0f mm, %d rim boxes at %.0f deg," % (
+            2000 * top_r, 1000 * top_z, 1000 * base_r, n_rim, math.degrees(alpha)),
+        "12-capsule foot ring; mass 0.350 kg (%.0f kg/m^3 effective)." % density,
+    ]
+    write("plate", header, [g.xml() for g in geoms])
+
+
+def make_bottle():
+    """500 ml PET bottle, partly full: 65 mm diameter, 222 mm tall, 350 g."""
+    body_rgba = "0.30 0.62 0.48 1"
+    fric = (0.6, 0.005, 0.0001)
+    radius, body_top = 0.0325, 0.150
+    lines = []
+    # water sits low: COM 60 mm up; inertia of a solid 0.35 kg cylinder r 32.5 mm, h 120 mm
+    m, h = 0.350, 0.120
+    ixx = m * (3 * radius ** 2 + h ** 2) / 12.0
+    izz = 0.5 * m * radius ** 2
+    lines.append('<inertial pos="0 0 0.06" mass="%s" diaginertia="%s"/>' % (fmt(m), fmt(ixx, ixx, izz)))
+    # visual: smooth surfaces, no collision (group 2)
+    vis = dict(group="2", contype="0", conaffinity="0")
+    lines.append(cylinder("bottle_body_vis", radius, (body_top - 0.001) / 2.0,
+                          pos=(0, 0, (body_top + 0.001) / 2.0), rgba=body_rgba, **vis).xml())
+    lines.append(cylinder("bottle_label_vis", radius + 0.0003, 0.030, pos=(0, 0, 0.090),
+                          rgba="0.95 0.92 0.80 1", **vis).xml())
+    lines.append(Geom("bottle_shoulder_vis", "ellipsoid", (radius, radius, 0.026), 0, pos=(0, 0, body_top),
+                      rgba=body_rgba, **vis).xml())
+    lines.append(cylinder("bottle_neck_vis", 0.0135, 0.0185, pos=(0, 0, 0.1875), rgba=body_rgba, **vis).xml())
+    lines.append(cylinder("bottle_collar_vis", 0.0170, 0.0010, pos=(0, 0, 0.2020), rgba=body_rgba,
+                          **vis).xml())
+    lines.append(cylinder("bottle_cap_vis", 0.0155, 0.0085, pos=(0, 0, 0.2135), rgba="0.80 0.12 0.10 1",
+                          **vis).xml())
+    # collision: a solid 16-gon prism (flat facets give a jaw pad several contacts, where a cylinder
+    # gives one), a foot ring, the shoulder and the neck; hidden (group 3)
+    col = dict(group="3", rgba="0.9 0.4 0.4 0.5", friction=fric)
+    geoms = []
+    geoms += foot_ring("bottle_foot", 8, 0.028, 0.002, **col)
+    geoms += prism_slabs("bottle_body", 8, radius - 0.0003, 0.0025, body_top, **col)
+    geoms.append(Geom("bottle_shoulder", "ellipsoid", (radius - 0.0005, radius - 0.0005, 0.026), 0,
+                      pos=(0, 0, body_top), **col))
+    geoms.append(cylinder("bottle_neck", 0.0155, 0.027, pos=(0, 0, 0.195), **col))
+    header = [
+        "Bottle (500 ml PET, partly full): diameter %.0f mm, body %.0f mm + shoulder/neck/cap to 222 mm;" % (
+            2000 * radius, 1000 * body_top),
+        "mass 0.350 kg with the COM 60 mm up (explicit inertial). Visual geoms group 2, collision group 3.",
+    ]
+    write("bottle", header, lines + [g.xml() for g in geoms])
+
+
+if __name__ == "__main__":
+    make_cup()
+    make_plate()
+    make_bottle()

@@ -1,0 +1,11 @@
+# The simulator side: MuJoCo world, simulated devices, ground truth. The only code that links MuJoCo.
+tb_add_library(tb_sim_core
+  SOURCES mujoco_errors.cc
+  DEPS mujoco::mujoco)
+
+tb_add_library(tb_sim
+  SOURCES world.cc sim_devices.cc ground_truth.cc sim_rig.cc
+  DEPS tb_sim_core tb_devices mujoco::mujoco)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tactile/CMakeLists.txt)
+  add_subdirectory(tactile)
+endif()

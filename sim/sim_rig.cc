@@ -1,0 +1,60 @@
+#include "sim/sim_rig.h"
+
+#include <stdexcept>
+
+namespace tb {
+
+SimRig::SimRig(const std::string& scene_path, SimRigOptions options) {
+  options.limits.ValidateOrThrow();
+  world_ = SimWorld::Load(scene_path, options.timestep);
+  clock_ = std::make_unique<SimClock>(world_.get());
+  arm_ = std::make_unique<SimEndEffector>(world_.get(), options.limits, options.names);
+  gripper_ = std::make_unique<SimGripper>(world_.get(), options.limits, options.names);
+  tactile_ = std::make_unique<SimFingertips>(world_.get(), options.names);
+  truth_ = std::make_unique<GroundTruth>(world_.get(), options.names);
+  for (Component* c : std::initializer_list<Component*>{arm_.get(), gripper_.get(), tactile_.get()}) {
+    if (Status s = c->configure(); !s.ok()) {
+      throw std::runtime_error(scene_path + ": cannot configure " + c->name() + ": " + s.message());
+    }
+  }
+  robot_.clock = clock_.get();
+  robot_.arm = arm_.get();
+  robot_.gripper = gripper_.get();
+  robot_.tactile = tactile_.get();
+  if (Status s = ActivateAll(); !s.ok()) throw std::runtime_error(scene_path + ": " + s.message());
+}
+
+SimRig::~SimRig() = default;
+
+Status SimRig::ActivateAll() {
+  for (Component* c : std::initializer_list<Component*>{arm_.get(), gripper_.get(), tactile_.get()}) {
+    if (c->state() == LifecycleState::kError) c->recover(), c->configure();
+    if (c->state() == LifecycleState::kInactive) {
+      if (Status s = c->activate(); !s.ok()) return s;
+    }
+  }
+  return Status::Ok();
+}
+
+Status SimRig::DeactivateAll() {
+  for (Component* c : std::initializer_list<Component*>{arm_.get(), gripper_.get(), tactile_.get()}) {
+    if (c->active()) {
+      if (Status s = c->deactivate(); !s.ok()) return s;
+    }
+  }
+  return Status::Ok();
+}
+
+Status SimRig::Reset() {
+  if (Status s = DeactivateAll(); !s.ok()) return s;
+  world_->Reset();
+  return ActivateAll();
+}
+
+Status SimRig::Resync() {
+  if (Status s = DeactivateAll(); !s.ok()) return s;
+  world_->Forward();
+  return ActivateAll();
+}
+
+}  // namespace tb

@@ -1,0 +1,298 @@
+// Results store: every field round-trips, uniqueness, resume queries, transactions, bad files.
+#include "campaign/results_store.h"
+
+#include <sqlite3.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+namespace {
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::path(TB_BINARY_DIR) / "test_scratch" / "results_store" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+tb::CampaignInfo Info(const std::string& name, const std::string& hash) {
+  tb::CampaignInfo c;
+  c.name = name;
+  c.scenario_yaml = "name: \"" + name + "\"\n";
+  c.scenario_hash = hash;
+  c.code_version = "v0.1.0-3-gabcdef+dirty";
+  c.seed = 18446744073709551557ULL;  // > 2^63: must survive SQLite's signed integers
+  c.scene = "/abs/models/table.xml";
+  c.total_trials = 12;
+  c.created_at = "2024-05-01T12:34:56Z";
+  return c;
+}
+
+// A record with every field set to a distinct, non-default value.
+tb::TrialRecord Record(int64_t campaign, int index) {
+  tb::TrialRecord r;
+  r.campaign_id = campaign;
+  r.trial_index = index;
+  r.layout_index = index / 3;
+  r.grasp_index = index % 3;
+  r.trial_seed = 0xfedcba9876543210ULL + static_cast<uint64_t>(index);
+  r.scene = "table";
+  r.grasp_name = "g" + std::to_string(index);
+  r.grasp_type = "pinch";
+  r.target = "cup";
+  r.layout_json = R"({"cup":[0.5,0.1,0.02,1,0,0,0]})";
+  r.grasp_position = Eigen::Vector3d(0.1 + index, -0.2, 1.0 / 3.0);
+  r.grasp_quat = Eigen::Vector4d(0.5, -0.5, 0.5, 0.5);
+  r.opening = 0.081;
+  r.outcome = tb::Outcome::kNoSideContact;
+  r.stop_reason = "touch";
+  r.width_after_close = 0.0321;
+  r.width_final = 0.0319;
+  r.approach_travel = 0.0987;
+  r.peak_force = 3.25;
+  r.gt_lifted = true;
+  r.gt_held = false;
+  r.gt_success = true;
+  r.gt_lift = 0.1234;
+  r.gt_slip = 0.0042;
+  r.sim_time = 12.5;
+  r.wall_time = 0.75;
+  r.steps = 6250000000LL;  // > 2^32
+  r.step_time = 0.5;
+  r.error = "unreachable: joint 3 limit";
+  return r;
+}
+
+void RequireSameRecord(const tb::TrialRecord& a, const tb::TrialRecord& b) {
+  CHECK(a.campaign_id == b.campaign_id);
+  CHECK(a.trial_index == b.trial_index);
+  CHECK(a.layout_index == b.layout_index);
+  CHECK(a.grasp_index == b.grasp_index);
+  CHECK(a.trial_seed == b.trial_seed);
+  CHECK(a.scene == b.scene);
+  CHECK(a.grasp_name == b.grasp_name);
+  CHECK(a.grasp_type == b.grasp_type);
+  CHECK(a.target == b.target);
+  CHECK(a.layout_json == b.layout_json);
+  CHECK(a.grasp_position == b.grasp_position);
+  CHECK(a.grasp_quat == b.grasp_quat);
+  CHECK(a.opening == b.opening);
+  CHECK(a.outcome == b.outcome);
+  CHECK(a.stop_reason == b.stop_reason);
+  CHECK(a.width_after_close == b.width_after_close);
+  CHECK(a.width_final == b.width_final);
+  CHECK(a.approach_travel == b.approach_travel);
+  CHECK(a.peak_force == b.peak_force);
+  CHECK(a.gt_lifted == b.gt_lifted);
+  CHECK(a.gt_held == b.gt_held);
+  CHECK(a.gt_success == b.gt_success);
+  CHECK(a.gt_lift == b.gt_lift);
+  CHECK(a.gt_slip == b.gt_slip);
+  CHECK(a.sim_time == b.sim_time);
+  CHECK(a.wall_time == b.wall_time);
+  CHECK(a.steps == b.steps);
+  CHECK(a.step_time == b.step_time);
+  CHECK(a.error == b.error);
+}
+
+}  // namespace
+
+TEST_CASE("outcome names round-trip", "[campaign][store]") {
+  for (int i = 0; i <= static_cast<int>(tb::Outcome::kSimError); ++i) {
+    const auto o = static_cast<tb::Outcome>(i);
+    tb::Outcome back = tb::Outcome::kSuccess;
+    REQUIRE(tb::ParseOutcome(tb::ToString(o), &back));
+    CHECK(back == o);
+  }
+  tb::Outcome o;
+  CHECK_FALSE(tb::ParseOutcome("succes", &o));
+  CHECK(std::string(tb::ToString(tb::Outcome::kSimError)) == "sim_error");
+}
+
+TEST_CASE("campaign and trial round trip of every field", "[campaign][store]") {
+  const fs::path db = FreshDir("roundtrip") / "sub" / "results.sqlite";  // parent created on open
+  int64_t id = 0;
+  {
+    tb::ResultsStore store = tb::ResultsStore::Open(db.string());
+    id = store.CreateCampaign(Info("alpha", "h1"));
+    CHECK(id >= 1);
+    for (int i = 5; i >= 0; --i) {
+      tb::TrialRecord r = Record(id, i);
+      r.outcome = static_cast<tb::Outcome>(i);  // several classes
+      store.InsertTrial(r);
+    }
+  }
+  // Reopen: everything came from the file.
+  tb::ResultsStore store = tb::ResultsStore::Open(db.string());
+  const auto c = store.FindCampaign(id);
+  REQUIRE(c.has_value());
+  const tb::CampaignInfo want = Info("alpha", "h1");
+  CHECK(c->id == id);
+  CHECK(c->name == want.name);
+  CHECK(c->scenario_yaml == want.scenario_yaml);
+  CHECK(c->scenario_hash == want.scenario_hash);
+  CHECK(c->code_version == want.code_version);
+  CHECK(c->seed == want.seed);
+  CHECK(c->scene == want.scene);
+  CHECK(c->total_trials == want.total_trials);
+  CHECK(c->created_at == want.created_at);
+  CHECK_FALSE(c->finished);
+  CHECK_FALSE(store.FindCampaign(id + 100).has_value());
+
+  const auto trials = store.Trials(id);
+  REQUIRE(trials.size() == 6);
+  for (int i = 0; i < 6; ++i) {
+    INFO("trial " << i);
+    tb::TrialRecord expect = Record(id, i);
+    expect.outcome = static_cast<tb::Outcome>(i);
+    RequireSameRecord(trials[static_cast<size_t>(i)], expect);  // also checks the ordering
+  }
+  CHECK(store.CompletedTrials(id) == std::set<int>{0, 1, 2, 3, 4, 5});
+}
+
+TEST_CASE("NaN values are stored as NULL and read back as NaN", "[campaign][store]") {
+  const fs::path db = FreshDir("nan") / "r.sqlite";
+  tb::ResultsStore store = tb::ResultsStore::Open(db.string());
+  const int64_t id = store.CreateCampaign(Info("nan", "h"));
+  tb::TrialRecord r = Record(id, 0);
+  r.outcome = tb::Outcome::kSimError;
+  r.peak_force = std::numeric_limits<double>::quiet_NaN();
+  r.grasp_position.x() = std::numeric_limits<double>::quiet_NaN();
+  r.gt_lift = std::numeric_limits<double>::infinity();
+  store.InsertTrial(r);
+  const auto back = store.Trials(id);
+  REQUIRE(back.size() == 1);
+  CHECK(std::isnan(back[0].peak_force));
+  CHECK(std::isnan(back[0].grasp_position.x()));
+  CHECK(back[0].grasp_position.y() == r.grasp_position.y());
+  CHECK(back[0].gt_lift == std::numeric_limits<double>::infinity());
+  CHECK(back[0].outcome == tb::Outcome::kSimError);
+}
+
+TEST_CASE("a duplicate trial is rejected and the original kept", "[campaign][store]") {
+  const fs::path db = FreshDir("dup") / "r.sqlite";
+  tb::ResultsStore store = tb::ResultsStore::Open(db.string());
+  const int64_t id = store.CreateCampaign(Info("dup", "h"));
+  store.InsertTrial(Record(id, 3));
+  tb::TrialRecord again = Record(id, 3);
+  again.grasp_name = "other";
+  CHECK_THROWS_WITH(store.InsertTrial(again), Contains(db.string()) && Contains("trial 3 of campaign") &&
+                                                  Contains("already stored") && Contains("UNIQUE"));
+  const auto trials = store.Trials(id);
+  REQUIRE(trials.size() == 1);
+  CHECK(trials[0].grasp_name == "g3");
+  // The same index in another campaign is fine.
+  const int64_t id2 = store.CreateCampaign(Info("dup2", "h"));
+  store.InsertTrial(Record(id2, 3));
+  CHECK(store.Trials(id2).size() == 1);
+}
+
+TEST_CASE("a failed transaction leaves no row", "[campaign][store]") {
+  const fs::path db = FreshDir("tx") / "r.sqlite";
+  tb::ResultsStore store = tb::ResultsStore::Open(db.string());
+  const int64_t id = store.CreateCampaign(Info("tx", "h"));
+  store.InsertTrial(Record(id, 0));
+  SECTION("batch whose last row collides") {
+    const std::vector<tb::TrialRecord> batch = {Record(id, 1), Record(id, 2), Record(id, 0)};
+    CHECK_THROWS_WITH(store.InsertTrials(batch), Contains("trial 0 of campaign"));
+    CHECK(store.CompletedTrials(id) == std::set<int>{0});  // 1 and 2 rolled back
+  }
+  SECTION("trial of a campaign that does not exist") {
+    CHECK_THROWS_WITH(store.InsertTrial(Record(id + 7, 0)), Contains("no such campaign"));
+    CHECK(store.CompletedTrials(id + 7).empty());
+  }
+  // The store still works after the rollback.
+  store.InsertTrial(Record(id, 9));
+  CHECK(store.CompletedTrials(id).count(9) == 1);
+}
+
+TEST_CASE("resume and latest queries", "[campaign][store]") {
+  const fs::path db = FreshDir("resume") / "r.sqlite";
+  tb::ResultsStore store = tb::ResultsStore::Open(db.string());
+  CHECK_FALSE(store.LatestCampaign().has_value());
+  CHECK_FALSE(store.FindResumable("A").has_value());
+  const int64_t a1 = store.CreateCampaign(Info("a1", "A"));
+  const int64_t a2 = store.CreateCampaign(Info("a2", "A"));
+  const int64_t b1 = store.CreateCampaign(Info("b1", "B"));
+  CHECK(store.LatestCampaign()->id == b1);
+  CHECK(store.FindResumable("A")->id == a2);  // the latest unfinished one
+  store.MarkFinished(a2);
+  CHECK(store.FindCampaign(a2)->finished);
+  CHECK(store.FindResumable("A")->id == a1);
+  store.MarkFinished(a1);
+  CHECK_FALSE(store.FindResumable("A").has_value());
+  CHECK(store.FindResumable("B")->id == b1);
+  CHECK_THROWS_WITH(store.MarkFinished(b1 + 1), Contains("no such campaign"));
+
+  const auto all = store.Campaigns();
+  REQUIRE(all.size() == 3);
+  CHECK(all[0].id == a1);
+  CHECK(all[1].id == a2);
+  CHECK(all[2].id == b1);
+  CHECK(all[2].name == "b1");
+}
+
+TEST_CASE("two stores on one file see each other's commits", "[campaign][store]") {
+  const fs::path db = FreshDir("shared") / "r.sqlite";
+  tb::ResultsStore writer = tb::ResultsStore::Open(db.string());
+  tb::ResultsStore reader = tb::ResultsStore::Open(db.string());
+  const int64_t id = writer.CreateCampaign(Info("s", "h"));
+  writer.InsertTrial(Record(id, 4));
+  REQUIRE(reader.FindCampaign(id).has_value());
+  CHECK(reader.CompletedTrials(id) == std::set<int>{4});
+  reader.InsertTrial(Record(id, 5));
+  CHECK(writer.CompletedTrials(id) == std::set<int>{4, 5});
+}
+
+TEST_CASE("created_at is filled in when empty", "[campaign][store]") {
+  const fs::path db = FreshDir("time") / "r.sqlite";
+  tb::ResultsStore store = tb::ResultsStore::Open(db.string());
+  tb::CampaignInfo info = Info("t", "h");
+  info.created_at.clear();
+  const auto c = store.FindCampaign(store.CreateCampaign(info));
+  REQUIRE(c.has_value());
+  // YYYY-MM-DDTHH:MM:SSZ
+  REQUIRE(c->created_at.size() == 20);
+  CHECK(c->created_at[4] == '-');
+  CHECK(c->created_at[10] == 'T');
+  CHECK(c->created_at[19] == 'Z');
+}
+
+TEST_CASE("the store is movable and a moved-from store is inert", "[campaign][store]") {
+  const fs::path db = FreshDir("move") / "r.sqlite";
+  tb::ResultsStore a = tb::ResultsStore::Open(db.string());
+  const int64_t id = a.CreateCampaign(Info("m", "h"));
+  tb::ResultsStore b = std::move(a);
+  b.InsertTrial(Record(id, 0));
+  tb::ResultsStore c = tb::ResultsStore::Open(db.string());
+  c = std::move(b);
+  CHECK(c.Trials(id).size() == 1);
+  CHECK(c.path() == db.string());
+}
+
+TEST_CASE("opening something that is not a results database fails clearly", "[campaign][store]") {
+  const fs::path dir = FreshDir("bad");
+  SECTION("a text file") {
+    const fs::path f = dir / "notes.sqlite";
+    std::ofstream(f) << "this is not a database, just some text that is long enough to fill a header page\n";
+    CHECK_THROWS_WITH(tb::ResultsStore::Open(f.string()),
+                      Contains(f.string()) && Contains("not an SQLite results database"));
+  }
+  SECTION("a directory") { CHECK_THROWS_WITH(tb::ResultsStore::Open(dir.string()), Contains(dir.string())); }
+  SECTION("a newer schema") {
+    const fs::path f = dir / "newer.sqlite";
+    { tb::ResultsStore::Open(f.string()); }
+    sqlite3* raw = nullptr;
+    REQUIRE(sqlite3_open(f.c_str(), &raw) == SQLITE_OK);
+    REQUIRE(sqlite3_exec(raw, "PRAGMA user_version=99", nullptr, nullptr, nullptr) == SQLITE_OK);
+    sqlite3_close(raw);
+    CHECK_THROWS_WITH(tb::ResultsStore::Open(f.string()), Contains("schema version 99"));
+  }
+}

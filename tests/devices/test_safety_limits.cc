@@ -1,0 +1,73 @@
+#include <catch2/catch.hpp>
+
+#include "mock_devices.h"
+
+using tb::StatusCode;
+
+namespace {
+tb::Pose At(double x, double y, double z) {
+  tb::Pose X = tb::Pose::Identity();
+  X.translation() = tb::Vec3(x, y, z);
+  return X;
+}
+}  // namespace
+
+TEST_CASE("SafetyLimits validation names the bad field", "[devices]") {
+  tb::SafetyLimits l;
+  CHECK_NOTHROW(l.ValidateOrThrow());
+  l.max_wrist_force = 0;
+  CHECK_THROWS_WITH(l.ValidateOrThrow(), Catch::Contains("max_wrist_force"));
+  l = {};
+  l.workspace = Eigen::AlignedBox3d(tb::Vec3(1, 1, 1), tb::Vec3(0, 0, 0));
+  CHECK_THROWS_WITH(l.ValidateOrThrow(), Catch::Contains("workspace"));
+}
+
+TEST_CASE("end effector refuses setpoints outside the workspace or too fast, sending nothing", "[devices]") {
+  tb::SafetyLimits lim;
+  lim.max_linear_speed = 0.1;
+  tb::testing::MockArm arm(lim);
+  REQUIRE(arm.configure().ok());
+  REQUIRE(arm.write_setpoint(At(0, 0, 0)).code() == StatusCode::kNotActive);
+  REQUIRE(arm.activate().ok());
+  // One period at 0.1 m/s allows 0.2 mm (+10% slack).
+  CHECK(arm.write_setpoint(At(0.0002, 0, 0)).ok());
+  const int sent = arm.setpoints;
+  CHECK(arm.write_setpoint(At(0.0010, 0, 0)).code() == StatusCode::kLimitExceeded);
+  CHECK(arm.write_setpoint(At(5.0, 0, 0)).code() == StatusCode::kLimitExceeded);
+  tb::Pose nan = At(0, 0, 0);
+  nan.translation().x() = std::nan("");
+  CHECK(arm.write_setpoint(nan).code() == StatusCode::kInvalidArgument);
+  CHECK(arm.setpoints == sent);
+  CHECK(arm.X_.translation().x() == Approx(0.0002));
+}
+
+TEST_CASE("end effector refuses setpoint rotations faster than the limit", "[devices]") {
+  tb::SafetyLimits lim;
+  lim.max_angular_speed = 1.0;  // rad/s -> 2 mrad per period
+  tb::testing::MockArm arm(lim);
+  REQUIRE(arm.configure().ok());
+  REQUIRE(arm.activate().ok());
+  tb::Pose X = At(0, 0, 0);
+  X.linear() = Eigen::AngleAxisd(0.0015, tb::Vec3::UnitZ()).toRotationMatrix();
+  CHECK(arm.write_setpoint(X).ok());
+  X.linear() = Eigen::AngleAxisd(0.02, tb::Vec3::UnitZ()).toRotationMatrix();
+  CHECK(arm.write_setpoint(X).code() == StatusCode::kLimitExceeded);
+}
+
+TEST_CASE("gripper refuses force, speed and width outside limits", "[devices]") {
+  tb::SafetyLimits lim;
+  lim.max_grip_force = 30;
+  lim.max_finger_speed = 0.1;
+  tb::testing::MockGripper g(lim);
+  REQUIRE(g.configure().ok());
+  CHECK(g.command({0.05, 0.05, 10}).code() == StatusCode::kNotActive);
+  REQUIRE(g.activate().ok());
+  CHECK(g.command({0.05, 0.05, 10}).ok());
+  CHECK(g.command({0.05, 0.05, 31}).code() == StatusCode::kLimitExceeded);
+  CHECK(g.command({0.05, 0.11, 10}).code() == StatusCode::kLimitExceeded);
+  CHECK(g.command({0.12, 0.05, 10}).code() == StatusCode::kInvalidArgument);
+  CHECK(g.command({-0.01, 0.05, 10}).code() == StatusCode::kInvalidArgument);
+  CHECK(g.command({0.05, 0.0, 10}).code() == StatusCode::kInvalidArgument);
+  CHECK(g.command({0.05, 0.05, std::nan("")}).code() == StatusCode::kInvalidArgument);
+  CHECK(g.cmd.force == 10);  // the last accepted command is still in force
+}

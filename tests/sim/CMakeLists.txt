@@ -1,0 +1,4 @@
+tb_add_test(test_sim
+  SOURCES test_world.cc test_sim_devices.cc
+  DEPS tb_sim
+  LABELS sim)
