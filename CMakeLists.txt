@@ -41,3 +41,6 @@ if(BUILD_TESTING)
   include(Catch)
   add_subdirectory(tests)
 endif()
+
+include(cmake/CheckLayering.cmake)
+tb_check_layering()

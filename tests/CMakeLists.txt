@@ -1,7 +1,7 @@
 # Tests mirror the source tree: tests/<module>/ tests <module>/.
 # TB_TEST_DIRS (a ;-list) limits the build to some of them, e.g. -DTB_TEST_DIRS="devices;sim".
 set(TB_TEST_DIRS "" CACHE STRING "Test subdirectories to build (empty = all)")
-set(all_test_dirs devices sim algorithms/perception algorithms/relations algorithms/grasping
+set(all_test_dirs architecture devices sim algorithms/perception algorithms/relations algorithms/grasping
                   algorithms/haptics algorithms/objectbirth campaign models apps)
 if(TB_TEST_DIRS)
   set(all_test_dirs ${TB_TEST_DIRS})
