@@ -39,31 +39,13 @@ std::vector<tb::CampaignInfo> DefaultCampaigns(tb::ResultsStore& store) {
   return out;
 }
 
-// TEMPORARY: one header for several campaigns until report.h takes a list.
-tb::CampaignInfo Merge(const std::vector<tb::CampaignInfo>& cs) {
-  tb::CampaignInfo m;
-  for (const tb::CampaignInfo& c : cs) {
-    m.name += (m.name.empty() ? "" : " + ") + c.name;
-    m.scene += (m.scene.empty() ? "" : ", ") + c.scene;
-    m.scenario_yaml += "---\n" + c.scenario_yaml;
-    m.scenario_hash += (m.scenario_hash.empty() ? "" : ",") + c.scenario_hash;
-    if (m.code_version.find(c.code_version) == std::string::npos) {
-      m.code_version += (m.code_version.empty() ? "" : ",") + c.code_version;
-    }
-    m.total_trials += c.total_trials;
-    m.created_at = c.created_at;
-  }
-  m.seed = cs.front().seed;
-  return m;
-}
-
 void Report(tb::ResultsStore& store, const std::vector<tb::CampaignInfo>& campaigns, const std::string& out) {
   std::vector<tb::TrialRecord> all;
   for (const tb::CampaignInfo& c : campaigns) {
     std::vector<tb::TrialRecord> t = store.Trials(c.id);
     all.insert(all.end(), t.begin(), t.end());
   }
-  tb::WriteReport(tb::BuildReport(all), campaigns.size() == 1 ? campaigns[0] : Merge(campaigns), out);
+  tb::WriteReport(tb::BuildReport(all), campaigns, out);
   std::fprintf(stderr, "report: %zu campaign(s), %zu trials -> %s/report.md\n", campaigns.size(), all.size(),
                out.c_str());
 }

@@ -205,19 +205,35 @@ int RunIn(const fs::path& dir, const std::string& exe, const std::string& script
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::string Markdown(const ReportTables& t, const CampaignInfo& info, bool have_plot) {
+std::string Markdown(const ReportTables& t, const std::vector<CampaignInfo>& infos, bool have_plot) {
   std::ostringstream o;
-  o << "# Campaign " << info.id << ": " << Md(info.name) << "\n\n";
-  o << "| | |\n|---|---|\n";
-  o << "| campaign id | " << info.id << " |\n";
-  o << "| name | " << Md(info.name) << " |\n";
-  o << "| scene | " << Md(info.scene) << " |\n";
-  o << "| code version | " << Md(info.code_version) << " |\n";
-  o << "| seed | " << info.seed << " |\n";
-  o << "| scenario hash | " << Md(info.scenario_hash) << " |\n";
-  o << "| created at | " << Md(info.created_at) << " |\n";
-  o << "| finished | " << (info.finished ? "yes" : "no") << " |\n";
-  o << "| trials stored / planned | " << t.overall.trials << " / " << info.total_trials << " |\n\n";
+  int planned = 0;
+  for (const CampaignInfo& c : infos) planned += c.total_trials;
+  if (infos.size() == 1) {
+    const CampaignInfo& info = infos.front();
+    o << "# Campaign " << info.id << ": " << Md(info.name) << "\n\n";
+    o << "| | |\n|---|---|\n";
+    o << "| campaign id | " << info.id << " |\n";
+    o << "| name | " << Md(info.name) << " |\n";
+    o << "| scene | " << Md(info.scene) << " |\n";
+    o << "| code version | " << Md(info.code_version) << " |\n";
+    o << "| seed | " << info.seed << " |\n";
+    o << "| scenario hash | " << Md(info.scenario_hash) << " |\n";
+    o << "| created at | " << Md(info.created_at) << " |\n";
+    o << "| finished | " << (info.finished ? "yes" : "no") << " |\n";
+    o << "| trials stored / planned | " << t.overall.trials << " / " << info.total_trials << " |\n\n";
+  } else {
+    o << "# Report over " << infos.size() << " campaigns\n\n";
+    o << "| campaign id | name | scene | seed | code version | scenario hash | created at | finished | planned trials |\n";
+    o << "|--:|---|---|--:|---|---|---|---|--:|\n";
+    for (const CampaignInfo& c : infos) {
+      o << "| " << c.id << " | " << Md(c.name) << " | " << Md(c.scene) << " | " << c.seed << " | "
+        << Md(c.code_version) << " | " << Md(c.scenario_hash) << " | " << Md(c.created_at) << " | "
+        << (c.finished ? "yes" : "no") << " | " << c.total_trials << " |\n";
+    }
+    o << "\nTrials stored / planned: " << t.overall.trials << " / " << planned
+      << ". The resolved scenario of each campaign is in `scenarios/<id>_<name>.yaml`.\n\n";
+  }
   o << "Success is given as successful/tested with the Wilson 95 % score interval. Trials that ended in "
        "`sim_error` have no verdict: they are excluded from *tested* and counted separately. *Ground truth* "
        "is the simulator's lift-and-hold check; *robot* is the robot's own verdict (outcome `success`).\n\n";
@@ -390,6 +406,11 @@ ReportTables BuildReport(const std::vector<TrialRecord>& records) {
 }
 
 void WriteReport(const ReportTables& tables, const CampaignInfo& info, const std::string& out_dir) {
+  WriteReport(tables, std::vector<CampaignInfo>{info}, out_dir);
+}
+
+void WriteReport(const ReportTables& tables, const std::vector<CampaignInfo>& infos, const std::string& out_dir) {
+  if (infos.empty()) throw std::runtime_error("report: expected at least one campaign");
   if (out_dir.empty()) throw std::runtime_error("report: expected an output directory, got ''");
   fs::path out = fs::absolute(fs::path(out_dir)).lexically_normal();
   if (out.filename().empty()) out = out.parent_path();  // "dir/" -> "dir"
@@ -410,7 +431,18 @@ void WriteReport(const ReportTables& tables, const CampaignInfo& info, const std
     WriteFile(tmp / "success_by_scene_type.csv", SuccessCsv(tables.by_scene_type, true, true));
     WriteFile(tmp / "outcomes_by_type.csv", OutcomesCsv(tables));
     WriteFile(tmp / "confusion.csv", ConfusionCsv(tables));
-    WriteFile(tmp / "scenario.yaml", info.scenario_yaml);
+    if (infos.size() == 1) {
+      WriteFile(tmp / "scenario.yaml", infos.front().scenario_yaml);
+    } else {
+      fs::create_directory(tmp / "scenarios");
+      for (const CampaignInfo& c : infos) {
+        std::string stem = c.name;
+        for (char& ch : stem) {
+          if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_') ch = '_';
+        }
+        WriteFile(tmp / "scenarios" / (std::to_string(c.id) + "_" + stem + ".yaml"), c.scenario_yaml);
+      }
+    }
     WriteFile(tmp / "success_by_scene.dat", PlotData(tables));
     WriteFile(tmp / "success_by_scene.gp", kPlotScript);
 
@@ -427,7 +459,7 @@ void WriteReport(const ReportTables& tables, const CampaignInfo& info, const std
       if (!have_plot)
         std::cerr << "report: gnuplot failed (exit status " << rc << "); success_by_scene.png not made\n";
     }
-    WriteFile(tmp / "report.md", Markdown(tables, info, have_plot));
+    WriteFile(tmp / "report.md", Markdown(tables, infos, have_plot));
     Publish(tmp, out);
   } catch (...) {
     fs::remove_all(tmp, ec);

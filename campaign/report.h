@@ -86,5 +86,8 @@ ReportTables BuildReport(const std::vector<TrialRecord>& records);
 
 // Writes the report files listed above; throws std::runtime_error naming the file on an I/O error.
 void WriteReport(const ReportTables& tables, const CampaignInfo& info, const std::string& out_dir);
+// The same over several campaigns (e.g. one per scene): the header lists each campaign, and the
+// resolved scenarios go to scenarios/<id>_<name>.yaml instead of scenario.yaml.
+void WriteReport(const ReportTables& tables, const std::vector<CampaignInfo>& infos, const std::string& out_dir);
 
 }  // namespace tb

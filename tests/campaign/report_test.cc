@@ -294,3 +294,23 @@ TEST_CASE("the output directory is replaced whole or not at all", "[campaign][re
   }
   CHECK(entries == 2);  // report/ and precious/
 }
+
+TEST_CASE("a report over several campaigns lists each and keeps each resolved scenario", "[campaign][report]") {
+  const fs::path out = FreshDir("multi") / "report";
+  tb::CampaignInfo a = Info();
+  tb::CampaignInfo b = Info();
+  b.id = 43;
+  b.name = "second/scene";
+  b.scenario_yaml = "# resolved\nname: \"second/scene\"\n";
+  b.code_version = "v1.2.3-other";
+  tb::WriteReport(tb::BuildReport(Records()), std::vector<tb::CampaignInfo>{a, b}, out.string());
+  const std::string md = Slurp(out / "report.md");
+  CHECK_THAT(md, Catch::Matchers::Contains("Report over 2 campaigns"));
+  CHECK_THAT(md, Catch::Matchers::Contains("| 42 | report test |"));
+  CHECK_THAT(md, Catch::Matchers::Contains("v1.2.3-other"));
+  CHECK_THAT(md, Catch::Matchers::Contains("v9.8.7-test-version"));
+  CHECK(Slurp(out / "scenarios" / "42_report_test.yaml") == a.scenario_yaml);
+  CHECK(Slurp(out / "scenarios" / "43_second_scene.yaml") == b.scenario_yaml);
+  CHECK_FALSE(fs::exists(out / "scenario.yaml"));
+  CHECK_THROWS(tb::WriteReport(tb::BuildReport(Records()), std::vector<tb::CampaignInfo>{}, out.string()));
+}
