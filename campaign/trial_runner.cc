@@ -130,6 +130,30 @@ TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
     if (g.frame != "world") require_object("grasps." + g.name + ".frame", g.frame);
     if (!g.target.empty()) require_object("grasps." + g.name + ".target", g.target);
   }
+  // Execution settings must respect the device layer's safety limits, or every trial would be refused.
+  const SafetyLimits& lim = rig_->arm().limits();
+  const GripperInfo jaw = rig_->gripper().info();
+  auto require_at_most = [&](const char* field, double value, double limit, const char* unit) {
+    if (value > limit) {
+      throw std::runtime_error(scenario.source_path + ": " + field + ": expected at most " + std::to_string(limit) +
+                               " " + unit + " (the device's safety limit), got " + std::to_string(value));
+    }
+  };
+  const ExecutionSettings& e = scenario.execution;
+  require_at_most("execution.transfer_speed", e.transfer_speed, lim.max_linear_speed, "m/s");
+  require_at_most("execution.approach_speed", e.approach_speed, lim.max_linear_speed, "m/s");
+  require_at_most("execution.lift_speed", e.lift_speed, lim.max_linear_speed, "m/s");
+  require_at_most("execution.shake_speed", e.shake_speed, lim.max_linear_speed, "m/s");
+  require_at_most("execution.close_speed", e.close_speed, std::min(lim.max_finger_speed, jaw.max_speed), "m/s");
+  require_at_most("execution.grip_force", e.grip_force, std::min(lim.max_grip_force, jaw.max_force), "N");
+  require_at_most("execution.approach_max_force", e.approach_max_force, lim.max_wrist_force, "N");
+  for (const ScriptedGrasp& g : scenario.grasps) {
+    if (g.opening > jaw.max_width || g.opening < jaw.min_width) {
+      throw std::runtime_error(scenario.source_path + ": grasps." + g.name + ".opening: expected a width in [" +
+                               std::to_string(jaw.min_width) + ", " + std::to_string(jaw.max_width) +
+                               "] m (the gripper's stroke), got " + std::to_string(g.opening));
+    }
+  }
   layout_ = std::make_unique<LayoutRandomiser>(&rig_->world(), scenario.randomise);
   source_ = MakeGraspSource(scenario);
   scene_stem_ = std::filesystem::path(scenario.scene).stem().string();
@@ -151,8 +175,10 @@ TrialRecord TrialRunner::Run(int index) {
   rec.trial_seed = LayoutSeed(scenario_.seed, rec.layout_index);
   rec.scene = scene_stem_;
   auto finish = [&](TrialRecord& r) -> TrialRecord& {
-    r.sim_time = world.time();
     r.steps = world.step_count() - steps0;
+    // MuJoCo resets the state (time included) when it detects instability, so after a divergence
+    // the simulated time is only known from the step count.
+    r.sim_time = world.diverged() ? static_cast<double>(r.steps) * world.timestep() : world.time();
     r.step_time = world.step_seconds() - step_s0;
     r.wall_time = std::chrono::duration<double>(WallClock::now() - wall0).count();
     return r;

@@ -13,6 +13,7 @@ PACKAGES=(
   catch2
   libyaml-cpp-dev libsqlite3-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   gnuplot-nox                                   # PNG plots of the report tables
+  opencv-doc                                    # real stereo photographs and chessboard pairs for tests
 )
 
 missing=()

@@ -21,8 +21,10 @@ bool MoveFailed(const MoveResult& r, ExecutionLog* log) {
   switch (r.stop) {
     case MoveStop::kFault: log->outcome = Outcome::kSimError; break;
     case MoveStop::kSafetyLimit:
-      log->outcome = r.status.message().find("workspace") != std::string::npos ? Outcome::kUnreachable
-                                                                                : Outcome::kEarlyContact;
+      // Exceeding the safety force is a (hard) collision; any other refused limit means the motion
+      // cannot be done as asked.
+      log->outcome = r.status.message().find("wrist force") != std::string::npos ? Outcome::kEarlyContact
+                                                                                  : Outcome::kUnreachable;
       break;
     case MoveStop::kTimeout: log->outcome = Outcome::kUnreachable; break;
     default: log->outcome = Outcome::kEarlyContact; break;
