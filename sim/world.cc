@@ -62,7 +62,7 @@ void SimWorld::RemoveController(int id) {
                      controllers_.end());
 }
 
-bool SimWorld::CheckDivergence() {
+bool SimWorld::CheckDivergence(double t_before) {
   // Warnings that mean the state is no longer trustworthy (MuJoCo may already have reset it).
   // Full contact/constraint buffers silently drop contacts, so they count too; VGEOMFULL is render-only.
   static constexpr mjtWarning kFatal[] = {mjWARN_BADQACC, mjWARN_BADQVEL,     mjWARN_BADQPOS,
@@ -70,15 +70,16 @@ bool SimWorld::CheckDivergence() {
                                           mjWARN_CONTACTFULL, mjWARN_CNSTRFULL};
   for (mjtWarning w : kFatal) {
     if (d_->warning[w].number > 0) {
+      // MuJoCo may have reset the state (and its time) already: report the time of the step.
       divergence_ = "MuJoCo warning " + std::to_string(static_cast<int>(w)) + " at t=" +
-                    std::to_string(d_->time) + " s" +
+                    std::to_string(t_before) + " s" +
                     (MujocoWarnings().empty() ? std::string() : ": " + MujocoWarnings().front());
       return true;
     }
   }
   for (int i = 0; i < m_->nq; ++i) {
     if (!std::isfinite(d_->qpos[i])) {
-      divergence_ = "non-finite qpos at t=" + std::to_string(d_->time) + " s";
+      divergence_ = "non-finite qpos at t=" + std::to_string(t_before) + " s";
       return true;
     }
   }
@@ -90,6 +91,7 @@ Status SimWorld::Step(int n) {
   for (int i = 0; i < n; ++i) {
     if (diverged_) return {StatusCode::kFault, "simulation diverged: " + divergence_};
     for (auto& [id, c] : controllers_) c(m_, d_);
+    const double t_before = d_->time;
     const auto t0 = Clock::now();
     try {
       mj_step(m_, d_);
@@ -99,7 +101,7 @@ Status SimWorld::Step(int n) {
     }
     step_seconds_ += std::chrono::duration<double>(Clock::now() - t0).count();
     ++step_count_;
-    if (!diverged_ && CheckDivergence()) diverged_ = true;
+    if (!diverged_ && CheckDivergence(t_before)) diverged_ = true;
   }
   if (diverged_) return {StatusCode::kFault, "simulation diverged: " + divergence_};
   return Status::Ok();

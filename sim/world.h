@@ -58,7 +58,7 @@ class SimWorld {
 
  private:
   SimWorld(mjModel* m, std::string path);
-  bool CheckDivergence();
+  bool CheckDivergence(double t_before);
 
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;

@@ -1,0 +1,6 @@
+# The command-line tool, tested by running the real binary (help, validate, run, report, resume
+# after SIGKILL / SIGINT, bad input). Links tb_campaign to read the results back and to compute the
+# expected resolved scenarios.
+tb_add_test(test_cli SOURCES test_cli.cc DEPS tb_campaign LABELS apps)
+target_compile_definitions(test_cli PRIVATE TB_TESTBED_EXE="$<TARGET_FILE:testbed>")
+add_dependencies(test_cli testbed)
