@@ -1,0 +1,454 @@
+#include "algorithms/perception/primitive2d.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include "algorithms/perception/local_signal.h"
+
+namespace tb {
+namespace {
+
+[[noreturn]] void Bad(const std::string& field, const std::string& expected, double got) {
+  std::ostringstream os;
+  os << "PrimitiveParams." << field << ": expected " << expected << " (got " << got << ")";
+  throw std::invalid_argument(os.str());
+}
+
+// Bilinear sample of a CV_32F map; (x, y) must lie in [0, cols−1] × [0, rows−1].
+inline double Bilinear(const cv::Mat& m, double x, double y) {
+  const int x0 = std::min(static_cast<int>(x), m.cols - 2);
+  const int y0 = std::min(static_cast<int>(y), m.rows - 2);
+  const double fx = x - x0, fy = y - y0;
+  const float* r0 = m.ptr<float>(y0) + x0;
+  const float* r1 = m.ptr<float>(y0 + 1) + x0;
+  return (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
+}
+
+inline bool Inside(const cv::Mat& m, double x, double y) {
+  return x >= 0 && y >= 0 && x <= m.cols - 1 && y <= m.rows - 1;
+}
+
+// Unit normal of the structure (direction of the odd response) at the nearest pixel; false if the
+// response vanishes there.
+inline bool NormalAt(const LocalSignal& s, double x, double y, double* nx, double* ny) {
+  const int xi = static_cast<int>(x + 0.5), yi = static_cast<int>(y + 0.5);  // x, y >= 0
+  const double ox = s.odd_x.at<float>(yi, xi), oy = s.odd_y.at<float>(yi, xi);
+  const double r = std::sqrt(ox * ox + oy * oy);
+  if (r < 1e-9) return false;
+  *nx = ox / r;
+  *ny = oy / r;
+  return true;
+}
+
+// Bilinear interpolation of the odd vector after aligning the signs of the four samples (the spec's
+// "shift θ by π so all differences are < π/2", done on the vectors; the even part is sign-free).
+void SampleResponses(const LocalSignal& s, double x, double y, double* ox, double* oy, double* e) {
+  const int x0 = std::min(static_cast<int>(x), s.even.cols - 2);
+  const int y0 = std::min(static_cast<int>(y), s.even.rows - 2);
+  const double fx = x - x0, fy = y - y0;
+  const double w[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
+  const int px[4] = {x0, x0 + 1, x0, x0 + 1}, py[4] = {y0, y0, y0 + 1, y0 + 1};
+  double vx[4], vy[4];
+  int ref = 0;
+  double best = -1;
+  for (int k = 0; k < 4; ++k) {
+    vx[k] = s.odd_x.at<float>(py[k], px[k]);
+    vy[k] = s.odd_y.at<float>(py[k], px[k]);
+    const double mag = w[k] * std::sqrt(vx[k] * vx[k] + vy[k] * vy[k]);
+    if (mag > best) {
+      best = mag;
+      ref = k;
+    }
+  }
+  double sx = 0, sy = 0, se = 0;
+  for (int k = 0; k < 4; ++k) {
+    const double sign = (vx[k] * vx[ref] + vy[k] * vy[ref]) < 0 ? -1.0 : 1.0;
+    sx += w[k] * sign * vx[k];
+    sy += w[k] * sign * vy[k];
+    se += w[k] * s.even.at<float>(py[k], px[k]);
+  }
+  *ox = sx;
+  *oy = sy;
+  *e = se;
+}
+
+struct Candidate {
+  double x, y;
+  double amplitude;
+  double origin_variance, line_variance;
+};
+
+// Spatial hash over the image with square cells, for "anyone accepted within r?" queries.
+class PointGrid {
+ public:
+  PointGrid(cv::Size size, double cell, size_t capacity)
+      : cell_(cell),
+        cols_(static_cast<int>(size.width / cell) + 1),
+        rows_(static_cast<int>(size.height / cell) + 1),
+        head_(static_cast<size_t>(cols_) * rows_, -1) {
+    next_.reserve(capacity);
+    xs_.reserve(capacity);
+    ys_.reserve(capacity);
+  }
+  void Add(double x, double y) {
+    const int c = Cell(x, y);
+    next_.push_back(head_[c]);
+    head_[c] = static_cast<int>(xs_.size());
+    xs_.push_back(x);
+    ys_.push_back(y);
+  }
+  // True if some added point lies strictly closer than r (r <= cell) to (x, y).
+  bool AnyWithin(double x, double y, double r) const {
+    const int cx = static_cast<int>(x / cell_), cy = static_cast<int>(y / cell_);
+    for (int j = std::max(0, cy - 1); j <= std::min(rows_ - 1, cy + 1); ++j) {
+      for (int i = std::max(0, cx - 1); i <= std::min(cols_ - 1, cx + 1); ++i) {
+        for (int id = head_[j * cols_ + i]; id >= 0; id = next_[id]) {
+          const double dx = xs_[id] - x, dy = ys_[id] - y;
+          if (dx * dx + dy * dy < r * r) return true;
+        }
+      }
+    }
+    return false;
+  }
+
+ private:
+  int Cell(double x, double y) const {
+    const int i = std::clamp(static_cast<int>(x / cell_), 0, cols_ - 1);
+    const int j = std::clamp(static_cast<int>(y / cell_), 0, rows_ - 1);
+    return j * cols_ + i;
+  }
+  double cell_;
+  int cols_, rows_;
+  std::vector<int> head_, next_;
+  std::vector<double> xs_, ys_;
+};
+
+double WrapOrientation(double a) {
+  a = std::fmod(a, M_PI);
+  if (a < 0) a += M_PI;
+  if (a >= M_PI) a -= M_PI;
+  return a;
+}
+
+cv::Vec3d Rgb01(const int bgr_sum[3], int count) {
+  if (count <= 0) return {0, 0, 0};
+  const double s = 1.0 / (255.0 * count);
+  return {bgr_sum[2] * s, bgr_sum[1] * s, bgr_sum[0] * s};
+}
+
+}  // namespace
+
+PrimitiveParams PrimitiveParams::ForScale(int scale) {
+  if (scale < 1 || scale > 3) Bad("scale", "1, 2 or 3", scale);
+  // Table 1 of [P]: d_leb 3 / 6 / 7.5, d_x = 0.85 d_leb, d_k = 2.2 d_leb; s1 = 1, 2, 4.
+  static const double kDleb[3] = {3.0, 6.0, 7.5};
+  static const double kS1[3] = {1.0, 2.0, 4.0};
+  PrimitiveParams p;
+  const int i = scale - 1;
+  p.sigma = SigmaForDopScale(kS1[i]);
+  p.d_leb = kDleb[i];
+  p.grid_dx = 0.85 * p.d_leb;
+  p.search_radius = std::round(2.0 / std::sqrt(3.0) * p.grid_dx) + 1.0;  // eq. 5
+  p.d_k = 2.2 * p.d_leb;
+  p.d_co = 0.5 * p.d_leb;
+  p.subpixel_half_width = p.d_leb;
+  p.coherence_radius = static_cast<int>(std::lround(2.0 * p.sigma));
+  p.rho = 2.0 * KernelRadius(p.sigma) + 1.0;  // [G]: the patch is the filter kernel
+  p.colour_gap = kS1[i];
+  return p;
+}
+
+void PrimitiveParams::ValidateOrThrow() const {
+  if (!(sigma >= 0.5 && sigma <= 50)) Bad("sigma", "a value in [0.5, 50] px", sigma);
+  if (!(even_weight > 0.5773 && even_weight <= 1.0)) Bad("even_weight", "a value in (1/sqrt(3), 1]", even_weight);
+  if (!(d_leb > 0)) Bad("d_leb", "> 0 px", d_leb);
+  if (!(grid_dx >= 0.5)) Bad("grid_dx", ">= 0.5 px", grid_dx);
+  if (!(search_radius >= 1)) Bad("search_radius", ">= 1 px", search_radius);
+  if (!(d_k >= d_leb)) Bad("d_k", ">= d_leb", d_k);
+  if (!(d_co > 0)) Bad("d_co", "> 0 px", d_co);
+  if (!(subpixel_half_width >= 1)) Bad("subpixel_half_width", ">= 1 px", subpixel_half_width);
+  if (subpixel_iterations < 0 || subpixel_iterations > 10) Bad("subpixel_iterations", "0..10", subpixel_iterations);
+  if (!(contrast_constant > 0)) Bad("contrast_constant", "> 0", contrast_constant);
+  if (!(min_origin_variance >= 0 && min_origin_variance < 1)) Bad("min_origin_variance", "[0, 1)", min_origin_variance);
+  if (!(max_line_variance > 0 && max_line_variance <= 1)) Bad("max_line_variance", "(0, 1]", max_line_variance);
+  if (coherence_radius < 1 || coherence_radius > 50) Bad("coherence_radius", "1..50 px", coherence_radius);
+  if (!(rho >= 2)) Bad("rho", ">= 2 px", rho);
+  if (!(colour_gap >= 0 && colour_gap < rho / 2)) Bad("colour_gap", "[0, rho/2)", colour_gap);
+  if (border_margin < -1) Bad("border_margin", ">= 0, or -1 for the kernel radius", border_margin);
+  if (flow_preset < 0 || flow_preset > 2) Bad("flow_preset", "0, 1 or 2", flow_preset);
+}
+
+struct PrimitiveExtractor::Workspace {
+  cv::Mat intensity, scratch, strong, reach, seen, cur8, prev8, back, flow[2];
+  LocalSignal signal;
+  std::vector<double> samples;
+};
+
+PrimitiveExtractor::PrimitiveExtractor(const PrimitiveParams& params)
+    : params_(params), ws_(std::make_shared<Workspace>()) {
+  params_.ValidateOrThrow();
+}
+
+std::vector<Primitive2D> ExtractPrimitives(const cv::Mat& bgr, const PrimitiveParams& params, const cv::Mat* prev_bgr) {
+  PrimitiveExtractor extractor(params);
+  return extractor.Extract(bgr, prev_bgr);
+}
+
+std::vector<Primitive2D> PrimitiveExtractor::Extract(const cv::Mat& bgr, const cv::Mat* prev_bgr) {
+  const PrimitiveParams& p = params_;
+  Workspace& wk = *ws_;
+  if (bgr.empty() || bgr.type() != CV_8UC3) {
+    throw std::invalid_argument("ExtractPrimitives: image must be a non-empty CV_8UC3 BGR image");
+  }
+  if (prev_bgr && (prev_bgr->size() != bgr.size() || prev_bgr->type() != CV_8UC3)) {
+    throw std::invalid_argument("ExtractPrimitives: prev_bgr must be CV_8UC3 and the size of the image");
+  }
+  const int margin = p.border_margin >= 0 ? p.border_margin : KernelRadius(p.sigma);
+  if (bgr.cols <= 2 * margin + 4 || bgr.rows <= 2 * margin + 4) {
+    throw std::invalid_argument("ExtractPrimitives: image of " + std::to_string(bgr.cols) + "x" +
+                                std::to_string(bgr.rows) + " is too small for a border margin of " +
+                                std::to_string(margin) + " px");
+  }
+  {
+    cv::cvtColor(bgr, wk.cur8, cv::COLOR_BGR2GRAY);
+    wk.intensity.create(bgr.size(), CV_32F);
+    wk.cur8.convertTo(wk.intensity, CV_32F, 1.0 / 255.0);
+  }
+  ComputeLocalSignal(wk.intensity, p.sigma, p.even_weight, &wk.signal, &wk.scratch);
+  const LocalSignal& s = wk.signal;
+  const cv::Mat& amp = s.amplitude;
+  const int W = amp.cols, H = amp.rows;
+  const double k = p.contrast_constant;
+  // Amplitude below which origin variance a / (a + k) cannot exceed its threshold.
+  const double a_min = k * p.min_origin_variance / (1.0 - p.min_origin_variance);
+
+  // Tiles whose disc holds no pixel above a_min cannot yield a candidate: skip them cheaply.
+  const int R = static_cast<int>(std::floor(p.search_radius));
+  wk.strong.create(amp.size(), CV_8U);
+  cv::compare(amp, a_min, wk.strong, cv::CMP_GT);
+  cv::dilate(wk.strong, wk.reach, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * R + 1, 2 * R + 1)));
+  const cv::Mat& reach = wk.reach;
+  wk.seen.create(amp.size(), CV_8U);
+  wk.seen.setTo(0);
+  cv::Mat& seen = wk.seen;
+
+  const double lo_x = margin, hi_x = W - 1 - margin, lo_y = margin, hi_y = H - 1 - margin;
+  const int ws = static_cast<int>(std::lround(p.subpixel_half_width));
+  wk.samples.resize(2 * std::max(R, ws) + 1);
+  std::vector<double>& samples = wk.samples;
+
+  // Gaussian weights of the structure-tensor window.
+  const int rc = p.coherence_radius;
+  std::vector<double> cw((2 * rc + 1) * (2 * rc + 1));
+  {
+    const double sc = 0.5 * rc + 0.5;
+    for (int j = -rc; j <= rc; ++j)
+      for (int i = -rc; i <= rc; ++i) cw[(j + rc) * (2 * rc + 1) + i + rc] = std::exp(-(i * i + j * j) / (2 * sc * sc));
+  }
+
+  std::vector<Candidate> cands;
+  cands.reserve(4096);
+  const double dx = p.grid_dx, dy = std::sqrt(3.0) / 2.0 * dx;
+  for (int row = 0;; ++row) {
+    const double cy = lo_y + row * dy;
+    if (cy > hi_y) break;
+    const double off = (row % 2) ? 0.5 * dx : 0.0;
+    const uchar* reach_row = reach.ptr<uchar>(static_cast<int>(cy + 0.5));
+    for (int col = 0;; ++col) {
+      const double cx = lo_x + off + col * dx;
+      if (cx > hi_x) break;
+      if (!reach_row[static_cast<int>(cx + 0.5)]) continue;
+      double nx, ny;
+      if (!NormalAt(s, cx, cy, &nx, &ny)) continue;
+      // i1D hypothesis: argmax of m along the line through the tile centre, normal to the structure
+      // (1 px steps, nearest pixel: the sub-pixel stage below refines it).
+      int best = -R - 1;
+      double best_m = -1;
+      for (int t = -R; t <= R; ++t) {
+        const int x = static_cast<int>(cx + t * nx + 0.5), y = static_cast<int>(cy + t * ny + 0.5);
+        const double m = (x >= 0 && y >= 0 && x < W && y < H) ? amp.ptr<float>(y)[x] : -1.0;
+        if (m > best_m) {
+          best_m = m;
+          best = t;
+        }
+      }
+      if (best <= -R || best >= R || best_m < a_min) continue;  // the maximum is not inside the tile
+      double qx = cx + best * nx, qy = cy + best * ny;
+      uchar& mark = seen.at<uchar>(static_cast<int>(qy + 0.5), static_cast<int>(qx + 0.5));
+      if (mark) continue;
+      mark = 1;
+      // Sub-pixel: amplitude-weighted centroid (weights above the window minimum) along the normal,
+      // re-centred each iteration (README D4).
+      bool ok = true;
+      for (int it = 0; it < p.subpixel_iterations && ok; ++it) {
+        if (!NormalAt(s, qx, qy, &nx, &ny)) break;
+        double mmin = 1e30;
+        for (int t = -ws; t <= ws; ++t) {
+          const double x = qx + t * nx, y = qy + t * ny;
+          if (!Inside(amp, x, y)) {
+            ok = false;
+            break;
+          }
+          samples[t + ws] = Bilinear(amp, x, y);
+          mmin = std::min(mmin, samples[t + ws]);
+        }
+        if (!ok) break;
+        double sw = 0, st = 0;
+        for (int t = -ws; t <= ws; ++t) {
+          const double w = samples[t + ws] - mmin;
+          sw += w;
+          st += w * t;
+        }
+        if (sw <= 0) break;
+        qx += st / sw * nx;
+        qy += st / sw * ny;
+      }
+      if (!ok || qx < lo_x || qx > hi_x || qy < lo_y || qy > hi_y) continue;
+      const double a = Bilinear(amp, qx, qy);
+      const double ov = a / (a + k);
+      if (ov <= p.min_origin_variance) continue;
+      // Line variance: 1 − coherence of the odd responses in the window (structure tensor).
+      const int xi = static_cast<int>(qx + 0.5), yi = static_cast<int>(qy + 0.5);
+      double sa = 0, sb = 0, sc = 0;
+      for (int j = -rc; j <= rc; ++j) {
+        const int y = std::clamp(yi + j, 0, H - 1);
+        const float* ox = s.odd_x.ptr<float>(y);
+        const float* oy = s.odd_y.ptr<float>(y);
+        for (int i = -rc; i <= rc; ++i) {
+          const int x = std::clamp(xi + i, 0, W - 1);
+          const double w = cw[(j + rc) * (2 * rc + 1) + i + rc];
+          sa += w * (ox[x] * ox[x] - oy[x] * oy[x]);
+          sb += w * 2.0 * ox[x] * oy[x];
+          sc += w * (ox[x] * ox[x] + oy[x] * oy[x]);
+        }
+      }
+      const double lv = sc > 0 ? 1.0 - std::hypot(sa, sb) / sc : 1.0;
+      if (lv >= p.max_line_variance) continue;
+      cands.push_back({qx, qy, a, ov, lv});
+    }
+  }
+
+  // Two-stage winner-take-all, strongest first.
+  std::vector<int> order(cands.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    if (cands[a].amplitude != cands[b].amplitude) return cands[a].amplitude > cands[b].amplitude;
+    return a < b;
+  });
+  std::vector<int> stage1;
+  {
+    PointGrid grid(amp.size(), p.d_leb, cands.size());
+    for (int id : order) {
+      if (grid.AnyWithin(cands[id].x, cands[id].y, p.d_leb)) continue;
+      grid.Add(cands[id].x, cands[id].y);
+      stage1.push_back(id);
+    }
+  }
+  std::vector<int> kept;
+  {
+    PointGrid grid(amp.size(), p.d_k, stage1.size());
+    for (int id : stage1) {
+      const Candidate& c = cands[id];
+      if (grid.AnyWithin(c.x, c.y, p.d_k)) {
+        // Independence test: is c a maximum of m along its own normal at ±d_co?
+        double nx, ny;
+        bool independent = false;
+        if (NormalAt(s, c.x, c.y, &nx, &ny)) {
+          const double x1 = c.x + p.d_co * nx, y1 = c.y + p.d_co * ny;
+          const double x2 = c.x - p.d_co * nx, y2 = c.y - p.d_co * ny;
+          const double m1 = Inside(amp, x1, y1) ? Bilinear(amp, x1, y1) : 0.0;
+          const double m2 = Inside(amp, x2, y2) ? Bilinear(amp, x2, y2) : 0.0;
+          independent = c.amplitude >= m1 && c.amplitude >= m2;
+        }
+        if (!independent) continue;
+      }
+      grid.Add(c.x, c.y);
+      kept.push_back(id);
+    }
+  }
+
+  // Optic flow current → previous, negated: the flow of each current pixel from the previous frame.
+  if (prev_bgr) {
+    cv::cvtColor(*prev_bgr, wk.prev8, cv::COLOR_BGR2GRAY);
+    // A fresh DIS instance and output each call: DIS seeds itself from earlier results, which would
+    // make a frame's flow depend on the history of calls.
+    cv::Ptr<cv::DISOpticalFlow> dis = cv::DISOpticalFlow::create(p.flow_preset);
+    wk.back.release();
+    dis->calc(wk.cur8, wk.prev8, wk.back);
+    cv::split(wk.back, wk.flow);
+  }
+  const cv::Mat& flow_x = wk.flow[0];
+  const cv::Mat& flow_y = wk.flow[1];
+
+  // Attributes at the sub-pixel positions.
+  std::vector<Primitive2D> out;
+  out.reserve(kept.size());
+  const double rcol = 0.5 * p.rho;
+  for (int id : kept) {
+    const Candidate& c = cands[id];
+    Primitive2D q;
+    q.pos = {c.x, c.y};
+    q.amplitude = c.amplitude;
+    q.origin_variance = c.origin_variance;
+    q.line_variance = c.line_variance;
+    // Barycentric iD confidences in the triangle i0D (0,0), i1D (1,0), i2D (1,1) at (ov, ov·lv).
+    q.i1d_confidence = c.origin_variance * (1.0 - c.line_variance);
+    double ox, oy, e;
+    SampleResponses(s, c.x, c.y, &ox, &oy, &e);
+    q.theta = WrapOrientation(std::atan2(oy, ox) + M_PI / 2);
+    const cv::Point2d n = q.normal();
+    const double on = ox * n.x + oy * n.y;
+    double phase = (on < 0 ? -1.0 : 1.0) * std::atan2(std::hypot(ox, oy), e);
+    if (phase >= M_PI) phase -= 2 * M_PI;
+    q.phase = phase;
+    q.is_line = std::abs(std::cos(phase)) > std::abs(std::sin(phase));
+    q.rho = p.rho;
+    // Colours: half-discs of radius rho/2 at ±n beyond the gap; the ridge strip |d| <= 0.5 px.
+    // Row by row over the disc's span, integer sums.
+    const double gap = q.is_line ? std::max(p.colour_gap, 0.5 * p.d_leb) : p.colour_gap;
+    int sl[3] = {0, 0, 0}, sm[3] = {0, 0, 0}, sr[3] = {0, 0, 0};
+    int nl = 0, nm = 0, nr = 0;
+    const int y0 = std::max(0, static_cast<int>(std::ceil(c.y - rcol)));
+    const int y1 = std::min(H - 1, static_cast<int>(std::floor(c.y + rcol)));
+    for (int y = y0; y <= y1; ++y) {
+      const double py = y - c.y;
+      const double half = std::sqrt(std::max(0.0, rcol * rcol - py * py));
+      const int x0 = std::max(0, static_cast<int>(std::ceil(c.x - half)));
+      const int x1 = std::min(W - 1, static_cast<int>(std::floor(c.x + half)));
+      const uchar* row = bgr.ptr<uchar>(y);
+      double d = (x0 - c.x) * n.x + py * n.y;
+      for (int x = x0; x <= x1; ++x, d += n.x) {
+        const uchar* v = row + 3 * x;
+        if (std::abs(d) <= 0.5) {
+          sm[0] += v[0], sm[1] += v[1], sm[2] += v[2];
+          ++nm;
+        }
+        if (d > gap) {
+          sr[0] += v[0], sr[1] += v[1], sr[2] += v[2];
+          ++nr;
+        } else if (d < -gap) {
+          sl[0] += v[0], sl[1] += v[1], sl[2] += v[2];
+          ++nl;
+        }
+      }
+    }
+    q.c_left = Rgb01(sl, nl);
+    q.c_middle = Rgb01(sm, nm);
+    q.c_right = Rgb01(sr, nr);
+    if (prev_bgr) {
+      q.flow = {-Bilinear(flow_x, c.x, c.y), -Bilinear(flow_y, c.x, c.y)};
+      q.has_flow = true;
+    }
+    out.push_back(q);
+  }
+  return out;
+}
+
+}  // namespace tb

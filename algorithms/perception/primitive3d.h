@@ -1,0 +1,90 @@
+// 3D primitives from stereo hypotheses of a rectified pair (spec 3 §1.2, §4.2).
+//
+// Frame and units: every Primitive3D is expressed in the LEFT CAMERA optical frame C1 of the
+// calibration (x right, y down, z forward; OpenCV convention), in the units of the calibration's T
+// (metres in this project). The rectified left frame used internally (P1 = K'[I | 0]) differs from
+// C1 by the rectifying rotation R1 (x_rect = R1 · x_C1); we rotate back with R1ᵀ (identity if R1 is
+// empty). ToWorld() maps to the world with calibration.X_WC1.
+//
+// Reconstruction of one hypothesis (left primitive l, right primitive r, right point x*_r on l's row):
+//   X      linear (DLT) triangulation of l.pos and x*_r with P1, P2;
+//   t (Θ)  direction of the line where the planes P1ᵀ l_L and P2ᵀ l_R meet (l_F = the image line
+//          through the primitive with its orientation), signed so that its left projection runs
+//          along +t of the left primitive;
+//   Γ      = normalize(Θ × V_pov), V_pov = ½ ((X − C_L) + (X − C_R)); with Θ signed as above, +Γ
+//          points to the LEFT (−n) side of the left primitive, as seen from the cameras;
+//   phase  circular mean of ϕ_L and ϕ_R (ϕ_R in the left primitive's orientation convention);
+//   colour mean of the left and right side colours, sides named as in the LEFT image.
+// conditioning = sin of the angle between the two back-projected planes: ≈ 0 for contours parallel
+// to the epipolar lines (horizontal), where Θ and X are ill-defined (spec 3 §4.3).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "algorithms/perception/primitive2d.h"
+#include "algorithms/perception/stereo_matching.h"
+#include "devices/stereo_camera.h"
+
+namespace tb {
+
+struct Primitive3D {
+  Eigen::Vector3d X = Eigen::Vector3d::Zero();      // position, C1 frame [m]
+  Eigen::Vector3d t = Eigen::Vector3d::UnitX();     // unit orientation Θ
+  Eigen::Vector3d gamma = Eigen::Vector3d::UnitY(); // unit side vector Γ (towards c_left)
+  double phase = 0;                                 // [rad], [−π, π)
+  bool is_line = false;
+  cv::Vec3d c_left, c_middle, c_right;              // RGB [0, 1], sides as in the left image
+  int left = -1, right = -1;                        // 2D primitive indices
+  int hypothesis = -1;                              // index into StereoMatches::hypotheses
+  cv::Point2d left_pos, right_pos;                  // left position and right correspondence point [px]
+  double confidence = 0;                            // internal confidence 1 − d_m
+  double external_confidence = 0;                   // c_ext from grouping (0 if not computed)
+  double conditioning = 0;                          // sin(angle between back-projected planes) ∈ [0, 1]
+  int group = -1;                                   // left-image group id (grouping.h), −1 if none
+};
+
+// The projective geometry of a rectified rig, read from a StereoCalibration.
+struct RectifiedGeometry {
+  Eigen::Matrix<double, 3, 4> P1, P2;  // rectified projections (rectified left frame → pixels)
+  Eigen::Matrix3d R1 = Eigen::Matrix3d::Identity();  // x_rect = R1 · x_C1
+  Eigen::Vector3d C1, C2;              // camera centres in the rectified left frame
+  // Throws std::invalid_argument naming "StereoCalibration.<field>" if P1/P2 are not 3x4 (the
+  // calibration is not rectified) or R1 is neither empty nor 3x3.
+  static RectifiedGeometry FromCalibration(const StereoCalibration& calibration);
+};
+
+struct ReconstructionParams {
+  bool best_only = true;      // reconstruct only each left primitive's best hypothesis (else all kept)
+  double min_depth = 1e-6;    // discard points with z (rectified frame) at or below this [m]
+  double max_depth = 1e9;     // and beyond this [m]
+  // Discard primitives whose back-projected planes meet at less than asin(min_conditioning):
+  // contours near the epipolar direction (spec 3 §4.3). 0 keeps all; e.g. 0.05 drops the worst.
+  double min_conditioning = 0.0;
+  void ValidateOrThrow() const;
+};
+
+// One 3D primitive per reconstructed hypothesis; hypotheses that triangulate behind the cameras or
+// out of the depth range are skipped.
+std::vector<Primitive3D> ReconstructPrimitives(const std::vector<Primitive2D>& left,
+                                               const std::vector<Primitive2D>& right, const StereoMatches& matches,
+                                               const StereoCalibration& calibration,
+                                               const ReconstructionParams& params = {});
+// The same for one pair; returns false (and leaves *out) if the point is not in front of the rig.
+bool ReconstructPair(const Primitive2D& left, const Primitive2D& right, cv::Point2d right_point,
+                     const RectifiedGeometry& geometry, Primitive3D* out);
+
+// Rigid transform of a primitive: X' = T·X, t' = R·t, Γ' = R·Γ (appearance unchanged).
+Primitive3D TransformPrimitive(const Primitive3D& p, const Eigen::Isometry3d& T);
+inline Primitive3D ToWorld(const Primitive3D& p, const StereoCalibration& calibration) {
+  return TransformPrimitive(p, calibration.X_WC1);
+}
+
+// Projection relation P_F (spec 3 §4.2): position and orientation θ ∈ [0, π) of a C1-frame primitive
+// in the rectified left (camera 0) or right (camera 1) image. False if X is not in front of it.
+bool ProjectPrimitive(const Primitive3D& p, const RectifiedGeometry& geometry, int camera, cv::Point2d* pos,
+                      double* theta);
+
+}  // namespace tb

@@ -1,0 +1,58 @@
+// The whole stereo front end of one rectified frame pair (spec 3 §2–§5), in the order of [G]:
+// 2D primitives in both images → epipolar candidates with multi-modal distances → grouping in each
+// image → external confidence (BSCE) filter and re-selection → 3D primitives of the best hypotheses
+// → interpolation along groups. One object per camera rig: it keeps work buffers between frames.
+#pragma once
+
+#include <vector>
+
+#include "algorithms/perception/grouping.h"
+#include "algorithms/perception/primitive2d.h"
+#include "algorithms/perception/primitive3d.h"
+#include "algorithms/perception/stereo_matching.h"
+#include "devices/stereo_camera.h"
+
+namespace tb {
+
+struct StereoFrontEndParams {
+  PrimitiveParams primitives;
+  StereoMatchParams matching;
+  GroupingParams grouping;
+  ExternalConfidenceParams external;       // threshold −0.3 ([G]: best overall)
+  bool use_external_confidence = true;
+  int smoothing_iterations = 3;            // [G] Fig. 7c
+  ReconstructionParams reconstruction;
+  void ValidateOrThrow() const;            // validates every member; messages name the field
+};
+
+struct StereoFrontEndTiming {  // wall-clock milliseconds per stage
+  double extract_left = 0, extract_right = 0, match = 0, group = 0, external = 0, reconstruct = 0, smooth = 0,
+         total = 0;
+};
+
+struct StereoPerception {
+  std::vector<Primitive2D> left, right;   // 2D primitives of each rectified image
+  StereoMatches matches;                  // all hypotheses, with c_ext and the final best per left primitive
+  Grouping left_groups, right_groups;
+  std::vector<Primitive3D> primitives;    // left camera frame C1 [m]; primitives[k].left indexes `left`
+  StereoFrontEndTiming timing;
+};
+
+class StereoFrontEnd {
+ public:
+  // The calibration must be rectified (P1, P2 3x4); throws std::invalid_argument otherwise.
+  StereoFrontEnd(const StereoCalibration& calibration, const StereoFrontEndParams& params);
+  // left / right: rectified CV_8UC3 BGR images of the calibration's image_size (if set).
+  // prev_left / prev_right (optional, both or neither): the previous rectified pair, for optic flow.
+  StereoPerception Process(const cv::Mat& left, const cv::Mat& right, const cv::Mat* prev_left = nullptr,
+                           const cv::Mat* prev_right = nullptr);
+  const StereoCalibration& calibration() const { return calibration_; }
+  const StereoFrontEndParams& params() const { return params_; }
+
+ private:
+  StereoCalibration calibration_;
+  StereoFrontEndParams params_;
+  PrimitiveExtractor left_extractor_, right_extractor_;
+};
+
+}  // namespace tb

@@ -1,0 +1,233 @@
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <Eigen/Geometry>
+#include <catch2/catch.hpp>
+
+#include "algorithms/perception/primitive3d.h"
+#include "algorithms/perception/stereo_matching.h"
+#include "tests/algorithms/perception/synthetic_images.h"
+
+namespace tb {
+namespace {
+
+constexpr double kF = 400.0, kB = 0.1;  // focal length [px], baseline [m]
+
+// An ideal rectified rig (as cv::stereoRectify gives it with CALIB_ZERO_DISPARITY): P2 = K[I | −B·x̂].
+StereoCalibration MakeCalibration(cv::Size size, const Eigen::Matrix3d& R1 = Eigen::Matrix3d::Identity()) {
+  StereoCalibration c;
+  c.image_size = size;
+  const double cx = 0.5 * (size.width - 1), cy = 0.5 * (size.height - 1);
+  c.K1 = (cv::Mat_<double>(3, 3) << kF, 0, cx, 0, kF, cy, 0, 0, 1);
+  c.K2 = c.K1.clone();
+  c.D1 = cv::Mat::zeros(1, 5, CV_64F);
+  c.D2 = cv::Mat::zeros(1, 5, CV_64F);
+  c.R = cv::Mat::eye(3, 3, CV_64F);
+  c.T = (cv::Mat_<double>(3, 1) << -kB, 0, 0);
+  c.P1 = (cv::Mat_<double>(3, 4) << kF, 0, cx, 0, 0, kF, cy, 0, 0, 0, 1, 0);
+  c.P2 = (cv::Mat_<double>(3, 4) << kF, 0, cx, -kF * kB, 0, kF, cy, 0, 0, 0, 1, 0);
+  c.R1 = cv::Mat(3, 3, CV_64F);
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) c.R1.at<double>(r, k) = R1(r, k);
+  c.R2 = c.R1.clone();
+  c.Q = (cv::Mat_<double>(4, 4) << 1, 0, 0, -cx, 0, 1, 0, -cy, 0, 0, 0, kF, 0, 0, 1 / kB, 0);
+  return c;
+}
+
+Eigen::Vector2d ProjectPoint(const Eigen::Matrix<double, 3, 4>& P, const Eigen::Vector3d& X) {
+  const Eigen::Vector3d h = P * X.homogeneous();
+  return h.head<2>() / h.z();
+}
+
+Primitive2D ImagePrimitive(const Eigen::Matrix<double, 3, 4>& P, const Eigen::Vector3d& X, const Eigen::Vector3d& D) {
+  const Eigen::Vector2d a = ProjectPoint(P, X), b = ProjectPoint(P, X + 1e-3 * D);
+  Primitive2D q;
+  q.pos = {a.x(), a.y()};
+  double th = std::atan2(b.y() - a.y(), b.x() - a.x());
+  if (th < 0) th += M_PI;
+  if (th >= M_PI) th -= M_PI;
+  q.theta = th;
+  q.rho = 11;
+  return q;
+}
+
+// The 3D orientation from intersecting the two back-projected planes, against an analytically
+// projected 3D segment (exact up to rounding).
+TEST_CASE("3D position and orientation of an analytically projected segment", "[perception][stereo]") {
+  const bool rotated = GENERATE(false, true);
+  const Eigen::Matrix3d R1 = rotated ? Eigen::Matrix3d(Eigen::AngleAxisd(0.2, Eigen::Vector3d(0.3, -1, 0.5).normalized()))
+                                     : Eigen::Matrix3d::Identity();
+  const StereoCalibration calib = MakeCalibration({640, 480}, R1);
+  const RectifiedGeometry g = RectifiedGeometry::FromCalibration(calib);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1), uz(0.8, 3.0);
+  int tested = 0;
+  while (tested < 40) {
+    const Eigen::Vector3d X(0.5 * u(rng), 0.4 * u(rng), uz(rng));  // rectified left frame
+    const Eigen::Vector3d D = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+    const Primitive2D l = ImagePrimitive(g.P1, X, D), r = ImagePrimitive(g.P2, X, D);
+    if (std::abs(std::sin(l.theta)) < 0.3) continue;  // near-horizontal lines are ill-conditioned
+    ++tested;
+    Primitive3D p;
+    REQUIRE(ReconstructPair(l, r, r.pos, g, &p));
+    const Eigen::Vector3d X_c1 = R1.transpose() * X, D_c1 = R1.transpose() * D;
+    CHECK((p.X - X_c1).norm() < 1e-9 * X.norm());
+    CHECK(std::abs(p.t.dot(D_c1)) == Approx(1.0).margin(1e-9));
+    CHECK(p.t.norm() == Approx(1.0));
+    CHECK(p.conditioning > 0);
+    CHECK(std::abs(p.gamma.dot(p.t)) < 1e-9);
+    // Sign: the left projection of t runs along +t of the left primitive.
+    cv::Point2d pos;
+    double th;
+    REQUIRE(ProjectPrimitive(p, g, 0, &pos, &th));
+    CHECK(cv::norm(pos - l.pos) < 1e-6);
+    CHECK(test::OrientationError(th, l.theta) < 1e-6);
+    const Eigen::Vector3d t_rect = R1 * p.t;
+    const Eigen::Vector2d dl = ProjectPoint(g.P1, X + 1e-3 * t_rect) - ProjectPoint(g.P1, X);
+    CHECK(dl.x() * std::cos(l.theta) + dl.y() * std::sin(l.theta) > 0);
+    // Γ points to the left (−n) side of the left primitive in the image.
+    const Eigen::Vector2d dg = ProjectPoint(g.P1, X + 1e-3 * (R1 * p.gamma)) - ProjectPoint(g.P1, X);
+    CHECK(dg.x() * (-std::sin(l.theta)) + dg.y() * std::cos(l.theta) < 0);
+    REQUIRE(ProjectPrimitive(p, g, 1, &pos, &th));
+    CHECK(cv::norm(pos - r.pos) < 1e-6);
+  }
+}
+
+TEST_CASE("World transform uses X_WC1", "[perception][stereo]") {
+  StereoCalibration calib = MakeCalibration({64, 48});
+  calib.X_WC1 = Eigen::Translation3d(1, 2, 3) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
+  Primitive3D p;
+  p.X = {1, 0, 0};
+  p.t = {0, 1, 0};
+  const Primitive3D w = ToWorld(p, calib);
+  CHECK(w.X.isApprox(Eigen::Vector3d(1, 3, 3)));
+  CHECK(w.t.isApprox(Eigen::Vector3d(-1, 0, 0)));
+}
+
+TEST_CASE("Reconstruction requires a rectified calibration", "[perception][stereo]") {
+  StereoCalibration calib = MakeCalibration({64, 48});
+  calib.P1 = cv::Mat();
+  CHECK_THROWS_WITH(RectifiedGeometry::FromCalibration(calib), Catch::Contains("StereoCalibration.P1"));
+  StereoMatchParams p;
+  p.max_disparity = -5;
+  CHECK_THROWS_WITH(p.ValidateOrThrow(), Catch::Contains("StereoMatchParams.max_disparity"));
+  p = StereoMatchParams{};
+  p.weights.colour = -1;
+  CHECK_THROWS_WITH(p.ValidateOrThrow(), Catch::Contains("weights.colour"));
+}
+
+// AUC of "correct hypotheses have smaller distance than wrong ones" (Mann–Whitney).
+double Auc(const std::vector<double>& correct, const std::vector<double>& wrong) {
+  double wins = 0;
+  for (double c : correct)
+    for (double w : wrong) wins += c < w ? 1.0 : (c == w ? 0.5 : 0.0);
+  return wins / (static_cast<double>(correct.size()) * static_cast<double>(wrong.size()));
+}
+
+TEST_CASE("Shifted textured pair: matches at the true disparity and metric depth", "[perception][stereo]") {
+  const double disparity = GENERATE(12.0, 27.5);
+  const cv::Size size(240, 180);
+  const test::PolygonScene scene = test::PolygonScene::Random(size, 16, 21);
+  // Content at x in the left image appears at x − d in the right one.
+  const cv::Mat left_img = scene.Render(size, 0.0), right_img = scene.Render(size, -disparity);
+  const PrimitiveParams pp;
+  const std::vector<Primitive2D> L = ExtractPrimitives(left_img, pp), R = ExtractPrimitives(right_img, pp);
+  StereoMatchParams mp;
+  mp.max_disparity = 100;
+  const StereoMatches m = MatchStereo(L, R, mp);
+  REQUIRE(m.first.size() == L.size() + 1);
+  REQUIRE(m.best.size() == L.size());
+
+  const StereoCalibration calib = MakeCalibration(size);
+  const std::vector<Primitive3D> P = ReconstructPrimitives(L, R, m, calib);
+  const double z_true = kF * kB / disparity;
+
+  int considered = 0, correct = 0;
+  double candidates = 0;
+  std::vector<double> abs_err;
+  for (int i = 0; i < static_cast<int>(L.size()); ++i) {
+    // Only primitives whose match is visible (not shifted out of the right image) and not
+    // near-horizontal (ambiguous along the epipolar line: spec 3 §4.3).
+    if (L[i].pos.x - disparity < 8 || std::abs(std::sin(L[i].theta)) < 0.34) continue;
+    ++considered;
+    candidates += m.CandidateCount(i);
+    if (m.best[i] < 0) continue;
+    const double err = std::abs(m.hypotheses[m.best[i]].disparity - disparity);
+    if (err < 0.5) {
+      ++correct;
+      abs_err.push_back(err);
+    }
+  }
+  REQUIRE(considered > 40);
+  INFO(considered << " considered, " << correct << " correct, " << candidates / considered << " candidates each");
+  CHECK(correct >= 0.9 * considered);
+  std::sort(abs_err.begin(), abs_err.end());
+  CHECK(abs_err[abs_err.size() / 2] < 0.1);  // median disparity error of the correct matches [px]
+
+  // Depth (stated tolerance): ≥ 80% of the reconstructions within 2% of the true depth and ≥ 90%
+  // within 5%. The tail are primitives next to polygon corners (line variance 0.1–0.3), where the two
+  // views sample different points of the junction.
+  int close = 0, near = 0, total = 0;
+  for (const Primitive3D& p : P) {
+    if (p.left_pos.x - disparity < 8 || std::abs(std::sin(L[p.left].theta)) < 0.34) continue;
+    ++total;
+    if (std::abs(p.X.z() - z_true) < 0.02 * z_true) ++close;
+    if (std::abs(p.X.z() - z_true) < 0.05 * z_true) ++near;
+    // Lateral position follows from the left pixel and the depth.
+    const double x_expect = (p.left_pos.x - calib.P1.at<double>(0, 2)) * p.X.z() / kF;
+    CHECK(p.X.x() == Approx(x_expect).margin(1e-9));
+    CHECK(p.confidence == Approx(1.0 - m.hypotheses[p.hypothesis].distance));
+  }
+  REQUIRE(total > 40);
+  CHECK(close >= 0.8 * total);
+  CHECK(near >= 0.9 * total);
+
+  // Dropping ill-conditioned (near-epipolar) contours.
+  ReconstructionParams rp;
+  rp.min_conditioning = 0.1;
+  const std::vector<Primitive3D> Pc = ReconstructPrimitives(L, R, m, calib, rp);
+  CHECK(Pc.size() < P.size());
+  for (const Primitive3D& p : Pc) CHECK(p.conditioning >= 0.1);
+
+  // Every modality separates correct from wrong hypotheses better than chance (spec 3 §9.5).
+  std::vector<double> ok[4], bad[4];
+  for (const StereoHypothesis& h : m.hypotheses) {
+    const bool good = std::abs(h.disparity - disparity) < 1.0;
+    const double v[4] = {h.d.orientation, h.d.phase, h.d.colour, h.distance};
+    for (int k = 0; k < 4; ++k) (good ? ok[k] : bad[k]).push_back(v[k]);
+  }
+  REQUIRE(ok[0].size() > 20);
+  REQUIRE(bad[0].size() > 20);
+  const double auc_orientation = Auc(ok[0], bad[0]), auc_phase = Auc(ok[1], bad[1]), auc_colour = Auc(ok[2], bad[2]),
+               auc_multi = Auc(ok[3], bad[3]);
+  INFO("AUC orientation " << auc_orientation << " phase " << auc_phase << " colour " << auc_colour << " multi "
+                          << auc_multi);
+  CHECK(auc_orientation > 0.6);
+  CHECK(auc_phase > 0.6);
+  CHECK(auc_colour > 0.6);
+  CHECK(auc_multi >= std::max({auc_orientation, auc_phase, auc_colour}) - 0.02);
+}
+
+TEST_CASE("Epipolar search: row tolerance, disparity range and slanted contours", "[perception][stereo]") {
+  Primitive2D l;
+  l.pos = {100, 50};
+  l.theta = M_PI / 4;  // slanted 45°
+  l.rho = 11;
+  l.phase = M_PI / 2;
+  std::vector<Primitive2D> R(4, l);
+  R[0].pos = {80 + 3, 50 + 3};  // same contour, sampled 3 px further along it: crosses row 50 at x = 80
+  R[1].pos = {80, 60};          // too far off the row for its patch
+  R[2].pos = {110, 50};         // negative disparity
+  R[3].pos = {-150, 50};        // beyond max disparity 200
+  const StereoMatches m = MatchStereo({l}, R, StereoMatchParams{});
+  REQUIRE(m.CandidateCount(0) == 1);
+  const StereoHypothesis& h = m.hypotheses[m.best[0]];
+  CHECK(h.right == 0);
+  CHECK(h.disparity == Approx(20.0));
+  CHECK(h.right_point.y == Approx(50.0));
+  CHECK(h.distance == Approx(0.0).margin(1e-12));
+}
+
+}  // namespace
+}  // namespace tb
