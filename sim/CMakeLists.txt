@@ -9,3 +9,6 @@ tb_add_library(tb_sim
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tactile/CMakeLists.txt)
   add_subdirectory(tactile)
 endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
+  add_subdirectory(render)
+endif()

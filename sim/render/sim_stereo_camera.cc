@@ -1,0 +1,76 @@
+#include "sim/render/sim_stereo_camera.h"
+
+#include <stdexcept>
+
+#include "sim/render/camera_model.h"
+
+namespace tb {
+
+SimStereoCamera::SimStereoCamera(const SimWorld& world, SimStereoCameraOptions options, std::string name)
+    : StereoCamera(std::move(name)), world_(world), options_(std::move(options)) {
+  left_id_ = world_.RequireId(mjOBJ_CAMERA, options_.left_camera);
+  right_id_ = world_.RequireId(mjOBJ_CAMERA, options_.right_camera);
+  CheckRenderOptions(world_.model(), world_.path(), options_.render);
+  calibration_ =
+      StereoCalibrationFromModel(world_.model(), world_.data(), left_id_, right_id_,
+                                 cv::Size(options_.render.width, options_.render.height), world_.path());
+}
+
+SimStereoCamera::~SimStereoCamera() = default;
+
+Status SimStereoCamera::on_configure() {
+  try {
+    renderer_ = std::make_unique<MujocoRenderer>(world_.model(), world_.path(), options_.render);
+  } catch (const std::exception& e) {
+    return {StatusCode::kFault, name() + ": " + e.what()};
+  }
+  return Status::Ok();
+}
+
+Status SimStereoCamera::on_cleanup() {
+  renderer_.reset();
+  return Status::Ok();
+}
+
+Status SimStereoCamera::on_shutdown() {
+  renderer_.reset();
+  return Status::Ok();
+}
+
+Result<StereoFrame> SimStereoCamera::do_capture() {
+  if (!renderer_) return {{StatusCode::kFault, name() + ": no renderer (not configured)"}, {}};
+  StereoFrame frame;
+  try {
+    frame.left = renderer_->Render(world_.data(), left_id_, kRenderColor).bgr;
+    frame.right = renderer_->Render(world_.data(), right_id_, kRenderColor).bgr;
+  } catch (const std::exception& e) {
+    return {fault(std::string("render failed: ") + e.what()), {}};
+  }
+  frame.stamp_left = frame.stamp_right = world_.time();
+  return {Status::Ok(), std::move(frame)};
+}
+
+Result<StereoTruth> SimStereoCamera::RenderTruth() {
+  if (!renderer_) {
+    return {{StatusCode::kNotActive, name() + ": ground truth needs a configured camera (call configure())"},
+            {}};
+  }
+  StereoTruth t;
+  try {
+    constexpr unsigned kTruth = kRenderDepth | kRenderSegmentation;
+    RenderedView l = renderer_->Render(world_.data(), left_id_, kTruth);
+    RenderedView r = renderer_->Render(world_.data(), right_id_, kTruth);
+    t.depth_left = l.depth;
+    t.geom_left = l.geom_id;
+    t.body_left = l.body_id;
+    t.depth_right = r.depth;
+    t.geom_right = r.geom_id;
+    t.body_right = r.body_id;
+  } catch (const std::exception& e) {
+    return {{StatusCode::kFault, name() + ": ground-truth render failed: " + e.what()}, {}};
+  }
+  t.stamp = world_.time();
+  return {Status::Ok(), std::move(t)};
+}
+
+}  // namespace tb
