@@ -4,6 +4,7 @@
 //   testbed validate SCENARIO... check scenario files and their scenes, print them resolved
 //   testbed campaigns            list the campaigns in a database
 //   testbed bench                campaign-runner benchmark (trials/s against raw mj_step)
+//   testbed calibrate            stereo calibration file from chessboard image pairs
 #include <CLI/CLI.hpp>
 
 #include <atomic>
@@ -19,6 +20,9 @@
 #include "campaign/results_store.h"
 #include "campaign/scenario_yaml.h"
 #include "campaign/trial_runner.h"
+#include "devices/drivers/file_stereo_camera.h"
+#include "devices/drivers/stereo_calibrate.h"
+#include "devices/drivers/stereo_calibration_io.h"
 
 namespace {
 
@@ -102,6 +106,17 @@ int main(int argc, char** argv) {
   bench->add_option("--trials", bench_opts.trials, "Trials to run")->capture_default_str();
   bench->add_option("--workers", bench_opts.workers, "Workers for the parallel run")->capture_default_str();
 
+  // calibrate
+  std::string cal_left, cal_right, cal_out = "stereo_calibration.yaml", cal_board = "9x6";
+  double cal_square = 0.025;
+  CLI::App* cal = app.add_subcommand("calibrate", "Stereo calibration (OpenCV format) from chessboard image pairs");
+  cal->add_option("--left", cal_left, "Left images: a directory or a glob pattern")->required();
+  cal->add_option("--right", cal_right, "Right images: a directory or a glob pattern")->required();
+  cal->add_option("--board", cal_board, "Inner corners per row x per column")->capture_default_str();
+  cal->add_option("--square", cal_square, "Square size in metres (sets the unit of T)")->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cal->add_option("--out,-o", cal_out, "Calibration file to write (.yaml, .xml or .json)")->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -178,6 +193,22 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*bench) return tb::RunBenchmark(bench_opts);
+    if (*cal) {
+      tb::ChessboardSpec board;
+      board.square = cal_square;
+      if (std::sscanf(cal_board.c_str(), "%dx%d", &board.inner_corners.width, &board.inner_corners.height) != 2) {
+        throw std::runtime_error("--board: expected COLSxROWS of inner corners such as 9x6, got '" + cal_board + "'");
+      }
+      const tb::StereoCalibrationResult r = tb::CalibrateStereo(tb::PairImageFiles(cal_left, cal_right), board);
+      for (const std::string& why : r.rejected) std::fprintf(stderr, "skipped %s\n", why.c_str());
+      // Write beside the target and rename, so a failure leaves no partial file.
+      const std::string tmp = cal_out + ".tmp" + std::filesystem::path(cal_out).extension().string();
+      tb::WriteStereoCalibration(tmp, r.calibration);
+      std::filesystem::rename(tmp, cal_out);
+      std::fprintf(stderr, "calibrated from %d pairs, RMS reprojection error %.3f px -> %s\n", r.pairs_used, r.rms,
+                   cal_out.c_str());
+      return 0;
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

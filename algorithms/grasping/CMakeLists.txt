@@ -1,4 +1,11 @@
 # Grasp planning and execution. Device layer only: never links MuJoCo.
+#   grasp_execution: runs one grasp plan through the device layer and judges it.
+#   ega, ega_filters: EGA grasp hypotheses from 3D edge primitive pairs and the paper's filter modes
+#                     (pure geometry: Eigen and devices/types.h).
 tb_add_library(tb_grasping
-  SOURCES grasp_execution.cc
+  SOURCES grasp_execution.cc ega.cc ega_filters.cc
   DEPS tb_devices)
+
+# Benchmark (not a test): hypothesis generation time against the number of primitives, one core.
+add_executable(bench_ega bench_ega.cc)
+target_link_libraries(bench_ega PRIVATE tb_grasping tb_warnings)

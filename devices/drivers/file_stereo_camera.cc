@@ -83,7 +83,15 @@ std::vector<std::pair<std::string, std::string>> PairImageFiles(const std::strin
   auto list = [](const std::string& pattern) {
     std::vector<cv::String> files;
     const std::string p = fs::is_directory(pattern) ? (fs::path(pattern) / "*").string() : pattern;
-    cv::glob(p, files, false);
+    const fs::path dir = fs::path(p).parent_path();
+    if (!dir.empty() && !fs::is_directory(dir)) {
+      throw std::runtime_error(pattern + ": directory " + dir.string() + " does not exist");
+    }
+    try {
+      cv::glob(p, files, false);
+    } catch (const cv::Exception& e) {
+      throw std::runtime_error(pattern + ": cannot list the images: " + e.msg);
+    }
     std::vector<std::string> out(files.begin(), files.end());
     std::sort(out.begin(), out.end());
     return out;

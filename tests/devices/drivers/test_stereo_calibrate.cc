@@ -1,0 +1,183 @@
+// Stereo calibration on OpenCV's real chessboard pairs (opencv-doc), and the calibration file round trip.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "devices/drivers/file_stereo_camera.h"
+#include "devices/drivers/stereo_calibrate.h"
+#include "devices/drivers/stereo_calibration_io.h"
+
+namespace fs = std::filesystem;
+using Catch::Matchers::WithinAbs;
+
+namespace {
+
+const char* kData = "/usr/share/doc/opencv-doc/examples/data";
+
+std::vector<std::pair<std::string, std::string>> SamplePairs() {
+  INFO("the real chessboard pairs come with the Debian package opencv-doc (scripts/setup.sh installs it)");
+  REQUIRE(fs::exists(fs::path(kData) / "left01.jpg"));
+  // left*.jpg also matches left.jpg, a scene pair without a board: calibration must skip it.
+  return tb::PairImageFiles(std::string(kData) + "/left*.jpg", std::string(kData) + "/right*.jpg");
+}
+
+fs::path Scratch(const std::string& name) {
+  const fs::path d = fs::path(TB_BINARY_DIR) / "test_scratch" / "drivers" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("stereo calibration of OpenCV's real chessboard pairs rectifies them", "[drivers][slow]") {
+  const auto pairs = SamplePairs();
+  REQUIRE(pairs.size() == 14);
+  tb::ChessboardSpec board;
+  board.inner_corners = {9, 6};
+  board.square = 0.025;  // the sample board's scale is unknown; 25 mm fixes the unit of T
+  const tb::StereoCalibrationResult r = tb::CalibrateStereo(pairs, board);
+  CHECK(r.pairs_used >= 10);
+  REQUIRE_FALSE(r.rejected.empty());
+  CHECK_THAT(r.rejected.front(), Catch::Contains("left.jpg"));
+  CHECK(r.rms < 1.0);  // px; OpenCV's stereo_calib sample reports about 0.4-0.5 px on this set
+  const tb::StereoCalibration& c = r.calibration;
+  CHECK(c.image_size == cv::Size(640, 480));
+  // Cameras side by side: the baseline lies along x, camera 1 to the left of camera 2 (T.x < 0).
+  CHECK(c.T.at<double>(0) < 0);
+  CHECK(std::abs(c.T.at<double>(0)) > 5 * std::abs(c.T.at<double>(1)));
+  REQUIRE(c.rectified());
+
+  // Independent check: after rectification, each corner lies on the same row in both images.
+  double worst = 0, sum = 0;
+  int n = 0;
+  std::vector<double> errors;
+  for (const auto& [lp, rp] : pairs) {
+    cv::Mat img[2] = {cv::imread(lp, cv::IMREAD_GRAYSCALE), cv::imread(rp, cv::IMREAD_GRAYSCALE)};
+    std::vector<cv::Point2f> pts[2];
+    if (!cv::findChessboardCorners(img[0], board.inner_corners, pts[0]) ||
+        !cv::findChessboardCorners(img[1], board.inner_corners, pts[1])) {
+      continue;
+    }
+    for (int k = 0; k < 2; ++k) {
+      cv::cornerSubPix(img[k], pts[k], cv::Size(11, 11), cv::Size(-1, -1),
+                       cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-3));
+    }
+    std::vector<cv::Point2f> rect[2];
+    cv::undistortPoints(pts[0], rect[0], c.K1, c.D1, c.R1, c.P1);
+    cv::undistortPoints(pts[1], rect[1], c.K2, c.D2, c.R2, c.P2);
+    for (size_t i = 0; i < rect[0].size(); ++i) {
+      const double dy = std::abs(rect[0][i].y - rect[1][i].y);
+      worst = std::max(worst, dy);
+      errors.push_back(dy);
+      sum += dy;
+      ++n;
+    }
+  }
+  REQUIRE(n > 500);
+  std::sort(errors.begin(), errors.end());
+  const double p99 = errors[errors.size() * 99 / 100];
+  INFO("rms " << r.rms << " mean " << sum / n << " p99 " << p99 << " worst " << worst);
+  CHECK(sum / n < 0.3);  // px, mean row (epipolar) error after rectification
+  // The 99th percentile, not the maximum: a corner or two on a board seen at a grazing angle is
+  // located several pixels off by findChessboardCorners itself.
+  CHECK(p99 < 1.0);
+}
+
+TEST_CASE("a calibration survives a write/read round trip and the file driver rectifies with it", "[drivers]") {
+  tb::StereoCalibration c;
+  c.image_size = {640, 480};
+  c.K1 = (cv::Mat_<double>(3, 3) << 600, 0, 320, 0, 600, 240, 0, 0, 1);
+  c.K2 = (cv::Mat_<double>(3, 3) << 610, 0, 315, 0, 610, 245, 0, 0, 1);
+  c.D1 = (cv::Mat_<double>(1, 5) << -0.1, 0.01, 0, 0, 0);
+  c.D2 = (cv::Mat_<double>(1, 5) << -0.12, 0.02, 0, 0, 0);
+  c.R = cv::Mat::eye(3, 3, CV_64F);
+  cv::Rodrigues(cv::Vec3d(0.01, -0.02, 0.005), c.R);
+  c.T = (cv::Mat_<double>(3, 1) << -0.12, 0.001, 0.002);
+  const fs::path dir = Scratch("roundtrip");
+  const std::string file = (dir / "calib.yaml").string();
+  tb::WriteStereoCalibration(file, c);
+  const tb::StereoCalibration back = tb::ReadStereoCalibration(file);
+  CHECK(back.image_size == c.image_size);
+  CHECK(cv::norm(back.K1, c.K1) < 1e-12);
+  CHECK(cv::norm(back.D2, c.D2) < 1e-12);
+  CHECK(cv::norm(back.R, c.R) < 1e-12);
+  CHECK(cv::norm(back.T, c.T) < 1e-12);
+  CHECK_FALSE(back.rectified());
+
+  // The driver computes the rectification the file lacks, and serves images of the calibrated size.
+  const cv::Mat img(480, 640, CV_8UC3, cv::Scalar(40, 90, 200));
+  cv::imwrite((dir / "l.png").string(), img);
+  cv::imwrite((dir / "r.png").string(), img);
+  tb::FileStereoCamera cam({file, {{(dir / "l.png").string(), (dir / "r.png").string()}}, false, false, 0.1});
+  REQUIRE(cam.configure().ok());
+  REQUIRE(cam.activate().ok());
+  CHECK(cam.calibration().rectified());
+  const tb::Result<tb::StereoFrame> f = cam.capture();
+  REQUIRE(f.ok());
+  CHECK(f.value.left.size() == cv::Size(640, 480));
+  CHECK(cam.capture().status.code() == tb::StatusCode::kUnavailable);  // one pair only, no loop
+}
+
+TEST_CASE("the file driver rejects missing, unreadable and mismatched inputs with the file named", "[drivers]") {
+  const fs::path dir = Scratch("bad");
+  tb::StereoCalibration c;
+  c.image_size = {64, 48};
+  c.K1 = c.K2 = (cv::Mat_<double>(3, 3) << 60, 0, 32, 0, 60, 24, 0, 0, 1);
+  c.D1 = c.D2 = cv::Mat::zeros(1, 5, CV_64F);
+  c.R = cv::Mat::eye(3, 3, CV_64F);
+  c.T = (cv::Mat_<double>(3, 1) << -0.1, 0, 0);
+  const std::string calib = (dir / "calib.yaml").string();
+  tb::WriteStereoCalibration(calib, c);
+  const std::string good = (dir / "good.png").string(), big = (dir / "big.png").string(),
+                    junk = (dir / "junk.png").string();
+  cv::imwrite(good, cv::Mat(48, 64, CV_8UC3, cv::Scalar::all(128)));
+  cv::imwrite(big, cv::Mat(96, 128, CV_8UC3, cv::Scalar::all(128)));
+  std::ofstream(junk) << "not an image";
+
+  SECTION("missing image") {
+    tb::FileStereoCamera cam({calib, {{good, (dir / "nope.png").string()}}});
+    const tb::Status s = cam.configure();
+    CHECK(s.code() == tb::StatusCode::kInvalidArgument);
+    CHECK_THAT(s.message(), Catch::Contains("nope.png"));
+  }
+  SECTION("missing calibration key") {
+    const std::string partial = (dir / "partial.yaml").string();
+    std::ofstream(partial) << "%YAML:1.0\n---\nimage_width: 64\nimage_height: 48\n";
+    tb::FileStereoCamera cam({partial, {{good, good}}});
+    const tb::Status s = cam.configure();
+    CHECK(s.code() == tb::StatusCode::kInvalidArgument);
+    CHECK_THAT(s.message(), Catch::Contains("partial.yaml") && Catch::Contains("K1"));
+  }
+  SECTION("unreadable image") {
+    tb::FileStereoCamera cam({calib, {{good, junk}}});
+    REQUIRE(cam.configure().ok());
+    REQUIRE(cam.activate().ok());
+    const tb::Result<tb::StereoFrame> f = cam.capture();
+    CHECK(f.status.code() == tb::StatusCode::kFault);
+    CHECK_THAT(f.status.message(), Catch::Contains("junk.png"));
+    CHECK(f.value.left.empty());
+  }
+  SECTION("image size differs from the calibration") {
+    tb::FileStereoCamera cam({calib, {{good, big}}});
+    REQUIRE(cam.configure().ok());
+    REQUIRE(cam.activate().ok());
+    const tb::Result<tb::StereoFrame> f = cam.capture();
+    CHECK(f.status.code() == tb::StatusCode::kFault);
+    CHECK_THAT(f.status.message(), Catch::Contains("big.png") && Catch::Contains("128x96"));
+  }
+  SECTION("pairing directories of different lengths") {
+    fs::create_directories(dir / "L");
+    fs::create_directories(dir / "R");
+    cv::imwrite((dir / "L" / "a.png").string(), cv::Mat(4, 4, CV_8UC3));
+    cv::imwrite((dir / "L" / "b.png").string(), cv::Mat(4, 4, CV_8UC3));
+    cv::imwrite((dir / "R" / "a.png").string(), cv::Mat(4, 4, CV_8UC3));
+    CHECK_THROWS_WITH(tb::PairImageFiles((dir / "L").string(), (dir / "R").string()),
+                      Catch::Contains("2 left but 1 right"));
+  }
+}
