@@ -40,7 +40,7 @@ const std::string kExe = TB_TESTBED_EXE;
 const fs::path kData = fs::path(TB_SOURCE_DIR) / "tests" / "data";
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(TB_BINARY_DIR) / "test_scratch" / "cli" / name;
+  const fs::path dir = fs::path(TB_BINARY_DIR) / "test_scratch" / ("pid" + std::to_string(::getpid())) / "cli" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -3,6 +3,8 @@
 #include "campaign/report.h"
 
 #include <catch2/catch.hpp>
+
+#include <unistd.h>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -130,7 +132,7 @@ tb::CampaignInfo Info() {
 bool FindGnuplotMissing() { return std::system("command -v gnuplot >/dev/null 2>&1") != 0; }
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(TB_BINARY_DIR) / "test_scratch" / "report" / name;
+  const fs::path dir = fs::path(TB_BINARY_DIR) / "test_scratch" / ("pid" + std::to_string(::getpid())) / "report" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

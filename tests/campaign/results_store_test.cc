@@ -4,6 +4,8 @@
 #include <sqlite3.h>
 
 #include <catch2/catch.hpp>
+
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -16,7 +18,7 @@ using Catch::Matchers::Contains;
 namespace {
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(TB_BINARY_DIR) / "test_scratch" / "results_store" / name;
+  const fs::path dir = fs::path(TB_BINARY_DIR) / "test_scratch" / ("pid" + std::to_string(::getpid())) / "results_store" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -51,6 +53,15 @@ tb::TrialRecord Record(int64_t campaign, int index) {
   r.grasp_position = Eigen::Vector3d(0.1 + index, -0.2, 1.0 / 3.0);
   r.grasp_quat = Eigen::Vector4d(0.5, -0.5, 0.5, 0.5);
   r.opening = 0.081;
+  r.filter_mode = "gr+pl+col";
+  r.ega_variant = 1;
+  r.pair_rank = 2 + index;
+  r.pair_index = 17 + index;
+  r.prim_i = 101 + index;
+  r.prim_j = 202 + index;
+  r.prim_i_pos = Eigen::Vector3d(0.011, -0.022, 1.0 / 7.0);
+  r.prim_j_pos = Eigen::Vector3d(-0.033, 0.044 + index, 0.055);
+  r.plan_info = R"({"primitives":123,"counts":{"gr":{"hypotheses":80}}})";
   r.outcome = tb::Outcome::kNoSideContact;
   r.stop_reason = "touch";
   r.width_after_close = 0.0321;
@@ -84,6 +95,15 @@ void RequireSameRecord(const tb::TrialRecord& a, const tb::TrialRecord& b) {
   CHECK(a.grasp_position == b.grasp_position);
   CHECK(a.grasp_quat == b.grasp_quat);
   CHECK(a.opening == b.opening);
+  CHECK(a.filter_mode == b.filter_mode);
+  CHECK(a.ega_variant == b.ega_variant);
+  CHECK(a.pair_rank == b.pair_rank);
+  CHECK(a.pair_index == b.pair_index);
+  CHECK(a.prim_i == b.prim_i);
+  CHECK(a.prim_j == b.prim_j);
+  CHECK(a.prim_i_pos == b.prim_i_pos);
+  CHECK(a.prim_j_pos == b.prim_j_pos);
+  CHECK(a.plan_info == b.plan_info);
   CHECK(a.outcome == b.outcome);
   CHECK(a.stop_reason == b.stop_reason);
   CHECK(a.width_after_close == b.width_after_close);

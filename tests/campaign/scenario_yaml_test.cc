@@ -2,6 +2,8 @@
 #include "campaign/scenario_yaml.h"
 
 #include <catch2/catch.hpp>
+
+#include <unistd.h>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -20,7 +22,7 @@ constexpr double kPi = 3.14159265358979323846;
 struct Scratch {
   fs::path dir;
   Scratch() {
-    dir = fs::path(TB_BINARY_DIR) / "test_scratch" / "scenario_yaml";
+    dir = fs::path(TB_BINARY_DIR) / "test_scratch" / ("pid" + std::to_string(::getpid())) / "scenario_yaml";
     fs::remove_all(dir);
     fs::create_directories(dir / "models");
     std::ofstream(dir / "models" / "table.xml") << "<mujoco/>\n";

@@ -9,6 +9,8 @@
 #include <sqlite3.h>
 
 #include <catch2/catch.hpp>
+
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -32,7 +34,7 @@ namespace {
 const fs::path kData = fs::path(TB_SOURCE_DIR) / "tests" / "data";
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(TB_BINARY_DIR) / "test_scratch" / "campaign_runner" / name;
+  const fs::path dir = fs::path(TB_BINARY_DIR) / "test_scratch" / ("pid" + std::to_string(::getpid())) / "campaign_runner" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
