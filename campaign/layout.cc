@@ -80,6 +80,8 @@ void LayoutRandomiser::Apply(uint64_t seed) {
       }
     }
     for (int i = 0; i < m->nv; ++i) d->qvel[i] = 0.0;
+    // A rejected attempt may have filled the contact buffer: its warning must not outlive it.
+    for (int w = 0; w < mjNWARNING; ++w) d->warning[w] = mjWarningStat{};
     mj_forward(m, d);
     if (!Interpenetrating()) return;
   }

@@ -1,8 +1,11 @@
 // The end effector (TCP) of the arm: read its pose and the contact wrench; stream pose setpoints.
 // Contract: write_setpoint() is called once per Clock::period() by a motion routine (see
-// devices/motion.h); the driver's low-level controller tracks it. The base class rejects, with
-// kLimitExceeded and without sending, any setpoint outside the workspace or further from the previous
-// setpoint than the speed limits allow in one period. read() returns the measured TCP pose and the
+// devices/motion.h); the driver's low-level controller tracks it. The base class rejects, without
+// sending: a non-finite setpoint or one whose rotation is not orthonormal (kInvalidArgument); a
+// setpoint outside the workspace; one that moves faster than the speed limits allow for the device
+// time elapsed since the last accepted setpoint (several writes within one period share one period's
+// allowance); and, while the measured contact force exceeds max_wrist_force, any setpoint that does
+// not back away from it (kLimitExceeded). read() returns the measured TCP pose and the
 // tool-weight-compensated wrench at the wrist (as a wrist F/T sensor with tool compensation gives).
 #pragma once
 
@@ -37,8 +40,14 @@ class EndEffector : public Component {
 
  private:
   SafetyLimits limits_;
-  Pose last_setpoint_ = Pose::Identity();
+  Pose last_setpoint_ = Pose::Identity();  // last accepted setpoint
+  Timestamp last_stamp_ = 0.0;             // device time it was accepted
+  Pose base_ = Pose::Identity();           // setpoint in force at the start of the current period
+  Timestamp base_stamp_ = 0.0;
   bool have_setpoint_ = false;
 };
+
+// True if R is a rotation matrix (orthonormal, det +1) to within `tol`.
+bool IsRotation(const Eigen::Matrix3d& R, double tol = 1e-6);
 
 }  // namespace tb

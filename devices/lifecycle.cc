@@ -46,6 +46,7 @@ Status Component::recover() {
     return {StatusCode::kInvalidArgument, name_ + ": recover() only from error, state is " +
                                               std::string(ToString(state_))};
   }
+  on_recover();
   fault_reason_.clear();
   state_ = LifecycleState::kUnconfigured;
   return Status::Ok();
@@ -53,6 +54,8 @@ Status Component::recover() {
 
 Status Component::shutdown() {
   if (state_ == LifecycleState::kFinalized) return Status::Ok();
+  if (state_ == LifecycleState::kActive) on_deactivate();
+  if (state_ == LifecycleState::kError) on_recover();
   Status s = on_shutdown();
   state_ = LifecycleState::kFinalized;
   return s;

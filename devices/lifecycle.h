@@ -38,13 +38,15 @@ class Component {
   bool active() const { return state_ == LifecycleState::kActive; }
 
  protected:
-  // Driver hooks; the default does nothing and succeeds. A failing hook leaves the state unchanged
-  // (configure/activate) or moves to Error (deactivate/cleanup).
+  // Driver hooks; the default does nothing and succeeds. A failing hook leaves the state unchanged.
   virtual Status on_configure() { return Status::Ok(); }
   virtual Status on_activate() { return Status::Ok(); }
   virtual Status on_deactivate() { return Status::Ok(); }
   virtual Status on_cleanup() { return Status::Ok(); }
   virtual Status on_shutdown() { return Status::Ok(); }
+  // Called by recover() before leaving Error: release what activate() acquired (controllers,
+  // outputs), since a fault can strike an active device without deactivate() ever running.
+  virtual void on_recover() {}
 
   // kOk when Active, otherwise kNotActive/kFault naming the operation.
   Status require_active(const char* operation) const;

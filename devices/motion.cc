@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace tb {
 
@@ -33,10 +34,12 @@ double TrapezoidProgress(double t, double T, double ta) {
 }
 
 // Checks the guards on one sample; returns true and fills `stop` when the motion must stop.
-bool GuardTripped(Robot& robot, const Guard& guard, const EndEffectorState& ee, MoveResult* out) {
+// `dir` is the commanded direction of motion: above the safety force a move that backs away from the
+// contact (along the force) may go on, so the arm can always retreat.
+bool GuardTripped(Robot& robot, const Guard& guard, const EndEffectorState& ee, const Vec3& dir, MoveResult* out) {
   const double f = ee.wrench.force.norm();
   out->peak_force = std::max(out->peak_force, f);
-  if (f > robot.arm->limits().max_wrist_force) {
+  if (f > robot.arm->limits().max_wrist_force && dir.dot(ee.wrench.force) <= 0.0) {
     out->stop = MoveStop::kSafetyLimit;
     out->status = {StatusCode::kLimitExceeded, "wrist force " + std::to_string(f) + " N above the safety limit"};
     return true;
@@ -84,9 +87,18 @@ MoveResult MoveLinear(Robot& robot, const Pose& target, double speed, const Guar
     out.X_WE = st.value.X_WE;
     return out;
   }
-  if (!lim.workspace.contains(target.translation())) {
+  if (!target.translation().allFinite() || !IsRotation(target.linear())) {
     out.stop = MoveStop::kSafetyLimit;
-    out.status = {StatusCode::kLimitExceeded, "target outside the workspace"};
+    out.status = {StatusCode::kInvalidArgument, "target pose is not finite or its rotation is not orthonormal"};
+    out.X_WE = st.value.X_WE;
+    return out;
+  }
+  if (!lim.workspace.contains(target.translation())) {
+    std::ostringstream why;
+    why << "target (" << target.translation().transpose() << ") m outside the workspace ["
+        << lim.workspace.min().transpose() << "] .. [" << lim.workspace.max().transpose() << "]";
+    out.stop = MoveStop::kSafetyLimit;
+    out.status = {StatusCode::kLimitExceeded, why.str()};
     out.X_WE = st.value.X_WE;
     return out;
   }
@@ -137,7 +149,7 @@ MoveResult MoveLinear(Robot& robot, const Pose& target, double speed, const Guar
       return finish(ee);
     }
     ee = st.value;
-    if (GuardTripped(robot, guard, ee, &out)) return finish(ee);
+    if (GuardTripped(robot, guard, ee, dir, &out)) return finish(ee);
   }
 
   // Settle on the target.
@@ -160,7 +172,7 @@ MoveResult MoveLinear(Robot& robot, const Pose& target, double speed, const Guar
       return finish(ee);
     }
     ee = st.value;
-    if (GuardTripped(robot, guard, ee, &out)) return finish(ee);
+    if (GuardTripped(robot, guard, ee, dir, &out)) return finish(ee);
   }
   out.stop = MoveStop::kReached;
   return finish(ee);
@@ -196,6 +208,20 @@ GripResult GripperMoveAndWait(Robot& robot, const GripperCommand& cmd, double ti
   return out;
 }
 
-Status Wait(Robot& robot, double seconds) { return robot.clock->sleep_for(seconds); }
+Status Wait(Robot& robot, double seconds) {
+  // Period by period, so the safety force limit holds while standing still too.
+  Clock& clock = *robot.clock;
+  const double end = clock.now() + seconds;
+  while (clock.now() < end - 0.5 * clock.period()) {
+    if (Status s = clock.sleep_for(clock.period()); !s.ok()) return s;
+    Result<EndEffectorState> ee = robot.arm->read();
+    if (!ee.ok()) return ee.status;
+    const double f = ee.value.wrench.force.norm();
+    if (f > robot.arm->limits().max_wrist_force) {
+      return {StatusCode::kLimitExceeded, "wrist force " + std::to_string(f) + " N above the safety limit while waiting"};
+    }
+  }
+  return Status::Ok();
+}
 
 }  // namespace tb

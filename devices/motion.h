@@ -33,7 +33,8 @@ struct MoveResult {
 };
 
 // Straight-line TCP motion (position linear, orientation slerp) at `speed` m/s, with trapezoidal
-// velocity, guarded as `guard` says; the safety limit on wrist force always applies.
+// velocity, guarded as `guard` says; the safety limit on wrist force always applies, except to a
+// move that backs away from the contact. A non-finite or non-rotation target is refused.
 MoveResult MoveLinear(Robot& robot, const Pose& target, double speed, const Guard& guard);
 
 struct GripResult {
@@ -45,7 +46,8 @@ struct GripResult {
 // Commands the gripper and waits until the jaws stop moving (or `timeout` s pass).
 GripResult GripperMoveAndWait(Robot& robot, const GripperCommand& cmd, double timeout = 3.0);
 
-// Holds still for `seconds`, keeping the current setpoint; fails on a device fault.
+// Holds still for `seconds`, keeping the current setpoint; fails on a device fault, and with
+// kLimitExceeded as soon as the contact force exceeds the safety limit.
 Status Wait(Robot& robot, double seconds);
 
 }  // namespace tb

@@ -25,8 +25,9 @@ bool MakeToolPose(const Vec3& position, const Vec3& approach, const Vec3& closin
 }
 
 double AngleBetween(const Quat& a, const Quat& b) {
-  const double d = std::min(1.0, std::abs(a.normalized().dot(b.normalized())));
-  return 2.0 * std::acos(d);
+  const double d = std::abs(a.normalized().dot(b.normalized()));
+  if (std::isnan(d)) return d;  // std::min would hide a NaN as "no rotation"
+  return 2.0 * std::acos(std::min(1.0, d));
 }
 
 }  // namespace tb

@@ -59,6 +59,7 @@ SimEndEffector::~SimEndEffector() {
 
 Status SimEndEffector::on_activate() {
   // Gravity compensation of mount + tool, applied to the mount (arm side of the F/T sensor).
+  if (controller_id_ >= 0) world_->RemoveController(controller_id_);
   controller_id_ = world_->AddController([this](const mjModel* m, mjData* d) {
     const double mass = m->body_subtreemass[mount_];
     const Vec3 f = -mass * Vec3(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2]);
@@ -80,6 +81,8 @@ Status SimEndEffector::on_deactivate() {
   return Status::Ok();
 }
 
+void SimEndEffector::on_recover() { on_deactivate(); }
+
 Status SimEndEffector::do_write_setpoint(const Pose& X_WE) {
   mjData* d = world_->mutable_data();
   const Vec3 p = X_WE.translation();
@@ -93,6 +96,8 @@ Status SimEndEffector::do_write_setpoint(const Pose& X_WE) {
 }
 
 Result<EndEffectorState> SimEndEffector::do_read() {
+  // After a divergence MuJoCo has reset the state: nothing read now would be a measurement.
+  if (world_->diverged()) return {fault("simulation diverged: " + world_->divergence()), {}};
   const mjModel* m = world_->model();
   const mjData* d = world_->data();
   EndEffectorState s;
@@ -159,9 +164,11 @@ Status SimGripper::on_configure() {
 Status SimGripper::on_activate() {
   const mjData* d = world_->data();
   ref_ = d->ten_length[tendon_];
+  cmd_ = GripperCommand{};  // hold the current width with the default speed and force
   cmd_.width = ref_;
   still_ = true;
   still_since_ = d->time - gains_.still_time;
+  if (controller_id_ >= 0) world_->RemoveController(controller_id_);
   controller_id_ = world_->AddController([this](const mjModel* m, mjData* dd) { Control(m, dd); });
   return Status::Ok();
 }
@@ -172,6 +179,8 @@ Status SimGripper::on_deactivate() {
   world_->mutable_data()->ctrl[actuator_] = 0.0;
   return Status::Ok();
 }
+
+void SimGripper::on_recover() { on_deactivate(); }
 
 Status SimGripper::do_command(const GripperCommand& cmd) {
   cmd_ = cmd;
@@ -206,6 +215,7 @@ void SimGripper::Control(const mjModel* m, mjData* d) {
 }
 
 Result<GripperState> SimGripper::do_read() {
+  if (world_->diverged()) return {fault("simulation diverged: " + world_->divergence()), {}};
   const mjData* d = world_->data();
   GripperState s;
   s.stamp = d->time;
@@ -246,6 +256,7 @@ Status SimFingertips::on_configure() {
 }
 
 Result<TactileFrame> SimFingertips::do_read() {
+  if (world_->diverged()) return {fault("simulation diverged: " + world_->divergence()), {}};
   const mjModel* m = world_->model();
   const mjData* d = world_->data();
   TactileFrame f;

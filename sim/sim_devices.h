@@ -39,6 +39,7 @@ class SimEndEffector : public EndEffector {
   Status on_configure() override;
   Status on_activate() override;
   Status on_deactivate() override;
+  void on_recover() override;
   Status do_write_setpoint(const Pose& X_WE) override;
   Result<EndEffectorState> do_read() override;
 
@@ -71,6 +72,7 @@ class SimGripper : public Gripper {
   Status on_configure() override;
   Status on_activate() override;
   Status on_deactivate() override;
+  void on_recover() override;
   Status do_command(const GripperCommand& cmd) override;
   Result<GripperState> do_read() override;
 

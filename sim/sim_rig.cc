@@ -28,7 +28,10 @@ SimRig::~SimRig() = default;
 
 Status SimRig::ActivateAll() {
   for (Component* c : std::initializer_list<Component*>{arm_.get(), gripper_.get(), tactile_.get()}) {
-    if (c->state() == LifecycleState::kError) c->recover(), c->configure();
+    if (c->state() == LifecycleState::kError) {
+      if (Status s = c->recover(); !s.ok()) return s;
+      if (Status s = c->configure(); !s.ok()) return s;
+    }
     if (c->state() == LifecycleState::kInactive) {
       if (Status s = c->activate(); !s.ok()) return s;
     }

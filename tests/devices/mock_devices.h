@@ -38,6 +38,7 @@ class MockArm : public EndEffector {
   Pose X_;
   int setpoints = 0;
   double max_step = 0.0;   // largest setpoint step seen, m
+  const Clock* clock = nullptr;  // device time for the readings (0 without)
 
  protected:
   Status do_write_setpoint(const Pose& X) override {
@@ -48,6 +49,7 @@ class MockArm : public EndEffector {
   }
   Result<EndEffectorState> do_read() override {
     EndEffectorState s;
+    s.stamp = clock != nullptr ? clock->now() : 0.0;
     s.X_WE = X_;
     s.setpoint = X_;
     const double pen = wall_z - X_.translation().z();

@@ -14,6 +14,7 @@ struct Rig {
   tb::Robot robot;
   Rig() {
     arm.X_.translation() = tb::Vec3(0, 0, 0.5);
+    arm.clock = &clock;
     REQUIRE(arm.configure().ok());
     REQUIRE(arm.activate().ok());
     REQUIRE(gripper.configure().ok());
@@ -87,4 +88,32 @@ TEST_CASE("GripperMoveAndWait returns the width where an object stops the jaws",
   CHECK(g.state.stalled);
   // From 50 mm to 30 mm at 50 mm/s: 0.4 s, plus a few periods to see it stop.
   CHECK_THAT(g.duration, WithinAbs(0.4, 0.02));
+}
+
+TEST_CASE("Wait stops with kLimitExceeded when the contact force passes the safety limit", "[devices]") {
+  Rig r;
+  r.arm.wall_z = 0.5 + 0.01;  // already 1 cm into a stiff wall: 50 N > 40 N
+  const tb::Status s = tb::Wait(r.robot, 1.0);
+  CHECK(s.code() == tb::StatusCode::kLimitExceeded);
+  CHECK(r.clock.now() < 0.01);  // after the first period, not after a second
+}
+
+TEST_CASE("MoveLinear may back away from a contact above the safety limit", "[devices]") {
+  Rig r;
+  r.arm.wall_z = 0.5 + 0.01;
+  CHECK(tb::MoveLinear(r.robot, At(0, 0, 0.4), 0.05, tb::Guard{}).stop == tb::MoveStop::kSafetyLimit);
+  tb::Guard no_guard;
+  no_guard.max_force = 0;  // the caller's guard off: only the safety limit remains
+  const tb::MoveResult up = tb::MoveLinear(r.robot, At(0, 0, 0.6), 0.05, no_guard);
+  CHECK(up.stop == tb::MoveStop::kReached);
+}
+
+TEST_CASE("MoveLinear refuses a target whose rotation is not a rotation", "[devices]") {
+  Rig r;
+  tb::Pose bad = At(0.1, 0, 0.5);
+  bad.linear() *= 2.0;
+  const tb::MoveResult m = tb::MoveLinear(r.robot, bad, 0.05, tb::Guard{});
+  CHECK(m.stop == tb::MoveStop::kSafetyLimit);
+  CHECK(m.status.code() == tb::StatusCode::kInvalidArgument);
+  CHECK(r.arm.setpoints == 0);
 }

@@ -71,3 +71,36 @@ TEST_CASE("gripper refuses force, speed and width outside limits", "[devices]") 
   CHECK(g.command({0.05, 0.05, std::nan("")}).code() == StatusCode::kInvalidArgument);
   CHECK(g.cmd.force == 10);  // the last accepted command is still in force
 }
+
+TEST_CASE("several setpoints within one period share one period's speed allowance", "[devices]") {
+  tb::SafetyLimits lim;
+  lim.max_linear_speed = 0.1;  // 0.2 mm per 2 ms period, +10 %
+  tb::testing::MockClock clock;
+  tb::testing::MockArm arm(lim);
+  arm.clock = &clock;
+  REQUIRE(arm.configure().ok());
+  REQUIRE(arm.activate().ok());
+  // Ten 0.1 mm steps without the clock advancing: the third already exceeds 0.22 mm from the start.
+  int accepted = 0;
+  for (int i = 1; i <= 10; ++i) accepted += arm.write_setpoint(At(0.0001 * i, 0, 0)).ok();
+  CHECK(accepted == 2);
+  // Once time passes, motion at the limit is accepted again.
+  REQUIRE(clock.sleep_for(0.002).ok());
+  CHECK(arm.write_setpoint(At(0.0002 + 0.0002, 0, 0)).ok());
+}
+
+TEST_CASE("above the force limit only setpoints that back away are accepted", "[devices]") {
+  tb::SafetyLimits lim;
+  tb::testing::MockClock clock;
+  tb::testing::MockArm arm(lim);
+  arm.clock = &clock;
+  arm.X_.translation() = tb::Vec3(0, 0, 0.3);
+  arm.wall_z = 0.31;        // the arm is 1 cm into a wall below it...
+  arm.stiffness = 5000;     // ...so the wall pushes up with 50 N (> 40 N)
+  REQUIRE(arm.configure().ok());
+  REQUIRE(arm.activate().ok());
+  REQUIRE(clock.sleep_for(0.002).ok());
+  CHECK(arm.write_setpoint(At(0, 0, 0.2999)).code() == StatusCode::kLimitExceeded);  // pushing further in
+  CHECK(arm.write_setpoint(At(0.0001, 0, 0.3)).code() == StatusCode::kLimitExceeded); // sideways
+  CHECK(arm.write_setpoint(At(0, 0, 0.3001)).ok());                                   // backing out
+}

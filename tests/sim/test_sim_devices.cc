@@ -197,3 +197,35 @@ TEST_CASE("fingertip quadrants sum to the pad's contact force and centre on a ce
     for (double v : q.q) CHECK(v >= 0.0);
   }
 }
+
+TEST_CASE("after a divergence the devices fault, and a reset restores them exactly once", "[sim]") {
+  tb::SimRig rig(ScenePath("white_box_black.xml"));
+  tb::Robot& r = rig.robot();
+  // Reference: jaw speed on a fresh rig.
+  auto close_rate = [&]() {
+    REQUIRE(tb::GripperMoveAndWait(r, {0.09, 0.1, 20}).status.ok());
+    const double t0 = r.clock->now();
+    const tb::GripResult g = tb::GripperMoveAndWait(r, {0.04, 0.05, 20});
+    REQUIRE(g.status.ok());
+    return 0.05 / (g.duration > 0 ? g.duration : (r.clock->now() - t0));
+  };
+  const double fresh = close_rate();
+  CHECK_THAT(fresh, WithinAbs(0.05, 0.01));
+
+  rig.world().mutable_data()->qvel[0] = std::nan("");
+  CHECK(r.clock->sleep_for(0.01).code() == tb::StatusCode::kFault);
+  CHECK(r.arm->read().status.code() == tb::StatusCode::kFault);
+  CHECK(r.gripper->read().status.code() == tb::StatusCode::kFault);
+  CHECK(r.arm->state() == tb::LifecycleState::kError);
+  CHECK(r.gripper->state() == tb::LifecycleState::kError);
+
+  REQUIRE(rig.Reset().ok());
+  CHECK(r.arm->active());
+  CHECK(r.gripper->active());
+  // The jaws move at the commanded speed again: no controller left over from before the fault.
+  CHECK_THAT(close_rate(), WithinAbs(fresh, 0.002));
+  // And the arm still tracks a move.
+  tb::Pose X = rig.truth().TcpPose();
+  X.translation().z() -= 0.05;
+  CHECK(tb::MoveLinear(r, X, 0.1, NoGuard()).stop == tb::MoveStop::kReached);
+}
