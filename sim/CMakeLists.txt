@@ -4,8 +4,8 @@ tb_add_library(tb_sim_core
   DEPS mujoco::mujoco)
 
 tb_add_library(tb_sim
-  SOURCES world.cc sim_devices.cc ground_truth.cc sim_rig.cc
-  DEPS tb_sim_core tb_devices mujoco::mujoco)
+  SOURCES world.cc sim_devices.cc ground_truth.cc sim_rig.cc sim_tactile_fingertips.cc
+  DEPS tb_sim_core tb_devices tb_tactile_model mujoco::mujoco)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tactile/CMakeLists.txt)
   add_subdirectory(tactile)
 endif()

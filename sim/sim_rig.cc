@@ -10,7 +10,18 @@ SimRig::SimRig(const std::string& scene_path, SimRigOptions options) {
   clock_ = std::make_unique<SimClock>(world_.get());
   arm_ = std::make_unique<SimEndEffector>(world_.get(), options.limits, options.names);
   gripper_ = std::make_unique<SimGripper>(world_.get(), options.limits, options.names);
-  tactile_ = std::make_unique<SimFingertips>(world_.get(), options.names);
+  if (options.fingertips == "load_cell") {
+    tactile_ = std::make_unique<SimFingertips>(world_.get(), options.names);
+  } else {
+    SimTactileOptions tactile_options;
+    try {
+      tactile_options = MakeSimTactileOptions(options.fingertips, 1, "SimRigOptions.fingertips");
+    } catch (const std::runtime_error&) {
+      throw std::runtime_error(scene_path + ": SimRigOptions.fingertips = '" + options.fingertips +
+                               "': expected one of load_cell, microjoystick, micronav");
+    }
+    tactile_ = std::make_unique<SimTactileFingertips>(world_.get(), tactile_options, options.names);
+  }
   truth_ = std::make_unique<GroundTruth>(world_.get(), options.names);
   for (Component* c : std::initializer_list<Component*>{arm_.get(), gripper_.get(), tactile_.get()}) {
     if (Status s = c->configure(); !s.ok()) {

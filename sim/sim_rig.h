@@ -9,6 +9,7 @@
 #include "devices/robot.h"
 #include "sim/ground_truth.h"
 #include "sim/sim_devices.h"
+#include "sim/sim_tactile_fingertips.h"
 
 namespace tb {
 
@@ -16,6 +17,9 @@ struct SimRigOptions {
   double timestep = 0.0;  // s; 0 = the scene's own
   SafetyLimits limits;
   GripperNames names;
+  // Fingertip model: "load_cell" (SimFingertips, newtons) or "microjoystick" / "micronav"
+  // (SimTactileFingertips, FSR quadrants in ADC counts at 10 Hz; sim/tactile/README.md).
+  std::string fingertips = "load_cell";  // or "microjoystick", "micronav"
 };
 
 class SimRig {
@@ -43,7 +47,7 @@ class SimRig {
   std::unique_ptr<SimClock> clock_;
   std::unique_ptr<SimEndEffector> arm_;
   std::unique_ptr<SimGripper> gripper_;
-  std::unique_ptr<SimFingertips> tactile_;
+  std::unique_ptr<FingertipSensor> tactile_;
   std::unique_ptr<GroundTruth> truth_;
   Robot robot_;
 };

@@ -3,7 +3,7 @@ tb_add_test(test_sim
   DEPS tb_sim
   LABELS sim)
 
-foreach(sub tactile render)
+foreach(sub tactile render tactile_driver)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
