@@ -1,0 +1,6 @@
+# Evaluation tests (label "evaluation"). Cases that render carry the Catch tag [gl]; ctest runs each case
+# in its own process (one GL back-end per process).
+tb_add_test(test_evaluation
+  SOURCES test_edge_truth.cc test_surface_truth.cc test_roc.cc test_perceive.cc test_perception_report.cc
+  DEPS tb_evaluation opencv_imgcodecs
+  LABELS evaluation)
