@@ -5,6 +5,9 @@
 //   testbed campaigns            list the campaigns in a database
 //   testbed bench                campaign-runner benchmark (trials/s against raw mj_step)
 //   testbed calibrate            stereo calibration file from chessboard image pairs
+//   testbed perceive             stereo front end on a scene or an image pair: JSON + overlays
+//   testbed perception-report    vision scored against rendered ground truth, ROC curves
+//   testbed experiment FILE      one of the paper's tactile experiments (scenarios/tactile/)
 #include <CLI/CLI.hpp>
 
 #include <atomic>
@@ -16,6 +19,7 @@
 
 #include "apps/bench.h"
 #include "campaign/campaign_runner.h"
+#include "campaign/paper_tables.h"
 #include "campaign/report.h"
 #include "campaign/results_store.h"
 #include "campaign/scenario_yaml.h"
@@ -23,6 +27,9 @@
 #include "devices/drivers/file_stereo_camera.h"
 #include "devices/drivers/stereo_calibrate.h"
 #include "devices/drivers/stereo_calibration_io.h"
+#include "evaluation/perceive.h"
+#include "evaluation/perception_report.h"
+#include "experiments/tactile_experiments.h"
 
 namespace {
 
@@ -49,7 +56,8 @@ void Report(tb::ResultsStore& store, const std::vector<tb::CampaignInfo>& campai
     std::vector<tb::TrialRecord> t = store.Trials(c.id);
     all.insert(all.end(), t.begin(), t.end());
   }
-  tb::WriteReport(tb::BuildReport(all), campaigns, out);
+  // Generated (ega) trials add the paper's Table I/II section; for scripted campaigns it is empty.
+  tb::WriteReport(tb::BuildReport(all), campaigns, out, {tb::PaperTablesSection(all)});
   std::fprintf(stderr, "report: %zu campaign(s), %zu trials -> %s/report.md\n", campaigns.size(), all.size(),
                out.c_str());
 }
@@ -78,6 +86,9 @@ int main(int argc, char** argv) {
   run->add_flag("--no-report", no_report, "Do not write a report");
   run->add_flag("--quiet,-q", quiet, "No progress output");
   run->add_option("--stop-after", run_opts.stop_after, "Stop after this many new trials (testing resume)");
+  run->add_option("--explain", run_opts.explain_dir,
+                  "Directory for explanation images of generated (ega) grasps: camera view, pair, plane, "
+                  "planned gripper and the end of the trial");
 
   // report
   std::string rep_db = "results.sqlite", rep_out = "results/report";
@@ -116,6 +127,35 @@ int main(int argc, char** argv) {
   cal->add_option("--square", cal_square, "Square size in metres (sets the unit of T)")->capture_default_str()
       ->check(CLI::PositiveNumber);
   cal->add_option("--out,-o", cal_out, "Calibration file to write (.yaml, .xml or .json)")->capture_default_str();
+
+  // perceive
+  tb::PerceiveOptions per;
+  uint64_t per_seed = 0;
+  CLI::App* perc = app.add_subcommand("perceive", "Run the stereo front end on a scene or an image pair");
+  perc->add_option("--scene", per.scene, "MJCF scene (path, or a name under models/scenes/)");
+  perc->add_option("--seed", per_seed, "Randomise the layout with this seed (scenes only)");
+  perc->add_option("--settle", per.settle_time, "Seconds of physics before the capture")->capture_default_str();
+  perc->add_option("--left", per.left_image, "Left image (with --right and --calib)");
+  perc->add_option("--right", per.right_image, "Right image");
+  perc->add_option("--calib", per.calibration_file, "OpenCV stereo calibration file");
+  perc->add_flag("--rectified", per.already_rectified, "The image pair is rectified already");
+  perc->add_option("--out,-o", per.output, "JSON output; overlays are written beside it")->capture_default_str();
+  perc->add_flag("--save-inputs", per.save_inputs, "Also write the input pair and calibration");
+
+  // perception-report
+  tb::PerceptionReportOptions prep;
+  CLI::App* prc = app.add_subcommand("perception-report", "Score the vision against rendered ground truth");
+  prc->add_option("--layouts", prep.layouts, "Randomised layouts per scene")->capture_default_str();
+  prc->add_option("--seed", prep.seed, "Layout seed")->capture_default_str();
+  prc->add_option("--scenes", prep.scenes, "Scenes (names or paths)")->capture_default_str();
+  prc->add_option("--out,-o", prep.out_dir, "Output directory")->capture_default_str();
+
+  // experiment
+  std::string ex_file, ex_out = "results/tactile";
+  CLI::App* ex = app.add_subcommand("experiment", "Run one of the paper's tactile experiments");
+  ex->add_option("file", ex_file, "Experiment scenario (scenarios/tactile/*.yaml)")->required()
+      ->check(CLI::ExistingFile);
+  ex->add_option("--out,-o", ex_out, "Output directory")->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
 
@@ -193,6 +233,12 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*bench) return tb::RunBenchmark(bench_opts);
+    if (*perc) {
+      if (per_seed != 0) per.layout_seed = per_seed;
+      return tb::RunPerceive(per);
+    }
+    if (*prc) return tb::RunPerceptionReport(prep);
+    if (*ex) return tb::RunTactileExperiment(ex_file, ex_out);
     if (*cal) {
       tb::ChessboardSpec board;
       board.square = cal_square;

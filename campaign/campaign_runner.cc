@@ -107,13 +107,21 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
                  options.workers, options.workers > 1 ? "s" : "");
   }
 
-  // Work queue: an index into `pending`. Each worker claims the next trial and stores it itself.
+  // Work queue: whole layouts. A worker claims the next layout's pending trials and runs them in
+  // order, so it plans (perceives) each layout once and reuses the trials of repeated grasps
+  // (TrialRunner); results do not depend on who runs what.
+  const int slots = std::max(1, first->slots());
+  std::vector<std::vector<int>> chunks;
+  for (int i : pending) {
+    if (chunks.empty() || chunks.back().front() / slots != i / slots) chunks.emplace_back();
+    chunks.back().push_back(i);
+  }
   std::atomic<size_t> next{0};
   std::atomic<int> launched{0};
   std::mutex mu;  // guards the store, the summary and the progress line
   std::string fatal;
   Progress progress(options.progress, total, sum.already_done);
-  const int nworkers = std::min<int>(options.workers, std::max<size_t>(1, pending.size()));
+  const int nworkers = std::min<int>(options.workers, std::max<size_t>(1, chunks.size()));
 
   auto stop_requested = [&] {
     return (options.interrupt != nullptr && options.interrupt->load()) ||
@@ -121,32 +129,37 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
   };
   auto work = [&](TrialRunner* runner) {
     while (!stop_requested()) {
-      const size_t k = next.fetch_add(1);
-      if (k >= pending.size()) return;
-      if (options.stop_after >= 0 && launched.fetch_add(1) >= options.stop_after) return;
-      TrialRecord rec = runner->Run(pending[k]);
-      rec.campaign_id = info->id;
-      std::lock_guard<std::mutex> lock(mu);
-      try {
-        store.InsertTrial(rec);
-      } catch (const std::exception& e) {
-        if (fatal.empty()) fatal = e.what();
-        return;
+      const size_t c = next.fetch_add(1);
+      if (c >= chunks.size()) return;
+      for (int index : chunks[c]) {
+        if (stop_requested()) return;
+        if (options.stop_after >= 0 && launched.fetch_add(1) >= options.stop_after) return;
+        TrialRecord rec = runner->Run(index);
+        rec.campaign_id = info->id;
+        std::lock_guard<std::mutex> lock(mu);
+        try {
+          store.InsertTrial(rec);
+        } catch (const std::exception& e) {
+          if (fatal.empty()) fatal = e.what();
+          return;
+        }
+        ++sum.ran;
+        sum.robot_success += rec.outcome == Outcome::kSuccess;
+        sum.gt_success += rec.gt_success;
+        sum.sim_errors += rec.outcome == Outcome::kSimError;
+        sum.steps += rec.steps;
+        sum.step_seconds += rec.step_time;
+        sum.trial_wall_seconds += rec.wall_time;
+        progress.Update(sum.ran, sum.gt_success, sum.robot_success, sum.sim_errors);
+        if (!fatal.empty()) return;
       }
-      ++sum.ran;
-      sum.robot_success += rec.outcome == Outcome::kSuccess;
-      sum.gt_success += rec.gt_success;
-      sum.sim_errors += rec.outcome == Outcome::kSimError;
-      sum.steps += rec.steps;
-      sum.step_seconds += rec.step_time;
-      sum.trial_wall_seconds += rec.wall_time;
-      progress.Update(sum.ran, sum.gt_success, sum.robot_success, sum.sim_errors);
     }
   };
 
   std::vector<std::unique_ptr<TrialRunner>> runners;
   runners.push_back(std::move(first));
   for (int w = 1; w < nworkers; ++w) runners.push_back(std::make_unique<TrialRunner>(scenario));
+  for (auto& r : runners) r->set_explain_dir(options.explain_dir);
   std::vector<std::thread> threads;
   for (int w = 1; w < nworkers; ++w) threads.emplace_back(work, runners[w].get());
   work(runners[0].get());

@@ -4,6 +4,7 @@
 // Contract:
 //  - nothing is written to the store until the scenario and scene have been validated;
 //  - trial i's result does not depend on the worker count or order (seeded by layout index);
+//  - workers claim whole layouts (all pending trials of one layout index), so each plans a layout once;
 //  - an interrupted campaign (signal, kill) keeps every stored trial; running the same scenario
 //    against the same store again resumes it, running only the missing trial indices;
 //  - a trial whose simulation diverges is stored as sim_error and the campaign goes on.
@@ -25,6 +26,7 @@ struct CampaignOptions {
   bool progress = true;        // progress line on stderr
   int stop_after = -1;         // stop (as if interrupted) after this many new trials; -1 = never
   const std::atomic<bool>* interrupt = nullptr;  // set by a signal handler to stop cleanly
+  std::string explain_dir;     // explanation images of generated grasps go here ("" = none)
 };
 
 struct CampaignSummary {

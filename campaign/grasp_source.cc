@@ -4,14 +4,21 @@
 #include <stdexcept>
 
 namespace tb {
+
+// The built-in generated source, defined in ega_source.cc. Referenced from here so that the linker
+// keeps that object file of the static library (a self-registering static initialiser would be dropped).
+GraspSourceFactory EgaGraspSourceFactory();
+
 namespace {
 
 std::mutex& RegistryMutex() {
   static std::mutex m;
   return m;
 }
+
 std::map<std::string, GraspSourceFactory>& Registry() {
-  static std::map<std::string, GraspSourceFactory> r;
+  // Built-ins first; RegisterGraspSource may replace them.
+  static std::map<std::string, GraspSourceFactory> r{{"ega", EgaGraspSourceFactory()}};
   return r;
 }
 

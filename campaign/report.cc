@@ -205,7 +205,8 @@ int RunIn(const fs::path& dir, const std::string& exe, const std::string& script
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::string Markdown(const ReportTables& t, const std::vector<CampaignInfo>& infos, bool have_plot) {
+std::string Markdown(const ReportTables& t, const std::vector<CampaignInfo>& infos, bool have_plot,
+                     const std::string& extra) {
   std::ostringstream o;
   int planned = 0;
   for (const CampaignInfo& c : infos) planned += c.total_trials;
@@ -237,6 +238,11 @@ std::string Markdown(const ReportTables& t, const std::vector<CampaignInfo>& inf
   o << "Success is given as successful/tested with the Wilson 95 % score interval. Trials that ended in "
        "`sim_error` have no verdict: they are excluded from *tested* and counted separately. *Ground truth* "
        "is the simulator's lift-and-hold check; *robot* is the robot's own verdict (outcome `success`).\n\n";
+  if (t.empty_slots > 0) {
+    o << "Slots the grasp source left without a grasp (stored as `unreachable`, \"the grasp source produced no "
+         "grasp for this slot\"): " << t.empty_slots << ", left out of every table below.\n\n";
+  }
+  o << extra;
 
   const auto success_table = [&o](const std::vector<SuccessRow>& rows, bool scene, bool type,
                                   const SuccessRow* total) {
@@ -346,6 +352,10 @@ int OutcomeIndex(Outcome o) {
   throw std::logic_error("OutcomeIndex: outcome missing from AllOutcomes()");
 }
 
+bool IsEmptySlot(const TrialRecord& r) {
+  return r.grasp_name.empty() && r.grasp_type.empty() && r.outcome == Outcome::kUnreachable;
+}
+
 double SuccessRow::gt_rate() const { return Ratio(gt_successes, tested); }
 double SuccessRow::robot_rate() const { return Ratio(robot_successes, tested); }
 double BinaryConfusion::precision() const { return Ratio(tp, tp + fp); }
@@ -362,6 +372,10 @@ ReportTables BuildReport(const std::vector<TrialRecord>& records) {
     by_class[static_cast<size_t>(i)].outcome = AllOutcomes()[static_cast<size_t>(i)];
 
   for (const TrialRecord& r : records) {
+    if (IsEmptySlot(r)) {
+      ++t.empty_slots;
+      continue;
+    }
     Count(r, &t.overall);
     Count(r, &scenes[r.scene]);
     Count(r, &types[r.grasp_type]);
@@ -410,6 +424,24 @@ void WriteReport(const ReportTables& tables, const CampaignInfo& info, const std
 }
 
 void WriteReport(const ReportTables& tables, const std::vector<CampaignInfo>& infos, const std::string& out_dir) {
+  WriteReport(tables, infos, out_dir, {});
+}
+
+bool RunGnuplot(const std::string& dir, const std::string& script, const std::string& png, std::string* why) {
+  const std::string gnuplot = FindOnPath("gnuplot");
+  if (gnuplot.empty()) {
+    if (why) *why = "gnuplot not found on PATH (install gnuplot-nox)";
+    return false;
+  }
+  const int rc = RunIn(dir, gnuplot, script);
+  std::error_code ec;
+  if (rc == 0 && fs::exists(fs::path(dir) / png, ec)) return true;
+  if (why) *why = "gnuplot failed (exit status " + std::to_string(rc) + ")";
+  return false;
+}
+
+void WriteReport(const ReportTables& tables, const std::vector<CampaignInfo>& infos, const std::string& out_dir,
+                 const std::vector<ReportSection>& sections) {
   if (infos.empty()) throw std::runtime_error("report: expected at least one campaign");
   if (out_dir.empty()) throw std::runtime_error("report: expected an output directory, got ''");
   fs::path out = fs::absolute(fs::path(out_dir)).lexically_normal();
@@ -459,7 +491,11 @@ void WriteReport(const ReportTables& tables, const std::vector<CampaignInfo>& in
       if (!have_plot)
         std::cerr << "report: gnuplot failed (exit status " << rc << "); success_by_scene.png not made\n";
     }
-    WriteFile(tmp / "report.md", Markdown(tables, infos, have_plot));
+    std::string extra;
+    for (const ReportSection& section : sections) {
+      if (section) extra += section(tmp.string());
+    }
+    WriteFile(tmp / "report.md", Markdown(tables, infos, have_plot, extra));
     Publish(tmp, out);
   } catch (...) {
     fs::remove_all(tmp, ec);

@@ -2,6 +2,9 @@
 // confusion of the robot's own verdict against ground truth; written as Markdown, CSV and a PNG.
 //
 // Counting rules (BuildReport)
+//   - A slot the grasp source left without a grasp (IsEmptySlot: no grasp name or type, outcome
+//     kUnreachable; e.g. an "ega" layout whose filter mode emitted fewer pairs than it has slots) is no
+//     trial at all: it is only counted in `empty_slots` (and mentioned in report.md if there are any).
 //   - A trial whose outcome is kSimError has no verdict: it is counted in `sim_errors` and left out
 //     of `tested`, of both success counts and of both confusion tables. Everything else is tested.
 //   - "Ground truth" success = TrialRecord::gt_success; "robot" success = outcome == kSuccess.
@@ -24,6 +27,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -72,7 +76,11 @@ struct OutcomeConfusionRow {
   int gt_failure = 0;
 };
 
+// A stored slot without a grasp (see the counting rules above).
+bool IsEmptySlot(const TrialRecord& r);
+
 struct ReportTables {
+  int empty_slots = 0;  // slots without a grasp, left out of every table
   SuccessRow overall;  // scene and grasp_type ""
   std::vector<SuccessRow> by_scene;
   std::vector<SuccessRow> by_type;
@@ -89,5 +97,16 @@ void WriteReport(const ReportTables& tables, const CampaignInfo& info, const std
 // The same over several campaigns (e.g. one per scene): the header lists each campaign, and the
 // resolved scenarios go to scenarios/<id>_<name>.yaml instead of scenario.yaml.
 void WriteReport(const ReportTables& tables, const std::vector<CampaignInfo>& infos, const std::string& out_dir);
+
+// An extra report section (e.g. campaign/paper_tables.h): called with the temporary report directory,
+// it writes its own files there and returns Markdown, inserted in report.md after the introduction
+// and before "Success by scene". Sections returning "" add nothing; it may throw (nothing is published).
+using ReportSection = std::function<std::string(const std::string& dir)>;
+void WriteReport(const ReportTables& tables, const std::vector<CampaignInfo>& infos, const std::string& out_dir,
+                 const std::vector<ReportSection>& sections);
+
+// Runs gnuplot (found on PATH) on `script` inside `dir`. Returns true if it exited 0 and made
+// `png`; otherwise false with the reason in *why (gnuplot missing, its exit status).
+bool RunGnuplot(const std::string& dir, const std::string& script, const std::string& png, std::string* why);
 
 }  // namespace tb

@@ -15,7 +15,7 @@ namespace {
 // Tripwire: a field added to TrialRecord must also get a column below (kTrialColumns, the schema,
 // InsertTrialsLocked, Trials) and a check in the round-trip test; then update this size.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(TrialRecord) == 432, "TrialRecord changed: store the new field in results_store.cc");
+static_assert(sizeof(TrialRecord) == 560, "TrialRecord changed: store the new field in results_store.cc");
 #endif
 
 // The trials table, one column per TrialRecord field, in the order they are bound and read.
@@ -37,6 +37,19 @@ constexpr const char* kTrialColumns[] = {"campaign_id",
                                          "qy",
                                          "qz",
                                          "opening",
+                                         "filter_mode",
+                                         "ega_variant",
+                                         "pair_rank",
+                                         "pair_index",
+                                         "prim_i",
+                                         "prim_j",
+                                         "pix",
+                                         "piy",
+                                         "piz",
+                                         "pjx",
+                                         "pjy",
+                                         "pjz",
+                                         "plan_info",
                                          "outcome",
                                          "stop_reason",
                                          "width_after_close",
@@ -83,6 +96,15 @@ CREATE TABLE trials (
   gx REAL, gy REAL, gz REAL,        -- grasp position, world, m
   qw REAL, qx REAL, qy REAL, qz REAL,  -- grasp orientation, world
   opening           REAL,
+  filter_mode       TEXT NOT NULL,  -- generated grasps: the filter mode of the pair ("" scripted)
+  ega_variant       INTEGER NOT NULL,
+  pair_rank         INTEGER NOT NULL,
+  pair_index        INTEGER NOT NULL,
+  prim_i            INTEGER NOT NULL,
+  prim_j            INTEGER NOT NULL,
+  pix REAL, piy REAL, piz REAL,     -- primitive i position, world, m
+  pjx REAL, pjy REAL, pjz REAL,     -- primitive j position, world, m
+  plan_info         TEXT NOT NULL,  -- the grasp source's JSON for the layout ("" scripted)
   outcome           TEXT NOT NULL,  -- ToString(Outcome)
   stop_reason       TEXT NOT NULL,
   width_after_close REAL,
@@ -101,6 +123,23 @@ CREATE TABLE trials (
   error             TEXT NOT NULL,
   UNIQUE (campaign_id, trial_index)
 );
+)sql";
+
+// Schema 1 -> 2: the columns TrialRecord gained for generated grasps, with scripted defaults.
+constexpr const char* kMigrate1To2 = R"sql(
+ALTER TABLE trials ADD COLUMN filter_mode TEXT NOT NULL DEFAULT '';
+ALTER TABLE trials ADD COLUMN ega_variant INTEGER NOT NULL DEFAULT -1;
+ALTER TABLE trials ADD COLUMN pair_rank INTEGER NOT NULL DEFAULT -1;
+ALTER TABLE trials ADD COLUMN pair_index INTEGER NOT NULL DEFAULT -1;
+ALTER TABLE trials ADD COLUMN prim_i INTEGER NOT NULL DEFAULT -1;
+ALTER TABLE trials ADD COLUMN prim_j INTEGER NOT NULL DEFAULT -1;
+ALTER TABLE trials ADD COLUMN pix REAL DEFAULT 0;
+ALTER TABLE trials ADD COLUMN piy REAL DEFAULT 0;
+ALTER TABLE trials ADD COLUMN piz REAL DEFAULT 0;
+ALTER TABLE trials ADD COLUMN pjx REAL DEFAULT 0;
+ALTER TABLE trials ADD COLUMN pjy REAL DEFAULT 0;
+ALTER TABLE trials ADD COLUMN pjz REAL DEFAULT 0;
+ALTER TABLE trials ADD COLUMN plan_info TEXT NOT NULL DEFAULT '';
 )sql";
 
 constexpr const char* kCampaignColumns =
@@ -248,6 +287,10 @@ ResultsStore ResultsStore::Open(const std::string& path) {
     } else if (version == 0) {
       throw std::runtime_error(path + ": not a results database: it has " + std::to_string(tables) +
                                " table(s) but no schema version (PRAGMA user_version = 0)");
+    } else if (version == 1) {
+      // Version 1 had no generated-hypothesis columns: add them with the values a scripted trial has.
+      store.Exec(kMigrate1To2, "migrating schema version 1 to 2");
+      store.Exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str(), "setting schema version");
     } else if (version != kSchemaVersion) {
       throw std::runtime_error(path + ": results database schema version " + std::to_string(version) +
                                ", this build reads version " + std::to_string(kSchemaVersion));
@@ -401,6 +444,15 @@ void ResultsStore::InsertTrialsLocked(const std::vector<TrialRecord>& records) {
     for (int k = 0; k < 3; ++k) st.Bind(++c, r.grasp_position[k]);
     for (int k = 0; k < 4; ++k) st.Bind(++c, r.grasp_quat[k]);
     st.Bind(++c, r.opening);
+    st.Bind(++c, r.filter_mode);
+    st.Bind(++c, r.ega_variant);
+    st.Bind(++c, r.pair_rank);
+    st.Bind(++c, r.pair_index);
+    st.Bind(++c, r.prim_i);
+    st.Bind(++c, r.prim_j);
+    for (int k = 0; k < 3; ++k) st.Bind(++c, r.prim_i_pos[k]);
+    for (int k = 0; k < 3; ++k) st.Bind(++c, r.prim_j_pos[k]);
+    st.Bind(++c, r.plan_info);
     st.Bind(++c, std::string(ToString(r.outcome)));
     st.Bind(++c, r.stop_reason);
     st.Bind(++c, r.width_after_close);
@@ -456,6 +508,15 @@ std::vector<TrialRecord> ResultsStore::Trials(int64_t campaign_id) const {
     for (int k = 0; k < 3; ++k) r.grasp_position[k] = st.Real(c++);
     for (int k = 0; k < 4; ++k) r.grasp_quat[k] = st.Real(c++);
     r.opening = st.Real(c++);
+    r.filter_mode = st.Text(c++);
+    r.ega_variant = static_cast<int>(st.Int(c++));
+    r.pair_rank = static_cast<int>(st.Int(c++));
+    r.pair_index = static_cast<int>(st.Int(c++));
+    r.prim_i = static_cast<int>(st.Int(c++));
+    r.prim_j = static_cast<int>(st.Int(c++));
+    for (int k = 0; k < 3; ++k) r.prim_i_pos[k] = st.Real(c++);
+    for (int k = 0; k < 3; ++k) r.prim_j_pos[k] = st.Real(c++);
+    r.plan_info = st.Text(c++);
     const std::string outcome = st.Text(c++);
     if (!ParseOutcome(outcome, &r.outcome))
       throw std::runtime_error(path_ + ": trial " + std::to_string(r.trial_index) + " of campaign " +

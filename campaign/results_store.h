@@ -4,7 +4,8 @@
 // Contract
 //   - Open() creates the file (and its parent directories) if missing, sets WAL journalling, a 10 s
 //     busy timeout and foreign keys, and creates or checks the schema (PRAGMA user_version =
-//     kSchemaVersion). A file that is not SQLite, or has a newer schema, is an error.
+//     kSchemaVersion). A file that is not SQLite, or has a newer schema, is an error. A version 1
+//     file is migrated in place (the generated-hypothesis columns are added with scripted defaults).
 //   - Every error throws std::runtime_error "<db path>: <what was being done>: <sqlite message>".
 //   - Threads: one ResultsStore object must be used from one thread at a time (the runner serialises
 //     inserts). Several processes or objects may open the same file: WAL lets readers run during a
@@ -48,7 +49,8 @@ std::string NowIso8601Utc();
 
 class ResultsStore {
  public:
-  static constexpr int kSchemaVersion = 1;
+  // 2: the generated-hypothesis columns (filter_mode … plan_info).
+  static constexpr int kSchemaVersion = 2;
 
   static ResultsStore Open(const std::string& path);
 

@@ -25,6 +25,17 @@ struct TrialRecord {
   Eigen::Vector4d grasp_quat{1, 0, 0, 0};       // world, w x y z
   double opening = 0.0;       // m
 
+  // Generated hypothesis (campaign/ega_source.h): "" / -1 / 0 for scripted grasps. The EGA type
+  // ("EGA1" … "EGA5") is grasp_type.
+  std::string filter_mode;        // filter mode the pair was drawn from, e.g. "gr+pl"
+  int ega_variant = -1;           // 0: Π_i is the pair's first primitive, 1: its second
+  int pair_rank = -1;             // k-th pair drawn in this mode for this layout (0-based)
+  int pair_index = -1;            // the pair's index in the mode's generator output
+  int prim_i = -1, prim_j = -1;   // the pair's primitives (index in the layout's 3D primitive list)
+  Eigen::Vector3d prim_i_pos{0, 0, 0};  // their positions, world, m
+  Eigen::Vector3d prim_j_pos{0, 0, 0};
+  std::string plan_info;          // JSON describing the layout's plan (GraspSource::LayoutInfo), or ""
+
   // Robot's verdict and its evidence.
   Outcome outcome = Outcome::kSimError;
   std::string stop_reason;    // why the approach stopped (devices/motion.h MoveStop)

@@ -1,12 +1,14 @@
 #include "campaign/trial_runner.h"
 
 #include <chrono>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
 
 #include "algorithms/grasping/grasp_execution.h"
 #include "sim/mujoco_errors.h"
+#include "sim/render/sim_stereo_camera.h"
 
 namespace tb {
 namespace {
@@ -22,12 +24,26 @@ class TruthView : public ExperimenterView {
   const GroundTruth& t_;
 };
 
-// The referee: ground-truth snapshots at the executor's phase boundaries.
+// The referee: ground-truth snapshots at the executor's phase boundaries. Target "*": every object is
+// watched, and the one that rose most by the end of the lift becomes the target.
 class Referee : public ExecutionObserver {
  public:
   Referee(const GroundTruth& truth, std::string target) : truth_(truth), target_(std::move(target)) {}
   void OnPhase(Phase phase) override {
     if (target_.empty()) return;
+    if (target_ == "*") {
+      if (phase == Phase::kStart) {
+        for (const std::string& b : truth_.Objects()) z0_all_.emplace_back(b, truth_.BodyPose(b).translation().z());
+        return;
+      }
+      if (phase != Phase::kLifted) return;
+      double best = -1e9;
+      for (const auto& [b, z0] : z0_all_) {
+        const double rise = truth_.BodyPose(b).translation().z() - z0;
+        if (rise > best) best = rise, target_ = b, z0_ = z0;
+      }
+      if (target_ == "*") return;  // no objects
+    }
     const Pose X_WO = truth_.BodyPose(target_);
     switch (phase) {
       case Phase::kStart:
@@ -47,6 +63,8 @@ class Referee : public ExecutionObserver {
         break;
     }
   }
+  // The target: as given, or for "*" the object chosen at the lift ("*" if the trial ended before).
+  const std::string& target() const { return target_; }
   bool lifted_ = false, done_ = false;
   double z0_ = 0, rise_lift_ = 0, rise_end_ = 0, slip_ = 0;
   Vec3 p_EO_hold_ = Vec3::Zero();
@@ -54,6 +72,7 @@ class Referee : public ExecutionObserver {
  private:
   const GroundTruth& truth_;
   std::string target_;
+  std::vector<std::pair<std::string, double>> z0_all_;
 };
 
 ExecutionParams ToParams(const Scenario& s) {
@@ -157,9 +176,63 @@ TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
   layout_ = std::make_unique<LayoutRandomiser>(&rig_->world(), scenario.randomise);
   source_ = MakeGraspSource(scenario);
   scene_stem_ = std::filesystem::path(scenario.scene).stem().string();
+  if (source_->needs_camera()) {
+    // Validates the camera names and the image size now; the GL context comes with the first trial.
+    try {
+      camera_ = std::make_unique<SimStereoCamera>(rig_->world());
+    } catch (const std::exception& err) {
+      throw std::runtime_error(scenario.source_path + ": generator." + source_->name() +
+                               ": the grasp source needs the stereo camera: " + err.what());
+    }
+  }
 }
 
 TrialRunner::~TrialRunner() = default;
+
+void TrialRunner::EnsureCamera() {
+  if (camera_ == nullptr || camera_->active()) return;
+  if (camera_->state() == LifecycleState::kUnconfigured) {
+    if (Status s = camera_->configure(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+  }
+  if (Status s = camera_->activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+  rig_->robot().camera = camera_.get();
+}
+
+void TrialRunner::FindDuplicates() {
+  executed_.clear();
+  duplicate_of_.assign(plan_.size() + static_cast<size_t>(std::max(0, slots())), -1);
+  auto same = [](const PlannedGrasp& a, const PlannedGrasp& b) {
+    return a.X_WE.matrix() == b.X_WE.matrix() && a.opening == b.opening && a.close == b.close &&
+           a.pinch == b.pinch && a.side_contact == b.side_contact && a.max_pinch_width == b.max_pinch_width &&
+           a.target == b.target;
+  };
+  for (size_t k = 0; k < plan_.size(); ++k) {
+    for (size_t j = 0; j < k; ++j) {
+      if (duplicate_of_[j] < 0 && same(plan_[j], plan_[k])) {
+        duplicate_of_[k] = static_cast<int>(j);
+        break;
+      }
+    }
+  }
+}
+
+void TrialRunner::Explain(const TrialRecord& rec) {
+  cv::Mat end_left;
+  if (camera_ != nullptr && camera_->active()) {
+    Result<StereoFrame> f = camera_->capture();
+    if (f.ok()) end_left = f.value.left;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(explain_dir_, ec);
+  std::string type = rec.grasp_type;
+  for (char& c : type) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  const std::string path = (std::filesystem::path(explain_dir_) /
+                            (scene_stem_ + "_t" + std::to_string(rec.trial_index) + "_" + type + ".png"))
+                               .string();
+  source_->Explain(rec.grasp_index, rec, end_left, path);
+}
 
 TrialRecord TrialRunner::Run(int index) {
   using WallClock = std::chrono::steady_clock;
@@ -200,10 +273,16 @@ TrialRecord TrialRunner::Run(int index) {
     // The plan depends only on the layout; a source may be expensive (perception), so plan once.
     // Reusing the plan across slots is valid because every slot starts from the same settled state.
     if (planned_layout_ != rec.layout_index) {
+      EnsureCamera();
       TruthView view(rig_->truth());
+      planned_layout_ = -1;
+      source_->SetLayout(rec.layout_index, rec.trial_seed);
       plan_ = source_->Plan(rig_->robot(), view);
+      plan_info_ = source_->LayoutInfo();
+      FindDuplicates();
       planned_layout_ = rec.layout_index;
     }
+    rec.plan_info = plan_info_;
     if (rec.grasp_index >= static_cast<int>(plan_.size())) {
       rec.outcome = Outcome::kUnreachable;
       rec.error = "the grasp source produced no grasp for this slot";
@@ -212,19 +291,60 @@ TrialRecord TrialRunner::Run(int index) {
     const PlannedGrasp& g = plan_[rec.grasp_index];
     rec.grasp_name = g.name;
     rec.grasp_type = g.type;
+    rec.filter_mode = g.filter_mode;
+    rec.ega_variant = g.variant;
+    rec.pair_rank = g.pair_rank;
+    rec.pair_index = g.pair_index;
+    rec.prim_i = g.prim_i;
+    rec.prim_j = g.prim_j;
+    rec.prim_i_pos = g.prim_i_pos;
+    rec.prim_j_pos = g.prim_j_pos;
     rec.target = g.target.empty() ? NearestObject(rig_->truth(), g.X_WE.translation()) : g.target;
     rec.grasp_position = g.X_WE.translation();
     const Quat q(g.X_WE.linear());
     rec.grasp_quat = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
     rec.opening = g.opening;
 
+    // A grasp identical to an earlier slot of this layout (e.g. the same pair drawn in two filter
+    // modes) starts from the same settled state, so its trial would repeat that one exactly: reuse it.
+    const int original = duplicate_of_[static_cast<size_t>(rec.grasp_index)];
+    const bool explain = !explain_dir_.empty() && source_->WantsExplanation(rec.grasp_index);
+    if (original >= 0 && !explain) {
+      const auto it = executed_.find(original);
+      if (it != executed_.end()) {
+        const TrialRecord& o = it->second;
+        rec.target = o.target;
+        rec.outcome = o.outcome;
+        rec.stop_reason = o.stop_reason;
+        rec.width_after_close = o.width_after_close;
+        rec.width_final = o.width_final;
+        rec.approach_travel = o.approach_travel;
+        rec.peak_force = o.peak_force;
+        rec.error = o.error;
+        rec.gt_lifted = o.gt_lifted;
+        rec.gt_held = o.gt_held;
+        rec.gt_success = o.gt_success;
+        rec.gt_lift = o.gt_lift;
+        rec.gt_slip = o.gt_slip;
+        finish(rec);
+        rec.steps = o.steps;  // the trial it stands for
+        rec.sim_time = o.sim_time;
+        return rec;
+      }
+    }
+
     GraspPlan plan;
     plan.X_WE = g.X_WE;
     plan.opening = g.opening;
     plan.close = g.close;
     plan.pinch = g.pinch;
+    plan.side_contact = g.side_contact;
+    ExecutionParams params = ToParams(scenario_);
+    if (g.max_pinch_width >= 0.0) params.max_pinch_width = g.max_pinch_width;
     Referee referee(rig_->truth(), rec.target);
-    const ExecutionLog log = ExecuteGrasp(rig_->robot(), plan, ToParams(scenario_), &referee);
+    const ExecutionLog log = ExecuteGrasp(rig_->robot(), plan, params, &referee);
+    // "*": the object that rose most, or the nearest one if the trial ended before the lift.
+    rec.target = referee.target() == "*" ? NearestObject(rig_->truth(), g.X_WE.translation()) : referee.target();
     rec.outcome = log.outcome;
     rec.stop_reason = log.stop_reason;
     rec.width_after_close = log.width_after_close;
@@ -242,6 +362,13 @@ TrialRecord TrialRunner::Run(int index) {
       rec.outcome = Outcome::kSimError;
       rec.error = world.divergence();
       rec.gt_lifted = rec.gt_held = rec.gt_success = false;
+    } else if (explain) {
+      Explain(rec);
+    }
+    if (!world.diverged()) {
+      TrialRecord& kept = executed_[rec.grasp_index];
+      kept = rec;
+      finish(kept);
     }
   } catch (const std::exception& e) {
     rec.outcome = Outcome::kSimError;

@@ -1,9 +1,14 @@
 // Runs the trials of one scenario on one simulated rig (one worker). Each trial: reset the world,
 // randomise the layout (seeded by the layout index, so every worker count gives the same layout),
 // settle, plan, execute through the device layer, and score with ground truth.
+// A grasp source that needs_camera() gets a SimStereoCamera on the rig's world as robot.camera; its
+// GL context is made on the first trial, on the thread that runs the trials (one runner, one thread).
 #pragma once
 
+#include <map>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "campaign/grasp_source.h"
 #include "campaign/layout.h"
@@ -12,6 +17,8 @@
 #include "sim/sim_rig.h"
 
 namespace tb {
+
+class SimStereoCamera;
 
 class TrialRunner {
  public:
@@ -28,16 +35,31 @@ class TrialRunner {
   TrialRecord Run(int index);
 
   SimRig& rig() { return *rig_; }
+  GraspSource& source() { return *source_; }
+  // Explanation images (GraspSource::WantsExplanation) go to this directory ("" = none); it is
+  // created when the first image is written. Images are named <scene>_t<trial>_<type>.png.
+  void set_explain_dir(std::string dir) { explain_dir_ = std::move(dir); }
 
  private:
+  void EnsureCamera();
+  void Explain(const TrialRecord& record);
+  void FindDuplicates();  // duplicate_of_ for plan_
+
   Scenario scenario_;
   std::unique_ptr<SimRig> rig_;
   std::unique_ptr<LayoutRandomiser> layout_;
   std::unique_ptr<GraspSource> source_;
   std::string scene_stem_;
+  std::unique_ptr<SimStereoCamera> camera_;  // only if the source needs_camera()
+  std::string explain_dir_;
   // Cache: the plan for the current layout, shared by its slots when run in order.
   int planned_layout_ = -1;
   std::vector<PlannedGrasp> plan_;
+  std::string plan_info_;
+  // duplicate_of_[k]: the first earlier slot of the current plan with an identical grasp, or -1.
+  // executed_: the records of this layout's trials run here, by slot, for reuse by duplicates.
+  std::vector<int> duplicate_of_;
+  std::map<int, TrialRecord> executed_;
 };
 
 }  // namespace tb

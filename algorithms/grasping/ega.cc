@@ -192,6 +192,7 @@ GraspPlan ToGraspPlan(const GraspHypothesis& h) {
   plan.opening = h.opening;
   plan.close = h.close;
   plan.pinch = h.pinch;
+  plan.side_contact = h.type == EgaType::kBelow;  // R_fc: EGA4 must touch with a finger's outer side
   return plan;
 }
 

@@ -33,17 +33,42 @@ bool MoveFailed(const MoveResult& r, ExecutionLog* log) {
   return true;
 }
 
-bool Holding(Robot& robot, const ExecutionParams& p, double width_after_close, double* width) {
+// The largest outer-side (finger back) touch of the current tactile frame, N; -1 without a sensor.
+double OuterTouch(Robot& robot) {
+  if (robot.tactile == nullptr) return -1.0;
+  Result<TactileFrame> t = robot.tactile->read();
+  if (!t.ok() || t.value.outer.empty()) return -1.0;
+  double hi = 0.0;
+  for (double o : t.value.outer) hi = std::max(hi, o);
+  return hi;
+}
+
+bool Holding(Robot& robot, const GraspPlan& plan, const ExecutionParams& p, double width_after_close,
+             double* width) {
   Result<GripperState> g = robot.gripper->read();
   if (!g.ok()) return false;
   *width = g.value.width;
-  if (g.value.width <= p.empty_width) return false;
-  if (width_after_close - g.value.width > p.drop_width_delta) return false;
+  if (plan.close) {
+    if (g.value.width <= p.empty_width) return false;
+    if (width_after_close - g.value.width > p.drop_width_delta) return false;
+  } else {
+    // Opening against the object: letting go shows as the jaws opening further.
+    if (g.value.width - width_after_close > p.drop_width_delta) return false;
+    if (g.value.width >= robot.gripper->info().max_width - p.empty_width) return false;
+  }
   if (robot.tactile != nullptr) {
     Result<TactileFrame> t = robot.tactile->read();
     if (!t.ok()) return false;
-    for (const QuadrantReading& tip : t.value.tips) {
-      if (tip.sum() < p.hold_touch) return false;
+    if (plan.close) {
+      for (const QuadrantReading& tip : t.value.tips) {
+        if (tip.sum() < p.hold_touch) return false;
+      }
+    } else {
+      // The pads face each other; an opening grasp bears on the fingers' outer sides.
+      if (t.value.outer.empty()) return false;
+      for (double o : t.value.outer) {
+        if (o < p.hold_touch) return false;
+      }
     }
   }
   return true;
@@ -118,6 +143,15 @@ ExecutionLog ExecuteGrasp(Robot& robot, const GraspPlan& plan, const ExecutionPa
       log.width_final = grip.state.width;
       return log;
     }
+  } else if (plan.side_contact) {
+    const double outer = OuterTouch(robot);
+    if (outer < p.side_touch) {
+      log.outcome = Outcome::kNoSideContact;
+      log.detail = outer < 0 ? "no side contact: no tactile sensor with outer-side touch"
+                             : "no side contact after opening (outer touch " + std::to_string(outer) + " N)";
+      log.width_final = grip.state.width;
+      return log;
+    }
   } else if (grip.state.width >= jaw.max_width - p.empty_width) {
     log.outcome = Outcome::kOpenedNoContact;
     log.detail = "jaws opened fully without contact";
@@ -145,7 +179,7 @@ ExecutionLog ExecuteGrasp(Robot& robot, const GraspPlan& plan, const ExecutionPa
     }
     if (MoveFailed(MoveLinear(robot, lift, p.shake_speed, carry), &log)) return log;
   }
-  const bool held = Holding(robot, p, log.width_after_close, &log.width_final);
+  const bool held = Holding(robot, plan, p, log.width_after_close, &log.width_final);
   log.outcome = held ? Outcome::kSuccess : Outcome::kLost;
   if (!held) log.detail = "width/touch lost after lifting";
   phase(Phase::kDone);

@@ -1,5 +1,10 @@
 // Executes one grasp through the device layer only, and judges it with the robot's own signals
 // (finger width, fingertip touch, wrist force): approach -> close (or open) -> lift -> hold [-> shake].
+// Verdicts in the paper's order (spec 1 §2.5): a contact before the grasp pose is R_fe; after closing,
+// jaws at (near) zero width are R_fl, a pinch wider than max_pinch_width R_ft; after opening, a
+// side_contact plan without outer-side touch is R_fc, any other opening grasp at full width R_fh; then
+// lift and hold: holding = width kept (within drop_width_delta, in the direction that would mean
+// letting go) and, with tactile sensing, touch on both pads (closing) or both outer sides (opening).
 // Contract: Execute() never reads the simulator. It reports the robot's verdict as an Outcome and
 // calls the observer at phase boundaries, so a referee (ground truth) can take its own snapshots.
 #pragma once
@@ -17,6 +22,11 @@ struct GraspPlan {
   double opening = 0.08;         // m, initial jaw width
   bool close = true;             // false: an opening grasp (opens against the object from inside)
   bool pinch = false;            // a pinch: too wide a stop is a failure (R_ft)
+  // An opening grasp that must end with contact on the OUTER (back) side of a finger, sensed by the
+  // tactile frame's `outer` touch (EGA4: the jaw opens up against an edge's underside). Without it
+  // after opening, the verdict is R_fc (kNoSideContact); without a tactile sensor the test cannot
+  // pass, as the paper says such a sensor is required.
+  bool side_contact = false;
 };
 
 struct ExecutionParams {
@@ -37,7 +47,9 @@ struct ExecutionParams {
   double empty_width = 0.004;       // m: closed to this or less = nothing held
   double max_pinch_width = 0.0;     // m: pinch stopping wider = too wide (0: no check)
   double drop_width_delta = 0.004;  // m: width shrinking more than this after closing = lost
-  double hold_touch = 0.2;          // N: each tip must read at least this while holding (if tactile)
+  double hold_touch = 0.2;          // N: each tip must read at least this while holding (if tactile);
+                                    // for an opening grasp each finger's outer side instead
+  double side_touch = 0.2;          // N: outer-side touch that counts as contact (R_fc of side_contact plans)
 };
 
 enum class Phase { kStart, kTransferred, kApproached, kGripped, kLifted, kHeld, kDone };

@@ -1,6 +1,7 @@
 // Test helper shared by tests/apps/test_cli.cc and tests/campaign/test_campaign_runner.cc: compares
 // two stored trials field by field, bitwise for doubles, leaving out what legitimately differs
-// between two runs of the same scenario (campaign_id, and the timings wall_time and step_time).
+// between two runs of the same scenario (campaign_id, the timings wall_time and step_time, and the
+// "ms" timings inside plan_info).
 // Returns "" when equal, else a description of the first differing field, so a failing CHECK shows
 // which trial and field broke.
 #pragma once
@@ -11,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "campaign/results_store.h"
 #include "campaign/trial_record.h"
 
@@ -18,13 +21,22 @@ namespace tb_test {
 
 // Tripwire (as in campaign/results_store.cc): a field added to TrialRecord must be compared below.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(tb::TrialRecord) == 432, "TrialRecord changed: compare the new field in trial_compare.h");
+static_assert(sizeof(tb::TrialRecord) == 560, "TrialRecord changed: compare the new field in trial_compare.h");
 #endif
 
 inline uint64_t Bits(double v) {
   uint64_t b = 0;
   std::memcpy(&b, &v, sizeof b);
   return b;
+}
+
+// plan_info without its timings (the "ms" member), which differ between runs like wall_time.
+inline std::string WithoutTimings(const std::string& plan_info) {
+  if (plan_info.empty()) return plan_info;
+  nlohmann::json j = nlohmann::json::parse(plan_info, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return plan_info;
+  j.erase("ms");
+  return j.dump();
 }
 
 inline std::string Hex(double v) {
@@ -60,6 +72,15 @@ inline std::string DiffTrials(const tb::TrialRecord& a, const tb::TrialRecord& b
   for (int i = 0; i < 3; ++i) num("grasp_position", a.grasp_position[i], b.grasp_position[i]);
   for (int i = 0; i < 4; ++i) num("grasp_quat", a.grasp_quat[i], b.grasp_quat[i]);
   num("opening", a.opening, b.opening);
+  str("filter_mode", a.filter_mode, b.filter_mode);
+  integer("ega_variant", a.ega_variant, b.ega_variant);
+  integer("pair_rank", a.pair_rank, b.pair_rank);
+  integer("pair_index", a.pair_index, b.pair_index);
+  integer("prim_i", a.prim_i, b.prim_i);
+  integer("prim_j", a.prim_j, b.prim_j);
+  for (int i = 0; i < 3; ++i) num("prim_i_pos", a.prim_i_pos[i], b.prim_i_pos[i]);
+  for (int i = 0; i < 3; ++i) num("prim_j_pos", a.prim_j_pos[i], b.prim_j_pos[i]);
+  str("plan_info", WithoutTimings(a.plan_info), WithoutTimings(b.plan_info));
   integer("outcome", static_cast<int>(a.outcome), static_cast<int>(b.outcome));
   str("stop_reason", a.stop_reason, b.stop_reason);
   num("width_after_close", a.width_after_close, b.width_after_close);

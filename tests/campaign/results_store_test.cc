@@ -53,6 +53,15 @@ tb::TrialRecord Record(int64_t campaign, int index) {
   r.grasp_position = Eigen::Vector3d(0.1 + index, -0.2, 1.0 / 3.0);
   r.grasp_quat = Eigen::Vector4d(0.5, -0.5, 0.5, 0.5);
   r.opening = 0.081;
+  r.filter_mode = "gr+pl+col";
+  r.ega_variant = 1;
+  r.pair_rank = 2 + index;
+  r.pair_index = 17 + index;
+  r.prim_i = 101 + index;
+  r.prim_j = 202 + index;
+  r.prim_i_pos = Eigen::Vector3d(0.011, -0.022, 1.0 / 7.0);
+  r.prim_j_pos = Eigen::Vector3d(-0.033, 0.044 + index, 0.055);
+  r.plan_info = R"({"primitives":123,"counts":{"gr":{"hypotheses":80}}})";
   r.outcome = tb::Outcome::kNoSideContact;
   r.stop_reason = "touch";
   r.width_after_close = 0.0321;
@@ -86,6 +95,15 @@ void RequireSameRecord(const tb::TrialRecord& a, const tb::TrialRecord& b) {
   CHECK(a.grasp_position == b.grasp_position);
   CHECK(a.grasp_quat == b.grasp_quat);
   CHECK(a.opening == b.opening);
+  CHECK(a.filter_mode == b.filter_mode);
+  CHECK(a.ega_variant == b.ega_variant);
+  CHECK(a.pair_rank == b.pair_rank);
+  CHECK(a.pair_index == b.pair_index);
+  CHECK(a.prim_i == b.prim_i);
+  CHECK(a.prim_j == b.prim_j);
+  CHECK(a.prim_i_pos == b.prim_i_pos);
+  CHECK(a.prim_j_pos == b.prim_j_pos);
+  CHECK(a.plan_info == b.plan_info);
   CHECK(a.outcome == b.outcome);
   CHECK(a.stop_reason == b.stop_reason);
   CHECK(a.width_after_close == b.width_after_close);
@@ -116,6 +134,56 @@ TEST_CASE("outcome names round-trip", "[campaign][store]") {
   tb::Outcome o;
   CHECK_FALSE(tb::ParseOutcome("succes", &o));
   CHECK(std::string(tb::ToString(tb::Outcome::kSimError)) == "sim_error");
+}
+
+TEST_CASE("a schema version 1 file is migrated and keeps its trials", "[campaign][store]") {
+  const fs::path f = FreshDir("migrate") / "v1.sqlite";
+  {
+    // The version 1 schema as it was shipped, with one campaign and one scripted trial.
+    sqlite3* raw = nullptr;
+    REQUIRE(sqlite3_open(f.c_str(), &raw) == SQLITE_OK);
+    const char* v1 = R"sql(
+CREATE TABLE campaigns (id INTEGER PRIMARY KEY AUTOINCREMENT, name TEXT NOT NULL, scenario_yaml TEXT NOT NULL,
+  scenario_hash TEXT NOT NULL, code_version TEXT NOT NULL, seed TEXT NOT NULL, scene TEXT NOT NULL,
+  total_trials INTEGER NOT NULL, created_at TEXT NOT NULL, finished INTEGER NOT NULL DEFAULT 0);
+CREATE INDEX campaigns_by_hash ON campaigns(scenario_hash, finished);
+CREATE TABLE trials (campaign_id INTEGER NOT NULL REFERENCES campaigns(id), trial_index INTEGER NOT NULL,
+  layout_index INTEGER NOT NULL, grasp_index INTEGER NOT NULL, trial_seed TEXT NOT NULL, scene TEXT NOT NULL,
+  grasp_name TEXT NOT NULL, grasp_type TEXT NOT NULL, target TEXT NOT NULL, layout_json TEXT NOT NULL,
+  gx REAL, gy REAL, gz REAL, qw REAL, qx REAL, qy REAL, qz REAL, opening REAL, outcome TEXT NOT NULL,
+  stop_reason TEXT NOT NULL, width_after_close REAL, width_final REAL, approach_travel REAL, peak_force REAL,
+  gt_lifted INTEGER NOT NULL, gt_held INTEGER NOT NULL, gt_success INTEGER NOT NULL, gt_lift REAL, gt_slip REAL,
+  sim_time REAL, wall_time REAL, steps INTEGER NOT NULL, step_time REAL, error TEXT NOT NULL,
+  UNIQUE (campaign_id, trial_index));
+INSERT INTO campaigns (name, scenario_yaml, scenario_hash, code_version, seed, scene, total_trials, created_at)
+  VALUES ('old', 'name: old', 'h0', 'v0', '7', '/s.xml', 1, '2024-01-01T00:00:00Z');
+INSERT INTO trials VALUES (1, 0, 0, 0, '99', 'cup', 'rim_pinch', 'pinch', 'cup', '{}', 0.1, 0.2, 0.3, 1, 0, 0, 0,
+  0.03, 'success', 'reached', 0.004, 0.004, 0.1, 0.5, 1, 1, 1, 0.15, 0.001, 4.5, 0.1, 2250, 0.08, '');
+PRAGMA user_version=1;
+)sql";
+    REQUIRE(sqlite3_exec(raw, v1, nullptr, nullptr, nullptr) == SQLITE_OK);
+    sqlite3_close(raw);
+  }
+  tb::ResultsStore store = tb::ResultsStore::Open(f.string());
+  const std::vector<tb::TrialRecord> old = store.Trials(1);
+  REQUIRE(old.size() == 1);
+  CHECK(old[0].grasp_name == "rim_pinch");
+  CHECK(old[0].outcome == tb::Outcome::kSuccess);
+  CHECK(old[0].steps == 2250);
+  const tb::TrialRecord scripted;  // the new fields read back as a scripted trial's defaults
+  CHECK(old[0].filter_mode == scripted.filter_mode);
+  CHECK(old[0].ega_variant == scripted.ega_variant);
+  CHECK(old[0].pair_rank == scripted.pair_rank);
+  CHECK(old[0].prim_i == scripted.prim_i);
+  CHECK(old[0].prim_j_pos == scripted.prim_j_pos);
+  CHECK(old[0].plan_info == scripted.plan_info);
+  // The file is version 2 now: a generated trial round-trips, and reopening does not migrate again.
+  tb::TrialRecord r = Record(1, 1);
+  store.InsertTrial(r);
+  tb::ResultsStore again = tb::ResultsStore::Open(f.string());
+  const std::vector<tb::TrialRecord> both = again.Trials(1);
+  REQUIRE(both.size() == 2);
+  RequireSameRecord(both[1], r);
 }
 
 TEST_CASE("campaign and trial round trip of every field", "[campaign][store]") {

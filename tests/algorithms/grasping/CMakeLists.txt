@@ -1,5 +1,6 @@
-# EGA hypotheses: plane from a pair, the five EGAs, filter modes and relations (pure geometry).
+# EGA hypotheses: plane from a pair, the five EGAs, filter modes and relations (pure geometry);
+# the executor's verdicts of opening grasps (R_fc, R_fh) on mock devices.
 tb_add_test(test_grasping
-  SOURCES test_ega.cc test_ega_filters.cc
+  SOURCES test_ega.cc test_ega_filters.cc test_grasp_verdicts.cc
   DEPS tb_grasping
   LABELS grasping)

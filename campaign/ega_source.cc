@@ -1,0 +1,562 @@
+#include "campaign/ega_source.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "algorithms/grasping/grasp_execution.h"
+#include "campaign/layout.h"
+#include "campaign/scenario_yaml.h"
+
+namespace tb {
+namespace {
+
+using WallClock = std::chrono::steady_clock;
+double Ms(WallClock::time_point a, WallClock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+[[noreturn]] void BadParam(const std::string& where, const std::string& key, const std::string& expected,
+                           const std::string& got) {
+  throw std::runtime_error(where + ": generator.params." + key + ": expected " + expected + ", got '" + got + "'");
+}
+
+long ParseInt(const std::string& where, const std::string& key, const std::string& v, long lo, long hi) {
+  char* end = nullptr;
+  errno = 0;
+  const long x = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || errno != 0 || x < lo || x > hi) {
+    BadParam(where, key, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", v);
+  }
+  return x;
+}
+
+double ParseDouble(const std::string& where, const std::string& key, const std::string& v, double lo, double hi) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !std::isfinite(x) || x < lo || x > hi) {
+    std::ostringstream e;
+    e << "a number in [" << lo << ", " << hi << "]";
+    BadParam(where, key, e.str(), v);
+  }
+  return x;
+}
+
+bool ParseBool(const std::string& where, const std::string& key, const std::string& v) {
+  if (v == "true" || v == "yes" || v == "on" || v == "1") return true;
+  if (v == "false" || v == "no" || v == "off" || v == "0") return false;
+  BadParam(where, key, "true or false", v);
+}
+
+Eigen::Vector3d ToEigen(const cv::Vec3d& c) { return Eigen::Vector3d(c[0], c[1], c[2]); }
+
+// True if the camera's images are already rectified (no distortion, identity rectification, P = K).
+bool AlreadyRectified(const StereoCalibration& c) {
+  auto zero = [](const cv::Mat& D) { return D.empty() || cv::norm(D, cv::NORM_INF) < 1e-12; };
+  auto identity = [](const cv::Mat& R) { return R.empty() || cv::norm(R, cv::Mat::eye(3, 3, R.type()), cv::NORM_INF) < 1e-9; };
+  auto same_k = [](const cv::Mat& P, const cv::Mat& K) {
+    cv::Mat p3 = P(cv::Rect(0, 0, 3, 3));
+    cv::Mat k;
+    K.convertTo(k, p3.type());
+    return cv::norm(p3, k, cv::NORM_INF) < 1e-6;
+  };
+  return zero(c.D1) && zero(c.D2) && identity(c.R1) && identity(c.R2) && same_k(c.P1, c.K1) && same_k(c.P2, c.K2);
+}
+
+nlohmann::json CountsJson(const GenerationCounts& c) {
+  return {{"hypotheses", c.hypotheses},
+          {"pairs_emitted", c.pairs_emitted},
+          {"pairs_examined", c.pairs_examined},
+          {"pairs_degenerate", c.pairs_degenerate},
+          {"pairs_rejected", c.pairs_rejected},
+          {"eligible", c.eligible},
+          {"groups", c.groups},
+          {"group_pairs", c.group_pairs}};
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Parameters.
+
+EgaSourceParams EgaSourceParams::FromParams(const std::map<std::string, std::string>& params,
+                                            const std::string& where) {
+  EgaSourceParams p;
+  p.modes = {ParseFilterMode("gr"), ParseFilterMode("gr+pl"), ParseFilterMode("gr+col"),
+             ParseFilterMode("gr+pl+col")};
+  static const std::set<std::string> kKeys{"modes",           "pairs_per_mode",     "seed",
+                                           "min_group_size",  "scale",              "max_pinch_width",
+                                           "one_per_group_pair", "explain_layouts", "min_conditioning",
+                                           "explain_all",     "workspace_only",     "grasp_depth"};
+  for (const auto& [key, value] : params) {
+    if (!kKeys.count(key)) {
+      std::string allowed;
+      for (const std::string& k : kKeys) allowed += (allowed.empty() ? "" : ", ") + k;
+      throw std::runtime_error(where + ": generator.params." + key + ": unknown parameter of the ega generator; allowed: " +
+                               allowed);
+    }
+    if (key == "modes") {
+      p.modes.clear();
+      std::stringstream ss(value);
+      std::string term;
+      while (std::getline(ss, term, ',')) {
+        term.erase(0, term.find_first_not_of(" \t"));
+        term.erase(term.find_last_not_of(" \t") + 1);
+        FilterMode m;
+        try {
+          m = ParseFilterMode(term);
+        } catch (const std::invalid_argument& e) {
+          BadParam(where, key, "comma-separated filter modes such as gr,gr+pl (" + std::string(e.what()) + ")", value);
+        }
+        if (std::find(p.modes.begin(), p.modes.end(), m) != p.modes.end())
+          BadParam(where, key, "each filter mode once", value);
+        p.modes.push_back(m);
+      }
+      if (p.modes.empty()) BadParam(where, key, "at least one filter mode", value);
+    } else if (key == "pairs_per_mode") {
+      p.pairs_per_mode = static_cast<int>(ParseInt(where, key, value, 1, 10000));
+    } else if (key == "seed") {
+      char* end = nullptr;
+      errno = 0;
+      const unsigned long long s = std::strtoull(value.c_str(), &end, 10);
+      if (value.empty() || value[0] == '-' || *end != '\0' || errno != 0)
+        BadParam(where, key, "an unsigned 64-bit integer", value);
+      p.seed = s;
+    } else if (key == "min_group_size") {
+      p.min_group_size = static_cast<int>(ParseInt(where, key, value, 1, 1000000));
+    } else if (key == "scale") {
+      p.scale = static_cast<int>(ParseInt(where, key, value, 1, 3));
+    } else if (key == "max_pinch_width") {
+      p.max_pinch_width = ParseDouble(where, key, value, 1e-4, 0.039);
+    } else if (key == "one_per_group_pair") {
+      p.one_per_group_pair = ParseBool(where, key, value);
+    } else if (key == "min_conditioning") {
+      p.min_conditioning = ParseDouble(where, key, value, 0.0, 0.99);
+    } else if (key == "grasp_depth") {
+      p.grasp_depth = ParseDouble(where, key, value, 0.0, 0.06);
+    } else if (key == "workspace_only") {
+      p.workspace_only = ParseBool(where, key, value);
+    } else if (key == "explain_all") {
+      p.explain_all = ParseBool(where, key, value);
+    } else if (key == "explain_layouts") {
+      p.explain_layouts = static_cast<int>(ParseInt(where, key, value, 0, 1000000));
+    }
+  }
+  return p;
+}
+
+const std::array<FilterMode, 8>& TableTwoModes() {
+  static const std::array<FilterMode, 8> modes{
+      FilterMode{false, false, false}, FilterMode{false, true, false}, FilterMode{false, false, true},
+      FilterMode{false, true, true},   FilterMode{true, false, false}, FilterMode{true, true, false},
+      FilterMode{true, false, true},   FilterMode{true, true, true}};
+  return modes;
+}
+
+GraspSourceFactory EgaGraspSourceFactory() {
+  return [](const Scenario& s) { return std::make_unique<EgaGraspSource>(s); };
+}
+
+// ---------------------------------------------------------------------------------------------
+// Source.
+
+EgaGraspSource::EgaGraspSource(const Scenario& scenario) : where_(scenario.source_path) {
+  if (where_.empty()) where_ = "scenario '" + scenario.name + "'";
+  params_ = EgaSourceParams::FromParams(scenario.generator ? scenario.generator->params
+                                                           : std::map<std::string, std::string>{},
+                                        where_);
+  ega_.max_pinch_width = params_.max_pinch_width;
+  ega_.grasp_depth = params_.grasp_depth;
+  filter_.one_per_group_pair = params_.one_per_group_pair;
+  pregrasp_distance_ = scenario.execution.pregrasp_distance;
+  generator_ = std::make_unique<HypothesisGenerator>(ega_, filter_);
+}
+
+EgaGraspSource::~EgaGraspSource() = default;
+
+int EgaGraspSource::slots() const {
+  return static_cast<int>(params_.modes.size()) * params_.pairs_per_mode * kEgasPerPair;
+}
+
+void EgaGraspSource::SetLayout(int layout_index, uint64_t layout_seed) {
+  layout_index_ = layout_index;
+  layout_seed_ = layout_seed;
+}
+
+void EgaGraspSource::Perceive(Robot& robot) {
+  if (robot.camera == nullptr) throw std::runtime_error("ega grasp source: the robot has no stereo camera");
+  const auto t0 = WallClock::now();
+  Result<StereoFrame> frame = robot.camera->capture();
+  if (!frame.ok()) throw std::runtime_error("ega grasp source: stereo capture failed: " + frame.status.ToString());
+  const auto t1 = WallClock::now();
+  const StereoCalibration& calib = robot.camera->calibration();
+  if (front_end_ == nullptr) {
+    StereoFrontEndParams fp;
+    fp.primitives = PrimitiveParams::ForScale(params_.scale);
+    fp.reconstruction.min_conditioning = params_.min_conditioning;
+    front_end_ = std::make_unique<StereoFrontEnd>(calib, fp);
+    if (!AlreadyRectified(calib)) {
+      cv::initUndistortRectifyMap(calib.K1, calib.D1, calib.R1, calib.P1, calib.image_size, CV_32FC1, map_lx_, map_ly_);
+      cv::initUndistortRectifyMap(calib.K2, calib.D2, calib.R2, calib.P2, calib.image_size, CV_32FC1, map_rx_, map_ry_);
+    }
+  }
+  cv::Mat left = frame.value.left, right = frame.value.right;
+  if (!map_lx_.empty()) {
+    cv::Mat l, r;
+    cv::remap(left, l, map_lx_, map_ly_, cv::INTER_LINEAR);
+    cv::remap(right, r, map_rx_, map_ry_, cv::INTER_LINEAR);
+    left = l, right = r;
+  }
+  const StereoPerception per = front_end_->Process(left, right);
+  const auto t2 = WallClock::now();
+
+  layout_ = EgaLayout{};
+  layout_.left = left.clone();
+  layout_.calibration = calib;
+  layout_.primitives_2d = static_cast<int>(per.left.size());
+  layout_.groups = per.left_groups.num_groups;
+  // The embodiment: primitives outside the arm's workspace can never be grasped (and are mostly
+  // mismatches, e.g. the table's far edge reconstructed below the floor).
+  const bool clip = params_.workspace_only && robot.arm != nullptr;
+  const Eigen::AlignedBox3d workspace = clip ? robot.arm->limits().workspace : Eigen::AlignedBox3d();
+  std::vector<int> of_left(per.left.size(), -1);
+  std::vector<int> kept;  // index into per.primitives of each layout primitive
+  layout_.primitives.reserve(per.primitives.size());
+  layout_.primitives_3d = static_cast<int>(per.primitives.size());
+  for (size_t k = 0; k < per.primitives.size(); ++k) {
+    const Primitive3D w = ToWorld(per.primitives[k], calib);
+    if (clip && !workspace.contains(w.X)) continue;
+    GraspPrimitive g;
+    g.X = w.X;
+    g.t = w.t;
+    g.side = w.gamma;  // towards c_left, as GraspPrimitive::colour[0]
+    g.colour = {ToEigen(w.c_left), ToEigen(w.c_middle), ToEigen(w.c_right)};
+    const int l = w.left;
+    g.group = (l >= 0 && l < static_cast<int>(per.left_groups.group.size())) ? per.left_groups.group[l] : -1;
+    g.id = static_cast<int>(layout_.primitives.size());
+    if (l >= 0 && l < static_cast<int>(of_left.size())) of_left[l] = g.id;
+    kept.push_back(static_cast<int>(k));
+    layout_.primitives.push_back(g);
+  }
+  MarkLargeGroups(&layout_.primitives, params_.min_group_size);
+  std::set<int> large;
+  for (const GraspPrimitive& g : layout_.primitives) {
+    if (g.large_group) large.insert(g.group);
+  }
+  layout_.large_groups = static_cast<int>(large.size());
+  // Small groups: each 3D primitive's left-image collinear neighbours that have a 3D primitive too.
+  small_.assign(layout_.primitives.size(), {});
+  for (size_t k = 0; k < kept.size(); ++k) {
+    const int l = per.primitives[static_cast<size_t>(kept[k])].left;
+    if (l < 0 || l >= static_cast<int>(per.left_groups.neighbours.size())) continue;
+    for (int n : per.left_groups.neighbours[l]) {
+      if (n >= 0 && n < static_cast<int>(of_left.size()) && of_left[n] >= 0) small_[k].push_back(of_left[n]);
+    }
+  }
+  layout_.capture_ms = Ms(t0, t1);
+  layout_.perception_ms = Ms(t1, t2);
+}
+
+std::vector<PlannedGrasp> EgaGraspSource::Plan(Robot& robot, const ExperimenterView& /*view*/) {
+  const auto t0 = WallClock::now();
+  Perceive(robot);
+  const auto t1 = WallClock::now();
+
+  // Table II: every mode's counts; the executed modes also keep their pairs.
+  const auto& all = TableTwoModes();
+  std::vector<PlannedGrasp> out;
+  std::vector<EgaSlot> slots;
+  for (size_t m = 0; m < all.size(); ++m) {
+    const bool executed = std::find(params_.modes.begin(), params_.modes.end(), all[m]) != params_.modes.end();
+    if (!executed) layout_.counts[m] = generator_->Count(layout_.primitives, all[m], small_);
+  }
+  for (size_t e = 0; e < params_.modes.size(); ++e) {
+    const FilterMode& mode = params_.modes[e];
+    generator_->Generate(layout_.primitives, mode, &set_, small_);
+    const auto it = std::find(all.begin(), all.end(), mode);
+    layout_.counts[static_cast<size_t>(it - all.begin())] = set_.counts;
+    // Draw pairs_per_mode pairs uniformly without replacement (partial Fisher-Yates), seeded by the
+    // source seed, the layout seed and the mode, so every worker draws the same ones.
+    const int n = static_cast<int>(set_.pairs.size());
+    std::vector<int> order(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) order[static_cast<size_t>(i)] = i;
+    SplitMix64 rng(LayoutSeed(params_.seed ^ layout_seed_, static_cast<int>(Fnv1a64(ToString(mode)) & 0x7fffffff)));
+    const int take = std::min(n, params_.pairs_per_mode);
+    for (int i = 0; i < take; ++i) {
+      const int j = i + static_cast<int>(rng.next() % static_cast<uint64_t>(n - i));
+      std::swap(order[static_cast<size_t>(i)], order[static_cast<size_t>(j)]);
+    }
+    std::vector<int> drawn(order.begin(), order.begin() + take);
+    std::sort(drawn.begin(), drawn.end());
+    for (int rank = 0; rank < take; ++rank) {
+      const int pi = drawn[static_cast<size_t>(rank)];
+      const PairRecord& pr = set_.pairs[static_cast<size_t>(pi)];
+      const GraspPrimitive& a = layout_.primitives[static_cast<size_t>(pr.i)];
+      const GraspPrimitive& b = layout_.primitives[static_cast<size_t>(pr.j)];
+      PairPlane plane;
+      PlaneFromPair(a, b, ega_, &plane);
+      for (int k = pr.first; k < pr.first + pr.count; ++k) {
+        const GraspHypothesis& h = set_.hypotheses[static_cast<size_t>(k)];
+        EgaSlot s;
+        s.mode = mode;
+        s.pair_rank = rank;
+        s.pair = pr;
+        s.pair_index = pi;
+        s.plane = plane;
+        s.hypothesis = h;
+        slots.push_back(s);
+
+        const GraspPlan plan = ToGraspPlan(h);
+        PlannedGrasp g;
+        g.type = ToString(h.type);
+        g.name = ToString(mode) + ":p" + std::to_string(rank) + ":" + g.type + ":v" + std::to_string(h.variant);
+        g.target = "*";  // the robot does not know which object it is grasping
+        g.X_WE = plan.X_WE;
+        g.opening = plan.opening;
+        g.close = plan.close;
+        g.pinch = plan.pinch;
+        g.side_contact = plan.side_contact;
+        g.max_pinch_width = ega_.max_pinch_width;
+        g.filter_mode = ToString(mode);
+        g.variant = h.variant;
+        g.pair_rank = rank;
+        g.pair_index = pi;
+        g.prim_i = a.id;
+        g.prim_j = b.id;
+        g.prim_i_pos = a.X;
+        g.prim_j_pos = b.X;
+        out.push_back(std::move(g));
+      }
+    }
+  }
+  layout_.slots = std::move(slots);
+  const auto t2 = WallClock::now();
+  layout_.generation_ms = Ms(t1, t2);
+
+  // Explanation images: the first slot of each EGA type in the first explain_layouts layouts.
+  explain_slots_.clear();
+  if (layout_index_ < params_.explain_layouts) {
+    std::set<int> seen;
+    for (size_t s = 0; s < layout_.slots.size(); ++s) {
+      if (params_.explain_all || seen.insert(static_cast<int>(layout_.slots[s].hypothesis.type)).second)
+        explain_slots_.push_back(static_cast<int>(s));
+    }
+  }
+
+  nlohmann::json j;
+  j["primitives"] = layout_.primitives.size();
+  j["primitives_2d"] = layout_.primitives_2d;
+  j["primitives_3d"] = layout_.primitives_3d;
+  j["groups"] = layout_.groups;
+  j["large_groups"] = layout_.large_groups;
+  nlohmann::json counts = nlohmann::json::object();
+  for (size_t m = 0; m < all.size(); ++m) counts[ToString(all[m])] = CountsJson(layout_.counts[m]);
+  j["counts"] = counts;
+  nlohmann::json ms = nlohmann::json::object();
+  ms["capture"] = layout_.capture_ms;
+  ms["perception"] = layout_.perception_ms;
+  ms["generation"] = layout_.generation_ms;
+  ms["total"] = Ms(t0, t2);
+  j["ms"] = ms;
+  layout_info_ = j.dump();
+  return out;
+}
+
+bool EgaGraspSource::WantsExplanation(int slot) const {
+  return std::find(explain_slots_.begin(), explain_slots_.end(), slot) != explain_slots_.end();
+}
+
+void EgaGraspSource::Explain(int slot, const TrialRecord& r, const cv::Mat& end_left, const std::string& path) {
+  if (slot < 0 || slot >= static_cast<int>(layout_.slots.size())) return;
+  std::ostringstream cap;
+  cap.precision(3);
+  cap << r.scene << "  layout " << r.layout_index << "  trial " << r.trial_index << "  " << r.grasp_name
+      << "  pair (" << r.prim_i << ", " << r.prim_j << ")  ->  " << ToString(r.outcome)
+      << (r.gt_success ? "  [GT: lifted and held]" : "  [GT: not held]");
+  const cv::Mat img = DrawExplanation(layout_, layout_.slots[static_cast<size_t>(slot)], ega_, pregrasp_distance_,
+                                      end_left, cap.str());
+  if (!cv::imwrite(path, img)) throw std::runtime_error(path + ": cannot write the explanation image");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Drawing.
+
+bool ProjectToLeft(const StereoCalibration& c, const Eigen::Vector3d& X_W, cv::Point2d* px) {
+  const Eigen::Vector3d X_C = c.X_WC1.inverse() * X_W;
+  Eigen::Matrix3d R1 = Eigen::Matrix3d::Identity();
+  if (!c.R1.empty()) {
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) R1(r, k) = c.R1.at<double>(r, k);
+  }
+  const Eigen::Vector3d X = R1 * X_C;
+  if (X.z() <= 1e-6) return false;
+  const cv::Mat& P = c.P1.empty() ? c.K1 : c.P1;
+  const double u = P.at<double>(0, 0) * X.x() + P.at<double>(0, 1) * X.y() + P.at<double>(0, 2) * X.z();
+  const double v = P.at<double>(1, 0) * X.x() + P.at<double>(1, 1) * X.y() + P.at<double>(1, 2) * X.z();
+  *px = cv::Point2d(u / X.z(), v / X.z());
+  return true;
+}
+
+namespace {
+
+// The zoomed plan view: world points -> pixels of the rectified left image -> the crop, scaled.
+struct View {
+  const StereoCalibration* calib = nullptr;
+  cv::Point2d origin{0, 0};
+  double scale = 1.0;
+  bool Project(const Eigen::Vector3d& X, cv::Point2d* px) const {
+    cv::Point2d p;
+    if (!ProjectToLeft(*calib, X, &p)) return false;
+    *px = (p - origin) * scale;
+    return true;
+  }
+  void Line(cv::Mat* img, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const cv::Scalar& colour,
+            int thickness) const {
+    cv::Point2d pa, pb;
+    if (Project(a, &pa) && Project(b, &pb)) cv::line(*img, pa, pb, colour, thickness, cv::LINE_AA);
+  }
+  void Arrow(cv::Mat* img, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const cv::Scalar& colour,
+             int thickness) const {
+    cv::Point2d pa, pb;
+    if (Project(a, &pa) && Project(b, &pb)) cv::arrowedLine(*img, pa, pb, colour, thickness, cv::LINE_AA, 0, 0.2);
+  }
+  void Dot(cv::Mat* img, const Eigen::Vector3d& a, int radius, const cv::Scalar& colour, int thickness) const {
+    cv::Point2d pa;
+    if (Project(a, &pa)) cv::circle(*img, pa, radius, colour, thickness, cv::LINE_AA);
+  }
+};
+
+void Label(cv::Mat* img, const std::string& text, cv::Point at, double scale = 0.45) {
+  cv::putText(*img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+  cv::putText(*img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+}
+
+}  // namespace
+
+cv::Mat DrawExplanation(const EgaLayout& layout, const EgaSlot& slot, const EgaParams& ega, double pregrasp_distance,
+                        const cv::Mat& end_left, const std::string& caption) {
+  const StereoCalibration& c = layout.calibration;
+  const cv::Mat photo = layout.left.empty() ? cv::Mat(480, 640, CV_8UC3, cv::Scalar(40, 40, 40)) : layout.left;
+  const cv::Size out_size = photo.size();
+  const GraspPrimitive& a = layout.primitives[static_cast<size_t>(slot.pair.i)];
+  const GraspPrimitive& b = layout.primitives[static_cast<size_t>(slot.pair.j)];
+  const PairPlane& pl = slot.plane;
+
+  // Geometry to draw, in the world.
+  const Eigen::Vector3d dh = pl.d.normalized();
+  const Eigen::Vector3d ad = dh.cross(pl.n_p);
+  const double hd = 0.5 * pl.d.norm() + 0.02, ha = 0.03;
+  const std::array<Eigen::Vector3d, 4> plane{pl.P_p + hd * dh + ha * ad, pl.P_p - hd * dh + ha * ad,
+                                             pl.P_p - hd * dh - ha * ad, pl.P_p + hd * dh - ha * ad};
+  const Pose& X = slot.hypothesis.X_WE;
+  const Eigen::Vector3d o = X.translation(), x = X.linear().col(0), y = X.linear().col(1), z = X.linear().col(2);
+  const double half = 0.5 * slot.hypothesis.opening, jaw = 0.018, palm = 0.045, tip = ega.tip_offset;
+  std::vector<std::array<Eigen::Vector3d, 4>> fingers;
+  for (double sgn : {1.0, -1.0}) {
+    fingers.push_back({o + sgn * half * y - palm * z, o + sgn * half * y + tip * z, o + sgn * (half + jaw) * y + tip * z,
+                       o + sgn * (half + jaw) * y - palm * z});
+  }
+  const Eigen::Vector3d pre = o - pregrasp_distance * z;
+
+  // Zoom: the bounding box of the pair, the plane, the fingers and the pre-grasp (60 px margin, at
+  // least 240 × 180, 4:3, inside the image), scaled to the image size.
+  View full{&c};
+  double x_lo = 1e18, x_hi = -1e18, y_lo = 1e18, y_hi = -1e18;
+  bool first = true;
+  auto add = [&](const Eigen::Vector3d& P) {
+    cv::Point2d p;
+    if (!full.Project(P, &p)) return;
+    x_lo = std::min(x_lo, p.x), x_hi = std::max(x_hi, p.x), y_lo = std::min(y_lo, p.y), y_hi = std::max(y_hi, p.y);
+    first = false;
+  };
+  add(a.X), add(b.X), add(pre), add(o), add(pl.P_p + 0.05 * pl.n_p);
+  for (const auto& q : plane) add(q);
+  for (const auto& f : fingers)
+    for (const auto& q : f) add(q);
+  View view{&c};
+  if (!first) {
+    const cv::Rect2d box(x_lo, y_lo, x_hi - x_lo, y_hi - y_lo);
+    const double W = out_size.width, H = out_size.height, aspect = W / H;
+    double w = std::max(box.width + 120.0, 240.0), h = std::max(box.height + 120.0, 180.0);
+    if (w / h > aspect) h = w / aspect; else w = h * aspect;
+    w = std::min(w, W), h = std::min(h, H);
+    const double cx = box.x + 0.5 * box.width, cy = box.y + 0.5 * box.height;
+    const double x0 = std::clamp(cx - 0.5 * w, 0.0, W - w), y0 = std::clamp(cy - 0.5 * h, 0.0, H - h);
+    view.origin = cv::Point2d(x0, y0);
+    view.scale = W / w;
+  }
+  cv::Mat plan;
+  {
+    const cv::Rect roi(static_cast<int>(std::floor(view.origin.x)), static_cast<int>(std::floor(view.origin.y)),
+                       std::min(photo.cols, static_cast<int>(std::ceil(out_size.width / view.scale))),
+                       std::min(photo.rows, static_cast<int>(std::ceil(out_size.height / view.scale))));
+    const cv::Rect clipped = roi & cv::Rect(0, 0, photo.cols, photo.rows);
+    cv::resize(photo(clipped), plan, out_size, 0, 0, cv::INTER_LINEAR);
+    view.origin = cv::Point2d(clipped.x, clipped.y);
+    view.scale = static_cast<double>(out_size.width) / clipped.width;
+  }
+  plan = 0.6 * plan;  // dim the photograph so the overlay reads
+
+  // All primitives: short segments along Θ (grey; in a large group: cyan).
+  for (const GraspPrimitive& g : layout.primitives) {
+    const Eigen::Vector3d t = g.t.normalized() * 0.003;
+    view.Line(&plan, g.X - t, g.X + t, g.large_group ? cv::Scalar(200, 200, 0) : cv::Scalar(150, 150, 150), 1);
+  }
+  // The plane: a rectangle in it around the pair (along d and d × n_p) and the normal n_p (5 cm).
+  for (int k = 0; k < 4; ++k) view.Line(&plan, plane[k], plane[(k + 1) % 4], cv::Scalar(0, 200, 255), 1);
+  view.Arrow(&plan, pl.P_p, pl.P_p + 0.05 * pl.n_p, cv::Scalar(0, 200, 255), 2);
+  // The pair: Π1 magenta, Π2 orange, each along its direction, joined by d.
+  view.Line(&plan, a.X, b.X, cv::Scalar(255, 255, 255), 1);
+  for (int k = 0; k < 2; ++k) {
+    const GraspPrimitive& g = k == 0 ? a : b;
+    const Eigen::Vector3d t = g.t.normalized() * 0.012;
+    const cv::Scalar col = k == 0 ? cv::Scalar(255, 0, 255) : cv::Scalar(0, 128, 255);
+    view.Line(&plan, g.X - t, g.X + t, col, 3);
+    view.Dot(&plan, g.X, 4, col, -1);
+  }
+  // The planned gripper: approach line from the pre-grasp, finger outlines in the y-z plane (pad face
+  // at ±δ/2, 18 mm jaws, palm 45 mm behind the TCP, tips tip_offset beyond it), TCP axes
+  // (x = a red, y = closing line green, z = approach blue, 3 cm).
+  view.Line(&plan, pre, o, cv::Scalar(255, 160, 60), 1);
+  view.Dot(&plan, pre, 5, cv::Scalar(255, 160, 60), 1);
+  for (const auto& f : fingers)
+    for (int k = 0; k < 4; ++k) view.Line(&plan, f[k], f[(k + 1) % 4], cv::Scalar(255, 255, 255), 2);
+  view.Line(&plan, o - palm * z - (half + jaw) * y, o - palm * z + (half + jaw) * y, cv::Scalar(255, 255, 255), 2);
+  view.Line(&plan, o, o + 0.03 * x, cv::Scalar(0, 0, 255), 2);
+  view.Line(&plan, o, o + 0.03 * y, cv::Scalar(0, 255, 0), 2);
+  view.Line(&plan, o, o + 0.03 * z, cv::Scalar(255, 80, 0), 2);
+
+  std::ostringstream zoom;
+  zoom.precision(2);
+  zoom << view.scale;
+  Label(&plan, "plan: " + ToString(slot.mode) + " pair " + std::to_string(slot.pair_rank) + ", " +
+                   ToString(slot.hypothesis.type) + " v" + std::to_string(slot.hypothesis.variant) +
+                   (slot.hypothesis.close ? ", closes" : ", opens") + " from " +
+                   std::to_string(static_cast<int>(std::lround(1000 * slot.hypothesis.opening))) + " mm  (zoom x" +
+                   zoom.str() + ")",
+        cv::Point(8, 20));
+  Label(&plan, "pair: magenta (1), orange (2)   plane + normal: yellow   fingers: white", cv::Point(8, 40), 0.4);
+  Label(&plan, "TCP x/y/z: red/green/blue   pre-grasp + approach: light blue", cv::Point(8, 58), 0.4);
+  Label(&plan, std::to_string(layout.primitives.size()) + " primitives (cyan: in a large group)", cv::Point(8, 76),
+        0.4);
+
+  cv::Mat end = end_left.empty() ? cv::Mat(out_size, CV_8UC3, cv::Scalar(40, 40, 40)) : end_left.clone();
+  if (end.size() != out_size) cv::resize(end, end, out_size);
+  Label(&end, "end of the trial (left camera, full view)", cv::Point(8, 20));
+  cv::Mat both;
+  cv::hconcat(plan, end, both);
+  cv::Mat out(both.rows + 28, both.cols, CV_8UC3, cv::Scalar(30, 30, 30));
+  both.copyTo(out(cv::Rect(0, 28, both.cols, both.rows)));
+  cv::putText(out, caption, cv::Point(8, 19), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  return out;
+}
+
+}  // namespace tb

@@ -1,0 +1,222 @@
+// The "ega" grasp source end to end (campaign/ega_source.h): the robot's simulated stereo camera,
+// the stereo front end, EGA hypotheses, execution and verdicts, stored with every hypothesis field.
+//   - a one-layout plate campaign (seed 8: a layout where the reflex's rim pinches work) succeeds at
+//     least once, by the robot's verdict and by ground truth;
+//   - every hypothesis field is recorded, and checked against the spec's formulas from the recorded
+//     primitive positions (EGA1's TCP, EGA3's approach), the layout's ground truth and the counts;
+//   - 1 and 2 workers store identical trials (perception in a GL context per worker thread);
+//   - bad generator params name the file and the field; scripted campaigns get no camera;
+//   - the explanation image of a layout's first EGA1 is written, one per EGA type.
+// About 10 s: two GL contexts of ~0.5 s, perception ~0.1 s per layout, 16 trials.
+#include <catch2/catch.hpp>
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <set>
+
+#include "campaign/campaign_runner.h"
+#include "campaign/ega_source.h"
+#include "campaign/paper_tables.h"
+#include "campaign/results_store.h"
+#include "campaign/scenario_yaml.h"
+#include "campaign/trial_runner.h"
+#include "tests/apps/trial_compare.h"
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+namespace {
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::path(TB_BINARY_DIR) / "test_scratch" / "ega_campaign" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string PlateScenario(const std::string& params) {
+  return "name: ega_plate_e2e\n"
+         "scene: " + std::string(TB_SOURCE_DIR) + "/models/scenes/plate.xml\n"
+         "seed: 8\n"
+         "trials: 1\n"
+         "randomise:\n"
+         "  plate: {xy: [0.05, 0.05], yaw_deg: 180, colour: true}\n"
+         "generator:\n"
+         "  name: ega\n"
+         "  params: {" + params + "}\n"
+         "execution: {transfer_speed: 0.25, lift_speed: 0.15, hold_time: 1.0, lift_height: 0.3}\n"
+         "verdict: {empty_width: 0.0015}\n";
+}
+
+std::vector<tb::TrialRecord> Run(const tb::Scenario& s, const fs::path& db, int workers) {
+  tb::CampaignOptions o;
+  o.db_path = db.string();
+  o.workers = workers;
+  o.progress = false;
+  const tb::CampaignSummary sum = tb::RunCampaign(s, o);
+  REQUIRE(sum.finished);
+  tb::ResultsStore store = tb::ResultsStore::Open(db.string());
+  return store.Trials(sum.campaign_id);
+}
+
+Eigen::Matrix3d Rotation(const Eigen::Vector4d& wxyz) {
+  return Eigen::Quaterniond(wxyz[0], wxyz[1], wxyz[2], wxyz[3]).toRotationMatrix();
+}
+
+}  // namespace
+
+TEST_CASE("an ega campaign on the plate succeeds and records every hypothesis field", "[campaign][ega]") {
+  const fs::path dir = FreshDir("plate");
+  const tb::Scenario s =
+      tb::ParseScenario(PlateScenario("modes: gr, pairs_per_mode: 1, grasp_depth: 0.005"), "plate_e2e.yaml", "");
+  const std::vector<tb::TrialRecord> trials = Run(s, dir / "one.sqlite", 1);
+  REQUIRE(trials.size() == 8);  // 1 layout × 1 mode × 1 pair × 8 EGAs
+
+  // Succeeds at least once, by both the robot and the simulator.
+  int both = 0;
+  for (const tb::TrialRecord& r : trials) both += r.outcome == tb::Outcome::kSuccess && r.gt_success;
+  CHECK(both >= 1);
+
+  // The pair's EGAs in ega.h order, from one pair of the gr mode.
+  const char* types[8] = {"EGA1", "EGA1", "EGA2", "EGA3", "EGA3", "EGA4", "EGA4", "EGA5"};
+  const int variants[8] = {0, 1, 0, 0, 1, 0, 1, 0};
+  const tb::TrialRecord& first = trials[0];
+  const nlohmann::json layout = nlohmann::json::parse(first.layout_json);
+  const Eigen::Vector2d plate(layout["plate"][0].get<double>(), layout["plate"][1].get<double>());
+  for (int k = 0; k < 8; ++k) {
+    const tb::TrialRecord& r = trials[static_cast<size_t>(k)];
+    INFO("slot " << k << ": " << r.grasp_name << " -> " << tb::ToString(r.outcome));
+    CHECK(r.grasp_type == types[k]);
+    CHECK(r.ega_variant == variants[k]);
+    CHECK(r.filter_mode == "gr");
+    CHECK(r.pair_rank == 0);
+    CHECK(r.grasp_name == "gr:p0:" + std::string(types[k]) + ":v" + std::to_string(variants[k]));
+    CHECK(r.pair_index == first.pair_index);
+    CHECK(r.prim_i == first.prim_i);
+    CHECK(r.prim_j == first.prim_j);
+    CHECK(r.plan_info == first.plan_info);
+    CHECK(r.outcome != tb::Outcome::kSimError);
+    CHECK(r.target == "plate");  // the only object; "*" resolved by the referee
+    if (r.gt_success) CHECK(r.gt_lift >= 0.1);
+  }
+  CHECK(first.prim_i != first.prim_j);
+  CHECK(first.pair_index >= 0);
+  // The robot saw the plate: both primitives lie on its rim (radius 100 mm, 22 mm high), by the
+  // layout's ground truth, within stereo error.
+  for (const Eigen::Vector3d& X : {first.prim_i_pos, first.prim_j_pos}) {
+    CHECK((X.head<2>() - plate).norm() < 0.12);
+    CHECK(X.z() > -0.01);
+    CHECK(X.z() < 0.04);
+  }
+
+  // The hypotheses follow the spec's formulas from the recorded positions (TCP = p + (grasp_depth −
+  // tip_offset)·z = p − 10 mm·z here; EGA1(i) at Λ(Π_i), EGA3(i→j) approaching along d).
+  const double shift = 0.005 - tb::EgaParams{}.tip_offset;
+  for (int k : {0, 1}) {
+    const tb::TrialRecord& r = trials[static_cast<size_t>(k)];
+    const Eigen::Vector3d z = Rotation(r.grasp_quat).col(2);
+    const Eigen::Vector3d p = k == 0 ? r.prim_i_pos : r.prim_j_pos;
+    CHECK((r.grasp_position - (p + shift * z)).norm() < 1e-6);
+    CHECK(r.opening == Approx(0.04));
+  }
+  {
+    const tb::TrialRecord& r = trials[3];  // EGA3 (1→2)
+    const Eigen::Vector3d d = (r.prim_j_pos - r.prim_i_pos).normalized();
+    CHECK((Rotation(r.grasp_quat).col(2) - d).norm() < 1e-6);
+    CHECK((r.grasp_position - (r.prim_i_pos + shift * d)).norm() < 1e-6);
+  }
+  CHECK(trials[2].opening == Approx(0.0));  // EGA2 starts closed
+  CHECK(trials[7].opening == Approx(0.1));  // EGA5 fully open
+
+  // Table II counts of all eight modes, consistent with the primitive count.
+  const nlohmann::json plan = nlohmann::json::parse(first.plan_info);
+  const int64_t n = plan["primitives"].get<int64_t>();
+  CHECK(n > 20);
+  CHECK(plan["primitives_3d"].get<int64_t>() >= n);
+  for (const char* m : tb::TableTwoModeNames()) {
+    INFO(m);
+    REQUIRE(plan["counts"].contains(m));
+    const nlohmann::json& c = plan["counts"][m];
+    CHECK(c["hypotheses"].get<int64_t>() == 8 * c["pairs_emitted"].get<int64_t>());
+  }
+  const nlohmann::json& none = plan["counts"]["none"];
+  CHECK(none["pairs_examined"].get<int64_t>() == n * (n - 1) / 2);
+  CHECK(none["pairs_emitted"].get<int64_t>() + none["pairs_degenerate"].get<int64_t>() == n * (n - 1) / 2);
+  CHECK(plan["counts"]["gr"]["pairs_emitted"].get<int64_t>() >= 1);
+  CHECK(plan["ms"]["perception"].get<double>() > 0);
+
+  // Two workers: the same trials (each worker renders and perceives in its own GL context).
+  const std::vector<tb::TrialRecord> two = Run(s, dir / "two.sqlite", 2);
+  CHECK(tb_test::DiffTrialLists(trials, two) == "");
+}
+
+TEST_CASE("an ega layout with fewer pairs than slots leaves the last slots empty", "[campaign][ega]") {
+  // pairs_per_mode 40 is more than the plate's gr mode emits: the drawn pairs come first, in order.
+  const tb::Scenario s = tb::ParseScenario(PlateScenario("modes: gr, pairs_per_mode: 40"), "plate_holes.yaml", "");
+  tb::TrialRunner runner(s);
+  REQUIRE(runner.slots() == 320);
+  const tb::TrialRecord r0 = runner.Run(0);
+  const nlohmann::json plan = nlohmann::json::parse(r0.plan_info);
+  const int pairs = static_cast<int>(plan["counts"]["gr"]["pairs_emitted"].get<int64_t>());
+  REQUIRE(pairs >= 1);
+  REQUIRE(pairs < 40);
+  const tb::TrialRecord last = runner.Run(8 * pairs - 1);  // the last EGA of the last pair
+  CHECK(last.filter_mode == "gr");
+  CHECK(last.pair_rank == pairs - 1);
+  CHECK(last.grasp_type == "EGA5");
+  const tb::TrialRecord empty = runner.Run(8 * pairs);
+  CHECK(empty.filter_mode.empty());
+  CHECK(empty.outcome == tb::Outcome::kUnreachable);
+  CHECK_THAT(empty.error, Contains("no grasp for this slot"));
+  CHECK(empty.plan_info == r0.plan_info);  // still carries the layout's counts (Table II)
+}
+
+TEST_CASE("bad ega generator params name the file and the field", "[campaign][ega]") {
+  const auto fails = [](const std::string& params, const std::string& field, const std::string& what) {
+    INFO(params);
+    const tb::Scenario s = tb::ParseScenario(PlateScenario(params), "bad_ega.yaml", "");
+    CHECK_THROWS_WITH(tb::TrialRunner(s), Contains("bad_ega.yaml") && Contains("generator.params." + field) &&
+                                              Contains(what));
+  };
+  fails("modes: \"gr,sideways\"", "modes", "filter modes");
+  fails("modes: \"gr,gr\"", "modes", "each filter mode once");
+  fails("pairs_per_mode: 0", "pairs_per_mode", "an integer in [1,");
+  fails("scale: 4", "scale", "an integer in [1, 3]");
+  fails("max_pinch_width: 0.05", "max_pinch_width", "a number in");
+  fails("one_per_group_pair: maybe", "one_per_group_pair", "true or false");
+  fails("pairs_per_mod: 2", "pairs_per_mod", "unknown parameter");
+}
+
+TEST_CASE("a scripted campaign's robot has no camera; an ega one has", "[campaign][ega]") {
+  const tb::Scenario scripted = tb::LoadScenario(std::string(TB_SOURCE_DIR) + "/tests/data/cup_small.yaml");
+  tb::TrialRunner a(scripted);
+  CHECK_FALSE(a.source().needs_camera());
+  a.Run(0);
+  CHECK(a.rig().robot().camera == nullptr);
+
+  const tb::Scenario ega = tb::ParseScenario(PlateScenario("modes: gr, pairs_per_mode: 1"), "cam.yaml", "");
+  tb::TrialRunner b(ega);
+  CHECK(b.source().needs_camera());
+  CHECK(b.rig().robot().camera == nullptr);  // the GL context comes with the first trial
+  const fs::path explain = FreshDir("explain");
+  b.set_explain_dir(explain.string());
+  const tb::TrialRecord r = b.Run(0);
+  REQUIRE(b.rig().robot().camera != nullptr);
+  const tb::StereoCalibration& calib = b.rig().robot().camera->calibration();
+  CHECK(calib.rectified());
+
+  // Slot 0 is the layout's first EGA1: it gets an explanation image, the plan view beside the end
+  // frame (two camera images side by side under a caption strip).
+  REQUIRE(!r.filter_mode.empty());
+  const fs::path png = explain / ("plate_t0_" + r.grasp_type + ".png");
+  REQUIRE(fs::exists(png));
+  const cv::Mat img = cv::imread(png.string());
+  CHECK(img.cols == 2 * calib.image_size.width);
+  CHECK(img.rows > calib.image_size.height);
+  // The second slot (EGA1 again) does not: one image per EGA type.
+  b.Run(1);
+  CHECK_FALSE(fs::exists(explain / ("plate_t1_" + r.grasp_type + ".png")));
+}
