@@ -14,6 +14,8 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+
+#include "tests/test_scratch.h"
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -40,7 +42,7 @@ const std::string kExe = TB_TESTBED_EXE;
 const fs::path kData = fs::path(TB_SOURCE_DIR) / "tests" / "data";
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(TB_BINARY_DIR) / "test_scratch" / ("pid" + std::to_string(::getpid())) / "cli" / name;
+  const fs::path dir = tb::testing::ScratchRoot() / "cli" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

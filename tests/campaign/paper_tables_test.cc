@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "tests/test_scratch.h"
+
 #include <unistd.h>
 #include <cmath>
 #include <filesystem>
@@ -260,7 +262,7 @@ TEST_CASE("scripted trials give no paper section; bad plan info names the trial"
 }
 
 TEST_CASE("the paper section's files and Markdown", "[campaign][paper]") {
-  const fs::path dir = fs::path(TB_BINARY_DIR) / "test_scratch" / ("pid" + std::to_string(::getpid())) / "paper_tables";
+  const fs::path dir = tb::testing::ScratchRoot() / "paper_tables";
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string md = tb::WritePaperTables(tb::BuildPaperTables(Records()), dir.string());

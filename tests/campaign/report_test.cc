@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "tests/test_scratch.h"
+
 #include <unistd.h>
 #include <cmath>
 #include <cstdlib>
@@ -132,7 +134,7 @@ tb::CampaignInfo Info() {
 bool FindGnuplotMissing() { return std::system("command -v gnuplot >/dev/null 2>&1") != 0; }
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(TB_BINARY_DIR) / "test_scratch" / ("pid" + std::to_string(::getpid())) / "report" / name;
+  const fs::path dir = tb::testing::ScratchRoot() / "report" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

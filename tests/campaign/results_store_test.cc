@@ -5,6 +5,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "tests/test_scratch.h"
+
 #include <unistd.h>
 #include <cmath>
 #include <filesystem>
@@ -18,7 +20,7 @@ using Catch::Matchers::Contains;
 namespace {
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(TB_BINARY_DIR) / "test_scratch" / ("pid" + std::to_string(::getpid())) / "results_store" / name;
+  const fs::path dir = tb::testing::ScratchRoot() / "results_store" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "tests/test_scratch.h"
+
 #include <unistd.h>
 #include <cmath>
 #include <cstdlib>
@@ -22,7 +24,7 @@ constexpr double kPi = 3.14159265358979323846;
 struct Scratch {
   fs::path dir;
   Scratch() {
-    dir = fs::path(TB_BINARY_DIR) / "test_scratch" / ("pid" + std::to_string(::getpid())) / "scenario_yaml";
+    dir = tb::testing::ScratchRoot() / "scenario_yaml";
     fs::remove_all(dir);
     fs::create_directories(dir / "models");
     std::ofstream(dir / "models" / "table.xml") << "<mujoco/>\n";

@@ -10,6 +10,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "tests/test_scratch.h"
+
 #include <unistd.h>
 #include <cmath>
 #include <filesystem>
@@ -34,7 +36,7 @@ namespace {
 const fs::path kData = fs::path(TB_SOURCE_DIR) / "tests" / "data";
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(TB_BINARY_DIR) / "test_scratch" / ("pid" + std::to_string(::getpid())) / "campaign_runner" / name;
+  const fs::path dir = tb::testing::ScratchRoot() / "campaign_runner" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -10,6 +10,8 @@
 // About 10 s: two GL contexts of ~0.5 s, perception ~0.1 s per layout, 16 trials.
 #include <catch2/catch.hpp>
 
+#include "tests/test_scratch.h"
+
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <fstream>
@@ -31,7 +33,7 @@ using Catch::Matchers::Contains;
 namespace {
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(TB_BINARY_DIR) / "test_scratch" / "ega_campaign" / name;
+  const fs::path dir = tb::testing::ScratchRoot() / "ega_campaign" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -1,6 +1,8 @@
 // Stereo calibration on OpenCV's real chessboard pairs (opencv-doc), and the calibration file round trip.
 #include <catch2/catch.hpp>
 
+#include "tests/test_scratch.h"
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -29,7 +31,7 @@ std::vector<std::pair<std::string, std::string>> SamplePairs() {
 }
 
 fs::path Scratch(const std::string& name) {
-  const fs::path d = fs::path(TB_BINARY_DIR) / "test_scratch" / ("pid" + std::to_string(::getpid())) / "drivers" / name;
+  const fs::path d = tb::testing::ScratchRoot() / "drivers" / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
