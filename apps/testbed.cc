@@ -17,6 +17,7 @@
 #include <iostream>
 #include <map>
 
+#include "evaluation/oracle_source.h"
 #include "apps/bench.h"
 #include "campaign/campaign_runner.h"
 #include "campaign/paper_tables.h"
@@ -65,6 +66,7 @@ void Report(tb::ResultsStore& store, const std::vector<tb::CampaignInfo>& campai
 }  // namespace
 
 int main(int argc, char** argv) {
+  tb::RegisterOracleGraspSource();  // generator "ega_oracle": the reflex on ground-truth primitives
   CLI::App app{"Headless grasp testbed: scripted grasp campaigns on MuJoCo scenes, success-rate tables."};
   app.require_subcommand(1);
   app.set_version_flag("--version", tb::CodeVersion());

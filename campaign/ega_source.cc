@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -56,8 +57,6 @@ bool ParseBool(const std::string& where, const std::string& key, const std::stri
   BadParam(where, key, "true or false", v);
 }
 
-Eigen::Vector3d ToEigen(const cv::Vec3d& c) { return Eigen::Vector3d(c[0], c[1], c[2]); }
-
 // True if the camera's images are already rectified (no distortion, identity rectification, P = K).
 bool AlreadyRectified(const StereoCalibration& c) {
   auto zero = [](const cv::Mat& D) { return D.empty() || cv::norm(D, cv::NORM_INF) < 1e-12; };
@@ -92,10 +91,11 @@ EgaSourceParams EgaSourceParams::FromParams(const std::map<std::string, std::str
   EgaSourceParams p;
   p.modes = {ParseFilterMode("gr"), ParseFilterMode("gr+pl"), ParseFilterMode("gr+col"),
              ParseFilterMode("gr+pl+col")};
-  static const std::set<std::string> kKeys{"modes",           "pairs_per_mode",     "seed",
-                                           "min_group_size",  "scale",              "max_pinch_width",
-                                           "one_per_group_pair", "explain_layouts", "min_conditioning",
-                                           "explain_all",     "workspace_only",     "grasp_depth"};
+  static const std::set<std::string> kKeys{
+      "modes",          "max_pairs",        "all_eight_pairs",   "seed",           "choice",
+      "normal_sign",    "min_group_size",   "group_max_turn_deg", "group_min_collinearity",
+      "scale",          "min_conditioning", "workspace_only",    "max_pinch_width", "grasp_depth",
+      "max_pair_distance", "floor_z",       "one_per_group_pair", "explain_layouts", "explain_all"};
   for (const auto& [key, value] : params) {
     if (!kKeys.count(key)) {
       std::string allowed;
@@ -121,8 +121,10 @@ EgaSourceParams EgaSourceParams::FromParams(const std::map<std::string, std::str
         p.modes.push_back(m);
       }
       if (p.modes.empty()) BadParam(where, key, "at least one filter mode", value);
-    } else if (key == "pairs_per_mode") {
-      p.pairs_per_mode = static_cast<int>(ParseInt(where, key, value, 1, 10000));
+    } else if (key == "max_pairs") {
+      p.max_pairs = static_cast<int>(ParseInt(where, key, value, 1, 100000));
+    } else if (key == "all_eight_pairs") {
+      p.all_eight_pairs = static_cast<int>(ParseInt(where, key, value, 0, 10000));
     } else if (key == "seed") {
       char* end = nullptr;
       errno = 0;
@@ -130,18 +132,32 @@ EgaSourceParams EgaSourceParams::FromParams(const std::map<std::string, std::str
       if (value.empty() || value[0] == '-' || *end != '\0' || errno != 0)
         BadParam(where, key, "an unsigned 64-bit integer", value);
       p.seed = s;
+    } else if (key == "choice") {
+      if (!ParseEgaChoice(value, &p.reflex.choice)) BadParam(where, key, "fit or first", value);
+    } else if (key == "normal_sign") {
+      if (value == "camera") p.reflex.ega.normal_sign = NormalSign::kTowardsViewpoint;
+      else if (value == "as_computed") p.reflex.ega.normal_sign = NormalSign::kAsComputed;
+      else BadParam(where, key, "camera or as_computed", value);
     } else if (key == "min_group_size") {
-      p.min_group_size = static_cast<int>(ParseInt(where, key, value, 1, 1000000));
+      p.reflex.min_group_size = static_cast<int>(ParseInt(where, key, value, 1, 1000000));
+    } else if (key == "group_max_turn_deg") {
+      p.reflex.groups.max_turn_deg = ParseDouble(where, key, value, 0.0, 90.0);
+    } else if (key == "group_min_collinearity") {
+      p.reflex.groups.min_collinearity = ParseDouble(where, key, value, 0.0, 1.0);
     } else if (key == "scale") {
       p.scale = static_cast<int>(ParseInt(where, key, value, 1, 3));
     } else if (key == "max_pinch_width") {
-      p.max_pinch_width = ParseDouble(where, key, value, 1e-4, 0.039);
+      p.reflex.ega.max_pinch_width = ParseDouble(where, key, value, 1e-4, 0.039);
     } else if (key == "one_per_group_pair") {
-      p.one_per_group_pair = ParseBool(where, key, value);
+      p.reflex.filter.one_per_group_pair = ParseBool(where, key, value);
     } else if (key == "min_conditioning") {
       p.min_conditioning = ParseDouble(where, key, value, 0.0, 0.99);
     } else if (key == "grasp_depth") {
-      p.grasp_depth = ParseDouble(where, key, value, 0.0, 0.06);
+      p.reflex.ega.grasp_depth = ParseDouble(where, key, value, 0.0, 0.06);
+    } else if (key == "max_pair_distance") {
+      p.reflex.filter.max_pair_distance = ParseDouble(where, key, value, 0.0, 10.0);
+    } else if (key == "floor_z") {
+      p.reflex.floor_z = ParseDouble(where, key, value, -10.0, 10.0);
     } else if (key == "workspace_only") {
       p.workspace_only = ParseBool(where, key, value);
     } else if (key == "explain_all") {
@@ -151,14 +167,6 @@ EgaSourceParams EgaSourceParams::FromParams(const std::map<std::string, std::str
     }
   }
   return p;
-}
-
-const std::array<FilterMode, 8>& TableTwoModes() {
-  static const std::array<FilterMode, 8> modes{
-      FilterMode{false, false, false}, FilterMode{false, true, false}, FilterMode{false, false, true},
-      FilterMode{false, true, true},   FilterMode{true, false, false}, FilterMode{true, true, false},
-      FilterMode{true, false, true},   FilterMode{true, true, true}};
-  return modes;
 }
 
 GraspSourceFactory EgaGraspSourceFactory() {
@@ -173,25 +181,25 @@ EgaGraspSource::EgaGraspSource(const Scenario& scenario) : where_(scenario.sourc
   params_ = EgaSourceParams::FromParams(scenario.generator ? scenario.generator->params
                                                            : std::map<std::string, std::string>{},
                                         where_);
-  ega_.max_pinch_width = params_.max_pinch_width;
-  ega_.grasp_depth = params_.grasp_depth;
-  filter_.one_per_group_pair = params_.one_per_group_pair;
   pregrasp_distance_ = scenario.execution.pregrasp_distance;
-  generator_ = std::make_unique<HypothesisGenerator>(ega_, filter_);
+  params_.reflex.pregrasp_distance = pregrasp_distance_;
+  try {
+    pipeline_ = std::make_unique<ReflexPipeline>(params_.reflex);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(where_ + ": generator.params: " + e.what());
+  }
 }
 
 EgaGraspSource::~EgaGraspSource() = default;
 
-int EgaGraspSource::slots() const {
-  return static_cast<int>(params_.modes.size()) * params_.pairs_per_mode * kEgasPerPair;
-}
+int EgaGraspSource::slots() const { return static_cast<int>(params_.modes.size()) * params_.block(); }
 
 void EgaGraspSource::SetLayout(int layout_index, uint64_t layout_seed) {
   layout_index_ = layout_index;
   layout_seed_ = layout_seed;
 }
 
-void EgaGraspSource::Perceive(Robot& robot) {
+StereoPerception EgaGraspSource::Perceive(Robot& robot) {
   if (robot.camera == nullptr) throw std::runtime_error("ega grasp source: the robot has no stereo camera");
   const auto t0 = WallClock::now();
   Result<StereoFrame> frame = robot.camera->capture();
@@ -215,129 +223,116 @@ void EgaGraspSource::Perceive(Robot& robot) {
     cv::remap(right, r, map_rx_, map_ry_, cv::INTER_LINEAR);
     left = l, right = r;
   }
-  const StereoPerception per = front_end_->Process(left, right);
+  StereoPerception per = front_end_->Process(left, right);
   const auto t2 = WallClock::now();
-
   layout_ = EgaLayout{};
   layout_.left = left.clone();
   layout_.calibration = calib;
   layout_.primitives_2d = static_cast<int>(per.left.size());
-  layout_.groups = per.left_groups.num_groups;
-  // The embodiment: primitives outside the arm's workspace can never be grasped (and are mostly
-  // mismatches, e.g. the table's far edge reconstructed below the floor).
-  const bool clip = params_.workspace_only && robot.arm != nullptr;
-  const Eigen::AlignedBox3d workspace = clip ? robot.arm->limits().workspace : Eigen::AlignedBox3d();
-  std::vector<int> of_left(per.left.size(), -1);
-  std::vector<int> kept;  // index into per.primitives of each layout primitive
-  layout_.primitives.reserve(per.primitives.size());
   layout_.primitives_3d = static_cast<int>(per.primitives.size());
-  for (size_t k = 0; k < per.primitives.size(); ++k) {
-    const Primitive3D w = ToWorld(per.primitives[k], calib);
-    if (clip && !workspace.contains(w.X)) continue;
-    GraspPrimitive g;
-    g.X = w.X;
-    g.t = w.t;
-    g.side = w.gamma;  // towards c_left, as GraspPrimitive::colour[0]
-    g.colour = {ToEigen(w.c_left), ToEigen(w.c_middle), ToEigen(w.c_right)};
-    const int l = w.left;
-    g.group = (l >= 0 && l < static_cast<int>(per.left_groups.group.size())) ? per.left_groups.group[l] : -1;
-    g.id = static_cast<int>(layout_.primitives.size());
-    if (l >= 0 && l < static_cast<int>(of_left.size())) of_left[l] = g.id;
-    kept.push_back(static_cast<int>(k));
-    layout_.primitives.push_back(g);
-  }
-  MarkLargeGroups(&layout_.primitives, params_.min_group_size);
-  std::set<int> large;
-  for (const GraspPrimitive& g : layout_.primitives) {
-    if (g.large_group) large.insert(g.group);
-  }
-  layout_.large_groups = static_cast<int>(large.size());
-  // Small groups: each 3D primitive's left-image collinear neighbours that have a 3D primitive too.
-  small_.assign(layout_.primitives.size(), {});
-  for (size_t k = 0; k < kept.size(); ++k) {
-    const int l = per.primitives[static_cast<size_t>(kept[k])].left;
-    if (l < 0 || l >= static_cast<int>(per.left_groups.neighbours.size())) continue;
-    for (int n : per.left_groups.neighbours[l]) {
-      if (n >= 0 && n < static_cast<int>(of_left.size()) && of_left[n] >= 0) small_[k].push_back(of_left[n]);
-    }
-  }
   layout_.capture_ms = Ms(t0, t1);
   layout_.perception_ms = Ms(t1, t2);
+  return per;
 }
 
-std::vector<PlannedGrasp> EgaGraspSource::Plan(Robot& robot, const ExperimenterView& /*view*/) {
+std::vector<PlannedGrasp> EgaGraspSource::Plan(Robot& robot) {
   const auto t0 = WallClock::now();
-  Perceive(robot);
+  const StereoPerception per = Perceive(robot);
   const auto t1 = WallClock::now();
+  std::optional<Eigen::AlignedBox3d> workspace;
+  if (params_.workspace_only && robot.arm != nullptr) workspace = robot.arm->limits().workspace;
+  ReflexInput input = ReflexInputFromStereo(per, layout_.calibration, workspace);
+  if (hook_) hook_(per, layout_.calibration, &input);
+  const int links = static_cast<int>(input.links.size());
+  const ReflexPlan plan = pipeline_->Plan(std::move(input), params_.modes);
+  layout_.primitives = plan.input.primitives;
+  layout_.groups = plan.groups.num_groups;
+  layout_.large_groups = plan.large_groups;
+  layout_.counts = plan.counts;
 
-  // Table II: every mode's counts; the executed modes also keep their pairs.
-  const auto& all = TableTwoModes();
-  std::vector<PlannedGrasp> out;
-  std::vector<EgaSlot> slots;
-  for (size_t m = 0; m < all.size(); ++m) {
-    const bool executed = std::find(params_.modes.begin(), params_.modes.end(), all[m]) != params_.modes.end();
-    if (!executed) layout_.counts[m] = generator_->Count(layout_.primitives, all[m], small_);
-  }
-  for (size_t e = 0; e < params_.modes.size(); ++e) {
-    const FilterMode& mode = params_.modes[e];
-    generator_->Generate(layout_.primitives, mode, &set_, small_);
-    const auto it = std::find(all.begin(), all.end(), mode);
-    layout_.counts[static_cast<size_t>(it - all.begin())] = set_.counts;
-    // Draw pairs_per_mode pairs uniformly without replacement (partial Fisher-Yates), seeded by the
-    // source seed, the layout seed and the mode, so every worker draws the same ones.
-    const int n = static_cast<int>(set_.pairs.size());
+  const int P = params_.max_pairs, K = params_.all_eight_pairs, B = params_.block();
+  std::vector<PlannedGrasp> out(static_cast<size_t>(slots()));
+  for (PlannedGrasp& g : out) g.none = true;
+  layout_.slots.assign(out.size(), EgaSlot{});
+  nlohmann::json population = nlohmann::json::object(), sampled = nlohmann::json::object(),
+                 infeasible = nlohmann::json::object();
+  for (size_t e = 0; e < plan.modes.size(); ++e) {
+    const ModePlan& mp = plan.modes[e];
+    const std::string mode_name = ToString(mp.mode);
+    const int n = static_cast<int>(mp.set.pairs.size());
+    population[mode_name] = n;
+    sampled[mode_name] = n > P;
+    int bad = 0;
+    for (bool f : mp.feasible) bad += f ? 0 : 1;
+    infeasible[mode_name] = bad;
+    // A seeded permutation of the pairs (per source seed, layout seed and mode, so every worker draws
+    // the same): its first K pairs are the all-8 sample; the chosen-EGA slots take every pair, or the
+    // first P of the permutation (in pair order) when the population is larger.
     std::vector<int> order(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i) order[static_cast<size_t>(i)] = i;
-    SplitMix64 rng(LayoutSeed(params_.seed ^ layout_seed_, static_cast<int>(Fnv1a64(ToString(mode)) & 0x7fffffff)));
-    const int take = std::min(n, params_.pairs_per_mode);
-    for (int i = 0; i < take; ++i) {
+    SplitMix64 rng(LayoutSeed(params_.seed ^ layout_seed_, static_cast<int>(Fnv1a64(mode_name) & 0x7fffffff)));
+    for (int i = 0; i + 1 < n; ++i) {
       const int j = i + static_cast<int>(rng.next() % static_cast<uint64_t>(n - i));
       std::swap(order[static_cast<size_t>(i)], order[static_cast<size_t>(j)]);
     }
-    std::vector<int> drawn(order.begin(), order.begin() + take);
-    std::sort(drawn.begin(), drawn.end());
-    for (int rank = 0; rank < take; ++rank) {
-      const int pi = drawn[static_cast<size_t>(rank)];
-      const PairRecord& pr = set_.pairs[static_cast<size_t>(pi)];
-      const GraspPrimitive& a = layout_.primitives[static_cast<size_t>(pr.i)];
-      const GraspPrimitive& b = layout_.primitives[static_cast<size_t>(pr.j)];
-      PairPlane plane;
-      PlaneFromPair(a, b, ega_, &plane);
-      for (int k = pr.first; k < pr.first + pr.count; ++k) {
-        const GraspHypothesis& h = set_.hypotheses[static_cast<size_t>(k)];
-        EgaSlot s;
-        s.mode = mode;
-        s.pair_rank = rank;
-        s.pair = pr;
-        s.pair_index = pi;
-        s.plane = plane;
-        s.hypothesis = h;
-        slots.push_back(s);
+    std::vector<int> chosen_pairs;
+    if (n <= P) {
+      for (int i = 0; i < n; ++i) chosen_pairs.push_back(i);
+    } else {
+      chosen_pairs.assign(order.begin(), order.begin() + P);
+      std::sort(chosen_pairs.begin(), chosen_pairs.end());
+    }
+    std::vector<int> all8(order.begin(), order.begin() + std::min(n, K));
+    std::sort(all8.begin(), all8.end());
 
-        const GraspPlan plan = ToGraspPlan(h);
-        PlannedGrasp g;
-        g.type = ToString(h.type);
-        g.name = ToString(mode) + ":p" + std::to_string(rank) + ":" + g.type + ":v" + std::to_string(h.variant);
-        g.target = "*";  // the robot does not know which object it is grasping
-        g.X_WE = plan.X_WE;
-        g.opening = plan.opening;
-        g.close = plan.close;
-        g.pinch = plan.pinch;
-        g.side_contact = plan.side_contact;
-        g.max_pinch_width = ega_.max_pinch_width;
-        g.filter_mode = ToString(mode);
-        g.variant = h.variant;
-        g.pair_rank = rank;
-        g.pair_index = pi;
-        g.prim_i = a.id;
-        g.prim_j = b.id;
-        g.prim_i_pos = a.X;
-        g.prim_j_pos = b.X;
-        out.push_back(std::move(g));
-      }
+    const std::vector<GraspPrimitive>& prims = plan.input.primitives;
+    auto fill = [&](int slot, int pair_index, int hyp, bool all_eight, int rank) {
+      const PairRecord& pr = mp.set.pairs[static_cast<size_t>(pair_index)];
+      const GraspPrimitive& a = prims[static_cast<size_t>(pr.i)];
+      const GraspPrimitive& b = prims[static_cast<size_t>(pr.j)];
+      const GraspHypothesis& h = mp.set.hypotheses[static_cast<size_t>(hyp)];
+      EgaSlot& s = layout_.slots[static_cast<size_t>(slot)];
+      s.mode = mp.mode;
+      s.all_eight = all_eight;
+      s.pair_rank = rank;
+      s.pair = pr;
+      s.pair_index = pair_index;
+      PlaneFromPair(a, b, params_.reflex.ega, &s.plane);
+      s.hypothesis = h;
+      const GraspPlan gp = ToGraspPlan(h);
+      PlannedGrasp& g = out[static_cast<size_t>(slot)];
+      g.none = false;
+      g.type = ToString(h.type);
+      g.name = mode_name + (all_eight ? ":a" : ":p") + std::to_string(pair_index) + ":" + g.type + ":v" +
+               std::to_string(h.variant);
+      g.target = "*";  // the robot does not know which object it is grasping
+      g.X_WE = gp.X_WE;
+      g.opening = gp.opening;
+      g.close = gp.close;
+      g.pinch = gp.pinch;
+      g.side_contact = gp.side_contact;
+      g.max_pinch_width = params_.reflex.ega.max_pinch_width;
+      g.filter_mode = mode_name;
+      g.variant = h.variant;
+      g.pair_rank = rank;
+      g.pair_index = pair_index;
+      g.prim_i = a.id;
+      g.prim_j = b.id;
+      g.prim_i_pos = a.X;
+      g.prim_j_pos = b.X;
+    };
+    const int base = static_cast<int>(e) * B;
+    for (size_t r = 0; r < chosen_pairs.size(); ++r) {
+      const int pi = chosen_pairs[r];
+      const int hyp = mp.chosen[static_cast<size_t>(pi)];
+      if (hyp >= 0) fill(base + static_cast<int>(r), pi, hyp, false, pi);
+    }
+    for (size_t k = 0; k < all8.size(); ++k) {
+      const PairRecord& pr = mp.set.pairs[static_cast<size_t>(all8[k])];
+      for (int h = 0; h < pr.count && h < kEgasPerPair; ++h)
+        fill(base + P + kEgasPerPair * static_cast<int>(k) + h, all8[k], pr.first + h, true, static_cast<int>(k));
     }
   }
-  layout_.slots = std::move(slots);
   const auto t2 = WallClock::now();
   layout_.generation_ms = Ms(t1, t2);
 
@@ -345,21 +340,39 @@ std::vector<PlannedGrasp> EgaGraspSource::Plan(Robot& robot, const ExperimenterV
   explain_slots_.clear();
   if (layout_index_ < params_.explain_layouts) {
     std::set<int> seen;
-    for (size_t s = 0; s < layout_.slots.size(); ++s) {
+    for (size_t s = 0; s < out.size(); ++s) {
+      if (out[s].none) continue;
       if (params_.explain_all || seen.insert(static_cast<int>(layout_.slots[s].hypothesis.type)).second)
         explain_slots_.push_back(static_cast<int>(s));
     }
   }
 
+  const auto& all = TableTwoModes();
   nlohmann::json j;
   j["primitives"] = layout_.primitives.size();
   j["primitives_2d"] = layout_.primitives_2d;
   j["primitives_3d"] = layout_.primitives_3d;
+  j["links"] = links;
   j["groups"] = layout_.groups;
   j["large_groups"] = layout_.large_groups;
   nlohmann::json counts = nlohmann::json::object();
   for (size_t m = 0; m < all.size(); ++m) counts[ToString(all[m])] = CountsJson(layout_.counts[m]);
   j["counts"] = counts;
+  nlohmann::json modes = nlohmann::json::array();
+  for (const FilterMode& m : params_.modes) modes.push_back(ToString(m));
+  j["slots"] = {{"max_pairs", P}, {"all_eight_pairs", K}, {"modes", modes}};
+  j["population"] = population;
+  j["sampled"] = sampled;
+  j["infeasible"] = infeasible;
+  if (hook_) j["oracle"] = true;
+  // A variant of the reflex is reported in its own table rows (campaign/paper_tables.h).
+  std::string variant;
+  auto add_variant = [&variant](const std::string& v) { variant += (variant.empty() ? "" : ",") + v; };
+  if (hook_) add_variant("oracle");
+  if (params_.reflex.ega.normal_sign != NormalSign::kTowardsViewpoint)
+    add_variant(std::string("normal=") + ToString(params_.reflex.ega.normal_sign));
+  if (params_.reflex.choice != EgaChoice::kFit) add_variant(std::string("choice=") + ToString(params_.reflex.choice));
+  if (!variant.empty()) j["variant"] = variant;
   nlohmann::json ms = nlohmann::json::object();
   ms["capture"] = layout_.capture_ms;
   ms["perception"] = layout_.perception_ms;
@@ -381,8 +394,8 @@ void EgaGraspSource::Explain(int slot, const TrialRecord& r, const cv::Mat& end_
   cap << r.scene << "  layout " << r.layout_index << "  trial " << r.trial_index << "  " << r.grasp_name
       << "  pair (" << r.prim_i << ", " << r.prim_j << ")  ->  " << ToString(r.outcome)
       << (r.gt_success ? "  [GT: lifted and held]" : "  [GT: not held]");
-  const cv::Mat img = DrawExplanation(layout_, layout_.slots[static_cast<size_t>(slot)], ega_, pregrasp_distance_,
-                                      end_left, cap.str());
+  const cv::Mat img = DrawExplanation(layout_, layout_.slots[static_cast<size_t>(slot)], params_.reflex.ega,
+                                      pregrasp_distance_, end_left, cap.str());
   if (!cv::imwrite(path, img)) throw std::runtime_error(path + ": cannot write the explanation image");
 }
 

@@ -1,41 +1,42 @@
-// The "ega" grasp source: reflex grasps from the robot's own stereo camera (spec 1 §2.4–2.7).
+// The "ega" grasp source: reflex grasps from the robot's own stereo camera (docs/grasping.md).
 //
 // Per layout (Plan): capture a stereo pair from robot.camera (the robot's eyes; never ground truth),
-// run the StereoFrontEnd, move the 3D primitives to the world with the calibration's X_WC1 (the
-// hand-eye calibration), build GraspPrimitives (large groups from the front end's left-image
-// grouping, MarkLargeGroups(min_group_size); small groups = each primitive's collinear neighbours),
-// count the hypotheses of all eight filter modes (Table II), and for each executed mode draw
-// `pairs_per_mode` of its emitted pairs uniformly without replacement (seeded by `seed` and the
-// layout seed) and execute ALL 8 EGAs of each.
+// run the StereoFrontEnd, and hand its 3D primitives to the ReflexPipeline
+// (algorithms/grasping/reflex.h: world frame through the calibration's X_WC1, workspace clip, 3D
+// groups, the eight filter modes, one EGA chosen per emitted pair). This file only adapts that pure
+// pipeline to trials: slots, sampling, plan info and explanation images.
 //
-// Counting (documented in README.md and in the report): the paper's "tested" unit is a primitive
-// pair (its Table II grouped counts are 8 × Table I's tested counts). One pair = one tested grasp of
-// Table I; it succeeds if at least one of its EGAs succeeds. The per-EGA success rate (one EGA drawn
-// at random per pair) is reported beside it. Sampling the pairs uniformly makes both estimates
-// unbiased for the population of pairs the mode emits, which the paper tested in full.
-//
-// Slots: slots() = |modes| × pairs_per_mode × 8. Plan() packs the drawn pairs mode by mode, pair by
-// pair, the 8 EGAs in ega.h order, so a mode that emits fewer pairs leaves the LAST slots of the
-// layout without a grasp (the trial runner records those as unreachable with "the grasp source
-// produced no grasp for this slot"; the paper tables leave them out of "tested").
+// What is executed, per executed filter mode (the paper tested every pair its grouped modes emit):
+//   - "chosen": every emitted pair (up to max_pairs; a larger population is sampled uniformly,
+//     seeded, and the report says so) with the ONE EGA the pipeline's rule chose: Table I's headline;
+//   - "all8": all_eight_pairs pairs drawn uniformly (seeded) with all 8 of their EGAs: the "any of 8"
+//     and "random EGA" readings and the per-EGA-type table. The chosen EGA of such a pair is the same
+//     grasp and is run once (the trial runner reuses identical grasps of a layout).
+// Slots: each executed mode owns a block of max_pairs + 8·all_eight_pairs slots, modes in `modes`
+// order; in a block, slot r < max_pairs is the chosen EGA of the r-th pair (emitted order), and slot
+// max_pairs + 8k + e is EGA e (ega.h order) of the k-th drawn pair. Slots a mode leaves unused are
+// PlannedGrasp::none: no trial, no physics (the report counts them as empty slots).
 //
 // generator.params (all optional; values as YAML scalars):
 //   modes: "gr,gr+pl,gr+col,gr+pl+col"   executed filter modes (ega_filters.h names), comma-separated
-//   pairs_per_mode: 2                    pairs drawn per mode and layout (>= 1)
+//   max_pairs: 300                       pairs per mode and layout executed with their chosen EGA (>= 1)
+//   all_eight_pairs: 2                   pairs per mode and layout executed with all 8 EGAs (>= 0)
 //   seed: 1                              sampling seed (combined with the layout seed)
+//   choice: fit                          ReflexParams::choice: fit | first
+//   normal_sign: camera                  EgaParams::normal_sign: camera | as_computed (the paper's ∇(p))
 //   min_group_size: 5                    MarkLargeGroups' minimum large-group size (>= 1)
+//   group_max_turn_deg: 60               GraspGroupParams::max_turn_deg
+//   group_min_collinearity: 0.8          GraspGroupParams::min_collinearity
 //   scale: 1                             front-end filter scale (PrimitiveParams::ForScale, 1..3)
 //   min_conditioning: 0.02               ReconstructionParams::min_conditioning: drop 3D primitives whose
-//                                        back-projected planes meet at less than asin(0.02): at our
-//                                        0.85 m range and 0.12 m baseline (at most ≈ 0.14) these are
-//                                        contours within ≈ 8° of the image rows, whose depth stereo
-//                                        cannot fix (e.g. the table's far edge)
+//                                        back-projected planes meet at less than asin(0.02) (contours
+//                                        within ≈ 8° of the image rows: stereo cannot fix their depth)
 //   workspace_only: true                 keep only 3D primitives inside the arm's workspace
-//                                        (robot.arm->limits(): the robot's own embodiment)
 //   max_pinch_width: 0.02                Δ_min [m] (EgaParams::max_pinch_width), copied into each
 //                                        pinch's verdict (R_ft)
-//   grasp_depth: 0.02                    EgaParams::grasp_depth [m]: how far the fingertips pass the
-//                                        grasped primitive along the approach
+//   grasp_depth: 0.02                    EgaParams::grasp_depth [m]
+//   max_pair_distance: 0.084             FilterParams::max_pair_distance [m] (0: off)
+//   floor_z: 0                           ReflexParams::floor_z [m]: the table the robot works on
 //   one_per_group_pair: true             FilterParams::one_per_group_pair
 //   explain_layouts: 1                   layouts (from index 0) whose first trial of each EGA type
 //                                        gets an explanation image, when the runner has a directory
@@ -45,13 +46,18 @@
 //
 // Plan info (LayoutInfo(), JSON, one object per layout, stored with every trial of the layout):
 //   {"primitives": N (after the workspace clip), "primitives_2d": n_left, "primitives_3d": before it,
-//    "groups": g, "large_groups": G,
+//    "links": candidate links, "groups": g, "large_groups": G,
 //    "counts": {"<mode>": {"hypotheses", "pairs_emitted", "pairs_examined", "pairs_degenerate",
 //               "pairs_rejected", "eligible", "groups", "group_pairs"}, ... all 8 modes},
+//    "slots": {"max_pairs": P, "all_eight_pairs": K, "modes": ["gr", ...]},
+//    "population": {"<mode>": pairs emitted}, "sampled": {"<mode>": true if population > max_pairs},
+//    "infeasible": {"<mode>": pairs whose chosen EGA failed the embodiment check},
+//    "oracle": true (only for the oracle ablation, evaluation/oracle_source.h),
 //    "ms": {"capture", "perception", "generation", "total"}}
 #pragma once
 
 #include <array>
+#include <functional>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -60,6 +66,7 @@
 
 #include "algorithms/grasping/ega.h"
 #include "algorithms/grasping/ega_filters.h"
+#include "algorithms/grasping/reflex.h"
 #include "algorithms/perception/stereo_front_end.h"
 #include "campaign/grasp_source.h"
 
@@ -67,29 +74,25 @@ namespace tb {
 
 struct EgaSourceParams {
   std::vector<FilterMode> modes;  // executed; default gr, gr+pl, gr+col, gr+pl+col
-  int pairs_per_mode = 2;
+  int max_pairs = 300;
+  int all_eight_pairs = 2;
   uint64_t seed = 1;
-  int min_group_size = 5;
   int scale = 1;
   double min_conditioning = 0.02;
-  double max_pinch_width = 0.020;
-  double grasp_depth = 0.020;
-  bool one_per_group_pair = true;
   bool workspace_only = true;
   int explain_layouts = 1;
   bool explain_all = false;
+  ReflexParams reflex;  // choice, normal_sign, groups, min_group_size, grasp_depth, ...
   // Parses generator.params; `where` names the scenario file in messages.
   static EgaSourceParams FromParams(const std::map<std::string, std::string>& params, const std::string& where);
+  int block() const { return max_pairs + kEgasPerPair * all_eight_pairs; }  // slots per mode
 };
-
-// The eight filter modes of Table II in the paper's column order:
-// none, pl, col, pl+col, gr, gr+pl, gr+col, gr+pl+col.
-const std::array<FilterMode, 8>& TableTwoModes();
 
 // One executed hypothesis of a layout, with the geometry the explanation image shows.
 struct EgaSlot {
   FilterMode mode;
-  int pair_rank = 0;  // k-th drawn pair of the mode in this layout
+  bool all_eight = false;  // one of the all-8 sample (else the pair's chosen EGA)
+  int pair_rank = 0;  // rank of the pair: its index in the mode's output (chosen) or in the all-8 draw
   PairRecord pair;    // indices into EgaLayout::primitives, and the pair's index in the mode's output
   int pair_index = 0;
   PairPlane plane;
@@ -101,13 +104,18 @@ struct EgaLayout {
   cv::Mat left;  // rectified left image (BGR) the primitives came from
   StereoCalibration calibration;
   std::vector<GraspPrimitive> primitives;  // world frame
-  std::vector<EgaSlot> slots;              // executed, in slot order
+  std::vector<EgaSlot> slots;              // by slot (slots[k].hypothesis.pair < 0: empty slot)
   std::array<GenerationCounts, 8> counts;  // TableTwoModes() order
   int primitives_2d = 0, primitives_3d = 0, groups = 0, large_groups = 0;  // 3d: before the workspace clip
   double capture_ms = 0, perception_ms = 0, generation_ms = 0;
 };
 
-class EgaGraspSource : public GraspSource {
+// Adjusts the reflex input between perception and grouping (the oracle ablation replaces the
+// perceived geometry by ground truth; evaluation/oracle_source.h). perception: the front end's output.
+using ReflexInputHook = std::function<void(const StereoPerception& perception, const StereoCalibration& calibration,
+                                           ReflexInput* input)>;
+
+class EgaGraspSource : public RobotGraspSource {
  public:
   // Throws std::runtime_error naming the scenario file and generator.params field on bad params.
   explicit EgaGraspSource(const Scenario& scenario);
@@ -117,35 +125,33 @@ class EgaGraspSource : public GraspSource {
   int slots() const override;
   bool needs_camera() const override { return true; }
   void SetLayout(int layout_index, uint64_t layout_seed) override;
-  // Uses robot.camera only (the view is ignored: no ground truth). Throws std::runtime_error if the
-  // robot has no camera or the capture fails.
-  std::vector<PlannedGrasp> Plan(Robot& robot, const ExperimenterView& view) override;
+  // Uses robot.camera only. Throws std::runtime_error if the robot has no camera or the capture fails.
+  std::vector<PlannedGrasp> Plan(Robot& robot) override;
   std::string LayoutInfo() const override { return layout_info_; }
   bool WantsExplanation(int slot) const override;
   void Explain(int slot, const TrialRecord& record, const cv::Mat& end_left, const std::string& path) override;
+
+  // Called on every layout's input before grouping (empty: none); the plan info then says "oracle".
+  void set_input_hook(ReflexInputHook hook) { hook_ = std::move(hook); }
 
   const EgaSourceParams& params() const { return params_; }
   const EgaLayout& layout() const { return layout_; }
 
  private:
-  void Perceive(Robot& robot);
+  StereoPerception Perceive(Robot& robot);
 
   EgaSourceParams params_;
   std::string where_;
-  EgaParams ega_;
-  FilterParams filter_;
-  std::unique_ptr<HypothesisGenerator> generator_;
+  std::unique_ptr<ReflexPipeline> pipeline_;
   std::unique_ptr<StereoFrontEnd> front_end_;  // made at the first Plan(), from the camera's calibration
-  SmallGroups small_;
-  HypothesisSet set_;  // reused between modes and layouts
   double pregrasp_distance_ = 0.1;
   cv::Mat map_lx_, map_ly_, map_rx_, map_ry_;  // rectification maps (empty: images are rectified)
-  bool maps_ready_ = false;
   int layout_index_ = 0;
   uint64_t layout_seed_ = 0;
   EgaLayout layout_;
   std::string layout_info_;
   std::vector<int> explain_slots_;  // slots of the current layout that get an image
+  ReflexInputHook hook_;
 };
 
 // Draws the explanation image of one slot: the left view with all primitives (thin), the pair (thick),

@@ -1,7 +1,13 @@
 // Where the grasps of a trial come from: the plug-in point for generated grasps.
-// A GraspSource turns one randomised layout into a list of planned grasps. The built-in "scripted"
-// source reads them from the scenario; perception-driven sources (e.g. EGA from stereo primitives)
-// register themselves under their own name and see only the Robot.
+// A GraspSource turns one randomised layout into a list of planned grasps. It is one of two kinds,
+// and the kind decides what it may see:
+//   RobotGraspSource         plans from the Robot alone (its camera, its sensors): everything that
+//                            could run on a real robot, e.g. the "ega" reflex;
+//   ExperimenterGraspSource  also receives the ExperimenterView (ground truth): the "scripted"
+//                            source (grasps placed on objects by the experimenter) and evaluation
+//                            tools such as the oracle ablation. They exist only in simulation.
+// The trial runner hands the view to the second kind only, so a perception-driven source cannot
+// read ground truth through this interface.
 #pragma once
 
 #include <functional>
@@ -15,8 +21,14 @@
 #include "devices/robot.h"
 
 namespace tb {
+class SimStereoCamera;
+class SimWorld;
+}  // namespace tb
+
+namespace tb {
 
 struct PlannedGrasp {
+  bool none = false;               // no grasp for this slot (nothing else is read)
   // target: object body meant to be lifted; "" = the object nearest the TCP; "*" = whichever object
   // the grasp lifts (the referee takes the one that rose most; for grasps planned without knowing
   // the objects, e.g. from perception).
@@ -33,14 +45,18 @@ struct PlannedGrasp {
   Vec3 prim_i_pos = Vec3::Zero(), prim_j_pos = Vec3::Zero();
 };
 
-// The experimenter's knowledge of the layout (object poses from ground truth). Only scripted test
-// harnesses may use it; a perception-driven source must plan from the Robot alone.
+// The experimenter's knowledge of the layout (object poses from ground truth, the rendered truth of
+// the robot's camera). Only ExperimenterGraspSources receive it.
 class ExperimenterView {
  public:
   virtual ~ExperimenterView() = default;
   virtual bool HasObject(const std::string& body) const = 0;
   virtual Pose ObjectPose(const std::string& body) const = 0;
   virtual std::vector<std::string> Objects() const = 0;
+  // The simulated camera and world, for sources that score or replace perception with ground truth
+  // (nullptr where there is none).
+  virtual SimStereoCamera* truth_camera() const { return nullptr; }
+  virtual const SimWorld* world() const { return nullptr; }
 };
 
 class GraspSource {
@@ -49,23 +65,34 @@ class GraspSource {
   virtual std::string name() const = 0;
   // The fixed number of grasp slots per layout (trial indices are layout * slots + slot).
   virtual int slots() const = 0;
-  // Grasps for the current layout, at most slots(); slot i of the result is trial slot i.
-  virtual std::vector<PlannedGrasp> Plan(Robot& robot, const ExperimenterView& view) = 0;
 
   // Optional hooks (defaults: none of it).
-  // True if Plan() needs robot.camera: the trial runner then gives the robot a (simulated) stereo
+  // True if planning needs robot.camera: the trial runner then gives the robot a (simulated) stereo
   // camera; scripted campaigns do not pay for a GL context.
   virtual bool needs_camera() const { return false; }
-  // Called before Plan() with the layout's index and seed, so a sampling source is deterministic in
+  // Called before planning with the layout's index and seed, so a sampling source is deterministic in
   // the layout (and not in the order layouts reach a worker).
   virtual void SetLayout(int /*layout_index*/, uint64_t /*layout_seed*/) {}
-  // A JSON object describing the last Plan() (e.g. hypothesis counts), stored with each trial.
+  // A JSON object describing the last plan (e.g. hypothesis counts), stored with each trial.
   virtual std::string LayoutInfo() const { return ""; }
   // Explanation images: whether slot `slot` of the current layout wants one, and drawing it
   // (end_left: the left camera's view after the trial, BGR; path: the PNG to write).
   virtual bool WantsExplanation(int /*slot*/) const { return false; }
   virtual void Explain(int /*slot*/, const TrialRecord& /*record*/, const cv::Mat& /*end_left*/,
                        const std::string& /*path*/) {}
+};
+
+// Plans from the robot alone. Grasps for the current layout, at most slots(); slot i of the result
+// is trial slot i (PlannedGrasp::none: no grasp for that slot).
+class RobotGraspSource : public GraspSource {
+ public:
+  virtual std::vector<PlannedGrasp> Plan(Robot& robot) = 0;
+};
+
+// Plans with the experimenter's knowledge; same result contract as RobotGraspSource::Plan.
+class ExperimenterGraspSource : public GraspSource {
+ public:
+  virtual std::vector<PlannedGrasp> Plan(Robot& robot, const ExperimenterView& view) = 0;
 };
 
 using GraspSourceFactory = std::function<std::unique_ptr<GraspSource>(const Scenario&)>;
@@ -76,7 +103,7 @@ void RegisterGraspSource(const std::string& name, GraspSourceFactory factory);
 std::unique_ptr<GraspSource> MakeGraspSource(const Scenario& scenario);
 
 // The built-in source: the scenario's explicit grasps, placed in world or object frames.
-class ScriptedGraspSource : public GraspSource {
+class ScriptedGraspSource : public ExperimenterGraspSource {
  public:
   explicit ScriptedGraspSource(const Scenario& scenario);
   std::string name() const override { return "scripted"; }

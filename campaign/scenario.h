@@ -51,6 +51,7 @@ struct GeneratorSpec {
 struct ExecutionSettings {
   double pregrasp_distance = 0.10;  // m, stand-off along -approach before the guarded approach
   double transfer_speed = 0.15;     // m/s, free moves to the pre-grasp
+  double transfer_height = 0.30;    // m, world z of the safe plane the transfer passes (0: direct)
   double approach_speed = 0.05;     // m/s, guarded approach
   double approach_max_force = 4.0;  // N, guard on wrist contact force during the approach
   double approach_max_touch = 0.3;  // N, guard on fingertip/side touch during the approach
@@ -88,6 +89,10 @@ struct Scenario {
   int trials = 10;             // randomised layouts; each grasp is tried once on each layout
   double settle_time = 0.3;    // s of physics after randomising, before the trial starts
   double timestep = 0.0;       // s; 0 = the scene's own
+  // The fingertip sensor model of the rig (sim/sim_rig.h SimRigOptions::fingertips): "load_cell"
+  // (ideal four-cell pads, newtons), "microjoystick" or "micronav" (the paper's FSR tips, raw counts
+  // that the robot turns into newtons through their calibrated inverse).
+  std::string fingertips = "load_cell";
   std::vector<ObjectRandomisation> randomise;
   std::vector<ScriptedGrasp> grasps;
   std::optional<GeneratorSpec> generator;

@@ -24,8 +24,8 @@ namespace fs = std::filesystem;
 // Tripwire: a field added to a scenario struct must also be read, written and documented here (and
 // in scenarios/README.md, and compared in the round-trip test); then update the sizes.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(Scenario) == 416 && sizeof(ScriptedGrasp) == 240 && sizeof(ObjectRandomisation) == 80 &&
-                  sizeof(ExecutionSettings) == 112 && sizeof(SuccessCriteria) == 16 &&
+static_assert(sizeof(Scenario) == 456 && sizeof(ScriptedGrasp) == 240 && sizeof(ObjectRandomisation) == 80 &&
+                  sizeof(ExecutionSettings) == 120 && sizeof(SuccessCriteria) == 16 &&
                   sizeof(VerdictSettings) == 24 && sizeof(GeneratorSpec) == 80,
               "a scenario struct changed: read/write the new field in scenario_yaml.cc");
 #endif
@@ -359,7 +359,7 @@ GeneratorSpec ReadGenerator(const Reader& r, const YAML::Node& node, const YAML:
 
 ExecutionSettings ReadExecution(const Reader& r, const YAML::Node& node, const YAML::Node& parent) {
   const MapView m(r, node, "execution", parent,
-                  {"pregrasp_distance", "transfer_speed", "approach_speed", "approach_max_force",
+                  {"pregrasp_distance", "transfer_speed", "transfer_height", "approach_speed", "approach_max_force",
                    "approach_max_touch", "grip_force", "close_speed", "lift_height", "lift_speed",
                    "hold_time", "shake", "shake_amplitude", "shake_cycles", "shake_speed"});
   ExecutionSettings e;
@@ -367,6 +367,8 @@ ExecutionSettings ReadExecution(const Reader& r, const YAML::Node& node, const Y
   m.RequireNonNegative("pregrasp_distance", e.pregrasp_distance);
   m.OptDouble("transfer_speed", &e.transfer_speed);
   m.RequirePositive("transfer_speed", e.transfer_speed);
+  m.OptDouble("transfer_height", &e.transfer_height);
+  m.RequireNonNegative("transfer_height", e.transfer_height);
   m.OptDouble("approach_speed", &e.approach_speed);
   m.RequirePositive("approach_speed", e.approach_speed);
   m.OptDouble("approach_max_force", &e.approach_max_force);
@@ -477,8 +479,8 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
     throw std::runtime_error(where + ": YAML syntax error: " + e.msg);
   }
   const MapView top(r, root, "", root,
-                    {"name", "scene", "seed", "trials", "settle_time", "timestep", "randomise", "grasps",
-                     "generator", "execution", "success", "verdict"});
+                    {"name", "scene", "seed", "trials", "settle_time", "timestep", "fingertips", "randomise",
+                     "grasps", "generator", "execution", "success", "verdict"});
   Scenario s;
   s.source_path = source_name;
   s.name = fs::path(source_name).stem().string();
@@ -493,6 +495,10 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
   top.RequireNonNegative("settle_time", s.settle_time);
   top.OptDouble("timestep", &s.timestep);
   top.RequireNonNegative("timestep", s.timestep);
+  top.OptString("fingertips", &s.fingertips);
+  if (s.fingertips != "load_cell" && s.fingertips != "microjoystick" && s.fingertips != "micronav")
+    r.Fail(top.At("fingertips"), "fingertips",
+           "expected load_cell, microjoystick or micronav, got '" + s.fingertips + "'");
 
   if (top.Has("randomise")) {
     const MapView bodies(r, top.Get("randomise"), "randomise", root, {});
@@ -543,6 +549,7 @@ std::string ResolvedScenarioYaml(const Scenario& s) {
   o << "trials: " << s.trials << "\n";
   o << "settle_time: " << Num(s.settle_time) << "\n";
   o << "timestep: " << Num(s.timestep) << "\n";
+  o << "fingertips: " << Quote(s.fingertips) << "\n";
   if (s.randomise.empty()) {
     o << "randomise: {}\n";
   } else {
@@ -585,6 +592,7 @@ std::string ResolvedScenarioYaml(const Scenario& s) {
   o << "execution:\n";
   o << "  pregrasp_distance: " << Num(e.pregrasp_distance) << "\n";
   o << "  transfer_speed: " << Num(e.transfer_speed) << "\n";
+  o << "  transfer_height: " << Num(e.transfer_height) << "\n";
   o << "  approach_speed: " << Num(e.approach_speed) << "\n";
   o << "  approach_max_force: " << Num(e.approach_max_force) << "\n";
   o << "  approach_max_touch: " << Num(e.approach_max_touch) << "\n";

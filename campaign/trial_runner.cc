@@ -15,13 +15,17 @@ namespace {
 
 class TruthView : public ExperimenterView {
  public:
-  explicit TruthView(const GroundTruth& t) : t_(t) {}
+  TruthView(const GroundTruth& t, SimStereoCamera* camera, const SimWorld* world) : t_(t), camera_(camera), world_(world) {}
   bool HasObject(const std::string& body) const override { return t_.HasObject(body); }
   Pose ObjectPose(const std::string& body) const override { return t_.BodyPose(body); }
   std::vector<std::string> Objects() const override { return t_.Objects(); }
+  SimStereoCamera* truth_camera() const override { return camera_; }
+  const SimWorld* world() const override { return world_; }
 
  private:
   const GroundTruth& t_;
+  SimStereoCamera* camera_;
+  const SimWorld* world_;
 };
 
 // The referee: ground-truth snapshots at the executor's phase boundaries. Target "*": every object is
@@ -80,6 +84,7 @@ ExecutionParams ToParams(const Scenario& s) {
   const ExecutionSettings& e = s.execution;
   p.pregrasp_distance = e.pregrasp_distance;
   p.transfer_speed = e.transfer_speed;
+  p.transfer_height = e.transfer_height;
   p.approach_speed = e.approach_speed;
   p.approach_max_force = e.approach_max_force;
   p.approach_max_touch = e.approach_max_touch;
@@ -130,6 +135,7 @@ std::string NearestObject(const GroundTruth& truth, const Vec3& p) {
 TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
   SimRigOptions opts;
   opts.timestep = scenario.timestep;
+  opts.fingertips = scenario.fingertips;
   try {
     rig_ = std::make_unique<SimRig>(scenario.scene, opts);
   } catch (const std::exception& e) {
@@ -202,7 +208,7 @@ void TrialRunner::FindDuplicates() {
   executed_.clear();
   duplicate_of_.assign(plan_.size() + static_cast<size_t>(std::max(0, slots())), -1);
   auto same = [](const PlannedGrasp& a, const PlannedGrasp& b) {
-    return a.X_WE.matrix() == b.X_WE.matrix() && a.opening == b.opening && a.close == b.close &&
+    return !a.none && !b.none && a.X_WE.matrix() == b.X_WE.matrix() && a.opening == b.opening && a.close == b.close &&
            a.pinch == b.pinch && a.side_contact == b.side_contact && a.max_pinch_width == b.max_pinch_width &&
            a.target == b.target;
   };
@@ -257,6 +263,22 @@ TrialRecord TrialRunner::Run(int index) {
     return r;
   };
 
+  // A slot the cached plan of this layout leaves empty is no trial: no reset, no physics.
+  auto empty_slot = [&]() {
+    return planned_layout_ == rec.layout_index &&
+           (rec.grasp_index >= static_cast<int>(plan_.size()) || plan_[static_cast<size_t>(rec.grasp_index)].none);
+  };
+  auto record_empty = [&]() -> TrialRecord {
+    rec.outcome = Outcome::kUnreachable;
+    rec.error = "the grasp source produced no grasp for this slot";
+    rec.layout_json.clear();
+    rec.plan_info.clear();
+    TrialRecord& r = finish(rec);
+    r.steps = 0, r.sim_time = 0, r.step_time = 0;  // the same record whichever worker planned the layout
+    return r;
+  };
+  if (empty_slot()) return record_empty();
+
   try {
     if (Status s = rig_->Reset(); !s.ok()) throw std::runtime_error(s.ToString());
     layout_->Apply(rec.trial_seed);
@@ -274,20 +296,23 @@ TrialRecord TrialRunner::Run(int index) {
     // Reusing the plan across slots is valid because every slot starts from the same settled state.
     if (planned_layout_ != rec.layout_index) {
       EnsureCamera();
-      TruthView view(rig_->truth());
       planned_layout_ = -1;
       source_->SetLayout(rec.layout_index, rec.trial_seed);
-      plan_ = source_->Plan(rig_->robot(), view);
+      // Only an experimenter's source gets the view of ground truth (campaign/grasp_source.h).
+      if (auto* x = dynamic_cast<ExperimenterGraspSource*>(source_.get())) {
+        TruthView view(rig_->truth(), camera_.get(), &rig_->world());
+        plan_ = x->Plan(rig_->robot(), view);
+      } else if (auto* r = dynamic_cast<RobotGraspSource*>(source_.get())) {
+        plan_ = r->Plan(rig_->robot());
+      } else {
+        throw std::logic_error("grasp source '" + source_->name() + "' is neither a robot nor an experimenter source");
+      }
       plan_info_ = source_->LayoutInfo();
       FindDuplicates();
       planned_layout_ = rec.layout_index;
     }
+    if (empty_slot()) return record_empty();
     rec.plan_info = plan_info_;
-    if (rec.grasp_index >= static_cast<int>(plan_.size())) {
-      rec.outcome = Outcome::kUnreachable;
-      rec.error = "the grasp source produced no grasp for this slot";
-      return finish(rec);
-    }
     const PlannedGrasp& g = plan_[rec.grasp_index];
     rec.grasp_name = g.name;
     rec.grasp_type = g.type;

@@ -2,9 +2,10 @@
 #   grasp_execution: runs one grasp plan through the device layer and judges it.
 #   ega, ega_filters: EGA grasp hypotheses from 3D edge primitive pairs and the paper's filter modes
 #                     (pure geometry: Eigen and devices/types.h).
+#   grasp_groups, reflex: the reflex pipeline (3D primitives -> groups -> filters -> one EGA per pair).
 tb_add_library(tb_grasping
-  SOURCES grasp_execution.cc ega.cc ega_filters.cc
-  DEPS tb_devices)
+  SOURCES grasp_execution.cc ega.cc ega_filters.cc grasp_groups.cc reflex.cc
+  DEPS tb_devices tb_perception)
 
 # Benchmark (not a test): hypothesis generation time against the number of primitives, one core.
 add_executable(bench_ega bench_ega.cc)

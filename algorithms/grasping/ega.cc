@@ -67,6 +67,10 @@ void EgaParams::ValidateOrThrow() const {
 
 double PairPlane::Conditioning() const { return std::min(sin1, sin2) * std::min(n1.norm(), n2.norm()); }
 
+const char* ToString(NormalSign sign) {
+  return sign == NormalSign::kAsComputed ? "as_computed" : "camera";
+}
+
 const char* ToString(EgaType type) {
   switch (type) {
     case EgaType::kPinch:
@@ -116,7 +120,9 @@ PairStatus PlaneFromUnitPair(const Vector3d& X1, const Vector3d& t1, const Vecto
   // Orient towards the cameras: the space between them and the edges they saw is free.
   const double towards = n.dot(params.viewpoint - P);
   double orientation = 1.0;
-  if (towards < 0) {
+  if (params.normal_sign == NormalSign::kAsComputed) {
+    // The paper's ∇(p) as printed: the sign the cross products give (pair order and signs of t).
+  } else if (towards < 0) {
     orientation = -1.0;
   } else if (towards == 0) {
     const double up = n.z() != 0 ? n.z() : (n.x() != 0 ? n.x() : n.y());

@@ -49,12 +49,20 @@ struct GraspPrimitive {
   int id = -1;               // caller's id, carried into the pair records
 };
 
+// The sign of the plane normal n_p, which sets the approach side of EGA1/2/5 and "below" of EGA4.
+enum class NormalSign : std::uint8_t {
+  kTowardsViewpoint,  // our default: n_p·(viewpoint − P_p) > 0 (README.md decision 2)
+  kAsComputed,        // the paper's unsigned ∇(p): (n1 + s_w n2)/|…| with the sign the pair gives
+};
+const char* ToString(NormalSign sign);  // "camera", "as_computed"
+
 // Every length below is in metres. Defaults are sized for models/gripper (stroke 0–100 mm, pads
 // 20 × 30 mm, fingertips 15 mm beyond the TCP, jaws 18 mm thick outside the pad face, palm face
 // 45 mm behind the TCP); README.md "Decisions" gives the reasons.
 struct EgaParams {
   // n_p is oriented towards this point (the stereo cameras), world frame.
   Eigen::Vector3d viewpoint = Eigen::Vector3d(0.0, -0.6, 0.6);
+  NormalSign normal_sign = NormalSign::kTowardsViewpoint;
   double tip_offset = 0.015;       // fingertips beyond the TCP along z (gripper README)
   double grasp_depth = 0.020;      // fingertips pass the grasped primitive by this along the approach
   double epsilon = 0.023;          // ε of EGA4: TCP below the plane; 18 mm closed half-jaw + 5 mm clearance

@@ -132,6 +132,9 @@ void FilterParams::ValidateOrThrow() const {
     }
   };
   check(min_coplanarity, "min_coplanarity");
+  if (!std::isfinite(max_pair_distance)) {
+    throw std::invalid_argument("FilterParams.max_pair_distance: expected a finite distance [m] (<= 0: off)");
+  }
   check(min_cocolority, "min_cocolority");
 }
 
@@ -312,7 +315,10 @@ GenerationCounts HypothesisGenerator::Run(const std::vector<GraspPrimitive>& P, 
           const int i = std::min(by_group[ka].second, by_group[kb].second);
           const int j = std::max(by_group[ka].second, by_group[kb].second);
           if (classify(i, j, &plane) != 0) continue;
-          const double score = plane.Conditioning();
+          // A pair the open jaws can span (|d| <= max_pair_distance) beats any that they cannot:
+          // otherwise the widest pair of two groups would always win and EGA2/EGA5 never fit.
+          const bool spans = filter_.max_pair_distance <= 0 || plane.d.norm() <= filter_.max_pair_distance;
+          const double score = plane.Conditioning() + (spans ? 1.0 : 0.0);
           const double central = (plane.P_p - mid).squaredNorm();
           const bool better =
               score > best_score + 1e-12 ||

@@ -16,7 +16,8 @@
 //     3. one_per_group_pair (default, the spec's "one EGA of each type per large group"): for every
 //        unordered pair of large groups {G_a, G_b} (a = b too, if include_same_group) ONE
 //        representative primitive pair, i ∈ G_a, j ∈ G_b, emits its 8 EGAs: the candidate that is
-//        not degenerate, passes the relations, and has the largest PairPlane::Conditioning()
+//        not degenerate, passes the relations, lies within max_pair_distance if any candidate does,
+//        and then has the largest PairPlane::Conditioning()
 //        (min sine × min perpendicular offset: well-defined plane, edges far apart across their
 //        lines, e.g. opposite points of a rim or opposite box edges); ties (within 1e-12) go to the
 //        pair whose plane centre P_p is nearest the mean of the two group centroids, then to the
@@ -85,6 +86,10 @@ struct FilterParams {
   double min_cocolority = 0.9;   // col holds iff coc >= this (0.9: RGB distance <= 0.17)
   bool one_per_group_pair = true;
   bool include_same_group = true;
+  // The representative of a group pair is taken first among the pairs at most this far apart
+  // (|d| [m]; the open jaws' reach: stroke 100 mm less 8 mm clearance per side), then among the
+  // rest; <= 0: no preference (the largest Conditioning() alone, as before).
+  double max_pair_distance = 0.084;
   void ValidateOrThrow() const;  // throws std::invalid_argument naming FilterParams.<field>
 };
 

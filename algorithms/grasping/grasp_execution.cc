@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace tb {
 namespace {
@@ -48,9 +49,13 @@ bool Holding(Robot& robot, const GraspPlan& plan, const ExecutionParams& p, doub
   Result<GripperState> g = robot.gripper->read();
   if (!g.ok()) return false;
   *width = g.value.width;
+  // With touch sensing, holding is touch on both pads (or both outer sides) and jaws not closed
+  // empty: an object that turns in the jaws (a plate pinched at its rim) narrows the width but is
+  // still held. Without it, a width that shrank by more than drop_width_delta means letting go.
+  const bool touch = robot.tactile != nullptr;
   if (plan.close) {
     if (g.value.width <= p.empty_width) return false;
-    if (width_after_close - g.value.width > p.drop_width_delta) return false;
+    if (!touch && width_after_close - g.value.width > p.drop_width_delta) return false;
   } else {
     // Opening against the object: letting go shows as the jaws opening further.
     if (g.value.width - width_after_close > p.drop_width_delta) return false;
@@ -111,6 +116,25 @@ ExecutionLog ExecuteGrasp(Robot& robot, const GraspPlan& plan, const ExecutionPa
   transfer.max_touch = p.approach_max_touch;
   transfer.settle_timeout = 2.0;
   transfer.tolerance = 0.005;
+  // Via the safe plane (ExecutionParams::transfer_height): every leg starts and ends above the
+  // objects except the last, which comes straight down onto the pre-grasp.
+  if (p.transfer_height > 0 && pre.translation().z() < p.transfer_height) {
+    Result<EndEffectorState> now = robot.arm->read();
+    if (Failed(now.status, &log)) return log;
+    std::vector<Pose> legs;
+    if (now.value.X_WE.translation().z() < p.transfer_height) {
+      Pose up = now.value.X_WE;
+      up.translation().z() = p.transfer_height;
+      legs.push_back(up);
+    }
+    Pose above = pre;
+    above.translation().z() = p.transfer_height;
+    legs.push_back(above);
+    for (const Pose& X : legs) {
+      if (!lim.workspace.contains(X.translation())) break;  // the direct leg below still applies
+      if (MoveFailed(MoveLinear(robot, X, p.transfer_speed, transfer), &log)) return log;
+    }
+  }
   if (MoveFailed(MoveLinear(robot, pre, p.transfer_speed, transfer), &log)) return log;
   phase(Phase::kTransferred);
 

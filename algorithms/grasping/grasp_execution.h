@@ -31,6 +31,11 @@ struct GraspPlan {
 
 struct ExecutionParams {
   double pregrasp_distance = 0.10;  // m
+  // Transfer to the pre-grasp through a safe plane: up to this world height first (orientation
+  // kept), across above the pre-grasp (turning to the grasp orientation), then straight down to it.
+  // The robot knows nothing of the scene, but everything it may grasp stands on the table below
+  // this plane; a straight transfer from the park pose sweeps through the objects. <= 0: direct.
+  double transfer_height = 0.30;    // m, world z
   double transfer_speed = 0.15;     // m/s
   double approach_speed = 0.05;     // m/s
   double approach_max_force = 4.0;  // N

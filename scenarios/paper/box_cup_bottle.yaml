@@ -4,7 +4,7 @@
 name: paper_box_cup_bottle
 scene: ../../models/scenes/box_cup_bottle.xml
 seed: 104
-trials: 6                     # layouts
+trials: 4                     # layouts (2 per worker on 2 cores)
 randomise:
   box: {xy: [0.015, 0.015], yaw_deg: 20, colour: true}
   cup: {xy: [0.015, 0.015], yaw_deg: 180, colour: true}
@@ -13,7 +13,8 @@ generator:
   name: ega
   params:
     modes: "gr,gr+pl,gr+col,gr+pl+col"
-    pairs_per_mode: 2
+    max_pairs: 150             # pairs per mode and layout run with their chosen EGA (more: sampled)
+    all_eight_pairs: 1         # pairs per mode and layout also run with all 8 EGAs
     seed: 1
     grasp_depth: 0.005        # fingertips only 5 mm past the edge: no surface is reconstructed, so
                               # deeper jaws hit what lies beyond it (a plate's floor, a cup's inside)

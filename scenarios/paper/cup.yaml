@@ -3,14 +3,15 @@
 name: paper_cup
 scene: ../../models/scenes/cup.xml
 seed: 102
-trials: 6                     # layouts
+trials: 4                     # layouts (2 per worker on 2 cores)
 randomise:
   cup: {xy: [0.05, 0.05], yaw_deg: 180, colour: true}
 generator:
   name: ega
   params:
     modes: "gr,gr+pl,gr+col,gr+pl+col"
-    pairs_per_mode: 2
+    max_pairs: 150             # pairs per mode and layout run with their chosen EGA (more: sampled)
+    all_eight_pairs: 1         # pairs per mode and layout also run with all 8 EGAs
     seed: 1
     grasp_depth: 0.005        # fingertips only 5 mm past the edge: no surface is reconstructed, so
                               # deeper jaws hit what lies beyond it (a plate's floor, a cup's inside)

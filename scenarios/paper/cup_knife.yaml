@@ -3,7 +3,7 @@
 name: paper_cup_knife
 scene: ../../models/scenes/cup_knife.xml
 seed: 103
-trials: 6                     # layouts
+trials: 4                     # layouts (2 per worker on 2 cores)
 randomise:
   cup: {xy: [0.03, 0.03], yaw_deg: 180, colour: true}
   knife: {xy: [0.03, 0.03], yaw_deg: 30, colour: true}
@@ -11,7 +11,8 @@ generator:
   name: ega
   params:
     modes: "gr,gr+pl,gr+col,gr+pl+col"
-    pairs_per_mode: 2
+    max_pairs: 150             # pairs per mode and layout run with their chosen EGA (more: sampled)
+    all_eight_pairs: 1         # pairs per mode and layout also run with all 8 EGAs
     seed: 1
     grasp_depth: 0.005        # fingertips only 5 mm past the edge: no surface is reconstructed, so
                               # deeper jaws hit what lies beyond it (a plate's floor, a cup's inside)

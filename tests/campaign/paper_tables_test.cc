@@ -91,6 +91,42 @@ std::vector<tb::TrialRecord> Records() {
   }
   v.push_back(Slot(2, "shelf", 0, s0, "gr+col", 0, 0, Outcome::kSuccess, true));
   v.push_back(Slot(2, "shelf", 0, s0, "gr+col", 0, 1, Outcome::kClosedEmpty, false));
+
+  // Campaign 3, scene "cup", one layout with a slot plan: max_pairs 2, all_eight_pairs 1, modes gr,
+  // gr+pl: block 10 (slots 0–1 chosen, 2–9 all-8 of one pair), gr+pl from slot 10.
+  //   gr chosen pair 0 (slot 0, EGA5): success + GT; pair 1 (slot 1, EGA1): early_contact;
+  //   gr all-8 of pair 1 (slots 2–9): slot 5 (EGA3) success + GT, the other 7 early_contact;
+  //   gr+pl chosen pair 0 (slot 10, EGA1): lost, GT success; slot 11 empty (no plan info);
+  //   gr+pl all-8 of pair 0 (slots 12–19): closed_empty.
+  // Campaign 4, the same scene with variant "oracle": gr chosen pairs 0, 1: both success + GT.
+  const std::string slots =
+      ",\"slots\":{\"max_pairs\":2,\"all_eight_pairs\":1,\"modes\":[\"gr\",\"gr+pl\"]},"
+      "\"population\":{\"gr\":2,\"gr+pl\":1},\"infeasible\":{\"gr\":1,\"gr+pl\":0},\"large_groups\":3";
+  std::string c0 = Plan(40, {{"gr", 16}, {"gr+pl", 8}}, 1, 1, 1);
+  c0.insert(c0.size() - 1, slots);
+  std::string c1 = c0;
+  c1.insert(c1.size() - 1, ",\"variant\":\"oracle\",\"oracle\":{\"position_shift_mm_median\":4.0,"
+                           "\"direction_change_deg_median\":30.0}");
+  auto cup = [&](int64_t campaign, const std::string& plan, const std::string& mode, int pair, int slot,
+                 const char* type, Outcome o, bool gt) {
+    tb::TrialRecord r = Slot(campaign, "cup", 0, plan, mode, pair, 0, o, gt);
+    r.grasp_index = slot;
+    r.pair_index = pair;
+    r.grasp_type = type;
+    v.push_back(r);
+  };
+  cup(3, c0, "gr", 0, 0, "EGA5", Outcome::kSuccess, true);
+  cup(3, c0, "gr", 1, 1, "EGA1", Outcome::kEarlyContact, false);
+  for (int k = 0; k < 8; ++k)
+    cup(3, c0, "gr", 1, 2 + k, kTypes[k], k == 3 ? Outcome::kSuccess : Outcome::kEarlyContact, k == 3);
+  cup(3, c0, "gr+pl", 0, 10, "EGA1", Outcome::kLost, true);
+  tb::TrialRecord hole = Slot(3, "cup", 0, "", "", -1, 0, Outcome::kUnreachable, false);
+  hole.grasp_type = "";
+  hole.grasp_index = 11;
+  v.push_back(hole);
+  for (int k = 0; k < 8; ++k) cup(3, c0, "gr+pl", 0, 12 + k, kTypes[k], Outcome::kClosedEmpty, false);
+  cup(4, c1, "gr", 0, 0, "EGA5", Outcome::kSuccess, true);
+  cup(4, c1, "gr", 1, 1, "EGA1", Outcome::kSuccess, true);
   return v;
 }
 
@@ -144,21 +180,41 @@ TEST_CASE("the paper's numbers are the spec's tables", "[campaign][paper]") {
   CHECK(p[3].table1_tested[0] == 434);
 }
 
-TEST_CASE("Table I counts pairs (any of 8 EGAs) and EGAs, sim errors left out", "[campaign][paper]") {
+TEST_CASE("Table I: one chosen EGA per pair by the robot's verdict, all-8 readings beside it", "[campaign][paper]") {
   const tb::PaperTables t = tb::BuildPaperTables(Records());
-  CHECK(t.generated_trials == 34);  // 32 plate + 2 shelf; the empty slots are not generated
-  REQUIRE(t.table1.size() == 8);    // 2 scenes × 4 modes
-  // Paper scenes first, then the others; modes in Table I order.
+  CHECK(t.generated_trials == 55);  // 32 plate + 2 shelf + 19 cup + 2 cup oracle; empty slots are not generated
+  REQUIRE(t.table1.size() == 16);   // 4 rows × 4 modes
+  // Paper scenes first (each followed by its variants), then the others; modes in Table I order.
   CHECK(t.table1[0].scene == "plate");
   CHECK(t.table1[0].mode == "gr");
   CHECK(t.table1[3].mode == "gr+pl+col");
-  CHECK(t.table1[4].scene == "shelf");
+  CHECK(t.table1[4].scene == "cup");
+  CHECK(t.table1[8].scene == "cup [oracle]");
+  CHECK(t.table1[12].scene == "shelf");
 
+  const tb::TableOneCell& cup = Cell(t, "cup", "gr");
+  CHECK(cup.layouts == 1);
+  CheckRate(cup.chosen_robot, 1, 2);  // pair 0 (EGA5) succeeded, pair 1 (EGA1) did not
+  CheckRate(cup.chosen_gt, 1, 2);
+  CheckRate(cup.any8_gt, 1, 1);       // pair 1's EGA3 worked
+  CheckRate(cup.egas_robot, 1, 8);
+  CHECK(cup.population == Approx(2.0));
+  CHECK(cup.infeasible == 1);
+  CHECK(cup.paper_tested == 66);
+  const tb::TableOneCell& cup_pl = Cell(t, "cup", "gr+pl");
+  CheckRate(cup_pl.chosen_robot, 0, 1);  // lost by the robot's verdict ...
+  CheckRate(cup_pl.chosen_gt, 1, 1);     // ... though ground truth held it
+  CheckRate(cup_pl.any8_gt, 0, 1);
+  CheckRate(Cell(t, "cup [oracle]", "gr").chosen_robot, 2, 2);
+  CHECK(Cell(t, "cup [oracle]", "gr").paper_tested == 66);  // a variant keeps its scene's paper numbers
+
+  // Campaigns without a slot plan ran the all-8 sample only: no headline, the readings as before.
   const tb::TableOneCell& gr = Cell(t, "plate", "gr");
   CHECK(gr.layouts == 2);
-  CheckRate(gr.pairs_gt, 2, 3);     // L0P0 (EGA3) and L0P1 (EGA1, GT only); L1P0 tested (unreachable) and failed
-  CheckRate(gr.pairs_robot, 1, 3);  // only L0P0: the robot called L0P1's EGA1 lost
-  CheckRate(gr.egas_gt, 2, 17);     // 8 + 8 + 1 EGAs with a verdict
+  CheckRate(gr.chosen_robot, 0, 0);
+  CheckRate(gr.any8_gt, 2, 3);     // L0P0 (EGA3) and L0P1 (EGA1, GT only); L1P0 tested (unreachable) and failed
+  CheckRate(gr.any8_robot, 1, 3);  // only L0P0: the robot called L0P1's EGA1 lost
+  CheckRate(gr.egas_gt, 2, 17);    // 8 + 8 + 1 EGAs with a verdict
   CheckRate(gr.egas_robot, 1, 17);
   CHECK(gr.sim_errors == 7);
   CHECK(gr.population == Approx(1.5));  // (16 + 8) / 8 / 2 layouts
@@ -166,27 +222,59 @@ TEST_CASE("Table I counts pairs (any of 8 EGAs) and EGAs, sim errors left out", 
   CHECK(gr.paper_tested == 10);
 
   const tb::TableOneCell& pl = Cell(t, "plate", "gr+pl");
-  CheckRate(pl.pairs_gt, 0, 0);  // every EGA a sim error: the pair is not tested
+  CheckRate(pl.any8_gt, 0, 0);  // every EGA a sim error: the pair is not tested
   CheckRate(pl.egas_gt, 0, 0);
   CHECK(pl.sim_errors == 8);
-  CHECK(std::isnan(pl.pairs_gt.rate()));
+  CHECK(std::isnan(pl.any8_gt.rate()));
   CHECK(pl.population == Approx(1.0));
   CHECK(pl.paper_tested == 6);
-  CHECK(Cell(t, "plate", "gr+col").population == Approx(1.0));     // (16 + 0) / 8 / 2
+  CHECK(Cell(t, "plate", "gr+col").population == Approx(1.0));  // (16 + 0) / 8 / 2
   CHECK(Cell(t, "plate", "gr+pl+col").population == Approx(0.0));
 
   const tb::TableOneCell& shelf = Cell(t, "shelf", "gr+col");
-  CheckRate(shelf.pairs_gt, 1, 1);
+  CheckRate(shelf.any8_gt, 1, 1);
   CheckRate(shelf.egas_gt, 1, 2);
   CHECK(shelf.paper_tested == -1);
   CHECK(shelf.population == Approx(1.0));
-  CheckRate(Cell(t, "shelf", "gr").pairs_gt, 0, 0);
+  CheckRate(Cell(t, "shelf", "gr").any8_gt, 0, 0);
   CHECK(Cell(t, "shelf", "gr").population == Approx(0.0));  // the layout's plan has no gr count
+}
+
+TEST_CASE("the robot's verdict against ground truth, and the oracle attribution", "[campaign][paper]") {
+  const tb::PaperTables t = tb::BuildPaperTables(Records());
+  const tb::VerdictRow* cup = nullptr;
+  for (const tb::VerdictRow& v : t.verdict)
+    if (v.scene == "cup") cup = &v;
+  REQUIRE(cup != nullptr);
+  // gr: slot 0 and the all-8 EGA3 are true positives, gr+pl slot 10 a false negative; 16 true negatives.
+  CHECK(cup->tp == 2);
+  CHECK(cup->fp == 0);
+  CHECK(cup->fn == 1);
+  CHECK(cup->tn == 16);
+  CHECK(cup->precision() == Approx(1.0));
+  CHECK(cup->recall() == Approx(2.0 / 3.0));
+  CHECK(t.verdict.back().scene.empty());  // all rows last
+
+  // Chosen EGAs of cup: success 1, early_contact 1, lost 1; oracle: success 2.
+  int rows = 0;
+  for (const tb::AttributionRow& a : t.attribution) {
+    REQUIRE(a.scene == "cup");
+    CHECK(a.perceived_total == 3);
+    CHECK(a.oracle_total == 2);
+    if (a.outcome == Outcome::kSuccess) CHECK((a.perceived == 1 && a.oracle == 2));
+    if (a.outcome == Outcome::kEarlyContact) CHECK((a.perceived == 1 && a.oracle == 0));
+    if (a.outcome == Outcome::kLost) CHECK((a.perceived == 1 && a.oracle == 0));
+    ++rows;
+  }
+  CHECK(rows == 3);
+  REQUIRE(t.oracle_errors.size() == 1);
+  CHECK(t.oracle_errors[0].first == "cup [oracle]");
+  CHECK(t.oracle_errors[0].second[0] == Approx(4.0));
 }
 
 TEST_CASE("Table II is the mean hypothesis count per layout beside the paper", "[campaign][paper]") {
   const tb::PaperTables t = tb::BuildPaperTables(Records());
-  REQUIRE(t.table2.size() == 2);
+  REQUIRE(t.table2.size() == 4);
   const tb::TableTwoRow& plate = t.table2[0];
   CHECK(plate.scene == "plate");
   CHECK(plate.layouts == 2);
@@ -199,7 +287,8 @@ TEST_CASE("Table II is the mean hypothesis count per layout beside the paper", "
     CHECK(plate.paper[m] == tb::PaperScenes()[0].table2[m]);
   }
   CHECK(plate.paper_primitives == 108);
-  const tb::TableTwoRow& shelf = t.table2[1];
+  CHECK(t.table2[1].large_groups == Approx(3.0));
+  const tb::TableTwoRow& shelf = t.table2[3];
   CHECK(shelf.layouts == 1);
   CHECK(shelf.hypotheses[6] == Approx(8.0));
   CHECK(shelf.hypotheses[0] == Approx(0.0));
@@ -224,17 +313,23 @@ TEST_CASE("success per EGA type and its outcome classes", "[campaign][paper]") {
   CheckRate(e5.gt, 0, 3);
   CHECK(Count(e5, Outcome::kUnreachable) == 1);
   CHECK(Count(e5, Outcome::kSimError) == 1);
-  // All scenes: the shelf's two EGA1 trials join the plate's eight.
+  // The cup's chosen EGAs are not in the all-8 table, only in `chosen`.
+  const tb::EgaTypeRow& c5 = TypeRow(t, "cup", "EGA5");
+  CHECK(c5.trials == 2);  // one per all-8 pair
+  CheckRate(c5.chosen_robot, 1, 1);
+  CheckRate(TypeRow(t, "cup", "EGA1").chosen_robot, 0, 2);
+  // All rows: the shelf's two EGA1 trials and the cup's four all-8 EGA1s join the plate's eight.
   const tb::EgaTypeRow& all1 = TypeRow(t, "", "EGA1");
-  CHECK(all1.trials == 10);
-  CheckRate(all1.gt, 2, 6);
-  CHECK(Count(all1, Outcome::kClosedEmpty) == 1);
+  CHECK(all1.trials == 14);
+  CheckRate(all1.gt, 2, 10);
+  CHECK(Count(all1, Outcome::kClosedEmpty) == 3);
   CHECK(t.by_type.back().scene.empty());  // all-scene rows last
 }
 
 TEST_CASE("timing per scene: plan stages per layout, trial sums, empty slots", "[campaign][paper]") {
   const tb::PaperTables t = tb::BuildPaperTables(Records());
-  REQUIRE(t.timing.size() == 2);
+  REQUIRE(t.timing.size() == 4);
+  CHECK(t.timing[1].empty_slots == 1);  // the cup's slot 11 (no plan info: its layout's plan counts it)
   const tb::TimingRow& plate = t.timing[0];
   CHECK(plate.layouts == 2);
   CHECK(plate.capture_ms == Approx(20.0));
@@ -246,7 +341,7 @@ TEST_CASE("timing per scene: plan stages per layout, trial sums, empty slots", "
   CHECK(plate.trial_step_s == Approx(8.0));
 }
 
-TEST_CASE("scripted trials give no paper section; bad plan info names the trial", "[campaign][paper]") {
+TEST_CASE("scripted trials give no paper section, bad plan info names the trial", "[campaign][paper]") {
   tb::TrialRecord scripted;
   scripted.scene = "cup";
   scripted.grasp_type = "pinch";
@@ -270,33 +365,40 @@ TEST_CASE("the paper section's files and Markdown", "[campaign][paper]") {
                         "paper_success.dat", "paper_success.gp"}) {
     CHECK(fs::exists(dir / f));
   }
-  // Table I, plate / gr: ours 2/3 beside the paper's 7/10.
+  // Table I: the issue's columns first; cup / gr: 2 pairs tested, 1 success by robot and GT, beside 66/17.
   const std::string t1 = ReadFile(dir / "paper_table1.csv");
-  CHECK(t1.rfind("scene,paper_label,mode,layouts,population_pairs_per_layout,paper_successes", 0) == 0);
-  CHECK_THAT(t1, Catch::Matchers::Contains("plate,Plane,gr,2,1.500000,7,10,0.700000,2,3,0.666667,"));
-  CHECK_THAT(t1, Catch::Matchers::Contains("shelf,,gr+col,1,1.000000,,,,1,1,1.000000,"));
+  CHECK(t1.rfind("scene,mode,layouts,population_pairs,tested,success_robot,success_gt,any8_success_gt,"
+                 "per_ega_success_robot,per_ega_trials,paper_tested,paper_success,",
+                 0) == 0);
+  CHECK_THAT(t1, Catch::Matchers::Contains("\ncup,gr,1,2.000000,2,1,1,1,1,8,66,17,Cup,0.500000,"));
+  CHECK_THAT(t1, Catch::Matchers::Contains("\nshelf,gr+col,1,1.000000,0,0,0,1,1,2,,,,"));
   const std::string t2 = ReadFile(dir / "paper_table2.csv");
-  CHECK_THAT(t2, Catch::Matchers::Contains("plate,Plane,2,25.000,108,1000.000,46224,100.000,35608"));
-  // The plot data: plate row, gr = 66.667 % ours, 70 % paper.
+  CHECK(t2.rfind("scene,mode,hypotheses_mean,paper_hypotheses,groups_mean,", 0) == 0);
+  CHECK_THAT(t2, Catch::Matchers::Contains("\nplate,none,1000.000,46224,0.000,125.000,25.000,108,2\n"));
+  CHECK_THAT(t2, Catch::Matchers::Contains("\ncup,gr,16.000,528,3.000,"));
+  CHECK(fs::exists(dir / "paper_verdict.csv"));
+  CHECK(fs::exists(dir / "paper_attribution.csv"));
+  // The plot data: the cup row, gr = 50 % ours (robot, chosen), 25.758 % paper.
   const std::string dat = ReadFile(dir / "paper_success.dat");
-  CHECK_THAT(dat, Catch::Matchers::Contains("\"Plane\" 66.667"));
-  // The Markdown states the counting rule and shows both tables.
+  CHECK_THAT(dat, Catch::Matchers::Contains("\"Cup\" 50.000"));
+  // The Markdown states the counting rule and shows the tables.
   CHECK_THAT(md, Catch::Matchers::Contains("How we count"));
-  CHECK_THAT(md, Catch::Matchers::Contains("at least one"));
-  CHECK_THAT(md, Catch::Matchers::Contains("2/3 (66.7 %) · paper 7/10 (70 %)"));
+  CHECK_THAT(md, Catch::Matchers::Contains("one EGA chosen by the reflex's rule"));
+  CHECK_THAT(md, Catch::Matchers::Contains("1/2 (50.0 %) · paper 17/66 (26 %)"));
   CHECK_THAT(md, Catch::Matchers::Contains("### Table II"));
   CHECK_THAT(md, Catch::Matchers::Contains("1000 (46224)"));
+  CHECK_THAT(md, Catch::Matchers::Contains("oracle ablation"));
   fs::remove_all(dir);
 }
 
 TEST_CASE("the generic report leaves empty slots out of every table", "[campaign][paper]") {
   const tb::ReportTables t = tb::BuildReport(Records());
-  CHECK(t.empty_slots == 2);
-  CHECK(t.overall.trials == 34);  // 32 plate + 2 shelf trials with a grasp
+  CHECK(t.empty_slots == 3);
+  CHECK(t.overall.trials == 55);  // 32 plate + 2 shelf + 21 cup trials with a grasp
   CHECK(t.overall.sim_errors == 15);  // 7 (gr, layout 1) + 8 (gr+pl)
-  CHECK(t.overall.tested == 19);
-  CHECK(t.overall.gt_successes == 3);     // plate EGA3, plate EGA1 (lost), shelf EGA1
-  CHECK(t.overall.robot_successes == 2);  // plate EGA3, shelf EGA1
-  CHECK(t.confusion.total() == 19);
+  CHECK(t.overall.tested == 40);
+  CHECK(t.overall.gt_successes == 8);     // plate 2, shelf 1, cup 3, oracle 2
+  CHECK(t.overall.robot_successes == 6);  // plate 1, shelf 1, cup 2, oracle 2
+  CHECK(t.confusion.total() == 40);
   for (const tb::OutcomeRow& r : t.outcomes_by_type) CHECK_FALSE(r.grasp_type.empty());
 }

@@ -1,13 +1,13 @@
 // The "ega" grasp source end to end (campaign/ega_source.h): the robot's simulated stereo camera,
 // the stereo front end, EGA hypotheses, execution and verdicts, stored with every hypothesis field.
-//   - a one-layout plate campaign (seed 8: a layout where the reflex's rim pinches work) succeeds at
-//     least once, by the robot's verdict and by ground truth;
+//   - a one-layout plate campaign (seed 8: a layout where the reflex's rim pinches work), one pair
+//     with its chosen EGA and all 8, succeeds at least once, by the robot's verdict and by ground truth;
 //   - every hypothesis field is recorded, and checked against the spec's formulas from the recorded
 //     primitive positions (EGA1's TCP, EGA3's approach), the layout's ground truth and the counts;
 //   - 1 and 2 workers store identical trials (perception in a GL context per worker thread);
 //   - bad generator params name the file and the field; scripted campaigns get no camera;
 //   - the explanation image of a layout's first EGA1 is written, one per EGA type.
-// About 10 s: two GL contexts of ~0.5 s, perception ~0.1 s per layout, 16 trials.
+// About 30 s: two GL contexts of ~0.5 s, perception ~0.1 s per layout, ~60 trials twice.
 #include <catch2/catch.hpp>
 
 #include "tests/test_scratch.h"
@@ -73,14 +73,33 @@ Eigen::Matrix3d Rotation(const Eigen::Vector4d& wxyz) {
 TEST_CASE("an ega campaign on the plate succeeds and records every hypothesis field", "[campaign][ega]") {
   const fs::path dir = FreshDir("plate");
   const tb::Scenario s =
-      tb::ParseScenario(PlateScenario("modes: gr, pairs_per_mode: 1, grasp_depth: 0.005"), "plate_e2e.yaml", "");
-  const std::vector<tb::TrialRecord> trials = Run(s, dir / "one.sqlite", 1);
-  REQUIRE(trials.size() == 8);  // 1 layout × 1 mode × 1 pair × 8 EGAs
-
-  // Succeeds at least once, by both the robot and the simulator.
+      tb::ParseScenario(PlateScenario("modes: gr, max_pairs: 200, all_eight_pairs: 1, grasp_depth: 0.005"),
+                        "plate_e2e.yaml", "");
+  const std::vector<tb::TrialRecord> all = Run(s, dir / "one.sqlite", 1);
+  REQUIRE(all.size() == 208);  // 1 layout × 1 mode × (200 chosen slots + 8 EGAs of one pair)
+  // Every emitted pair is tested once with its chosen EGA (slots 0 … n−1, the rest empty), and the
+  // reflex succeeds at least once, by both the robot and the simulator.
+  const int population = nlohmann::json::parse(all[0].plan_info)["population"]["gr"].get<int>();
+  REQUIRE(population >= 2);
+  REQUIRE(population < 200);
   int both = 0;
-  for (const tb::TrialRecord& r : trials) both += r.outcome == tb::Outcome::kSuccess && r.gt_success;
+  for (int k = 0; k < 200; ++k) {
+    const tb::TrialRecord& r = all[static_cast<size_t>(k)];
+    INFO("slot " << k << ": " << r.grasp_name);
+    CHECK(r.filter_mode == (k < population ? "gr" : ""));
+    if (k < population) CHECK(r.pair_index == k);
+    if (k < population) CHECK(r.grasp_name == "gr:p" + std::to_string(k) + ":" + r.grasp_type + ":v" + std::to_string(r.ega_variant));
+    both += r.outcome == tb::Outcome::kSuccess && r.gt_success;
+  }
   CHECK(both >= 1);
+  // The all-8 pair is one of the population, and its chosen EGA is one of its 8 (run once, reused).
+  const std::vector<tb::TrialRecord> trials(all.begin() + 200, all.end());
+  const tb::TrialRecord& chosen = all[static_cast<size_t>(trials[0].pair_index)];
+  bool repeated = false;
+  for (const tb::TrialRecord& r : trials)
+    repeated |= r.grasp_type == chosen.grasp_type && r.ega_variant == chosen.ega_variant && r.outcome == chosen.outcome &&
+                r.steps == chosen.steps;
+  CHECK(repeated);
 
   // The pair's EGAs in ega.h order, from one pair of the gr mode.
   const char* types[8] = {"EGA1", "EGA1", "EGA2", "EGA3", "EGA3", "EGA4", "EGA4", "EGA5"};
@@ -94,8 +113,9 @@ TEST_CASE("an ega campaign on the plate succeeds and records every hypothesis fi
     CHECK(r.grasp_type == types[k]);
     CHECK(r.ega_variant == variants[k]);
     CHECK(r.filter_mode == "gr");
-    CHECK(r.pair_rank == 0);
-    CHECK(r.grasp_name == "gr:p0:" + std::string(types[k]) + ":v" + std::to_string(variants[k]));
+    CHECK(r.pair_rank == 0);  // the first (only) pair of the all-8 draw
+    CHECK(r.grasp_name == "gr:a" + std::to_string(first.pair_index) + ":" + std::string(types[k]) + ":v" +
+                           std::to_string(variants[k]));
     CHECK(r.pair_index == first.pair_index);
     CHECK(r.prim_i == first.prim_i);
     CHECK(r.prim_j == first.prim_j);
@@ -152,28 +172,31 @@ TEST_CASE("an ega campaign on the plate succeeds and records every hypothesis fi
 
   // Two workers: the same trials (each worker renders and perceives in its own GL context).
   const std::vector<tb::TrialRecord> two = Run(s, dir / "two.sqlite", 2);
-  CHECK(tb_test::DiffTrialLists(trials, two) == "");
+  CHECK(tb_test::DiffTrialLists(all, two) == "");
 }
 
 TEST_CASE("an ega layout with fewer pairs than slots leaves the last slots empty", "[campaign][ega]") {
-  // pairs_per_mode 40 is more than the plate's gr mode emits: the drawn pairs come first, in order.
-  const tb::Scenario s = tb::ParseScenario(PlateScenario("modes: gr, pairs_per_mode: 40"), "plate_holes.yaml", "");
+  // max_pairs 200 is more than the plate's gr mode emits: every pair is tested, in emitted order.
+  const tb::Scenario s =
+      tb::ParseScenario(PlateScenario("modes: gr, max_pairs: 200, all_eight_pairs: 0"), "plate_holes.yaml", "");
   tb::TrialRunner runner(s);
-  REQUIRE(runner.slots() == 320);
+  REQUIRE(runner.slots() == 200);
   const tb::TrialRecord r0 = runner.Run(0);
   const nlohmann::json plan = nlohmann::json::parse(r0.plan_info);
-  const int pairs = static_cast<int>(plan["counts"]["gr"]["pairs_emitted"].get<int64_t>());
+  const int pairs = plan["population"]["gr"].get<int>();
   REQUIRE(pairs >= 1);
-  REQUIRE(pairs < 40);
-  const tb::TrialRecord last = runner.Run(8 * pairs - 1);  // the last EGA of the last pair
+  REQUIRE(pairs < 200);
+  CHECK(plan["counts"]["gr"]["pairs_emitted"].get<int>() == pairs);
+  CHECK(plan["sampled"]["gr"].get<bool>() == false);
+  const tb::TrialRecord last = runner.Run(pairs - 1);  // the last pair's chosen EGA
   CHECK(last.filter_mode == "gr");
-  CHECK(last.pair_rank == pairs - 1);
-  CHECK(last.grasp_type == "EGA5");
-  const tb::TrialRecord empty = runner.Run(8 * pairs);
+  CHECK(last.pair_index == pairs - 1);
+  const tb::TrialRecord empty = runner.Run(pairs);
   CHECK(empty.filter_mode.empty());
   CHECK(empty.outcome == tb::Outcome::kUnreachable);
   CHECK_THAT(empty.error, Contains("no grasp for this slot"));
-  CHECK(empty.plan_info == r0.plan_info);  // still carries the layout's counts (Table II)
+  CHECK(empty.plan_info.empty());  // no trial: the same record whichever worker planned the layout
+  CHECK(empty.steps == 0);
 }
 
 TEST_CASE("bad ega generator params name the file and the field", "[campaign][ega]") {
@@ -185,21 +208,25 @@ TEST_CASE("bad ega generator params name the file and the field", "[campaign][eg
   };
   fails("modes: \"gr,sideways\"", "modes", "filter modes");
   fails("modes: \"gr,gr\"", "modes", "each filter mode once");
-  fails("pairs_per_mode: 0", "pairs_per_mode", "an integer in [1,");
+  fails("max_pairs: 0", "max_pairs", "an integer in [1,");
+  fails("all_eight_pairs: -1", "all_eight_pairs", "an integer in [0,");
+  fails("choice: best", "choice", "fit or first");
+  fails("normal_sign: up", "normal_sign", "camera or as_computed");
   fails("scale: 4", "scale", "an integer in [1, 3]");
   fails("max_pinch_width: 0.05", "max_pinch_width", "a number in");
   fails("one_per_group_pair: maybe", "one_per_group_pair", "true or false");
-  fails("pairs_per_mod: 2", "pairs_per_mod", "unknown parameter");
+  fails("pairs_per_mode: 2", "pairs_per_mode", "unknown parameter");
 }
 
-TEST_CASE("a scripted campaign's robot has no camera; an ega one has", "[campaign][ega]") {
+TEST_CASE("a scripted campaign's robot has no camera, an ega one has", "[campaign][ega]") {
   const tb::Scenario scripted = tb::LoadScenario(std::string(TB_SOURCE_DIR) + "/tests/data/cup_small.yaml");
   tb::TrialRunner a(scripted);
   CHECK_FALSE(a.source().needs_camera());
   a.Run(0);
   CHECK(a.rig().robot().camera == nullptr);
 
-  const tb::Scenario ega = tb::ParseScenario(PlateScenario("modes: gr, pairs_per_mode: 1"), "cam.yaml", "");
+  const tb::Scenario ega =
+      tb::ParseScenario(PlateScenario("modes: gr, max_pairs: 1, all_eight_pairs: 1"), "cam.yaml", "");
   tb::TrialRunner b(ega);
   CHECK(b.source().needs_camera());
   CHECK(b.rig().robot().camera == nullptr);  // the GL context comes with the first trial
@@ -210,7 +237,7 @@ TEST_CASE("a scripted campaign's robot has no camera; an ega one has", "[campaig
   const tb::StereoCalibration& calib = b.rig().robot().camera->calibration();
   CHECK(calib.rectified());
 
-  // Slot 0 is the layout's first EGA1: it gets an explanation image, the plan view beside the end
+  // Slot 0 is the layout's first grasp: it gets an explanation image, the plan view beside the end
   // frame (two camera images side by side under a caption strip).
   REQUIRE(!r.filter_mode.empty());
   const fs::path png = explain / ("plate_t0_" + r.grasp_type + ".png");
@@ -218,7 +245,7 @@ TEST_CASE("a scripted campaign's robot has no camera; an ega one has", "[campaig
   const cv::Mat img = cv::imread(png.string());
   CHECK(img.cols == 2 * calib.image_size.width);
   CHECK(img.rows > calib.image_size.height);
-  // The second slot (EGA1 again) does not: one image per EGA type.
-  b.Run(1);
-  CHECK_FALSE(fs::exists(explain / ("plate_t1_" + r.grasp_type + ".png")));
+  // Slot 2 (the all-8 pair's second EGA1) does not: one image per EGA type, and slot 0 or 1 had EGA1's.
+  b.Run(2);
+  CHECK_FALSE(fs::exists(explain / "plate_t2_EGA1.png"));
 }

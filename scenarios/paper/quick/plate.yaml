@@ -10,7 +10,8 @@ generator:
   name: ega
   params:
     modes: "gr,gr+pl,gr+col,gr+pl+col"
-    pairs_per_mode: 1
+    all_eight_pairs: 1
+    max_pairs: 60
     seed: 1
     grasp_depth: 0.005        # fingertips only 5 mm past the edge: no surface is reconstructed, so
                               # deeper jaws hit what lies beyond it (a plate's floor, a cup's inside)
