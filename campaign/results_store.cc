@@ -227,6 +227,145 @@ std::string NowIso8601Utc() {
   return buf;
 }
 
+namespace {
+
+// An SQLite error code that means the file is damaged or is not a database at all.
+bool IsCorruptCode(int rc) { return (rc & 0xff) == SQLITE_CORRUPT || (rc & 0xff) == SQLITE_NOTADB; }
+
+// The first integer of `sql`'s first row. Throws naming the file; a damaged file is reported as such.
+int64_t QueryInt(sqlite3* db, const std::string& path, const char* sql, const char* what) {
+  sqlite3_stmt* st = nullptr;
+  int rc = sqlite3_prepare_v2(db, sql, -1, &st, nullptr);
+  int64_t v = 0;
+  if (rc == SQLITE_OK) {
+    rc = sqlite3_step(st);
+    if (rc == SQLITE_ROW) v = sqlite3_column_int64(st, 0);
+  }
+  const std::string msg = sqlite3_errmsg(db);
+  sqlite3_finalize(st);
+  if (rc == SQLITE_ROW || rc == SQLITE_DONE) return v;
+  if ((rc & 0xff) == SQLITE_NOTADB) throw std::runtime_error(path + ": not an SQLite results database (" + msg + ")");
+  if (IsCorruptCode(rc))
+    throw std::runtime_error(path + ": the results database is corrupt (" + msg + "); restore it from a backup");
+  throw std::runtime_error(path + ": " + what + ": " + msg);
+}
+
+// PRAGMA quick_check: O(pages), catches garbage pages and broken b-trees before anything trusts them.
+void QuickCheck(sqlite3* db, const std::string& path) {
+  sqlite3_stmt* st = nullptr;
+  int rc = sqlite3_prepare_v2(db, "PRAGMA quick_check(5)", -1, &st, nullptr);
+  std::string problems;
+  if (rc == SQLITE_OK) {
+    while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
+      const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+      const std::string line = t ? t : "";
+      if (line != "ok") problems += (problems.empty() ? "" : "; ") + line;
+    }
+  }
+  const std::string msg = sqlite3_errmsg(db);
+  sqlite3_finalize(st);
+  if (rc != SQLITE_DONE) {
+    if ((rc & 0xff) == SQLITE_NOTADB)
+      throw std::runtime_error(path + ": not an SQLite results database (" + msg + ")");
+    throw std::runtime_error(path + ": the results database is corrupt (integrity check failed: " + msg +
+                             "); restore it from a backup");
+  }
+  if (!problems.empty()) {
+    if (problems.size() > 300) problems = problems.substr(0, 300) + "...";
+    throw std::runtime_error(path + ": the results database is corrupt (integrity check: " + problems +
+                             "); restore it from a backup");
+  }
+}
+
+// Every table and column this build reads and writes must be there, before anything is written.
+void ValidateSchema(sqlite3* db, const std::string& path) {
+  auto columns = [&](const std::string& table) {
+    std::set<std::string> out;
+    sqlite3_stmt* st = nullptr;
+    const std::string sql = "PRAGMA table_info(" + table + ")";
+    int rc = sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr);
+    if (rc == SQLITE_OK) {
+      while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
+        const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(st, 1));
+        if (t) out.insert(t);
+      }
+    }
+    const std::string msg = sqlite3_errmsg(db);
+    sqlite3_finalize(st);
+    if (rc != SQLITE_DONE) throw std::runtime_error(path + ": reading the schema of table '" + table + "': " + msg);
+    return out;
+  };
+  auto require = [&](const std::string& table, const std::vector<std::string>& want) {
+    const std::set<std::string> have = columns(table);
+    if (have.empty())
+      throw std::runtime_error(path + ": damaged results database schema: table '" + table +
+                               "' is missing; nothing was written");
+    for (const std::string& c : want) {
+      if (!have.count(c))
+        throw std::runtime_error(path + ": damaged results database schema: table '" + table +
+                                 "' has no column '" + c + "'; nothing was written");
+    }
+  };
+  std::vector<std::string> campaign_cols;
+  {
+    std::string list = kCampaignColumns;
+    size_t at = 0;
+    while (at < list.size()) {
+      size_t comma = list.find(',', at);
+      if (comma == std::string::npos) comma = list.size();
+      std::string c = list.substr(at, comma - at);
+      c.erase(0, c.find_first_not_of(' '));
+      campaign_cols.push_back(c);
+      at = comma + 1;
+    }
+  }
+  require("campaigns", campaign_cols);
+  require("trials", std::vector<std::string>(kTrialColumns, kTrialColumns + kTrialColumnCount));
+}
+
+sqlite3* OpenHandle(const std::string& path, int flags) {
+  sqlite3* db = nullptr;
+  const int rc = sqlite3_open_v2(path.c_str(), &db, flags, nullptr);
+  if (rc != SQLITE_OK) {
+    const std::string msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
+    sqlite3_close_v2(db);
+    throw std::runtime_error(path + ": opening results database: " + msg);
+  }
+  sqlite3_extended_result_codes(db, 1);
+  sqlite3_busy_timeout(db, 10000);
+  return db;
+}
+
+}  // namespace
+
+ResultsStore ResultsStore::OpenReadOnly(const std::string& path) {
+  if (path.empty()) throw std::runtime_error("results store: expected a database path, got ''");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::runtime_error(path + ": no results database (not a regular file)");
+  // SQLITE_OPEN_READONLY: a read path must never change the file, even one it then rejects.
+  ResultsStore store(path, OpenHandle(path, SQLITE_OPEN_READONLY));
+  sqlite3* db = store.db_;
+  const int64_t tables =
+      QueryInt(db, path, "SELECT count(*) FROM sqlite_master WHERE type = 'table'", "listing tables");
+  const int64_t version = QueryInt(db, path, "PRAGMA user_version", "reading schema version");
+  QuickCheck(db, path);
+  if (version == 0 && tables == 0)
+    throw std::runtime_error(path + ": not a results database: it is empty (no tables)");
+  if (version == 0)
+    throw std::runtime_error(path + ": not a results database: it has " + std::to_string(tables) +
+                             " table(s) but no schema version (PRAGMA user_version = 0)");
+  if (version == 1)
+    throw std::runtime_error(path + ": results database schema version 1; `testbed run` with this database "
+                             "migrates it to version " + std::to_string(kSchemaVersion) + " (read-only commands do not)");
+  if (version != kSchemaVersion)
+    throw std::runtime_error(path + ": results database schema version " + std::to_string(version) +
+                             ", this build reads version " + std::to_string(kSchemaVersion));
+  ValidateSchema(db, path);
+  store.read_only_ = true;
+  return store;
+}
+
 ResultsStore ResultsStore::Open(const std::string& path) {
   namespace fs = std::filesystem;
   if (path.empty()) throw std::runtime_error("results store: expected a database path, got ''");
@@ -235,52 +374,21 @@ ResultsStore ResultsStore::Open(const std::string& path) {
   fs::create_directories(parent, ec);
   if (ec) throw std::runtime_error(path + ": creating directory " + parent.string() + ": " + ec.message());
 
-  sqlite3* db = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
-  if (rc != SQLITE_OK) {
-    const std::string msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
-    sqlite3_close_v2(db);
-    throw std::runtime_error(path + ": opening results database: " + msg);
-  }
-  ResultsStore store(path, db);  // owns db from here on
-  sqlite3_extended_result_codes(db, 1);
-  sqlite3_busy_timeout(db, 10000);
+  ResultsStore store(path, OpenHandle(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE));  // owns db
+  sqlite3* db = store.db_;
 
-  // The first statement that reads the file is where a non-database shows itself.
-  {
-    char* err = nullptr;
-    const int wal_rc = sqlite3_exec(db, "PRAGMA journal_mode=WAL", nullptr, nullptr, &err);
-    const std::string msg = err ? err : sqlite3_errmsg(db);
-    sqlite3_free(err);
-    if ((wal_rc & 0xff) == SQLITE_NOTADB)
-      throw std::runtime_error(path + ": not an SQLite results database (" + msg + ")");
-    if (wal_rc != SQLITE_OK) throw std::runtime_error(path + ": setting WAL journal mode: " + msg);
-  }
-  store.Exec("PRAGMA synchronous=NORMAL", "setting synchronous mode");
-  store.Exec("PRAGMA foreign_keys=ON", "enabling foreign keys");
+  // Read-only checks first: a foreign, corrupt or damaged file is refused before anything is written
+  // to it (not even the WAL switch, which rewrites the header).
+  QueryInt(db, path, "SELECT count(*) FROM sqlite_master WHERE type = 'table'", "listing tables");
+  QuickCheck(db, path);
 
   // Create or check the schema inside a write transaction, so two processes creating the same new
   // file do not both create it.
   store.Exec("BEGIN IMMEDIATE", "starting schema transaction");
   try {
-    int version = 0;
-    int tables = 0;
-    {
-      Stmt st(db, "PRAGMA user_version", path);
-      int step_rc = 0;
-      if (st.Step(&step_rc))
-        version = static_cast<int>(st.Int(0));
-      else
-        store.Fail("reading schema version");
-    }
-    {
-      Stmt st(db, "SELECT count(*) FROM sqlite_master WHERE type = 'table'", path);
-      int step_rc = 0;
-      if (st.Step(&step_rc))
-        tables = static_cast<int>(st.Int(0));
-      else
-        store.Fail("listing tables");
-    }
+    const int64_t version = QueryInt(db, path, "PRAGMA user_version", "reading schema version");
+    const int64_t tables =
+        QueryInt(db, path, "SELECT count(*) FROM sqlite_master WHERE type = 'table'", "listing tables");
     if (version == 0 && tables == 0) {
       store.Exec(kSchema, "creating schema");
       store.Exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str(), "setting schema version");
@@ -295,15 +403,26 @@ ResultsStore ResultsStore::Open(const std::string& path) {
       throw std::runtime_error(path + ": results database schema version " + std::to_string(version) +
                                ", this build reads version " + std::to_string(kSchemaVersion));
     }
+    ValidateSchema(db, path);  // inside the transaction: a failed migration is rolled back
     store.Exec("COMMIT", "committing schema");
   } catch (...) {
     sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
   }
+  {
+    char* err = nullptr;
+    const int wal_rc = sqlite3_exec(db, "PRAGMA journal_mode=WAL", nullptr, nullptr, &err);
+    const std::string msg = err ? err : sqlite3_errmsg(db);
+    sqlite3_free(err);
+    if (wal_rc != SQLITE_OK) throw std::runtime_error(path + ": setting WAL journal mode: " + msg);
+  }
+  store.Exec("PRAGMA synchronous=NORMAL", "setting synchronous mode");
+  store.Exec("PRAGMA foreign_keys=ON", "enabling foreign keys");
   return store;
 }
 
-ResultsStore::ResultsStore(ResultsStore&& other) noexcept : path_(std::move(other.path_)), db_(other.db_) {
+ResultsStore::ResultsStore(ResultsStore&& other) noexcept
+    : path_(std::move(other.path_)), db_(other.db_), read_only_(other.read_only_) {
   other.db_ = nullptr;
 }
 
@@ -312,6 +431,7 @@ ResultsStore& ResultsStore::operator=(ResultsStore&& other) noexcept {
     sqlite3_close_v2(db_);
     path_ = std::move(other.path_);
     db_ = other.db_;
+    read_only_ = other.read_only_;
     other.db_ = nullptr;
   }
   return *this;
@@ -380,6 +500,13 @@ std::optional<CampaignInfo> ResultsStore::LatestCampaign() const {
 std::optional<CampaignInfo> ResultsStore::FindResumable(const std::string& scenario_hash) const {
   auto v = QueryCampaigns("WHERE scenario_hash = ?1 AND finished = 0 ORDER BY id DESC LIMIT 1",
                           &scenario_hash, std::nullopt);
+  if (v.empty()) return std::nullopt;
+  return v.front();
+}
+
+std::optional<CampaignInfo> ResultsStore::FindFinished(const std::string& scenario_hash) const {
+  auto v = QueryCampaigns("WHERE scenario_hash = ?1 AND finished = 1 ORDER BY id DESC LIMIT 1", &scenario_hash,
+                          std::nullopt);
   if (v.empty()) return std::nullopt;
   return v.front();
 }

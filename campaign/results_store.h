@@ -6,6 +6,12 @@
 //     busy timeout and foreign keys, and creates or checks the schema (PRAGMA user_version =
 //     kSchemaVersion). A file that is not SQLite, or has a newer schema, is an error. A version 1
 //     file is migrated in place (the generated-hypothesis columns are added with scripted defaults).
+//     Before writing anything (schema, WAL switch) it runs PRAGMA quick_check and refuses a corrupt
+//     file; after creating/migrating it checks that every table and column it uses exists, so a
+//     damaged schema fails on open, not half-way through a campaign.
+//   - OpenReadOnly() is for read paths (report, campaigns): SQLITE_OPEN_READONLY, no pragma that
+//     writes, no schema creation or migration; an empty, foreign, corrupt, old or damaged file is an
+//     error and is left byte-for-byte unchanged.
 //   - Every error throws std::runtime_error "<db path>: <what was being done>: <sqlite message>".
 //   - Threads: one ResultsStore object must be used from one thread at a time (the runner serialises
 //     inserts). Several processes or objects may open the same file: WAL lets readers run during a
@@ -53,6 +59,7 @@ class ResultsStore {
   static constexpr int kSchemaVersion = 2;
 
   static ResultsStore Open(const std::string& path);
+  static ResultsStore OpenReadOnly(const std::string& path);
 
   ResultsStore(ResultsStore&& other) noexcept;
   ResultsStore& operator=(ResultsStore&& other) noexcept;
@@ -61,6 +68,7 @@ class ResultsStore {
   ~ResultsStore();
 
   const std::string& path() const { return path_; }
+  bool read_only() const { return read_only_; }
 
   // Inserts a campaign (info.id is ignored) and returns its id.
   int64_t CreateCampaign(const CampaignInfo& info);
@@ -69,6 +77,8 @@ class ResultsStore {
   std::optional<CampaignInfo> LatestCampaign() const;
   // The most recent unfinished campaign with this scenario hash.
   std::optional<CampaignInfo> FindResumable(const std::string& scenario_hash) const;
+  // The most recent finished campaign with this scenario hash.
+  std::optional<CampaignInfo> FindFinished(const std::string& scenario_hash) const;
   // All campaigns, by id.
   std::vector<CampaignInfo> Campaigns() const;
   void MarkFinished(int64_t campaign_id);
@@ -94,6 +104,7 @@ class ResultsStore {
 
   std::string path_;
   sqlite3* db_ = nullptr;
+  bool read_only_ = false;
 };
 
 }  // namespace tb

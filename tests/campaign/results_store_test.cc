@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 namespace fs = std::filesystem;
@@ -366,5 +367,105 @@ TEST_CASE("opening something that is not a results database fails clearly", "[ca
     REQUIRE(sqlite3_exec(raw, "PRAGMA user_version=99", nullptr, nullptr, nullptr) == SQLITE_OK);
     sqlite3_close(raw);
     CHECK_THROWS_WITH(tb::ResultsStore::Open(f.string()), Contains("schema version 99"));
+  }
+}
+
+namespace {
+
+std::string Bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void RawExec(const fs::path& db, const char* sql) {
+  sqlite3* h = nullptr;
+  REQUIRE(sqlite3_open(db.c_str(), &h) == SQLITE_OK);
+  REQUIRE(sqlite3_exec(h, sql, nullptr, nullptr, nullptr) == SQLITE_OK);
+  sqlite3_close(h);
+}
+
+// A results database with one campaign and `n` trials, closed (WAL checkpointed into the file).
+fs::path GoodDb(const fs::path& dir, int n) {
+  const fs::path db = dir / "good.sqlite";
+  tb::ResultsStore store = tb::ResultsStore::Open(db.string());
+  const int64_t id = store.CreateCampaign(Info("good", "h"));
+  for (int i = 0; i < n; ++i) store.InsertTrial(Record(id, i));
+  return db;
+}
+
+}  // namespace
+
+TEST_CASE("OpenReadOnly refuses foreign, empty and damaged files and changes none of them", "[campaign][store]") {
+  const fs::path dir = FreshDir("read_only");
+  SECTION("a foreign SQLite file keeps its journal mode and bytes") {
+    const fs::path f = dir / "foreign.sqlite";
+    RawExec(f, "CREATE TABLE notes (t TEXT); INSERT INTO notes VALUES ('hello');");
+    const std::string before = Bytes(f);
+    CHECK_THROWS_WITH(tb::ResultsStore::OpenReadOnly(f.string()),
+                      Contains(f.string()) && Contains("not a results database"));
+    CHECK(Bytes(f) == before);
+    CHECK_FALSE(fs::exists(f.string() + "-wal"));
+  }
+  SECTION("an empty file stays empty (no schema is created)") {
+    const fs::path f = dir / "empty.sqlite";
+    std::ofstream(f).close();
+    CHECK_THROWS_WITH(tb::ResultsStore::OpenReadOnly(f.string()), Contains(f.string()) && Contains("empty"));
+    CHECK(fs::file_size(f) == 0);
+  }
+  SECTION("a missing file is not created") {
+    CHECK_THROWS_WITH(tb::ResultsStore::OpenReadOnly((dir / "none.sqlite").string()), Contains("none.sqlite"));
+    CHECK_FALSE(fs::exists(dir / "none.sqlite"));
+  }
+  SECTION("a version 1 file is not migrated by a reader") {
+    const fs::path f = dir / "v1.sqlite";
+    RawExec(f, "CREATE TABLE campaigns (id INTEGER); PRAGMA user_version=1;");
+    const std::string before = Bytes(f);
+    CHECK_THROWS_WITH(tb::ResultsStore::OpenReadOnly(f.string()), Contains("schema version 1"));
+    CHECK(Bytes(f) == before);
+  }
+  SECTION("a good file is read and left byte-for-byte unchanged") {
+    const fs::path db = GoodDb(dir, 3);
+    const std::string before = Bytes(db);
+    tb::ResultsStore ro = tb::ResultsStore::OpenReadOnly(db.string());
+    CHECK(ro.read_only());
+    REQUIRE(ro.Campaigns().size() == 1);
+    CHECK(ro.Trials(ro.Campaigns()[0].id).size() == 3);
+    CHECK_THROWS(ro.CreateCampaign(Info("x", "y")));  // SQLite itself refuses writes
+    CHECK(Bytes(db) == before);
+  }
+}
+
+TEST_CASE("a corrupt database is refused on open, read-only or not, and left unchanged", "[campaign][store]") {
+  const fs::path dir = FreshDir("corrupt");
+  const fs::path db = GoodDb(dir, 40);  // several pages of trials
+  std::string bytes = Bytes(db);
+  const size_t page = 4096;
+  REQUIRE(bytes.size() >= 4 * page);
+  // Garbage over every page but the first (which holds the schema), as a torn disk would leave.
+  for (size_t i = page; i < bytes.size(); ++i) bytes[i] = static_cast<char>(0xA5 ^ (i * 31));
+  { std::ofstream(db, std::ios::binary | std::ios::trunc) << bytes; }
+  CHECK_THROWS_WITH(tb::ResultsStore::OpenReadOnly(db.string()), Contains(db.string()) && Contains("corrupt"));
+  CHECK_THROWS_WITH(tb::ResultsStore::Open(db.string()), Contains(db.string()) && Contains("corrupt"));
+  CHECK(Bytes(db) == bytes);
+}
+
+TEST_CASE("a damaged schema is refused on open before anything is written", "[campaign][store]") {
+  const fs::path dir = FreshDir("damaged");
+  const fs::path db = GoodDb(dir, 2);
+  SECTION("the trials table dropped") {
+    RawExec(db, "DROP TABLE trials");
+    const std::string before = Bytes(db);
+    CHECK_THROWS_WITH(tb::ResultsStore::Open(db.string()),
+                      Contains(db.string()) && Contains("table 'trials' is missing"));
+    CHECK_THROWS_WITH(tb::ResultsStore::OpenReadOnly(db.string()), Contains("table 'trials' is missing"));
+    CHECK(Bytes(db) == before);
+  }
+  SECTION("a column missing") {
+    RawExec(db, "DROP INDEX campaigns_by_hash; ALTER TABLE campaigns DROP COLUMN finished");
+    const std::string before = Bytes(db);
+    CHECK_THROWS_WITH(tb::ResultsStore::Open(db.string()), Contains("table 'campaigns' has no column 'finished'"));
+    CHECK(Bytes(db) == before);
   }
 }
