@@ -19,6 +19,7 @@
 
 #include "apps/bench.h"
 #include "campaign/campaign_runner.h"
+#include "campaign/display.h"
 #include "campaign/paper_tables.h"
 #include "campaign/report.h"
 #include "campaign/results_store.h"
@@ -34,7 +35,12 @@
 namespace {
 
 std::atomic<bool> g_interrupt{false};
-void OnSignal(int /*sig*/) { g_interrupt.store(true); }
+std::atomic<int> g_signal{0};
+// The campaign runner and the simulated world poll the flag, so a running trial ends within a step.
+void OnSignal(int sig) {
+  g_signal.store(sig);
+  g_interrupt.store(true);
+}
 
 // The campaigns a report covers by default: the latest finished campaign of each distinct scenario.
 std::vector<tb::CampaignInfo> DefaultCampaigns(tb::ResultsStore& store) {
@@ -185,7 +191,9 @@ int main(int argc, char** argv) {
       if (!all_finished) {
         std::fprintf(stderr, "interrupted: every finished trial is stored in %s; run the same command again to resume\n",
                      run_opts.db_path.c_str());
-        return 130;
+        // 128 + signal, as a shell reports it: SIGINT 130, SIGTERM 143 (--stop-after: 130).
+        const int sig = g_signal.load();
+        return sig > 0 ? 128 + sig : 130;
       }
       if (!no_report) {
         tb::ResultsStore store = tb::ResultsStore::Open(run_opts.db_path);
@@ -196,7 +204,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*rep) {
-      tb::ResultsStore store = tb::ResultsStore::Open(rep_db);
+      tb::ResultsStore store = tb::ResultsStore::OpenReadOnly(rep_db);
       std::vector<tb::CampaignInfo> infos;
       if (rep_all) {
         infos = store.Campaigns();
@@ -223,11 +231,12 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*list) {
-      tb::ResultsStore store = tb::ResultsStore::Open(list_db);
+      tb::ResultsStore store = tb::ResultsStore::OpenReadOnly(list_db);
       std::printf("%4s  %-24s %-8s %-20s %-22s %s\n", "id", "name", "trials", "created", "code", "finished");
       for (const tb::CampaignInfo& c : store.Campaigns()) {
         const size_t n = store.CompletedTrials(c.id).size();
-        std::printf("%4lld  %-24s %3zu/%-4d %-20s %-22s %s\n", static_cast<long long>(c.id), c.name.c_str(), n,
+        std::printf("%4lld  %-24s %3zu/%-4d %-20s %-22s %s\n", static_cast<long long>(c.id),
+                    tb::ShortForDisplay(c.name, 24).c_str(), n,
                     c.total_trials, c.created_at.c_str(), c.code_version.c_str(), c.finished ? "yes" : "no");
       }
       return 0;

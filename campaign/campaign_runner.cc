@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "campaign/display.h"
 #include "campaign/results_store.h"
 #include "campaign/scenario_yaml.h"
 #include "campaign/trial_runner.h"
@@ -64,7 +65,7 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
 
   // Validate everything before touching the store: the scene loads, the names resolve.
   auto first = std::make_unique<TrialRunner>(scenario);
-  const int total = first->total_trials();
+  const int total = static_cast<int>(first->total_trials());  // bounded by kMaxCampaignTrials
 
   ResultsStore store = ResultsStore::Open(options.db_path);
   const std::string yaml = ResolvedScenarioYaml(scenario);
@@ -73,6 +74,12 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
   sum.total = total;
   std::optional<CampaignInfo> info;
   if (!options.fresh) info = store.FindResumable(hash);
+  if (!options.fresh && !info) {
+    // A finished campaign of the same scenario and code (e.g. killed before its report was
+    // published): the same command resumes it, with nothing left to run.
+    std::optional<CampaignInfo> done = store.FindFinished(hash);
+    if (done && done->code_version == CodeVersion()) info = done;
+  }
   if (info) {
     if (info->code_version != CodeVersion()) {
       throw std::runtime_error(options.db_path + ": campaign " + std::to_string(info->id) +
@@ -103,7 +110,7 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
   if (options.progress) {
     std::fprintf(stderr, "%s campaign %lld '%s': %d trials (%d stored, %d to run) on %d worker%s\n",
                  sum.resumed ? "resuming" : "starting", static_cast<long long>(info->id),
-                 scenario.name.c_str(), total, sum.already_done, static_cast<int>(pending.size()),
+                 ShortForDisplay(scenario.name).c_str(), total, sum.already_done, static_cast<int>(pending.size()),
                  options.workers, options.workers > 1 ? "s" : "");
   }
 
@@ -135,6 +142,7 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
         if (stop_requested()) return;
         if (options.stop_after >= 0 && launched.fetch_add(1) >= options.stop_after) return;
         TrialRecord rec = runner->Run(index);
+        if (runner->interrupted()) return;  // abandoned mid-trial: not stored, rerun on resume
         rec.campaign_id = info->id;
         std::lock_guard<std::mutex> lock(mu);
         try {
@@ -159,7 +167,10 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
   std::vector<std::unique_ptr<TrialRunner>> runners;
   runners.push_back(std::move(first));
   for (int w = 1; w < nworkers; ++w) runners.push_back(std::make_unique<TrialRunner>(scenario));
-  for (auto& r : runners) r->set_explain_dir(options.explain_dir);
+  for (auto& r : runners) {
+    r->set_explain_dir(options.explain_dir);
+    r->set_interrupt(options.interrupt);
+  }
   std::vector<std::thread> threads;
   for (int w = 1; w < nworkers; ++w) threads.emplace_back(work, runners[w].get());
   work(runners[0].get());
@@ -168,7 +179,7 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
   if (!fatal.empty()) throw std::runtime_error(options.db_path + ": " + fatal);
 
   sum.finished = sum.already_done + sum.ran == total;
-  if (sum.finished) store.MarkFinished(info->id);
+  if (sum.finished && !info->finished) store.MarkFinished(info->id);
   sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   sum.peak_rss_kb = PeakRssKb();
   return sum;

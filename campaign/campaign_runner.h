@@ -6,7 +6,11 @@
 //  - trial i's result does not depend on the worker count or order (seeded by layout index);
 //  - workers claim whole layouts (all pending trials of one layout index), so each plans a layout once;
 //  - an interrupted campaign (signal, kill) keeps every stored trial; running the same scenario
-//    against the same store again resumes it, running only the missing trial indices;
+//    against the same store again resumes it, running only the missing trial indices; a stop request
+//    (options.interrupt) ends the running trials within one simulation step and they are not stored;
+//  - a finished campaign of the same scenario and code is resumed too (nothing to run), so a run
+//    killed between its last trial and its report reports on the next identical command; --fresh
+//    starts a new one;
 //  - a trial whose simulation diverges is stored as sim_error and the campaign goes on.
 #pragma once
 

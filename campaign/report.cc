@@ -1,6 +1,7 @@
 #include "campaign/report.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -303,6 +304,23 @@ std::string Markdown(const ReportTables& t, const std::vector<CampaignInfo>& inf
   return o.str();
 }
 
+// A process killed while writing a report leaves ".<name>.tmp-<pid>-<n>" (or its ".old") behind:
+// remove those whose process is gone, so they do not pile up. A live writer's are left alone.
+void RemoveStaleTemporaries(const fs::path& parent, const std::string& name) {
+  const std::string prefix = "." + name + ".tmp-";
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string f = it->path().filename().string();
+    if (f.compare(0, prefix.size(), prefix) != 0) continue;
+    const long pid = std::strtol(f.c_str() + prefix.size(), nullptr, 10);
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive (or not ours)
+    stale.push_back(it->path());
+  }
+  for (const fs::path& p : stale) fs::remove_all(p, ec);
+}
+
 // Replaces `out` by `tmp` (see the header's atomicity note). `tmp` is gone afterwards.
 void Publish(const fs::path& tmp, const fs::path& out) {
   std::error_code ec;
@@ -451,6 +469,7 @@ void WriteReport(const ReportTables& tables, const std::vector<CampaignInfo>& in
   fs::create_directories(parent, ec);
   if (ec) throw std::runtime_error(parent.string() + ": creating report parent directory: " + ec.message());
 
+  RemoveStaleTemporaries(parent, out.filename().string());
   static std::atomic<int> counter{0};
   const fs::path tmp = parent / ("." + out.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
                                  std::to_string(counter++));

@@ -24,6 +24,7 @@
 //   out_dir in one rename (an atomic exchange where the file system supports it), so a failure leaves
 //   either the old report or none, never a half-written one. An existing out_dir is replaced only if
 //   it is empty or holds a report.md (so a mistyped path cannot wipe an unrelated directory).
+//   Temporaries left by a writer that was killed (its process is gone) are removed first.
 #pragma once
 
 #include <array>

@@ -1,5 +1,6 @@
 #include "campaign/scenario_yaml.h"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Geometry>  // cross()
@@ -471,6 +472,12 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp's own message for this is just "bad file".
+    std::string where = source_name;
+    if (!e.mark.is_null()) where += ":" + std::to_string(e.mark.line + 1);
+    throw std::runtime_error(where + ": YAML nesting too deep: more than " + std::to_string(e.depth()) +
+                             " nested lists/maps (the parser's limit; a scenario needs at most 4)");
   } catch (const YAML::ParserException& e) {
     std::string where = source_name;
     if (!e.mark.is_null()) where += ":" + std::to_string(e.mark.line + 1);

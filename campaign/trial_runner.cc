@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "algorithms/grasping/grasp_execution.h"
+#include "campaign/trial_budget.h"
 #include "sim/mujoco_errors.h"
 #include "sim/render/sim_stereo_camera.h"
 
@@ -175,6 +176,8 @@ TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
   }
   layout_ = std::make_unique<LayoutRandomiser>(&rig_->world(), scenario.randomise);
   source_ = MakeGraspSource(scenario);
+  ValidateTrialBudget(scenario, source_->slots(), rig_->world().timestep(), lim);
+  step_limit_ = TrialStepLimit(EstimateTrialBudget(scenario, rig_->world().timestep(), lim));
   scene_stem_ = std::filesystem::path(scenario.scene).stem().string();
   if (source_->needs_camera()) {
     // Validates the camera names and the image size now; the GL context comes with the first trial.
@@ -188,6 +191,8 @@ TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
 }
 
 TrialRunner::~TrialRunner() = default;
+
+void TrialRunner::set_interrupt(const std::atomic<bool>* flag) { rig_->world().set_interrupt(flag); }
 
 void TrialRunner::EnsureCamera() {
   if (camera_ == nullptr || camera_->active()) return;
@@ -241,6 +246,7 @@ TrialRecord TrialRunner::Run(int index) {
   const int64_t steps0 = world.step_count();
   const double step_s0 = world.step_seconds();
 
+  interrupted_ = false;
   TrialRecord rec;
   rec.trial_index = index;
   rec.layout_index = index / slots();
@@ -248,6 +254,11 @@ TrialRecord TrialRunner::Run(int index) {
   rec.trial_seed = LayoutSeed(scenario_.seed, rec.layout_index);
   rec.scene = scene_stem_;
   auto finish = [&](TrialRecord& r) -> TrialRecord& {
+    if (world.interrupted()) {  // abandoned, not a result
+      interrupted_ = true;
+      r.outcome = Outcome::kSimError;
+      r.error = "interrupted";
+    }
     r.steps = world.step_count() - steps0;
     // MuJoCo resets the state (time included) when it detects instability, so after a divergence
     // the simulated time is only known from the step count.
@@ -259,6 +270,7 @@ TrialRecord TrialRunner::Run(int index) {
 
   try {
     if (Status s = rig_->Reset(); !s.ok()) throw std::runtime_error(s.ToString());
+    world.set_step_limit(world.step_count() + step_limit_);
     layout_->Apply(rec.trial_seed);
     if (Status s = rig_->Resync(); !s.ok()) throw std::runtime_error(s.ToString());
     if (Status s =
@@ -362,10 +374,15 @@ TrialRecord TrialRunner::Run(int index) {
       rec.outcome = Outcome::kSimError;
       rec.error = world.divergence();
       rec.gt_lifted = rec.gt_held = rec.gt_success = false;
+    } else if (world.over_budget() || world.interrupted()) {
+      rec.outcome = Outcome::kSimError;
+      rec.error = world.interrupted() ? "interrupted"
+                                      : "step budget of " + std::to_string(step_limit_) + " steps exhausted";
+      rec.gt_lifted = rec.gt_held = rec.gt_success = false;
     } else if (explain) {
       Explain(rec);
     }
-    if (!world.diverged()) {
+    if (!world.diverged() && !world.over_budget() && !world.interrupted()) {
       TrialRecord& kept = executed_[rec.grasp_index];
       kept = rec;
       finish(kept);

@@ -5,6 +5,8 @@
 // GL context is made on the first trial, on the thread that runs the trials (one runner, one thread).
 #pragma once
 
+#include <atomic>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -28,11 +30,17 @@ class TrialRunner {
   ~TrialRunner();
 
   int slots() const { return source_->slots(); }
-  int total_trials() const { return scenario_.trials * slots(); }
+  // 64-bit; the constructor checks it against kMaxCampaignTrials (campaign/trial_budget.h).
+  int64_t total_trials() const { return static_cast<int64_t>(scenario_.trials) * slots(); }
 
   // Runs trial `index` (0 <= index < total_trials()). Never throws for a simulation failure: that is
   // recorded as Outcome::kSimError.
   TrialRecord Run(int index);
+
+  // A stop request: the world checks *flag before every step, so a running trial ends within one
+  // step of it. Such a trial is abandoned: interrupted() is true and its record must not be stored.
+  void set_interrupt(const std::atomic<bool>* flag);
+  bool interrupted() const { return interrupted_; }  // of the last Run()
 
   SimRig& rig() { return *rig_; }
   GraspSource& source() { return *source_; }
@@ -52,6 +60,8 @@ class TrialRunner {
   std::string scene_stem_;
   std::unique_ptr<SimStereoCamera> camera_;  // only if the source needs_camera()
   std::string explain_dir_;
+  int64_t step_limit_ = -1;  // per trial (TrialStepLimit)
+  bool interrupted_ = false;
   // Cache: the plan for the current layout, shared by its slots when run in order.
   int planned_layout_ = -1;
   std::vector<PlannedGrasp> plan_;

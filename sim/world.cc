@@ -45,6 +45,7 @@ void SimWorld::Reset() {
   }
   diverged_ = false;
   divergence_.clear();
+  interrupted_ = over_budget_ = false;
   ClearMujocoWarnings();
   mj_forward(m_, d_);
 }
@@ -90,6 +91,12 @@ Status SimWorld::Step(int n) {
   using Clock = std::chrono::steady_clock;
   for (int i = 0; i < n; ++i) {
     if (diverged_) return {StatusCode::kFault, "simulation diverged: " + divergence_};
+    if (interrupt_ != nullptr && interrupt_->load(std::memory_order_relaxed)) interrupted_ = true;
+    if (interrupted_) return {StatusCode::kFault, "interrupted (stop requested)"};
+    if (step_limit_ >= 0 && step_count_ >= step_limit_) over_budget_ = true;
+    if (over_budget_) {
+      return {StatusCode::kFault, "step budget exhausted after " + std::to_string(step_count_) + " steps"};
+    }
     for (auto& [id, c] : controllers_) c(m_, d_);
     const double t_before = d_->time;
     const auto t0 = Clock::now();

@@ -8,6 +8,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include <atomic>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -45,6 +47,16 @@ class SimWorld {
   bool diverged() const { return diverged_; }
   const std::string& divergence() const { return divergence_; }
 
+  // Stop requests and step budgets, checked before every step so that a long trial (hours of hold,
+  // a tiny timestep) ends promptly. Once tripped, Step() returns kFault at once without stepping
+  // until Reset() or the setting is changed; the trip is not a divergence.
+  // interrupt: stop when *flag is true (nullptr = never). step_limit: refuse to step once
+  // step_count() reaches it (-1 = no limit).
+  void set_interrupt(const std::atomic<bool>* flag) { interrupt_ = flag; }
+  void set_step_limit(int64_t step_limit) { step_limit_ = step_limit; }
+  bool interrupted() const { return interrupted_; }
+  bool over_budget() const { return over_budget_; }
+
   // Returns an id to remove it with; controllers run in registration order.
   int AddController(Controller c);
   void RemoveController(int id);
@@ -70,6 +82,9 @@ class SimWorld {
   std::string divergence_;
   int64_t step_count_ = 0;
   double step_seconds_ = 0.0;
+  const std::atomic<bool>* interrupt_ = nullptr;
+  int64_t step_limit_ = -1;
+  bool interrupted_ = false, over_budget_ = false;
 };
 
 }  // namespace tb

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "devices/drivers/image_file.h"
 #include "devices/drivers/stereo_calibration_io.h"
 
 namespace tb {
@@ -59,8 +60,11 @@ Result<StereoFrame> FileStereoCamera::do_capture() {
   cv::Mat raw[2];
   const std::string* paths[2] = {&lp, &rp};
   for (int k = 0; k < 2; ++k) {
-    raw[k] = cv::imread(*paths[k], cv::IMREAD_COLOR);
-    if (raw[k].empty()) return {{StatusCode::kFault, *paths[k] + ": cannot read the image"}, {}};
+    try {
+      raw[k] = ReadImageFile(*paths[k], cv::IMREAD_COLOR);
+    } catch (const std::exception& e) {
+      return {{StatusCode::kFault, e.what()}, {}};
+    }
     if (raw[k].size() != calibration_.image_size) {
       return {{StatusCode::kFault, *paths[k] + ": image is " + std::to_string(raw[k].cols) + "x" +
                                        std::to_string(raw[k].rows) + ", the calibration expects " +

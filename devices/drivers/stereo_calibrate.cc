@@ -6,6 +6,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "devices/drivers/image_file.h"
+
 namespace tb {
 
 StereoCalibrationResult CalibrateStereo(const std::vector<std::pair<std::string, std::string>>& pairs,
@@ -24,10 +26,13 @@ StereoCalibrationResult CalibrateStereo(const std::vector<std::pair<std::string,
   std::vector<std::vector<cv::Point2f>> left_pts, right_pts;
   cv::Size size;
   for (const auto& [lp, rp] : pairs) {
-    cv::Mat img[2] = {cv::imread(lp, cv::IMREAD_GRAYSCALE), cv::imread(rp, cv::IMREAD_GRAYSCALE)};
     const std::string tag = lp + "|" + rp + ": ";
-    if (img[0].empty() || img[1].empty()) {
-      out.rejected.push_back(tag + "unreadable image");
+    cv::Mat img[2];
+    try {
+      img[0] = ReadImageFile(lp, cv::IMREAD_GRAYSCALE);
+      img[1] = ReadImageFile(rp, cv::IMREAD_GRAYSCALE);
+    } catch (const std::exception& e) {
+      out.rejected.push_back(tag + "unreadable image: " + e.what());
       continue;
     }
     if (img[0].size() != img[1].size() || (!size.empty() && img[0].size() != size)) {
@@ -55,8 +60,12 @@ StereoCalibrationResult CalibrateStereo(const std::vector<std::pair<std::string,
   }
   out.pairs_used = static_cast<int>(objects.size());
   if (out.pairs_used < 3) {
+    // Say why the others were skipped: the caller never sees out.rejected when this throws.
+    std::string why;
+    for (size_t i = 0; i < out.rejected.size() && i < 5; ++i) why += "\n  skipped " + out.rejected[i];
+    if (out.rejected.size() > 5) why += "\n  ... and " + std::to_string(out.rejected.size() - 5) + " more";
     throw std::runtime_error("stereo calibration: only " + std::to_string(out.pairs_used) +
-                             " pair(s) with the chessboard found in both images; at least 3 are needed");
+                             " pair(s) with the chessboard found in both images; at least 3 are needed" + why);
   }
   StereoCalibration& c = out.calibration;
   c.image_size = size;

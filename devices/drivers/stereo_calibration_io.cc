@@ -150,9 +150,29 @@ void WriteStereoCalibration(const std::string& path, const StereoCalibration& c)
     throw std::runtime_error(path + ": writing the stereo calibration failed");
 }
 
+// The fields, once the file is known to be a non-empty regular file.
+static StereoCalibration ReadStereoCalibrationChecked(const std::string& path);
+
 StereoCalibration ReadStereoCalibration(const std::string& path) {
   if (!std::filesystem::exists(path))
     throw std::runtime_error(path + ": stereo calibration file does not exist");
+  // OpenCV answers these with a bare assertion that names no file.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw std::runtime_error(path + ": expected a stereo calibration file (.yaml, .xml or .json), got a directory");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::runtime_error(path + ": expected a stereo calibration file (.yaml, .xml or .json), got a special file");
+  if (std::filesystem::file_size(path, ec) == 0 && !ec)
+    throw std::runtime_error(path + ": the stereo calibration file is empty (expected image_width, image_height, "
+                             "K1, D1, K2, D2, R, T)");
+  try {
+    return ReadStereoCalibrationChecked(path);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(path + ": cannot read the stereo calibration: " + e.what());
+  }
+}
+
+static StereoCalibration ReadStereoCalibrationChecked(const std::string& path) {
   cv::FileStorage fs;
   try {
     fs.open(path, cv::FileStorage::READ);

@@ -4,3 +4,8 @@
 tb_add_test(test_cli SOURCES test_cli.cc DEPS tb_campaign LABELS apps)
 target_compile_definitions(test_cli PRIVATE TB_TESTBED_EXE="$<TARGET_FILE:testbed>")
 add_dependencies(test_cli testbed)
+# Hostile input and interruptions (issue 12): counts, budgets, signals mid-trial, read-only commands,
+# corrupt and damaged databases, resume after the last trial, messages that name file and field.
+tb_add_test(test_cli_hardening SOURCES test_cli_hardening.cc DEPS tb_campaign LABELS apps)
+target_compile_definitions(test_cli_hardening PRIVATE TB_TESTBED_EXE="$<TARGET_FILE:testbed>")
+add_dependencies(test_cli_hardening testbed)

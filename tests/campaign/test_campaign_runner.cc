@@ -21,10 +21,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <atomic>
+#include <thread>
+
 #include "campaign/layout.h"
 #include "campaign/report.h"
 #include "campaign/results_store.h"
 #include "campaign/scenario_yaml.h"
+#include "campaign/trial_budget.h"
 #include "campaign/trial_runner.h"
 #include "tests/apps/trial_compare.h"
 
@@ -498,4 +502,126 @@ TEST_CASE("a diverging trial is stored as sim_error and the campaign goes on", "
   CHECK(t.overall.trials == 8);
   CHECK(t.overall.sim_errors == expected_errors);
   CHECK(t.overall.tested == 8 - expected_errors);
+}
+
+namespace {
+
+// cup_small.yaml with `extra` YAML lines appended at the top level (later keys would be duplicates,
+// so `extra` must only use keys cup_small.yaml does not set) and `hold` as its hold time.
+tb::Scenario Variant(const std::string& extra, const std::string& execution = "{hold_time: 0.3}") {
+  std::string text = ReadFile(kData / "cup_small.yaml");
+  const std::string exec_line = "execution: {hold_time: 0.3}\n";
+  const size_t at = text.find(exec_line);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, exec_line.size(), "execution: " + execution + "\n" + extra);
+  return tb::ParseScenario(text, (kData / "variant.yaml").string(), kData.string());
+}
+
+}  // namespace
+
+TEST_CASE("trial counts are 64-bit and bounded: no wrap-around", "[campaign][runner][errors]") {
+  // 1073741825 layouts x 3 grasps wraps a 32-bit int to 3221225475 - 2^32 < 0; x 4 would give 4.
+  const tb::Scenario s = Variant("", "{hold_time: 0.3}");
+  tb::Scenario big = s;
+  big.trials = 1073741825;
+  CHECK_THROWS_WITH(tb::TrialRunner(big), Contains("variant.yaml") && Contains("trials: 1073741825 layouts x 3") &&
+                                              Contains("3221225475 trials") && Contains("at most 10000000"));
+  big.trials = 1000000000;
+  CHECK_THROWS_WITH(tb::TrialRunner(big), Contains("3000000000 trials"));
+  big.trials = static_cast<int>(tb::kMaxCampaignTrials / 3);  // at the bound: accepted, and counted right
+  const tb::TrialRunner ok(big);
+  CHECK(ok.total_trials() == 3 * big.trials);
+}
+
+TEST_CASE("time and step budgets are checked up front, naming file and field", "[campaign][runner][errors]") {
+  CHECK_THROWS_WITH(tb::TrialRunner(Variant("timestep: 1e-300\n")),
+                    Contains("variant.yaml: timestep: expected at least 1e-06 s") && Contains("1e-300"));
+  const std::vector<std::pair<tb::Scenario, std::string>> cases = {
+      {Variant("settle_time: 1e12\n"), "settle_time: makes one trial last"},
+      {Variant("", "{hold_time: 1e9}"), "execution.hold_time: makes one trial last"},
+      {Variant("", "{hold_time: 0.3, shake: true, shake_cycles: 2000000000}"), "execution.shake_cycles"},
+      {Variant("", "{hold_time: 0.3, approach_speed: 1e-9}"), "execution.approach_speed"},
+      // 4.99M steps of hold alone, over 5M with the rest of the trial.
+      {Variant("", "{hold_time: 9990}"), "execution: one trial lasts up to"},
+  };
+  for (const auto& [s, needle] : cases) {
+    INFO(needle);
+    CHECK_THROWS_WITH(tb::TrialRunner(s), Contains("variant.yaml: ") && Contains(needle) &&
+                                              Contains("5000000 steps per trial"));
+  }
+  // A budget the default settings fit in comfortably, and the runner's own limit above the estimate.
+  const tb::Scenario s = Variant("");
+  const tb::TrialBudget b = tb::EstimateTrialBudget(s, 0.002, tb::SafetyLimits{});
+  CHECK(b.steps > 2500);  // a real trial of cup_small: ~2,500 steps
+  CHECK(b.steps < 100000);
+  CHECK(tb::TrialStepLimit(b) > b.steps);
+}
+
+TEST_CASE("a stop request ends the running trial within a step, and it is not stored", "[campaign][runner][interrupt]") {
+  const fs::path dir = FreshDir("interrupt");
+  // A long hold (500k steps): without the in-trial check the stop would wait for all of it.
+  const tb::Scenario s = Variant("", "{hold_time: 1000}");
+  std::atomic<bool> stop{false};
+  constexpr int64_t kStopAt = 500;  // steps into the first trial: past settling (150), in the transfer
+  {
+    tb::TrialRunner runner(s);
+    runner.set_interrupt(&stop);
+    tb::SimWorld& w = runner.rig().world();
+    const int64_t start = w.step_count();
+    w.AddController([&](const mjModel*, const mjData*) {
+      if (w.step_count() - start >= kStopAt) stop.store(true);
+    });
+    const tb::TrialRecord rec = runner.Run(0);
+    CHECK(runner.interrupted());
+    CHECK(rec.outcome == tb::Outcome::kSimError);
+    CHECK(rec.steps >= kStopAt);
+    CHECK(rec.steps <= kStopAt + 1);  // the step that saw the flag was the last
+    // The next trial with the flag still set does not step at all; cleared, trials run normally.
+    CHECK(runner.Run(1).steps == 0);
+    CHECK(runner.interrupted());
+  }
+  // Through the campaign runner: nothing stored, not finished; the resume runs every trial.
+  stop.store(false);
+  tb::CampaignOptions o = Options(dir / "i.sqlite", 1);
+  o.interrupt = &stop;
+  // The flag goes up from another thread while trial 0 is in its hold.
+  std::thread flipper([&] {
+    while (!fs::exists(dir / "i.sqlite")) std::this_thread::yield();
+    stop.store(true);
+  });
+  tb::CampaignSummary sum;
+  try {
+    sum = tb::RunCampaign(s, o);
+  } catch (...) {
+    stop.store(true);
+    WriteFile(dir / "i.sqlite", "");  // let the flipper end
+    flipper.join();
+    throw;
+  }
+  flipper.join();
+  CHECK(sum.ran == 0);
+  CHECK_FALSE(sum.finished);
+  tb::ResultsStore store = tb::ResultsStore::OpenReadOnly((dir / "i.sqlite").string());
+  REQUIRE(store.Campaigns().size() == 1);
+  CHECK(store.CompletedTrials(store.Campaigns()[0].id).empty());
+}
+
+TEST_CASE("a finished campaign is resumed with nothing to run; --fresh starts a new one", "[campaign][runner]") {
+  const fs::path dir = FreshDir("finished_resume");
+  const fs::path db = dir / "r.sqlite";
+  const tb::Scenario s = tb::LoadScenario((kData / "cup_small.yaml").string());
+  const tb::CampaignSummary first = tb::RunCampaign(s, Options(db, 1));
+  REQUIRE(first.finished);
+  const tb::CampaignSummary again = tb::RunCampaign(s, Options(db, 1));
+  CHECK(again.resumed);
+  CHECK(again.finished);
+  CHECK(again.campaign_id == first.campaign_id);
+  CHECK(again.already_done == 6);
+  CHECK(again.ran == 0);
+  tb::CampaignOptions fresh = Options(db, 1);
+  fresh.fresh = true;
+  fresh.stop_after = 0;
+  const tb::CampaignSummary third = tb::RunCampaign(s, fresh);
+  CHECK_FALSE(third.resumed);
+  CHECK(third.campaign_id != first.campaign_id);
 }
