@@ -3,6 +3,7 @@
 //   testbed report               regenerate tables from the results database
 //   testbed validate SCENARIO... check scenario files and their scenes, print them resolved
 //   testbed campaigns            list the campaigns in a database
+//   testbed merge SHARD.sqlite...  merge shard databases (run --shard I/N) into one campaign
 //   testbed bench                campaign-runner benchmark (trials/s against raw mj_step)
 //   testbed calibrate            stereo calibration file from chessboard image pairs
 //   testbed perceive             stereo front end on a scene or an image pair: JSON + overlays
@@ -20,6 +21,7 @@
 #include "apps/bench.h"
 #include "campaign/campaign_runner.h"
 #include "campaign/display.h"
+#include "campaign/merge.h"
 #include "campaign/paper_tables.h"
 #include "campaign/report.h"
 #include "campaign/results_store.h"
@@ -92,6 +94,10 @@ int main(int argc, char** argv) {
   run->add_flag("--no-report", no_report, "Do not write a report");
   run->add_flag("--quiet,-q", quiet, "No progress output");
   run->add_option("--stop-after", run_opts.stop_after, "Stop after this many new trials (testing resume)");
+  std::string run_shard;
+  run->add_option("--shard", run_shard,
+                  "Run only part I of N of each campaign (0 <= I < N): layouts L with L % N == I; merge the "
+                  "shard databases with `testbed merge`");
   run->add_option("--explain", run_opts.explain_dir,
                   "Directory for explanation images of generated (ega) grasps: camera view, pair, plane, "
                   "planned gripper and the end of the trial");
@@ -115,6 +121,14 @@ int main(int argc, char** argv) {
   std::string list_db = "results.sqlite";
   CLI::App* list = app.add_subcommand("campaigns", "List the campaigns in a results database");
   list->add_option("--db", list_db, "SQLite results database")->capture_default_str()->check(CLI::ExistingFile);
+
+  // merge
+  std::vector<std::string> merge_inputs;
+  std::string merge_db;
+  CLI::App* merge = app.add_subcommand("merge", "Merge shard databases (run --shard I/N) into one campaign");
+  merge->add_option("shards", merge_inputs, "Shard databases, one campaign each")->required()
+      ->check(CLI::ExistingFile);
+  merge->add_option("--db", merge_db, "Output database (created if missing)")->required();
 
   // bench
   tb::BenchOptions bench_opts;
@@ -171,6 +185,15 @@ int main(int argc, char** argv) {
       std::signal(SIGTERM, OnSignal);
       run_opts.interrupt = &g_interrupt;
       run_opts.progress = !quiet;
+      if (!run_shard.empty()) {
+        int i = -1, n = -1;
+        char tail = 0;
+        if (std::sscanf(run_shard.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 0 || i >= n)
+          throw std::runtime_error("--shard: expected I/N with 0 <= I < N (such as 0/4), got '" +
+                                   tb::ShortForDisplay(run_shard) + "'");
+        run_opts.shard_index = i;
+        run_opts.shard_count = n;
+      }
       // Parse and validate every file first, so a bad one stops the run before anything is written.
       std::vector<tb::Scenario> scenarios;
       for (const std::string& f : run_scenarios) scenarios.push_back(tb::LoadScenario(f));
@@ -239,6 +262,13 @@ int main(int argc, char** argv) {
                     tb::ShortForDisplay(c.name, 24).c_str(), n,
                     c.total_trials, c.created_at.c_str(), c.code_version.c_str(), c.finished ? "yes" : "no");
       }
+      return 0;
+    }
+    if (*merge) {
+      const tb::MergeSummary m = tb::MergeShards(merge_inputs, merge_db);
+      std::fprintf(stderr, "merge: %zu shard(s) -> campaign %lld in %s, %lld trials%s\n", merge_inputs.size(),
+                   static_cast<long long>(m.campaign_id), merge_db.c_str(), static_cast<long long>(m.trials),
+                   m.already_merged ? " (already merged: nothing written)" : "");
       return 0;
     }
     if (*bench) return tb::RunBenchmark(bench_opts);

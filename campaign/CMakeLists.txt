@@ -1,7 +1,7 @@
 # Campaign data: scenario files, the SQLite results store, reports. No simulator dependency, so the
 # reporting side builds and tests without MuJoCo.
 tb_add_library(tb_campaign_data
-  SOURCES scenario_yaml.cc results_store.cc report.cc paper_tables.cc wilson.cc outcome_names.cc
+  SOURCES scenario_yaml.cc results_store.cc report.cc paper_tables.cc wilson.cc outcome_names.cc merge.cc
   DEPS yaml-cpp PkgConfig::SQLITE3 nlohmann_json::nlohmann_json Eigen3::Eigen)
 
 # ---------------------------------------------------------------------------------------------

@@ -62,22 +62,29 @@ class Progress {
 CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   if (options.workers < 1) throw std::runtime_error("--workers: expected at least 1");
+  if (options.shard_count < 1 || options.shard_index < 0 || options.shard_index >= options.shard_count)
+    throw std::runtime_error("--shard: expected I/N with 0 <= I < N, got " + std::to_string(options.shard_index) +
+                             "/" + std::to_string(options.shard_count));
 
   // Validate everything before touching the store: the scene loads, the names resolve.
   auto first = std::make_unique<TrialRunner>(scenario);
   const int total = static_cast<int>(first->total_trials());  // bounded by kMaxCampaignTrials
+  const int slots = std::max(1, first->slots());
+  auto in_shard = [&](int trial) { return (trial / slots) % options.shard_count == options.shard_index; };
+  int shard_total = 0;
+  for (int i = 0; i < total; ++i) shard_total += in_shard(i);
 
   ResultsStore store = ResultsStore::Open(options.db_path);
   const std::string yaml = ResolvedScenarioYaml(scenario);
   const std::string hash = ScenarioHash(scenario);
   CampaignSummary sum;
-  sum.total = total;
+  sum.total = shard_total;
   std::optional<CampaignInfo> info;
-  if (!options.fresh) info = store.FindResumable(hash);
+  if (!options.fresh) info = store.FindResumable(hash, options.shard_index, options.shard_count);
   if (!options.fresh && !info) {
     // A finished campaign of the same scenario and code (e.g. killed before its report was
     // published): the same command resumes it, with nothing left to run.
-    std::optional<CampaignInfo> done = store.FindFinished(hash);
+    std::optional<CampaignInfo> done = store.FindFinished(hash, options.shard_index, options.shard_count);
     if (done && done->code_version == CodeVersion()) info = done;
   }
   if (info) {
@@ -97,6 +104,8 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
     c.scene = scenario.scene;
     c.total_trials = total;
     c.created_at = NowIso8601Utc();
+    c.shard_index = options.shard_index;
+    c.shard_count = options.shard_count;
     c.id = store.CreateCampaign(c);
     info = c;
   }
@@ -105,19 +114,21 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
   sum.already_done = static_cast<int>(done.size());
   std::vector<int> pending;
   for (int i = 0; i < total; ++i) {
-    if (!done.count(i)) pending.push_back(i);
+    if (!done.count(i) && in_shard(i)) pending.push_back(i);
   }
   if (options.progress) {
-    std::fprintf(stderr, "%s campaign %lld '%s': %d trials (%d stored, %d to run) on %d worker%s\n",
+    const std::string shard = options.shard_count == 1 ? std::string()
+                                                       : " shard " + std::to_string(options.shard_index) + "/" +
+                                                             std::to_string(options.shard_count);
+    std::fprintf(stderr, "%s campaign %lld '%s'%s: %d trials (%d stored, %d to run) on %d worker%s\n",
                  sum.resumed ? "resuming" : "starting", static_cast<long long>(info->id),
-                 ShortForDisplay(scenario.name).c_str(), total, sum.already_done, static_cast<int>(pending.size()),
+                 ShortForDisplay(scenario.name).c_str(), shard.c_str(), shard_total, sum.already_done, static_cast<int>(pending.size()),
                  options.workers, options.workers > 1 ? "s" : "");
   }
 
   // Work queue: whole layouts. A worker claims the next layout's pending trials and runs them in
   // order, so it plans (perceives) each layout once and reuses the trials of repeated grasps
   // (TrialRunner); results do not depend on who runs what.
-  const int slots = std::max(1, first->slots());
   std::vector<std::vector<int>> chunks;
   for (int i : pending) {
     if (chunks.empty() || chunks.back().front() / slots != i / slots) chunks.emplace_back();
@@ -127,7 +138,7 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
   std::atomic<int> launched{0};
   std::mutex mu;  // guards the store, the summary and the progress line
   std::string fatal;
-  Progress progress(options.progress, total, sum.already_done);
+  Progress progress(options.progress, shard_total, sum.already_done);
   const int nworkers = std::min<int>(options.workers, std::max<size_t>(1, chunks.size()));
 
   auto stop_requested = [&] {
@@ -178,7 +189,7 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
   progress.Update(sum.ran, sum.gt_success, sum.robot_success, sum.sim_errors, true);
   if (!fatal.empty()) throw std::runtime_error(options.db_path + ": " + fatal);
 
-  sum.finished = sum.already_done + sum.ran == total;
+  sum.finished = sum.already_done + sum.ran == shard_total;
   if (sum.finished && !info->finished) store.MarkFinished(info->id);
   sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   sum.peak_rss_kb = PeakRssKb();

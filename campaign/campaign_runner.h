@@ -31,13 +31,18 @@ struct CampaignOptions {
   int stop_after = -1;         // stop (as if interrupted) after this many new trials; -1 = never
   const std::atomic<bool>* interrupt = nullptr;  // set by a signal handler to stop cleanly
   std::string explain_dir;     // explanation images of generated grasps go here ("" = none)
+  // Run only layouts L with L % shard_count == shard_index (testbed run --shard I/N): whole
+  // layouts, by trial key, so the same scenario gives the same trials whatever N is; shards are
+  // merged with campaign/merge.h. Resume matches the shard too.
+  int shard_index = 0;
+  int shard_count = 1;
 };
 
 struct CampaignSummary {
   int64_t campaign_id = 0;
   bool resumed = false;
   bool finished = false;       // every trial is stored
-  int total = 0;
+  int total = 0;               // trials of this shard (all of them unless sharded)
   int already_done = 0;        // stored before this run (resume)
   int ran = 0;                 // run and stored now
   int robot_success = 0, gt_success = 0, sim_errors = 0;  // among `ran`

@@ -79,7 +79,9 @@ CREATE TABLE campaigns (
   scene         TEXT NOT NULL,
   total_trials  INTEGER NOT NULL,
   created_at    TEXT NOT NULL,      -- ISO 8601 UTC
-  finished      INTEGER NOT NULL DEFAULT 0
+  finished      INTEGER NOT NULL DEFAULT 0,
+  shard_index   INTEGER NOT NULL DEFAULT 0,
+  shard_count   INTEGER NOT NULL DEFAULT 1
 );
 CREATE INDEX campaigns_by_hash ON campaigns(scenario_hash, finished);
 CREATE TABLE trials (
@@ -142,8 +144,18 @@ ALTER TABLE trials ADD COLUMN pjz REAL DEFAULT 0;
 ALTER TABLE trials ADD COLUMN plan_info TEXT NOT NULL DEFAULT '';
 )sql";
 
+// Schema 2 -> 3: shards (testbed run --shard); existing campaigns are whole ones.
+constexpr const char* kMigrate2To3 = R"sql(
+ALTER TABLE campaigns ADD COLUMN shard_index INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE campaigns ADD COLUMN shard_count INTEGER NOT NULL DEFAULT 1;
+)sql";
+
 constexpr const char* kCampaignColumns =
-    "id, name, scenario_yaml, scenario_hash, code_version, seed, scene, total_trials, created_at, finished";
+    "id, name, scenario_yaml, scenario_hash, code_version, seed, scene, total_trials, created_at, finished, "
+    "shard_index, shard_count";
+// The same for a version 2 file read as is.
+constexpr const char* kCampaignColumnsV2 =
+    "id, name, scenario_yaml, scenario_hash, code_version, seed, scene, total_trials, created_at, finished, 0, 1";
 
 // RAII prepared statement with 1-based binders and 0-based readers.
 class Stmt {
@@ -213,6 +225,8 @@ CampaignInfo ReadCampaign(const Stmt& st) {
   c.total_trials = static_cast<int>(st.Int(7));
   c.created_at = st.Text(8);
   c.finished = st.Int(9) != 0;
+  c.shard_index = static_cast<int>(st.Int(10));
+  c.shard_count = static_cast<int>(st.Int(11));
   return c;
 }
 
@@ -278,7 +292,7 @@ void QuickCheck(sqlite3* db, const std::string& path) {
 }
 
 // Every table and column this build reads and writes must be there, before anything is written.
-void ValidateSchema(sqlite3* db, const std::string& path) {
+void ValidateSchema(sqlite3* db, const std::string& path, bool shard_columns = true) {
   auto columns = [&](const std::string& table) {
     std::set<std::string> out;
     sqlite3_stmt* st = nullptr;
@@ -319,6 +333,7 @@ void ValidateSchema(sqlite3* db, const std::string& path) {
       at = comma + 1;
     }
   }
+  if (!shard_columns) campaign_cols.resize(campaign_cols.size() - 2);
   require("campaigns", campaign_cols);
   require("trials", std::vector<std::string>(kTrialColumns, kTrialColumns + kTrialColumnCount));
 }
@@ -358,10 +373,11 @@ ResultsStore ResultsStore::OpenReadOnly(const std::string& path) {
   if (version == 1)
     throw std::runtime_error(path + ": results database schema version 1; `testbed run` with this database "
                              "migrates it to version " + std::to_string(kSchemaVersion) + " (read-only commands do not)");
-  if (version != kSchemaVersion)
+  if (version != kSchemaVersion && version != 2)
     throw std::runtime_error(path + ": results database schema version " + std::to_string(version) +
                              ", this build reads version " + std::to_string(kSchemaVersion));
-  ValidateSchema(db, path);
+  store.has_shard_columns_ = version != 2;
+  ValidateSchema(db, path, store.has_shard_columns_);
   store.read_only_ = true;
   return store;
 }
@@ -395,9 +411,10 @@ ResultsStore ResultsStore::Open(const std::string& path) {
     } else if (version == 0) {
       throw std::runtime_error(path + ": not a results database: it has " + std::to_string(tables) +
                                " table(s) but no schema version (PRAGMA user_version = 0)");
-    } else if (version == 1) {
+    } else if (version == 1 || version == 2) {
       // Version 1 had no generated-hypothesis columns: add them with the values a scripted trial has.
-      store.Exec(kMigrate1To2, "migrating schema version 1 to 2");
+      if (version == 1) store.Exec(kMigrate1To2, "migrating schema version 1 to 2");
+      store.Exec(kMigrate2To3, "migrating schema version 2 to 3");
       store.Exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str(), "setting schema version");
     } else if (version != kSchemaVersion) {
       throw std::runtime_error(path + ": results database schema version " + std::to_string(version) +
@@ -422,7 +439,10 @@ ResultsStore ResultsStore::Open(const std::string& path) {
 }
 
 ResultsStore::ResultsStore(ResultsStore&& other) noexcept
-    : path_(std::move(other.path_)), db_(other.db_), read_only_(other.read_only_) {
+    : path_(std::move(other.path_)),
+      db_(other.db_),
+      read_only_(other.read_only_),
+      has_shard_columns_(other.has_shard_columns_) {
   other.db_ = nullptr;
 }
 
@@ -432,6 +452,7 @@ ResultsStore& ResultsStore::operator=(ResultsStore&& other) noexcept {
     path_ = std::move(other.path_);
     db_ = other.db_;
     read_only_ = other.read_only_;
+    has_shard_columns_ = other.has_shard_columns_;
     other.db_ = nullptr;
   }
   return *this;
@@ -456,7 +477,7 @@ int64_t ResultsStore::CreateCampaign(const CampaignInfo& info) {
   Stmt st(
       db_,
       "INSERT INTO campaigns (name, scenario_yaml, scenario_hash, code_version, seed, scene, total_trials,"
-      " created_at, finished) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+      " created_at, finished, shard_index, shard_count) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
       path_);
   st.Bind(1, info.name);
   st.Bind(2, info.scenario_yaml);
@@ -467,6 +488,8 @@ int64_t ResultsStore::CreateCampaign(const CampaignInfo& info) {
   st.Bind(7, info.total_trials);
   st.Bind(8, info.created_at.empty() ? NowIso8601Utc() : info.created_at);
   st.Bind(9, info.finished);
+  st.Bind(10, info.shard_index);
+  st.Bind(11, info.shard_count);
   int rc = 0;
   st.Step(&rc);
   if (rc != SQLITE_DONE) Fail("creating campaign '" + info.name + "'");
@@ -475,7 +498,10 @@ int64_t ResultsStore::CreateCampaign(const CampaignInfo& info) {
 
 std::vector<CampaignInfo> ResultsStore::QueryCampaigns(const char* sql, const std::string* text_arg,
                                                        std::optional<int64_t> int_arg) const {
-  Stmt st(db_, std::string("SELECT ") + kCampaignColumns + " FROM campaigns " + sql, path_);
+  Stmt st(db_,
+          std::string("SELECT ") + (has_shard_columns_ ? kCampaignColumns : kCampaignColumnsV2) +
+              " FROM campaigns " + sql,
+          path_);
   if (text_arg) st.Bind(1, *text_arg);
   if (int_arg) st.Bind(1, *int_arg);
   std::vector<CampaignInfo> out;
@@ -497,16 +523,24 @@ std::optional<CampaignInfo> ResultsStore::LatestCampaign() const {
   return v.front();
 }
 
-std::optional<CampaignInfo> ResultsStore::FindResumable(const std::string& scenario_hash) const {
-  auto v = QueryCampaigns("WHERE scenario_hash = ?1 AND finished = 0 ORDER BY id DESC LIMIT 1",
+std::optional<CampaignInfo> ResultsStore::FindResumable(const std::string& scenario_hash, int shard_index,
+                                                        int shard_count) const {
+  const std::string shard = has_shard_columns_ ? " AND shard_index = " + std::to_string(shard_index) +
+                                                     " AND shard_count = " + std::to_string(shard_count)
+                                               : std::string(shard_count == 1 ? "" : " AND 0");
+  auto v = QueryCampaigns(("WHERE scenario_hash = ?1 AND finished = 0" + shard + " ORDER BY id DESC LIMIT 1").c_str(),
                           &scenario_hash, std::nullopt);
   if (v.empty()) return std::nullopt;
   return v.front();
 }
 
-std::optional<CampaignInfo> ResultsStore::FindFinished(const std::string& scenario_hash) const {
-  auto v = QueryCampaigns("WHERE scenario_hash = ?1 AND finished = 1 ORDER BY id DESC LIMIT 1", &scenario_hash,
-                          std::nullopt);
+std::optional<CampaignInfo> ResultsStore::FindFinished(const std::string& scenario_hash, int shard_index,
+                                                       int shard_count) const {
+  const std::string shard = has_shard_columns_ ? " AND shard_index = " + std::to_string(shard_index) +
+                                                     " AND shard_count = " + std::to_string(shard_count)
+                                               : std::string(shard_count == 1 ? "" : " AND 0");
+  auto v = QueryCampaigns(("WHERE scenario_hash = ?1 AND finished = 1" + shard + " ORDER BY id DESC LIMIT 1").c_str(),
+                          &scenario_hash, std::nullopt);
   if (v.empty()) return std::nullopt;
   return v.front();
 }
@@ -543,6 +577,20 @@ void ResultsStore::InsertTrials(const std::vector<TrialRecord>& records) {
   try {
     InsertTrialsLocked(records);
     Exec("COMMIT", "committing trials");
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+int64_t ResultsStore::InsertCampaignWithTrials(const CampaignInfo& info, std::vector<TrialRecord>* trials) {
+  Exec("BEGIN IMMEDIATE", "starting campaign insert");
+  try {
+    const int64_t id = CreateCampaign(info);
+    for (TrialRecord& r : *trials) r.campaign_id = id;
+    InsertTrialsLocked(*trials);
+    Exec("COMMIT", "committing campaign");
+    return id;
   } catch (...) {
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;

@@ -4,8 +4,9 @@
 // Contract
 //   - Open() creates the file (and its parent directories) if missing, sets WAL journalling, a 10 s
 //     busy timeout and foreign keys, and creates or checks the schema (PRAGMA user_version =
-//     kSchemaVersion). A file that is not SQLite, or has a newer schema, is an error. A version 1
-//     file is migrated in place (the generated-hypothesis columns are added with scripted defaults).
+//     kSchemaVersion). A file that is not SQLite, or has a newer schema, is an error. Version 1 and 2
+//     files are migrated in place (the generated-hypothesis columns are added with scripted
+//     defaults; the shard columns as 0/1). OpenReadOnly reads a version 2 file as is (shard 0/1).
 //     Before writing anything (schema, WAL switch) it runs PRAGMA quick_check and refuses a corrupt
 //     file; after creating/migrating it checks that every table and column it uses exists, so a
 //     damaged schema fails on open, not half-way through a campaign.
@@ -48,6 +49,10 @@ struct CampaignInfo {
   int total_trials = 0;
   std::string created_at;  // ISO 8601 UTC
   bool finished = false;
+  // A shard (testbed run --shard I/N) holds the trials of layouts L with L % shard_count ==
+  // shard_index; total_trials is still the whole campaign's. 0/1 = the whole campaign.
+  int shard_index = 0;
+  int shard_count = 1;
 };
 
 // The current UTC time as "YYYY-MM-DDTHH:MM:SSZ".
@@ -55,8 +60,8 @@ std::string NowIso8601Utc();
 
 class ResultsStore {
  public:
-  // 2: the generated-hypothesis columns (filter_mode … plan_info).
-  static constexpr int kSchemaVersion = 2;
+  // 2: the generated-hypothesis columns (filter_mode … plan_info). 3: campaigns.shard_index/count.
+  static constexpr int kSchemaVersion = 3;
 
   static ResultsStore Open(const std::string& path);
   static ResultsStore OpenReadOnly(const std::string& path);
@@ -75,10 +80,12 @@ class ResultsStore {
   std::optional<CampaignInfo> FindCampaign(int64_t id) const;
   // The most recently created campaign (highest id), finished or not.
   std::optional<CampaignInfo> LatestCampaign() const;
-  // The most recent unfinished campaign with this scenario hash.
-  std::optional<CampaignInfo> FindResumable(const std::string& scenario_hash) const;
-  // The most recent finished campaign with this scenario hash.
-  std::optional<CampaignInfo> FindFinished(const std::string& scenario_hash) const;
+  // The most recent unfinished campaign with this scenario hash (and shard).
+  std::optional<CampaignInfo> FindResumable(const std::string& scenario_hash, int shard_index = 0,
+                                            int shard_count = 1) const;
+  // The most recent finished campaign with this scenario hash (and shard).
+  std::optional<CampaignInfo> FindFinished(const std::string& scenario_hash, int shard_index = 0,
+                                           int shard_count = 1) const;
   // All campaigns, by id.
   std::vector<CampaignInfo> Campaigns() const;
   void MarkFinished(int64_t campaign_id);
@@ -90,6 +97,8 @@ class ResultsStore {
   void InsertTrial(const TrialRecord& record);
   // Inserts several trials in one transaction: all or none.
   void InsertTrials(const std::vector<TrialRecord>& records);
+  // A campaign and its trials (their campaign_id is set to the new id) in one transaction.
+  int64_t InsertCampaignWithTrials(const CampaignInfo& info, std::vector<TrialRecord>* trials);
   // The campaign's trials ordered by trial_index.
   std::vector<TrialRecord> Trials(int64_t campaign_id) const;
 
@@ -105,6 +114,7 @@ class ResultsStore {
   std::string path_;
   sqlite3* db_ = nullptr;
   bool read_only_ = false;
+  bool has_shard_columns_ = true;  // false: a version 2 file opened read-only
 };
 
 }  // namespace tb

@@ -13,11 +13,14 @@
 #include <chrono>
 #include <filesystem>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "campaign/results_store.h"
 #include "tests/apps/cli_harness.h"
+#include "tests/apps/trial_compare.h"
 #include "tests/test_scratch.h"
 
 namespace fs = std::filesystem;
@@ -331,4 +334,99 @@ TEST_CASE("a 10 MB name reaches the console shortened", "[apps][cli][issue12]") 
   const CliResult list = RunTestbed({"campaigns", "--db", (dir / "h.sqlite").string()}, dir);
   CHECK(list.code == 0);
   CHECK(list.out.size() < 4096);
+}
+
+namespace {
+
+// report.md without the lines that legitimately differ between two runs (timestamps).
+std::string WithoutTimingLines(const std::string& md) {
+  std::istringstream in(md);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    if (line.find("created at") == std::string::npos) out += line + "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("shards merge into exactly the campaign one machine runs", "[apps][cli][shard]") {
+  const fs::path dir = FreshDir("shards");
+  const std::string file = (kData / "cup_resume.yaml").string();  // 5 layouts x 2 grasps
+  auto run = [&](const std::vector<std::string>& args) {
+    const CliResult r = RunTestbed(args, dir);
+    INFO("testbed " << args[0] << " stderr: " << r.err);
+    REQUIRE(r.code == 0);
+    return r;
+  };
+  run({"run", file, "--db", (dir / "single.sqlite").string(), "--report", (dir / "single_report").string(), "-q"});
+  const std::string single_md = ReadBytes(dir / "single_report" / "report.md");
+  REQUIRE_FALSE(single_md.empty());
+
+  for (const int n : {2, 3}) {
+    INFO(n << " shards");
+    std::vector<std::string> merge_args{"merge"};
+    for (int i = 0; i < n; ++i) {
+      const fs::path db = dir / ("s" + std::to_string(n) + "_" + std::to_string(i) + ".sqlite");
+      const CliResult r = run({"run", file, "--db", db.string(), "--no-report", "--shard",
+                               std::to_string(i) + "/" + std::to_string(n)});
+      CHECK_THAT(r.err, Contains("shard " + std::to_string(i) + "/" + std::to_string(n)));
+      merge_args.push_back(db.string());
+    }
+    const fs::path merged = dir / ("merged" + std::to_string(n) + ".sqlite");
+    merge_args.insert(merge_args.end(), {"--db", merged.string()});
+    run(merge_args);
+    // Idempotent: the same merge again writes nothing.
+    CHECK_THAT(run(merge_args).err, Contains("already merged"));
+    CHECK(Query(merged, "SELECT COUNT(*) FROM campaigns") == std::optional<std::string>("1"));
+
+    {
+      tb::ResultsStore a = tb::ResultsStore::OpenReadOnly((dir / "single.sqlite").string());
+      tb::ResultsStore b = tb::ResultsStore::OpenReadOnly(merged.string());
+      REQUIRE(b.Campaigns().size() == 1);
+      CHECK(tb_test::DiffCampaigns(a.Campaigns()[0], b.Campaigns()[0]) == "");
+      CHECK(tb_test::DiffTrialLists(a.Trials(a.Campaigns()[0].id), b.Trials(b.Campaigns()[0].id)) == "");
+    }
+    const fs::path rep = dir / ("merged_report" + std::to_string(n));
+    run({"report", "--db", merged.string(), "--out", rep.string()});
+    for (const auto& e : fs::directory_iterator(dir / "single_report")) {
+      const std::string name = e.path().filename().string();
+      if (e.path().extension() == ".png") continue;  // drawn from the .dat compared here
+      INFO(name);
+      if (name == "report.md") {
+        CHECK(WithoutTimingLines(ReadBytes(rep / name)) == WithoutTimingLines(single_md));
+      } else {
+        CHECK(ReadBytes(rep / name) == ReadBytes(e.path()));
+      }
+    }
+  }
+
+  // Bad sets are refused before the output is created.
+  const std::string s0 = (dir / "s2_0.sqlite").string(), s1 = (dir / "s2_1.sqlite").string();
+  const fs::path other = dir / "other.sqlite";
+  run({"run", (kData / "cup_small.yaml").string(), "--db", other.string(), "--no-report", "-q", "--shard", "1/2"});
+  const fs::path old_code = dir / "old_code.sqlite";
+  fs::copy_file(s1, old_code);
+  RawExec(old_code, "UPDATE campaigns SET code_version = 'v0.0.1-other'");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> bad = {
+      {{s0}, "gaps: 4 of 10 trials"},
+      {{s0, s1, (dir / "s3_1.sqlite").string()}, "duplicate trials"},
+      {{s0, other.string()}, "different scenarios"},
+      {{s0, old_code.string()}, "different code"},
+  };
+  for (const auto& [inputs, needle] : bad) {
+    INFO(needle);
+    std::vector<std::string> args{"merge"};
+    args.insert(args.end(), inputs.begin(), inputs.end());
+    args.insert(args.end(), {"--db", (dir / "bad.sqlite").string()});
+    const CliResult r = RunTestbed(args, dir);
+    INFO("stderr: " << r.err);
+    CHECK(r.code == 1);
+    CHECK_THAT(r.err, Contains(needle));
+    CHECK_FALSE(fs::exists(dir / "bad.sqlite"));
+  }
+  const CliResult bad_shard = RunTestbed({"run", file, "--db", (dir / "x.sqlite").string(), "--shard", "2/2"}, dir);
+  CHECK(bad_shard.code == 1);
+  CHECK_THAT(bad_shard.err, Contains("--shard: expected I/N"));
+  CHECK_FALSE(fs::exists(dir / "x.sqlite"));
 }

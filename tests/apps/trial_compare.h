@@ -120,6 +120,7 @@ inline std::string DiffCampaigns(const tb::CampaignInfo& a, const tb::CampaignIn
   if (a.scene != b.scene) return "scene: " + a.scene + " vs " + b.scene;
   if (a.total_trials != b.total_trials) return "total_trials differs";
   if (a.finished != b.finished) return "finished differs";
+  if (a.shard_index != b.shard_index || a.shard_count != b.shard_count) return "shard differs";
   return "";
 }
 

@@ -469,3 +469,29 @@ TEST_CASE("a damaged schema is refused on open before anything is written", "[ca
     CHECK(Bytes(db) == before);
   }
 }
+
+TEST_CASE("a version 2 file is read as is by readers and migrated to shards by writers", "[campaign][store]") {
+  const fs::path dir = FreshDir("v2");
+  const fs::path db = GoodDb(dir, 2);
+  RawExec(db, "ALTER TABLE campaigns DROP COLUMN shard_index; ALTER TABLE campaigns DROP COLUMN shard_count; "
+              "PRAGMA user_version=2;");
+  const std::string before = Bytes(db);
+  {
+    tb::ResultsStore ro = tb::ResultsStore::OpenReadOnly(db.string());
+    REQUIRE(ro.Campaigns().size() == 1);
+    CHECK(ro.Campaigns()[0].shard_index == 0);
+    CHECK(ro.Campaigns()[0].shard_count == 1);
+    CHECK(ro.FindResumable("h").has_value());
+    CHECK_FALSE(ro.FindResumable("h", 1, 2).has_value());
+  }
+  CHECK(Bytes(db) == before);
+  tb::ResultsStore rw = tb::ResultsStore::Open(db.string());
+  CHECK(rw.Campaigns()[0].shard_count == 1);
+  tb::CampaignInfo shard = Info("s", "h");
+  shard.shard_index = 1;
+  shard.shard_count = 2;
+  const int64_t id = rw.CreateCampaign(shard);
+  CHECK(rw.FindResumable("h", 1, 2)->id == id);
+  CHECK(rw.FindResumable("h")->id != id);
+  CHECK(rw.FindCampaign(id)->shard_index == 1);
+}
