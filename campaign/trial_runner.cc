@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "algorithms/grasping/grasp_execution.h"
+#include "campaign/display.h"
 #include "campaign/trial_budget.h"
 #include "sim/mujoco_errors.h"
 #include "sim/render/sim_stereo_camera.h"
@@ -141,14 +142,14 @@ TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
   for (const std::string& o : truth.Objects()) objects += (objects.empty() ? "" : ", ") + o;
   auto require_object = [&](const std::string& field, const std::string& body) {
     if (!truth.HasObject(body)) {
-      throw std::runtime_error(scenario.source_path + ": " + field + ": no free-floating object '" + body +
+      throw std::runtime_error(scenario.source_path + ": " + field + ": no free-floating object '" + ShortForDisplay(body) +
                                "' in " + scenario.scene + " (objects: " + objects + ")");
     }
   };
-  for (const ObjectRandomisation& r : scenario.randomise) require_object("randomise." + r.body, r.body);
+  for (const ObjectRandomisation& r : scenario.randomise) require_object("randomise." + ShortForDisplay(r.body), r.body);
   for (const ScriptedGrasp& g : scenario.grasps) {
-    if (g.frame != "world") require_object("grasps." + g.name + ".frame", g.frame);
-    if (!g.target.empty()) require_object("grasps." + g.name + ".target", g.target);
+    if (g.frame != "world") require_object("grasps." + ShortForDisplay(g.name) + ".frame", g.frame);
+    if (!g.target.empty()) require_object("grasps." + ShortForDisplay(g.name) + ".target", g.target);
   }
   // Execution settings must respect the device layer's safety limits, or every trial would be refused.
   const SafetyLimits& lim = rig_->arm().limits();
@@ -169,7 +170,8 @@ TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
   require_at_most("execution.approach_max_force", e.approach_max_force, lim.max_wrist_force, "N");
   for (const ScriptedGrasp& g : scenario.grasps) {
     if (g.opening > jaw.max_width || g.opening < jaw.min_width) {
-      throw std::runtime_error(scenario.source_path + ": grasps." + g.name + ".opening: expected a width in [" +
+      throw std::runtime_error(scenario.source_path + ": grasps." + ShortForDisplay(g.name) +
+                               ".opening: expected a width in [" +
                                std::to_string(jaw.min_width) + ", " + std::to_string(jaw.max_width) +
                                "] m (the gripper's stroke), got " + std::to_string(g.opening));
     }

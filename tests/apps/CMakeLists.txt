@@ -9,3 +9,7 @@ add_dependencies(test_cli testbed)
 tb_add_test(test_cli_hardening SOURCES test_cli_hardening.cc DEPS tb_campaign LABELS apps)
 target_compile_definitions(test_cli_hardening PRIVATE TB_TESTBED_EXE="$<TARGET_FILE:testbed>")
 add_dependencies(test_cli_hardening testbed)
+# The malformed-input corpus tests/data/bad/ and damaged databases (issue 12, item 8).
+tb_add_test(test_bad_corpus SOURCES test_bad_corpus.cc DEPS tb_campaign LABELS apps)
+target_compile_definitions(test_bad_corpus PRIVATE TB_TESTBED_EXE="$<TARGET_FILE:testbed>")
+add_dependencies(test_bad_corpus testbed)
