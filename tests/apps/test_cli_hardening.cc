@@ -140,7 +140,7 @@ TEST_CASE("time and step budgets are refused up front, naming file and field", "
                  {"execution.shake_cycles:", "steps per trial"});
 }
 
-TEST_CASE("SIGTERM and SIGINT end a long trial at once; it is not stored; 143 / 130", "[apps][cli][issue12]") {
+TEST_CASE("SIGTERM and SIGINT end a long trial at once, store nothing of it, exit 143 and 130", "[apps][cli][issue12]") {
   const fs::path dir = FreshDir("signals");
   // One trial holds for 4000 s (2M steps, tens of seconds): only an in-trial check stops it early.
   const fs::path file = Scenario(dir, "long.yaml", "", "{hold_time: 4000}");

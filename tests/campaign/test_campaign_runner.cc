@@ -606,7 +606,7 @@ TEST_CASE("a stop request ends the running trial within a step, and it is not st
   CHECK(store.CompletedTrials(store.Campaigns()[0].id).empty());
 }
 
-TEST_CASE("a finished campaign is resumed with nothing to run; --fresh starts a new one", "[campaign][runner]") {
+TEST_CASE("a finished campaign is resumed with nothing to run, --fresh starts a new one", "[campaign][runner]") {
   const fs::path dir = FreshDir("finished_resume");
   const fs::path db = dir / "r.sqlite";
   const tb::Scenario s = tb::LoadScenario((kData / "cup_small.yaml").string());
