@@ -14,6 +14,7 @@ PACKAGES=(
   libyaml-cpp-dev libsqlite3-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   gnuplot-nox                                   # PNG plots of the report tables
   opencv-doc                                    # real stereo photographs and chessboard pairs for tests
+  slurm-wlm                                     # ctest -L slurm: a single-node cluster for scripts/slurm/
 )
 
 missing=()
