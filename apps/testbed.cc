@@ -39,9 +39,11 @@ namespace {
 std::atomic<bool> g_interrupt{false};
 std::atomic<int> g_signal{0};
 // The campaign runner and the simulated world poll the flag, so a running trial ends within a step.
+// A second signal of the same kind gets the default action (kill), as users expect of Ctrl-C twice.
 void OnSignal(int sig) {
   g_signal.store(sig);
   g_interrupt.store(true);
+  std::signal(sig, SIG_DFL);
 }
 
 // The campaigns a report covers by default: the latest finished campaign of each distinct scenario.
@@ -126,7 +128,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> merge_inputs;
   std::string merge_db;
   CLI::App* merge = app.add_subcommand("merge", "Merge shard databases (run --shard I/N) into one campaign");
-  merge->add_option("shards", merge_inputs, "Shard databases, one campaign each")->required()
+  merge->add_option("shards", merge_inputs, "Shard databases, one campaign each")
+      ->required()
       ->check(CLI::ExistingFile);
   merge->add_option("--db", merge_db, "Output database (created if missing)")->required();
 
@@ -259,8 +262,8 @@ int main(int argc, char** argv) {
       for (const tb::CampaignInfo& c : store.Campaigns()) {
         const size_t n = store.CompletedTrials(c.id).size();
         std::printf("%4lld  %-24s %3zu/%-4d %-20s %-22s %s\n", static_cast<long long>(c.id),
-                    tb::ShortForDisplay(c.name, 24).c_str(), n,
-                    c.total_trials, c.created_at.c_str(), c.code_version.c_str(), c.finished ? "yes" : "no");
+                    tb::ShortForDisplay(c.name, 24).c_str(), n, c.total_trials, c.created_at.c_str(),
+                    c.code_version.c_str(), c.finished ? "yes" : "no");
       }
       return 0;
     }

@@ -63,8 +63,8 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
   const auto t0 = std::chrono::steady_clock::now();
   if (options.workers < 1) throw std::runtime_error("--workers: expected at least 1");
   if (options.shard_count < 1 || options.shard_index < 0 || options.shard_index >= options.shard_count)
-    throw std::runtime_error("--shard: expected I/N with 0 <= I < N, got " + std::to_string(options.shard_index) +
-                             "/" + std::to_string(options.shard_count));
+    throw std::runtime_error("--shard: expected I/N with 0 <= I < N, got " +
+                             std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count));
 
   // Validate everything before touching the store: the scene loads, the names resolve.
   auto first = std::make_unique<TrialRunner>(scenario);
@@ -118,12 +118,12 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
   }
   if (options.progress) {
     const std::string shard = options.shard_count == 1 ? std::string()
-                                                       : " shard " + std::to_string(options.shard_index) + "/" +
-                                                             std::to_string(options.shard_count);
+                                                       : " shard " + std::to_string(options.shard_index) +
+                                                             "/" + std::to_string(options.shard_count);
     std::fprintf(stderr, "%s campaign %lld '%s'%s: %d trials (%d stored, %d to run) on %d worker%s\n",
                  sum.resumed ? "resuming" : "starting", static_cast<long long>(info->id),
-                 ShortForDisplay(scenario.name).c_str(), shard.c_str(), shard_total, sum.already_done, static_cast<int>(pending.size()),
-                 options.workers, options.workers > 1 ? "s" : "");
+                 ShortForDisplay(scenario.name).c_str(), shard.c_str(), shard_total, sum.already_done,
+                 static_cast<int>(pending.size()), options.workers, options.workers > 1 ? "s" : "");
   }
 
   // Work queue: whole layouts. A worker claims the next layout's pending trials and runs them in

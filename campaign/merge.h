@@ -18,7 +18,7 @@
 namespace tb {
 
 struct MergeSummary {
-  int64_t campaign_id = 0;   // in `out`
+  int64_t campaign_id = 0;  // in `out`
   int64_t trials = 0;
   bool already_merged = false;
 };

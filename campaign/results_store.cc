@@ -155,7 +155,8 @@ constexpr const char* kCampaignColumns =
     "shard_index, shard_count";
 // The same for a version 2 file read as is.
 constexpr const char* kCampaignColumnsV2 =
-    "id, name, scenario_yaml, scenario_hash, code_version, seed, scene, total_trials, created_at, finished, 0, 1";
+    "id, name, scenario_yaml, scenario_hash, code_version, seed, scene, total_trials, created_at, finished, "
+    "0, 1";
 
 // RAII prepared statement with 1-based binders and 0-based readers.
 class Stmt {
@@ -258,9 +259,11 @@ int64_t QueryInt(sqlite3* db, const std::string& path, const char* sql, const ch
   const std::string msg = sqlite3_errmsg(db);
   sqlite3_finalize(st);
   if (rc == SQLITE_ROW || rc == SQLITE_DONE) return v;
-  if ((rc & 0xff) == SQLITE_NOTADB) throw std::runtime_error(path + ": not an SQLite results database (" + msg + ")");
+  if ((rc & 0xff) == SQLITE_NOTADB)
+    throw std::runtime_error(path + ": not an SQLite results database (" + msg + ")");
   if (IsCorruptCode(rc))
-    throw std::runtime_error(path + ": the results database is corrupt (" + msg + "); restore it from a backup");
+    throw std::runtime_error(path + ": the results database is corrupt (" + msg +
+                             "); restore it from a backup");
   throw std::runtime_error(path + ": " + what + ": " + msg);
 }
 
@@ -306,7 +309,8 @@ void ValidateSchema(sqlite3* db, const std::string& path, bool shard_columns = t
     }
     const std::string msg = sqlite3_errmsg(db);
     sqlite3_finalize(st);
-    if (rc != SQLITE_DONE) throw std::runtime_error(path + ": reading the schema of table '" + table + "': " + msg);
+    if (rc != SQLITE_DONE)
+      throw std::runtime_error(path + ": reading the schema of table '" + table + "': " + msg);
     return out;
   };
   auto require = [&](const std::string& table, const std::vector<std::string>& want) {
@@ -371,8 +375,10 @@ ResultsStore ResultsStore::OpenReadOnly(const std::string& path) {
     throw std::runtime_error(path + ": not a results database: it has " + std::to_string(tables) +
                              " table(s) but no schema version (PRAGMA user_version = 0)");
   if (version == 1)
-    throw std::runtime_error(path + ": results database schema version 1; `testbed run` with this database "
-                             "migrates it to version " + std::to_string(kSchemaVersion) + " (read-only commands do not)");
+    throw std::runtime_error(path +
+                             ": results database schema version 1; `testbed run` with this database "
+                             "migrates it to version " +
+                             std::to_string(kSchemaVersion) + " (read-only commands do not)");
   if (version != kSchemaVersion && version != 2)
     throw std::runtime_error(path + ": results database schema version " + std::to_string(version) +
                              ", this build reads version " + std::to_string(kSchemaVersion));
@@ -528,8 +534,9 @@ std::optional<CampaignInfo> ResultsStore::FindResumable(const std::string& scena
   const std::string shard = has_shard_columns_ ? " AND shard_index = " + std::to_string(shard_index) +
                                                      " AND shard_count = " + std::to_string(shard_count)
                                                : std::string(shard_count == 1 ? "" : " AND 0");
-  auto v = QueryCampaigns(("WHERE scenario_hash = ?1 AND finished = 0" + shard + " ORDER BY id DESC LIMIT 1").c_str(),
-                          &scenario_hash, std::nullopt);
+  auto v = QueryCampaigns(
+      ("WHERE scenario_hash = ?1 AND finished = 0" + shard + " ORDER BY id DESC LIMIT 1").c_str(),
+      &scenario_hash, std::nullopt);
   if (v.empty()) return std::nullopt;
   return v.front();
 }
@@ -539,8 +546,9 @@ std::optional<CampaignInfo> ResultsStore::FindFinished(const std::string& scenar
   const std::string shard = has_shard_columns_ ? " AND shard_index = " + std::to_string(shard_index) +
                                                      " AND shard_count = " + std::to_string(shard_count)
                                                : std::string(shard_count == 1 ? "" : " AND 0");
-  auto v = QueryCampaigns(("WHERE scenario_hash = ?1 AND finished = 1" + shard + " ORDER BY id DESC LIMIT 1").c_str(),
-                          &scenario_hash, std::nullopt);
+  auto v = QueryCampaigns(
+      ("WHERE scenario_hash = ?1 AND finished = 1" + shard + " ORDER BY id DESC LIMIT 1").c_str(),
+      &scenario_hash, std::nullopt);
   if (v.empty()) return std::nullopt;
   return v.front();
 }

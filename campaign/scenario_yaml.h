@@ -30,6 +30,8 @@
 //   trials: integer >= 1             default 10 (randomised layouts; every grasp runs on each)
 //   settle_time: s >= 0              default 0.3
 //   timestep: s >= 0                 default 0 (= the scene's own)
+//   (trials x grasp slots, the timestep and the step count of one trial are bounded too: see
+//   campaign/trial_budget.h; the trial runner checks them once the scene is loaded)
 //   randomise:                       map: object body name -> settings
 //     <body>:
 //       xy: [hx, hy]                 m, half-ranges >= 0, default [0, 0]

@@ -29,7 +29,9 @@ std::vector<std::pair<const char*, double>> Phases(const Scenario& s, const Safe
   const ExecutionSettings& e = s.execution;
   const double reach = (lim.workspace.max() - lim.workspace.min()).norm();  // longest straight move
   const double turn = kPi / (0.8 * lim.max_angular_speed);                  // largest reorientation
-  auto move = [](double length, double speed, double settle) { return length / speed + kRampTime + settle + kMargin; };
+  auto move = [](double length, double speed, double settle) {
+    return length / speed + kRampTime + settle + kMargin;
+  };
   std::vector<std::pair<const char*, double>> p;
   p.emplace_back("settle_time", s.settle_time + kMargin);
   p.emplace_back("timestep", kPreShapeTimeout + kMargin);
@@ -76,16 +78,16 @@ void ValidateTrialBudget(const Scenario& s, int64_t slots, double timestep, cons
     throw std::runtime_error(file + ": scene: the scene's timestep " + Num(timestep) + " s is below " +
                              Num(kMinTimestep) + " s; set `timestep` in the scenario");
   }
-  const std::string limit_text = "expected at most " + std::to_string(kMaxStepsPerTrial) + " steps per trial (" +
-                                 Num(kMaxStepsPerTrial * timestep) + " s simulated at a timestep of " +
-                                 Num(timestep) + " s)";
+  const std::string limit_text = "expected at most " + std::to_string(kMaxStepsPerTrial) +
+                                 " steps per trial (" + Num(kMaxStepsPerTrial * timestep) +
+                                 " s simulated at a timestep of " + Num(timestep) + " s)";
   // The field whose phase alone is too long is the one to name; else the sum.
   double sum = 0.0;
   for (const auto& [field, seconds] : Phases(s, limits)) {
     sum += seconds;
     if (seconds / timestep > static_cast<double>(kMaxStepsPerTrial)) {
-      throw std::runtime_error(file + ": " + field + ": makes one trial last up to " + Num(seconds) + " s = " +
-                               Num(seconds / timestep) + " steps; " + limit_text);
+      throw std::runtime_error(file + ": " + field + ": makes one trial last up to " + Num(seconds) +
+                               " s = " + Num(seconds / timestep) + " steps; " + limit_text);
     }
   }
   if (sum / timestep > static_cast<double>(kMaxStepsPerTrial)) {

@@ -142,11 +142,13 @@ TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
   for (const std::string& o : truth.Objects()) objects += (objects.empty() ? "" : ", ") + o;
   auto require_object = [&](const std::string& field, const std::string& body) {
     if (!truth.HasObject(body)) {
-      throw std::runtime_error(scenario.source_path + ": " + field + ": no free-floating object '" + ShortForDisplay(body) +
-                               "' in " + scenario.scene + " (objects: " + objects + ")");
+      throw std::runtime_error(scenario.source_path + ": " + field + ": no free-floating object '" +
+                               ShortForDisplay(body) + "' in " + scenario.scene + " (objects: " + objects +
+                               ")");
     }
   };
-  for (const ObjectRandomisation& r : scenario.randomise) require_object("randomise." + ShortForDisplay(r.body), r.body);
+  for (const ObjectRandomisation& r : scenario.randomise)
+    require_object("randomise." + ShortForDisplay(r.body), r.body);
   for (const ScriptedGrasp& g : scenario.grasps) {
     if (g.frame != "world") require_object("grasps." + ShortForDisplay(g.name) + ".frame", g.frame);
     if (!g.target.empty()) require_object("grasps." + ShortForDisplay(g.name) + ".target", g.target);
@@ -171,9 +173,9 @@ TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
   for (const ScriptedGrasp& g : scenario.grasps) {
     if (g.opening > jaw.max_width || g.opening < jaw.min_width) {
       throw std::runtime_error(scenario.source_path + ": grasps." + ShortForDisplay(g.name) +
-                               ".opening: expected a width in [" +
-                               std::to_string(jaw.min_width) + ", " + std::to_string(jaw.max_width) +
-                               "] m (the gripper's stroke), got " + std::to_string(g.opening));
+                               ".opening: expected a width in [" + std::to_string(jaw.min_width) + ", " +
+                               std::to_string(jaw.max_width) + "] m (the gripper's stroke), got " +
+                               std::to_string(g.opening));
     }
   }
   layout_ = std::make_unique<LayoutRandomiser>(&rig_->world(), scenario.randomise);

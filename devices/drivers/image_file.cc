@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <stdexcept>
-
 #include <opencv2/imgcodecs.hpp>
+#include <stdexcept>
 
 namespace tb {
 
@@ -13,7 +12,8 @@ cv::Mat ReadImageFile(const std::string& path, int flags) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::exists(path, ec)) throw std::runtime_error(path + ": image file does not exist");
-  if (!fs::is_regular_file(path, ec)) throw std::runtime_error(path + ": expected an image file, got a directory or special file");
+  if (!fs::is_regular_file(path, ec))
+    throw std::runtime_error(path + ": expected an image file, got a directory or special file");
   if (fs::file_size(path, ec) == 0) throw std::runtime_error(path + ": the image file is empty");
   // PNG: signature, then the IHDR chunk with big-endian width and height at bytes 16..23.
   unsigned char h[24] = {0};
@@ -26,8 +26,8 @@ cv::Mat ReadImageFile(const std::string& path, int flags) {
     };
     const double w = be32(16), hgt = be32(20);
     if (w * hgt > kMaxImagePixels) {
-      throw std::runtime_error(path + ": PNG header claims " + std::to_string(static_cast<long long>(w)) + "x" +
-                               std::to_string(static_cast<long long>(hgt)) + " pixels, more than the " +
+      throw std::runtime_error(path + ": PNG header claims " + std::to_string(static_cast<long long>(w)) +
+                               "x" + std::to_string(static_cast<long long>(hgt)) + " pixels, more than the " +
                                std::to_string(static_cast<long long>(kMaxImagePixels)) +
                                " an image may have (truncated or hostile file?)");
     }
@@ -38,7 +38,9 @@ cv::Mat ReadImageFile(const std::string& path, int flags) {
   } catch (const cv::Exception& e) {
     throw std::runtime_error(path + ": cannot decode the image: " + e.what());
   }
-  if (img.empty()) throw std::runtime_error(path + ": cannot decode the image (corrupt or not an image format OpenCV reads)");
+  if (img.empty())
+    throw std::runtime_error(path +
+                             ": cannot decode the image (corrupt or not an image format OpenCV reads)");
   return img;
 }
 

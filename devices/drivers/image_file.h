@@ -2,9 +2,8 @@
 // empty matrix, and prints OpenCV's reason to stderr).
 #pragma once
 
-#include <string>
-
 #include <opencv2/core.hpp>
+#include <string>
 
 namespace tb {
 

@@ -65,7 +65,8 @@ StereoCalibrationResult CalibrateStereo(const std::vector<std::pair<std::string,
     for (size_t i = 0; i < out.rejected.size() && i < 5; ++i) why += "\n  skipped " + out.rejected[i];
     if (out.rejected.size() > 5) why += "\n  ... and " + std::to_string(out.rejected.size() - 5) + " more";
     throw std::runtime_error("stereo calibration: only " + std::to_string(out.pairs_used) +
-                             " pair(s) with the chessboard found in both images; at least 3 are needed" + why);
+                             " pair(s) with the chessboard found in both images; at least 3 are needed" +
+                             why);
   }
   StereoCalibration& c = out.calibration;
   c.image_size = size;

@@ -159,11 +159,14 @@ StereoCalibration ReadStereoCalibration(const std::string& path) {
   // OpenCV answers these with a bare assertion that names no file.
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
-    throw std::runtime_error(path + ": expected a stereo calibration file (.yaml, .xml or .json), got a directory");
+    throw std::runtime_error(path +
+                             ": expected a stereo calibration file (.yaml, .xml or .json), got a directory");
   if (!std::filesystem::is_regular_file(path, ec))
-    throw std::runtime_error(path + ": expected a stereo calibration file (.yaml, .xml or .json), got a special file");
+    throw std::runtime_error(
+        path + ": expected a stereo calibration file (.yaml, .xml or .json), got a special file");
   if (std::filesystem::file_size(path, ec) == 0 && !ec)
-    throw std::runtime_error(path + ": the stereo calibration file is empty (expected image_width, image_height, "
+    throw std::runtime_error(path +
+                             ": the stereo calibration file is empty (expected image_width, image_height, "
                              "K1, D1, K2, D2, R, T)");
   try {
     return ReadStereoCalibrationChecked(path);

@@ -6,7 +6,6 @@
 #include <sqlite3.h>
 
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -101,19 +100,14 @@ const std::map<std::string, std::vector<std::string>> kScenarioCases = {
 const std::set<std::string> kSceneFiles = {"badattr_scene.xml", "broken_scene.xml", "nogripper_scene.xml"};
 // Calibration files, given to `perceive` with a good image pair.
 const std::map<std::string, std::vector<std::string>> kCalibrationCases = {
-    {"calib_bad_K.yaml", {"K1", "3x3"}},
-    {"calib_empty.yaml", {"empty"}},
-    {"calib_garbage.yaml", {"cannot parse"}},
-    {"calib_missing_key.yaml", {"image_height", "missing"}},
-    {"calib_nan.yaml", {"'T'", "non-finite"}},
-    {"calib_directory", {"directory"}},
+    {"calib_bad_K.yaml", {"K1", "3x3"}},       {"calib_empty.yaml", {"empty"}},
+    {"calib_garbage.yaml", {"cannot parse"}},  {"calib_missing_key.yaml", {"image_height", "missing"}},
+    {"calib_nan.yaml", {"'T'", "non-finite"}}, {"calib_directory", {"directory"}},
 };
 // Images, given to `perceive` as the left image with a good calibration.
 const std::map<std::string, std::vector<std::string>> kImageCases = {
-    {"empty.png", {"empty"}},
-    {"huge_header.png", {"40000x40000"}},
-    {"text.png", {"cannot decode"}},
-    {"truncated.png", {"cannot decode"}},
+    {"empty.png", {"empty"}},           {"huge_header.png", {"40000x40000"}},
+    {"text.png", {"cannot decode"}},    {"truncated.png", {"cannot decode"}},
     {"wrong_size.png", {"4x4", "8x8"}},
 };
 
@@ -135,7 +129,8 @@ TEST_CASE("the bad-input corpus: every file has a case, at least 30 cases", "[ap
   CHECK(kScenarioCases.size() + kCalibrationCases.size() + kImageCases.size() + kDatabaseCases >= 30);
 }
 
-TEST_CASE("bad scenarios and scenes: refused by validate and run, the database untouched", "[apps][cli][errors][corpus]") {
+TEST_CASE("bad scenarios and scenes: refused by validate and run, the database untouched",
+          "[apps][cli][errors][corpus]") {
   const fs::path dir = FreshDir("scenarios");
   const fs::path db = GoodDb(dir);
   const std::string before = ReadBytes(db);
@@ -144,23 +139,25 @@ TEST_CASE("bad scenarios and scenes: refused by validate and run, the database u
     DYNAMIC_SECTION(name) {
       const fs::path file = kBad / name;
       RequireError(RunTestbed({"validate", file.string()}, dir), file, needles);
-      RequireError(RunTestbed({"run", file.string(), "--db", db.string(), "--report", report.string()}, dir), file,
-                   needles);
+      RequireError(RunTestbed({"run", file.string(), "--db", db.string(), "--report", report.string()}, dir),
+                   file, needles);
       CHECK(ReadBytes(db) == before);
       CHECK_FALSE(fs::exists(report));
     }
   }
 }
 
-TEST_CASE("bad calibration files and images: perceive refuses, naming the file, writing nothing", "[apps][cli][errors][corpus]") {
+TEST_CASE("bad calibration files and images: perceive refuses, naming the file, writing nothing",
+          "[apps][cli][errors][corpus]") {
   const fs::path dir = FreshDir("perceive");
   const fs::path out = dir / "out" / "p.json";
-  const std::string good_png = (kData / "grey_8x8.png").string(), good_calib = (kData / "calib_8x8.yaml").string();
+  const std::string good_png = (kData / "grey_8x8.png").string(),
+                    good_calib = (kData / "calib_8x8.yaml").string();
   for (const auto& [name, needles] : kCalibrationCases) {
     DYNAMIC_SECTION(name) {
       const fs::path file = kBad / name;
-      RequireError(RunTestbed({"perceive", "--left", good_png, "--right", good_png, "--calib", file.string(), "--out",
-                               out.string()},
+      RequireError(RunTestbed({"perceive", "--left", good_png, "--right", good_png, "--calib", file.string(),
+                               "--out", out.string()},
                               dir),
                    file, needles);
       CHECK_FALSE(fs::exists(out));
@@ -169,8 +166,9 @@ TEST_CASE("bad calibration files and images: perceive refuses, naming the file, 
   for (const auto& [name, needles] : kImageCases) {
     DYNAMIC_SECTION(name) {
       const fs::path file = kBad / name;
-      const CliResult r = RunTestbed(
-          {"perceive", "--left", file.string(), "--right", good_png, "--calib", good_calib, "--out", out.string()}, dir);
+      const CliResult r = RunTestbed({"perceive", "--left", file.string(), "--right", good_png, "--calib",
+                                      good_calib, "--out", out.string()},
+                                     dir);
       RequireError(r, file, needles);
       CHECK(r.err.find("Assertion") == std::string::npos);
       CHECK_FALSE(fs::exists(out));
@@ -190,7 +188,8 @@ TEST_CASE("bad databases: run, campaigns and report refuse them, unchanged", "[a
     std::string needle;
   };
   const std::vector<Case> cases = {
-      {"text.sqlite", [](const fs::path& f) { WriteBytes(f, std::string(8192, 'x')); }, "not an SQLite results database"},
+      {"text.sqlite", [](const fs::path& f) { WriteBytes(f, std::string(8192, 'x')); },
+       "not an SQLite results database"},
       {"foreign.sqlite",
        [](const fs::path& f) {
          fs::remove(f);
@@ -204,12 +203,15 @@ TEST_CASE("bad databases: run, campaigns and report refuse them, unchanged", "[a
          WriteBytes(f, b);
        },
        "corrupt"},
-      {"truncated.sqlite", [&](const fs::path& f) { WriteBytes(f, good_bytes.substr(0, 4096 + 1000)); }, "corrupt"},
+      {"truncated.sqlite", [&](const fs::path& f) { WriteBytes(f, good_bytes.substr(0, 4096 + 1000)); },
+       "corrupt"},
       {"no_trials_table.sqlite", [](const fs::path& f) { RawExec(f, "DROP TABLE trials"); },
        "table 'trials' is missing"},
-      {"no_outcome_column.sqlite", [](const fs::path& f) { RawExec(f, "ALTER TABLE trials DROP COLUMN outcome"); },
+      {"no_outcome_column.sqlite",
+       [](const fs::path& f) { RawExec(f, "ALTER TABLE trials DROP COLUMN outcome"); },
        "table 'trials' has no column 'outcome'"},
-      {"newer_schema.sqlite", [](const fs::path& f) { RawExec(f, "PRAGMA user_version=99"); }, "schema version 99"},
+      {"newer_schema.sqlite", [](const fs::path& f) { RawExec(f, "PRAGMA user_version=99"); },
+       "schema version 99"},
   };
   const std::string scenario = (kData / "cup_small.yaml").string();
   const fs::path report = dir / "report";

@@ -9,7 +9,6 @@
 #include <sqlite3.h>
 
 #include <catch2/catch.hpp>
-
 #include <chrono>
 #include <filesystem>
 #include <optional>
@@ -92,9 +91,8 @@ void RawExec(const fs::path& db, const char* sql) {
 // A finished 6-trial campaign of cup_small in dir/good.sqlite (no report).
 fs::path GoodDb(const fs::path& dir) {
   const fs::path db = dir / "good.sqlite";
-  const CliResult r = RunTestbed({"run", Scenario(dir, "good.yaml").string(), "--db", db.string(), "--no-report",
-                                  "-q"},
-                                 dir);
+  const CliResult r =
+      RunTestbed({"run", Scenario(dir, "good.yaml").string(), "--db", db.string(), "--no-report", "-q"}, dir);
   INFO(r.err);
   REQUIRE(r.code == 0);
   return db;
@@ -131,16 +129,21 @@ TEST_CASE("trial counts past 32 bits are refused, never wrapped", "[apps][cli][e
   RequireRefused(dir, Scenario(dir, "billion.yaml", "trials: 1000000000\n"), {"= 3000000000 trials"});
 }
 
-TEST_CASE("time and step budgets are refused up front, naming file and field", "[apps][cli][errors][issue12]") {
+TEST_CASE("time and step budgets are refused up front, naming file and field",
+          "[apps][cli][errors][issue12]") {
   const fs::path dir = FreshDir("budgets");
   RequireRefused(dir, Scenario(dir, "tiny_step.yaml", "timestep: 1e-300\n"), {"timestep: expected at least"});
-  RequireRefused(dir, Scenario(dir, "settle.yaml", "settle_time: 1e12\n"), {"settle_time:", "steps per trial"});
-  RequireRefused(dir, Scenario(dir, "hold.yaml", "", "{hold_time: 1e9}"), {"execution.hold_time:", "steps per trial"});
-  RequireRefused(dir, Scenario(dir, "shake.yaml", "", "{hold_time: 0.3, shake: true, shake_cycles: 2000000000}"),
+  RequireRefused(dir, Scenario(dir, "settle.yaml", "settle_time: 1e12\n"),
+                 {"settle_time:", "steps per trial"});
+  RequireRefused(dir, Scenario(dir, "hold.yaml", "", "{hold_time: 1e9}"),
+                 {"execution.hold_time:", "steps per trial"});
+  RequireRefused(dir,
+                 Scenario(dir, "shake.yaml", "", "{hold_time: 0.3, shake: true, shake_cycles: 2000000000}"),
                  {"execution.shake_cycles:", "steps per trial"});
 }
 
-TEST_CASE("SIGTERM and SIGINT end a long trial at once, store nothing of it, exit 143 and 130", "[apps][cli][issue12]") {
+TEST_CASE("SIGTERM and SIGINT end a long trial at once, store nothing of it, exit 143 and 130",
+          "[apps][cli][issue12]") {
   const fs::path dir = FreshDir("signals");
   // One trial holds for 4000 s (2M steps, tens of seconds): only an in-trial check stops it early.
   const fs::path file = Scenario(dir, "long.yaml", "", "{hold_time: 4000}");
@@ -167,7 +170,8 @@ TEST_CASE("SIGTERM and SIGINT end a long trial at once, store nothing of it, exi
   }
 }
 
-TEST_CASE("killed after the last trial was stored, the same command resumes and reports", "[apps][cli][issue12]") {
+TEST_CASE("killed after the last trial was stored, the same command resumes and reports",
+          "[apps][cli][issue12]") {
   const fs::path dir = FreshDir("resume_report");
   const fs::path file = Scenario(dir, "s.yaml");
   const fs::path db = dir / "r.sqlite";
@@ -252,7 +256,8 @@ TEST_CASE("a corrupt or damaged database is refused by every command, unchanged"
     for (const std::vector<std::string>& args :
          {std::vector<std::string>{"campaigns", "--db", db.string()},
           std::vector<std::string>{"report", "--db", db.string(), "--out", (dir / "rep").string()},
-          std::vector<std::string>{"run", scenario, "--db", db.string(), "--report", (dir / "rep").string()}}) {
+          std::vector<std::string>{"run", scenario, "--db", db.string(), "--report",
+                                   (dir / "rep").string()}}) {
       INFO(args[0]);
       const CliResult r = RunTestbed(args, dir);
       INFO("stderr: " << r.err);
@@ -265,11 +270,13 @@ TEST_CASE("a corrupt or damaged database is refused by every command, unchanged"
   }
 }
 
-TEST_CASE("messages name the file: deep YAML, calibration files, oversized PNG", "[apps][cli][errors][issue12]") {
+TEST_CASE("messages name the file: deep YAML, calibration files, oversized PNG",
+          "[apps][cli][errors][issue12]") {
   const fs::path dir = FreshDir("messages");
   {  // 3000 nested lists: past yaml-cpp's depth limit, which it reports as "bad file"
     const fs::path f = dir / "deep.yaml";
-    WriteBytes(f, "name: deep\nscene: x.xml\nrandomise: " + std::string(3000, '[') + std::string(3000, ']') + "\n");
+    WriteBytes(
+        f, "name: deep\nscene: x.xml\nrandomise: " + std::string(3000, '[') + std::string(3000, ']') + "\n");
     const CliResult r = RunTestbed({"validate", f.string()}, dir);
     CHECK(r.code == 1);
     CHECK_THAT(r.err, Contains(f.string()) && Contains("YAML nesting too deep"));
@@ -279,17 +286,20 @@ TEST_CASE("messages name the file: deep YAML, calibration files, oversized PNG",
   const fs::path png = dir / "ok.png";
   {
     // 1x1 grey PNG.
-    const unsigned char kPng[] = {0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48,
-                                  0x44, 0x52, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x08, 0x00, 0x00, 0x00,
-                                  0x00, 0x3a, 0x7e, 0x9b, 0x55, 0x00, 0x00, 0x00, 0x0a, 0x49, 0x44, 0x41, 0x54, 0x08,
-                                  0xd7, 0x63, 0x68, 0x00, 0x00, 0x00, 0x82, 0x00, 0x81, 0xdd, 0x43, 0x6a, 0xf4, 0x00,
-                                  0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82};
+    const unsigned char kPng[] = {
+        0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52, 0x00,
+        0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x08, 0x00, 0x00, 0x00, 0x00, 0x3a, 0x7e, 0x9b, 0x55, 0x00,
+        0x00, 0x00, 0x0a, 0x49, 0x44, 0x41, 0x54, 0x08, 0xd7, 0x63, 0x68, 0x00, 0x00, 0x00, 0x82, 0x00, 0x81,
+        0xdd, 0x43, 0x6a, 0xf4, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82};
     WriteBytes(png, std::string(reinterpret_cast<const char*>(kPng), sizeof(kPng)));
   }
   for (const auto& [calib, needle] : std::vector<std::pair<fs::path, std::string>>{
            {dir / "empty_calib.yaml", "empty"}, {dir / "calib_dir", "directory"}}) {
     INFO(calib);
-    if (calib.extension() == ".yaml") WriteBytes(calib, ""); else fs::create_directories(calib);
+    if (calib.extension() == ".yaml")
+      WriteBytes(calib, "");
+    else
+      fs::create_directories(calib);
     const CliResult r = RunTestbed({"perceive", "--left", png.string(), "--right", png.string(), "--calib",
                                     calib.string(), "--out", (dir / "p.json").string()},
                                    dir);
@@ -306,8 +316,8 @@ TEST_CASE("messages name the file: deep YAML, calibration files, oversized PNG",
     fs::create_directories(dir / "R");
     WriteBytes(dir / "L" / "huge.png", big);
     WriteBytes(dir / "R" / "huge.png", big);
-    const CliResult r = RunTestbed({"calibrate", "--left", (dir / "L").string(), "--right", (dir / "R").string(),
-                                    "--out", (dir / "c.yaml").string()},
+    const CliResult r = RunTestbed({"calibrate", "--left", (dir / "L").string(), "--right",
+                                    (dir / "R").string(), "--out", (dir / "c.yaml").string()},
                                    dir);
     INFO("stderr: " << r.err);
     CHECK(r.code != 0);
@@ -324,9 +334,8 @@ TEST_CASE("a 10 MB name reaches the console shortened", "[apps][cli][issue12]") 
   text.replace(text.find("name: cup_small"), 15, "name: " + huge);
   text.replace(text.find("name: top_across_rim"), 20, "name: g" + huge);
   WriteBytes(f, text);
-  const CliResult r = RunTestbed({"run", f.string(), "--db", (dir / "h.sqlite").string(), "--no-report",
-                                  "--stop-after", "1"},
-                                 dir);
+  const CliResult r = RunTestbed(
+      {"run", f.string(), "--db", (dir / "h.sqlite").string(), "--no-report", "--stop-after", "1"}, dir);
   INFO("stderr starts: " << r.err.substr(0, 400));
   CHECK(r.code == 130);
   CHECK_THAT(r.err, Contains("starting campaign 1 'nnnn") && Contains("...(10485760 bytes)'"));
@@ -359,7 +368,8 @@ TEST_CASE("shards merge into exactly the campaign one machine runs", "[apps][cli
     REQUIRE(r.code == 0);
     return r;
   };
-  run({"run", file, "--db", (dir / "single.sqlite").string(), "--report", (dir / "single_report").string(), "-q"});
+  run({"run", file, "--db", (dir / "single.sqlite").string(), "--report", (dir / "single_report").string(),
+       "-q"});
   const std::string single_md = ReadBytes(dir / "single_report" / "report.md");
   REQUIRE_FALSE(single_md.empty());
 
@@ -404,7 +414,8 @@ TEST_CASE("shards merge into exactly the campaign one machine runs", "[apps][cli
   // Bad sets are refused before the output is created.
   const std::string s0 = (dir / "s2_0.sqlite").string(), s1 = (dir / "s2_1.sqlite").string();
   const fs::path other = dir / "other.sqlite";
-  run({"run", (kData / "cup_small.yaml").string(), "--db", other.string(), "--no-report", "-q", "--shard", "1/2"});
+  run({"run", (kData / "cup_small.yaml").string(), "--db", other.string(), "--no-report", "-q", "--shard",
+       "1/2"});
   const fs::path old_code = dir / "old_code.sqlite";
   fs::copy_file(s1, old_code);
   RawExec(old_code, "UPDATE campaigns SET code_version = 'v0.0.1-other'");
@@ -425,7 +436,8 @@ TEST_CASE("shards merge into exactly the campaign one machine runs", "[apps][cli
     CHECK_THAT(r.err, Contains(needle));
     CHECK_FALSE(fs::exists(dir / "bad.sqlite"));
   }
-  const CliResult bad_shard = RunTestbed({"run", file, "--db", (dir / "x.sqlite").string(), "--shard", "2/2"}, dir);
+  const CliResult bad_shard =
+      RunTestbed({"run", file, "--db", (dir / "x.sqlite").string(), "--shard", "2/2"}, dir);
   CHECK(bad_shard.code == 1);
   CHECK_THAT(bad_shard.err, Contains("--shard: expected I/N"));
   CHECK_FALSE(fs::exists(dir / "x.sqlite"));

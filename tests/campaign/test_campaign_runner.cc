@@ -524,7 +524,8 @@ TEST_CASE("trial counts are 64-bit and bounded: no wrap-around", "[campaign][run
   const tb::Scenario s = Variant("", "{hold_time: 0.3}");
   tb::Scenario big = s;
   big.trials = 1073741825;
-  CHECK_THROWS_WITH(tb::TrialRunner(big), Contains("variant.yaml") && Contains("trials: 1073741825 layouts x 3") &&
+  CHECK_THROWS_WITH(tb::TrialRunner(big), Contains("variant.yaml") &&
+                                              Contains("trials: 1073741825 layouts x 3") &&
                                               Contains("3221225475 trials") && Contains("at most 10000000"));
   big.trials = 1000000000;
   CHECK_THROWS_WITH(tb::TrialRunner(big), Contains("3000000000 trials"));
@@ -546,8 +547,8 @@ TEST_CASE("time and step budgets are checked up front, naming file and field", "
   };
   for (const auto& [s, needle] : cases) {
     INFO(needle);
-    CHECK_THROWS_WITH(tb::TrialRunner(s), Contains("variant.yaml: ") && Contains(needle) &&
-                                              Contains("5000000 steps per trial"));
+    CHECK_THROWS_WITH(tb::TrialRunner(s),
+                      Contains("variant.yaml: ") && Contains(needle) && Contains("5000000 steps per trial"));
   }
   // A budget the default settings fit in comfortably, and the runner's own limit above the estimate.
   const tb::Scenario s = Variant("");
@@ -557,7 +558,8 @@ TEST_CASE("time and step budgets are checked up front, naming file and field", "
   CHECK(tb::TrialStepLimit(b) > b.steps);
 }
 
-TEST_CASE("a stop request ends the running trial within a step, and it is not stored", "[campaign][runner][interrupt]") {
+TEST_CASE("a stop request ends the running trial within a step, and it is not stored",
+          "[campaign][runner][interrupt]") {
   const fs::path dir = FreshDir("interrupt");
   // A long hold (500k steps): without the in-trial check the stop would wait for all of it.
   const tb::Scenario s = Variant("", "{hold_time: 1000}");
@@ -606,7 +608,8 @@ TEST_CASE("a stop request ends the running trial within a step, and it is not st
   CHECK(store.CompletedTrials(store.Campaigns()[0].id).empty());
 }
 
-TEST_CASE("a finished campaign is resumed with nothing to run, --fresh starts a new one", "[campaign][runner]") {
+TEST_CASE("a finished campaign is resumed with nothing to run, --fresh starts a new one",
+          "[campaign][runner]") {
   const fs::path dir = FreshDir("finished_resume");
   const fs::path db = dir / "r.sqlite";
   const tb::Scenario s = tb::LoadScenario((kData / "cup_small.yaml").string());
