@@ -3,6 +3,7 @@
 //   testbed report               regenerate tables from the results database
 //   testbed validate SCENARIO... check scenario files and their scenes, print them resolved
 //   testbed campaigns            list the campaigns in a database
+//   testbed merge SHARD.sqlite...  merge shard databases (run --shard I/N) into one campaign
 //   testbed bench                campaign-runner benchmark (trials/s against raw mj_step)
 //   testbed calibrate            stereo calibration file from chessboard image pairs
 //   testbed perceive             stereo front end on a scene or an image pair: JSON + overlays
@@ -20,6 +21,8 @@
 #include "evaluation/oracle_source.h"
 #include "apps/bench.h"
 #include "campaign/campaign_runner.h"
+#include "campaign/display.h"
+#include "campaign/merge.h"
 #include "campaign/paper_tables.h"
 #include "campaign/report.h"
 #include "campaign/results_store.h"
@@ -35,7 +38,14 @@
 namespace {
 
 std::atomic<bool> g_interrupt{false};
-void OnSignal(int /*sig*/) { g_interrupt.store(true); }
+std::atomic<int> g_signal{0};
+// The campaign runner and the simulated world poll the flag, so a running trial ends within a step.
+// A second signal of the same kind gets the default action (kill), as users expect of Ctrl-C twice.
+void OnSignal(int sig) {
+  g_signal.store(sig);
+  g_interrupt.store(true);
+  std::signal(sig, SIG_DFL);
+}
 
 // The campaigns a report covers by default: the latest finished campaign of each distinct scenario.
 std::vector<tb::CampaignInfo> DefaultCampaigns(tb::ResultsStore& store) {
@@ -88,6 +98,10 @@ int main(int argc, char** argv) {
   run->add_flag("--no-report", no_report, "Do not write a report");
   run->add_flag("--quiet,-q", quiet, "No progress output");
   run->add_option("--stop-after", run_opts.stop_after, "Stop after this many new trials (testing resume)");
+  std::string run_shard;
+  run->add_option("--shard", run_shard,
+                  "Run only part I of N of each campaign (0 <= I < N): layouts L with L % N == I; merge the "
+                  "shard databases with `testbed merge`");
   run->add_option("--explain", run_opts.explain_dir,
                   "Directory for explanation images of generated (ega) grasps: camera view, pair, plane, "
                   "planned gripper and the end of the trial");
@@ -111,6 +125,15 @@ int main(int argc, char** argv) {
   std::string list_db = "results.sqlite";
   CLI::App* list = app.add_subcommand("campaigns", "List the campaigns in a results database");
   list->add_option("--db", list_db, "SQLite results database")->capture_default_str()->check(CLI::ExistingFile);
+
+  // merge
+  std::vector<std::string> merge_inputs;
+  std::string merge_db;
+  CLI::App* merge = app.add_subcommand("merge", "Merge shard databases (run --shard I/N) into one campaign");
+  merge->add_option("shards", merge_inputs, "Shard databases, one campaign each")
+      ->required()
+      ->check(CLI::ExistingFile);
+  merge->add_option("--db", merge_db, "Output database (created if missing)")->required();
 
   // bench
   tb::BenchOptions bench_opts;
@@ -167,6 +190,15 @@ int main(int argc, char** argv) {
       std::signal(SIGTERM, OnSignal);
       run_opts.interrupt = &g_interrupt;
       run_opts.progress = !quiet;
+      if (!run_shard.empty()) {
+        int i = -1, n = -1;
+        char tail = 0;
+        if (std::sscanf(run_shard.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 0 || i >= n)
+          throw std::runtime_error("--shard: expected I/N with 0 <= I < N (such as 0/4), got '" +
+                                   tb::ShortForDisplay(run_shard) + "'");
+        run_opts.shard_index = i;
+        run_opts.shard_count = n;
+      }
       // Parse and validate every file first, so a bad one stops the run before anything is written.
       std::vector<tb::Scenario> scenarios;
       for (const std::string& f : run_scenarios) scenarios.push_back(tb::LoadScenario(f));
@@ -187,7 +219,9 @@ int main(int argc, char** argv) {
       if (!all_finished) {
         std::fprintf(stderr, "interrupted: every finished trial is stored in %s; run the same command again to resume\n",
                      run_opts.db_path.c_str());
-        return 130;
+        // 128 + signal, as a shell reports it: SIGINT 130, SIGTERM 143 (--stop-after: 130).
+        const int sig = g_signal.load();
+        return sig > 0 ? 128 + sig : 130;
       }
       if (!no_report) {
         tb::ResultsStore store = tb::ResultsStore::Open(run_opts.db_path);
@@ -198,7 +232,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*rep) {
-      tb::ResultsStore store = tb::ResultsStore::Open(rep_db);
+      tb::ResultsStore store = tb::ResultsStore::OpenReadOnly(rep_db);
       std::vector<tb::CampaignInfo> infos;
       if (rep_all) {
         infos = store.Campaigns();
@@ -225,13 +259,21 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*list) {
-      tb::ResultsStore store = tb::ResultsStore::Open(list_db);
+      tb::ResultsStore store = tb::ResultsStore::OpenReadOnly(list_db);
       std::printf("%4s  %-24s %-8s %-20s %-22s %s\n", "id", "name", "trials", "created", "code", "finished");
       for (const tb::CampaignInfo& c : store.Campaigns()) {
         const size_t n = store.CompletedTrials(c.id).size();
-        std::printf("%4lld  %-24s %3zu/%-4d %-20s %-22s %s\n", static_cast<long long>(c.id), c.name.c_str(), n,
-                    c.total_trials, c.created_at.c_str(), c.code_version.c_str(), c.finished ? "yes" : "no");
+        std::printf("%4lld  %-24s %3zu/%-4d %-20s %-22s %s\n", static_cast<long long>(c.id),
+                    tb::ShortForDisplay(c.name, 24).c_str(), n, c.total_trials, c.created_at.c_str(),
+                    c.code_version.c_str(), c.finished ? "yes" : "no");
       }
+      return 0;
+    }
+    if (*merge) {
+      const tb::MergeSummary m = tb::MergeShards(merge_inputs, merge_db);
+      std::fprintf(stderr, "merge: %zu shard(s) -> campaign %lld in %s, %lld trials%s\n", merge_inputs.size(),
+                   static_cast<long long>(m.campaign_id), merge_db.c_str(), static_cast<long long>(m.trials),
+                   m.already_merged ? " (already merged: nothing written)" : "");
       return 0;
     }
     if (*bench) return tb::RunBenchmark(bench_opts);
