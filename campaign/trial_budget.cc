@@ -35,7 +35,9 @@ std::vector<std::pair<const char*, double>> Phases(const Scenario& s, const Safe
   std::vector<std::pair<const char*, double>> p;
   p.emplace_back("settle_time", s.settle_time + kMargin);
   p.emplace_back("timestep", kPreShapeTimeout + kMargin);
-  p.emplace_back("execution.transfer_speed", move(reach, e.transfer_speed, kTransferSettle) + turn);
+  // Through the safe plane (execution.transfer_height) the transfer is up to three legs: up, across, down.
+  const double legs = e.transfer_height > 0 ? 3.0 : 1.0;
+  p.emplace_back("execution.transfer_speed", legs * move(reach, e.transfer_speed, kTransferSettle) + turn);
   p.emplace_back("execution.approach_speed", move(e.pregrasp_distance, e.approach_speed, kTransferSettle));
   p.emplace_back("timestep", kCloseTimeout + kMargin);
   p.emplace_back("execution.lift_speed", move(e.lift_height, e.lift_speed, kCarrySettle));
