@@ -29,6 +29,7 @@
 #include "devices/drivers/stereo_calibration_io.h"
 #include "evaluation/perceive.h"
 #include "evaluation/perception_report.h"
+#include "evaluation/real_pair_report.h"
 #include "experiments/tactile_experiments.h"
 
 namespace {
@@ -149,6 +150,19 @@ int main(int argc, char** argv) {
   prc->add_option("--seed", prep.seed, "Layout seed")->capture_default_str();
   prc->add_option("--scenes", prep.scenes, "Scenes (names or paths)")->capture_default_str();
   prc->add_option("--out,-o", prep.out_dir, "Output directory")->capture_default_str();
+  // --real: score a real rectified pair against a Middlebury-format disparity image instead.
+  tb::RealPairOptions real;
+  std::vector<std::string> real_pair;
+  prc->add_option("--real", real_pair, "Real rectified pair LEFT RIGHT (with --calib, --gt-disparity)")->expected(2);
+  prc->add_option("--calib", real.calibration_file, "Calibration of the real pair (rectified)");
+  prc->add_option("--gt-disparity", real.gt_disparity, "Ground-truth disparity image (Middlebury: px, 0 = unknown)");
+  prc->add_option("--gt-scale", real.gt_scale, "Ground-truth image size / image size (its values are divided by it)")
+      ->capture_default_str();
+  prc->add_option("--downscale", real.downscale, "Shrink the real images by this factor first (INTER_AREA)")
+      ->capture_default_str();
+  prc->add_option("--runs", real.runs, "Timing runs on one thread (real pair)")->capture_default_str();
+  std::vector<std::string> fe_params;
+  prc->add_option("--param", fe_params, "Front-end parameter KEY=VALUE (repeatable; see real_pair_report.h)");
 
   // experiment
   std::string ex_file, ex_out = "results/tactile";
@@ -237,7 +251,20 @@ int main(int argc, char** argv) {
       if (per_seed != 0) per.layout_seed = per_seed;
       return tb::RunPerceive(per);
     }
-    if (*prc) return tb::RunPerceptionReport(prep);
+    if (*prc) {
+      for (const std::string& kv : fe_params) tb::SetFrontEndParam(kv, &prep.params);
+      real.params = prep.params;
+      if (!real_pair.empty()) {
+        real.left_image = real_pair[0];
+        real.right_image = real_pair[1];
+        real.out_dir = prep.out_dir;
+        return tb::RunRealPairReport(real);
+      }
+      if (!real.calibration_file.empty() || !real.gt_disparity.empty()) {
+        throw std::runtime_error("perception-report: --calib / --gt-disparity need --real LEFT RIGHT");
+      }
+      return tb::RunPerceptionReport(prep);
+    }
     if (*ex) return tb::RunTactileExperiment(ex_file, ex_out);
     if (*cal) {
       tb::ChessboardSpec board;

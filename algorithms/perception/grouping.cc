@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
+
 #include "algorithms/relations/primitive_relations.h"
 
 namespace tb {
@@ -256,6 +258,128 @@ void SmoothAlongGroups(const std::vector<Primitive2D>& left, const Grouping& lg,
       Eigen::Vector3d gm = P[k].gamma - P[k].gamma.dot(P[k].t) * P[k].t;
       if (gm.norm() > 1e-12) P[k].gamma = gm.normalized();
     }
+  }
+}
+
+void ContourOrientationParams::ValidateOrThrow() const {
+  const char* o = "ContourOrientationParams";
+  if (hops < 1 || hops > 20) Bad(o, "hops", "1..20", hops);
+  if (!(radius_factor > 0 && radius_factor <= 20)) Bad(o, "radius_factor", "(0, 20]", radius_factor);
+  if (!(max_angle_deg >= 0 && max_angle_deg <= 90)) Bad(o, "max_angle_deg", "[0, 90]", max_angle_deg);
+  if (!(max_offset_px >= 0)) Bad(o, "max_offset_px", ">= 0 px", max_offset_px);
+  if (min_points < 2) Bad(o, "min_points", ">= 2", min_points);
+  if (!(min_extent_px >= 0)) Bad(o, "min_extent_px", ">= 0 px", min_extent_px);
+  if (!(outlier_factor >= 1)) Bad(o, "outlier_factor", ">= 1", outlier_factor);
+}
+
+void FitContourOrientation(const std::vector<Primitive2D>& left, const Grouping& lg, const RectifiedGeometry& g,
+                           const ContourOrientationParams& p, std::vector<Primitive3D>* prims) {
+  p.ValidateOrThrow();
+  if (!p.enabled) return;
+  if (lg.neighbours.size() != left.size()) {
+    throw std::invalid_argument("FitContourOrientation: grouping and left primitives differ in size");
+  }
+  std::vector<Primitive3D>& P = *prims;
+  std::vector<int> of_left(left.size(), -1);
+  for (int k = 0; k < static_cast<int>(P.size()); ++k) {
+    const int i = P[k].left;
+    if (i < 0 || i >= static_cast<int>(left.size())) {
+      throw std::invalid_argument("FitContourOrientation: primitive " + std::to_string(k) + " has left index " +
+                                  std::to_string(i) + " outside the left list");
+    }
+    if (of_left[i] < 0) of_left[i] = k;
+  }
+  const double cos_max = std::cos(p.max_angle_deg * M_PI / 180.0);
+  std::vector<Eigen::Vector3d> t_new(P.size());
+  std::vector<char> fitted(P.size(), 0);
+  std::vector<Eigen::Vector3d> x_new(P.size(), Eigen::Vector3d::Constant(std::nan("")));
+  std::vector<int> seen(left.size(), -1), frontier, next, support;
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<double> res;
+  for (int k = 0; k < static_cast<int>(P.size()); ++k) {
+    if (!P[k].depth_reliable) continue;
+    const int i = P[k].left;
+    const Primitive2D& a = left[i];
+    const cv::Point2d t2 = a.tangent(), n2 = a.normal();
+    const double radius = p.radius_factor * a.rho;
+    // Breadth-first over the links, keeping the roughly collinear primitives near i.
+    support.assign(1, k);
+    frontier.assign(1, i);
+    seen[i] = k;
+    double smin = 0, smax = 0;
+    for (int hop = 0; hop < p.hops && !frontier.empty(); ++hop) {
+      next.clear();
+      for (int u : frontier) {
+        for (int j : lg.neighbours[u]) {
+          if (seen[j] == k) continue;
+          seen[j] = k;
+          const cv::Point2d v = left[j].pos - a.pos;
+          if (v.dot(v) > radius * radius) continue;
+          if (std::abs(v.dot(n2)) > p.max_offset_px) continue;
+          if (std::abs(left[j].tangent().dot(t2)) < cos_max) continue;
+          next.push_back(j);  // walk on through it even if it has no usable 3D primitive
+          const int q = of_left[j];
+          if (q < 0 || !P[q].depth_reliable) continue;
+          support.push_back(q);
+          const double s = v.dot(t2);
+          smin = std::min(smin, s);
+          smax = std::max(smax, s);
+        }
+      }
+      frontier.swap(next);
+    }
+    if (static_cast<int>(support.size()) < p.min_points || smax - smin < p.min_extent_px) continue;
+    // Principal axis, then once more without the points far off it.
+    auto fit = [&](const std::vector<Eigen::Vector3d>& x, Eigen::Vector3d* c, Eigen::Vector3d* d) {
+      *c = Eigen::Vector3d::Zero();
+      for (const auto& q : x) *c += q;
+      *c /= static_cast<double>(x.size());
+      Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+      for (const auto& q : x) C += (q - *c) * (q - *c).transpose();
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+      *d = es.eigenvectors().col(2);
+    };
+    pts.clear();
+    for (int q : support) pts.push_back(P[q].X);
+    Eigen::Vector3d c, d;
+    fit(pts, &c, &d);
+    res.clear();
+    for (const auto& q : pts) res.push_back(((q - c) - (q - c).dot(d) * d).norm());
+    std::vector<double> sorted = res;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double limit = p.outlier_factor * std::max(sorted[sorted.size() / 2], 1e-9);
+    std::vector<Eigen::Vector3d> in;
+    for (size_t m = 0; m < pts.size(); ++m)
+      if (res[m] <= limit || m == 0) in.push_back(pts[m]);
+    if (static_cast<int>(in.size()) < p.min_points) continue;
+    if (in.size() < pts.size()) fit(in, &c, &d);
+    // Sign: the left projection of Θ runs along +t of the left primitive.
+    const Eigen::Vector3d X = g.R1 * P[k].X, D = g.R1 * d;
+    const Eigen::Vector3d h0 = g.P1 * X.homogeneous();
+    const double step = std::max(1e-6, 1e-3 * X.norm());
+    const Eigen::Vector3d h1 = g.P1 * (X + step * D).homogeneous();
+    if (!(h0.z() > 0 && h1.z() > 0)) continue;
+    const Eigen::Vector2d dd = h1.head<2>() / h1.z() - h0.head<2>() / h0.z();
+    if (dd.x() * t2.x + dd.y() * t2.y < 0) d = -d;
+    t_new[k] = d;
+    fitted[k] = 1;
+    if (p.snap_position) {
+      // The left camera centre in C1 is the origin: ray s·u; nearest point to the line c + τ·d.
+      const Eigen::Vector3d u = P[k].X.normalized();
+      const double b = u.dot(d), den = 1 - b * b;
+      if (den > 1e-9) {
+        const double s_ray = (u.dot(c) - b * d.dot(c)) / den;
+        if (s_ray > 0) x_new[k] = s_ray * u;
+      }
+    }
+  }
+  for (int k = 0; k < static_cast<int>(P.size()); ++k) {
+    if (!fitted[k]) continue;
+    P[k].t = t_new[k];
+    P[k].orientation_source = 1;
+    if (x_new[k].allFinite()) P[k].X = x_new[k];
+    Eigen::Vector3d gm = P[k].gamma - P[k].gamma.dot(P[k].t) * P[k].t;
+    if (gm.norm() > 1e-12) P[k].gamma = gm.normalized();
   }
 }
 

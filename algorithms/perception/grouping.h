@@ -73,4 +73,31 @@ void ApplyExternalConfidence(const Grouping& left_groups, const Grouping& right_
 void SmoothAlongGroups(const std::vector<Primitive2D>& left, const Grouping& left_groups, int iterations,
                        std::vector<Primitive3D>* primitives);
 
+// Θ from the contour (README D33): the two back-projected planes of one primitive meet at a small
+// angle on a short baseline (≈ B/Z), so Θ from them alone is noisy. Instead, for each depth-reliable 3D
+// primitive, the 3D positions of the left primitives reached from it through the left grouping links
+// (within `hops` links and radius_factor·ρ px, roughly collinear in 2D, each with a depth-reliable 3D
+// primitive) are fitted by a 3D line (principal axis; one pass that drops points beyond
+// outlier_factor × the median residual), and Θ becomes its direction, signed as before (left
+// projection along +t) with Γ re-orthogonalised. Primitives with fewer than min_points supporting
+// points (itself included) or a support shorter than min_extent_px keep the two-plane Θ.
+// orientation_source tells which (primitive3d.h).
+struct ContourOrientationParams {
+  bool enabled = true;
+  int hops = 3;
+  double radius_factor = 2.5;    // × ρ of the primitive [px]
+  double max_angle_deg = 25.0;   // 2D tangent of a supporting primitive vs the primitive's
+  double max_offset_px = 2.5;    // its 2D distance from the primitive's tangent line
+  int min_points = 3;
+  double min_extent_px = 6.0;    // along the tangent
+  double outlier_factor = 3.0;
+  // Also move X along its left viewing ray to the point nearest the fitted line (its left image
+  // position stays; its depth becomes the contour's local average).
+  bool snap_position = false;
+  void ValidateOrThrow() const;  // throws std::invalid_argument naming ContourOrientationParams.<field>
+};
+void FitContourOrientation(const std::vector<Primitive2D>& left, const Grouping& left_groups,
+                           const RectifiedGeometry& geometry, const ContourOrientationParams& params,
+                           std::vector<Primitive3D>* primitives);
+
 }  // namespace tb

@@ -83,6 +83,10 @@ void ReconstructionParams::ValidateOrThrow() const {
     throw std::invalid_argument("ReconstructionParams.min_conditioning: expected [0, 1) (got " +
                                 std::to_string(min_conditioning) + ")");
   }
+  if (!(reliable_conditioning >= 0 && reliable_conditioning <= 1)) {
+    throw std::invalid_argument("ReconstructionParams.reliable_conditioning: expected [0, 1] (got " +
+                                std::to_string(reliable_conditioning) + ")");
+  }
   if (!(min_depth >= 0) || !(max_depth > min_depth)) {
     std::ostringstream os;
     os << "ReconstructionParams.min_depth/max_depth: expected 0 <= min_depth < max_depth (got " << min_depth << ", "
@@ -146,6 +150,16 @@ bool ReconstructPair(const Primitive2D& l, const Primitive2D& r, cv::Point2d xr,
   p.left_pos = l.pos;
   p.right_pos = xr;
   p.conditioning = cond;
+  {
+    // With the LEFT orientation in both views: a wrong right orientation would make the planes meet
+    // at a large angle and fake a good conditioning.
+    const Eigen::Vector3d ml = PlaneNormal(g.P2, xr, l.theta);
+    const double den2 = nl.norm() * ml.norm();
+    const double cond_l = den2 > 0 ? nl.cross(ml).norm() / den2 : 0.0;
+    const Eigen::Vector3d a = X - g.C1, b = X - g.C2;
+    const double sin_verg = a.cross(b).norm() / std::max(1e-300, a.norm() * b.norm());
+    p.relative_conditioning = sin_verg > 0 ? std::min(1.0, cond_l / sin_verg) : 0.0;
+  }
   return true;
 }
 
@@ -167,6 +181,7 @@ std::vector<Primitive3D> ReconstructPrimitives(const std::vector<Primitive2D>& l
     const double z = (g.R1 * p.X).z();
     if (!(z > params.min_depth && z < params.max_depth)) return;
     if (p.conditioning < params.min_conditioning) return;
+    p.depth_reliable = p.relative_conditioning >= params.reliable_conditioning;
     p.left = s.left;
     p.right = s.right;
     p.hypothesis = h;

@@ -43,6 +43,20 @@ struct Primitive3D {
   double confidence = 0;                            // internal confidence 1 − d_m
   double external_confidence = 0;                   // c_ext from grouping (0 if not computed)
   double conditioning = 0;                          // sin(angle between back-projected planes) ∈ [0, 1]
+  // sin(angle between the two back-projected planes of the LEFT image line, through the left point
+  // and the right correspondence point) / sin(vergence angle at X): 1 for a contour perpendicular to
+  // the epipolar plane, 0 for one in it; scale-free (≈ |sin| of the image angle to the rows for a
+  // fronto-parallel contour), unlike `conditioning`, whose maximum is ≈ B / Z, and it ignores the
+  // right primitive's orientation, which for a wrong match can make the planes meet at any angle.
+  double relative_conditioning = 0;
+  // False when relative_conditioning < ReconstructionParams.reliable_conditioning: the contour runs
+  // (nearly) along the epipolar lines, so stereo cannot fix its depth (X slides along the contour and
+  // its disparity is set by where the right primitive's centre happens to lie). Downstream users
+  // (grasping) should not trust X of such a primitive; its 2D position and appearance are fine.
+  bool depth_reliable = true;
+  // How Θ was estimated: 0 two back-projected planes of this primitive alone; 1 a 3D line fitted to the
+  // positions of this primitive and its collinear left-image neighbours (ReconstructionParams.line_fit).
+  int orientation_source = 0;
   int group = -1;                                   // left-image group id (grouping.h), −1 if none
 };
 
@@ -63,6 +77,8 @@ struct ReconstructionParams {
   // Discard primitives whose back-projected planes meet at less than asin(min_conditioning):
   // contours near the epipolar direction (spec 3 §4.3). 0 keeps all; e.g. 0.05 drops the worst.
   double min_conditioning = 0.0;
+  // depth_reliable threshold on relative_conditioning; 0.342 = sin 20°, the report's near-horizontal band.
+  double reliable_conditioning = 0.342;
   void ValidateOrThrow() const;
 };
 

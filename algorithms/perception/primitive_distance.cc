@@ -10,7 +10,7 @@ void ModalityWeights::ValidateOrThrow(const char* owner) const {
   const struct {
     const char* name;
     double value;
-  } fields[] = {{"orientation", orientation}, {"phase", phase}, {"colour", colour}, {"flow", flow}};
+  } fields[] = {{"orientation", orientation}, {"phase", phase}, {"colour", colour}, {"flow", flow}, {"patch", patch}};
   for (const auto& f : fields) {
     if (!(f.value >= 0) || !std::isfinite(f.value)) {
       std::ostringstream os;
@@ -69,6 +69,10 @@ double CombinedDistance(const ModalityDistances& d, const ModalityWeights& w) {
   if (d.has_flow) {
     num += w.flow * d.flow;
     den += w.flow;
+  }
+  if (d.has_patch) {
+    num += w.patch * d.patch;
+    den += w.patch;
   }
   return den > 0 ? num / den : 1.0;
 }

@@ -21,10 +21,15 @@ namespace tb {
 struct ModalityDistances {
   double orientation = 0, phase = 0, colour = 0, flow = 0;
   bool has_flow = false;
+  // Image-patch distance (1 − ZNCC) / 2 of the grey levels around the two correspondence points; only
+  // stereo matching with images sets it (stereo_matching.h), never ComputeModalityDistances.
+  double patch = 0;
+  bool has_patch = false;
 };
 
 struct ModalityWeights {
   double orientation = 0.25, phase = 0.25, colour = 0.35, flow = 0.15;  // spec 3 §4.1 [IMPL] start
+  double patch = 0.0;  // weight of the patch distance where it is defined (not a spec modality)
   // Throws std::invalid_argument naming "<owner>.<field>": weights must be >= 0 with a positive sum.
   void ValidateOrThrow(const char* owner) const;
 };

@@ -22,12 +22,15 @@ struct StereoFrontEndParams {
   bool use_external_confidence = true;
   int smoothing_iterations = 3;            // [G] Fig. 7c
   ReconstructionParams reconstruction;
+  ContourOrientationParams contour_orientation;  // Θ from a 3D line through collinear neighbours
   void ValidateOrThrow() const;            // validates every member; messages name the field
 };
 
 struct StereoFrontEndTiming {  // wall-clock milliseconds per stage
   double extract_left = 0, extract_right = 0, match = 0, group = 0, external = 0, reconstruct = 0, smooth = 0,
          total = 0;
+  double filter = 0;       // uniqueness / left-right checks and sub-pixel refinement (FilterMatches)
+  double orientation = 0;  // contour line fits of Θ (FitContourOrientation)
 };
 
 struct StereoPerception {
@@ -53,6 +56,7 @@ class StereoFrontEnd {
   StereoCalibration calibration_;
   StereoFrontEndParams params_;
   PrimitiveExtractor left_extractor_, right_extractor_;
+  RectifiedGeometry geometry_;
 };
 
 }  // namespace tb

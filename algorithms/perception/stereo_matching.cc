@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
 
 namespace tb {
 namespace {
@@ -13,6 +16,128 @@ namespace {
   os << "StereoMatchParams." << field << ": expected " << expected << " (got " << got << ")";
   throw std::invalid_argument(os.str());
 }
+
+// Grey-level windows on one row band of a rectified pair: ZNCC between a left window at (x, y) and a
+// right one at (x', y), interpolated linearly along the row only (both windows use the rows around
+// round(y), which are the same rows in both images).
+class PatchCue {
+ public:
+  PatchCue(const StereoImages& im, int radius) : r_(radius), n_(2 * radius + 1) {
+    if (radius <= 0 || im.left.empty() || im.right.empty()) return;
+    im.left.convertTo(l_, CV_32F);
+    im.right.convertTo(r32_, CV_32F);
+    cv::integral(r32_, rsum_, rsq_, CV_64F, CV_64F);
+    ok_ = true;
+  }
+  // (1 − ZNCC) / 2 of a left window against the right window centred at the INTEGER column x on row
+  // round(y), with the right window's sums from integral images; false where undefined.
+  bool DistanceAtColumn(const std::vector<float>& lw, double lss, int x, double y, double* d) const {
+    const int yc = static_cast<int>(std::lround(y));
+    const int x0 = x - r_, y0 = yc - r_;
+    if (y0 < 0 || y0 + n_ > r32_.rows || x0 < 0 || x0 + n_ > r32_.cols) return false;
+    const double s = rsum_.at<double>(y0 + n_, x0 + n_) - rsum_.at<double>(y0, x0 + n_) -
+                     rsum_.at<double>(y0 + n_, x0) + rsum_.at<double>(y0, x0);
+    const double q = rsq_.at<double>(y0 + n_, x0 + n_) - rsq_.at<double>(y0, x0 + n_) -
+                     rsq_.at<double>(y0 + n_, x0) + rsq_.at<double>(y0, x0);
+    const double rss = q - s * s / (n_ * n_);
+    if (rss < flat_ * n_ * n_) return false;
+    double dot = 0;  // the left window has zero mean, so Σ l·(r − r̄) = Σ l·r
+    const float* l = lw.data();
+    for (int j = 0; j < n_; ++j) {
+      const float* row = r32_.ptr<float>(y0 + j) + x0;
+      float acc = 0;
+      for (int i = 0; i < n_; ++i) acc += l[i] * row[i];
+      dot += acc;
+      l += n_;
+    }
+    *d = 0.5 * (1.0 - dot / std::sqrt(lss * rss));
+    return true;
+  }
+  bool ok() const { return ok_; }
+  // Samples the window of `m` centred at (x, y) into w (n² values, zero mean) and returns its sum of
+  // squares; −1 if the window leaves the image.
+  double Window(bool right, double x, double y, std::vector<float>* w) const {
+    const cv::Mat& m = right ? r32_ : l_;
+    const int yc = static_cast<int>(std::lround(y));
+    const int x0 = static_cast<int>(std::floor(x)) - r_;
+    const double f = x - std::floor(x);
+    if (yc - r_ < 0 || yc + r_ >= m.rows || x0 < 0 || x0 + n_ >= m.cols) return -1;
+    w->resize(static_cast<size_t>(n_) * n_);
+    double sum = 0;
+    float* out = w->data();
+    const float a = static_cast<float>(1 - f), b = static_cast<float>(f);
+    for (int j = 0; j < n_; ++j) {
+      const float* row = m.ptr<float>(yc - r_ + j) + x0;
+      for (int i = 0; i < n_; ++i) {
+        const float v = a * row[i] + b * row[i + 1];
+        *out++ = v;
+        sum += v;
+      }
+    }
+    const float mean = static_cast<float>(sum / (n_ * n_));
+    double ss = 0;
+    for (float& v : *w) {
+      v -= mean;
+      ss += static_cast<double>(v) * v;
+    }
+    return ss;
+  }
+  // (1 − ZNCC) / 2 ∈ [0, 1] between a left window (from Window) and the right window at (x, y); false
+  // if undefined (outside the image, or either window flat: no texture to compare).
+  // With `side` (per window pixel: 1 on the −n side of the left primitive, 2 on the +n side, 3 on the
+  // edge strip), the smallest of the distances over the whole window and over each side's half (with
+  // the strip): at an occluding contour only the occluder's side moves with the contour's disparity.
+  bool Distance(const std::vector<float>& lw, double lss, double x, double y, double* d,
+                const std::vector<uint8_t>* side = nullptr) {
+    if (lss < flat_ * lw.size()) return false;
+    const double rss = Window(true, x, y, &tmp_);
+    if (rss < flat_ * tmp_.size()) return false;
+    double dot = 0;
+    for (size_t k = 0; k < lw.size(); ++k) dot += static_cast<double>(lw[k]) * tmp_[k];
+    *d = 0.5 * (1.0 - dot / std::sqrt(lss * rss));
+    if (side) {
+      // Per half: n, Σl, Σr, Σll, Σrr, Σlr of the (zero-mean-shifted) values; ZNCC is shift-invariant.
+      double S[2][6] = {{0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0}};
+      for (size_t k = 0; k < lw.size(); ++k) {
+        const double a = lw[k], b = tmp_[k];
+        for (int h = 0; h < 2; ++h) {
+          if (!((*side)[k] & (1 << h))) continue;
+          double* s = S[h];
+          s[0] += 1, s[1] += a, s[2] += b, s[3] += a * a, s[4] += b * b, s[5] += a * b;
+        }
+      }
+      for (int h = 0; h < 2; ++h) {
+        const double* s = S[h];
+        if (s[0] < 0.35 * lw.size()) continue;
+        const double vl = s[3] - s[1] * s[1] / s[0], vr = s[4] - s[2] * s[2] / s[0];
+        if (vl < flat_ * s[0] || vr < flat_ * s[0]) continue;
+        const double cov = s[5] - s[1] * s[2] / s[0];
+        *d = std::min(*d, 0.5 * (1.0 - cov / std::sqrt(vl * vr)));
+      }
+    }
+    return true;
+  }
+  // The side mask of a left window centred at (x, y) for a primitive with normal n (see Distance).
+  void Sides(double x, double y, cv::Point2d n, std::vector<uint8_t>* side) const {
+    side->resize(static_cast<size_t>(n_) * n_);
+    const double fx = x - std::floor(x), fy = std::lround(y) - y;
+    size_t k = 0;
+    for (int j = -r_; j <= r_; ++j)
+      for (int i = -r_; i <= r_; ++i) {
+        const double d = (i - fx) * n.x + (j + fy) * n.y;
+        (*side)[k++] = static_cast<uint8_t>((d <= 0.75 ? 1 : 0) | (d >= -0.75 ? 2 : 0));
+      }
+  }
+
+ private:
+  int r_, n_;
+  bool ok_ = false;
+  cv::Mat l_, r32_, rsum_, rsq_;
+  std::vector<float> tmp_;
+  static constexpr double flat_ = 1.0;
+ public:
+  bool LeftFlat(double lss, size_t n) const { return lss < flat_ * n; }  // variance per pixel below 1 grey level²: a flat window
+};
 
 }  // namespace
 
@@ -27,6 +152,12 @@ void StereoMatchParams::ValidateOrThrow() const {
   if (!(max_distance > 0 && max_distance <= 1)) Bad("max_distance", "(0, 1]", max_distance);
   if (!(flow_epsilon > 0)) Bad("flow_epsilon", "> 0 px/frame", flow_epsilon);
   weights.ValidateOrThrow("StereoMatchParams");
+  if (patch_radius < 0 || patch_radius > 15) Bad("patch_radius", "0..15 px", patch_radius);
+  if (!(uniqueness_ratio > 0 && uniqueness_ratio <= 1)) Bad("uniqueness_ratio", "(0, 1]", uniqueness_ratio);
+  if (!(uniqueness_gap >= 0)) Bad("uniqueness_gap", ">= 0 px", uniqueness_gap);
+  if (!(lr_tolerance >= 0)) Bad("lr_tolerance", ">= 0 px", lr_tolerance);
+  if (!(max_patch_distance > 0 && max_patch_distance <= 1)) Bad("max_patch_distance", "(0, 1]", max_patch_distance);
+  if (!(subpixel_max > 0 && subpixel_max <= 1)) Bad("subpixel_max", "(0, 1] px", subpixel_max);
 }
 
 void SelectBest(StereoMatches* m) {
@@ -46,7 +177,20 @@ void SelectBest(StereoMatches* m) {
 
 StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vector<Primitive2D>& right,
                           const StereoMatchParams& p) {
+  return MatchStereo(left, right, p, StereoImages{});
+}
+
+StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vector<Primitive2D>& right,
+                          const StereoMatchParams& p, const StereoImages& images) {
   p.ValidateOrThrow();
+  if (!images.left.empty() && (images.left.type() != CV_8UC1 || images.right.type() != CV_8UC1 ||
+                               images.left.size() != images.right.size())) {
+    throw std::invalid_argument("MatchStereo: images must be two CV_8UC1 grey images of one size");
+  }
+  PatchCue patch(images, p.patch_radius);
+  std::vector<float> lwin;
+  std::vector<double> scan;
+  std::vector<uint8_t> lside;
   StereoMatches out;
   out.first.assign(left.size() + 1, 0);
   if (left.empty()) return out;
@@ -75,6 +219,9 @@ StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vecto
   for (int i = 0; i < static_cast<int>(left.size()); ++i) {
     const Primitive2D& l = left[i];
     cands.clear();
+    const double lss = patch.ok() ? patch.Window(false, l.pos.x, l.pos.y, &lwin) : -1;
+    if (lss > 0 && p.patch_sides) patch.Sides(l.pos.x, l.pos.y, l.normal(), &lside);
+    const std::vector<uint8_t>* sides = p.patch_sides ? &lside : nullptr;
     const int r0 = std::max(0, static_cast<int>(std::floor(l.pos.y - reach)));
     const int r1 = std::min(max_row, static_cast<int>(std::floor(l.pos.y + reach)));
     for (int row = r0; row <= r1; ++row) {
@@ -97,9 +244,64 @@ StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vecto
         hyp.right_point = {xs, l.pos.y};
         hyp.row_offset = dy;
         hyp.d = ComputeModalityDistances(l, r, p.flow_epsilon);
+        if (lss > 0) hyp.d.has_patch = patch.Distance(lwin, lss, xs, l.pos.y, &hyp.d.patch, sides);
         hyp.distance = CombinedDistance(hyp.d, p.weights);
         hyp.internal_confidence = 1.0 - hyp.distance;
         if (hyp.distance <= p.max_distance) cands.push_back(hyp);
+      }
+    }
+    // Patch search along the row: the best patch position over the whole disparity range, added as a
+    // hypothesis when no primitive hypothesis lies within 1 px of it (the right image's primitives do
+    // not always sample the corresponding contour point). Its right primitive is the nearest one to
+    // the found point, for the other cues and for 3D.
+    if (p.patch_search && lss > 0 && !patch.LeftFlat(lss, lwin.size())) {
+      const int xl = static_cast<int>(std::floor(l.pos.x));
+      const double frac = l.pos.x - xl;  // right column x ⇔ disparity x_l − x
+      const int c0 = std::max(0, static_cast<int>(std::ceil(xl + frac - p.max_disparity)));
+      const int c1 = std::min(static_cast<int>(std::floor(l.pos.x - p.min_disparity)), 1 << 20);
+      scan.clear();
+      int best_c = -1;
+      double best_v = 2;
+      for (int c = c0; c <= c1; ++c) {
+        double v;
+        if (!patch.DistanceAtColumn(lwin, lss, c, l.pos.y, &v)) v = 2;
+        scan.push_back(v);
+        if (v < best_v) best_v = v, best_c = c;
+      }
+      if (best_c > c0 && best_c < c1 && best_v <= 1) {
+        const double a = scan[best_c - 1 - c0], b = scan[best_c - c0], c = scan[best_c + 1 - c0];
+        const double curv = a - 2 * b + c;
+        const double delta = (a <= 1 && c <= 1 && curv > 1e-12) ? std::clamp(0.5 * (a - c) / curv, -0.5, 0.5) : 0.0;
+        const double xs = best_c + delta;
+        const double disparity = l.pos.x - xs;
+        bool covered = false;
+        for (const StereoHypothesis& h : cands) covered |= std::abs(h.disparity - disparity) <= 1.0;
+        if (!covered) {
+          // Nearest right primitive to (xs, y) within half a patch.
+          int jn = -1;
+          double dn = 0.25 * reach * reach;
+          const int q0 = std::max(0, static_cast<int>(std::floor(l.pos.y - 0.5 * reach)));
+          const int q1 = std::min(max_row, static_cast<int>(std::floor(l.pos.y + 0.5 * reach)));
+          for (int row = q0; row <= q1; ++row)
+            for (int j : rows[row]) {
+              const double dx = right[j].pos.x - xs, dy = right[j].pos.y - l.pos.y;
+              if (dx * dx + dy * dy < dn) dn = dx * dx + dy * dy, jn = j;
+            }
+          if (jn >= 0) {
+            StereoHypothesis hyp;
+            hyp.left = i;
+            hyp.right = jn;
+            hyp.disparity = disparity;
+            hyp.right_point = {xs, l.pos.y};
+            hyp.row_offset = l.pos.y - right[jn].pos.y;
+            hyp.d = ComputeModalityDistances(l, right[jn], p.flow_epsilon);
+            hyp.d.has_patch = patch.Distance(lwin, lss, xs, l.pos.y, &hyp.d.patch, sides);
+            hyp.distance = CombinedDistance(hyp.d, p.weights);
+            hyp.internal_confidence = 1.0 - hyp.distance;
+            hyp.from_patch_search = true;
+            if (hyp.distance <= p.max_distance) cands.push_back(hyp);
+          }
+        }
       }
     }
     std::sort(cands.begin(), cands.end(), [](const StereoHypothesis& a, const StereoHypothesis& b) {
@@ -113,6 +315,83 @@ StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vecto
   }
   SelectBest(&out);
   return out;
+}
+
+int FilterMatches(const std::vector<Primitive2D>& left, const std::vector<Primitive2D>& right,
+                  const StereoMatchParams& p, const StereoImages& images, StereoMatches* m) {
+  p.ValidateOrThrow();
+  const int nl = static_cast<int>(m->best.size());
+  if (nl != static_cast<int>(left.size())) {
+    throw std::invalid_argument("FilterMatches: matches and left primitives differ in size");
+  }
+  int dropped = 0;
+  std::vector<int> keep = m->best;
+  // Uniqueness: the best must beat every clearly different disparity by the ratio.
+  if (p.uniqueness_ratio < 1) {
+    for (int i = 0; i < nl; ++i) {
+      const int b = m->best[i];
+      if (b < 0) continue;
+      const StereoHypothesis& sb = m->hypotheses[b];
+      double second = 2.0;
+      for (int h = m->first[i]; h < m->first[i + 1]; ++h) {
+        const StereoHypothesis& s = m->hypotheses[h];
+        if (h == b || s.rejected || std::abs(s.disparity - sb.disparity) <= p.uniqueness_gap) continue;
+        second = std::min(second, s.distance);
+      }
+      if (second <= 1.0 && sb.distance > p.uniqueness_ratio * second) keep[i] = -1;
+    }
+  }
+  if (p.max_patch_distance < 1) {
+    for (int i = 0; i < nl; ++i) {
+      const int b = m->best[i];
+      if (b >= 0 && m->hypotheses[b].d.has_patch && m->hypotheses[b].d.patch > p.max_patch_distance) keep[i] = -1;
+    }
+  }
+  // Left-right: the right primitive's own best choice over all left primitives.
+  if (p.left_right_check) {
+    std::vector<int> rbest(right.size(), -1);
+    for (int h = 0; h < static_cast<int>(m->hypotheses.size()); ++h) {
+      const StereoHypothesis& s = m->hypotheses[h];
+      if (s.rejected || s.right < 0 || s.right >= static_cast<int>(right.size())) continue;
+      int& rb = rbest[s.right];
+      if (rb < 0 || s.distance < m->hypotheses[rb].distance) rb = h;
+    }
+    for (int i = 0; i < nl; ++i) {
+      const int b = m->best[i];
+      if (b < 0 || keep[i] < 0) continue;
+      const StereoHypothesis& sb = m->hypotheses[b];
+      const int rb = rbest[sb.right];
+      if (rb >= 0 && std::abs(m->hypotheses[rb].disparity - sb.disparity) > p.lr_tolerance) keep[i] = -1;
+    }
+  }
+  for (int i = 0; i < nl; ++i) {
+    if (m->best[i] >= 0 && keep[i] < 0) ++dropped;
+    m->best[i] = keep[i];
+  }
+  // Sub-pixel: parabola through the patch cost at x* − 1, x*, x* + 1.
+  PatchCue patch(images, p.patch_radius);
+  if (p.subpixel_refine && patch.ok()) {
+    std::vector<float> lwin;
+    for (int i = 0; i < nl; ++i) {
+      const int b = m->best[i];
+      if (b < 0) continue;
+      StereoHypothesis& s = m->hypotheses[b];
+      const Primitive2D& l = left[i];
+      const double lss = patch.Window(false, l.pos.x, l.pos.y, &lwin);
+      if (lss <= 0) continue;
+      double c[3];
+      bool ok = true;
+      for (int k = 0; k < 3 && ok; ++k) ok = patch.Distance(lwin, lss, s.right_point.x + (k - 1), l.pos.y, &c[k]);
+      if (!ok) continue;
+      const double curv = c[0] - 2 * c[1] + c[2];
+      if (!(curv > 1e-9)) continue;
+      const double delta = 0.5 * (c[0] - c[2]) / curv;
+      if (std::abs(delta) > p.subpixel_max) continue;
+      s.right_point.x += delta;
+      s.disparity -= delta;
+    }
+  }
+  return dropped;
 }
 
 }  // namespace tb

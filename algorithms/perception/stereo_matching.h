@@ -29,8 +29,41 @@ struct StereoMatchParams {
   double segment_fraction = 0.5;      // half-length of a right primitive's segment, in units of its ρ
   double max_distance = 1.0;          // hypotheses with d_m above this are not kept (1: keep all)
   double flow_epsilon = 1.0;          // [px/frame] ε of the flow distance
-  ModalityWeights weights;            // spec 3 §4.1 [IMPL]: θ 0.25, ϕ 0.25, colour 0.35, flow 0.15
+  // spec 3 §4.1 [IMPL]: θ 0.25, ϕ 0.25, colour 0.35, flow 0.15; plus the patch cue (images only).
+  ModalityWeights weights{0.25, 0.25, 0.35, 0.15, 1.0};
+  // --- cues and checks that need the grey images (MatchStereo with StereoImages; README D29–D32) ---
+  // Patch cue: ZNCC of (2 r + 1)² grey-level windows at the left point and the right correspondence
+  // point on the same row; d_patch = (1 − ZNCC) / 2. 0 = off.
+  int patch_radius = 3;
+  // Patch search: also scan the patch cost over the whole disparity range on the row and add its best
+  // position as a hypothesis (with the nearest right primitive) when no primitive hypothesis is within
+  // 1 px of it.
+  bool patch_search = true;
+  // Patch distance = the smallest over the whole window and each side's half (occluding contours).
+  bool patch_sides = true;
+  // Uniqueness: a left primitive stays matched only if its best d_m is below uniqueness_ratio times
+  // the best d_m of the hypotheses whose disparity differs from it by more than uniqueness_gap px
+  // (1 = off). Applied by FilterMatches.
+  double uniqueness_ratio = 1.0;
+  double uniqueness_gap = 1.5;
+  // Left-right check: the right primitive of the best hypothesis must prefer (smallest d_m over every
+  // left primitive that chose or could choose it) a hypothesis of about the same disparity
+  // (within lr_tolerance px). Applied by FilterMatches.
+  bool left_right_check = false;
+  // A best hypothesis whose patch distance exceeds this is dropped (1 = off; 0.25 ⇔ ZNCC < 0.5).
+  // Applied by FilterMatches; hypotheses without a patch distance (flat windows) are kept.
+  double max_patch_distance = 0.25;
+  double lr_tolerance = 1.0;
+  // Sub-pixel refinement of the chosen disparity by the patch cost at x* − 1, x*, x* + 1 (parabola),
+  // kept only where the parabola's minimum lies within ±subpixel_max px. Applied by FilterMatches.
+  bool subpixel_refine = true;
+  double subpixel_max = 0.75;
   void ValidateOrThrow() const;       // throws std::invalid_argument naming StereoMatchParams.<field>
+};
+
+// The rectified grey images a matcher may read (CV_8UC1, same size); both empty = no image cues.
+struct StereoImages {
+  cv::Mat left, right;
 };
 
 struct StereoHypothesis {
@@ -43,6 +76,7 @@ struct StereoHypothesis {
   double internal_confidence = 0;  // 1 − d_m
   double external_confidence = 0;  // c_ext ∈ [−1, 1] from grouping (grouping.h); 0 until computed
   bool rejected = false;       // removed by the external-confidence filter
+  bool from_patch_search = false;  // added by the patch search (StereoMatchParams.patch_search)
 };
 
 struct StereoMatches {
@@ -56,7 +90,17 @@ struct StereoMatches {
 StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vector<Primitive2D>& right,
                           const StereoMatchParams& params);
 
+// The same, with the image cues of `params` (patch cue) computed from `images` when given.
+StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vector<Primitive2D>& right,
+                          const StereoMatchParams& params, const StereoImages& images);
+
 // Re-runs winner-take-all over the hypotheses not rejected (after a filter changed `rejected`).
 void SelectBest(StereoMatches* matches);
+
+// After the final winner-take-all: the uniqueness and left-right checks (an ambiguous left primitive
+// gets best = −1, its hypotheses are kept) and the sub-pixel refinement of each best hypothesis'
+// disparity and right_point (needs images). Returns the number of left primitives unmatched here.
+int FilterMatches(const std::vector<Primitive2D>& left, const std::vector<Primitive2D>& right,
+                  const StereoMatchParams& params, const StereoImages& images, StereoMatches* matches);
 
 }  // namespace tb

@@ -1,0 +1,356 @@
+#include "evaluation/real_pair_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "devices/drivers/stereo_calibration_io.h"
+#include "evaluation/atomic_write.h"
+#include "campaign/campaign_runner.h"
+
+namespace tb {
+namespace {
+
+namespace fs = std::filesystem;
+
+double CpuMs() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double Over(const std::vector<double>& v, double t) {
+  if (v.empty()) return std::nan("");
+  return static_cast<double>(std::count_if(v.begin(), v.end(), [&](double x) { return x > t; })) / v.size();
+}
+
+std::string F(double v, int prec = 3) {
+  if (!std::isfinite(v)) return "n/a";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
+std::string Pct(double f) { return std::isfinite(f) ? F(100 * f, 1) + "%" : "n/a"; }
+
+cv::Mat ReadImage(const std::string& path, const char* what) {
+  if (path.empty()) throw std::runtime_error(std::string("real pair: ") + what + ": no file given");
+  if (!fs::is_regular_file(path)) throw std::runtime_error(std::string("real pair: ") + what + " " + path + ": no such file");
+  cv::Mat m = cv::imread(path, cv::IMREAD_COLOR);
+  if (m.empty()) throw std::runtime_error(std::string("real pair: ") + what + " " + path + ": not a readable image");
+  return m;
+}
+
+// Dense disparity (CV_16S, 4 fractional bits) at a pixel; NaN if invalid (min disparity 0, so
+// invalid pixels are negative).
+double DenseAt(const cv::Mat& d16, int x, int y) {
+  if (x < 0 || y < 0 || x >= d16.cols || y >= d16.rows) return std::nan("");
+  const short v = d16.at<short>(y, x);
+  return v >= 0 ? v / 16.0 : std::nan("");
+}
+
+}  // namespace
+
+void SetFrontEndParam(const std::string& kv, StereoFrontEndParams* p) {
+  const size_t eq = kv.find('=');
+  if (eq == std::string::npos) throw std::runtime_error("--param " + kv + ": expected KEY=VALUE");
+  const std::string key = kv.substr(0, eq), val = kv.substr(eq + 1);
+  double v = 0;
+  try {
+    size_t used = 0;
+    v = std::stod(val, &used);
+    if (used != val.size()) throw std::invalid_argument(val);
+  } catch (const std::exception&) {
+    throw std::runtime_error("--param " + kv + ": " + val + " is not a number");
+  }
+  StereoMatchParams& m = p->matching;
+  if (key == "patch_radius") m.patch_radius = static_cast<int>(v);
+  else if (key == "patch_weight") m.weights.patch = v;
+  else if (key == "max_patch_distance") m.max_patch_distance = v;
+  else if (key == "patch_sides") m.patch_sides = v != 0;
+  else if (key == "patch_search") m.patch_search = v != 0;
+  else if (key == "uniqueness_ratio") m.uniqueness_ratio = v;
+  else if (key == "uniqueness_gap") m.uniqueness_gap = v;
+  else if (key == "left_right_check") m.left_right_check = v != 0;
+  else if (key == "lr_tolerance") m.lr_tolerance = v;
+  else if (key == "subpixel_refine") m.subpixel_refine = v != 0;
+  else if (key == "epipolar_tolerance") m.epipolar_tolerance = v;
+  else if (key == "w_orientation") m.weights.orientation = v;
+  else if (key == "w_phase") m.weights.phase = v;
+  else if (key == "w_colour") m.weights.colour = v;
+  else if (key == "contour_orientation") p->contour_orientation.enabled = v != 0;
+  else if (key == "contour_hops") p->contour_orientation.hops = static_cast<int>(v);
+  else if (key == "contour_radius") p->contour_orientation.radius_factor = v;
+  else if (key == "contour_snap") p->contour_orientation.snap_position = v != 0;
+  else if (key == "use_external_confidence") p->use_external_confidence = v != 0;
+  else if (key == "external_threshold") p->external.threshold = v;
+  else if (key == "smoothing_iterations") p->smoothing_iterations = static_cast<int>(v);
+  else if (key == "reliable_conditioning") p->reconstruction.reliable_conditioning = v;
+  else throw std::runtime_error("--param " + kv + ": unknown key " + key);
+  try {
+    p->ValidateOrThrow();
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error("--param " + kv + ": " + e.what());
+  }
+}
+
+const RealMethodScore* RealPairResult::Find(const std::string& method, const std::string& population) const {
+  for (const RealMethodScore& s : scores)
+    if (s.method == method && s.population == population) return &s;
+  return nullptr;
+}
+
+RealPairResult ScoreRealPair(const RealPairOptions& o) {
+  // --- validate and load everything before any work or output -------------------------------------
+  if (!(o.gt_scale > 0 && o.gt_scale <= 16)) {
+    throw std::runtime_error("real pair: --gt-scale: expected a value in (0, 16], got " + F(o.gt_scale));
+  }
+  if (o.downscale < 1 || o.downscale > 8) {
+    throw std::runtime_error("real pair: downscale: expected 1..8, got " + std::to_string(o.downscale));
+  }
+  if (o.runs < 1) throw std::runtime_error("real pair: runs: expected >= 1, got " + std::to_string(o.runs));
+  if (o.num_disparities < 0 || o.num_disparities % 16 != 0) {
+    throw std::runtime_error("real pair: num_disparities: expected 0 (auto) or a positive multiple of 16, got " +
+                             std::to_string(o.num_disparities));
+  }
+  try {
+    o.params.ValidateOrThrow();
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("real pair: ") + e.what());
+  }
+  cv::Mat left = ReadImage(o.left_image, "left image");
+  cv::Mat right = ReadImage(o.right_image, "right image");
+  if (o.downscale > 1) {
+    const double s = 1.0 / o.downscale;
+    cv::resize(cv::Mat(left), left, cv::Size(), s, s, cv::INTER_AREA);
+    cv::resize(cv::Mat(right), right, cv::Size(), s, s, cv::INTER_AREA);
+  }
+  if (left.size() != right.size()) {
+    throw std::runtime_error("real pair: right image " + o.right_image + ": " + std::to_string(right.cols) + "x" +
+                             std::to_string(right.rows) + " differs from the left image's " +
+                             std::to_string(left.cols) + "x" + std::to_string(left.rows));
+  }
+  if (o.calibration_file.empty()) throw std::runtime_error("real pair: calibration: no file given");
+  StereoCalibration calib;
+  try {
+    calib = ReadStereoCalibration(o.calibration_file);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("real pair: ") + e.what());
+  }
+  if (!calib.rectified()) {
+    throw std::runtime_error("real pair: calibration " + o.calibration_file +
+                             ": has no rectification (P1, P2); the pair must be rectified");
+  }
+  if (calib.image_size != left.size()) {
+    throw std::runtime_error("real pair: calibration " + o.calibration_file + ": image size " +
+                             std::to_string(calib.image_size.width) + "x" + std::to_string(calib.image_size.height) +
+                             " differs from the images' " + std::to_string(left.cols) + "x" +
+                             std::to_string(left.rows) + (o.downscale > 1 ? " (after downscale)" : ""));
+  }
+  if (o.gt_disparity.empty()) throw std::runtime_error("real pair: --gt-disparity: no file given");
+  if (!fs::is_regular_file(o.gt_disparity)) {
+    throw std::runtime_error("real pair: ground truth " + o.gt_disparity + ": no such file");
+  }
+  cv::Mat gt_raw = cv::imread(o.gt_disparity, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
+  if (gt_raw.empty()) throw std::runtime_error("real pair: ground truth " + o.gt_disparity + ": not a readable image");
+  double scale = o.gt_scale;
+  {
+    const int ew = static_cast<int>(std::lround(left.cols * scale)), eh = static_cast<int>(std::lround(left.rows * scale));
+    if (gt_raw.cols == ew && gt_raw.rows == eh) {
+      // as given
+    } else if (gt_raw.size() == left.size()) {
+      scale = 1.0;  // same size as the images: --gt-scale does not apply
+    } else {
+      throw std::runtime_error("real pair: ground truth " + o.gt_disparity + ": " + std::to_string(gt_raw.cols) + "x" +
+                               std::to_string(gt_raw.rows) + " matches neither the images (" +
+                               std::to_string(left.cols) + "x" + std::to_string(left.rows) + ") nor --gt-scale " +
+                               F(o.gt_scale, 3) + " (" + std::to_string(ew) + "x" + std::to_string(eh) + ")");
+    }
+  }
+  cv::Mat gt;
+  gt_raw.convertTo(gt, CV_64F, 1.0 / scale);  // image pixels; 0 = unknown
+  double gt_max = 0;
+  cv::minMaxLoc(gt, nullptr, &gt_max);
+  const int ndisp = o.num_disparities > 0 ? o.num_disparities
+                                          : std::max(16, static_cast<int>(std::ceil((gt_max + 4) / 16.0)) * 16);
+  auto gt_at = [&](cv::Point2d p) {
+    const int x = static_cast<int>(std::lround(scale * p.x + 0.5 * (scale - 1)));
+    const int y = static_cast<int>(std::lround(scale * p.y + 0.5 * (scale - 1)));
+    if (x < 0 || y < 0 || x >= gt.cols || y >= gt.rows) return 0.0;
+    return gt.at<double>(y, x);
+  };
+
+  // --- run each method on one thread ---------------------------------------------------------------
+  RealPairResult r;
+  r.width = left.cols;
+  r.height = left.rows;
+  r.num_disparities = ndisp;
+  const int saved_threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  StereoPerception res;
+  cv::Mat d_bm, d_sgbm;
+  std::vector<double> t_ours, t_bm, t_sg;
+  std::vector<double> st[7];
+  try {
+    StereoFrontEnd fe(calib, o.params);
+    cv::Mat grey_l, grey_r;
+    const int b2 = o.sgbm_block * o.sgbm_block;
+    cv::Ptr<cv::StereoSGBM> sgbm =
+        cv::StereoSGBM::create(0, ndisp, o.sgbm_block, 8 * 3 * b2, 32 * 3 * b2, 1, 0, 10, 100, 2);
+    cv::Ptr<cv::StereoBM> bm = cv::StereoBM::create(ndisp, o.bm_block);
+    for (int k = 0; k <= o.runs; ++k) {  // run 0 warms caches and allocators
+      const double c0 = CpuMs();
+      StereoPerception p = fe.Process(left, right);
+      const double c1 = CpuMs();
+      cv::cvtColor(left, grey_l, cv::COLOR_BGR2GRAY);  // BM works on grey images: its conversion counts
+      cv::cvtColor(right, grey_r, cv::COLOR_BGR2GRAY);
+      bm->compute(grey_l, grey_r, d_bm);
+      const double c2 = CpuMs();
+      sgbm->compute(left, right, d_sgbm);
+      const double c3 = CpuMs();
+      if (k == 0) continue;
+      t_ours.push_back(c1 - c0);
+      t_bm.push_back(c2 - c1);
+      t_sg.push_back(c3 - c2);
+      const StereoFrontEndTiming& s = p.timing;
+      const double v[7] = {s.extract_left, s.extract_right, s.match, s.group, s.external, s.reconstruct, s.smooth};
+      for (int i = 0; i < 7; ++i) st[i].push_back(v[i]);
+      res = std::move(p);
+    }
+  } catch (const std::exception& e) {
+    cv::setNumThreads(saved_threads);
+    throw std::runtime_error(std::string("real pair: ") + e.what());
+  }
+  cv::setNumThreads(saved_threads);
+  r.ours_ms = Median(t_ours);
+  r.bm_ms = Median(t_bm);
+  r.sgbm_ms = Median(t_sg);
+  r.stages = {Median(st[0]), Median(st[1]), Median(st[2]), Median(st[3]), Median(st[4]), Median(st[5]),
+              Median(st[6]), r.ours_ms};
+  r.left = res.left.size();
+  r.right = res.right.size();
+  r.hypotheses = res.matches.hypotheses.size();
+  r.primitives3d = res.primitives.size();
+
+  // --- score at the same pixels --------------------------------------------------------------------
+  std::vector<int> reliable(res.left.size(), -1);  // -1: no 3D primitive, else depth_reliable
+  for (const Primitive3D& p : res.primitives)
+    if (p.left >= 0 && p.left < static_cast<int>(reliable.size())) reliable[p.left] = p.depth_reliable ? 1 : 0;
+  const double sin_h = std::sin(o.horizontal_deg * M_PI / 180.0);
+  const char* pops[3] = {"all", "non-horizontal", "depth-reliable"};
+  const char* methods[3] = {"ours", "sgbm", "bm"};
+  const double ms[3] = {r.ours_ms, r.sgbm_ms, r.bm_ms};
+  for (int pop = 0; pop < 3; ++pop) {
+    int n_left = 0, n_matched = 0;
+    std::vector<double> err[3];
+    int scored = 0, invalid[3] = {0, 0, 0};
+    for (size_t i = 0; i < res.left.size(); ++i) {
+      const Primitive2D& q = res.left[i];
+      if (pop == 1 && std::abs(std::sin(q.theta)) < sin_h) continue;
+      // The depth-reliable population: primitives the front end would hand on with a trusted depth;
+      // its denominator is all left primitives, so its matched fraction is the usable yield.
+      const int h = res.matches.best[i];
+      ++n_left;
+      if (h < 0) continue;
+      if (pop == 2 && reliable[i] != 1) continue;
+      ++n_matched;
+      const double g = gt_at(q.pos);
+      if (!(g > 0)) continue;
+      ++scored;
+      err[0].push_back(std::abs(res.matches.hypotheses[h].disparity - g));
+      const int x = static_cast<int>(std::lround(q.pos.x)), y = static_cast<int>(std::lround(q.pos.y));
+      const double dense[2] = {DenseAt(d_sgbm, x, y), DenseAt(d_bm, x, y)};
+      for (int m = 0; m < 2; ++m) {
+        if (std::isfinite(dense[m])) {
+          err[m + 1].push_back(std::abs(dense[m] - g));
+        } else {
+          ++invalid[m + 1];
+        }
+      }
+    }
+    for (int m = 0; m < 3; ++m) {
+      RealMethodScore s;
+      s.method = methods[m];
+      s.population = pops[pop];
+      s.left_primitives = n_left;
+      s.matched = n_matched;
+      s.scored = scored;
+      s.invalid = invalid[m];
+      s.median_abs = Median(err[m]);
+      s.over_1px = Over(err[m], 1.0);
+      s.over_2px = Over(err[m], 2.0);
+      s.ms = ms[m];
+      r.scores.push_back(s);
+    }
+  }
+  return r;
+}
+
+int RunRealPairReport(const RealPairOptions& o) {
+  if (o.out_dir.empty()) throw std::runtime_error("real pair: out: no output directory given");
+  RealPairResult r = ScoreRealPair(o);
+  const fs::path dir(o.out_dir);
+  std::ostringstream csv, md;
+  csv << "method,population,left_primitives,matched,matched_frac,scored,invalid,median_abs_px,over_1px_frac,"
+         "over_2px_frac,ms_one_thread\n";
+  for (const RealMethodScore& s : r.scores) {
+    csv << s.method << "," << s.population << "," << s.left_primitives << "," << s.matched << ","
+        << F(s.left_primitives ? static_cast<double>(s.matched) / s.left_primitives : std::nan(""), 4) << ","
+        << s.scored << "," << s.invalid << "," << F(s.median_abs, 4) << "," << F(s.over_1px, 4) << ","
+        << F(s.over_2px, 4) << "," << F(s.ms, 2) << "\n";
+  }
+  md << "# Real pair: stereo front end vs cv::StereoSGBM / cv::StereoBM\n\n"
+     << "Code: `" << CodeVersion() << "`. Left `" << o.left_image << "`, right `" << o.right_image
+     << "`, calibration `" << o.calibration_file << "`, ground truth `" << o.gt_disparity << "` (scale "
+     << F(o.gt_scale, 2) << ")" << (o.downscale > 1 ? ", images downscaled by " + std::to_string(o.downscale) : "")
+     << ". " << r.width << "x" << r.height << ", " << r.left << " / " << r.right << " primitives, " << r.hypotheses
+     << " hypotheses, " << r.primitives3d << " 3D primitives. BM / SGBM: " << r.num_disparities
+     << " disparities, blocks " << o.bm_block << " / " << o.sgbm_block << ".\n\n"
+     << "Pixels compared: the matched left primitives with a ground-truth disparity (nearest ground-truth pixel); "
+        "SGBM and BM read at the rounded pixel, invalid values counted apart and left out of their errors.\n\n"
+     << "| population | method | matched / left | scored | invalid | median abs [px] | > 1 px | > 2 px | ms (1 thread) |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
+  for (const RealMethodScore& s : r.scores) {
+    md << "| " << s.population << " | " << s.method << " | " << s.matched << " / " << s.left_primitives << " ("
+       << Pct(s.left_primitives ? static_cast<double>(s.matched) / s.left_primitives : std::nan("")) << ") | "
+       << s.scored << " | " << s.invalid << " | " << F(s.median_abs, 3) << " | " << Pct(s.over_1px) << " | "
+       << Pct(s.over_2px) << " | " << F(s.ms, 1) << " |\n";
+  }
+  const StereoFrontEndTiming& t = r.stages;
+  md << "\nFront-end stages, one thread, median of " << o.runs << " runs [ms]: extract left " << F(t.extract_left, 1)
+     << ", right " << F(t.extract_right, 1) << ", match " << F(t.match, 1) << ", group " << F(t.group, 1)
+     << ", external confidence " << F(t.external, 1) << ", reconstruct " << F(t.reconstruct, 1) << ", smooth "
+     << F(t.smooth, 1) << "; total (thread CPU) " << F(r.ours_ms, 1) << " ms = " << F(r.ours_ms / r.bm_ms, 2)
+     << "x StereoBM, " << F(r.ours_ms / r.sgbm_ms, 2) << "x StereoSGBM.\n";
+  OutputFiles files;
+  files.Add((dir / "real.csv").string(), csv.str());
+  files.Add((dir / "report.md").string(), md.str());
+  files.Commit();
+  r.files = {(dir / "real.csv").string(), (dir / "report.md").string()};
+  const RealMethodScore* a = r.Find("ours", "all");
+  const RealMethodScore* b = r.Find("sgbm", "all");
+  const RealMethodScore* c = r.Find("bm", "all");
+  std::printf("real pair: ours %d/%d matched, median %.3f px, >1px %.1f%%, >2px %.1f%%, %.1f ms; SGBM median %.3f, "
+              ">1px %.1f%% (%d invalid), %.1f ms; BM median %.3f, >1px %.1f%% (%d invalid), %.1f ms -> %s/report.md\n",
+              a->matched, a->left_primitives, a->median_abs, 100 * a->over_1px, 100 * a->over_2px, a->ms,
+              b->median_abs, 100 * b->over_1px, b->invalid, b->ms, c->median_abs, 100 * c->over_1px, c->invalid, c->ms,
+              o.out_dir.c_str());
+  return 0;
+}
+
+}  // namespace tb

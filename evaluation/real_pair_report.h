@@ -1,0 +1,68 @@
+// Scoring the stereo front end on a REAL rectified image pair against a Middlebury-format disparity
+// image (8- or 16-bit, value = disparity in pixels of the ground-truth image, 0 = unknown), and
+// comparing with cv::StereoSGBM and cv::StereoBM at the same pixels.
+//
+// Pixels scored: every matched left primitive whose position has a ground-truth disparity (nearest
+// ground-truth pixel of the primitive's sub-pixel position). Each method is read at exactly those
+// pixels: ours = the chosen hypothesis' disparity; SGBM / BM = their dense map at the rounded pixel,
+// where an invalid value is counted separately and not in the error figures.
+// Ground-truth scale S: the ground-truth image is S times the size of the images (S = 1: the same
+// size); a pixel x of the images is ground-truth pixel S·x + (S − 1)/2 (area downsampling), and a
+// ground-truth value g is g / S image pixels.
+// Times: thread CPU time with cv::setNumThreads(1), median over `runs` runs after one warm-up.
+// Bad input (unreadable image, sizes that differ from each other or the calibration, a ground truth
+// whose size matches neither the images nor gt_scale, an unreadable or unrectified calibration)
+// throws std::runtime_error naming the file, before anything is written.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "algorithms/perception/stereo_front_end.h"
+
+namespace tb {
+
+struct RealPairOptions {
+  std::string left_image, right_image, calibration_file, gt_disparity;
+  double gt_scale = 1.0;         // ground-truth image size / image size
+  int downscale = 1;             // resize the input images by 1/downscale (INTER_AREA) before use
+  int num_disparities = 0;       // BM/SGBM range [0, n); 0 = from the ground truth's maximum, a multiple of 16
+  int bm_block = 15, sgbm_block = 5;
+  int runs = 5;                  // timing runs (after one warm-up)
+  double horizontal_deg = 20.0;  // "near-horizontal" primitives: tangent within this of the rows
+  std::string out_dir;           // "" = write nothing (score only)
+  StereoFrontEndParams params;
+};
+
+struct RealMethodScore {
+  std::string method, population;   // "ours" / "sgbm" / "bm"; "all" / "non-horizontal" / "depth-reliable"
+  int left_primitives = 0;          // left primitives in the population
+  int matched = 0;                  // of those, matched by the front end (same for every method)
+  int scored = 0;                   // matched with ground truth: the pixels compared
+  int invalid = 0;                  // of the scored pixels, where this method gave no value
+  double median_abs = 0, over_1px = 0, over_2px = 0;  // over the valid scored pixels [px], fractions
+  double ms = 0;                    // one thread, whole method
+};
+
+struct RealPairResult {
+  int width = 0, height = 0, num_disparities = 0;
+  size_t left = 0, right = 0, hypotheses = 0, primitives3d = 0;
+  std::vector<RealMethodScore> scores;
+  StereoFrontEndTiming stages;      // medians of the front end's per-stage wall times (one thread)
+  double ours_ms = 0, sgbm_ms = 0, bm_ms = 0;
+  std::vector<std::string> files;
+  const RealMethodScore* Find(const std::string& method, const std::string& population) const;
+};
+
+RealPairResult ScoreRealPair(const RealPairOptions& options);
+
+// Sets one front-end parameter from "key=value" (the command line's --param), so a run with an
+// earlier configuration can be reproduced: patch_radius, patch_weight, uniqueness_ratio,
+// uniqueness_gap, left_right_check, lr_tolerance, subpixel_refine, contour_orientation,
+// use_external_confidence, external_threshold, smoothing_iterations, epipolar_tolerance,
+// w_orientation, w_phase, w_colour, reliable_conditioning. Throws std::runtime_error naming the key.
+void SetFrontEndParam(const std::string& key_value, StereoFrontEndParams* params);
+// ScoreRealPair + real.csv and report.md in out_dir + one line on stdout. Returns 0.
+int RunRealPairReport(const RealPairOptions& options);
+
+}  // namespace tb

@@ -1,0 +1,140 @@
+// The real-pair scoring (evaluation/real_pair_report.h) on the Middlebury "Aloe" pair that Debian's
+// opencv-doc ships, against its ground-truth disparity image, and its bad-input errors.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "evaluation/real_pair_report.h"
+#include "tests/test_scratch.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kData = "/usr/share/doc/opencv-doc/examples/data";
+const std::string kCalib = std::string(TB_SOURCE_DIR) + "/tests/data/real/aloe_half_calib.yaml";
+
+tb::RealPairOptions AloeOptions() {
+  tb::RealPairOptions o;
+  o.left_image = kData + "/aloeL.jpg";
+  o.right_image = kData + "/aloeR.jpg";
+  o.gt_disparity = kData + "/aloeGT.png";
+  o.calibration_file = kCalib;
+  o.downscale = 2;
+  o.gt_scale = 2;
+  o.runs = 1;
+  return o;
+}
+
+bool HaveAloe() {
+  return fs::exists(kData + "/aloeL.jpg") && fs::exists(kData + "/aloeR.jpg") && fs::exists(kData + "/aloeGT.png");
+}
+
+fs::path Fresh(const std::string& name) {
+  const fs::path d = tb::testing::ScratchRoot() / ("real_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void ExpectThrowsNaming(const tb::RealPairOptions& o, const std::string& file) {
+  const fs::path out = o.out_dir;
+  try {
+    tb::RunRealPairReport(o);
+    FAIL("expected an error naming " << file);
+  } catch (const std::runtime_error& e) {
+    INFO(e.what());
+    CHECK(std::string(e.what()).find(file) != std::string::npos);
+  }
+  CHECK_FALSE(fs::exists(out / "real.csv"));
+  CHECK_FALSE(fs::exists(out / "report.md"));
+}
+
+}  // namespace
+
+TEST_CASE("real pair: the opencv-doc Aloe pair scored against its ground-truth disparity", "[real]") {
+  INFO("the Aloe pair comes with the Debian package opencv-doc (scripts/setup.sh installs it)");
+  REQUIRE(HaveAloe());
+  const tb::RealPairResult r = tb::ScoreRealPair(AloeOptions());
+  CHECK(r.width == 641);
+  CHECK(r.height == 555);
+  const tb::RealMethodScore* ours = r.Find("ours", "all");
+  const tb::RealMethodScore* sgbm = r.Find("sgbm", "all");
+  const tb::RealMethodScore* bm = r.Find("bm", "all");
+  REQUIRE(ours);
+  REQUIRE(sgbm);
+  REQUIRE(bm);
+  // The same pixels for every method.
+  CHECK(sgbm->scored == ours->scored);
+  CHECK(bm->scored == ours->scored);
+  CHECK(ours->invalid == 0);
+  // The ground truth is read at the right scale: SGBM, an independent method, agrees with it to a
+  // fraction of a pixel at most of these pixels (a wrong scale or offset would give errors of many px).
+  CHECK(sgbm->median_abs < 0.5);
+  CHECK(sgbm->over_1px < 0.2);
+  INFO("ours: matched " << ours->matched << "/" << ours->left_primitives << ", median " << ours->median_abs
+                        << " px, >1 px " << ours->over_1px << ", >2 px " << ours->over_2px << "; SGBM >1 px "
+                        << sgbm->over_1px);
+  // Bounds the current front end reaches on this pair (README figures), with some margin.
+  CHECK(ours->scored > 0.7 * ours->left_primitives);
+  CHECK(static_cast<double>(ours->matched) / ours->left_primitives >= 0.78);
+  CHECK(ours->median_abs < 0.4);
+  CHECK(ours->over_1px < 0.34);
+  CHECK(ours->over_2px < 0.28);
+  const tb::RealMethodScore* nonh = r.Find("ours", "non-horizontal");
+  REQUIRE(nonh);
+  CHECK(nonh->over_1px <= ours->over_1px + 0.02);
+}
+
+TEST_CASE("real pair: report files, and bad input names the file and writes nothing", "[real]") {
+  REQUIRE(HaveAloe());
+  const fs::path dir = Fresh("files");
+  {
+    tb::RealPairOptions o = AloeOptions();
+    o.out_dir = (dir / "good").string();
+    REQUIRE(tb::RunRealPairReport(o) == 0);
+    std::ifstream csv(dir / "good" / "real.csv");
+    std::string header;
+    std::getline(csv, header);
+    CHECK(header.rfind("method,population,left_primitives,matched,matched_frac,scored,invalid,median_abs_px,", 0) == 0);
+    int rows = 0;
+    for (std::string line; std::getline(csv, line);) rows += !line.empty();
+    CHECK(rows == 9);  // 3 methods x 3 populations
+    CHECK(fs::exists(dir / "good" / "report.md"));
+  }
+  tb::RealPairOptions o = AloeOptions();
+  o.out_dir = (dir / "bad").string();
+  {
+    tb::RealPairOptions b = o;
+    b.left_image = (dir / "missing.png").string();
+    ExpectThrowsNaming(b, b.left_image);
+  }
+  {
+    const std::string junk = (dir / "junk.jpg").string();
+    std::ofstream(junk) << "not an image";
+    tb::RealPairOptions b = o;
+    b.right_image = junk;
+    ExpectThrowsNaming(b, junk);
+  }
+  {
+    // A ground truth of the wrong size for both the images and --gt-scale.
+    const std::string gt = (dir / "gt_small.png").string();
+    cv::imwrite(gt, cv::Mat(100, 100, CV_8U, cv::Scalar(40)));
+    tb::RealPairOptions b = o;
+    b.gt_disparity = gt;
+    ExpectThrowsNaming(b, gt);
+    b.gt_disparity = kData + "/aloeGT.png";
+    b.gt_scale = 3;  // the full-size ground truth is 2x, not 3x, the half-size images
+    ExpectThrowsNaming(b, b.gt_disparity);
+  }
+  {
+    tb::RealPairOptions b = o;
+    b.calibration_file = (dir / "no_calib.yaml").string();
+    ExpectThrowsNaming(b, b.calibration_file);
+    b.calibration_file = kCalib;
+    b.downscale = 1;  // full-size images vs a half-size calibration
+    ExpectThrowsNaming(b, kCalib);
+  }
+}
