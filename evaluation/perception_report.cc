@@ -346,7 +346,7 @@ PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
   p2_csv << "scene,layout,view,index,x,y,theta,near_horizontal,edge_found,distance_px,has_theta,theta_error_deg,"
             "edge_kinds\n";
   p3_csv << "scene,layout,index,left,near_horizontal,conditioning,depth_m,match_correct,position_error_mm,"
-            "has_direction,orientation_error_deg\n";
+            "has_direction,orientation_error_deg,depth_reliable,orientation_source\n";
   std::unique_ptr<VisionBenchmarkResult> bench;
   const auto wall0 = std::chrono::steady_clock::now();
 
@@ -390,7 +390,8 @@ PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
           p3_csv << stem << "," << k << "," << p.index << "," << p.left << "," << p.near_horizontal << ","
                  << F(p.conditioning, 4) << "," << F(p.depth, 5) << "," << p.match_correct << ","
                  << F(1000 * p.position_error_m, 3) << "," << p.has_direction << ","
-                 << (p.has_direction ? F(p.orientation_error_deg, 3) : std::string()) << "\n";
+                 << (p.has_direction ? F(p.orientation_error_deg, 3) : std::string()) << "," << p.depth_reliable
+                 << "," << p.orientation_source << "\n";
         }
       }
       if (o.progress) {

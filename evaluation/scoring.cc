@@ -201,6 +201,8 @@ PairScore ScorePair(const StereoPerception& s, const StereoTruth& truth, const S
     sc.left = p.left;
     sc.conditioning = p.conditioning;
     sc.depth = p.X.z();
+    sc.depth_reliable = p.depth_reliable;
+    sc.orientation_source = p.orientation_source;
     if (p.left >= 0 && p.left < static_cast<int>(s.left.size())) {
       const LeftPrimitiveTruth& t = out.left_truth[p.left];
       sc.near_horizontal = t.near_horizontal;

@@ -82,6 +82,8 @@ struct Primitive3DScore {
   bool has_direction = false;
   double orientation_error_deg = 0;  // in [0, 90]
   double depth = 0;                // z in C1 [m]
+  bool depth_reliable = true;      // Primitive3D::depth_reliable
+  int orientation_source = 0;      // Primitive3D::orientation_source (0 two planes, 1 contour line fit)
 };
 
 struct PairScore {

@@ -261,6 +261,25 @@ void SmoothAlongGroups(const std::vector<Primitive2D>& left, const Grouping& lg,
   }
 }
 
+namespace {
+
+// The rectified-left-frame point seen at xl in the left image with disparity d (right point
+// (xl.x − d, xl.y)): linear least squares on the four projection equations.
+bool TriangulateRectified(const RectifiedGeometry& g, cv::Point2d xl, double d, Eigen::Vector3d* X) {
+  Eigen::Matrix4d A;
+  A.row(0) = xl.x * g.P1.row(2) - g.P1.row(0);
+  A.row(1) = xl.y * g.P1.row(2) - g.P1.row(1);
+  A.row(2) = (xl.x - d) * g.P2.row(2) - g.P2.row(0);
+  A.row(3) = xl.y * g.P2.row(2) - g.P2.row(1);
+  const Eigen::Matrix<double, 4, 3> A3 = A.leftCols<3>();
+  const Eigen::Matrix3d N = A3.transpose() * A3;
+  if (std::abs(N.determinant()) < 1e-300) return false;
+  *X = N.ldlt().solve(-A3.transpose() * A.col(3));
+  return X->allFinite();
+}
+
+}  // namespace
+
 void ContourOrientationParams::ValidateOrThrow() const {
   const char* o = "ContourOrientationParams";
   if (hops < 1 || hops > 20) Bad(o, "hops", "1..20", hops);
@@ -294,8 +313,7 @@ void FitContourOrientation(const std::vector<Primitive2D>& left, const Grouping&
   std::vector<char> fitted(P.size(), 0);
   std::vector<Eigen::Vector3d> x_new(P.size(), Eigen::Vector3d::Constant(std::nan("")));
   std::vector<int> seen(left.size(), -1), frontier, next, support;
-  std::vector<Eigen::Vector3d> pts;
-  std::vector<double> res;
+  std::vector<double> res, ss, ds;
   for (int k = 0; k < static_cast<int>(P.size()); ++k) {
     if (!P[k].depth_reliable) continue;
     const int i = P[k].left;
@@ -329,38 +347,54 @@ void FitContourOrientation(const std::vector<Primitive2D>& left, const Grouping&
       frontier.swap(next);
     }
     if (static_cast<int>(support.size()) < p.min_points || smax - smin < p.min_extent_px) continue;
-    // Principal axis, then once more without the points far off it.
-    auto fit = [&](const std::vector<Eigen::Vector3d>& x, Eigen::Vector3d* c, Eigen::Vector3d* d) {
-      *c = Eigen::Vector3d::Zero();
-      for (const auto& q : x) *c += q;
-      *c /= static_cast<double>(x.size());
-      Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-      for (const auto& q : x) C += (q - *c) * (q - *c).transpose();
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
-      *d = es.eigenvectors().col(2);
+    // Disparity as a linear function of the position s along the left tangent (least squares, then
+    // once more without the points beyond outlier_factor × the median residual): disparity noise is
+    // the same everywhere, while 3D positions are noisy along the rays, which biases a 3D line fit.
+    // The 3D line is then the one through the left 2D line with that disparity profile.
+    ss.clear();
+    ds.clear();
+    for (int q : support) {
+      ss.push_back((left[P[q].left].pos - a.pos).dot(t2));
+      ds.push_back(P[q].left_pos.x - P[q].right_pos.x);
+    }
+    auto regress = [&](const std::vector<char>& use, double* c0, double* c1) {
+      double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+      for (size_t m = 0; m < ss.size(); ++m) {
+        if (!use[m]) continue;
+        n += 1, sx += ss[m], sy += ds[m], sxx += ss[m] * ss[m], sxy += ss[m] * ds[m];
+      }
+      const double den = n * sxx - sx * sx;
+      if (n < 2 || den <= 1e-9) return false;
+      *c1 = (n * sxy - sx * sy) / den;
+      *c0 = (sy - *c1 * sx) / n;
+      return true;
     };
-    pts.clear();
-    for (int q : support) pts.push_back(P[q].X);
-    Eigen::Vector3d c, d;
-    fit(pts, &c, &d);
+    std::vector<char> use(ss.size(), 1);
+    double c0, c1;
+    if (!regress(use, &c0, &c1)) continue;
     res.clear();
-    for (const auto& q : pts) res.push_back(((q - c) - (q - c).dot(d) * d).norm());
+    for (size_t m = 0; m < ss.size(); ++m) res.push_back(std::abs(ds[m] - (c0 + c1 * ss[m])));
     std::vector<double> sorted = res;
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double limit = p.outlier_factor * std::max(sorted[sorted.size() / 2], 1e-9);
-    std::vector<Eigen::Vector3d> in;
-    for (size_t m = 0; m < pts.size(); ++m)
-      if (res[m] <= limit || m == 0) in.push_back(pts[m]);
-    if (static_cast<int>(in.size()) < p.min_points) continue;
-    if (in.size() < pts.size()) fit(in, &c, &d);
-    // Sign: the left projection of Θ runs along +t of the left primitive.
-    const Eigen::Vector3d X = g.R1 * P[k].X, D = g.R1 * d;
-    const Eigen::Vector3d h0 = g.P1 * X.homogeneous();
-    const double step = std::max(1e-6, 1e-3 * X.norm());
-    const Eigen::Vector3d h1 = g.P1 * (X + step * D).homogeneous();
-    if (!(h0.z() > 0 && h1.z() > 0)) continue;
-    const Eigen::Vector2d dd = h1.head<2>() / h1.z() - h0.head<2>() / h0.z();
-    if (dd.x() * t2.x + dd.y() * t2.y < 0) d = -d;
+    const double limit = p.outlier_factor * std::max(sorted[sorted.size() / 2], 0.05);
+    int kept = 0;
+    for (size_t m = 0; m < ss.size(); ++m) kept += (use[m] = res[m] <= limit || m == 0) ? 1 : 0;
+    if (kept < p.min_points || !regress(use, &c0, &c1)) continue;
+    const double half = 0.5 * std::max(smax - smin, 1.0);
+    Eigen::Vector3d ends[2];
+    bool ok = true;
+    for (int e = 0; e < 2 && ok; ++e) {
+      const double s_e = e ? half : -half;
+      const cv::Point2d xl = a.pos + s_e * t2;
+      const double disp = c0 + c1 * s_e;
+      ok = disp > 0 && TriangulateRectified(g, xl, disp, &ends[e]);
+    }
+    if (!ok) continue;
+    Eigen::Vector3d d = g.R1.transpose() * (ends[1] - ends[0]);
+    if (!(d.norm() > 0)) continue;
+    d.normalize();
+    // Sign: the left projection of Θ runs along +t of the left primitive (ends[1] is ahead along t2).
+    const Eigen::Vector3d c = g.R1.transpose() * (0.5 * (ends[0] + ends[1]));
     t_new[k] = d;
     fitted[k] = 1;
     if (p.snap_position) {

@@ -84,8 +84,8 @@ void SmoothAlongGroups(const std::vector<Primitive2D>& left, const Grouping& lef
 // orientation_source tells which (primitive3d.h).
 struct ContourOrientationParams {
   bool enabled = true;
-  int hops = 3;
-  double radius_factor = 2.5;    // × ρ of the primitive [px]
+  int hops = 5;
+  double radius_factor = 4.0;    // × ρ of the primitive [px]
   double max_angle_deg = 25.0;   // 2D tangent of a supporting primitive vs the primitive's
   double max_offset_px = 2.5;    // its 2D distance from the primitive's tangent line
   int min_points = 3;
@@ -93,7 +93,7 @@ struct ContourOrientationParams {
   double outlier_factor = 3.0;
   // Also move X along its left viewing ray to the point nearest the fitted line (its left image
   // position stays; its depth becomes the contour's local average).
-  bool snap_position = false;
+  bool snap_position = true;
   void ValidateOrThrow() const;  // throws std::invalid_argument naming ContourOrientationParams.<field>
 };
 void FitContourOrientation(const std::vector<Primitive2D>& left, const Grouping& left_groups,
