@@ -496,3 +496,29 @@ TEST_CASE("a run stopped with SIGINT exits 130, keeps its trials and resumes", "
   CHECK(st.info.finished);
   CHECK(tb_test::DiffTrialLists(ref.trials, st.trials) == "");
 }
+
+TEST_CASE("perception-report --real: bad input exits non-zero naming the file, writes nothing", "[apps][cli][errors]") {
+  const fs::path dir = FreshDir("real_bad");
+  const std::string data = "/usr/share/doc/opencv-doc/examples/data";
+  const std::string calib = std::string(TB_SOURCE_DIR) + "/tests/data/real/aloe_half_calib.yaml";
+  const fs::path out = dir / "out";
+  const std::string missing = (dir / "nope.jpg").string();
+  Result r = Testbed({"perception-report", "--real", missing, data + "/aloeR.jpg", "--downscale", "2", "--calib", calib,
+                      "--gt-disparity", data + "/aloeGT.png", "--gt-scale", "2", "-o", out.string()},
+                     dir);
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains(missing));
+  CHECK_FALSE(fs::exists(out / "real.csv"));
+  const std::string small = (dir / "gt_small.png").string();
+  {
+    std::ofstream f(small);  // not a PNG at all
+    f << "x";
+  }
+  r = Testbed({"perception-report", "--real", data + "/aloeL.jpg", data + "/aloeR.jpg", "--downscale", "2", "--calib",
+               calib, "--gt-disparity", small, "-o", out.string()},
+              dir);
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Contains(small));
+  CHECK_FALSE(fs::exists(out / "real.csv"));
+  CHECK_FALSE(fs::exists(out / "report.md"));
+}

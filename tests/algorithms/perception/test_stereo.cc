@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 
+#include "algorithms/perception/grouping.h"
 #include "algorithms/perception/primitive3d.h"
 #include "algorithms/perception/stereo_matching.h"
 #include "tests/algorithms/perception/synthetic_images.h"
@@ -227,6 +228,95 @@ TEST_CASE("Epipolar search: row tolerance, disparity range and slanted contours"
   CHECK(h.disparity == Approx(20.0));
   CHECK(h.right_point.y == Approx(50.0));
   CHECK(h.distance == Approx(0.0).margin(1e-12));
+}
+
+// relative_conditioning of a fronto-parallel contour at image angle α through the optical axis:
+// sin(plane angle) / sin(vergence) = |sin α|·sqrt(Z² + B²) / sqrt(Z² + B² sin² α) (closed form).
+TEST_CASE("relative conditioning and depth_reliable follow the contour's angle to the epipolar lines",
+          "[perception][stereo]") {
+  const StereoCalibration c = MakeCalibration({200, 150});
+  const RectifiedGeometry g = RectifiedGeometry::FromCalibration(c);
+  const double Z = 1.0;
+  for (double deg : {90.0, 45.0, 20.0, 10.0, 3.0}) {
+    const double a = deg * M_PI / 180;
+    const Eigen::Vector3d X(0, 0, Z), D(std::cos(a), std::sin(a), 0);
+    const Primitive2D l = ImagePrimitive(g.P1, X, D), r = ImagePrimitive(g.P2, X, D);
+    Primitive3D p;
+    REQUIRE(ReconstructPair(l, r, r.pos, g, &p));
+    const double expect = std::abs(std::sin(a)) * std::sqrt(Z * Z + kB * kB) /
+                          std::sqrt(Z * Z + kB * kB * std::sin(a) * std::sin(a));
+    INFO(deg << " deg");
+    CHECK(p.relative_conditioning == Approx(expect).margin(1e-3));
+    // A wrong right orientation must not make the contour look well conditioned.
+    Primitive2D r_bad = r;
+    r_bad.theta = std::fmod(r.theta + 1.0, M_PI);
+    REQUIRE(ReconstructPair(l, r_bad, r.pos, g, &p));
+    CHECK(p.relative_conditioning == Approx(expect).margin(1e-3));
+  }
+  ReconstructionParams bad;
+  bad.reliable_conditioning = 1.5;
+  CHECK_THROWS_WITH(bad.ValidateOrThrow(), Catch::Contains("reliable_conditioning"));
+}
+
+// Θ from the contour: left primitives sampled along a receding 3D line, their disparities off by
+// ±0.1 px, their two-plane Θ replaced by a wrong one; the fit must recover the true direction.
+TEST_CASE("FitContourOrientation recovers a receding 3D line from noisy disparities", "[perception][stereo]") {
+  const StereoCalibration c = MakeCalibration({320, 240});
+  const RectifiedGeometry g = RectifiedGeometry::FromCalibration(c);
+  const Eigen::Vector3d X0(0.02, -0.05, 0.8), D = Eigen::Vector3d(0.2, 1.0, 0.9).normalized();
+  const int n = 11;
+  std::vector<Primitive2D> left;
+  std::vector<Primitive3D> prims;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d X = X0 + (k - n / 2) * 0.006 * D;
+    const Primitive2D l = ImagePrimitive(g.P1, X, D);
+    const Eigen::Vector2d xr = ProjectPoint(g.P2, X);
+    const double disparity = l.pos.x - xr.x() + ((k % 2) ? 0.1 : -0.1);
+    Primitive3D p;
+    p.left = k;
+    p.left_pos = l.pos;
+    p.right_pos = {l.pos.x - disparity, l.pos.y};
+    const double z = kF * kB / disparity;
+    p.X = Eigen::Vector3d((l.pos.x - 159.5) * z / kF, (l.pos.y - 119.5) * z / kF, z);
+    p.t = Eigen::Vector3d(1, 0, 0);  // the wrong two-plane estimate
+    p.gamma = Eigen::Vector3d(0, 0, -1);
+    p.depth_reliable = true;
+    left.push_back(l);
+    prims.push_back(p);
+  }
+  Grouping gr;  // a chain: each primitive linked to its two neighbours on either side
+  gr.neighbours.resize(n);
+  gr.affinity.resize(n);
+  gr.group.assign(n, 0);
+  for (int k = 0; k < n; ++k)
+    for (int j = std::max(0, k - 2); j <= std::min(n - 1, k + 2); ++j)
+      if (j != k) gr.neighbours[k].push_back(j), gr.affinity[k].push_back(1.0);
+  ContourOrientationParams params;
+  FitContourOrientation(left, gr, g, params, &prims);
+  const cv::Point2d t2 = left[n / 2].tangent();
+  const Eigen::Vector2d a = ProjectPoint(g.P1, X0), b = ProjectPoint(g.P1, X0 + 1e-3 * D);
+  const Eigen::Vector3d Dsigned = ((b - a).dot(Eigen::Vector2d(t2.x, t2.y)) < 0) ? Eigen::Vector3d(-D) : D;
+  for (int k = 1; k < n - 1; ++k) {
+    INFO("primitive " << k);
+    CHECK(prims[k].orientation_source == 1);
+    const double err = std::acos(std::clamp(prims[k].t.dot(Dsigned), -1.0, 1.0)) * 180 / M_PI;
+    CHECK(err < 2.0);  // signed: the left projection runs along +t of the left primitive
+    CHECK(std::abs(prims[k].gamma.dot(prims[k].t)) < 1e-9);
+    // snap_position: X ends on the line through the true points within the disparity noise's depth.
+    const Eigen::Vector3d v = prims[k].X - X0;
+    CHECK((v - v.dot(D) * D).norm() < 0.002);
+  }
+  // Too little support: one primitive alone keeps its two-plane Θ.
+  std::vector<Primitive3D> one = {prims[0]};
+  one[0].t = Eigen::Vector3d(1, 0, 0);
+  one[0].orientation_source = 0;
+  Grouping g1;
+  g1.neighbours.resize(n);
+  g1.affinity.resize(n);
+  g1.group.assign(n, 0);
+  FitContourOrientation(left, g1, g, params, &one);
+  CHECK(one[0].orientation_source == 0);
+  CHECK(one[0].t.x() == 1.0);
 }
 
 }  // namespace
