@@ -83,6 +83,7 @@ void SetFrontEndParam(const std::string& kv, StereoFrontEndParams* p) {
   else if (key == "patch_weight") m.weights.patch = v;
   else if (key == "max_patch_distance") m.max_patch_distance = v;
   else if (key == "patch_sides") m.patch_sides = v != 0;
+  else if (key == "patch_search_above") m.patch_search_above = v;
   else if (key == "patch_search") m.patch_search = v != 0;
   else if (key == "uniqueness_ratio") m.uniqueness_ratio = v;
   else if (key == "uniqueness_gap") m.uniqueness_gap = v;

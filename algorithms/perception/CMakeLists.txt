@@ -7,4 +7,4 @@ tb_add_library(tb_perception
 
 # Benchmark (not a test): times the front end against cv::StereoBM / StereoSGBM on one core.
 add_executable(bench_perception bench_perception.cc)
-target_link_libraries(bench_perception PRIVATE tb_perception opencv_calib3d tb_warnings)
+target_link_libraries(bench_perception PRIVATE tb_perception opencv_calib3d opencv_imgcodecs tb_warnings)

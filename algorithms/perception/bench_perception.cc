@@ -14,9 +14,11 @@
 #include <cstdlib>
 #include <ctime>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "algorithms/perception/stereo_front_end.h"
@@ -141,6 +143,7 @@ int main(int argc, char** argv) {
   params.matching.max_disparity = 64;  // same search range as the block matchers
   params.ValidateOrThrow();
   tb::PrimitiveExtractor ex_left(params.primitives), ex_right(params.primitives);
+  const tb::RectifiedGeometry geometry = tb::RectifiedGeometry::FromCalibration(calib);
 
   cv::Mat grey_l, grey_r;
   cv::cvtColor(left, grey_l, cv::COLOR_BGR2GRAY);
@@ -158,16 +161,21 @@ int main(int argc, char** argv) {
     const double c1 = CpuMs();
     out.right = ex_right.Extract(right);
     const double c2 = CpuMs();
-    out.matches = tb::MatchStereo(out.left, out.right, params.matching);
+    tb::StereoImages images;  // the patch cue's grey images (their conversion counts, as in Process)
+    cv::cvtColor(left, images.left, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(right, images.right, cv::COLOR_BGR2GRAY);
+    out.matches = tb::MatchStereo(out.left, out.right, params.matching, images);
     const double c3 = CpuMs();
     out.left_groups = tb::GroupPrimitives(out.left, params.grouping);
     out.right_groups = tb::GroupPrimitives(out.right, params.grouping);
     const double c4 = CpuMs();
     tb::ApplyExternalConfidence(out.left_groups, out.right_groups, params.external, &out.matches);
+    tb::FilterMatches(out.left, out.right, params.matching, images, &out.matches);
     const double c5 = CpuMs();
     out.primitives = tb::ReconstructPrimitives(out.left, out.right, out.matches, calib, params.reconstruction);
     const double c6 = CpuMs();
     tb::SmoothAlongGroups(out.left, out.left_groups, params.smoothing_iterations, &out.primitives);
+    tb::FitContourOrientation(out.left, out.left_groups, geometry, params.contour_orientation, &out.primitives);
     const double c7 = CpuMs();
     bm->compute(grey_l, grey_r, disp_bm);
     const double c8 = CpuMs();
@@ -195,7 +203,8 @@ int main(int argc, char** argv) {
   // separates two layers, so either side's disparity (±2 px along the normal) counts as correct.
   // Near-horizontal primitives (|sin θ| < 0.34, within 20° of the epipolar lines) are ambiguous
   // along the row by construction and are counted separately.
-  const tb::StereoMatches wta_only = tb::MatchStereo(res.left, res.right, params.matching);
+  tb::StereoImages grey{grey_l, grey_r};
+  const tb::StereoMatches wta_only = tb::MatchStereo(res.left, res.right, params.matching, grey);
   int n_all = 0;
   int n_best[2][2] = {{0, 0}, {0, 0}}, ok_best[2][2] = {{0, 0}, {0, 0}};  // [bsce][horizontal]
   for (size_t i = 0; i < res.left.size(); ++i) {
@@ -261,9 +270,9 @@ int main(int argc, char** argv) {
   std::printf("  extract right           %7.2f\n", Median(t_er));
   std::printf("  match (epipolar, d_m)   %7.2f\n", Median(t_match));
   std::printf("  group (both images)     %7.2f\n", Median(t_group));
-  std::printf("  external confidence     %7.2f\n", Median(t_ext));
+  std::printf("  c_ext + match filters   %7.2f\n", Median(t_ext));
   std::printf("  reconstruct 3D          %7.2f\n", Median(t_rec));
-  std::printf("  smooth (3 iterations)   %7.2f\n", Median(t_smooth));
+  std::printf("  smooth + contour Theta  %7.2f\n", Median(t_smooth));
   std::printf("  front end total         %7.2f\n", total);
   std::printf("  front end + DIS flow    %7.2f   (optional; flow preset %d)\n", Median(t_flow), params.primitives.flow_preset);
   std::printf("  cv::StereoBM  (64, 15)  %7.2f   ratio front end / BM   %.2f\n", t_bm_med, total / t_bm_med);
@@ -280,5 +289,55 @@ int main(int argc, char** argv) {
               bm_valid, 100.0 * bm_valid / dense_px);
   std::printf("  StereoSGBM: %.1f%% of %d valid pixels (%.1f%% of pixels valid)\n", sg_valid ? 100.0 * sg_good / sg_valid : 0.0,
               sg_valid, 100.0 * sg_valid / dense_px);
+
+  // The real pair (Middlebury Aloe from opencv-doc, half size), if installed: the same front end
+  // against BM / SGBM with 80 disparities (the pair's range), one thread.
+  const std::string aloe = "/usr/share/doc/opencv-doc/examples/data/aloe";
+  cv::Mat al = cv::imread(aloe + "L.jpg", cv::IMREAD_COLOR), ar = cv::imread(aloe + "R.jpg", cv::IMREAD_COLOR);
+  if (al.empty() || ar.empty()) {
+    std::printf("real pair: %sL.jpg / R.jpg not installed (opencv-doc), skipped\n", aloe.c_str());
+    return 0;
+  }
+  cv::resize(cv::Mat(al), al, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+  cv::resize(cv::Mat(ar), ar, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+  tb::StereoCalibration rc;
+  rc.image_size = al.size();
+  const double rf = 1870, rB = 0.16, rcx = 320, rcy = 277;
+  rc.P1 = (cv::Mat_<double>(3, 4) << rf, 0, rcx, 0, 0, rf, rcy, 0, 0, 0, 1, 0);
+  rc.P2 = (cv::Mat_<double>(3, 4) << rf, 0, rcx, -rf * rB, 0, rf, rcy, 0, 0, 0, 1, 0);
+  tb::StereoFrontEnd fe(rc, tb::StereoFrontEndParams{});
+  cv::Ptr<cv::StereoBM> rbm = cv::StereoBM::create(80, 15);
+  cv::Ptr<cv::StereoSGBM> rsg = cv::StereoSGBM::create(0, 80, 5, 8 * 3 * 25, 32 * 3 * 25, 1, 0, 10, 100, 2);
+  std::vector<double> r_fe, r_bm, r_sg, r_st[9];
+  cv::Mat gl, gr, dd;
+  size_t nl = 0;
+  for (int r = 0; r < runs + 1; ++r) {
+    const double c0 = CpuMs();
+    const tb::StereoPerception p = fe.Process(al, ar);
+    const double c1 = CpuMs();
+    cv::cvtColor(al, gl, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(ar, gr, cv::COLOR_BGR2GRAY);
+    rbm->compute(gl, gr, dd);
+    const double c2 = CpuMs();
+    rsg->compute(al, ar, dd);
+    const double c3 = CpuMs();
+    if (r == 0) continue;
+    r_fe.push_back(c1 - c0);
+    r_bm.push_back(c2 - c1);
+    r_sg.push_back(c3 - c2);
+    const tb::StereoFrontEndTiming& t = p.timing;
+    const double v[9] = {t.extract_left, t.extract_right, t.match, t.group, t.external, t.filter,
+                         t.reconstruct, t.smooth, t.orientation};
+    for (int k = 0; k < 9; ++k) r_st[k].push_back(v[k]);
+    nl = p.left.size();
+  }
+  const double rfe = Median(r_fe), rbm_t = Median(r_bm), rsg_t = Median(r_sg);
+  std::printf("real pair (Aloe, %dx%d, %zu left primitives), thread CPU [ms]: front end %.1f, StereoBM (80, 15) %.1f, "
+              "StereoSGBM (80, 5) %.1f; front end / BM %.2f, / SGBM %.2f\n",
+              al.cols, al.rows, nl, rfe, rbm_t, rsg_t, rfe / rbm_t, rfe / rsg_t);
+  std::printf("  stages (wall): extract %.1f + %.1f, match %.1f, group %.1f, c_ext %.1f, filters %.1f, reconstruct %.1f, "
+              "smooth %.1f, contour Theta %.1f\n",
+              Median(r_st[0]), Median(r_st[1]), Median(r_st[2]), Median(r_st[3]), Median(r_st[4]), Median(r_st[5]),
+              Median(r_st[6]), Median(r_st[7]), Median(r_st[8]));
   return 0;
 }

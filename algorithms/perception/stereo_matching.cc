@@ -156,6 +156,7 @@ void StereoMatchParams::ValidateOrThrow() const {
   if (!(uniqueness_ratio > 0 && uniqueness_ratio <= 1)) Bad("uniqueness_ratio", "(0, 1]", uniqueness_ratio);
   if (!(uniqueness_gap >= 0)) Bad("uniqueness_gap", ">= 0 px", uniqueness_gap);
   if (!(lr_tolerance >= 0)) Bad("lr_tolerance", ">= 0 px", lr_tolerance);
+  if (!(patch_search_above >= 0)) Bad("patch_search_above", ">= 0", patch_search_above);
   if (!(max_patch_distance > 0 && max_patch_distance <= 1)) Bad("max_patch_distance", "(0, 1]", max_patch_distance);
   if (!(subpixel_max > 0 && subpixel_max <= 1)) Bad("subpixel_max", "(0, 1] px", subpixel_max);
 }
@@ -254,7 +255,10 @@ StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vecto
     // hypothesis when no primitive hypothesis lies within 1 px of it (the right image's primitives do
     // not always sample the corresponding contour point). Its right primitive is the nearest one to
     // the found point, for the other cues and for 3D.
-    if (p.patch_search && lss > 0 && !patch.LeftFlat(lss, lwin.size())) {
+    double best_patch = 2;
+    for (const StereoHypothesis& h : cands)
+      if (h.d.has_patch) best_patch = std::min(best_patch, h.d.patch);
+    if (p.patch_search && lss > 0 && !patch.LeftFlat(lss, lwin.size()) && best_patch > p.patch_search_above) {
       const int xl = static_cast<int>(std::floor(l.pos.x));
       const double frac = l.pos.x - xl;  // right column x ⇔ disparity x_l − x
       const int c0 = std::max(0, static_cast<int>(std::ceil(xl + frac - p.max_disparity)));

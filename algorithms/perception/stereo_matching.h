@@ -39,6 +39,10 @@ struct StereoMatchParams {
   // position as a hypothesis (with the nearest right primitive) when no primitive hypothesis is within
   // 1 px of it.
   bool patch_search = true;
+  // ... only for left primitives whose best primitive hypothesis has a patch distance above this.
+  // 0 = always: skipping the scan where a candidate has ZNCC > 0.9 (0.05) saved 11 % of the time on
+  // Aloe but raised the > 1 px fraction from 30.0 % to 32.5 %.
+  double patch_search_above = 0.0;
   // Patch distance = the smallest over the whole window and each side's half (occluding contours).
   bool patch_sides = true;
   // Uniqueness: a left primitive stays matched only if its best d_m is below uniqueness_ratio times
