@@ -75,6 +75,9 @@ json ToJson(const Primitive3D& p, const Primitive3D& w) {
           {"confidence", p.confidence},
           {"external_confidence", p.external_confidence},
           {"conditioning", p.conditioning},
+          {"relative_conditioning", p.relative_conditioning},
+          {"depth_reliable", p.depth_reliable},
+          {"orientation_source", p.orientation_source},
           {"group", p.group}};
 }
 

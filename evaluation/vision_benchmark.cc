@@ -61,7 +61,7 @@ VisionBenchmarkResult RunVisionBenchmark(const SceneCapture& pair, const StereoC
   const int b2 = o.sgbm_block * o.sgbm_block;
   cv::Ptr<cv::StereoSGBM> sgbm =
       cv::StereoSGBM::create(0, o.num_disparities, o.sgbm_block, 8 * 3 * b2, 32 * 3 * b2, 1, 0, 10, 100, 2);
-  std::vector<double> el, er, ma, gr, ex, rc, sm, tw, tc, tbm, tsg;
+  std::vector<double> el, er, ma, gr, ex, rc, sm, tw, tc, tbm, tsg, fl, oq;
   StereoPerception res;
   cv::Mat d_bm, d_sgbm;
   try {
@@ -81,6 +81,8 @@ VisionBenchmarkResult RunVisionBenchmark(const SceneCapture& pair, const StereoC
       ex.push_back(p.timing.external);
       rc.push_back(p.timing.reconstruct);
       sm.push_back(p.timing.smooth);
+      fl.push_back(p.timing.filter);
+      oq.push_back(p.timing.orientation);
       tw.push_back(p.timing.total);
       tc.push_back(c1 - c0);
       tbm.push_back(c2 - c1);
@@ -99,6 +101,8 @@ VisionBenchmarkResult RunVisionBenchmark(const SceneCapture& pair, const StereoC
   r.external = Median(ex);
   r.reconstruct = Median(rc);
   r.smooth = Median(sm);
+  r.filter = Median(fl);
+  r.orientation = Median(oq);
   r.total_wall = Median(tw);
   r.total_cpu = Median(tc);
   r.bm_cpu = Median(tbm);
@@ -189,7 +193,8 @@ std::string BenchmarkMarkdown(const VisionBenchmarkResult& r) {
       b, sizeof b,
       "| stage | ms |\n|---|---|\n"
       "| extract left | %.2f |\n| extract right | %.2f |\n| match | %.2f |\n| group (both) | %.2f |\n"
-      "| external confidence | %.2f |\n| reconstruct | %.2f |\n| smooth | %.2f |\n"
+      "| external confidence | %.2f |\n| match filters | %.2f |\n| reconstruct | %.2f |\n| smooth | %.2f |\n"
+      "| contour orientation | %.2f |\n"
       "| **front end total (wall)** | **%.2f** |\n| front end total (thread CPU) | %.2f |\n"
       "| cv::StereoBM (thread CPU) | %.2f |\n| cv::StereoSGBM (thread CPU) | %.2f |\n\n"
       "%dx%d pair, one core, median of %d runs; %zu / %zu primitives, %zu hypotheses, %zu 3D primitives.\n\n"
@@ -203,7 +208,8 @@ std::string BenchmarkMarkdown(const VisionBenchmarkResult& r) {
       "| SGBM at those pixels | %d | %.3f | %.1f%% |\n\n"
       "Dense, every pixel with truth right of the search range: SGBM valid %.1f%%, of those < 1 px %.1f%%; "
       "BM valid %.1f%%, < 1 px %.1f%%.\n",
-      r.extract_left, r.extract_right, r.match, r.group, r.external, r.reconstruct, r.smooth, r.total_wall,
+      r.extract_left, r.extract_right, r.match, r.group, r.external, r.filter, r.reconstruct, r.smooth, r.orientation,
+      r.total_wall,
       r.total_cpu, r.bm_cpu, r.sgbm_cpu, r.width, r.height, r.runs, r.left_primitives, r.right_primitives,
       r.hypotheses, r.primitives3d, r.primitives_scored, r.primitive_median_abs, 100 * r.primitive_within_1px,
       r.sgbm_valid, r.primitive_median_abs_common, 100 * r.primitive_within_1px_common, r.sgbm_valid,

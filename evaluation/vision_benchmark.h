@@ -31,6 +31,7 @@ struct VisionBenchmarkResult {
   // Medians [ms].
   double extract_left = 0, extract_right = 0, match = 0, group = 0, external = 0, reconstruct = 0, smooth = 0,
          total_wall = 0, total_cpu = 0, bm_cpu = 0, sgbm_cpu = 0;
+  double filter = 0, orientation = 0;  // match filters, contour Θ fits (StereoFrontEndTiming)
   // Disparity accuracy at the matched left primitives that have truth.
   int primitives_scored = 0;        // matched left primitives with a true disparity
   double primitive_median_abs = 0;  // [px]

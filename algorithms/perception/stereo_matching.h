@@ -48,15 +48,15 @@ struct StereoMatchParams {
   // Uniqueness: a left primitive stays matched only if its best d_m is below uniqueness_ratio times
   // the best d_m of the hypotheses whose disparity differs from it by more than uniqueness_gap px
   // (1 = off). Applied by FilterMatches.
-  double uniqueness_ratio = 1.0;
+  double uniqueness_ratio = 0.9;
   double uniqueness_gap = 1.5;
   // Left-right check: the right primitive of the best hypothesis must prefer (smallest d_m over every
   // left primitive that chose or could choose it) a hypothesis of about the same disparity
   // (within lr_tolerance px). Applied by FilterMatches.
   bool left_right_check = false;
-  // A best hypothesis whose patch distance exceeds this is dropped (1 = off; 0.25 ⇔ ZNCC < 0.5).
+  // A best hypothesis whose patch distance exceeds this is dropped (1 = off; 0.3 ⇔ ZNCC < 0.4).
   // Applied by FilterMatches; hypotheses without a patch distance (flat windows) are kept.
-  double max_patch_distance = 0.25;
+  double max_patch_distance = 0.3;
   double lr_tolerance = 1.0;
   // Sub-pixel refinement of the chosen disparity by the patch cost at x* − 1, x*, x* + 1 (parabola),
   // kept only where the parabola's minimum lies within ±subpixel_max px. Applied by FilterMatches.

@@ -218,7 +218,8 @@ TEST_CASE("perceive: the JSON parses and has the documented fields, and the over
   }
   for (const char* k : {"X_C1", "t_C1", "gamma_C1", "X_W", "t_W", "gamma_W", "phase", "is_line", "c_left", "c_middle",
                         "c_right", "left", "right", "hypothesis", "left_pos", "right_pos", "confidence",
-                        "external_confidence", "conditioning", "group"}) {
+                        "external_confidence", "conditioning", "relative_conditioning", "depth_reliable",
+                        "orientation_source", "group"}) {
     INFO(k);
     CHECK(doc.at("primitives3d")[0].contains(k));
   }
