@@ -97,6 +97,7 @@ void SetFrontEndParam(const std::string& kv, StereoFrontEndParams* p) {
   else if (key == "contour_orientation") p->contour_orientation.enabled = v != 0;
   else if (key == "contour_hops") p->contour_orientation.hops = static_cast<int>(v);
   else if (key == "contour_radius") p->contour_orientation.radius_factor = v;
+  else if (key == "contour_quadratic") p->contour_orientation.quadratic_min_points = static_cast<int>(v);
   else if (key == "contour_snap") p->contour_orientation.snap_position = v != 0;
   else if (key == "use_external_confidence") p->use_external_confidence = v != 0;
   else if (key == "external_threshold") p->external.threshold = v;

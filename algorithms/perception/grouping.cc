@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include "algorithms/relations/primitive_relations.h"
 
@@ -289,6 +290,7 @@ void ContourOrientationParams::ValidateOrThrow() const {
   if (min_points < 2) Bad(o, "min_points", ">= 2", min_points);
   if (!(min_extent_px >= 0)) Bad(o, "min_extent_px", ">= 0 px", min_extent_px);
   if (!(outlier_factor >= 1)) Bad(o, "outlier_factor", ">= 1", outlier_factor);
+  if (quadratic_min_points != 0 && quadratic_min_points < 4) Bad(o, "quadratic_min_points", "0 (off) or >= 4", quadratic_min_points);
 }
 
 void FitContourOrientation(const std::vector<Primitive2D>& left, const Grouping& lg, const RectifiedGeometry& g,
@@ -380,6 +382,24 @@ void FitContourOrientation(const std::vector<Primitive2D>& left, const Grouping&
     int kept = 0;
     for (size_t m = 0; m < ss.size(); ++m) kept += (use[m] = res[m] <= limit || m == 0) ? 1 : 0;
     if (kept < p.min_points || !regress(use, &c0, &c1)) continue;
+    // With enough points, the slope at s = 0 of a quadratic fit: a curved contour's disparity (a rim)
+    // is not linear over the support, and a chord would tilt Θ.
+    if (p.quadratic_min_points > 0 && kept >= p.quadratic_min_points) {
+      Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+      for (size_t m = 0; m < ss.size(); ++m) {
+        if (!use[m]) continue;
+        const Eigen::Vector3d phi(1, ss[m], ss[m] * ss[m]);
+        N += phi * phi.transpose();
+        rhs += phi * ds[m];
+      }
+      const Eigen::FullPivLU<Eigen::Matrix3d> lu(N);
+      if (lu.isInvertible() && lu.rcond() > 1e-12) {
+        const Eigen::Vector3d c = lu.solve(rhs);
+        c0 = c(0);
+        c1 = c(1);
+      }
+    }
     const double half = 0.5 * std::max(smax - smin, 1.0);
     Eigen::Vector3d ends[2];
     bool ok = true;

@@ -91,6 +91,9 @@ struct ContourOrientationParams {
   int min_points = 3;
   double min_extent_px = 6.0;    // along the tangent
   double outlier_factor = 3.0;
+  // With at least this many inliers the disparity profile is quadratic and Θ uses its slope at the
+  // primitive (0 = always linear).
+  int quadratic_min_points = 0;
   // Also move X along its left viewing ray to the point nearest the fitted line (its left image
   // position stays; its depth becomes the contour's local average).
   bool snap_position = true;
