@@ -6,6 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
 #include "algorithms/relations/primitive_relations.h"
 
 namespace tb {
@@ -256,6 +259,181 @@ void SmoothAlongGroups(const std::vector<Primitive2D>& left, const Grouping& lg,
       Eigen::Vector3d gm = P[k].gamma - P[k].gamma.dot(P[k].t) * P[k].t;
       if (gm.norm() > 1e-12) P[k].gamma = gm.normalized();
     }
+  }
+}
+
+namespace {
+
+// The rectified-left-frame point seen at xl in the left image with disparity d (right point
+// (xl.x − d, xl.y)): linear least squares on the four projection equations.
+bool TriangulateRectified(const RectifiedGeometry& g, cv::Point2d xl, double d, Eigen::Vector3d* X) {
+  Eigen::Matrix4d A;
+  A.row(0) = xl.x * g.P1.row(2) - g.P1.row(0);
+  A.row(1) = xl.y * g.P1.row(2) - g.P1.row(1);
+  A.row(2) = (xl.x - d) * g.P2.row(2) - g.P2.row(0);
+  A.row(3) = xl.y * g.P2.row(2) - g.P2.row(1);
+  const Eigen::Matrix<double, 4, 3> A3 = A.leftCols<3>();
+  const Eigen::Matrix3d N = A3.transpose() * A3;
+  if (std::abs(N.determinant()) < 1e-300) return false;
+  *X = N.ldlt().solve(-A3.transpose() * A.col(3));
+  return X->allFinite();
+}
+
+}  // namespace
+
+void ContourOrientationParams::ValidateOrThrow() const {
+  const char* o = "ContourOrientationParams";
+  if (hops < 1 || hops > 20) Bad(o, "hops", "1..20", hops);
+  if (!(radius_factor > 0 && radius_factor <= 20)) Bad(o, "radius_factor", "(0, 20]", radius_factor);
+  if (!(max_angle_deg >= 0 && max_angle_deg <= 90)) Bad(o, "max_angle_deg", "[0, 90]", max_angle_deg);
+  if (!(max_offset_px >= 0)) Bad(o, "max_offset_px", ">= 0 px", max_offset_px);
+  if (min_points < 2) Bad(o, "min_points", ">= 2", min_points);
+  if (!(min_extent_px >= 0)) Bad(o, "min_extent_px", ">= 0 px", min_extent_px);
+  if (!(outlier_factor >= 1)) Bad(o, "outlier_factor", ">= 1", outlier_factor);
+  if (quadratic_min_points != 0 && quadratic_min_points < 4) Bad(o, "quadratic_min_points", "0 (off) or >= 4", quadratic_min_points);
+}
+
+void FitContourOrientation(const std::vector<Primitive2D>& left, const Grouping& lg, const RectifiedGeometry& g,
+                           const ContourOrientationParams& p, std::vector<Primitive3D>* prims) {
+  p.ValidateOrThrow();
+  if (!p.enabled) return;
+  if (lg.neighbours.size() != left.size()) {
+    throw std::invalid_argument("FitContourOrientation: grouping and left primitives differ in size");
+  }
+  std::vector<Primitive3D>& P = *prims;
+  std::vector<int> of_left(left.size(), -1);
+  for (int k = 0; k < static_cast<int>(P.size()); ++k) {
+    const int i = P[k].left;
+    if (i < 0 || i >= static_cast<int>(left.size())) {
+      throw std::invalid_argument("FitContourOrientation: primitive " + std::to_string(k) + " has left index " +
+                                  std::to_string(i) + " outside the left list");
+    }
+    if (of_left[i] < 0) of_left[i] = k;
+  }
+  const double cos_max = std::cos(p.max_angle_deg * M_PI / 180.0);
+  std::vector<Eigen::Vector3d> t_new(P.size());
+  std::vector<char> fitted(P.size(), 0);
+  std::vector<Eigen::Vector3d> x_new(P.size(), Eigen::Vector3d::Constant(std::nan("")));
+  std::vector<int> seen(left.size(), -1), frontier, next, support;
+  std::vector<double> res, ss, ds;
+  for (int k = 0; k < static_cast<int>(P.size()); ++k) {
+    if (!P[k].depth_reliable) continue;
+    const int i = P[k].left;
+    const Primitive2D& a = left[i];
+    const cv::Point2d t2 = a.tangent(), n2 = a.normal();
+    const double radius = p.radius_factor * a.rho;
+    // Breadth-first over the links, keeping the roughly collinear primitives near i.
+    support.assign(1, k);
+    frontier.assign(1, i);
+    seen[i] = k;
+    double smin = 0, smax = 0;
+    for (int hop = 0; hop < p.hops && !frontier.empty(); ++hop) {
+      next.clear();
+      for (int u : frontier) {
+        for (int j : lg.neighbours[u]) {
+          if (seen[j] == k) continue;
+          seen[j] = k;
+          const cv::Point2d v = left[j].pos - a.pos;
+          if (v.dot(v) > radius * radius) continue;
+          if (std::abs(v.dot(n2)) > p.max_offset_px) continue;
+          if (std::abs(left[j].tangent().dot(t2)) < cos_max) continue;
+          next.push_back(j);  // walk on through it even if it has no usable 3D primitive
+          const int q = of_left[j];
+          if (q < 0 || !P[q].depth_reliable) continue;
+          support.push_back(q);
+          const double s = v.dot(t2);
+          smin = std::min(smin, s);
+          smax = std::max(smax, s);
+        }
+      }
+      frontier.swap(next);
+    }
+    if (static_cast<int>(support.size()) < p.min_points || smax - smin < p.min_extent_px) continue;
+    // Disparity as a linear function of the position s along the left tangent (least squares, then
+    // once more without the points beyond outlier_factor × the median residual): disparity noise is
+    // the same everywhere, while 3D positions are noisy along the rays, which biases a 3D line fit.
+    // The 3D line is then the one through the left 2D line with that disparity profile.
+    ss.clear();
+    ds.clear();
+    for (int q : support) {
+      ss.push_back((left[P[q].left].pos - a.pos).dot(t2));
+      ds.push_back(P[q].left_pos.x - P[q].right_pos.x);
+    }
+    auto regress = [&](const std::vector<char>& use, double* c0, double* c1) {
+      double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+      for (size_t m = 0; m < ss.size(); ++m) {
+        if (!use[m]) continue;
+        n += 1, sx += ss[m], sy += ds[m], sxx += ss[m] * ss[m], sxy += ss[m] * ds[m];
+      }
+      const double den = n * sxx - sx * sx;
+      if (n < 2 || den <= 1e-9) return false;
+      *c1 = (n * sxy - sx * sy) / den;
+      *c0 = (sy - *c1 * sx) / n;
+      return true;
+    };
+    std::vector<char> use(ss.size(), 1);
+    double c0, c1;
+    if (!regress(use, &c0, &c1)) continue;
+    res.clear();
+    for (size_t m = 0; m < ss.size(); ++m) res.push_back(std::abs(ds[m] - (c0 + c1 * ss[m])));
+    std::vector<double> sorted = res;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double limit = p.outlier_factor * std::max(sorted[sorted.size() / 2], 0.05);
+    int kept = 0;
+    for (size_t m = 0; m < ss.size(); ++m) kept += (use[m] = res[m] <= limit || m == 0) ? 1 : 0;
+    if (kept < p.min_points || !regress(use, &c0, &c1)) continue;
+    // With enough points, the slope at s = 0 of a quadratic fit: a curved contour's disparity (a rim)
+    // is not linear over the support, and a chord would tilt Θ.
+    if (p.quadratic_min_points > 0 && kept >= p.quadratic_min_points) {
+      Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+      for (size_t m = 0; m < ss.size(); ++m) {
+        if (!use[m]) continue;
+        const Eigen::Vector3d phi(1, ss[m], ss[m] * ss[m]);
+        N += phi * phi.transpose();
+        rhs += phi * ds[m];
+      }
+      const Eigen::FullPivLU<Eigen::Matrix3d> lu(N);
+      if (lu.isInvertible() && lu.rcond() > 1e-12) {
+        const Eigen::Vector3d c = lu.solve(rhs);
+        c0 = c(0);
+        c1 = c(1);
+      }
+    }
+    const double half = 0.5 * std::max(smax - smin, 1.0);
+    Eigen::Vector3d ends[2];
+    bool ok = true;
+    for (int e = 0; e < 2 && ok; ++e) {
+      const double s_e = e ? half : -half;
+      const cv::Point2d xl = a.pos + s_e * t2;
+      const double disp = c0 + c1 * s_e;
+      ok = disp > 0 && TriangulateRectified(g, xl, disp, &ends[e]);
+    }
+    if (!ok) continue;
+    Eigen::Vector3d d = g.R1.transpose() * (ends[1] - ends[0]);
+    if (!(d.norm() > 0)) continue;
+    d.normalize();
+    // Sign: the left projection of Θ runs along +t of the left primitive (ends[1] is ahead along t2).
+    const Eigen::Vector3d c = g.R1.transpose() * (0.5 * (ends[0] + ends[1]));
+    t_new[k] = d;
+    fitted[k] = 1;
+    if (p.snap_position) {
+      // The left camera centre in C1 is the origin: ray s·u; nearest point to the line c + τ·d.
+      const Eigen::Vector3d u = P[k].X.normalized();
+      const double b = u.dot(d), den = 1 - b * b;
+      if (den > 1e-9) {
+        const double s_ray = (u.dot(c) - b * d.dot(c)) / den;
+        if (s_ray > 0) x_new[k] = s_ray * u;
+      }
+    }
+  }
+  for (int k = 0; k < static_cast<int>(P.size()); ++k) {
+    if (!fitted[k]) continue;
+    P[k].t = t_new[k];
+    P[k].orientation_source = 1;
+    if (x_new[k].allFinite()) P[k].X = x_new[k];
+    Eigen::Vector3d gm = P[k].gamma - P[k].gamma.dot(P[k].t) * P[k].t;
+    if (gm.norm() > 1e-12) P[k].gamma = gm.normalized();
   }
 }
 
