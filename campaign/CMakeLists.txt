@@ -4,15 +4,10 @@ tb_add_library(tb_campaign_data
   SOURCES scenario_yaml.cc results_store.cc report.cc paper_tables.cc wilson.cc outcome_names.cc merge.cc
   DEPS yaml-cpp PkgConfig::SQLITE3 nlohmann_json::nlohmann_json Eigen3::Eigen)
 
-# ---------------------------------------------------------------------------------------------
-# LEAD: the campaign runner library `tb_campaign` (trial_runner.cc, campaign_runner.cc, ...) goes
-# here, linking tb_campaign_data.
-# ---------------------------------------------------------------------------------------------
-
 # The campaign runner: trials on simulated rigs, layouts, grasp sources.
 # The "ega" source (ega_source.cc) perceives through the simulated stereo camera the trial runner
 # gives the robot (tb_render) and the stereo front end (tb_perception).
 tb_add_library(tb_campaign
   SOURCES layout.cc grasp_source.cc ega_source.cc trial_runner.cc campaign_runner.cc trial_budget.cc
-  DEPS tb_campaign_data tb_sim tb_render tb_perception tb_grasping tb_version Threads::Threads
+  DEPS tb_campaign_data tb_sim tb_render tb_perception tb_grasping tb_haptics tb_version Threads::Threads
        opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d)

@@ -95,7 +95,8 @@ EgaSourceParams EgaSourceParams::FromParams(const std::map<std::string, std::str
       "modes",          "max_pairs",        "all_eight_pairs",   "seed",           "choice",
       "normal_sign",    "min_group_size",   "group_max_turn_deg", "group_min_collinearity",
       "scale",          "min_conditioning", "workspace_only",    "max_pinch_width", "grasp_depth",
-      "max_pair_distance", "floor_z",       "one_per_group_pair", "explain_layouts", "explain_all"};
+      "max_pair_distance", "floor_z",       "one_per_group_pair", "explain_layouts", "explain_all",
+      "reliable_depth_only", "min_coplanarity", "min_cocolority"};
   for (const auto& [key, value] : params) {
     if (!kKeys.count(key)) {
       std::string allowed;
@@ -158,6 +159,12 @@ EgaSourceParams EgaSourceParams::FromParams(const std::map<std::string, std::str
       p.reflex.filter.max_pair_distance = ParseDouble(where, key, value, 0.0, 10.0);
     } else if (key == "floor_z") {
       p.reflex.floor_z = ParseDouble(where, key, value, -10.0, 10.0);
+    } else if (key == "min_coplanarity") {
+      p.reflex.filter.min_coplanarity = ParseDouble(where, key, value, 0.0, 1.0);
+    } else if (key == "min_cocolority") {
+      p.reflex.filter.min_cocolority = ParseDouble(where, key, value, 0.0, 1.0);
+    } else if (key == "reliable_depth_only") {
+      p.reliable_depth_only = ParseBool(where, key, value);
     } else if (key == "workspace_only") {
       p.workspace_only = ParseBool(where, key, value);
     } else if (key == "explain_all") {
@@ -241,7 +248,7 @@ std::vector<PlannedGrasp> EgaGraspSource::Plan(Robot& robot) {
   const auto t1 = WallClock::now();
   std::optional<Eigen::AlignedBox3d> workspace;
   if (params_.workspace_only && robot.arm != nullptr) workspace = robot.arm->limits().workspace;
-  ReflexInput input = ReflexInputFromStereo(per, layout_.calibration, workspace);
+  ReflexInput input = ReflexInputFromStereo(per, layout_.calibration, workspace, params_.reliable_depth_only);
   if (hook_) hook_(per, layout_.calibration, &input);
   const int links = static_cast<int>(input.links.size());
   const ReflexPlan plan = pipeline_->Plan(std::move(input), params_.modes);

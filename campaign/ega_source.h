@@ -32,10 +32,14 @@
 //                                        back-projected planes meet at less than asin(0.02) (contours
 //                                        within ≈ 8° of the image rows: stereo cannot fix their depth)
 //   workspace_only: true                 keep only 3D primitives inside the arm's workspace
+//   reliable_depth_only: true            drop 3D primitives whose depth stereo cannot fix
+//                                        (Primitive3D::depth_reliable: contours within 20° of the rows)
 //   max_pinch_width: 0.02                Δ_min [m] (EgaParams::max_pinch_width), copied into each
 //                                        pinch's verdict (R_ft)
 //   grasp_depth: 0.02                    EgaParams::grasp_depth [m]
 //   max_pair_distance: 0.084             FilterParams::max_pair_distance [m] (0: off)
+//   min_coplanarity: 0.9                 FilterParams::min_coplanarity (pl holds iff cop >= this)
+//   min_cocolority: 0.9                  FilterParams::min_cocolority (col holds iff coc >= this)
 //   floor_z: 0                           ReflexParams::floor_z [m]: the table the robot works on
 //   one_per_group_pair: true             FilterParams::one_per_group_pair
 //   explain_layouts: 1                   layouts (from index 0) whose first trial of each EGA type
@@ -80,6 +84,7 @@ struct EgaSourceParams {
   int scale = 1;
   double min_conditioning = 0.02;
   bool workspace_only = true;
+  bool reliable_depth_only = true;
   int explain_layouts = 1;
   bool explain_all = false;
   ReflexParams reflex;  // choice, normal_sign, groups, min_group_size, grasp_depth, ...

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "algorithms/grasping/grasp_execution.h"
+#include "algorithms/haptics/touch_readout.h"
 #include "campaign/display.h"
 #include "campaign/trial_budget.h"
 #include "sim/mujoco_errors.h"
@@ -183,6 +184,12 @@ TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
                                std::to_string(jaw.max_width) + "] m (the gripper's stroke), got " +
                                std::to_string(g.opening));
     }
+  }
+  // FSR tips report raw counts: the robot compares newtons through the host's inverse (the nominal
+  // electronics and the paper's sum calibration), as a real rig's software would.
+  if (FingertipSensor* t = rig_->robot().tactile) {
+    const std::vector<TipInfo> tips = t->tips();
+    if (!tips.empty() && tips[0].unit == "counts") readout_ = std::make_unique<haptics::FsrTouchReadout>();
   }
   layout_ = std::make_unique<LayoutRandomiser>(&rig_->world(), scenario.randomise);
   source_ = MakeGraspSource(scenario);
@@ -381,6 +388,7 @@ TrialRecord TrialRunner::Run(int index) {
     plan.pinch = g.pinch;
     plan.side_contact = g.side_contact;
     ExecutionParams params = ToParams(scenario_);
+    params.readout = readout_.get();
     if (g.max_pinch_width >= 0.0) params.max_pinch_width = g.max_pinch_width;
     Referee referee(rig_->truth(), rec.target);
     const ExecutionLog log = ExecuteGrasp(rig_->robot(), plan, params, &referee);

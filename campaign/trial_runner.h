@@ -59,6 +59,7 @@ class TrialRunner {
   std::unique_ptr<GraspSource> source_;
   std::string scene_stem_;
   std::unique_ptr<SimStereoCamera> camera_;  // only if the source needs_camera()
+  std::unique_ptr<TouchReadout> readout_;    // raw-count (FSR) tips: their calibrated inverse
   std::string explain_dir_;
   int64_t step_limit_ = -1;  // per trial (TrialStepLimit)
   bool interrupted_ = false;

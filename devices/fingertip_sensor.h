@@ -35,6 +35,20 @@ struct TipInfo {
   double sample_rate = 500.0;  // Hz
 };
 
+// How a host turns one tip's raw reading into the contact force in newtons. Tips that report "N"
+// need none (the quadrant sum is the force); raw-count tips (FSRs) need their calibrated inverse,
+// which algorithms/haptics provides (haptics::FsrTouchReadout). Guards and verdicts compare newtons.
+class TouchReadout {
+ public:
+  virtual ~TouchReadout() = default;
+  virtual double TipNewtons(const QuadrantReading& raw, int tip) const = 0;
+};
+
+// The force on tip `tip` of a frame in newtons: raw.sum() without a readout, else the readout's.
+inline double TipNewtons(const QuadrantReading& raw, int tip, const TouchReadout* readout) {
+  return readout != nullptr ? readout->TipNewtons(raw, tip) : raw.sum();
+}
+
 class FingertipSensor : public Component {
  public:
   using Component::Component;

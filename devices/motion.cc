@@ -56,7 +56,8 @@ bool GuardTripped(Robot& robot, const Guard& guard, const EndEffectorState& ee, 
       return true;
     }
     bool touched = false;
-    for (const QuadrantReading& tip : tf.value.tips) touched |= tip.sum() > guard.max_touch;
+    for (size_t k = 0; k < tf.value.tips.size(); ++k)
+      touched |= TipNewtons(tf.value.tips[k], static_cast<int>(k), guard.readout) > guard.max_touch;
     for (double o : tf.value.outer) touched |= o > guard.max_touch;
     if (touched) {
       out->stop = MoveStop::kTouch;

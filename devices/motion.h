@@ -18,7 +18,9 @@ const char* ToString(MoveStop stop);
 
 struct Guard {
   double max_force = 5.0;       // N; stop when |contact force| exceeds this. <= 0 disables
-  double max_touch = 0.5;       // N; stop when any tip's quadrant sum or outer touch exceeds. <= 0 disables
+  double max_touch = 0.5;       // N; stop when any tip's force or outer touch exceeds. <= 0 disables
+  // Raw tip readings → newtons (fingertip_sensor.h); null: the tips report newtons (quadrant sum).
+  const TouchReadout* readout = nullptr;
   double settle_timeout = 1.0;  // s after the setpoint arrives to settle within tolerance
   double tolerance = 0.002;     // m, position tolerance for kReached
 };

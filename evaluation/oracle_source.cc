@@ -5,6 +5,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
 #include "evaluation/edge_truth.h"
@@ -69,6 +70,48 @@ void ApplyTruth(const StereoPerception& per, const StereoCalibration& calib, con
   for (const auto& [a, b] : input->links) {
     const int na = new_index[static_cast<size_t>(a)], nb = new_index[static_cast<size_t>(b)];
     if (na >= 0 && nb >= 0) out.links.emplace_back(na, nb);
+  }
+  // The crack fit's own 3D direction spans ±3 px and carries several degrees of staircase noise, so
+  // Θ is the principal axis of the TRUE positions of the primitive and its linked neighbours up to
+  // two links away (≈ 3 cm of contour), where there are at least 3 of them: the truth of what the
+  // front end's contour fit estimates. Otherwise the crack direction stays.
+  const size_t n = out.primitives.size();
+  std::vector<std::vector<int>> adj(n);
+  for (const auto& [a, b] : out.links) {
+    adj[static_cast<size_t>(a)].push_back(b);
+    adj[static_cast<size_t>(b)].push_back(a);
+  }
+  std::vector<Eigen::Vector3d> t_new(n);
+  for (size_t k = 0; k < n; ++k) {
+    std::vector<int> near{static_cast<int>(k)};
+    for (int a : adj[k]) {
+      if (std::find(near.begin(), near.end(), a) == near.end()) near.push_back(a);
+      for (int b : adj[static_cast<size_t>(a)])
+        if (std::find(near.begin(), near.end(), b) == near.end()) near.push_back(b);
+    }
+    t_new[k] = out.primitives[k].t;
+    if (near.size() < 3) continue;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int i : near) mean += out.primitives[static_cast<size_t>(i)].X;
+    mean /= static_cast<double>(near.size());
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    for (int i : near) {
+      const Eigen::Vector3d d = out.primitives[static_cast<size_t>(i)].X - mean;
+      C += d * d.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+    Eigen::Vector3d axis = es.eigenvectors().col(2);
+    if (axis.dot(out.primitives[k].t) < 0) axis = -axis;
+    t_new[k] = axis;
+  }
+  for (size_t k = 0; k < n; ++k) {
+    const Eigen::Vector3d& before = input->primitives[static_cast<size_t>(std::find(new_index.begin(), new_index.end(),
+                                                                                      static_cast<int>(k)) -
+                                                                            new_index.begin())]
+                                        .t;
+    stats->turn_deg[k] =
+        std::acos(std::min(1.0, std::abs(t_new[k].normalized().dot(before.normalized())))) * 180.0 / M_PI;
+    out.primitives[k].t = t_new[k];
   }
   *input = std::move(out);
 }

@@ -8,7 +8,9 @@
 // evaluation/edge_truth.h):
 //   X ← the back-projection of p at the true depth of the occluding side of the nearest occluding
 //       boundary within 2 px (else the depth at p) — scoring.h TrueDepth;
-//   t ← the 3D direction of the true boundary there (EdgeTruth::Match::direction3d), signed like t;
+//   t ← the principal axis of the true positions of the primitive and its linked neighbours up to two
+//       links away (≈ 3 cm of contour; at least 3 points), else the 3D direction of the true boundary
+//       there (EdgeTruth::Match::direction3d, noisier: it spans ±3 px); signed like t;
 // a primitive without a true edge within 6 px or without depth is dropped (it is a false edge).
 // Everything downstream — groups, filters, the EGA choice, execution, verdicts — is unchanged, so the
 // difference between "ega" and "ega_oracle" on the same layouts is what perception error costs.

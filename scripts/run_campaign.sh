@@ -7,11 +7,14 @@
 # explanation images (camera view, primitive pair, plane, planned gripper, end of trial) in
 # results/explain/. A second run resumes interrupted campaigns.
 #
-# Usage: scripts/run_campaign.sh [--quick | --scripted] [testbed run options], e.g. --workers 1, --fresh
-#   (default)   scenarios/paper/*.yaml: 6 layouts per scene, 2 pairs per filter mode, ~1,500 trials
-#               (about 2-4 minutes on 2 cores)
-#   --quick     scenarios/paper/quick/*.yaml: 2 layouts per scene, 1 pair per mode (under a minute);
-#               report in results/quick/
+# Usage: scripts/run_campaign.sh [--quick | --ablations | --scripted] [testbed run options], e.g. --workers 1
+#   (default)   scenarios/paper/*.yaml (4 layouts per scene; every emitted pair tested once with its
+#               chosen EGA, one pair per mode with all 8) and the held-out scenes scenarios/heldout/*.yaml
+#               (bowl, pan, mug: objects no default was chosen on); about 5 minutes on 2 cores
+#   --ablations the default set plus scenarios/ablation/*.yaml: the oracle ablation (ground-truth 3D
+#               primitives: the "why grasps fail" table) and the paper's unsigned plane normal, on the
+#               same layouts (about 12 minutes); report in results/ablations/
+#   --quick     scenarios/paper/quick/*.yaml: 2 layouts per scene (about a minute); report in results/quick/
 #   --scripted  the scripted (hand-placed) campaigns of scenarios/scripted/ instead; report in
 #               results/scripted/
 # Environment: TB_SKIP_BUILD=1 skips setup and build and uses TB_BUILD_DIR (default build) as it is.
@@ -19,10 +22,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 set_name=paper
-scenarios=(scenarios/paper/*.yaml)
+scenarios=(scenarios/paper/*.yaml scenarios/heldout/*.yaml)
 out=results
 case "${1:-}" in
   --quick) set_name=quick; scenarios=(scenarios/paper/quick/*.yaml); out=results/quick; shift ;;
+  --ablations) set_name=ablations; scenarios+=(scenarios/ablation/*.yaml); out=results/ablations; shift ;;
   --scripted) set_name=scripted; scenarios=(scenarios/scripted/*.yaml); out=results/scripted; shift ;;
 esac
 

@@ -65,8 +65,8 @@ bool Holding(Robot& robot, const GraspPlan& plan, const ExecutionParams& p, doub
     Result<TactileFrame> t = robot.tactile->read();
     if (!t.ok()) return false;
     if (plan.close) {
-      for (const QuadrantReading& tip : t.value.tips) {
-        if (tip.sum() < p.hold_touch) return false;
+      for (size_t k = 0; k < t.value.tips.size(); ++k) {
+        if (TipNewtons(t.value.tips[k], static_cast<int>(k), p.readout) < p.hold_touch) return false;
       }
     } else {
       // The pads face each other; an opening grasp bears on the fingers' outer sides.
@@ -115,6 +115,7 @@ ExecutionLog ExecuteGrasp(Robot& robot, const GraspPlan& plan, const ExecutionPa
   transfer.max_force = p.approach_max_force;
   transfer.max_touch = p.approach_max_touch;
   transfer.settle_timeout = 2.0;
+  transfer.readout = p.readout;
   transfer.tolerance = 0.005;
   // Via the safe plane (ExecutionParams::transfer_height): every leg starts and ends above the
   // objects except the last, which comes straight down onto the pre-grasp.

@@ -3,8 +3,10 @@
 // Verdicts in the paper's order (spec 1 §2.5): a contact before the grasp pose is R_fe; after closing,
 // jaws at (near) zero width are R_fl, a pinch wider than max_pinch_width R_ft; after opening, a
 // side_contact plan without outer-side touch is R_fc, any other opening grasp at full width R_fh; then
-// lift and hold: holding = width kept (within drop_width_delta, in the direction that would mean
-// letting go) and, with tactile sensing, touch on both pads (closing) or both outer sides (opening).
+// lift and hold: holding = jaws not closed empty (or opened fully) and, with tactile sensing, touch on
+// both pads (closing) or both outer sides (opening); without tactile sensing, the width kept within
+// drop_width_delta. The transfer to the pre-grasp passes through a plane above the objects
+// (transfer_height). Touch thresholds are newtons: raw-count tips need ExecutionParams::readout.
 // Contract: Execute() never reads the simulator. It reports the robot's verdict as an Outcome and
 // calls the observer at phase boundaries, so a referee (ground truth) can take its own snapshots.
 #pragma once
@@ -55,6 +57,9 @@ struct ExecutionParams {
   double hold_touch = 0.2;          // N: each tip must read at least this while holding (if tactile);
                                     // for an opening grasp each finger's outer side instead
   double side_touch = 0.2;          // N: outer-side touch that counts as contact (R_fc of side_contact plans)
+  // Raw tip readings → newtons for every touch threshold above (devices/fingertip_sensor.h); null:
+  // the tips report newtons. Not owned.
+  const TouchReadout* readout = nullptr;
 };
 
 enum class Phase { kStart, kTransferred, kApproached, kGripped, kLifted, kHeld, kDone };

@@ -65,13 +65,14 @@ void ReflexParams::ValidateOrThrow() const {
 }
 
 ReflexInput ReflexInputFromStereo(const StereoPerception& per, const StereoCalibration& calibration,
-                                  const std::optional<Eigen::AlignedBox3d>& workspace) {
+                                  const std::optional<Eigen::AlignedBox3d>& workspace, bool reliable_depth_only) {
   ReflexInput in;
   // The 3D primitive of each left and right 2D primitive (best hypotheses only: at most one each).
   std::vector<int> of_left(per.left.size(), -1);
   for (size_t k = 0; k < per.primitives.size(); ++k) {
     const Primitive3D w = ToWorld(per.primitives[k], calibration);
     if (!w.X.allFinite() || !w.t.allFinite()) continue;
+    if (reliable_depth_only && !w.depth_reliable) continue;
     if (workspace && !workspace->contains(w.X)) continue;
     GraspPrimitive g;
     g.X = w.X;

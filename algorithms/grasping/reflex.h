@@ -41,9 +41,12 @@ struct ReflexInput {
   std::vector<Eigen::Vector3d> image_direction;
 };
 
-// Stage 1. workspace: keep only primitives inside it (nullopt: keep all).
+// Stage 1. workspace: keep only primitives inside it (nullopt: keep all). reliable_depth_only: drop
+// 3D primitives whose depth stereo cannot fix (Primitive3D::depth_reliable false: contours near the
+// epipolar direction), so no grasp is planned on a guessed depth.
 ReflexInput ReflexInputFromStereo(const StereoPerception& perception, const StereoCalibration& calibration,
-                                  const std::optional<Eigen::AlignedBox3d>& workspace);
+                                  const std::optional<Eigen::AlignedBox3d>& workspace,
+                                  bool reliable_depth_only = true);
 
 // The gripper's volume for the embodiment check of ChooseEga, TCP frame [m] (models/gripper: fingers
 // 20 mm wide from the palm face 45 mm behind the TCP to 15 mm beyond it, 12 mm thick outside the

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Writes the MJCF of the objects built from many segments: cup, plate and bottle.
+"""Writes the MJCF of the objects built from many segments: cup, plate, bottle, and the held-out
+bowl, pan and mug.
 
 The XML files are generated because their geometry (N wall or rim segments around a circle, foot
 rings, per-geom masses that add up to a target) is tedious and error-prone to write by hand.
@@ -244,7 +245,94 @@ def make_bottle():
     write("bottle", header, lines + [g.xml() for g in geoms])
 
 
+# ---------------------------------------------------------------------------------------------
+# Held-out objects: never used to choose any default; reported as held-out rows (scenarios/heldout/).
+
+def make_bowl():
+    """Ceramic bowl: 150 mm rim diameter, 60 mm tall, 5 mm wall flaring at 60 degrees, 300 g."""
+    rgba = "0.85 0.55 0.25 1"
+    common = dict(rgba=rgba, friction=(0.6, 0.005, 0.0001))
+    n_wall, t, alpha = 36, 0.005, math.radians(60.0)
+    r_max, z_max, z_inner, base_r = 0.075, 0.060, 0.006, 0.040
+    geoms = []
+    geoms += foot_ring("bowl_foot", 10, 0.036, 0.002, **common)
+    geoms.append(cylinder("bowl_base", base_r, 0.002, pos=(0, 0, 0.004), **common))
+    r1 = r_max - 0.5 * t * math.sin(alpha)
+    z1 = z_max - 0.5 * t * math.cos(alpha)
+    length = (z1 - z_inner) / math.sin(alpha)
+    rc = r1 - 0.5 * length * math.cos(alpha)
+    zc = z1 - 0.5 * length * math.sin(alpha)
+    half_w = 1.02 * r_max * math.tan(math.pi / n_wall)
+    for i in range(n_wall):
+        phi = 2.0 * math.pi * i / n_wall
+        c, s = math.cos(phi), math.sin(phi)
+        xa = (c * math.cos(alpha), s * math.cos(alpha), math.sin(alpha))
+        ya = (-s, c, 0.0)
+        geoms.append(box("bowl_wall%02d" % i, (length / 2.0, half_w, t / 2.0), pos=(rc * c, rc * s, zc),
+                         xyaxes=xa + ya, **common))
+    density = share_mass(geoms, 0.300)
+    header = [
+        "Bowl (held out): rim diameter %.0f mm, height %.0f mm, %d wall boxes %.0f mm thick at %.0f deg," % (
+            2000 * r_max, 1000 * z_max, n_wall, 1000 * t, math.degrees(alpha)),
+        "base disc r %.0f mm, 10-capsule foot ring; mass 0.300 kg (%.0f kg/m^3 effective)." % (1000 * base_r, density),
+    ]
+    write("bowl", header, [g.xml() for g in geoms])
+
+
+def make_pan():
+    """Small frying pan: 160 mm diameter, 40 mm wall, 3 mm thick, 120 mm handle on +x, 400 g."""
+    rgba = "0.22 0.22 0.24 1"
+    common = dict(rgba=rgba, friction=(0.6, 0.005, 0.0001))
+    n_wall, radius, wall, height = 32, 0.080, 0.003, 0.040
+    geoms = []
+    geoms += foot_ring("pan_foot", 12, 0.070, 0.002, **common)
+    geoms.append(cylinder("pan_base", radius - wall + 0.0005, 0.002, pos=(0, 0, 0.004), **common))
+    geoms += ring_segments("pan_wall", n_wall, radius, wall, 0.002, height, **common)
+    # handle: a flat bar rising 10 degrees from the rim, 20 mm wide, 8 mm thick
+    tilt = math.radians(10.0)
+    hl = 0.120
+    cx = radius + 0.5 * hl * math.cos(tilt)
+    cz = height - 0.006 + 0.5 * hl * math.sin(tilt)
+    xa = (math.cos(tilt), 0.0, math.sin(tilt))
+    geoms.append(box("pan_handle", (hl / 2.0, 0.010, 0.004), pos=(cx, 0, cz), xyaxes=xa + (0.0, 1.0, 0.0),
+                     rgba="0.40 0.25 0.15 1", friction=(0.6, 0.005, 0.0001)))
+    density = share_mass(geoms, 0.400)
+    header = [
+        "Pan (held out): diameter %.0f mm, wall %.0f mm tall and %.0f mm thick (%d segments), base," % (
+            2000 * radius, 1000 * height, 1000 * wall, n_wall),
+        "120 mm handle on +x rising 10 deg; 12-capsule foot ring; mass 0.400 kg (%.0f kg/m^3 effective)." % density,
+    ]
+    write("pan", header, [g.xml() for g in geoms])
+
+
+def make_mug():
+    """Tall mug unlike the cup: 70 mm diameter, 115 mm tall, 6 mm wall, a big D handle on +x, 280 g."""
+    rgba = "0.75 0.15 0.20 1"
+    common = dict(rgba=rgba, friction=(0.6, 0.005, 0.0001))
+    n_wall = 28
+    outer_r, wall, height, bottom = 0.035, 0.006, 0.115, 0.008
+    geoms = []
+    geoms += foot_ring("mug_foot", 8, 0.030, 0.002, **common)
+    geoms.append(cylinder("mug_bottom", outer_r - wall + 0.0005, (bottom - 0.002) / 2.0,
+                          pos=(0, 0, (bottom + 0.002) / 2.0), **common))
+    geoms += ring_segments("mug_wall", n_wall, outer_r, wall, 0.001, height, **common)
+    geoms.append(box("mug_handle_top", (0.016, 0.007, 0.005), pos=(0.049, 0, 0.098), **common))
+    geoms.append(box("mug_handle_bottom", (0.016, 0.007, 0.005), pos=(0.049, 0, 0.030), **common))
+    geoms.append(box("mug_handle_grip", (0.005, 0.007, 0.039), pos=(0.063, 0, 0.064), **common))
+    density = share_mass(geoms, 0.280)
+    header = [
+        "Mug (held out): outer diameter %.0f mm, height %.0f mm, wall %.0f mm, bottom %.0f mm," % (
+            2000 * outer_r, 1000 * height, 1000 * wall, 1000 * bottom),
+        "%d wall segments, 8-capsule foot ring, handle on +x; mass 0.280 kg (%.0f kg/m^3 effective)." % (
+            n_wall, density),
+    ]
+    write("mug", header, [g.xml() for g in geoms])
+
+
 if __name__ == "__main__":
     make_cup()
     make_plate()
     make_bottle()
+    make_bowl()
+    make_pan()
+    make_mug()

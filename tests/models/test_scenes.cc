@@ -29,6 +29,7 @@ const std::map<std::string, double>& ReadmeMasses() {
   static const std::map<std::string, double> masses = {
       {"plate", 0.350}, {"cup", 0.150},    {"knife", 0.060},
       {"box", 0.100},   {"bottle", 0.350}, {"white_box", 0.200},
+      {"bowl", 0.300},  {"pan", 0.400},    {"mug", 0.280},
   };
   return masses;
 }

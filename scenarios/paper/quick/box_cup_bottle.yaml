@@ -3,6 +3,7 @@
 name: paper_box_cup_bottle_quick
 scene: ../../../models/scenes/box_cup_bottle.xml
 seed: 104
+fingertips: microjoystick       # the paper's FSR tips (raw counts; the robot reads newtons through their inverse)
 trials: 2                     # layouts
 randomise:
   box: {xy: [0.015, 0.015], yaw_deg: 20, colour: true}
@@ -15,6 +16,7 @@ generator:
     all_eight_pairs: 1
     max_pairs: 60
     seed: 1
+    min_coplanarity: 0.7       # calibrated on the paper's ungrouped pl retention (scenarios/paper/README.md)
     grasp_depth: 0.005        # fingertips only 5 mm past the edge: no surface is reconstructed, so
                               # deeper jaws hit what lies beyond it (a plate's floor, a cup's inside)
 execution:

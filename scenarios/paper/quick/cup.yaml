@@ -3,6 +3,7 @@
 name: paper_cup_quick
 scene: ../../../models/scenes/cup.xml
 seed: 102
+fingertips: microjoystick       # the paper's FSR tips (raw counts; the robot reads newtons through their inverse)
 trials: 2                     # layouts
 randomise:
   cup: {xy: [0.05, 0.05], yaw_deg: 180, colour: true}
@@ -13,6 +14,7 @@ generator:
     all_eight_pairs: 1
     max_pairs: 60
     seed: 1
+    min_coplanarity: 0.7       # calibrated on the paper's ungrouped pl retention (scenarios/paper/README.md)
     grasp_depth: 0.005        # fingertips only 5 mm past the edge: no surface is reconstructed, so
                               # deeper jaws hit what lies beyond it (a plate's floor, a cup's inside)
 execution:

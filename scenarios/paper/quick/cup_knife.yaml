@@ -3,6 +3,7 @@
 name: paper_cup_knife_quick
 scene: ../../../models/scenes/cup_knife.xml
 seed: 103
+fingertips: microjoystick       # the paper's FSR tips (raw counts; the robot reads newtons through their inverse)
 trials: 2                     # layouts
 randomise:
   cup: {xy: [0.03, 0.03], yaw_deg: 180, colour: true}
@@ -14,6 +15,7 @@ generator:
     all_eight_pairs: 1
     max_pairs: 60
     seed: 1
+    min_coplanarity: 0.7       # calibrated on the paper's ungrouped pl retention (scenarios/paper/README.md)
     grasp_depth: 0.005        # fingertips only 5 mm past the edge: no surface is reconstructed, so
                               # deeper jaws hit what lies beyond it (a plate's floor, a cup's inside)
 execution:

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "algorithms/haptics/touch_readout.h"
 #include "devices/motion.h"
 #include "sim/sim_rig.h"
 #include "sim/sim_tactile_fingertips.h"
@@ -428,4 +429,36 @@ TEST_CASE("a push on the pad's end face (not its sensing face) is not sensed and
   CHECK(r.value.tips[0].valid);
   CHECK(r.value.tips[0].sum() == 0.0);
   CHECK(b.tips.last_contacts(0).empty());
+}
+
+TEST_CASE("MoveLinear's touch guard compares newtons through the FSR tips' calibrated inverse", "[sim][tactile_driver]") {
+  // Pressing the left pad down onto the scale at 5 mm/s with a 3 N touch guard: through the readout
+  // the guard trips once the pad carries about 3 N (the referee's contact force), whereas comparing
+  // raw counts as if they were newtons trips on the first sample that conducts (the FSRs' break
+  // force and the 10 Hz sampling put that near 1.4 N here), at a fraction of it.
+  const tb::haptics::FsrTouchReadout readout;
+  double force_at_stop[2] = {0, 0};
+  for (int with_readout = 0; with_readout < 2; ++with_readout) {
+    Bench b(Quiet("microjoystick"));
+    b.Place("tactile_scale", tb::Vec3(0, 0, kPadZ));
+    tb::Pose target = b.work;
+    target.translation().z() -= 0.006;
+    tb::Guard g = NoGuard();
+    g.max_touch = 3.0;
+    g.readout = with_readout ? &readout : nullptr;
+    const tb::MoveResult r = tb::MoveLinear(b.robot, target, 0.005, g);
+    REQUIRE(r.stop == tb::MoveStop::kTouch);
+    force_at_stop[with_readout] = b.PadNormalForce();
+    if (with_readout) {
+      const tb::Result<tb::TactileFrame> f = b.tips.read();
+      REQUIRE(f.ok());
+      CHECK(readout.TipNewtons(f.value.tips[0], 0) > 3.0);
+      CHECK(f.value.tips[0].sum() > 50.0);  // counts, not newtons
+    }
+  }
+  INFO("pad force at the stop: counts " << force_at_stop[0] << " N, newtons " << force_at_stop[1] << " N");
+  // 10 Hz samples at 5 mm/s: the pad sinks ≤ 0.5 mm per sample, so the stop lands within a few N.
+  CHECK(force_at_stop[1] > 2.4);
+  CHECK(force_at_stop[1] < 8.0);
+  CHECK(force_at_stop[0] < 0.7 * force_at_stop[1]);
 }
