@@ -677,6 +677,21 @@ std::string WritePaperTables(const PaperTables& t, const std::string& dir_name) 
     o << " |\n";
   }
   o << "\n";
+  // Every type should succeed somewhere; where one never did, say how its trials ended.
+  for (const EgaTypeRow& r : t.by_type) {
+    if (!r.scene.empty() || r.robot.successes > 0 || r.chosen_robot.successes > 0) continue;
+    o << "- **" << r.type << " never succeeded** (" << r.robot.tested << " all-8 trials, " << r.chosen_robot.tested
+      << " chosen):";
+    bool first = true;
+    for (const Outcome oc : AllOutcomes()) {
+      const int n = r.outcomes[static_cast<size_t>(OutcomeIndex(oc))];
+      if (n == 0) continue;
+      o << (first ? " " : ", ") << ToString(oc) << " " << n;
+      first = false;
+    }
+    o << ".\n";
+  }
+  o << "\n";
 
   o << "### Where the time goes\n\n";
   o << "| scene | layouts | render (capture) ms/layout | perception ms/layout | generation ms/layout | EGA trials | "

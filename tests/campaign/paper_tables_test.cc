@@ -388,6 +388,11 @@ TEST_CASE("the paper section's files and Markdown", "[campaign][paper]") {
   CHECK_THAT(md, Catch::Matchers::Contains("### Table II"));
   CHECK_THAT(md, Catch::Matchers::Contains("1000 (46224)"));
   CHECK_THAT(md, Catch::Matchers::Contains("oracle ablation"));
+  // EGA2 and EGA4 never succeeded in these records (all-8 trials only): the report says how they ended.
+  CHECK_THAT(md, Catch::Matchers::Contains("**EGA4 never succeeded**"));
+  CHECK_THAT(md, Catch::Matchers::Contains("**EGA2 never succeeded**"));
+  CHECK_THAT(md, !Catch::Matchers::Contains("**EGA3 never succeeded**"));  // the plate's EGA3 did
+  CHECK_THAT(md, !Catch::Matchers::Contains("**EGA5 never succeeded**"));  // the cup's chosen EGA5 did
   fs::remove_all(dir);
 }
 
