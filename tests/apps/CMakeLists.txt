@@ -13,3 +13,7 @@ add_dependencies(test_cli_hardening testbed)
 tb_add_test(test_bad_corpus SOURCES test_bad_corpus.cc DEPS tb_campaign LABELS apps)
 target_compile_definitions(test_bad_corpus PRIVATE TB_TESTBED_EXE="$<TARGET_FILE:testbed>")
 add_dependencies(test_bad_corpus testbed)
+# Kill/resume soak (issue 12): SIGKILL at 12 seeded random moments, the report window included.
+tb_add_test(test_kill_soak SOURCES test_kill_soak.cc DEPS tb_campaign LABELS apps)
+target_compile_definitions(test_kill_soak PRIVATE TB_TESTBED_EXE="$<TARGET_FILE:testbed>")
+add_dependencies(test_kill_soak testbed)
