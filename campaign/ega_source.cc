@@ -304,7 +304,7 @@ std::vector<PlannedGrasp> EgaGraspSource::Plan(Robot& robot) {
       s.pair_rank = rank;
       s.pair = pr;
       s.pair_index = pair_index;
-      PlaneFromPair(a, b, params_.reflex.ega, &s.plane);
+      s.plane = mp.planes[static_cast<size_t>(pair_index)];
       s.hypothesis = h;
       const GraspPlan gp = ToGraspPlan(h);
       PlannedGrasp& g = out[static_cast<size_t>(slot)];

@@ -136,7 +136,7 @@ plot 'paper_success.dat' using 2:3:4:xtic(1) title 'gr (ours)' lc rgb '#1f4e9a',
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
-// The paper's numbers (spec 1 §2.8).
+// The paper's numbers (docs/grasping.md, "Results").
 
 const std::array<PaperScene, 4>& PaperScenes() {
   static const std::array<PaperScene, 4> scenes{{

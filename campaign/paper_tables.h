@@ -38,7 +38,7 @@
 
 namespace tb {
 
-// The paper's numbers (spec 1 §2.8). Scenes in the paper's row order.
+// The paper's numbers (docs/grasping.md, "Results"). Scenes in the paper's row order.
 struct PaperScene {
   const char* stem;   // our scene file stem
   const char* label;  // the paper's row label

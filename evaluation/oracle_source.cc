@@ -43,6 +43,7 @@ void ApplyTruth(const StereoPerception& per, const StereoCalibration& calib, con
   const Eigen::Matrix3d R_WC = calib.X_WC1.linear();
   ReflexInput out;
   std::vector<int> new_index(input->primitives.size(), -1);
+  std::vector<Eigen::Vector3d> perceived_t;  // beside out.primitives
   for (size_t k = 0; k < input->primitives.size(); ++k) {
     const Primitive3D& p = per.primitives[static_cast<size_t>(input->source[k])];
     const EdgeTruth::Match e = edges.Nearest(p.left_pos);
@@ -57,7 +58,7 @@ void ApplyTruth(const StereoPerception& per, const StereoCalibration& calib, con
     Eigen::Vector3d t = R_WC * e.direction3d;
     if (t.dot(g.t) < 0) t = -t;
     stats->shift_mm.push_back(1000.0 * (X - g.X).norm());
-    stats->turn_deg.push_back(std::acos(std::min(1.0, std::abs(t.normalized().dot(g.t.normalized())))) * 180.0 / M_PI);
+    perceived_t.push_back(g.t);
     g.X = X;
     g.t = t;
     g.id = static_cast<int>(out.primitives.size());
@@ -105,12 +106,8 @@ void ApplyTruth(const StereoPerception& per, const StereoCalibration& calib, con
     t_new[k] = axis;
   }
   for (size_t k = 0; k < n; ++k) {
-    const Eigen::Vector3d& before = input->primitives[static_cast<size_t>(std::find(new_index.begin(), new_index.end(),
-                                                                                      static_cast<int>(k)) -
-                                                                            new_index.begin())]
-                                        .t;
-    stats->turn_deg[k] =
-        std::acos(std::min(1.0, std::abs(t_new[k].normalized().dot(before.normalized())))) * 180.0 / M_PI;
+    stats->turn_deg.push_back(
+        std::acos(std::min(1.0, std::abs(t_new[k].normalized().dot(perceived_t[k].normalized())))) * 180.0 / M_PI);
     out.primitives[k].t = t_new[k];
   }
   *input = std::move(out);

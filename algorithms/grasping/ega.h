@@ -1,11 +1,11 @@
-// Elementary grasping actions (EGAs) from a pair of 3D edge primitives (spec 1 §2.4, paper [A]).
+// Elementary grasping actions (EGAs) from a pair of 3D edge primitives (paper [A]; docs/grasping.md).
 //
 // Input: two primitives (position X [m], line direction t, world frame: z up, cameras at
 // (0, −0.6, 0.6) looking at the origin). Output: the plane the pair spans and the 8 grasp hypotheses
 // of the pair: EGA1 ×2, EGA2 ×1, EGA3 ×2, EGA4 ×2, EGA5 ×1, each a TCP pose plus an initial opening δ,
 // a close/open mode and a pinch flag (for the too-wide test R_ft).
 //
-// Plane from a pair (spec notation, t̂ = t/|t|):
+// Plane from a pair (the paper's notation, t̂ = t/|t|):
 //   d = X2 − X1,  n1 = t̂1 × d,  n2 = t̂2 × d,  s_w = −1 if n1·n2 < 0 else +1,
 //   P_p = X1 + d/2,  n_p = ±(n1 + s_w n2)/|n1 + s_w n2|.
 // n1 and n2 are NOT normalised before the sum: |n_k| = |d|·sin∠(t_k, d), so the primitive whose
@@ -15,7 +15,7 @@
 //
 // TCP frame (devices/types.h): z = approach (palm → object), y = closing line, x = y × z = the
 // spec's `a`, the normal of the plane in which the fingers move. Hence y = z × a (the closing line
-// is n × a, as spec 1 §2.4 infers). The spec's p_gripper is the point the fingertips grasp; the TCP
+// is n × a, as docs/grasping.md reads the paper). The paper's p_gripper is the point the fingertips grasp; the TCP
 // (mid-pad) is placed `grasp_depth − tip_offset` beyond it along z, so the fingertips pass the
 // primitive by grasp_depth and the palm face stays 60 mm − grasp_depth short of it.
 //

@@ -1,4 +1,4 @@
-// Which primitive pairs become EGA hypotheses (spec 1 §2.6, Table II): the filter modes, the
+// Which primitive pairs become EGA hypotheses (docs/grasping.md, "Limiting the hypotheses"; Table II): the filter modes, the
 // grouping rules and the relation measures they use.
 //
 // Modes (FilterMode): any combination of grouping (gr), co-planarity (pl) and co-colority (col); the
@@ -6,7 +6,7 @@
 // brief's five: none, gr, gr+pl, gr+col, gr+pl+col.
 //   Without grouping: every unordered pair of valid primitives is a candidate; pl / col test the pair
 //     itself: relation(Π_i, Π_j) >= threshold.
-//   With grouping (spec §2.6 constraints):
+//   With grouping (the paper's constraints):
 //     1. only primitives with large_group set and group >= 0 take part (MarkLargeGroups sets the flag
 //        from the group sizes);
 //     2. pl / col are tested between small groups: Π_i and Π_j are related iff every member of g(i) is
@@ -57,7 +57,7 @@ const std::array<FilterMode, 5>& PaperFilterModes();
 
 // ---------------------------------------------------------------------------------------------
 // Default relations.
-// Co-planarity: the printed cop = 1 − |proj_{t_j×v}(t_i×v)| is unnormalised and inverted (spec §2.3).
+// Co-planarity: the printed cop = 1 − |proj_{t_j×v}(t_i×v)| is unnormalised and inverted (docs/grasping.md, "Left open").
 // We use the dihedral angle δ ∈ [0, π/2] between the planes (t_i, v) and (t_j, v), v = X_i − X_j,
 //   cop = 1 − (2/π) δ,   δ = atan2(|v| |det[t̂_i, t̂_j, v]|, |(t̂_i × v)·(t̂_j × v)|),
 // 1 for coplanar line elements, 0 for perpendicular planes; independent of |v| and of the signs and

@@ -1,6 +1,6 @@
 // Executes one grasp through the device layer only, and judges it with the robot's own signals
 // (finger width, fingertip touch, wrist force): approach -> close (or open) -> lift -> hold [-> shake].
-// Verdicts in the paper's order (spec 1 §2.5): a contact before the grasp pose is R_fe; after closing,
+// Verdicts in the paper's order (docs/grasping.md, "Signals"): a contact before the grasp pose is R_fe; after closing,
 // jaws at (near) zero width are R_fl, a pinch wider than max_pinch_width R_ft; after opening, a
 // side_contact plan without outer-side touch is R_fc, any other opening grasp at full width R_fh; then
 // lift and hold: holding = jaws not closed empty (or opened fully) and, with tactile sensing, touch on

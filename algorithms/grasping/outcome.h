@@ -6,7 +6,7 @@
 
 namespace tb {
 
-// The robot's own verdict, from finger width and touch only. The paper's classes (spec 1, §2.5):
+// The robot's own verdict, from finger width and touch only. The paper's classes (docs/grasping.md, "Signals"):
 // kEarlyContact = R_fe, kClosedEmpty = R_fl, kTooWide = R_ft, kOpenedNoContact = R_fh,
 // kNoSideContact = R_fc, kSuccess = R_g.
 enum class Outcome {

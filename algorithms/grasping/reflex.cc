@@ -67,7 +67,7 @@ void ReflexParams::ValidateOrThrow() const {
 ReflexInput ReflexInputFromStereo(const StereoPerception& per, const StereoCalibration& calibration,
                                   const std::optional<Eigen::AlignedBox3d>& workspace, bool reliable_depth_only) {
   ReflexInput in;
-  // The 3D primitive of each left and right 2D primitive (best hypotheses only: at most one each).
+  // The kept 3D primitive of each left 2D primitive (best hypotheses only: at most one each).
   std::vector<int> of_left(per.left.size(), -1);
   for (size_t k = 0; k < per.primitives.size(); ++k) {
     const Primitive3D w = ToWorld(per.primitives[k], calibration);
@@ -219,6 +219,7 @@ ReflexPlan ReflexPipeline::Plan(ReflexInput input, const std::vector<FilterMode>
       bool ok = false;
       const int k = ChooseEga(P[static_cast<size_t>(r.i)], P[static_cast<size_t>(r.j)], pl,
                               mp.set.hypotheses.data() + r.first, r.count, &ok);
+      mp.planes.push_back(pl);
       mp.chosen.push_back(k < 0 ? -1 : r.first + k);
       mp.feasible.push_back(ok);
     }

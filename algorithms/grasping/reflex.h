@@ -96,6 +96,7 @@ const std::array<FilterMode, 8>& TableTwoModes();
 struct ModePlan {
   FilterMode mode;
   HypothesisSet set;          // pairs and their (up to 8) hypotheses
+  std::vector<PairPlane> planes;  // per pair: its plane (PlaneFromPair)
   std::vector<int> chosen;    // per pair: index into set.hypotheses of the EGA that is executed
   std::vector<bool> feasible; // per pair: the chosen EGA passed the embodiment check
 };

@@ -73,4 +73,29 @@ inline CliResult RunTestbed(const std::vector<std::string>& args, const std::fil
   return r;
 }
 
+// cup_small.yaml (2 layouts x 3 grasps) written to dir/name with an absolute scene path, its
+// execution line replaced by `execution` and an `extra` top-level line added (a "trials: " line
+// replaces the file's own).
+inline std::filesystem::path CupSmallScenario(const std::filesystem::path& dir, const std::string& name,
+                                              const std::string& extra = "",
+                                              const std::string& execution = "{hold_time: 0.3}") {
+  std::string text = ReadBytes(std::filesystem::path(TB_SOURCE_DIR) / "tests" / "data" / "cup_small.yaml");
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const size_t at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, from.size(), to);
+  };
+  replace("scene: ../../models/scenes/cup.xml\n",
+          "scene: " + (std::filesystem::path(TB_SOURCE_DIR) / "models" / "scenes" / "cup.xml").string() + "\n");
+  std::string added = extra;
+  if (added.rfind("trials: ", 0) == 0) {  // cup_small sets trials: replace its line
+    replace("trials: 2\n", added);
+    added.clear();
+  }
+  replace("execution: {hold_time: 0.3}\n", "execution: " + execution + "\n" + added);
+  const std::filesystem::path f = dir / name;
+  WriteBytes(f, text);
+  return f;
+}
+
 }  // namespace tb_test

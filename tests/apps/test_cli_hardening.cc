@@ -27,6 +27,7 @@ using Catch::Matchers::Contains;
 using tb_test::CliResult;
 using tb_test::ReadBytes;
 using tb_test::RunTestbed;
+using tb_test::CupSmallScenario;
 using tb_test::WriteBytes;
 
 namespace {
@@ -40,29 +41,6 @@ fs::path FreshDir(const std::string& name) {
   return dir;
 }
 
-// cup_small.yaml (2 layouts x 3 grasps) written to dir/name with an absolute scene path, its
-// execution line replaced by `execution` and an `extra` top-level line added (a "trials: " line
-// replaces the file's own).
-fs::path Scenario(const fs::path& dir, const std::string& name, const std::string& extra = "",
-                  const std::string& execution = "{hold_time: 0.3}") {
-  std::string text = ReadBytes(kData / "cup_small.yaml");
-  auto replace = [&](const std::string& from, const std::string& to) {
-    const size_t at = text.find(from);
-    REQUIRE(at != std::string::npos);
-    text.replace(at, from.size(), to);
-  };
-  replace("scene: ../../models/scenes/cup.xml\n",
-          "scene: " + (fs::path(TB_SOURCE_DIR) / "models" / "scenes" / "cup.xml").string() + "\n");
-  std::string added = extra;
-  if (added.rfind("trials: ", 0) == 0) {  // cup_small sets trials: replace its line
-    replace("trials: 2\n", added);
-    added.clear();
-  }
-  replace("execution: {hold_time: 0.3}\n", "execution: " + execution + "\n" + added);
-  const fs::path f = dir / name;
-  WriteBytes(f, text);
-  return f;
-}
 
 std::optional<std::string> Query(const fs::path& db, const char* sql) {
   sqlite3* h = nullptr;
@@ -92,7 +70,7 @@ void RawExec(const fs::path& db, const char* sql) {
 fs::path GoodDb(const fs::path& dir) {
   const fs::path db = dir / "good.sqlite";
   const CliResult r =
-      RunTestbed({"run", Scenario(dir, "good.yaml").string(), "--db", db.string(), "--no-report", "-q"}, dir);
+      RunTestbed({"run", CupSmallScenario(dir, "good.yaml").string(), "--db", db.string(), "--no-report", "-q"}, dir);
   INFO(r.err);
   REQUIRE(r.code == 0);
   return db;
@@ -124,21 +102,21 @@ void RequireRefused(const fs::path& dir, const fs::path& file, const std::vector
 TEST_CASE("trial counts past 32 bits are refused, never wrapped", "[apps][cli][errors][issue12]") {
   const fs::path dir = FreshDir("counts");
   // 3 grasps: 1073741825 x 3 = 3221225475 wraps to a negative int; 1e9 x 3 as well.
-  RequireRefused(dir, Scenario(dir, "wrap.yaml", "trials: 1073741825\n"),
+  RequireRefused(dir, CupSmallScenario(dir, "wrap.yaml", "trials: 1073741825\n"),
                  {"trials: 1073741825 layouts x 3 grasp slots = 3221225475 trials", "at most 10000000"});
-  RequireRefused(dir, Scenario(dir, "billion.yaml", "trials: 1000000000\n"), {"= 3000000000 trials"});
+  RequireRefused(dir, CupSmallScenario(dir, "billion.yaml", "trials: 1000000000\n"), {"= 3000000000 trials"});
 }
 
 TEST_CASE("time and step budgets are refused up front, naming file and field",
           "[apps][cli][errors][issue12]") {
   const fs::path dir = FreshDir("budgets");
-  RequireRefused(dir, Scenario(dir, "tiny_step.yaml", "timestep: 1e-300\n"), {"timestep: expected at least"});
-  RequireRefused(dir, Scenario(dir, "settle.yaml", "settle_time: 1e12\n"),
+  RequireRefused(dir, CupSmallScenario(dir, "tiny_step.yaml", "timestep: 1e-300\n"), {"timestep: expected at least"});
+  RequireRefused(dir, CupSmallScenario(dir, "settle.yaml", "settle_time: 1e12\n"),
                  {"settle_time:", "steps per trial"});
-  RequireRefused(dir, Scenario(dir, "hold.yaml", "", "{hold_time: 1e9}"),
+  RequireRefused(dir, CupSmallScenario(dir, "hold.yaml", "", "{hold_time: 1e9}"),
                  {"execution.hold_time:", "steps per trial"});
   RequireRefused(dir,
-                 Scenario(dir, "shake.yaml", "", "{hold_time: 0.3, shake: true, shake_cycles: 2000000000}"),
+                 CupSmallScenario(dir, "shake.yaml", "", "{hold_time: 0.3, shake: true, shake_cycles: 2000000000}"),
                  {"execution.shake_cycles:", "steps per trial"});
 }
 
@@ -146,7 +124,7 @@ TEST_CASE("SIGTERM and SIGINT end a long trial at once, store nothing of it, exi
           "[apps][cli][issue12]") {
   const fs::path dir = FreshDir("signals");
   // One trial holds for 4000 s (2M steps, tens of seconds): only an in-trial check stops it early.
-  const fs::path file = Scenario(dir, "long.yaml", "", "{hold_time: 4000}");
+  const fs::path file = CupSmallScenario(dir, "long.yaml", "", "{hold_time: 4000}");
   for (const int sig : {SIGTERM, SIGINT}) {
     INFO("signal " << sig);
     const fs::path db = dir / ("s" + std::to_string(sig) + ".sqlite");
@@ -173,7 +151,7 @@ TEST_CASE("SIGTERM and SIGINT end a long trial at once, store nothing of it, exi
 TEST_CASE("killed after the last trial was stored, the same command resumes and reports",
           "[apps][cli][issue12]") {
   const fs::path dir = FreshDir("resume_report");
-  const fs::path file = Scenario(dir, "s.yaml");
+  const fs::path file = CupSmallScenario(dir, "s.yaml");
   const fs::path db = dir / "r.sqlite";
   const fs::path report = dir / "report";
   const std::vector<std::string> cmd{"run", file.string(), "--db", db.string(), "--report", report.string()};
@@ -237,7 +215,7 @@ TEST_CASE("campaigns and report never modify the file they read", "[apps][cli][i
 TEST_CASE("a corrupt or damaged database is refused by every command, unchanged", "[apps][cli][issue12]") {
   const fs::path dir = FreshDir("corrupt");
   const fs::path good = GoodDb(dir);
-  const std::string scenario = Scenario(dir, "s.yaml").string();
+  const std::string scenario = CupSmallScenario(dir, "s.yaml").string();
   // Garbage over every page after the first (the schema page), as a torn write would leave.
   const fs::path corrupt = dir / "corrupt.sqlite";
   std::string bytes = ReadBytes(good);
@@ -329,7 +307,7 @@ TEST_CASE("messages name the file: deep YAML, calibration files, oversized PNG",
 TEST_CASE("a 10 MB name reaches the console shortened", "[apps][cli][issue12]") {
   const fs::path dir = FreshDir("long_name");
   const std::string huge(10 * 1024 * 1024, 'n');
-  fs::path f = Scenario(dir, "huge.yaml");
+  fs::path f = CupSmallScenario(dir, "huge.yaml");
   std::string text = ReadBytes(f);
   text.replace(text.find("name: cup_small"), 15, "name: " + huge);
   text.replace(text.find("name: top_across_rim"), 20, "name: g" + huge);

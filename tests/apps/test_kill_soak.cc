@@ -22,25 +22,8 @@ using tb_test::ReadBytes;
 using tb_test::RunTestbed;
 using tb_test::SpawnTestbed;
 using tb_test::WaitExit;
-using tb_test::WriteBytes;
 
 namespace {
-
-// cup_small.yaml with an absolute scene path and 12 layouts (36 trials, scripted: no GL).
-fs::path Scenario(const fs::path& dir) {
-  std::string text = ReadBytes(fs::path(TB_SOURCE_DIR) / "tests" / "data" / "cup_small.yaml");
-  auto replace = [&](const std::string& from, const std::string& to) {
-    const size_t at = text.find(from);
-    REQUIRE(at != std::string::npos);
-    text.replace(at, from.size(), to);
-  };
-  replace("scene: ../../models/scenes/cup.xml\n",
-          "scene: " + (fs::path(TB_SOURCE_DIR) / "models" / "scenes" / "cup.xml").string() + "\n");
-  replace("trials: 2\n", "trials: 12\n");
-  const fs::path f = dir / "soak.yaml";
-  WriteBytes(f, text);
-  return f;
-}
 
 // Trials stored in the database (0 if it cannot be read yet).
 int StoredTrials(const fs::path& db) {
@@ -67,7 +50,7 @@ TEST_CASE("SIGKILL at 12 random moments, report window included: the same trials
   const fs::path dir = tb::testing::ScratchRoot() / "kill_soak";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const fs::path file = Scenario(dir);
+  const fs::path file = tb_test::CupSmallScenario(dir, "soak.yaml", "trials: 12\n");  // 36 trials, no GL
 
   // The reference: one uninterrupted run, timed.
   const fs::path ref_db = dir / "ref.sqlite", ref_report = dir / "ref_report";
