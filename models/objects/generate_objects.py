@@ -139,30 +139,37 @@ def write(name, header, body_lines):
     print("wrote", path)
 
 
-def make_cup():
-    """Ceramic cup: 80 mm outer diameter, 95 mm tall, 4 mm wall, 6 mm bottom, handle, 150 g."""
-    rgba = "0.18 0.34 0.68 1"
+def handled_cup(name, title, rgba, n_wall, outer_r, wall, height, bottom, foot_r, strut, grip, mass):
+    """A hollow cup on an 8-capsule foot ring with a handle on +x: two struts and a vertical grip.
+
+    strut = (half sizes, x, z_top, z_bottom), grip = (half sizes, x, z). The wall ends 1 mm above the
+    table; the foot ring carries the cup.
+    """
     common = dict(rgba=rgba, friction=(0.6, 0.005, 0.0001))
-    n_wall = 32
-    outer_r, wall, height, bottom = 0.040, 0.004, 0.095, 0.006
     geoms = []
-    # the foot ring carries the cup; the wall ends 1 mm above the table
-    geoms += foot_ring("cup_foot", 8, 0.035, 0.002, **common)
-    geoms.append(cylinder("cup_bottom", outer_r - wall + 0.0005, (bottom - 0.002) / 2.0,
+    geoms += foot_ring(name + "_foot", 8, foot_r, 0.002, **common)
+    geoms.append(cylinder(name + "_bottom", outer_r - wall + 0.0005, (bottom - 0.002) / 2.0,
                           pos=(0, 0, (bottom + 0.002) / 2.0), **common))
-    geoms += ring_segments("cup_wall", n_wall, outer_r, wall, 0.001, height, **common)
-    # handle on +x: two struts from the wall and a vertical grip, 10 mm wide
-    geoms.append(box("cup_handle_top", (0.0125, 0.005, 0.004), pos=(0.0505, 0, 0.078), **common))
-    geoms.append(box("cup_handle_bottom", (0.0125, 0.005, 0.004), pos=(0.0505, 0, 0.028), **common))
-    geoms.append(box("cup_handle_grip", (0.004, 0.005, 0.029), pos=(0.061, 0, 0.053), **common))
-    density = share_mass(geoms, 0.150)
+    geoms += ring_segments(name + "_wall", n_wall, outer_r, wall, 0.001, height, **common)
+    half, x, z_top, z_bottom = strut
+    geoms.append(box(name + "_handle_top", half, pos=(x, 0, z_top), **common))
+    geoms.append(box(name + "_handle_bottom", half, pos=(x, 0, z_bottom), **common))
+    geoms.append(box(name + "_handle_grip", grip[0], pos=(grip[1], 0, grip[2]), **common))
+    density = share_mass(geoms, mass)
     header = [
-        "Cup: outer diameter %.0f mm (wall apothem), height %.0f mm, wall %.0f mm, bottom %.0f mm," % (
-            2000 * outer_r, 1000 * height, 1000 * wall, 1000 * bottom),
-        "%d wall segments, 8-capsule foot ring, handle on +x; mass 0.150 kg (%.0f kg/m^3 effective)." % (
-            n_wall, density),
+        "%s: outer diameter %.0f mm%s, height %.0f mm, wall %.0f mm, bottom %.0f mm," % (
+            title, 2000 * outer_r, " (wall apothem)" if name == "cup" else "", 1000 * height, 1000 * wall,
+            1000 * bottom),
+        "%d wall segments, 8-capsule foot ring, handle on +x; mass %.3f kg (%.0f kg/m^3 effective)." % (
+            n_wall, mass, density),
     ]
-    write("cup", header, [g.xml() for g in geoms])
+    write(name, header, [g.xml() for g in geoms])
+
+
+def make_cup():
+    """Ceramic cup: 80 mm outer diameter, 95 mm tall, 4 mm wall, 6 mm bottom, handle (10 mm wide), 150 g."""
+    handled_cup("cup", "Cup", "0.18 0.34 0.68 1", 32, 0.040, 0.004, 0.095, 0.006, 0.035,
+                ((0.0125, 0.005, 0.004), 0.0505, 0.078, 0.028), ((0.004, 0.005, 0.029), 0.061, 0.053), 0.150)
 
 
 def make_plate():
@@ -307,26 +314,8 @@ def make_pan():
 
 def make_mug():
     """Tall mug unlike the cup: 70 mm diameter, 115 mm tall, 6 mm wall, a big D handle on +x, 280 g."""
-    rgba = "0.75 0.15 0.20 1"
-    common = dict(rgba=rgba, friction=(0.6, 0.005, 0.0001))
-    n_wall = 28
-    outer_r, wall, height, bottom = 0.035, 0.006, 0.115, 0.008
-    geoms = []
-    geoms += foot_ring("mug_foot", 8, 0.030, 0.002, **common)
-    geoms.append(cylinder("mug_bottom", outer_r - wall + 0.0005, (bottom - 0.002) / 2.0,
-                          pos=(0, 0, (bottom + 0.002) / 2.0), **common))
-    geoms += ring_segments("mug_wall", n_wall, outer_r, wall, 0.001, height, **common)
-    geoms.append(box("mug_handle_top", (0.016, 0.007, 0.005), pos=(0.049, 0, 0.098), **common))
-    geoms.append(box("mug_handle_bottom", (0.016, 0.007, 0.005), pos=(0.049, 0, 0.030), **common))
-    geoms.append(box("mug_handle_grip", (0.005, 0.007, 0.039), pos=(0.063, 0, 0.064), **common))
-    density = share_mass(geoms, 0.280)
-    header = [
-        "Mug (held out): outer diameter %.0f mm, height %.0f mm, wall %.0f mm, bottom %.0f mm," % (
-            2000 * outer_r, 1000 * height, 1000 * wall, 1000 * bottom),
-        "%d wall segments, 8-capsule foot ring, handle on +x; mass 0.280 kg (%.0f kg/m^3 effective)." % (
-            n_wall, density),
-    ]
-    write("mug", header, [g.xml() for g in geoms])
+    handled_cup("mug", "Mug (held out)", "0.75 0.15 0.20 1", 28, 0.035, 0.006, 0.115, 0.008, 0.030,
+                ((0.016, 0.007, 0.005), 0.049, 0.098, 0.030), ((0.005, 0.007, 0.039), 0.063, 0.064), 0.280)
 
 
 if __name__ == "__main__":
