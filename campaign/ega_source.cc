@@ -93,8 +93,8 @@ EgaSourceParams EgaSourceParams::FromParams(const std::map<std::string, std::str
              ParseFilterMode("gr+pl+col")};
   static const std::set<std::string> kKeys{
       "modes",          "max_pairs",        "all_eight_pairs",   "seed",           "choice",
-      "normal_sign",    "min_group_size",   "group_max_turn_deg", "group_min_collinearity",
-      "scale",          "min_conditioning", "workspace_only",    "max_pinch_width", "grasp_depth",
+      "normal_sign",    "min_group_size",   "group_max_turn_deg", "group_min_collinearity", "group_max_link_turn_deg",
+      "scale",          "scales",           "min_conditioning", "workspace_only",    "max_pinch_width", "grasp_depth",
       "max_pair_distance", "floor_z",       "one_per_group_pair", "explain_layouts", "explain_all",
       "reliable_depth_only", "min_coplanarity", "min_cocolority"};
   for (const auto& [key, value] : params) {
@@ -143,10 +143,23 @@ EgaSourceParams EgaSourceParams::FromParams(const std::map<std::string, std::str
       p.reflex.min_group_size = static_cast<int>(ParseInt(where, key, value, 1, 1000000));
     } else if (key == "group_max_turn_deg") {
       p.reflex.groups.max_turn_deg = ParseDouble(where, key, value, 0.0, 90.0);
+    } else if (key == "group_max_link_turn_deg") {
+      p.reflex.groups.max_link_turn_deg = ParseDouble(where, key, value, 0.0, 90.0);
     } else if (key == "group_min_collinearity") {
       p.reflex.groups.min_collinearity = ParseDouble(where, key, value, 0.0, 1.0);
     } else if (key == "scale") {
-      p.scale = static_cast<int>(ParseInt(where, key, value, 1, 3));
+      p.scales = {static_cast<int>(ParseInt(where, key, value, 1, 3))};
+    } else if (key == "scales") {
+      p.scales.clear();
+      std::stringstream ss(value);
+      std::string term;
+      while (std::getline(ss, term, ',')) {
+        const int sc = static_cast<int>(ParseInt(where, key, term, 1, 3));
+        if (std::find(p.scales.begin(), p.scales.end(), sc) != p.scales.end())
+          BadParam(where, key, "each scale (1, 2, 3) once", value);
+        p.scales.push_back(sc);
+      }
+      if (p.scales.empty()) BadParam(where, key, "comma-separated scales such as 1,2,3", value);
     } else if (key == "max_pinch_width") {
       p.reflex.ega.max_pinch_width = ParseDouble(where, key, value, 1e-4, 0.039);
     } else if (key == "one_per_group_pair") {
@@ -215,7 +228,11 @@ StereoPerception EgaGraspSource::Perceive(Robot& robot) {
   const StereoCalibration& calib = robot.camera->calibration();
   if (front_end_ == nullptr) {
     StereoFrontEndParams fp;
-    fp.primitives = PrimitiveParams::ForScale(params_.scale);
+    if (params_.scales.size() == 1) {
+      fp.primitives = PrimitiveParams::ForScale(params_.scales[0]);
+    } else {
+      fp.scales = params_.scales;  // each scale processed on its own, results concatenated
+    }
     fp.reconstruction.min_conditioning = params_.min_conditioning;
     front_end_ = std::make_unique<StereoFrontEnd>(calib, fp);
     if (!AlreadyRectified(calib)) {
@@ -525,10 +542,18 @@ cv::Mat DrawExplanation(const EgaLayout& layout, const EgaSlot& slot, const EgaP
   }
   plan = 0.6 * plan;  // dim the photograph so the overlay reads
 
-  // All primitives: short segments along Θ (grey; in a large group: cyan).
+  // All primitives: short segments along Θ, grey unless in a large group; each large group has its
+  // own hue (golden-angle steps), so a user sees where contours were cut.
   for (const GraspPrimitive& g : layout.primitives) {
     const Eigen::Vector3d t = g.t.normalized() * 0.003;
-    view.Line(&plan, g.X - t, g.X + t, g.large_group ? cv::Scalar(200, 200, 0) : cv::Scalar(150, 150, 150), 1);
+    cv::Scalar colour(150, 150, 150);
+    if (g.large_group && g.group >= 0) {
+      cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(static_cast<int>(g.group * 137.508) % 180, 220, 255)), bgr;
+      cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+      const cv::Vec3b c = bgr.at<cv::Vec3b>(0, 0);
+      colour = cv::Scalar(c[0], c[1], c[2]);
+    }
+    view.Line(&plan, g.X - t, g.X + t, colour, 2);
   }
   // The plane: a rectangle in it around the pair (along d and d × n_p) and the normal n_p (5 cm).
   for (int k = 0; k < 4; ++k) view.Line(&plan, plane[k], plane[(k + 1) % 4], cv::Scalar(0, 200, 255), 1);
@@ -565,7 +590,7 @@ cv::Mat DrawExplanation(const EgaLayout& layout, const EgaSlot& slot, const EgaP
         cv::Point(8, 20));
   Label(&plan, "pair: magenta (1), orange (2)   plane + normal: yellow   fingers: white", cv::Point(8, 40), 0.4);
   Label(&plan, "TCP x/y/z: red/green/blue   pre-grasp + approach: light blue", cv::Point(8, 58), 0.4);
-  Label(&plan, std::to_string(layout.primitives.size()) + " primitives (cyan: in a large group)", cv::Point(8, 76),
+  Label(&plan, std::to_string(layout.primitives.size()) + " primitives, " + std::to_string(layout.large_groups) + " large groups (one colour each)", cv::Point(8, 76),
         0.4);
 
   cv::Mat end = end_left.empty() ? cv::Mat(out_size, CV_8UC3, cv::Scalar(40, 40, 40)) : end_left.clone();

@@ -27,7 +27,10 @@
 //   min_group_size: 5                    MarkLargeGroups' minimum large-group size (>= 1)
 //   group_max_turn_deg: 60               GraspGroupParams::max_turn_deg
 //   group_min_collinearity: 0.8          GraspGroupParams::min_collinearity
-//   scale: 1                             front-end filter scale (PrimitiveParams::ForScale, 1..3)
+//   scales: 1                            front-end filter scales of [P] (PrimitiveParams::ForScale): one
+//                                        (1, 2 or 3) or several, e.g. 1,2,3, each processed on its own
+//                                        and concatenated (StereoFrontEndParams::scales); `scale: S`
+//                                        is the same as `scales: S`
 //   min_conditioning: 0.02               ReconstructionParams::min_conditioning: drop 3D primitives whose
 //                                        back-projected planes meet at less than asin(0.02) (contours
 //                                        within ≈ 8° of the image rows: stereo cannot fix their depth)
@@ -81,7 +84,7 @@ struct EgaSourceParams {
   int max_pairs = 300;
   int all_eight_pairs = 2;
   uint64_t seed = 1;
-  int scale = 1;
+  std::vector<int> scales{1};
   double min_conditioning = 0.02;
   bool workspace_only = true;
   bool reliable_depth_only = true;

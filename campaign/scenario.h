@@ -81,6 +81,13 @@ struct VerdictSettings {
   double drop_width_delta = 0.004;  // m: width shrinking by more than this during lift/hold = lost it
 };
 
+// The robot's stereo camera, for grasp sources that need one (campaign/grasp_source.h). The scene's
+// <visual><global offwidth offheight> bounds the size; the intrinsics follow from the model's fovy.
+struct CameraSettings {
+  int width = 640;   // px
+  int height = 480;  // px
+};
+
 struct Scenario {
   std::string name;
   std::string source_path;     // the YAML file it came from ("" if built in code)
@@ -99,6 +106,7 @@ struct Scenario {
   ExecutionSettings execution;
   SuccessCriteria success;
   VerdictSettings verdict;
+  CameraSettings camera;
 
   int grasp_count() const { return static_cast<int>(grasps.size()); }
   int total_trials() const { return trials * grasp_count(); }

@@ -25,9 +25,9 @@ namespace fs = std::filesystem;
 // Tripwire: a field added to a scenario struct must also be read, written and documented here (and
 // in scenarios/README.md, and compared in the round-trip test); then update the sizes.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(Scenario) == 456 && sizeof(ScriptedGrasp) == 240 && sizeof(ObjectRandomisation) == 80 &&
+static_assert(sizeof(Scenario) == 464 && sizeof(ScriptedGrasp) == 240 && sizeof(ObjectRandomisation) == 80 &&
                   sizeof(ExecutionSettings) == 120 && sizeof(SuccessCriteria) == 16 &&
-                  sizeof(VerdictSettings) == 24 && sizeof(GeneratorSpec) == 80,
+                  sizeof(VerdictSettings) == 24 && sizeof(CameraSettings) == 8 && sizeof(GeneratorSpec) == 80,
               "a scenario struct changed: read/write the new field in scenario_yaml.cc");
 #endif
 
@@ -406,6 +406,20 @@ SuccessCriteria ReadSuccess(const Reader& r, const YAML::Node& node, const YAML:
   return s;
 }
 
+CameraSettings ReadCamera(const Reader& r, const YAML::Node& node, const YAML::Node& parent) {
+  const MapView m(r, node, "camera", parent, {"width", "height"});
+  CameraSettings c;
+  m.OptInt("width", &c.width);
+  m.OptInt("height", &c.height);
+  // Bounds of any sensible camera; the scene's off-screen buffer is checked when the camera is made.
+  if (c.width < 32 || c.width > 4096)
+    r.Fail(m.At("width"), m.PathOf("width"), "expected an image width in pixels in [32, 4096], got " + std::to_string(c.width));
+  if (c.height < 32 || c.height > 4096)
+    r.Fail(m.At("height"), m.PathOf("height"),
+           "expected an image height in pixels in [32, 4096], got " + std::to_string(c.height));
+  return c;
+}
+
 VerdictSettings ReadVerdict(const Reader& r, const YAML::Node& node, const YAML::Node& parent) {
   const MapView m(r, node, "verdict", parent, {"empty_width", "max_pinch_width", "drop_width_delta"});
   VerdictSettings v;
@@ -487,7 +501,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
   }
   const MapView top(r, root, "", root,
                     {"name", "scene", "seed", "trials", "settle_time", "timestep", "fingertips", "randomise",
-                     "grasps", "generator", "execution", "success", "verdict"});
+                     "grasps", "generator", "execution", "success", "verdict", "camera"});
   Scenario s;
   s.source_path = source_name;
   s.name = fs::path(source_name).stem().string();
@@ -530,6 +544,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
   if (top.Has("execution")) s.execution = ReadExecution(r, top.Get("execution"), root);
   if (top.Has("success")) s.success = ReadSuccess(r, top.Get("success"), root);
   if (top.Has("verdict")) s.verdict = ReadVerdict(r, top.Get("verdict"), root);
+  if (top.Has("camera")) s.camera = ReadCamera(r, top.Get("camera"), root);
   // Last, so that a typo in a section is reported before this consequence of it.
   if (s.grasps.empty() && !s.generator)
     r.Fail(root, "grasps", "expected at least one grasp (or a `generator`), got none");
@@ -619,6 +634,9 @@ std::string ResolvedScenarioYaml(const Scenario& s) {
   o << "  empty_width: " << Num(s.verdict.empty_width) << "\n";
   o << "  max_pinch_width: " << Num(s.verdict.max_pinch_width) << "\n";
   o << "  drop_width_delta: " << Num(s.verdict.drop_width_delta) << "\n";
+  o << "camera:\n";
+  o << "  width: " << s.camera.width << "\n";
+  o << "  height: " << s.camera.height << "\n";
   return o.str();
 }
 

@@ -199,7 +199,10 @@ TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
   if (source_->needs_camera()) {
     // Validates the camera names and the image size now; the GL context comes with the first trial.
     try {
-      camera_ = std::make_unique<SimStereoCamera>(rig_->world());
+      SimStereoCameraOptions options;
+      options.render.width = scenario.camera.width;
+      options.render.height = scenario.camera.height;
+      camera_ = std::make_unique<SimStereoCamera>(rig_->world(), options);
     } catch (const std::exception& err) {
       throw std::runtime_error(scenario.source_path + ": generator." + source_->name() +
                                ": the grasp source needs the stereo camera: " + err.what());

@@ -27,6 +27,8 @@ void GraspGroupParams::ValidateOrThrow() const {
   if (!(max_link_distance > 0.0 && std::isfinite(max_link_distance)))
     fail("max_link_distance", max_link_distance, "a positive distance [m]");
   if (!(max_turn_deg >= 0.0 && max_turn_deg <= 90.0)) fail("max_turn_deg", max_turn_deg, "an angle in [0, 90] degrees");
+  if (!(max_link_turn_deg >= 0.0 && max_link_turn_deg <= 90.0))
+    fail("max_link_turn_deg", max_link_turn_deg, "an angle in [0, 90] degrees");
 }
 
 double Collinearity3D(const Eigen::Vector3d& Xi, const Eigen::Vector3d& ti, const Eigen::Vector3d& Xj,
@@ -111,9 +113,14 @@ GraspGroups GroupGraspPrimitives(const std::vector<Eigen::Vector3d>& X, const st
                                                : Eigen::Vector3d::Zero();
     }
   }
+  const double min_link_cos = std::cos(params.max_link_turn_deg * kPi / 180.0);
   for (const auto& [neg, i, j] : links) {
     int a = find(i), b = find(j);
     if (a == b) continue;
+    if (std::abs(turn[static_cast<size_t>(i)].dot(turn[static_cast<size_t>(j)])) < min_link_cos - 1e-12) {
+      ++out.unions_refused;
+      continue;
+    }
     bool ok = true;
     for (int p : members[static_cast<size_t>(a)]) {
       for (int q : members[static_cast<size_t>(b)]) {

@@ -18,6 +18,8 @@
 //               differ by more than max_turn (measured on `turn_directions` if given, e.g. the left
 //               image's primitive orientations, else on t): a contour is cut where it has turned that far (a strong
 //               inflexion or a corner cuts at once; a circle is cut into arcs of about max_turn).
+//               A link whose own two lines differ by more than max_link_turn is never a union (a
+//               corner cuts, however the rest of the contour turns).
 //               The groups partition the primitives; an unlinked primitive is a group of one.
 // Deterministic: the result depends only on the input (not on link order).
 #pragma once
@@ -33,7 +35,12 @@ namespace tb {
 struct GraspGroupParams {
   double min_collinearity = 0.0;   // col3 of a link (0.8: mean angle to the joining line ≤ 11.5°); 0: off
   double max_link_distance = 0.03;  // m; links longer than this are not local
-  double max_turn_deg = 60.0;       // a large group's lines stay within this of each other (90: no cut)
+  // Defaults calibrated on paper [A]'s grouped hypothesis counts (docs/grasping.md "Grouping"): no
+  // cumulative cut (a plate's rim stays one contour, as in the paper), corners cut at 20° per link.
+  double max_turn_deg = 90.0;       // a large group's lines stay within this of each other (90: no cut)
+  // A corner: a link whose two lines (on `turn_directions` if given) differ by more than this joins no
+  // groups, wherever it lies (a local curvature break; a smooth arc turns little per link). 90: off.
+  double max_link_turn_deg = 20.0;
   void ValidateOrThrow() const;     // throws std::invalid_argument naming GraspGroupParams.<field>
 };
 

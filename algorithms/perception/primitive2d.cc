@@ -162,6 +162,7 @@ PrimitiveParams PrimitiveParams::ForScale(int scale) {
   p.coherence_radius = static_cast<int>(std::lround(2.0 * p.sigma));
   p.rho = 2.0 * KernelRadius(p.sigma) + 1.0;  // [G]: the patch is the filter kernel
   p.colour_gap = kS1[i];
+  p.scale = scale;
   return p;
 }
 
@@ -410,6 +411,7 @@ std::vector<Primitive2D> PrimitiveExtractor::Extract(const cv::Mat& bgr, const c
     q.phase = phase;
     q.is_line = std::abs(std::cos(phase)) > std::abs(std::sin(phase));
     q.rho = p.rho;
+    q.scale = p.scale;
     // Colours: half-discs of radius rho/2 at ±n beyond the gap; the ridge strip |d| <= 0.5 px.
     // Row by row over the disc's span, integer sums.
     const double gap = q.is_line ? std::max(p.colour_gap, 0.5 * p.d_leb) : p.colour_gap;

@@ -37,6 +37,7 @@ struct Primitive2D {
   cv::Point2d flow;           // optic flow [px/frame] from the previous frame to this one at pos
   bool has_flow = false;
   double rho = 0;             // patch size [px] (diameter of the generating patch = filter taps)
+  int scale = 1;              // the filter scale that produced it (PrimitiveParams::scale)
 
   cv::Point2d tangent() const { return {std::cos(theta), std::sin(theta)}; }
   cv::Point2d normal() const { return {-std::sin(theta), std::cos(theta)}; }
@@ -64,6 +65,8 @@ struct PrimitiveParams {
   double colour_gap = 1.0;     // band |d| <= gap around the ridge excluded from side colours (edges) [px]
   int border_margin = -1;      // primitives closer than this to the border are dropped; -1: kernel radius
   int flow_preset = 0;         // cv::DISOpticalFlow preset (0 ultrafast ≈ 3 ms, 1 fast ≈ 25 ms, 2 medium)
+
+  int scale = 1;               // label copied into each primitive (ForScale sets it)
 
   // Parameters of spec scale 1, 2 or 3 ((s1, s2) = (1,2), (2,4), (4,8)); Table 1 values.
   static PrimitiveParams ForScale(int scale);

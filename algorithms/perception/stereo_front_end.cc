@@ -13,6 +13,49 @@ double Ms(Clock::time_point a, Clock::time_point b) { return std::chrono::durati
 
 }  // namespace
 
+void AppendPerception(StereoPerception part, StereoPerception* out) {
+  const int L = static_cast<int>(out->left.size()), R = static_cast<int>(out->right.size());
+  const int H = static_cast<int>(out->matches.hypotheses.size());
+  const int GL = out->left_groups.num_groups, GR = out->right_groups.num_groups;
+  const auto shift = [](int v, int by) { return v >= 0 ? v + by : v; };
+  for (Primitive2D& p : part.left) out->left.push_back(p);
+  for (Primitive2D& p : part.right) out->right.push_back(p);
+  StereoMatches& m = out->matches;
+  for (StereoHypothesis h : part.matches.hypotheses) {
+    h.left = shift(h.left, L);
+    h.right = shift(h.right, R);
+    m.hypotheses.push_back(h);
+  }
+  if (m.first.empty()) m.first.push_back(0);
+  for (size_t i = 1; i < part.matches.first.size(); ++i) m.first.push_back(part.matches.first[i] + H);
+  for (int b : part.matches.best) m.best.push_back(shift(b, H));
+  const auto append_groups = [&](const Grouping& g, int prim_offset, int group_offset, Grouping* to) {
+    for (size_t i = 0; i < g.neighbours.size(); ++i) {
+      std::vector<int> n = g.neighbours[i];
+      for (int& j : n) j += prim_offset;
+      to->neighbours.push_back(std::move(n));
+      to->affinity.push_back(g.affinity[i]);
+    }
+    for (int id : g.group) to->group.push_back(shift(id, group_offset));
+    for (int sz : g.group_size) to->group_size.push_back(sz);
+    to->num_groups += g.num_groups;
+  };
+  append_groups(part.left_groups, L, GL, &out->left_groups);
+  append_groups(part.right_groups, R, GR, &out->right_groups);
+  for (Primitive3D q : part.primitives) {
+    q.left = shift(q.left, L);
+    q.right = shift(q.right, R);
+    q.hypothesis = shift(q.hypothesis, H);
+    q.group = shift(q.group, GL);
+    out->primitives.push_back(q);
+  }
+  StereoFrontEndTiming& t = out->timing;
+  const StereoFrontEndTiming& u = part.timing;
+  t.extract_left += u.extract_left, t.extract_right += u.extract_right, t.match += u.match, t.group += u.group;
+  t.external += u.external, t.reconstruct += u.reconstruct, t.smooth += u.smooth, t.total += u.total;
+  t.filter += u.filter, t.orientation += u.orientation;
+}
+
 void StereoFrontEndParams::ValidateOrThrow() const {
   primitives.ValidateOrThrow();
   matching.ValidateOrThrow();
@@ -20,6 +63,15 @@ void StereoFrontEndParams::ValidateOrThrow() const {
   external.ValidateOrThrow();
   reconstruction.ValidateOrThrow();
   contour_orientation.ValidateOrThrow();
+  for (size_t i = 0; i < scales.size(); ++i) {
+    if (scales[i] < 1 || scales[i] > 3)
+      throw std::invalid_argument("StereoFrontEndParams.scales: expected scales 1, 2 or 3 (got " +
+                                  std::to_string(scales[i]) + ")");
+    for (size_t j = 0; j < i; ++j)
+      if (scales[j] == scales[i])
+        throw std::invalid_argument("StereoFrontEndParams.scales: scale " + std::to_string(scales[i]) +
+                                    " is listed twice");
+  }
   if (smoothing_iterations < 0 || smoothing_iterations > 100) {
     throw std::invalid_argument("StereoFrontEndParams.smoothing_iterations: expected 0..100 (got " +
                                 std::to_string(smoothing_iterations) + ")");
@@ -27,11 +79,16 @@ void StereoFrontEndParams::ValidateOrThrow() const {
 }
 
 StereoFrontEnd::StereoFrontEnd(const StereoCalibration& calibration, const StereoFrontEndParams& params)
-    : calibration_(calibration),
-      params_(params),
-      left_extractor_(params.primitives),
-      right_extractor_(params.primitives) {
+    : calibration_(calibration), params_(params) {
   params_.ValidateOrThrow();
+  if (params_.scales.empty()) {
+    extractors_.push_back({PrimitiveExtractor(params_.primitives), PrimitiveExtractor(params_.primitives)});
+  } else {
+    for (int s : params_.scales) {
+      const PrimitiveParams p = PrimitiveParams::ForScale(s);
+      extractors_.push_back({PrimitiveExtractor(p), PrimitiveExtractor(p)});
+    }
+  }
   geometry_ = RectifiedGeometry::FromCalibration(calibration_);  // fails early on an unrectified calibration
 }
 
@@ -47,18 +104,37 @@ StereoPerception StereoFrontEnd::Process(const cv::Mat& left, const cv::Mat& rig
   if ((prev_left == nullptr) != (prev_right == nullptr)) {
     throw std::invalid_argument("StereoFrontEnd::Process: give both previous images or neither");
   }
-  StereoPerception out;
+  // Grey images for the patch cue (the extractor's own grey image uses the same conversion), shared
+  // by every scale; their time counts as matching.
   const auto t0 = Clock::now();
-  out.left = left_extractor_.Extract(left, prev_left);
-  const auto t1 = Clock::now();
-  out.right = right_extractor_.Extract(right, prev_right);
-  const auto t2 = Clock::now();
-  // Grey images for the patch cue (the extractor's own grey image uses the same conversion).
   StereoImages images;
   if (params_.matching.patch_radius > 0) {
     cv::cvtColor(left, images.left, cv::COLOR_BGR2GRAY);
     cv::cvtColor(right, images.right, cv::COLOR_BGR2GRAY);
   }
+  const double grey_ms = Ms(t0, Clock::now());
+  StereoPerception out;
+  if (extractors_.size() == 1) {
+    out = ProcessScale(extractors_[0], left, right, images, prev_left, prev_right);
+  } else {
+    for (ScaleExtractors& ex : extractors_) {
+      AppendPerception(ProcessScale(ex, left, right, images, prev_left, prev_right), &out);
+    }
+  }
+  out.timing.match += grey_ms;
+  out.timing.total += grey_ms;
+  return out;
+}
+
+StereoPerception StereoFrontEnd::ProcessScale(ScaleExtractors& ex, const cv::Mat& left, const cv::Mat& right,
+                                              const StereoImages& images, const cv::Mat* prev_left,
+                                              const cv::Mat* prev_right) {
+  StereoPerception out;
+  const auto t0 = Clock::now();
+  out.left = ex.left.Extract(left, prev_left);
+  const auto t1 = Clock::now();
+  out.right = ex.right.Extract(right, prev_right);
+  const auto t2 = Clock::now();
   out.matches = MatchStereo(out.left, out.right, params_.matching, images);
   const auto t3 = Clock::now();
   out.left_groups = GroupPrimitives(out.left, params_.grouping);

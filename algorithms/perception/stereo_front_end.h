@@ -2,6 +2,12 @@
 // 2D primitives in both images → epipolar candidates with multi-modal distances → grouping in each
 // image → external confidence (BSCE) filter and re-selection → 3D primitives of the best hypotheses
 // → interpolation along groups. One object per camera rig: it keeps work buffers between frames.
+//
+// Scales (docs/perception.md "Scales"): by default one scale, `primitives`. With `scales` = {1, 2, 3}
+// (or any subset) each listed scale of [P] runs the whole chain above on its own, as the paper
+// processes its scales independently: primitives, matches, groups and 3D primitives never mix
+// scales. The results are then concatenated in the order listed, every index shifted, so that a
+// consumer sees one StereoPerception; Primitive2D::scale says which scale each primitive came from.
 #pragma once
 
 #include <vector>
@@ -23,6 +29,9 @@ struct StereoFrontEndParams {
   int smoothing_iterations = 3;            // [G] Fig. 7c
   ReconstructionParams reconstruction;
   ContourOrientationParams contour_orientation;  // Θ from a 3D line through collinear neighbours
+  // Empty: one scale with `primitives`. Else the scales to run (each 1..3, no repeats), each with
+  // PrimitiveParams::ForScale(s) (the `primitives` member is then unused).
+  std::vector<int> scales;
   void ValidateOrThrow() const;            // validates every member; messages name the field
 };
 
@@ -41,6 +50,10 @@ struct StereoPerception {
   StereoFrontEndTiming timing;
 };
 
+// Appends `part` (one scale's perception) to `out`, shifting every index (primitives, hypotheses,
+// groups) by what `out` already holds; timings add up. Exposed for tests.
+void AppendPerception(StereoPerception part, StereoPerception* out);
+
 class StereoFrontEnd {
  public:
   // The calibration must be rectified (P1, P2 3x4); throws std::invalid_argument otherwise.
@@ -55,7 +68,12 @@ class StereoFrontEnd {
  private:
   StereoCalibration calibration_;
   StereoFrontEndParams params_;
-  PrimitiveExtractor left_extractor_, right_extractor_;
+  struct ScaleExtractors {
+    PrimitiveExtractor left, right;
+  };
+  StereoPerception ProcessScale(ScaleExtractors& ex, const cv::Mat& left, const cv::Mat& right,
+                                const StereoImages& images, const cv::Mat* prev_left, const cv::Mat* prev_right);
+  std::vector<ScaleExtractors> extractors_;  // one per scale
   RectifiedGeometry geometry_;
 };
 

@@ -91,6 +91,8 @@ void RequireSame(const tb::Scenario& a, const tb::Scenario& b, double angle_tol 
   CHECK(a.verdict.empty_width == b.verdict.empty_width);
   CHECK(a.verdict.max_pinch_width == b.verdict.max_pinch_width);
   CHECK(a.verdict.drop_width_delta == b.verdict.drop_width_delta);
+  CHECK(a.camera.width == b.camera.width);
+  CHECK(a.camera.height == b.camera.height);
 }
 
 const char* kFull = R"(
@@ -151,6 +153,9 @@ verdict:
   empty_width: 0.003
   max_pinch_width: 0.05
   drop_width_delta: 0.005
+camera:
+  width: 1280
+  height: 960
 )";
 
 std::string ErrorOf(const std::string& yaml, const std::string& base) {
@@ -194,6 +199,8 @@ TEST_CASE("minimal scenario gets every default", "[campaign][scenario]") {
   CHECK(sc.execution.grip_force == tb::ExecutionSettings{}.grip_force);
   CHECK(sc.success.min_lift == tb::SuccessCriteria{}.min_lift);
   CHECK(sc.verdict.empty_width == tb::VerdictSettings{}.empty_width);
+  CHECK(sc.camera.width == 640);
+  CHECK(sc.camera.height == 480);
   CHECK(sc.total_trials() == def.trials);
 }
 
@@ -236,6 +243,8 @@ TEST_CASE("full scenario reads every field", "[campaign][scenario]") {
   CHECK(sc.success.max_slip == 0.015);
   CHECK(sc.verdict.max_pinch_width == 0.05);
   CHECK(sc.verdict.drop_width_delta == 0.005);
+  CHECK(sc.camera.width == 1280);
+  CHECK(sc.camera.height == 960);
   CHECK(sc.total_trials() == 14);
 }
 
@@ -332,6 +341,10 @@ TEST_CASE("bad scenarios give file, line, path and what was expected", "[campaig
     const std::string e = ErrorOf(head + one_grasp + "trails: 5\n", base);
     CHECK_THAT(e, Contains("my.yaml:4: trails: unknown key 'trails' (did you mean 'trials'?)"));
     CHECK_THAT(e, Contains("allowed keys: name, scene, seed, trials"));
+  }
+  SECTION("camera size out of range") {
+    const std::string e = ErrorOf(head + one_grasp + "camera:\n  width: 8\n", base);
+    CHECK_THAT(e, Contains("my.yaml:5: camera.width: expected an image width in pixels in [32, 4096], got 8"));
   }
   SECTION("unknown nested key") {
     const std::string e = ErrorOf(head + one_grasp + "execution:\n  grip_forse: 3\n", base);

@@ -74,7 +74,7 @@ TEST_CASE("a straight contour is one group; a corner splits it in two", "[graspi
   CHECK(g.small[5] == (std::vector<int>{4, 6}));
 
   // An L: the second leg starts 8 mm beyond the first leg's end, turned by 90°; the link across the
-  // corner is a candidate, the 60° turning limit refuses the union.
+  // corner is a candidate, the per-link limit (20° by default) refuses the union.
   Line(&c, {0.08, 0.0, 0}, {0, 1, 0}, 10);
   c.links.emplace_back(9, 10);
   g = GroupGraspPrimitives(c.X, c.t, c.links);
@@ -85,8 +85,11 @@ TEST_CASE("a straight contour is one group; a corner splits it in two", "[graspi
   CHECK(g.unions_refused == 1);
   // The small groups still see across the corner (they are neighbourhoods, not groups).
   CHECK(std::find(g.small[9].begin(), g.small[9].end(), 10) != g.small[9].end());
-  // With no turning limit (90°) the corner joins them.
+  // The cumulative limit alone refuses it as well; with neither limit (both 90°) the corner joins them.
   GraspGroupParams p;
+  p.max_link_turn_deg = 90.0;
+  p.max_turn_deg = 60.0;
+  CHECK(GroupGraspPrimitives(c.X, c.t, c.links, p).num_groups == 2);
   p.max_turn_deg = 90.0;
   CHECK(GroupGraspPrimitives(c.X, c.t, c.links, p).num_groups == 1);
 }
@@ -119,6 +122,34 @@ TEST_CASE("a circle is cut into arcs that each turn by at most max_turn", "[gras
   }
 }
 
+TEST_CASE("with the defaults a smooth rim is one group and a square's corners cut it in four", "[grasping][groups]") {
+  // A 100 mm rim (a plate) sampled every 5°: the tangent turns 5° per link, below the 20° corner limit.
+  Contour rim;
+  for (int k = 0; k < 72; ++k) {
+    const double a = k * 5.0 * kPi / 180;
+    rim.X.emplace_back(0.1 * std::cos(a), 0.1 * std::sin(a), 0.0);
+    rim.t.emplace_back(-std::sin(a), std::cos(a), 0.0);
+  }
+  rim.Chain(0, 71);
+  rim.links.emplace_back(71, 0);
+  const GraspGroups g = GroupGraspPrimitives(rim.X, rim.t, rim.links);
+  CHECK(g.num_groups == 1);
+  CHECK(g.unions_refused == 0);
+  // A square of four 10-primitive sides, each corner link turning by 90°.
+  Contour sq;
+  Line(&sq, {0, 0, 0}, {1, 0, 0}, 10);
+  Line(&sq, {0.08, 0, 0}, {0, 1, 0}, 10);
+  Line(&sq, {0.08, 0.08, 0}, {-1, 0, 0}, 10);
+  Line(&sq, {0, 0.08, 0}, {0, -1, 0}, 10);
+  for (int side = 0; side < 4; ++side) sq.links.emplace_back(side * 10 + 9, ((side + 1) % 4) * 10);
+  GraspGroupParams p;
+  p.max_link_distance = 0.02;
+  const GraspGroups s4 = GroupGraspPrimitives(sq.X, sq.t, sq.links, p);
+  CHECK(s4.num_groups == 4);
+  CHECK(s4.unions_refused == 4);
+  for (int side = 0; side < 4; ++side) CHECK(s4.group_size[static_cast<size_t>(s4.group[side * 10])] == 10);
+}
+
 TEST_CASE("grouping is independent of the order of the candidate links", "[grasping][groups]") {
   Contour c;
   for (int k = 0; k < 24; ++k) {
@@ -127,14 +158,17 @@ TEST_CASE("grouping is independent of the order of the candidate links", "[grasp
     c.t.emplace_back(-std::sin(a), std::cos(a), 0);
   }
   c.Chain(0, 23);
-  const GraspGroups ref = GroupGraspPrimitives(c.X, c.t, c.links);
+  GraspGroupParams p;
+  p.max_turn_deg = 60.0;  // the cumulative cut: the one rule whose outcome could depend on link order
+  const GraspGroups ref = GroupGraspPrimitives(c.X, c.t, c.links, p);
+  REQUIRE(ref.num_groups > 1);
   std::mt19937 rng(7);
   for (int trial = 0; trial < 5; ++trial) {
     std::vector<std::pair<int, int>> shuffled = c.links;
     std::shuffle(shuffled.begin(), shuffled.end(), rng);
     for (auto& l : shuffled)
       if (rng() % 2) std::swap(l.first, l.second);
-    const GraspGroups g = GroupGraspPrimitives(c.X, c.t, shuffled);
+    const GraspGroups g = GroupGraspPrimitives(c.X, c.t, shuffled, p);
     CHECK(g.group == ref.group);
     CHECK(g.small == ref.small);
   }
@@ -164,6 +198,9 @@ TEST_CASE("links that are long, not 3D collinear, or bad input", "[grasping][gro
   GraspGroupParams bad;
   bad.max_turn_deg = 120;
   CHECK_THROWS_WITH(GroupGraspPrimitives(s.X, s.t, {}, bad), Catch::Matchers::Contains("max_turn_deg"));
+  bad.max_turn_deg = 90;
+  bad.max_link_turn_deg = -1;
+  CHECK_THROWS_WITH(GroupGraspPrimitives(s.X, s.t, {}, bad), Catch::Matchers::Contains("max_link_turn_deg"));
 }
 
 }  // namespace tb

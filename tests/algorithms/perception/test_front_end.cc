@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include <catch2/catch.hpp>
@@ -92,6 +93,64 @@ TEST_CASE("Stereo front end end to end on a shifted pair", "[perception][front_e
   CHECK_THROWS_WITH(StereoFrontEnd(unrectified, params), Catch::Contains("StereoCalibration.P1"));
   params.smoothing_iterations = -1;
   CHECK_THROWS_WITH(StereoFrontEnd(calib, params), Catch::Contains("smoothing_iterations"));
+}
+
+// Scales run independently and are concatenated: each scale's slice of the merged result must equal
+// that scale run alone (the reference), with every index shifted by what precedes it.
+TEST_CASE("Stereo front end with three scales concatenates independent scales", "[perception][front_end]") {
+  const cv::Size size(240, 180);
+  const double disparity = 12.0, f = 300.0, B = 0.12;
+  const test::PolygonScene scene = test::PolygonScene::Random(size, 10, 7);
+  const cv::Mat left = scene.Render(size, 0.0), right = scene.Render(size, -disparity);
+  StereoCalibration calib;
+  calib.image_size = size;
+  calib.P1 = (cv::Mat_<double>(3, 4) << f, 0, 119.5, 0, 0, f, 89.5, 0, 0, 0, 1, 0);
+  calib.P2 = (cv::Mat_<double>(3, 4) << f, 0, 119.5, -f * B, 0, f, 89.5, 0, 0, 0, 1, 0);
+  StereoFrontEndParams params;
+  params.matching.max_disparity = 40;
+  params.scales = {1, 2, 3};
+  const StereoPerception all = StereoFrontEnd(calib, params).Process(left, right);
+
+  size_t L = 0, R = 0, H = 0, P = 0;
+  int GL = 0;
+  for (int s = 1; s <= 3; ++s) {
+    StereoFrontEndParams one = params;
+    one.scales.clear();
+    one.primitives = PrimitiveParams::ForScale(s);
+    const StereoPerception ref = StereoFrontEnd(calib, one).Process(left, right);
+    INFO("scale " << s);
+    REQUIRE(!ref.left.empty());
+    REQUIRE(L + ref.left.size() <= all.left.size());
+    for (size_t i = 0; i < ref.left.size(); ++i) {
+      CHECK(all.left[L + i].scale == s);
+      CHECK(all.left[L + i].pos == ref.left[i].pos);
+      CHECK(all.left_groups.group[L + i] == ref.left_groups.group[i] + GL);
+      CHECK(all.matches.best[L + i] == (ref.matches.best[i] < 0 ? -1 : ref.matches.best[i] + static_cast<int>(H)));
+    }
+    for (size_t k = 0; k < ref.primitives.size(); ++k) {
+      const Primitive3D& a = all.primitives[P + k];
+      const Primitive3D& b = ref.primitives[k];
+      CHECK(a.left == b.left + static_cast<int>(L));
+      CHECK(a.right == b.right + static_cast<int>(R));
+      CHECK(a.X.isApprox(b.X));
+      CHECK(all.matches.hypotheses[a.hypothesis].left == a.left);
+    }
+    L += ref.left.size(), R += ref.right.size(), H += ref.matches.hypotheses.size(), P += ref.primitives.size();
+    GL += ref.left_groups.num_groups;
+  }
+  CHECK(all.left.size() == L);
+  CHECK(all.right.size() == R);
+  CHECK(all.primitives.size() == P);
+  CHECK(all.matches.first.size() == L + 1);
+  CHECK(all.matches.first.back() == static_cast<int>(H));
+  CHECK(all.left_groups.num_groups == GL);
+  // Coarser scales see fewer, sparser primitives (d_leb 3, 6, 7.5 px).
+  CHECK(std::count_if(all.left.begin(), all.left.end(), [](const Primitive2D& q) { return q.scale == 1; }) >
+        std::count_if(all.left.begin(), all.left.end(), [](const Primitive2D& q) { return q.scale == 3; }));
+  params.scales = {1, 1};
+  CHECK_THROWS_WITH(StereoFrontEnd(calib, params), Catch::Contains("StereoFrontEndParams.scales"));
+  params.scales = {4};
+  CHECK_THROWS_WITH(StereoFrontEnd(calib, params), Catch::Contains("StereoFrontEndParams.scales"));
 }
 
 }  // namespace
