@@ -15,6 +15,7 @@ PACKAGES=(
   gnuplot-nox                                   # PNG plots of the report tables
   opencv-doc                                    # real stereo photographs and chessboard pairs for tests
   slurm-wlm                                     # ctest -L slurm: a single-node cluster for scripts/slurm/
+  libmodbus-dev                                 # Modbus RTU gripper driver (devices/drivers/robotiq_gripper.h)
 )
 
 missing=()
