@@ -26,6 +26,8 @@ const char* ToString(Outcome outcome) {
       return "unreachable";
     case Outcome::kSimError:
       return "sim_error";
+    case Outcome::kHardwareFault:
+      return "hardware_fault";
   }
   return "unknown";
 }
@@ -33,7 +35,8 @@ const char* ToString(Outcome outcome) {
 bool ParseOutcome(const std::string& text, Outcome* outcome) {
   for (const Outcome o : {Outcome::kSuccess, Outcome::kEarlyContact, Outcome::kClosedEmpty, Outcome::kTooWide,
                           Outcome::kOpenedNoContact, Outcome::kNoSideContact, Outcome::kLost,
-                          Outcome::kUnreachable, Outcome::kSimError}) {
+                          Outcome::kUnreachable, Outcome::kSimError,
+                          Outcome::kHardwareFault}) {
     if (text == ToString(o)) {
       *outcome = o;
       return true;

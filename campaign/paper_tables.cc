@@ -280,7 +280,7 @@ PaperTables BuildPaperTables(const std::vector<TrialRecord>& records) {
     if (!generated) continue;
     ++t.generated_trials;
     rows.insert(row);
-    const bool verdict = r.outcome != Outcome::kSimError;
+    const bool verdict = HasVerdict(r.outcome);
     const bool robot = IsRobotSuccess(r.outcome);
     // The trial's role (see the header); without a slot plan every trial is of the all-8 kind.
     bool chosen = false;

@@ -30,7 +30,7 @@ double Ratio(int num, int den) { return den > 0 ? static_cast<double>(num) / den
 
 void Count(const TrialRecord& r, SuccessRow* row) {
   ++row->trials;
-  if (r.outcome == Outcome::kSimError) {
+  if (!HasVerdict(r.outcome)) {
     ++row->sim_errors;
     return;
   }
@@ -358,7 +358,8 @@ const std::array<Outcome, kOutcomeCount>& AllOutcomes() {
   static const std::array<Outcome, kOutcomeCount> all = {
       Outcome::kSuccess, Outcome::kEarlyContact,    Outcome::kClosedEmpty,
       Outcome::kTooWide, Outcome::kOpenedNoContact, Outcome::kNoSideContact,
-      Outcome::kLost,    Outcome::kUnreachable,     Outcome::kSimError};
+      Outcome::kLost,    Outcome::kUnreachable,     Outcome::kSimError,
+      Outcome::kHardwareFault};
   return all;
 }
 
@@ -401,7 +402,7 @@ ReportTables BuildReport(const std::vector<TrialRecord>& records) {
     OutcomeRow& orow = outcomes[r.grasp_type];
     ++orow.trials;
     ++orow.counts[static_cast<size_t>(OutcomeIndex(r.outcome))];
-    if (r.outcome == Outcome::kSimError) continue;
+    if (!HasVerdict(r.outcome)) continue;
     const bool robot = IsRobotSuccess(r.outcome);
     if (robot && r.gt_success) ++t.confusion.tp;
     if (robot && !r.gt_success) ++t.confusion.fp;
@@ -432,7 +433,7 @@ ReportTables BuildReport(const std::vector<TrialRecord>& records) {
     t.outcomes_by_type.push_back(row);
   }
   for (const auto& cls : by_class) {
-    if (cls.outcome != Outcome::kSimError) t.outcome_confusion.push_back(cls);
+    if (HasVerdict(cls.outcome)) t.outcome_confusion.push_back(cls);
   }
   return t;
 }

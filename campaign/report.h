@@ -5,8 +5,9 @@
 //   - A slot the grasp source left without a grasp (IsEmptySlot: no grasp name or type, outcome
 //     kUnreachable; e.g. an "ega" layout whose filter mode emitted fewer pairs than it has slots) is no
 //     trial at all: it is only counted in `empty_slots` (and mentioned in report.md if there are any).
-//   - A trial whose outcome is kSimError has no verdict: it is counted in `sim_errors` and left out
-//     of `tested`, of both success counts and of both confusion tables. Everything else is tested.
+//   - A trial whose outcome is kSimError or kHardwareFault has no verdict (HasVerdict): it is counted
+//     in `sim_errors` and left out of `tested`, of both success counts and of both confusion tables.
+//     Everything else is tested. The outcome tables show the two apart.
 //   - "Ground truth" success = TrialRecord::gt_success; "robot" success = outcome == kSuccess.
 //   - Rows are sorted by scene, then grasp type (byte order). Rates of a group with nothing tested
 //     are NaN (written as empty CSV cells / "n/a"), its interval {0, 1}.
@@ -39,7 +40,7 @@
 namespace tb {
 
 // Every Outcome in declaration order (the column order of the outcome tables).
-constexpr int kOutcomeCount = 9;
+constexpr int kOutcomeCount = 10;
 const std::array<Outcome, kOutcomeCount>& AllOutcomes();
 int OutcomeIndex(Outcome o);  // position in AllOutcomes()
 
@@ -47,7 +48,7 @@ struct SuccessRow {
   std::string scene;       // "" in the per-type table
   std::string grasp_type;  // "" in the per-scene table
   int trials = 0;          // all trials of the group
-  int sim_errors = 0;      // excluded from `tested`
+  int sim_errors = 0;      // no verdict (sim error or hardware fault): excluded from `tested`
   int tested = 0;          // trials - sim_errors
   int gt_successes = 0;
   Interval gt_ci;

@@ -7,11 +7,12 @@
 namespace tb {
 namespace {
 
-// A failed device call ends the trial: a fault is a sim error (or hardware fault), a safety limit
-// is an unreachable pose.
+// A failed device call ends the trial: a safety limit is an unreachable pose; anything else (a
+// device fault, a timeout, a lost line) is a hardware fault, which the trial runner turns into a
+// sim error when the simulation diverged.
 bool Failed(const Status& s, ExecutionLog* log) {
   if (s.ok()) return false;
-  log->outcome = s.code() == StatusCode::kLimitExceeded ? Outcome::kUnreachable : Outcome::kSimError;
+  log->outcome = s.code() == StatusCode::kLimitExceeded ? Outcome::kUnreachable : Outcome::kHardwareFault;
   log->detail = s.ToString();
   return true;
 }
@@ -20,7 +21,7 @@ bool MoveFailed(const MoveResult& r, ExecutionLog* log) {
   if (r.stop == MoveStop::kReached) return false;
   log->stop_reason = ToString(r.stop);
   switch (r.stop) {
-    case MoveStop::kFault: log->outcome = Outcome::kSimError; break;
+    case MoveStop::kFault: log->outcome = Outcome::kHardwareFault; break;
     case MoveStop::kSafetyLimit:
       // Exceeding the safety force is a (hard) collision; any other refused limit means the motion
       // cannot be done as asked.

@@ -19,10 +19,14 @@ enum class Outcome {
   kLost,             // had it after closing, lost it during lift/hold/shake (width collapsed)
   kUnreachable,      // the pose violates the workspace or could not be reached
   kSimError,         // the simulation diverged (NaN / MuJoCo warning); no verdict
+  kHardwareFault,    // a device faulted (stalled stream, NaN reading, lost line); no verdict
 };
 const char* ToString(Outcome outcome);
 // Parses ToString's output; returns false on an unknown name.
 bool ParseOutcome(const std::string& text, Outcome* outcome);
 inline bool IsRobotSuccess(Outcome o) { return o == Outcome::kSuccess; }
+// False for trials that ended without a verdict (a simulation error or a hardware fault): reports
+// count them apart and leave them out of every success rate.
+inline bool HasVerdict(Outcome o) { return o != Outcome::kSimError && o != Outcome::kHardwareFault; }
 
 }  // namespace tb

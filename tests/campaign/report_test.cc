@@ -191,7 +191,7 @@ TEST_CASE("report tables match hand counts", "[campaign][report]") {
   CHECK(t.confusion.recall() == Approx(4.0 / 6.0));
   CHECK(t.confusion.accuracy() == Approx(0.75));
 
-  REQUIRE(t.outcome_confusion.size() == 8);  // every class but sim_error
+  REQUIRE(t.outcome_confusion.size() == 8);  // every class with a verdict: not sim_error, hardware_fault
   const auto cls = [&](Outcome o) {
     for (const auto& r : t.outcome_confusion)
       if (r.outcome == o) return std::make_pair(r.gt_success, r.gt_failure);
@@ -240,8 +240,10 @@ TEST_CASE("WriteReport writes parseable CSVs, Markdown with the header, and a pl
   CHECK(st[0][1] == "grasp_type");
   const auto oc = CheckCsv(out / "outcomes_by_type.csv", 2);
   CHECK(oc[0].size() == 2 + tb::kOutcomeCount);
-  CHECK(oc[0].back() == "sim_error");
-  CHECK(oc[1].back() == "2");  // pinch sim errors
+  CHECK(oc[0][oc[0].size() - 2] == "sim_error");
+  CHECK(oc[0].back() == "hardware_fault");
+  CHECK(oc[1][oc[1].size() - 2] == "2");  // pinch sim errors
+  CHECK(oc[1].back() == "0");
   const auto cf = CheckCsv(out / "confusion.csv", 2 + 8);
   CHECK(cf[1] == std::vector<std::string>{"binary", "success", "4", "1", "5"});
   CHECK(cf[2] == std::vector<std::string>{"binary", "not_success", "2", "5", "7"});

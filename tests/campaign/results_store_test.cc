@@ -128,7 +128,7 @@ void RequireSameRecord(const tb::TrialRecord& a, const tb::TrialRecord& b) {
 }  // namespace
 
 TEST_CASE("outcome names round-trip", "[campaign][store]") {
-  for (int i = 0; i <= static_cast<int>(tb::Outcome::kSimError); ++i) {
+  for (int i = 0; i <= static_cast<int>(tb::Outcome::kHardwareFault); ++i) {
     const auto o = static_cast<tb::Outcome>(i);
     tb::Outcome back = tb::Outcome::kSuccess;
     REQUIRE(tb::ParseOutcome(tb::ToString(o), &back));
@@ -137,6 +137,7 @@ TEST_CASE("outcome names round-trip", "[campaign][store]") {
   tb::Outcome o;
   CHECK_FALSE(tb::ParseOutcome("succes", &o));
   CHECK(std::string(tb::ToString(tb::Outcome::kSimError)) == "sim_error");
+  CHECK(std::string(tb::ToString(tb::Outcome::kHardwareFault)) == "hardware_fault");
 }
 
 TEST_CASE("a schema version 1 file is migrated and keeps its trials", "[campaign][store]") {

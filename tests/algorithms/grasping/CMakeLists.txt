@@ -3,5 +3,6 @@
 # pipeline (no GL, no MuJoCo).
 tb_add_test(test_grasping
   SOURCES test_ega.cc test_ega_filters.cc test_grasp_verdicts.cc test_grasp_groups.cc test_reflex.cc
+          test_safe_stop.cc
   DEPS tb_grasping
   LABELS grasping)
