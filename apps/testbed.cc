@@ -9,12 +9,14 @@
 //   testbed perceive             stereo front end on a scene or an image pair: JSON + overlays
 //   testbed perception-report    vision scored against rendered ground truth, ROC curves
 //   testbed experiment FILE      one of the paper's tactile experiments (scenarios/tactile/)
+//   testbed replay DIR           re-run perception, planning and execution on a recording (run --record)
 #include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 
@@ -27,6 +29,7 @@
 #include "campaign/report.h"
 #include "campaign/results_store.h"
 #include "campaign/scenario_yaml.h"
+#include "campaign/trial_recording.h"
 #include "campaign/trial_runner.h"
 #include "devices/drivers/file_stereo_camera.h"
 #include "devices/drivers/stereo_calibrate.h"
@@ -106,6 +109,19 @@ int main(int argc, char** argv) {
   run->add_option("--explain", run_opts.explain_dir,
                   "Directory for explanation images of generated (ega) grasps: camera view, pair, plane, "
                   "planned gripper and the end of the trial");
+  std::string run_record;
+  run->add_option("--record", run_record,
+                  "Record every trial's device streams (images, calibration, gripper, fingertips, TCP pose "
+                  "and wrench, timestamps) under this directory (docs/record_replay.md); several scenarios "
+                  "go to DIR/<name>");
+
+  // replay
+  std::string replay_dir, replay_out;
+  CLI::App* rpl = app.add_subcommand("replay", "Re-run perception, planning and execution on a recording and "
+                                               "check them against it, bit for bit");
+  rpl->add_option("dir", replay_dir, "Recording directory (testbed run --record DIR)")->required()
+      ->check(CLI::ExistingDirectory);
+  rpl->add_option("--out,-o", replay_out, "Write each replayed trial's plan (plan.json) under this directory");
 
   // report
   std::string rep_db = "results.sqlite", rep_out = "results/report";
@@ -220,6 +236,9 @@ int main(int argc, char** argv) {
       std::vector<int64_t> ids;
       bool all_finished = true;
       for (const tb::Scenario& s : scenarios) {
+        if (!run_record.empty()) {
+          run_opts.record_dir = scenarios.size() == 1 ? run_record : (std::filesystem::path(run_record) / s.name).string();
+        }
         const tb::CampaignSummary r = tb::RunCampaign(s, run_opts);
         ids.push_back(r.campaign_id);
         all_finished &= r.finished;
@@ -310,6 +329,30 @@ int main(int argc, char** argv) {
       return tb::RunPerceptionReport(prep);
     }
     if (*ex) return tb::RunTactileExperiment(ex_file, ex_out);
+    if (*rpl) {
+      const std::vector<tb::TrialReplay> trials = tb::ReplayRecording(replay_dir);
+      int bad = 0, plans = 0, executions = 0;
+      for (const tb::TrialReplay& t : trials) {
+        std::string plan = !t.planned ? "-" : !t.plan_replayable ? "not replayable (ground-truth source)"
+                           : t.plan_identical ? "identical" : "DIFFERS";
+        std::string exec = !t.executed ? "-" : t.execution_identical ? "identical (" + t.outcome + ")" : "DIFFERS";
+        std::printf("trial %d: plan %s, execution %s%s%s\n", t.trial_index, plan.c_str(), exec.c_str(),
+                    t.detail.empty() ? "" : ": ", t.detail.c_str());
+        bad += t.ok() ? 0 : 1;
+        plans += t.planned && t.plan_replayable ? 1 : 0;
+        executions += t.executed ? 1 : 0;
+        if (!replay_out.empty() && !t.replayed_plan.is_null()) {
+          const std::filesystem::path d = std::filesystem::path(replay_out) / std::filesystem::path(t.dir).filename();
+          std::filesystem::create_directories(d);
+          std::ofstream f(d / "plan.json");
+          f << t.replayed_plan.dump(1) << "\n";
+          if (!f) throw std::runtime_error((d / "plan.json").string() + ": write failed");
+        }
+      }
+      std::fprintf(stderr, "replay: %zu trials, %d plans and %d executions re-run, %d differ from the recording\n",
+                   trials.size(), plans, executions, bad);
+      return bad == 0 ? 0 : 2;
+    }
     if (*cal) {
       tb::ChessboardSpec board;
       board.square = cal_square;

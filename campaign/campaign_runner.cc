@@ -165,7 +165,7 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
         ++sum.ran;
         sum.robot_success += rec.outcome == Outcome::kSuccess;
         sum.gt_success += rec.gt_success;
-        sum.sim_errors += rec.outcome == Outcome::kSimError;
+        sum.sim_errors += !HasVerdict(rec.outcome);  // sim errors and hardware faults
         sum.steps += rec.steps;
         sum.step_seconds += rec.step_time;
         sum.trial_wall_seconds += rec.wall_time;
@@ -180,6 +180,7 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
   for (int w = 1; w < nworkers; ++w) runners.push_back(std::make_unique<TrialRunner>(scenario));
   for (auto& r : runners) {
     r->set_explain_dir(options.explain_dir);
+    if (!options.record_dir.empty()) r->set_record_dir(options.record_dir);
     r->set_interrupt(options.interrupt);
   }
   std::vector<std::thread> threads;

@@ -31,6 +31,8 @@ struct CampaignOptions {
   int stop_after = -1;         // stop (as if interrupted) after this many new trials; -1 = never
   const std::atomic<bool>* interrupt = nullptr;  // set by a signal handler to stop cleanly
   std::string explain_dir;     // explanation images of generated grasps go here ("" = none)
+  // Every trial's device streams are recorded here (testbed run --record; docs/record_replay.md).
+  std::string record_dir;
   // Run only layouts L with L % shard_count == shard_index (testbed run --shard I/N): whole
   // layouts, by trial key, so the same scenario gives the same trials whatever N is; shards are
   // merged with campaign/merge.h. Resume matches the shard too.
@@ -45,7 +47,7 @@ struct CampaignSummary {
   int total = 0;               // trials of this shard (all of them unless sharded)
   int already_done = 0;        // stored before this run (resume)
   int ran = 0;                 // run and stored now
-  int robot_success = 0, gt_success = 0, sim_errors = 0;  // among `ran`
+  int robot_success = 0, gt_success = 0, sim_errors = 0;  // among `ran`; sim_errors: no verdict (sim error or hardware fault)
   double wall_seconds = 0.0;
   double step_seconds = 0.0;   // inside mj_step, all workers
   int64_t steps = 0;

@@ -4,12 +4,15 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "algorithms/grasping/grasp_execution.h"
 #include "algorithms/haptics/touch_readout.h"
 #include "campaign/display.h"
 #include "campaign/trial_budget.h"
+#include "campaign/trial_recording.h"
+#include "devices/drivers/recording.h"
 #include "sim/mujoco_errors.h"
 #include "sim/render/sim_stereo_camera.h"
 
@@ -81,30 +84,6 @@ class Referee : public ExecutionObserver {
   std::string target_;
   std::vector<std::pair<std::string, double>> z0_all_;
 };
-
-ExecutionParams ToParams(const Scenario& s) {
-  ExecutionParams p;
-  const ExecutionSettings& e = s.execution;
-  p.pregrasp_distance = e.pregrasp_distance;
-  p.transfer_speed = e.transfer_speed;
-  p.transfer_height = e.transfer_height;
-  p.approach_speed = e.approach_speed;
-  p.approach_max_force = e.approach_max_force;
-  p.approach_max_touch = e.approach_max_touch;
-  p.grip_force = e.grip_force;
-  p.close_speed = e.close_speed;
-  p.lift_height = e.lift_height;
-  p.lift_speed = e.lift_speed;
-  p.hold_time = e.hold_time;
-  p.shake = e.shake;
-  p.shake_amplitude = e.shake_amplitude;
-  p.shake_cycles = e.shake_cycles;
-  p.shake_speed = e.shake_speed;
-  p.empty_width = s.verdict.empty_width;
-  p.max_pinch_width = s.verdict.max_pinch_width;
-  p.drop_width_delta = s.verdict.drop_width_delta;
-  return p;
-}
 
 std::string LayoutJson(const GroundTruth& truth) {
   std::ostringstream o;
@@ -209,6 +188,60 @@ TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
 
 TrialRunner::~TrialRunner() = default;
 
+Robot& TrialRunner::robot() { return recording_ != nullptr ? recording_->robot() : rig_->robot(); }
+
+void TrialRunner::set_record_dir(const std::string& dir) {
+  record_dir_ = dir;
+  recording_.reset();
+  if (dir.empty()) return;
+  WriteRecordingHeader(dir, scenario_);
+  recording_ = std::make_unique<RecordingRobot>(rig_->robot());
+}
+
+void TrialRunner::BeginRecording(int index) {
+  if (recording_ == nullptr) return;
+  EnsureCamera();  // the camera's calibration goes into the folder
+  recording_->set_camera(camera_.get());
+  const std::filesystem::path final_dir(TrialRecordingDir(record_dir_, index));
+  record_tmp_ = (final_dir.parent_path() / ("." + final_dir.filename().string() + ".tmp")).string();
+  std::filesystem::remove_all(record_tmp_);
+  record_planned_ = record_executed_ = false;
+  record_grasp_.clear();
+  record_log_.clear();
+  if (Status s = recording_->Begin(record_tmp_); !s.ok()) throw std::runtime_error("recording: " + s.ToString());
+}
+
+void TrialRunner::EndRecording(const TrialRecord& r) {
+  if (recording_ == nullptr || record_tmp_.empty()) return;
+  recording_->End();
+  const std::string tmp = record_tmp_;
+  record_tmp_.clear();
+  if (interrupted_) {  // abandoned trials are not results, nor recordings
+    std::filesystem::remove_all(tmp);
+    return;
+  }
+  nlohmann::json t = {{"trial_index", r.trial_index},
+                      {"layout_index", r.layout_index},
+                      {"grasp_index", r.grasp_index},
+                      {"trial_seed", r.trial_seed},
+                      {"scene", r.scene},
+                      {"source", source_->name()},
+                      {"planned", record_planned_},
+                      {"executed", record_executed_},
+                      {"outcome", ToString(r.outcome)},
+                      {"error", r.error}};
+  t["grasp"] = record_grasp_.empty() ? nlohmann::json(nullptr) : nlohmann::json::parse(record_grasp_);
+  t["log"] = record_log_.empty() ? nlohmann::json(nullptr) : nlohmann::json::parse(record_log_);
+  {
+    std::ofstream f(std::filesystem::path(tmp) / "trial.json");
+    f << t.dump(2) << '\n';
+    if (!f) throw std::runtime_error(tmp + "/trial.json: write failed");
+  }
+  const std::string final_dir = TrialRecordingDir(record_dir_, r.trial_index);
+  std::filesystem::remove_all(final_dir);
+  std::filesystem::rename(tmp, final_dir);
+}
+
 void TrialRunner::set_interrupt(const std::atomic<bool>* flag) { rig_->world().set_interrupt(flag); }
 
 void TrialRunner::EnsureCamera() {
@@ -218,6 +251,7 @@ void TrialRunner::EnsureCamera() {
   }
   if (Status s = camera_->activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
   rig_->robot().camera = camera_.get();
+  if (recording_ != nullptr) recording_->set_camera(camera_.get());
 }
 
 void TrialRunner::FindDuplicates() {
@@ -282,6 +316,7 @@ TrialRecord TrialRunner::Run(int index) {
     r.sim_time = world.diverged() ? static_cast<double>(r.steps) * world.timestep() : world.time();
     r.step_time = world.step_seconds() - step_s0;
     r.wall_time = std::chrono::duration<double>(WallClock::now() - wall0).count();
+    EndRecording(r);
     return r;
   };
 
@@ -314,6 +349,7 @@ TrialRecord TrialRunner::Run(int index) {
       return finish(rec);
     }
     rec.layout_json = LayoutJson(rig_->truth());
+    BeginRecording(index);
 
     // The plan depends only on the layout; a source may be expensive (perception), so plan once.
     // Reusing the plan across slots is valid because every slot starts from the same settled state.
@@ -324,16 +360,23 @@ TrialRecord TrialRunner::Run(int index) {
       // Only an experimenter's source gets the view of ground truth (campaign/grasp_source.h).
       if (auto* x = dynamic_cast<ExperimenterGraspSource*>(source_.get())) {
         TruthView view(rig_->truth(), camera_.get(), &rig_->world());
-        plan_ = x->Plan(rig_->robot(), view);
+        plan_ = x->Plan(robot(), view);
       } else if (auto* r = dynamic_cast<RobotGraspSource*>(source_.get())) {
-        plan_ = r->Plan(rig_->robot());
+        plan_ = r->Plan(robot());
       } else {
         throw std::logic_error("grasp source '" + source_->name() + "' is neither a robot nor an experimenter source");
       }
       plan_info_ = source_->LayoutInfo();
       FindDuplicates();
       planned_layout_ = rec.layout_index;
+      if (recording_ != nullptr && !record_tmp_.empty()) {
+        std::ofstream f(std::filesystem::path(record_tmp_) / "plan.json");
+        f << PlanRecordJson(*source_, plan_).dump(1) << '\n';
+        if (!f) throw std::runtime_error(record_tmp_ + "/plan.json: write failed");
+        record_planned_ = true;
+      }
     }
+    if (recording_ != nullptr) recording_->recorder().Mark(kExecuteMarker);
     if (empty_slot()) return record_empty();
     rec.plan_info = plan_info_;
     const PlannedGrasp& g = plan_[rec.grasp_index];
@@ -387,11 +430,16 @@ TrialRecord TrialRunner::Run(int index) {
     plan.close = g.close;
     plan.pinch = g.pinch;
     plan.side_contact = g.side_contact;
-    ExecutionParams params = ToParams(scenario_);
+    ExecutionParams params = ExecutionParamsFor(scenario_);
     params.readout = readout_.get();
     if (g.max_pinch_width >= 0.0) params.max_pinch_width = g.max_pinch_width;
     Referee referee(rig_->truth(), rec.target);
-    const ExecutionLog log = ExecuteGrasp(rig_->robot(), plan, params, &referee);
+    if (recording_ != nullptr) record_grasp_ = PlannedGraspJson(g).dump();
+    const ExecutionLog log = ExecuteGrasp(robot(), plan, params, &referee);
+    if (recording_ != nullptr) {
+      record_executed_ = true;
+      record_log_ = ExecutionLogJson(log).dump();
+    }
     // "*": the object that rose most, or the nearest one if the trial ended before the lift.
     rec.target = referee.target() == "*" ? NearestObject(rig_->truth(), g.X_WE.translation()) : referee.target();
     rec.outcome = log.outcome;

@@ -21,6 +21,7 @@
 namespace tb {
 
 class SimStereoCamera;
+class RecordingRobot;
 
 class TrialRunner {
  public:
@@ -47,9 +48,16 @@ class TrialRunner {
   // Explanation images (GraspSource::WantsExplanation) go to this directory ("" = none); it is
   // created when the first image is written. Images are named <scene>_t<trial>_<type>.png.
   void set_explain_dir(std::string dir) { explain_dir_ = std::move(dir); }
+  // Record every trial's device streams under `dir` (campaign/trial_recording.h,
+  // docs/record_replay.md): the algorithms then run on recording drivers wrapping the rig's. A
+  // trial's folder appears complete (written aside and renamed) or not at all; "" = no recording.
+  void set_record_dir(const std::string& dir);
 
  private:
   void EnsureCamera();
+  Robot& robot();  // the rig's robot, or the recording one
+  void BeginRecording(int index);
+  void EndRecording(const TrialRecord& record);
   void Explain(const TrialRecord& record);
   void FindDuplicates();  // duplicate_of_ for plan_
 
@@ -61,6 +69,12 @@ class TrialRunner {
   std::unique_ptr<SimStereoCamera> camera_;  // only if the source needs_camera()
   std::unique_ptr<TouchReadout> readout_;    // raw-count (FSR) tips: their calibrated inverse
   std::string explain_dir_;
+  std::string record_dir_;
+  std::unique_ptr<RecordingRobot> recording_;
+  std::string record_tmp_;       // the folder of the trial being recorded ("" = none)
+  bool record_planned_ = false;  // this trial planned its layout (plan.json written)
+  bool record_executed_ = false;
+  std::string record_grasp_, record_log_;  // JSON of the executed grasp and its verdict
   int64_t step_limit_ = -1;  // per trial (TrialStepLimit)
   bool interrupted_ = false;
   // Cache: the plan for the current layout, shared by its slots when run in order.

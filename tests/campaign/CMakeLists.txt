@@ -9,3 +9,5 @@ tb_add_test(test_campaign_runner SOURCES test_campaign_runner.cc DEPS tb_campaig
 # The "ega" grasp source end to end: the robot's simulated stereo camera, perception, EGAs, execution
 # (GL contexts and small plate campaigns; about 10 s).
 tb_add_test(test_ega_campaign SOURCES test_ega_campaign.cc DEPS tb_campaign LABELS campaign)
+# Record and replay: recorded campaigns replay bit for bit; tampering is caught (about 40 s).
+tb_add_test(test_record_replay SOURCES test_record_replay.cc DEPS tb_campaign tb_drivers LABELS campaign)
