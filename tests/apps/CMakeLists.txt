@@ -17,3 +17,7 @@ add_dependencies(test_bad_corpus testbed)
 tb_add_test(test_kill_soak SOURCES test_kill_soak.cc DEPS tb_campaign LABELS apps)
 target_compile_definitions(test_kill_soak PRIVATE TB_TESTBED_EXE="$<TARGET_FILE:testbed>")
 add_dependencies(test_kill_soak testbed)
+# Record and replay from the command line (docs/record_replay.md): exit codes and messages.
+tb_add_test(test_cli_record_replay SOURCES test_cli_record_replay.cc DEPS tb_campaign LABELS apps)
+target_compile_definitions(test_cli_record_replay PRIVATE TB_TESTBED_EXE="$<TARGET_FILE:testbed>")
+add_dependencies(test_cli_record_replay testbed)
