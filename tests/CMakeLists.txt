@@ -2,7 +2,7 @@
 # TB_TEST_DIRS (a ;-list) limits the build to some of them, e.g. -DTB_TEST_DIRS="devices;sim".
 set(TB_TEST_DIRS "" CACHE STRING "Test subdirectories to build (empty = all)")
 set(all_test_dirs architecture devices sim algorithms/perception algorithms/relations algorithms/grasping
-                  algorithms/haptics algorithms/objectbirth campaign models apps integration evaluation
+                  algorithms/haptics algorithms/surfaces algorithms/objectbirth campaign models apps integration evaluation
                   experiments slurm)
 if(TB_TEST_DIRS)
   set(all_test_dirs ${TB_TEST_DIRS})

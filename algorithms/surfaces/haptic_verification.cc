@@ -1,0 +1,259 @@
+#include "algorithms/surfaces/haptic_verification.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+
+#include "algorithms/haptics/tactile_primitive.h"
+#include "devices/motion.h"
+
+namespace tb::surfaces {
+
+void ProbeParams::ValidateOrThrow() const {
+  auto bad = [](const std::string& f, const std::string& e) {
+    throw std::invalid_argument("ProbeParams." + f + ": expected " + e);
+  };
+  if (!(start_offset > 0)) bad("start_offset", "> 0 m");
+  if (!(overshoot >= 0)) bad("overshoot", ">= 0 m");
+  if (!(approach_speed > 0 && approach_speed <= 0.25)) bad("approach_speed", "(0, 0.25] m/s");
+  if (!(transfer_speed > 0 && transfer_speed <= 0.25)) bad("transfer_speed", "(0, 0.25] m/s");
+  if (!(clearance >= 0)) bad("clearance", ">= 0 m");
+  if (!(touch_threshold_n > 0)) bad("touch_threshold_n", "> 0 N");
+  if (!(max_wrist_force_n > 0)) bad("max_wrist_force_n", "> 0 N");
+  if (!(hold_s >= 0)) bad("hold_s", ">= 0 s");
+  if (tip < 0) bad("tip", ">= 0");
+  if (probes_per_surface < 1) bad("probes_per_surface", ">= 1");
+  if (max_candidates < 1) bad("max_candidates", ">= 1");
+  if (!(min_probe_spacing >= 0)) bad("min_probe_spacing", ">= 0 m");
+}
+
+const char* ToString(ProbeOutcome o) {
+  switch (o) {
+    case ProbeOutcome::kContact: return "contact";
+    case ProbeOutcome::kNoContact: return "no_contact";
+    case ProbeOutcome::kUnreachable: return "unreachable";
+    case ProbeOutcome::kFault: return "fault";
+  }
+  return "?";
+}
+
+const char* ToString(SurfaceVerdict v) {
+  switch (v) {
+    case SurfaceVerdict::kValidated: return "validated";
+    case SurfaceVerdict::kRejected: return "rejected";
+    case SurfaceVerdict::kUnverified: return "unverified";
+  }
+  return "?";
+}
+
+Eigen::Isometry3d ProbePose(const Eigen::Vector3d& tip_point, const Eigen::Vector3d& n, const Eigen::Isometry3d& X_ET) {
+  // Tip frame in world: z_T along −n; y_T horizontal where it can be (so that a tool whose jaws open
+  // along y_T keeps them level, clear of the table), else along world x; x_T = y_T × z_T. Deterministic:
+  // the same mono always gives the same pose.
+  const Eigen::Vector3d z = -n.normalized();
+  Eigen::Vector3d y = z.cross(Eigen::Vector3d::UnitZ());
+  if (y.norm() < 0.1) {
+    const Eigen::Vector3d ref = Eigen::Vector3d::UnitX();
+    y = ref - ref.dot(z) * z;
+  }
+  y.normalize();
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  X_WT.linear().col(0) = y.cross(z);
+  X_WT.linear().col(1) = y;
+  X_WT.linear().col(2) = z;
+  X_WT.translation() = tip_point;
+  return X_WT * X_ET.inverse();
+}
+
+namespace {
+
+bool InWorkspace(const Robot& robot, const Eigen::Vector3d& p) {
+  return robot.arm->limits().workspace.contains(p);
+}
+
+Guard TransferGuard(const ProbeParams& params, const TouchReadout& readout) {
+  Guard g;
+  g.max_force = params.max_wrist_force_n;
+  g.max_touch = params.touch_threshold_n;
+  g.readout = &readout;
+  g.settle_timeout = 2.0;
+  return g;
+}
+
+}  // namespace
+
+ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip& tip, const haptics::VisualMono& mono,
+                      const ProbeParams& params) {
+  params.ValidateOrThrow();
+  ProbeRecord rec;
+  rec.visual = mono;
+  const Eigen::Vector3d n = mono.n.normalized();
+  rec.start = mono.M + params.start_offset * n;
+  rec.end = mono.M - params.overshoot * n;
+  const double t0 = robot.clock->now();
+  auto finish = [&](ProbeOutcome o, std::string why) {
+    rec.outcome = o;
+    rec.reason = std::move(why);
+    rec.duration_s = robot.clock->now() - t0;
+    return rec;
+  };
+  if (robot.tactile == nullptr) return finish(ProbeOutcome::kFault, "the robot has no fingertip sensor");
+  const Eigen::Isometry3d via = ProbePose(rec.start + params.clearance * n, n, params.X_ET);
+  const Eigen::Isometry3d start = ProbePose(rec.start, n, params.X_ET);
+  const Eigen::Isometry3d end = ProbePose(rec.end, n, params.X_ET);
+  for (const Eigen::Isometry3d* p : {&via, &start, &end})
+    if (!InWorkspace(robot, p->translation()))
+      return finish(ProbeOutcome::kUnreachable, "a probe pose lies outside the arm's workspace");
+  // Transfer: to the via point, then down to the start point, guarded: a stop here is "in the way".
+  const Guard tg = TransferGuard(params, readout);
+  for (const Eigen::Isometry3d* p : {&via, &start}) {
+    const MoveResult m = MoveLinear(robot, *p, params.transfer_speed, tg);
+    if (m.stop == MoveStop::kFault) return finish(ProbeOutcome::kFault, m.status.message());
+    if (m.stop != MoveStop::kReached)
+      return finish(ProbeOutcome::kUnreachable, std::string("transfer to the start pose stopped: ") + ToString(m.stop));
+  }
+  // The approach: straight along −n through M, stopped by the probe tip's force in newtons.
+  Guard ag = tg;
+  const MoveResult m = MoveLinear(robot, end, params.approach_speed, ag);
+  rec.travelled = m.travelled;
+  if (m.stop == MoveStop::kFault || m.stop == MoveStop::kSafetyLimit)
+    return finish(ProbeOutcome::kFault, m.status.message());
+  if (m.stop == MoveStop::kReached || m.stop == MoveStop::kTimeout) {
+    // Nothing touched along the whole line: back to the start point.
+    MoveLinear(robot, start, params.transfer_speed, tg);
+    return finish(ProbeOutcome::kNoContact, "");
+  }
+  // Stopped by a touch or the wrist: which one? Only the probe tip's own force counts as contact.
+  Result<TactileFrame> f = robot.tactile->read();
+  if (!f.ok() || static_cast<size_t>(params.tip) >= f.value.tips.size())
+    return finish(ProbeOutcome::kFault, "fingertip read failed after the stop");
+  rec.stop_force_n = readout.TipNewtons(f.value.tips[static_cast<size_t>(params.tip)], params.tip);
+  if (m.stop == MoveStop::kForce || rec.stop_force_n < params.touch_threshold_n) {
+    Guard back;
+    back.max_force = 0;
+    back.max_touch = 0;
+    MoveLinear(robot, start, params.transfer_speed, back);
+    return finish(ProbeOutcome::kUnreachable,
+                  std::string("the tool body touched before the probe tip (") + ToString(m.stop) + ")");
+  }
+  // Contact: hold, then take the tactile sample and the pose.
+  if (Status s = Wait(robot, params.hold_s); !s.ok()) return finish(ProbeOutcome::kFault, s.message());
+  f = robot.tactile->read();
+  Result<EndEffectorState> st = robot.arm->read();
+  if (!f.ok() || !st.ok()) return finish(ProbeOutcome::kFault, "read failed during the hold");
+  const QuadrantReading& raw = f.value.tips[static_cast<size_t>(params.tip)];
+  const haptics::Quad forces = haptics::QuadrantForces(tip.calibration, haptics::CountsToConductance(tip.readout, raw.q));
+  const haptics::TipForceEstimate est = haptics::EstimateTipForce(tip.model, forces, tip.p0);
+  haptics::TactilePrimitive tp;
+  if (est.valid) {
+    tp = haptics::MakeTactilePrimitive(st.value.X_WE, params.X_ET, est);
+  } else {
+    // Contact was detected but the hold sample conducts nowhere (released): the pad normal stands in.
+    tp.X = haptics::ContactPosition(st.value.X_WE, params.X_ET);
+    tp.n = -(st.value.X_WE * params.X_ET).linear().col(2);
+    tp.normal_from_dead_zone = true;
+  }
+  rec.ms.mono = mono;
+  rec.ms.tactile = tp;
+  rec.ms.verification = haptics::Verification::kConfirmed;
+  Guard back;
+  back.max_force = 0;
+  back.max_touch = 0;
+  MoveLinear(robot, start, params.transfer_speed, back);
+  return finish(ProbeOutcome::kContact, "");
+}
+
+std::vector<int> ProbeOrder(const std::vector<Eigen::Vector3d>& points, const std::vector<char>& interior) {
+  std::vector<int> out;
+  if (points.empty()) return out;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : points) c += p;
+  c /= static_cast<double>(points.size());
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<int> pool;
+    for (size_t i = 0; i < points.size(); ++i)
+      if ((interior.size() == points.size() && interior[i] != 0) == (pass == 0)) pool.push_back(static_cast<int>(i));
+    if (pool.empty()) continue;
+    std::vector<char> used(pool.size(), 0);
+    // Seed: nearest the centroid (ties: lowest index), then farthest from everything chosen so far.
+    size_t best = 0;
+    for (size_t k = 1; k < pool.size(); ++k)
+      if ((points[pool[k]] - c).norm() < (points[pool[best]] - c).norm()) best = k;
+    std::vector<double> dmin(pool.size(), std::numeric_limits<double>::infinity());
+    for (size_t it = 0; it < pool.size(); ++it) {
+      used[best] = 1;
+      out.push_back(pool[best]);
+      for (size_t k = 0; k < pool.size(); ++k)
+        dmin[k] = std::min(dmin[k], (points[pool[k]] - points[pool[best]]).norm());
+      double far = -1;
+      for (size_t k = 0; k < pool.size(); ++k)
+        if (!used[k] && dmin[k] > far) {
+          far = dmin[k];
+          best = k;
+        }
+      if (far < 0) break;
+    }
+  }
+  return out;
+}
+
+VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, const ProbeTip& tip,
+                                  const std::vector<SurfaceToProbe>& surfaces, const ProbeParams& params) {
+  params.ValidateOrThrow();
+  VerificationResult out;
+  for (const SurfaceToProbe& s : surfaces) {
+    if (s.mono_ids.size() != s.monos.size())
+      throw std::invalid_argument("VerifySurfaces: surface " + std::to_string(s.id) + ": one id per mono expected");
+    SurfaceVerification v;
+    v.surface = s.id;
+    int contacts = 0, tried = 0;
+    std::vector<Eigen::Vector3d> points;
+    for (size_t k = 0; k < s.monos.size() && tried < params.max_candidates; ++k) {
+      bool close = false;
+      for (const Eigen::Vector3d& p : points) close = close || (p - s.monos[k].M).norm() < params.min_probe_spacing;
+      if (close) continue;
+      ++tried;
+      ProbeRecord r = ProbeMono(robot, readout, tip, s.monos[k], params);
+      r.surface = s.id;
+      r.mono = s.mono_ids[k];
+      v.probes.push_back(static_cast<int>(out.probes.size()));
+      out.probes.push_back(r);
+      if (r.outcome == ProbeOutcome::kFault) break;
+      if (r.outcome == ProbeOutcome::kUnreachable) continue;
+      points.push_back(s.monos[k].M);
+      if (r.outcome == ProbeOutcome::kNoContact) {
+        v.verdict = SurfaceVerdict::kRejected;  // the whole group goes
+        break;
+      }
+      v.verdict = SurfaceVerdict::kValidated;
+      if (++contacts >= params.probes_per_surface) break;
+    }
+    // Plane through the contact points (least squares), when they span one.
+    std::vector<Eigen::Vector3d> xs;
+    for (int i : v.probes)
+      if (out.probes[static_cast<size_t>(i)].outcome == ProbeOutcome::kContact)
+        xs.push_back(out.probes[static_cast<size_t>(i)].ms.tactile->X);
+    if (xs.size() >= 3) {
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (const auto& x : xs) c += x;
+      c /= static_cast<double>(xs.size());
+      Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+      for (const auto& x : xs) C += (x - c) * (x - c).transpose();
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+      // Non-collinear: the second eigenvalue is not negligible against the largest.
+      if (es.eigenvalues()(1) > 1e-4 * es.eigenvalues()(2)) {
+        Eigen::Vector3d nn = es.eigenvectors().col(0);
+        const Eigen::Vector3d& vis = s.monos.front().n;
+        if (nn.dot(vis) < 0) nn = -nn;
+        v.contact_plane_normal = nn;
+      }
+    }
+    out.surfaces.push_back(v);
+  }
+  return out;
+}
+
+}  // namespace tb::surfaces

@@ -1,0 +1,107 @@
+// Vision-guided haptic surface verification (docs/haptics_surfaces.md): every predicted surface is a group
+// of visual monos; the robot picks a mono (M, n), puts the probe's tip `start_offset` off the surface along
+// n, and moves in a straight line parallel to n through M, up to `overshoot` past it, guarded by the
+// fingertip's force in newtons (the calibrated inverse of the FSR model, a TouchReadout).
+//   contact     stop; a tactile primitive Πt (X from the end-effector pose, n from the P vector) is paired
+//               with the visual mono as a multi-sensorial primitive; the surface is validated;
+//   no contact  by the end of the move: the surface does not exist; its whole mono group is rejected;
+//   unreachable the start pose is outside the workspace, or the transfer to it was stopped (something in
+//               the way): recorded as such, never counted as "no contact"; the next mono is tried.
+// Device layer only (devices/robot.h): the same code drives a real arm and fingertip.
+// Frames: world W; monos in W (convert from the camera frame with the hand-eye calibration first).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "algorithms/haptics/multisensorial_primitive.h"
+#include "algorithms/haptics/quadrant_readout.h"
+#include "algorithms/haptics/tip_response.h"
+#include "devices/fingertip_sensor.h"
+#include "devices/robot.h"
+
+namespace tb::surfaces {
+
+struct ProbeParams {
+  double start_offset = 0.03;      // m, tip start point off M along n
+  double overshoot = 0.015;        // m, how far past M the move goes before "no contact"
+  double approach_speed = 0.005;   // m/s, guarded straight move along −n
+  double transfer_speed = 0.10;    // m/s, free moves between probes
+  double clearance = 0.08;         // m, via point this far beyond the start point along n
+  double touch_threshold_n = 1.2;  // N, probe tip force that counts as contact (through the readout)
+  double max_wrist_force_n = 8.0;  // N, wrist guard during every move (a collision of the tool body)
+  double hold_s = 0.3;             // s, hold after the stop before the tactile sample is taken
+  int tip = 0;                     // index of the probe tip in FingertipSensor::tips()
+  Eigen::Isometry3d X_ET = Eigen::Isometry3d::Identity();  // probe tip frame in the TCP frame
+  int probes_per_surface = 3;      // contacts wanted on a validated surface
+  int max_candidates = 8;          // monos tried per surface (unreachable ones are skipped)
+  double min_probe_spacing = 0.02; // m, between the probe points of one surface
+  void ValidateOrThrow() const;    // throws std::invalid_argument naming "ProbeParams.<field>"
+};
+
+// What the host believes about the probe tip: electronics, per-tip sum calibration, mechanics.
+struct ProbeTip {
+  haptics::ReadoutConfig readout;
+  haptics::SumCalibration calibration;
+  haptics::TipResponseModel model = haptics::TipResponseModel::MicroJoystick();
+  Eigen::Vector2d p0 = Eigen::Vector2d::Zero();  // zero direction vector
+};
+
+enum class ProbeOutcome { kContact, kNoContact, kUnreachable, kFault };
+const char* ToString(ProbeOutcome o);
+
+struct ProbeRecord {
+  int surface = -1, mono = -1;
+  ProbeOutcome outcome = ProbeOutcome::kFault;
+  std::string reason;               // why unreachable / fault
+  haptics::VisualMono visual;       // the probed mono (world)
+  Eigen::Vector3d start = Eigen::Vector3d::Zero(), end = Eigen::Vector3d::Zero();  // tip line, world
+  haptics::MultiSensorialPrimitive ms;   // tactile set on contact
+  double travelled = 0;             // m along the approach
+  double stop_force_n = 0;          // N, tip force at the stop (readout)
+  double duration_s = 0;            // device time of the whole probe (transfer, approach, hold, retreat)
+};
+
+enum class SurfaceVerdict { kValidated, kRejected, kUnverified };
+const char* ToString(SurfaceVerdict v);
+
+struct SurfaceToProbe {
+  int id = -1;
+  std::vector<int> mono_ids;                 // candidate order (caller's ids, reported back)
+  std::vector<haptics::VisualMono> monos;    // world frame, same order
+};
+
+struct SurfaceVerification {
+  int surface = -1;
+  SurfaceVerdict verdict = SurfaceVerdict::kUnverified;
+  std::vector<int> probes;  // indices into VerificationResult::probes
+  // Normal of the plane through the contact points (≥ 3 non-collinear contacts), world; zero otherwise.
+  Eigen::Vector3d contact_plane_normal = Eigen::Vector3d::Zero();
+};
+
+struct VerificationResult {
+  std::vector<ProbeRecord> probes;
+  std::vector<SurfaceVerification> surfaces;  // same order as the input
+};
+
+// Probes one mono (world frame). The robot ends back at the start point (or where it stopped).
+ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip& tip, const haptics::VisualMono& mono,
+                      const ProbeParams& params);
+
+// The verification loop over surfaces, in order: per surface, candidates in order, skipping those closer
+// than min_probe_spacing to an earlier probe point; stops at the first no-contact (reject) or after
+// probes_per_surface contacts.
+VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, const ProbeTip& tip,
+                                  const std::vector<SurfaceToProbe>& surfaces, const ProbeParams& params);
+
+// The TCP pose that puts the probe tip at `tip_point` with its axis (z_T) along −n, y_T horizontal
+// (world x when n is vertical).
+Eigen::Isometry3d ProbePose(const Eigen::Vector3d& tip_point, const Eigen::Vector3d& n, const Eigen::Isometry3d& X_ET);
+
+// Candidate order for a surface: the interior monos (all four grid neighbours on the same surface) by
+// farthest-point sampling from the one nearest the centroid, then the others the same way.
+std::vector<int> ProbeOrder(const std::vector<Eigen::Vector3d>& points, const std::vector<char>& interior);
+
+}  // namespace tb::surfaces
