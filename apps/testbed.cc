@@ -33,6 +33,7 @@
 #include "devices/drivers/stereo_calibration_io.h"
 #include "evaluation/perceive.h"
 #include "evaluation/perception_report.h"
+#include "evaluation/surface_verification_report.h"
 #include "evaluation/real_pair_report.h"
 #include "experiments/tactile_experiments.h"
 
@@ -196,6 +197,16 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   ex->add_option("--out,-o", ex_out, "Output directory")->capture_default_str();
 
+  // verify
+  tb::VerifyOptions ver;
+  CLI::App* vrf = app.add_subcommand("verify", "Surfaces from vision verified by touch (white box, campaign)");
+  vrf->add_option("--scenes", ver.scenes, "Scenes (names or paths)")->capture_default_str();
+  vrf->add_option("--held-out", ver.held_out, "Scenes reported as held-out rows");
+  vrf->add_option("--layouts", ver.layouts, "Randomised layouts per scene (0: as modelled)")->capture_default_str();
+  vrf->add_option("--seed", ver.seed, "First layout seed")->capture_default_str();
+  vrf->add_option("--fingertips", ver.fingertips, "Probe sensor: microjoystick or micronav")->capture_default_str();
+  vrf->add_option("--out,-o", ver.out_dir, "Output directory")->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -310,6 +321,7 @@ int main(int argc, char** argv) {
       return tb::RunPerceptionReport(prep);
     }
     if (*ex) return tb::RunTactileExperiment(ex_file, ex_out);
+    if (*vrf) return tb::RunVerify(ver);
     if (*cal) {
       tb::ChessboardSpec board;
       board.square = cal_square;

@@ -23,6 +23,7 @@ void ProbeParams::ValidateOrThrow() const {
   if (!(clearance >= 0)) bad("clearance", ">= 0 m");
   if (!(touch_threshold_n > 0)) bad("touch_threshold_n", "> 0 N");
   if (!(max_wrist_force_n > 0)) bad("max_wrist_force_n", "> 0 N");
+  if (!(max_transfer_force_n > 0)) bad("max_transfer_force_n", "> 0 N");
   if (!(hold_s >= 0)) bad("hold_s", ">= 0 s");
   if (tip < 0) bad("tip", ">= 0");
   if (probes_per_surface < 1) bad("probes_per_surface", ">= 1");
@@ -76,7 +77,7 @@ bool InWorkspace(const Robot& robot, const Eigen::Vector3d& p) {
 
 Guard TransferGuard(const ProbeParams& params, const TouchReadout& readout) {
   Guard g;
-  g.max_force = params.max_wrist_force_n;
+  g.max_force = params.max_transfer_force_n;
   g.max_touch = params.touch_threshold_n;
   g.readout = &readout;
   g.settle_timeout = 2.0;
@@ -107,16 +108,39 @@ ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip&
   for (const Eigen::Isometry3d* p : {&via, &start, &end})
     if (!InWorkspace(robot, p->translation()))
       return finish(ProbeOutcome::kUnreachable, "a probe pose lies outside the arm's workspace");
-  // Transfer: to the via point, then down to the start point, guarded: a stop here is "in the way".
+  // Transfer: up to the safe height (keeping the orientation), across at that height while turning to
+  // the probe orientation, down to the via point, then to the start point. Guarded: a stop on the way means
+  // something is in the way (the probe is unreachable from here), never a verdict on the surface.
   const Guard tg = TransferGuard(params, readout);
-  for (const Eigen::Isometry3d* p : {&via, &start}) {
+  Result<EndEffectorState> now = robot.arm->read();
+  if (!now.ok()) return finish(ProbeOutcome::kFault, now.status.message());
+  Eigen::Isometry3d lift = now.value.setpoint;
+  lift.translation().z() = std::max(lift.translation().z(), params.safe_height);
+  Eigen::Isometry3d across = via;
+  across.translation().z() = std::max(via.translation().z(), params.safe_height);
+  const Eigen::Isometry3d* path[] = {&lift, &across, &via, &start};
+  for (const Eigen::Isometry3d* p : path)
+    if (!InWorkspace(robot, p->translation()))
+      return finish(ProbeOutcome::kUnreachable, "a transfer pose lies outside the arm's workspace");
+  const Eigen::Isometry3d* previous = nullptr;
+  for (const Eigen::Isometry3d* p : path) {
     const MoveResult m = MoveLinear(robot, *p, params.transfer_speed, tg);
     if (m.stop == MoveStop::kFault) return finish(ProbeOutcome::kFault, m.status.message());
-    if (m.stop != MoveStop::kReached)
-      return finish(ProbeOutcome::kUnreachable, std::string("transfer to the start pose stopped: ") + ToString(m.stop));
+    if (m.stop != MoveStop::kReached) {
+      // Back off to the previous waypoint (unguarded: it moves away from whatever stopped us), so the
+      // next probe does not start pressed against it.
+      Guard back;
+      back.max_force = 0;
+      back.max_touch = 0;
+      if (previous != nullptr) MoveLinear(robot, *previous, params.transfer_speed, back);
+      return finish(ProbeOutcome::kUnreachable, std::string("transfer to the start pose stopped: ") + ToString(m.stop) +
+                                                    " (peak wrist force " + std::to_string(m.peak_force) + " N)");
+    }
+    previous = p;
   }
   // The approach: straight along −n through M, stopped by the probe tip's force in newtons.
   Guard ag = tg;
+  ag.max_force = params.max_wrist_force_n;
   const MoveResult m = MoveLinear(robot, end, params.approach_speed, ag);
   rec.travelled = m.travelled;
   if (m.stop == MoveStop::kFault || m.stop == MoveStop::kSafetyLimit)
@@ -166,22 +190,27 @@ ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip&
   return finish(ProbeOutcome::kContact, "");
 }
 
-std::vector<int> ProbeOrder(const std::vector<Eigen::Vector3d>& points, const std::vector<char>& interior) {
+std::vector<int> ProbeOrder(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& clearance) {
   std::vector<int> out;
   if (points.empty()) return out;
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (const auto& p : points) c += p;
-  c /= static_cast<double>(points.size());
+  const bool have = clearance.size() == points.size();
+  int best_clear = 0;
+  if (have)
+    for (int c : clearance) best_clear = std::max(best_clear, c);
+  // Pass 0: the points at the largest clearance class first (at least 2 cells when there are any), then the
+  // others; within a pass, seed = largest clearance (ties: lowest index), then farthest-point sampling.
+  const int deep = std::min(best_clear, 2);
   for (int pass = 0; pass < 2; ++pass) {
     std::vector<int> pool;
-    for (size_t i = 0; i < points.size(); ++i)
-      if ((interior.size() == points.size() && interior[i] != 0) == (pass == 0)) pool.push_back(static_cast<int>(i));
+    for (size_t i = 0; i < points.size(); ++i) {
+      const bool is_deep = have && clearance[i] >= deep;
+      if (is_deep == (pass == 0)) pool.push_back(static_cast<int>(i));
+    }
     if (pool.empty()) continue;
     std::vector<char> used(pool.size(), 0);
-    // Seed: nearest the centroid (ties: lowest index), then farthest from everything chosen so far.
     size_t best = 0;
     for (size_t k = 1; k < pool.size(); ++k)
-      if ((points[pool[k]] - c).norm() < (points[pool[best]] - c).norm()) best = k;
+      if (have && clearance[pool[k]] > clearance[pool[best]]) best = k;
     std::vector<double> dmin(pool.size(), std::numeric_limits<double>::infinity());
     for (size_t it = 0; it < pool.size(); ++it) {
       used[best] = 1;

@@ -31,7 +31,9 @@ struct ProbeParams {
   double transfer_speed = 0.10;    // m/s, free moves between probes
   double clearance = 0.08;         // m, via point this far beyond the start point along n
   double touch_threshold_n = 1.2;  // N, probe tip force that counts as contact (through the readout)
-  double max_wrist_force_n = 8.0;  // N, wrist guard during every move (a collision of the tool body)
+  double max_wrist_force_n = 8.0;  // N, wrist guard during the approach (a collision of the tool body)
+  double max_transfer_force_n = 2.0;  // N, wrist guard of the free moves (≈ 2× the inertial reading at 0.1 m/s)
+  double safe_height = 0.25;       // m, world z of the transfer moves between probes (above every object)
   double hold_s = 0.3;             // s, hold after the stop before the tactile sample is taken
   int tip = 0;                     // index of the probe tip in FingertipSensor::tips()
   Eigen::Isometry3d X_ET = Eigen::Isometry3d::Identity();  // probe tip frame in the TCP frame
@@ -100,8 +102,10 @@ VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, con
 // (world x when n is vertical).
 Eigen::Isometry3d ProbePose(const Eigen::Vector3d& tip_point, const Eigen::Vector3d& n, const Eigen::Isometry3d& X_ET);
 
-// Candidate order for a surface: the interior monos (all four grid neighbours on the same surface) by
-// farthest-point sampling from the one nearest the centroid, then the others the same way.
-std::vector<int> ProbeOrder(const std::vector<Eigen::Vector3d>& points, const std::vector<char>& interior);
+// Candidate order for a surface. clearance[i]: how far point i lies inside its surface (e.g. grid steps to
+// the nearest cell that is not on the surface; empty = all equal). The points with clearance ≥ min(max, 2)
+// come first, seeded at the largest clearance and then by farthest-point sampling (spread probes, away
+// from the surface's borders, where the tool body would meet what bounds it); then the rest the same way.
+std::vector<int> ProbeOrder(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& clearance);
 
 }  // namespace tb::surfaces

@@ -5,3 +5,7 @@ tb_add_test(test_evaluation
           test_real_pair.cc test_oracle_source.cc
   DEPS tb_evaluation opencv_imgcodecs
   LABELS evaluation)
+tb_add_test(test_surface_verification
+  SOURCES test_surface_verification.cc
+  DEPS tb_evaluation tb_sim
+  LABELS evaluation surfaces)

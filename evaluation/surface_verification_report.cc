@@ -1,0 +1,277 @@
+#include "evaluation/surface_verification_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "evaluation/atomic_write.h"
+#include "evaluation/scene_capture.h"
+
+namespace tb {
+namespace {
+
+std::string F(double v, int digits = 2) {
+  char b[64];
+  std::snprintf(b, sizeof(b), "%.*f", digits, v);
+  return b;
+}
+
+std::string Stem(const std::string& scene) { return std::filesystem::path(scene).stem().string(); }
+
+struct RunRow {
+  std::string scene;
+  std::optional<uint64_t> seed;
+  bool held_out = false;
+  SurfaceRun run;
+};
+
+// Aggregates over runs (sums of counts; pooled normal errors).
+struct Pool {
+  int runs = 0, predicted = 0, predicted_true = 0, after_predicted = 0, after_true = 0;
+  int vision_true = 0, vision_true_kept = 0;  // true surfaces vision found, and those still accepted
+  int probes = 0, contacts = 0, no_contacts = 0, unreachable = 0, faults = 0;
+  int surfaces_probed = 0;
+  double probe_sim_s = 0;
+  double probe_wall_ms = 0;
+  std::vector<double> visual_deg, tactile_deg, plane_deg, plane_visual_deg, depth_err;
+  double front_end_ms = 0, surfaces_ms = 0;
+  void Add(const SurfaceRun& r) {
+    ++runs;
+    predicted += r.before.predicted;
+    predicted_true += r.before.predicted_true;
+    after_predicted += r.after.predicted;
+    after_true += r.after.predicted_true;
+    for (const SurfaceScore& s : r.before.surfaces) {
+      if (!s.is_true) continue;
+      // Only surfaces that were probed can be kept or lost by touch; count every true one found.
+      ++vision_true;
+      if (r.accepted[static_cast<size_t>(s.id)]) ++vision_true_kept;
+    }
+    for (const auto& p : r.verification.probes) {
+      ++probes;
+      probe_sim_s += p.duration_s;
+      switch (p.outcome) {
+        case surfaces::ProbeOutcome::kContact: ++contacts; break;
+        case surfaces::ProbeOutcome::kNoContact: ++no_contacts; break;
+        case surfaces::ProbeOutcome::kUnreachable: ++unreachable; break;
+        case surfaces::ProbeOutcome::kFault: ++faults; break;
+      }
+    }
+    for (const auto& v : r.verification.surfaces) surfaces_probed += v.probes.empty() ? 0 : 1;
+    probe_wall_ms += r.probe_wall_ms;
+    for (const auto& n : r.normals) {
+      visual_deg.push_back(n.visual_deg);
+      tactile_deg.push_back(n.tactile_deg);
+    }
+    for (const auto& pv : r.plane_vs_visual_deg) {
+      plane_deg.push_back(pv.first);
+      plane_visual_deg.push_back(pv.second);
+    }
+    for (const SurfaceScore& s : r.after.surfaces) depth_err.push_back(s.median_depth_error);
+    front_end_ms += r.front_end_ms;
+    surfaces_ms += r.surfaces_ms;
+  }
+};
+
+double Ratio(int a, int b) { return b > 0 ? static_cast<double>(a) / b : 0.0; }
+
+std::string PoolRow(const std::string& label, const Pool& p) {
+  std::ostringstream o;
+  o << "| " << label << " | " << p.runs << " | " << p.predicted << " | " << F(Ratio(p.predicted_true, p.predicted))
+    << " | " << F(Ratio(p.after_true, p.after_predicted)) << " | " << p.vision_true << " | "
+    << F(Ratio(p.vision_true_kept, p.vision_true)) << " | " << p.probes << " (" << p.contacts << "/" << p.no_contacts
+    << "/" << p.unreachable << ") | " << F(Ratio(p.probes, p.surfaces_probed), 1) << " | "
+    << F(Quantile(p.visual_deg, 0.5), 1) << " | " << F(Quantile(p.tactile_deg, 0.5), 1) << " | "
+    << (p.plane_deg.empty() ? "–" : F(Quantile(p.plane_deg, 0.5), 1) + " (" + std::to_string(p.plane_deg.size()) + ")")
+    << " | " << F(p.probes ? p.probe_sim_s / p.probes : 0, 1) << " | " << F(p.probes ? p.probe_wall_ms / p.probes : 0, 0)
+    << " |\n";
+  return o.str();
+}
+
+const char* kPoolHeader =
+    "| set | runs | predicted surfaces | precision before touch | precision after touch | true surfaces found by "
+    "vision | kept after touch | probes (contact/none/unreachable) | probes per probed surface | visual normal "
+    "error, median ° | tactile (P vector) normal error, median ° | contact-plane normal error, median ° (surfaces) | "
+    "device time per probe, s | wall time per probe, ms |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+
+nlohmann::json RunJson(const RunRow& row) {
+  const SurfaceRun& r = row.run;
+  nlohmann::json j;
+  j["scene"] = row.scene;
+  j["seed"] = row.seed ? nlohmann::json(*row.seed) : nlohmann::json(nullptr);
+  j["held_out"] = row.held_out;
+  j["monos"] = r.prediction.monos.size();
+  int predicted = 0;
+  for (const auto& m : r.prediction.monos) predicted += m.predicted ? 1 : 0;
+  j["monos_predicted"] = predicted;
+  j["front_end_ms"] = r.front_end_ms;
+  j["surfaces_ms"] = r.surfaces_ms;
+  nlohmann::json ss = nlohmann::json::array();
+  for (const SurfaceScore& s : r.before.surfaces) {
+    std::string verdict = "not probed";
+    for (const auto& v : r.verification.surfaces)
+      if (v.surface == s.id) verdict = surfaces::ToString(v.verdict);
+    ss.push_back({{"id", s.id}, {"monos", s.monos}, {"precision", s.precision}, {"true", s.is_true},
+                  {"matches", r.SurfaceName(s.id)}, {"median_depth_error_m", s.median_depth_error},
+                  {"median_normal_error_deg", s.median_normal_error_deg}, {"verdict", verdict},
+                  {"planar", r.prediction.surfaces[static_cast<size_t>(s.id)].quadric.planar}});
+  }
+  j["surfaces"] = ss;
+  nlohmann::json ps = nlohmann::json::array();
+  for (const auto& p : r.verification.probes) {
+    nlohmann::json e = {{"surface", p.surface}, {"mono", p.mono}, {"outcome", surfaces::ToString(p.outcome)},
+                        {"reason", p.reason}, {"travelled_m", p.travelled}, {"stop_force_n", p.stop_force_n},
+                        {"duration_s", p.duration_s}};
+    if (p.ms.tactile) {
+      e["contact"] = {p.ms.tactile->X.x(), p.ms.tactile->X.y(), p.ms.tactile->X.z()};
+      e["tactile_normal"] = {p.ms.tactile->n.x(), p.ms.tactile->n.y(), p.ms.tactile->n.z()};
+      e["dead_zone"] = p.ms.tactile->normal_from_dead_zone;
+    }
+    ps.push_back(e);
+  }
+  j["probes"] = ps;
+  auto score = [](const SurfaceScoring& s) {
+    return nlohmann::json{{"predicted", s.predicted}, {"predicted_true", s.predicted_true},
+                          {"precision", s.precision}, {"true_classes", s.true_classes}, {"recalled", s.recalled},
+                          {"recall", s.recall}, {"depth_median_m", s.depth_median}, {"depth_p90_m", s.depth_p90},
+                          {"normal_median_deg", s.normal_median_deg}, {"normal_p90_deg", s.normal_p90_deg}};
+  };
+  j["before_touch"] = score(r.before);
+  j["after_touch"] = score(r.after);
+  return j;
+}
+
+std::string WhiteBoxSection(const SurfaceRun& r) {
+  std::ostringstream o;
+  o << "## The white-box experiment beside the paper\n\n"
+    << "Scene `white_box_mat`: a closed white box on a black mat, MicroJoystick probe, as modelled (no "
+       "randomisation). Each predicted surface with what it matches on the ray-cast truth (\"false\": fewer "
+       "than half its monos within "
+    << F(1000 * 0.01, 0) << " mm of a real surface).\n\n"
+    << "| surface | monos | matches | precision | probes | contacts | verdict |\n|---|---|---|---|---|---|---|\n";
+  for (const SurfaceScore& s : r.before.surfaces) {
+    int probes = 0, contacts = 0;
+    std::string verdict = "not probed";
+    for (const auto& v : r.verification.surfaces) {
+      if (v.surface != s.id) continue;
+      verdict = surfaces::ToString(v.verdict);
+      for (int i : v.probes) {
+        ++probes;
+        contacts += r.verification.probes[static_cast<size_t>(i)].outcome == surfaces::ProbeOutcome::kContact;
+      }
+    }
+    o << "| S" << s.id << " | " << s.monos << " | " << r.SurfaceName(s.id) << " | " << F(s.precision) << " | " << probes
+      << " | " << contacts << " | " << verdict << " |\n";
+  }
+  o << "\n| | paper | ours |\n|---|---|---|\n"
+    << "| surfaces predicted | 3 (top, side, one false between the box edge and the edge of the black surface) | "
+    << r.before.predicted << " (" << r.before.predicted_true << " true) |\n";
+  // Top and false surfaces in our run.
+  std::string top = "none", fals = "none";
+  for (const SurfaceScore& s : r.before.surfaces) {
+    int probes = 0, contacts = 0;
+    std::string verdict = "not probed";
+    for (const auto& v : r.verification.surfaces) {
+      if (v.surface != s.id) continue;
+      verdict = surfaces::ToString(v.verdict);
+      for (int i : v.probes) {
+        ++probes;
+        contacts += r.verification.probes[static_cast<size_t>(i)].outcome == surfaces::ProbeOutcome::kContact;
+      }
+    }
+    const std::string text = "S" + std::to_string(s.id) + ": " + std::to_string(probes) + " probes, " +
+                             std::to_string(contacts) + " contacts, " + verdict;
+    const std::string name = r.SurfaceName(s.id);
+    if (name == "white_box_shell/+z" && top == "none") top = text;
+    if (name == "false") fals = (fals == "none" ? "" : fals + "; ") + text;
+  }
+  o << "| box top | probed 3 times, 3 contacts, validated | " << top << " |\n"
+    << "| false surface | passed through without contact, rejected | " << fals << " |\n\n";
+  return o.str();
+}
+
+}  // namespace
+
+int RunVerify(const VerifyOptions& options) {
+  if (options.scenes.empty()) throw std::runtime_error("verify: --scenes: expected at least one scene");
+  if (options.layouts < 0) throw std::runtime_error("verify: --layouts: expected >= 0");
+  std::vector<std::string> all = options.scenes;
+  all.insert(all.end(), options.held_out.begin(), options.held_out.end());
+  for (const std::string& s : all) (void)ResolveScenePath(s);  // fails naming the scene
+  options.run.voting.ValidateOrThrow();
+  options.run.monos.ValidateOrThrow();
+  options.run.probe_params.ValidateOrThrow();
+
+  std::vector<RunRow> rows;
+  for (size_t i = 0; i < all.size(); ++i) {
+    const bool held = i >= options.scenes.size();
+    const int n = std::max(1, options.layouts);
+    for (int k = 0; k < n; ++k) {
+      SurfaceRunOptions ro = options.run;
+      ro.scene = all[i];
+      ro.fingertips = options.fingertips;
+      if (options.layouts > 0) ro.layout_seed = options.seed + static_cast<uint64_t>(k);
+      RunRow row;
+      row.scene = Stem(all[i]);
+      row.seed = ro.layout_seed;
+      row.held_out = held;
+      row.run = RunSurfaceVerification(ro);
+      std::fprintf(stderr, "verify %s seed %s: %d surfaces (%d true) -> %d accepted (%d true), %zu probes\n",
+                   row.scene.c_str(), row.seed ? std::to_string(*row.seed).c_str() : "-", row.run.before.predicted,
+                   row.run.before.predicted_true, row.run.after.predicted, row.run.after.predicted_true,
+                   row.run.verification.probes.size());
+      rows.push_back(std::move(row));
+    }
+  }
+
+  OutputFiles out;
+  std::ostringstream md;
+  md << "# Surfaces from vision, verified by touch\n\n"
+     << "Generated by `testbed verify` (docs/haptics_surfaces.md explains every column). Fingertip: "
+     << options.fingertips << "; layouts per scene: " << options.layouts << " (0 = as modelled), first seed "
+     << options.seed << ".\n\n";
+  for (const RunRow& r : rows)
+    if (r.scene == "white_box_mat" && !r.seed) md << WhiteBoxSection(r.run);
+  md << "## Summary\n\n" << kPoolHeader;
+  Pool tuned, held;
+  std::map<std::string, Pool> per_scene;
+  for (const RunRow& r : rows) {
+    (r.held_out ? held : tuned).Add(r.run);
+    per_scene[r.scene + (r.held_out ? " (held out)" : "")].Add(r.run);
+  }
+  for (const auto& [name, p] : per_scene) md << PoolRow(name, p);
+  md << PoolRow("**all tuned scenes**", tuned);
+  if (held.runs > 0) md << PoolRow("**held out**", held);
+  md << "\nPrecision: true predicted surfaces / predicted surfaces (after touch: / validated ones). Kept: true "
+        "surfaces found by vision that touch validated. Normal errors against the ray-cast truth at the probed "
+        "mono; the contact-plane normal is the plane through a surface's contact points (≥ 3).\n\n";
+  md << "## Runs\n\n| scene | seed | monos | predicted | true | accepted | accepted true | depth error median / "
+        "p90, mm | normal error median, ° | monos+voting, ms | front end, ms |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  nlohmann::json doc = {{"schema", "tb.verify/1"}, {"fingertips", options.fingertips}, {"runs", nlohmann::json::array()}};
+  for (const RunRow& r : rows) {
+    md << "| " << r.scene << (r.held_out ? " (held out)" : "") << " | " << (r.seed ? std::to_string(*r.seed) : "–")
+       << " | " << r.run.prediction.monos.size() << " | " << r.run.before.predicted << " | "
+       << r.run.before.predicted_true << " | " << r.run.after.predicted << " | " << r.run.after.predicted_true << " | "
+       << F(1000 * r.run.before.depth_median, 1) << " / " << F(1000 * r.run.before.depth_p90, 1) << " | "
+       << F(r.run.before.normal_median_deg, 1) << " | " << F(r.run.surfaces_ms, 1) << " | " << F(r.run.front_end_ms, 1)
+       << " |\n";
+    doc["runs"].push_back(RunJson(r));
+    if (options.overlays)
+      out.AddPng((std::filesystem::path(options.out_dir) /
+                  (r.scene + "_" + (r.seed ? std::to_string(*r.seed) : std::string("model")) + "_surfaces.png"))
+                     .string(),
+                 DrawSurfaceOverlay(r.run));
+  }
+  out.Add((std::filesystem::path(options.out_dir) / "verify.md").string(), md.str());
+  out.Add((std::filesystem::path(options.out_dir) / "verify.json").string(), doc.dump(1) + "\n");
+  out.Commit();
+  std::fprintf(stderr, "verify: wrote %s/verify.md\n", options.out_dir.c_str());
+  return 0;
+}
+
+}  // namespace tb

@@ -1,0 +1,79 @@
+// One run of "surfaces from vision, verified by touch" on a simulated scene (docs/haptics_surfaces.md):
+// SimRig (probe gripper, FSR fingertips) → optional layout randomisation → settle → stereo capture →
+// front end → monos + voting → surfaces → haptic verification through rig.robot() only → scoring of the
+// surfaces before and after touch against the ray-cast truth, and of the tactile vs visual normals.
+// The simulator is used for rendering and scoring here; the algorithms see the device layer only.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "algorithms/perception/stereo_front_end.h"
+#include "algorithms/surfaces/haptic_verification.h"
+#include "algorithms/surfaces/voting.h"
+#include "campaign/scenario.h"
+#include "evaluation/surface_scoring.h"
+#include "sim/render/sim_stereo_camera.h"
+
+namespace tb {
+
+struct SurfaceRunOptions {
+  std::string scene;                          // MJCF path or a name under models/scenes/
+  std::optional<uint64_t> layout_seed;        // randomise the free objects (see `randomise`)
+  std::vector<ObjectRandomisation> randomise; // empty: DefaultRandomisation(xy 0.03, full yaw, no colour)
+  std::string fingertips = "microjoystick";   // the probe's sensor model (SimRigOptions::fingertips)
+  double settle_time = 0.5;                   // s of physics before the capture
+  bool probe = true;                          // run the haptic verification
+  int max_surfaces = 12;                      // probe at most this many surfaces (largest first)
+  StereoFrontEndParams front_end;
+  surfaces::MonoParams monos;
+  surfaces::VotingParams voting;
+  surfaces::ProbeParams probe_params;         // X_ET is set from the probe gripper's geometry
+  SurfaceScoringParams scoring;
+  SimStereoCameraOptions camera;
+};
+
+// Per probe with a contact: normals against the truth at the probed mono (degrees, sign-free).
+struct ProbeNormalScore {
+  int probe = -1, surface = -1;
+  double visual_deg = 0;        // visual mono normal
+  double tactile_deg = 0;       // Πt.n (P vector; the pad axis inside the dead zone)
+  bool dead_zone = false;
+  double contact_offset_mm = 0; // |X_contact − X_true of the mono's pixel| along the true normal
+};
+
+struct SurfaceRun {
+  StereoCalibration calibration;
+  cv::Mat left;                                  // rectified left image (BGR)
+  std::vector<cv::Point2d> edge_positions;       // left 2D primitives
+  surfaces::SurfacePrediction prediction;
+  std::vector<MonoTruth> truths;
+  std::vector<int> probed_surfaces;              // surface ids in probing order
+  surfaces::VerificationResult verification;
+  std::vector<char> accepted;                    // per surface: validated by touch
+  SurfaceScoring before, after;
+  std::vector<ProbeNormalScore> normals;
+  // Per validated surface with ≥ 3 contacts: the contact-plane normal vs the truth, and the mean visual
+  // normal error of the same surface's monos (degrees).
+  std::vector<std::pair<double, double>> plane_vs_visual_deg;
+  double front_end_ms = 0, surfaces_ms = 0;      // wall time of the two stages
+  double probe_wall_ms = 0;                      // wall time of all probes
+  std::string scene_path;
+  std::map<int, std::string> class_names;        // surface class → "geom/face" (box faces ±x, ±y, ±z)
+  // Per predicted surface: the name of the true class it matches, or "false" (not a true surface).
+  std::string SurfaceName(int id) const;
+};
+
+// Throws std::runtime_error naming the scene, body or device on bad input.
+SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options);
+
+// Overlay on the left image: monos coloured by surface (grey: none), probe lines (green contact, red no
+// contact, yellow unreachable), haptic monos as red squares with green normals, surface labels.
+cv::Mat DrawSurfaceOverlay(const SurfaceRun& run);
+
+}  // namespace tb
