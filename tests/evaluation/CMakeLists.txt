@@ -6,6 +6,6 @@ tb_add_test(test_evaluation
   DEPS tb_evaluation opencv_imgcodecs
   LABELS evaluation)
 tb_add_test(test_surface_verification
-  SOURCES test_surface_verification.cc
+  SOURCES test_surface_verification.cc test_surface_scoring.cc
   DEPS tb_evaluation tb_sim
   LABELS evaluation surfaces)

@@ -1,56 +1,134 @@
+// Haptic verification in the simulator, through the device layer: single probes against the closed-form
+// truth of the scene (the mat top is the plane z = 2 mm), and the paper's white-box experiment end to end.
 #include <catch2/catch.hpp>
 
-#include <cstdio>
-#include <iostream>
+#include <cmath>
 
 #include "algorithms/haptics/touch_readout.h"
 #include "algorithms/surfaces/haptic_verification.h"
 #include "devices/motion.h"
+#include "evaluation/surface_verification_run.h"
 #include "sim/sim_rig.h"
+#include "sim/world.h"
 
-TEST_CASE("debug probe gripper wrench", "[debug]") {
-  tb::SimRigOptions ro;
-  ro.fingertips = "microjoystick";
-  tb::SimRig rig(TB_SOURCE_DIR "/models/scenes/white_box_mat.xml", ro);
-  tb::Robot& r = rig.robot();
-  auto show = [&](const char* what) {
-    auto st = r.arm->read();
-    std::printf("%s: t=%.2f f=(%.2f %.2f %.2f) p=(%.3f %.3f %.3f)\n", what, r.clock->now(), st.value.wrench.force.x(),
-                st.value.wrench.force.y(), st.value.wrench.force.z(), st.value.X_WE.translation().x(),
-                st.value.X_WE.translation().y(), st.value.X_WE.translation().z());
-  };
-  tb::GripperCommand open;
-  open.width = 0.1;
-  open.speed = 0.1;
-  (void)tb::GripperMoveAndWait(r, open);
-  (void)tb::Wait(r, 1.0);
-  show("waited");
-  tb::surfaces::ProbeParams pp;
-  pp.X_ET.translation() = Eigen::Vector3d(0, 0, 0.046);
-  const Eigen::Vector3d M(0.1, 0.2, 0.002), n(0, 0, 1);
-  const tb::Pose via = tb::surfaces::ProbePose(M + 0.11 * n, n, pp.X_ET);
-  tb::Guard g;
-  g.max_force = 0;
-  g.max_touch = 0;
-  const tb::Pose cur = r.arm->read().value.setpoint;
-  std::printf("cur R=\n%s\nvia R=\n", "");
-  std::cout << cur.linear() << "\n" << via.linear() << "\n" << via.translation().transpose() << "\n";
-  for (int k = 0; k < 40; ++k) {
-    tb::Pose sp = cur;
-    auto m = tb::MoveLinear(r, via, 0.1, g);
-    (void)m;
-    break;
-  }
-  show("at via");
-  (void)tb::Wait(r, 1.0);
-  show("waited");
+namespace {
+constexpr double kMatTop = 0.002;  // models/scenes/white_box_mat.xml: mat at z = 1 mm, half-thickness 1 mm
+
+struct Probe {
+  tb::SimRig rig{TB_SOURCE_DIR "/models/scenes/white_box_mat.xml", [] {
+                   tb::SimRigOptions o;
+                   o.fingertips = "microjoystick";
+                   return o;
+                 }()};
+  tb::surfaces::ProbeParams params;
   tb::surfaces::ProbeTip tip;
-  const tb::haptics::FsrTouchReadout readout(tip.readout, {tip.calibration, tip.calibration});
-  tb::haptics::VisualMono vm;
-  vm.M = M;
-  vm.n = n;
-  auto rec = tb::surfaces::ProbeMono(r, readout, tip, vm, pp);
-  std::printf("outcome %s %s travelled %.3f force %.2f dur %.2f\n", tb::surfaces::ToString(rec.outcome),
-              rec.reason.c_str(), rec.travelled, rec.stop_force_n, rec.duration_s);
-  if (rec.ms.tactile) std::cout << rec.ms.tactile->X.transpose() << " n " << rec.ms.tactile->n.transpose() << "\n";
+  tb::haptics::FsrTouchReadout readout{tip.readout, {tip.calibration, tip.calibration}};
+  Probe() {
+    params.X_ET.translation() = Eigen::Vector3d(0, 0, 0.065);
+    tb::GripperCommand open;
+    open.width = 0.03;
+    REQUIRE(tb::GripperMoveAndWait(rig.robot(), open).status.ok());
+  }
+  tb::surfaces::ProbeRecord At(const Eigen::Vector3d& M, const Eigen::Vector3d& n) {
+    tb::haptics::VisualMono vm;
+    vm.M = M;
+    vm.n = n;
+    return tb::surfaces::ProbeMono(rig.robot(), readout, tip, vm, params);
+  }
+};
+}  // namespace
+
+TEST_CASE("ProbeMono: a mono on the mat is touched where the mat is", "[surfaces][sim]") {
+  Probe p;
+  // A mono 8 mm above the real mat (vision off by 8 mm): the contact is on the mat, not at M.
+  const tb::surfaces::ProbeRecord r = p.At({0.12, 0.2, kMatTop + 0.008}, {0, 0, 1});
+  REQUIRE(r.outcome == tb::surfaces::ProbeOutcome::kContact);
+  REQUIRE(r.ms.tactile.has_value());
+  REQUIRE(std::abs(r.ms.tactile->X.z() - kMatTop) < 0.002);
+  REQUIRE(r.travelled == Approx(p.params.start_offset + 0.008).margin(0.003));
+  REQUIRE(r.stop_force_n >= p.params.touch_threshold_n);
+  REQUIRE(r.ms.verification == tb::haptics::Verification::kConfirmed);
+  // The normal is within the MicroJoystick's dead zone: the pad axis, here the true normal (0, 0, 1).
+  REQUIRE(r.ms.tactile->n.dot(Eigen::Vector3d::UnitZ()) > std::cos(0.05));
+}
+
+TEST_CASE("ProbeMono: a mono in the air beyond the overshoot gets no contact; an unreachable one is not 'no contact'",
+          "[surfaces][sim]") {
+  Probe p;
+  // 30 mm above the mat: the line ends 15 mm past M, still 15 mm above the mat.
+  const tb::surfaces::ProbeRecord air = p.At({0.12, 0.2, kMatTop + 0.030}, {0, 0, 1});
+  REQUIRE(air.outcome == tb::surfaces::ProbeOutcome::kNoContact);
+  REQUIRE(air.travelled == Approx(p.params.start_offset + p.params.overshoot).margin(0.002));
+  // Outside the workspace (x = 0.7 m): unreachable, with a reason, and no motion towards it.
+  const tb::surfaces::ProbeRecord far = p.At({0.7, 0.0, kMatTop}, {0, 0, 1});
+  REQUIRE(far.outcome == tb::surfaces::ProbeOutcome::kUnreachable);
+  REQUIRE(far.reason.find("workspace") != std::string::npos);
+  // A mono on the mat under the box: the descent to the start point meets the box top first. The probe is
+  // recorded as unreachable (the transfer was stopped), never as "no contact".
+  const tb::surfaces::ProbeRecord under = p.At({0.0, 0.0, kMatTop}, {0, 0, 1});
+  REQUIRE(under.outcome == tb::surfaces::ProbeOutcome::kUnreachable);
+  REQUIRE(under.reason.find("transfer") != std::string::npos);
+  // And the box was not shoved: it is still where the scene put it (within 3 mm).
+  const int b = p.rig.world().RequireId(mjOBJ_BODY, "white_box");
+  REQUIRE(std::hypot(p.rig.world().data()->xpos[3 * b], p.rig.world().data()->xpos[3 * b + 1]) < 0.003);
+}
+
+TEST_CASE("ProbeOrder and ProbePose", "[surfaces]") {
+  // Points on a line; clearance peaks at index 2: seed there, then the farthest, then the rest.
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 5; ++i) pts.emplace_back(0.01 * i, 0, 0);
+  const std::vector<int> order = tb::surfaces::ProbeOrder(pts, {1, 2, 3, 2, 1});
+  REQUIRE(order.size() == 5);
+  REQUIRE(order[0] == 2);
+  REQUIRE(((order[1] == 1 && order[2] == 3) || (order[1] == 3 && order[2] == 1)));
+  const Eigen::Isometry3d X_ET = Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.065));
+  for (const Eigen::Vector3d n : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0.3, -0.5, 0.8)}) {
+    const Eigen::Isometry3d X_WE = tb::surfaces::ProbePose({0.1, 0.2, 0.3}, n, X_ET);
+    const Eigen::Isometry3d X_WT = X_WE * X_ET;
+    REQUIRE((X_WT.translation() - Eigen::Vector3d(0.1, 0.2, 0.3)).norm() < 1e-12);
+    REQUIRE(X_WT.linear().col(2).dot(-n.normalized()) == Approx(1.0));
+    REQUIRE(X_WT.linear().determinant() == Approx(1.0));
+    if (std::abs(n.normalized().z()) < 0.99) REQUIRE(std::abs(X_WT.linear().col(1).z()) < 1e-12);
+  }
+}
+
+TEST_CASE("White box on a black mat: the paper's verification outcome", "[surfaces][sim][gl]") {
+  tb::SurfaceRunOptions o;
+  o.scene = "white_box_mat";
+  const tb::SurfaceRun run = tb::RunSurfaceVerification(o);
+  // Vision predicts the top, the front side and a false surface behind the box (plus the mat and table).
+  int top = -1, side = -1, fals = -1;
+  for (const auto& s : run.before.surfaces) {
+    const std::string name = run.SurfaceName(s.id);
+    if (name == "white_box_shell/+z") top = s.id;
+    if (name == "white_box_shell/-y") side = s.id;
+    if (name == "false") fals = s.id;
+  }
+  REQUIRE(top >= 0);
+  REQUIRE(side >= 0);
+  REQUIRE(fals >= 0);
+  for (const auto& v : run.verification.surfaces) {
+    int contacts = 0, none = 0;
+    for (int i : v.probes) {
+      contacts += run.verification.probes[static_cast<size_t>(i)].outcome == tb::surfaces::ProbeOutcome::kContact;
+      none += run.verification.probes[static_cast<size_t>(i)].outcome == tb::surfaces::ProbeOutcome::kNoContact;
+    }
+    if (v.surface == top) {
+      // The paper: probed 3 times, 3 contacts, validated.
+      REQUIRE(v.verdict == tb::surfaces::SurfaceVerdict::kValidated);
+      REQUIRE(v.probes.size() == 3);
+      REQUIRE(contacts == 3);
+    }
+    if (v.surface == fals) {
+      // The paper: passed through without contact, rejected (the whole group).
+      REQUIRE(v.verdict == tb::surfaces::SurfaceVerdict::kRejected);
+      REQUIRE(none == 1);
+      REQUIRE(contacts == 0);
+      REQUIRE(run.accepted[static_cast<size_t>(fals)] == 0);
+    }
+  }
+  // Every contact lies on the real surface under the mono (the truth), within 3 mm.
+  for (const auto& n : run.normals) REQUIRE(n.contact_offset_mm < 3.0);
+  REQUIRE(run.after.precision == 1.0);
+  REQUIRE(run.before.precision < 1.0);
 }
