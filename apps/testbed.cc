@@ -206,6 +206,9 @@ int main(int argc, char** argv) {
   vrf->add_option("--seed", ver.seed, "First layout seed")->capture_default_str();
   vrf->add_option("--fingertips", ver.fingertips, "Probe sensor: microjoystick or micronav")->capture_default_str();
   vrf->add_option("--out,-o", ver.out_dir, "Output directory")->capture_default_str();
+  vrf->add_option("--agree-tolerance", ver.run.probe_params.agree_tolerance,
+                  "m: a contact confirms the mono only this close to it (0: any contact, as the paper)")
+      ->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
 

@@ -13,3 +13,7 @@ target_compile_definitions(tb_evaluation PRIVATE TB_SOURCE_DIR="${PROJECT_SOURCE
 # A small command line for trying the above before the lead wires it into apps/testbed.
 add_executable(tb_perceive_dev perceive_dev_main.cc)
 target_link_libraries(tb_perceive_dev PRIVATE tb_evaluation tb_warnings)
+
+# Monos + voting against the front end, one thread (docs/haptics_surfaces.md, "Benchmark").
+add_executable(bench_surfaces bench_surfaces.cc)
+target_link_libraries(bench_surfaces PRIVATE tb_evaluation tb_warnings)

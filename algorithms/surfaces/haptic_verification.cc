@@ -29,6 +29,7 @@ void ProbeParams::ValidateOrThrow() const {
   if (probes_per_surface < 1) bad("probes_per_surface", ">= 1");
   if (max_candidates < 1) bad("max_candidates", ">= 1");
   if (!(min_probe_spacing >= 0)) bad("min_probe_spacing", ">= 0 m");
+  if (!(agree_tolerance >= 0)) bad("agree_tolerance", ">= 0 m");
 }
 
 const char* ToString(ProbeOutcome o) {
@@ -124,7 +125,17 @@ ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip&
       return finish(ProbeOutcome::kUnreachable, "a transfer pose lies outside the arm's workspace");
   const Eigen::Isometry3d* previous = nullptr;
   for (const Eigen::Isometry3d* p : path) {
-    const MoveResult m = MoveLinear(robot, *p, params.transfer_speed, tg);
+    // The lift goes straight up, away from anything the tool may still rest against after an earlier
+    // stop: unguarded (the safety limit still applies), then a short settle so the guard starts clean.
+    Guard g = tg;
+    if (p == &lift) {
+      g.max_force = 0;
+      g.max_touch = 0;
+    }
+    const MoveResult m = MoveLinear(robot, *p, params.transfer_speed, g);
+    if (p == &lift && m.stop == MoveStop::kReached) {
+      if (Status w = Wait(robot, 0.2); !w.ok()) return finish(ProbeOutcome::kFault, w.message());
+    }
     if (m.stop == MoveStop::kFault) return finish(ProbeOutcome::kFault, m.status.message());
     if (m.stop != MoveStop::kReached) {
       // Back off to the previous waypoint (unguarded: it moves away from whatever stopped us), so the
@@ -180,9 +191,11 @@ ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip&
     tp.n = -(st.value.X_WE * params.X_ET).linear().col(2);
     tp.normal_from_dead_zone = true;
   }
+  rec.offset = m.travelled - params.start_offset;
+  rec.agrees = params.agree_tolerance <= 0 || std::abs(rec.offset) <= params.agree_tolerance;
   rec.ms.mono = mono;
   rec.ms.tactile = tp;
-  rec.ms.verification = haptics::Verification::kConfirmed;
+  rec.ms.verification = rec.agrees ? haptics::Verification::kConfirmed : haptics::Verification::kRejected;
   Guard back;
   back.max_force = 0;
   back.max_touch = 0;
@@ -238,7 +251,7 @@ VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, con
       throw std::invalid_argument("VerifySurfaces: surface " + std::to_string(s.id) + ": one id per mono expected");
     SurfaceVerification v;
     v.surface = s.id;
-    int contacts = 0, tried = 0;
+    int contacts = 0, tried = 0, agree = 0, disagree = 0;
     std::vector<Eigen::Vector3d> points;
     for (size_t k = 0; k < s.monos.size() && tried < params.max_candidates; ++k) {
       bool close = false;
@@ -254,11 +267,18 @@ VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, con
       if (r.outcome == ProbeOutcome::kUnreachable) continue;
       points.push_back(s.monos[k].M);
       if (r.outcome == ProbeOutcome::kNoContact) {
-        v.verdict = SurfaceVerdict::kRejected;  // the whole group goes
+        disagree = -1;  // the whole group goes, whatever came before
         break;
       }
-      v.verdict = SurfaceVerdict::kValidated;
+      (r.agrees ? agree : disagree)++;
       if (++contacts >= params.probes_per_surface) break;
+    }
+    if (disagree < 0) {
+      v.verdict = SurfaceVerdict::kRejected;
+    } else if (agree > disagree) {
+      v.verdict = SurfaceVerdict::kValidated;
+    } else if (disagree > 0) {
+      v.verdict = SurfaceVerdict::kRejected;
     }
     // Plane through the contact points (least squares), when they span one.
     std::vector<Eigen::Vector3d> xs;

@@ -33,13 +33,17 @@ struct ProbeParams {
   double touch_threshold_n = 1.2;  // N, probe tip force that counts as contact (through the readout)
   double max_wrist_force_n = 8.0;  // N, wrist guard during the approach (a collision of the tool body)
   double max_transfer_force_n = 2.0;  // N, wrist guard of the free moves (≈ 2× the inertial reading at 0.1 m/s)
-  double safe_height = 0.25;       // m, world z of the transfer moves between probes (above every object)
+  double safe_height = 0.35;       // m, TCP height of the transfer moves (the pointing-down probe tip then clears 28 cm)
   double hold_s = 0.3;             // s, hold after the stop before the tactile sample is taken
   int tip = 0;                     // index of the probe tip in FingertipSensor::tips()
   Eigen::Isometry3d X_ET = Eigen::Isometry3d::Identity();  // probe tip frame in the TCP frame
   int probes_per_surface = 3;      // contacts wanted on a validated surface
   int max_candidates = 8;          // monos tried per surface (unreachable ones are skipped)
   double min_probe_spacing = 0.02; // m, between the probe points of one surface
+  // m: a contact confirms the mono only if it lies within this distance of M along the line (beyond the
+  // paper, which validates on any contact); a contact farther away found *a* surface, not the predicted
+  // one, and counts against it. 0 disables (any contact confirms, as in the paper).
+  double agree_tolerance = 0.01;
   void ValidateOrThrow() const;    // throws std::invalid_argument naming "ProbeParams.<field>"
 };
 
@@ -62,6 +66,8 @@ struct ProbeRecord {
   Eigen::Vector3d start = Eigen::Vector3d::Zero(), end = Eigen::Vector3d::Zero();  // tip line, world
   haptics::MultiSensorialPrimitive ms;   // tactile set on contact
   double travelled = 0;             // m along the approach
+  double offset = 0;                // m, contact point beyond M along −n (travelled − start_offset)
+  bool agrees = false;              // contact within agree_tolerance of M
   double stop_force_n = 0;          // N, tip force at the stop (readout)
   double duration_s = 0;            // device time of the whole probe (transfer, approach, hold, retreat)
 };
@@ -93,8 +99,9 @@ ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip&
                       const ProbeParams& params);
 
 // The verification loop over surfaces, in order: per surface, candidates in order, skipping those closer
-// than min_probe_spacing to an earlier probe point; stops at the first no-contact (reject) or after
-// probes_per_surface contacts.
+// than min_probe_spacing to an earlier probe point; stops at the first no-contact (the whole group is
+// rejected) or after probes_per_surface contacts. Then: validated if the agreeing contacts outnumber the
+// disagreeing ones, rejected if not (and there was one), unverified if nothing was reachable.
 VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, const ProbeTip& tip,
                                   const std::vector<SurfaceToProbe>& surfaces, const ProbeParams& params);
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include <Eigen/Dense>
+#include <opencv2/imgproc.hpp>
 
 #include "algorithms/relations/primitive_relations.h"
 
@@ -78,10 +79,36 @@ EdgeIndex::EdgeIndex(const std::vector<VotingEdge>& edges, double cell) : edges_
     const int bx = static_cast<int>((edges[i].x.x - x0_) / cell_), by = static_cast<int>((edges[i].x.y - y0_) / cell_);
     buckets_[static_cast<size_t>(by) * w_ + bx].push_back(static_cast<int>(i));
   }
+  // A point p within cell_ of edge e rounds to a pixel within cell_ + 0.71 of e, itself within 0.71 of e's
+  // rounded pixel: discs of radius ceil(cell_ + 1.42) around the rounded edge pixels cover every such p.
+  const int r = static_cast<int>(std::ceil(cell_ + 1.42));
+  mx0_ = static_cast<int>(std::floor(x0_)) - r - 1;
+  my0_ = static_cast<int>(std::floor(y0_)) - r - 1;
+  near_ = cv::Mat::zeros(static_cast<int>(std::ceil(y1)) - my0_ + r + 2, static_cast<int>(std::ceil(x1)) - mx0_ + r + 2,
+                         CV_8U);
+  cv::Mat free(near_.size(), CV_8U, cv::Scalar(1));
+  for (const VotingEdge& e : edges) {
+    const cv::Point q(static_cast<int>(std::lround(e.x.x)) - mx0_, static_cast<int>(std::lround(e.x.y)) - my0_);
+    cv::circle(near_, q, r, cv::Scalar(1), cv::FILLED);
+    free.at<uchar>(q) = 0;
+  }
+  cv::distanceTransform(free, dist_, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+}
+
+double EdgeIndex::ClearanceLowerBound(cv::Point2d p) const {
+  if (dist_.empty()) return std::numeric_limits<double>::infinity();
+  const int u = static_cast<int>(std::lround(p.x)) - mx0_, v = static_cast<int>(std::lround(p.y)) - my0_;
+  // Outside the grid: at least the distance to the grid's border, which lies beyond every edge's margin.
+  if (u < 0 || v < 0 || u >= dist_.cols || v >= dist_.rows) return 0.0;
+  return std::max(0.0, static_cast<double>(dist_.at<float>(v, u)) - 1.42);
 }
 
 int EdgeIndex::Nearest(cv::Point2d p, double radius) const {
   if (buckets_.empty()) return -1;
+  if (radius <= cell_) {
+    const int u = static_cast<int>(std::lround(p.x)) - mx0_, v = static_cast<int>(std::lround(p.y)) - my0_;
+    if (u < 0 || v < 0 || u >= near_.cols || v >= near_.rows || near_.at<uchar>(v, u) == 0) return -1;
+  }
   const int reach = static_cast<int>(std::ceil(radius / cell_));
   const int bx = static_cast<int>(std::floor((p.x - x0_) / cell_)), by = static_cast<int>(std::floor((p.y - y0_) / cell_));
   int best = -1;
@@ -114,10 +141,17 @@ std::vector<int> FindBoundingEdges(cv::Point2d x, const std::vector<VotingEdge>&
   for (int d = 0; d < params.n_directions; ++d) {
     const double a = 2 * kPi * d / params.n_directions;
     const cv::Point2d dir(std::cos(a), std::sin(a));
+    const double step = params.n_steps == 1 ? 0.0 : (params.r_max - params.r_min) / (params.n_steps - 1);
     for (int s = 0; s < params.n_steps; ++s) {
-      const double r =
-          params.n_steps == 1 ? params.r_min : params.r_min + (params.r_max - params.r_min) * s / (params.n_steps - 1);
-      const int hit = index.Nearest(x + r * dir, params.omega);
+      const double r = params.r_min + step * s;
+      const cv::Point2d q = x + r * dir;
+      // Sphere tracing: no edge lies within `free` px of q, so no step closer than free − Ω to q can hit.
+      const double free = index.ClearanceLowerBound(q) - params.omega;
+      if (free > 0 && step > 0) {
+        s += std::max(0, static_cast<int>(std::floor((free - 1e-9) / step)));
+        continue;
+      }
+      const int hit = index.Nearest(q, params.omega);
       if (hit < 0) continue;
       out.push_back(hit);
       if (params.add_group && edges[hit].group >= 0)
@@ -161,19 +195,27 @@ bool PairPlane(const VotingEdge& a, const VotingEdge& b, Plane* plane) {
 std::vector<Vote> CastVotes(const Mono2D& mono, const Ray& ray, const std::vector<VotingEdge>& edges,
                             const std::vector<int>& bounding, const VotingParams& params) {
   std::vector<Vote> votes;
-  for (size_t ia = 0; ia < bounding.size(); ++ia) {
-    const VotingEdge& a = edges[bounding[ia]];
-    if (!a.has_3d) continue;
-    const cv::Vec3d ca = FacingColour(a, mono.x);
-    if (CoColority(ca, mono.c) < params.min_cocolority) continue;
-    for (size_t ib = ia + 1; ib < bounding.size(); ++ib) {
-      const VotingEdge& b = edges[bounding[ib]];
-      if (!b.has_3d) continue;
-      const cv::Vec3d cb = FacingColour(b, mono.x);
-      if (CoColority(cb, mono.c) < params.min_cocolority || CoColority(ca, cb) < params.min_cocolority) continue;
+  // The per-edge conditions first (3D known, facing side of the mono's colour), once per edge.
+  struct Candidate {
+    int index;
+    cv::Vec3d facing;
+  };
+  std::vector<Candidate> cand;
+  cand.reserve(bounding.size());
+  for (int i : bounding) {
+    const VotingEdge& e = edges[static_cast<size_t>(i)];
+    if (!e.has_3d) continue;
+    const cv::Vec3d c = FacingColour(e, mono.x);
+    if (CoColority(c, mono.c) >= params.min_cocolority) cand.push_back({i, c});
+  }
+  for (size_t ia = 0; ia < cand.size(); ++ia) {
+    const VotingEdge& a = edges[static_cast<size_t>(cand[ia].index)];
+    for (size_t ib = ia + 1; ib < cand.size(); ++ib) {
+      const VotingEdge& b = edges[static_cast<size_t>(cand[ib].index)];
+      if (CoColority(cand[ia].facing, cand[ib].facing) < params.min_cocolority) continue;
       if ((a.X - b.X).norm() < params.min_pair_distance) continue;
-      if (CoplanarityAngle(a.X, a.t, b.X, b.t) >= params.max_coplanarity_angle) continue;
       if (LinearlyDependent2D(a.x, a.theta, b.x, b.theta, params.linear_dependence)) continue;
+      if (CoplanarityAngle(a.X, a.t, b.X, b.t) >= params.max_coplanarity_angle) continue;
       Plane p;
       if (!PairPlane(a, b, &p)) continue;
       const double den = p.n.dot(ray.dir);
@@ -187,8 +229,8 @@ std::vector<Vote> CastVotes(const Mono2D& mono, const Ray& ray, const std::vecto
       const double dbar = 0.5 * (std::hypot(a.x.x - mono.x.x, a.x.y - mono.x.y) +
                                  std::hypot(b.x.x - mono.x.x, b.x.y - mono.x.y));
       v.reliability = std::exp(-dbar / params.reliability_sigma) * 0.5 * (a.confidence + b.confidence);
-      v.edge_a = bounding[ia];
-      v.edge_b = bounding[ib];
+      v.edge_a = cand[ia].index;
+      v.edge_b = cand[ib].index;
       votes.push_back(v);
     }
   }

@@ -78,7 +78,8 @@ struct Ray {
 // The viewing ray of pixel x through the 3×4 projection P = [M | p]: centre −M⁻¹p, direction M⁻¹x̃.
 Ray BackProject(const Eigen::Matrix<double, 3, 4>& P, cv::Point2d x);
 
-// Bucketed edge positions for the searches (cell size ≈ Ω).
+// Bucketed edge positions for the searches (cell size ≈ Ω), with a pixel mask of where an edge lies
+// within `cell` px (conservatively dilated), so that the many empty search steps cost one lookup.
 class EdgeIndex {
  public:
   EdgeIndex(const std::vector<VotingEdge>& edges, double cell);
@@ -86,6 +87,9 @@ class EdgeIndex {
   int Nearest(cv::Point2d p, double radius) const;
   // True if an edge lies within `radius` of the segment a–b.
   bool SegmentHits(cv::Point2d a, cv::Point2d b, double radius) const;
+  // A lower bound [px] of the distance from p to every edge (0 if unknown): from a distance transform of
+  // the rounded edge pixels, less 1.42 px for the two roundings. Lets a search skip empty space.
+  double ClearanceLowerBound(cv::Point2d p) const;
 
  private:
   const std::vector<VotingEdge>* edges_;
@@ -93,6 +97,9 @@ class EdgeIndex {
   int w_ = 0, h_ = 0;
   double x0_ = 0, y0_ = 0;
   std::vector<std::vector<int>> buckets_;
+  cv::Mat near_;  // CV_8U over the edges' bounding box (+ margin): 1 where an edge may be within cell_ px
+  cv::Mat dist_;  // CV_32F, same grid: Euclidean distance to the nearest rounded edge pixel
+  int mx0_ = 0, my0_ = 0;
 };
 
 // Step 1. Bounding edges of a mono at x (sorted, unique indices into edges).

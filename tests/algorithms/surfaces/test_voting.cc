@@ -367,3 +367,65 @@ TEST_CASE("ExtractMonos: homogeneous patches away from edges, on the 10 px grid,
   bad.spacing = 0;
   REQUIRE_THROWS_WITH(ExtractMonos(img, edges, bad), "MonoParams.spacing: expected >= 1 px");
 }
+
+TEST_CASE("EdgeIndex: Nearest and SegmentHits agree with brute force", "[surfaces]") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 200);
+  std::vector<VotingEdge> edges(300);
+  for (VotingEdge& e : edges) e.x = {u(rng), u(rng)};
+  const EdgeIndex index(edges, 2.5);
+  for (int k = 0; k < 5000; ++k) {
+    const cv::Point2d p(u(rng), u(rng));
+    for (double radius : {1.0, 2.5, 6.0}) {
+      int best = -1;
+      double bd = radius;
+      for (size_t i = 0; i < edges.size(); ++i) {
+        const double d = std::hypot(edges[i].x.x - p.x, edges[i].x.y - p.y);
+        if (d <= bd && (best < 0 || d < bd)) {
+          best = static_cast<int>(i);
+          bd = d;
+        }
+      }
+      const int got = index.Nearest(p, radius);
+      INFO("p " << p << " radius " << radius);
+      REQUIRE((got < 0) == (best < 0));
+      if (got >= 0) REQUIRE(std::hypot(edges[got].x.x - p.x, edges[got].x.y - p.y) == Approx(bd));
+    }
+  }
+}
+
+TEST_CASE("FindBoundingEdges: the skipping search finds what a plain step-by-step search finds", "[surfaces]") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 300);
+  std::vector<VotingEdge> edges(400);
+  for (VotingEdge& e : edges) e.x = {u(rng), u(rng)};
+  const VotingParams p;
+  const EdgeIndex index(edges, p.omega);
+  for (int k = 0; k < 300; ++k) {
+    const cv::Point2d x(u(rng), u(rng));
+    std::vector<int> plain;
+    for (int d = 0; d < p.n_directions; ++d) {
+      const double a = 2 * kPi * d / p.n_directions;
+      for (int s = 0; s < p.n_steps; ++s) {
+        const double r = p.r_min + (p.r_max - p.r_min) * s / (p.n_steps - 1);
+        const cv::Point2d q = x + r * cv::Point2d(std::cos(a), std::sin(a));
+        int best = -1;
+        double bd = p.omega;
+        for (size_t i = 0; i < edges.size(); ++i) {
+          const double dd = std::hypot(edges[i].x.x - q.x, edges[i].x.y - q.y);
+          if (dd <= bd && (best < 0 || dd < bd)) {
+            best = static_cast<int>(i);
+            bd = dd;
+          }
+        }
+        if (best >= 0) {
+          plain.push_back(best);
+          break;
+        }
+      }
+    }
+    std::sort(plain.begin(), plain.end());
+    plain.erase(std::unique(plain.begin(), plain.end()), plain.end());
+    REQUIRE(FindBoundingEdges(x, edges, index, p) == plain);
+  }
+}
