@@ -9,6 +9,6 @@ if(NOT TARGET tb_experiments)
   return()
 endif()
 tb_add_test(test_tactile_experiments
-  SOURCES test_experiment_spec.cc test_surface_experiments.cc test_cup_experiments.cc
+  SOURCES test_experiment_spec.cc test_surface_experiments.cc test_cup_experiments.cc test_tactile_crossval.cc
   DEPS tb_experiments
   LABELS experiments tactile)
