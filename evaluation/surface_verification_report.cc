@@ -79,12 +79,14 @@ struct Pool {
 };
 
 double Ratio(int a, int b) { return b > 0 ? static_cast<double>(a) / b : 0.0; }
+// A ratio for the tables: "–" when nothing was counted (0/0 is no result, not 0).
+std::string R(int a, int b) { return b > 0 ? F(static_cast<double>(a) / b) : std::string("–"); }
 
 std::string PoolRow(const std::string& label, const Pool& p) {
   std::ostringstream o;
-  o << "| " << label << " | " << p.runs << " | " << p.predicted << " | " << F(Ratio(p.predicted_true, p.predicted))
-    << " | " << F(Ratio(p.after_true, p.after_predicted)) << " | " << p.vision_true << " | "
-    << F(Ratio(p.vision_true_kept, p.vision_true)) << " | " << p.probes << " (" << p.contacts << "/" << p.no_contacts
+  o << "| " << label << " | " << p.runs << " | " << p.predicted << " | " << R(p.predicted_true, p.predicted) << " ("
+    << p.predicted_true << ") | " << R(p.after_true, p.after_predicted) << " (" << p.after_true << "/"
+    << p.after_predicted << ") | " << p.vision_true << " | " << R(p.vision_true_kept, p.vision_true) << " | " << p.probes << " (" << p.contacts << "/" << p.no_contacts
     << "/" << p.unreachable << ") | " << F(Ratio(p.probes, p.surfaces_probed), 1) << " | "
     << F(Quantile(p.visual_deg, 0.5), 1) << " | " << F(Quantile(p.tactile_deg, 0.5), 1) << " | "
     << (p.plane_deg.empty() ? "–" : F(Quantile(p.plane_deg, 0.5), 1) + " (" + std::to_string(p.plane_deg.size()) + ")")
