@@ -3,10 +3,12 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
 
 #include "algorithms/haptics/touch_readout.h"
 #include "algorithms/surfaces/haptic_verification.h"
 #include "devices/motion.h"
+#include "evaluation/surface_verification_report.h"
 #include "evaluation/surface_verification_run.h"
 #include "sim/sim_rig.h"
 #include "sim/world.h"
@@ -131,4 +133,22 @@ TEST_CASE("White box on a black mat: the paper's verification outcome", "[surfac
   for (const auto& n : run.normals) REQUIRE(n.contact_offset_mm < 3.0);
   REQUIRE(run.after.precision == 1.0);
   REQUIRE(run.before.precision < 1.0);
+}
+
+TEST_CASE("testbed verify: an unknown scene or bad parameter is named, and nothing is written", "[surfaces]") {
+  const std::string out = std::string(TB_BINARY_DIR) + "/test_verify_bad_input";
+  std::filesystem::remove_all(out);
+  tb::VerifyOptions o;
+  o.scenes = {"white_box_mat", "no_such_scene"};
+  o.out_dir = out;
+  try {
+    tb::RunVerify(o);
+    FAIL("expected an error");
+  } catch (const std::runtime_error& e) {
+    REQUIRE(std::string(e.what()).find("no_such_scene") != std::string::npos);
+  }
+  o.scenes = {"white_box_mat"};
+  o.run.probe_params.overshoot = -1;
+  REQUIRE_THROWS_WITH(tb::RunVerify(o), Catch::Contains("ProbeParams.overshoot"));
+  REQUIRE_FALSE(std::filesystem::exists(out));
 }
