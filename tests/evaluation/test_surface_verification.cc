@@ -54,7 +54,7 @@ TEST_CASE("ProbeMono: a mono on the mat is touched where the mat is", "[surfaces
   REQUIRE(r.ms.tactile->n.dot(Eigen::Vector3d::UnitZ()) > std::cos(0.05));
 }
 
-TEST_CASE("ProbeMono: a mono in the air beyond the overshoot gets no contact; an unreachable one is not 'no contact'",
+TEST_CASE("ProbeMono: a mono in the air beyond the overshoot gets no contact, an unreachable one is not 'no contact'",
           "[surfaces][sim]") {
   Probe p;
   // 30 mm above the mat: the line ends 15 mm past M, still 15 mm above the mat.
