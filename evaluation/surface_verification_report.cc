@@ -112,6 +112,8 @@ nlohmann::json RunJson(const RunRow& row) {
   for (const auto& m : r.prediction.monos) predicted += m.predicted ? 1 : 0;
   j["monos_predicted"] = predicted;
   j["front_end_ms"] = r.front_end_ms;
+  j["p0"] = {r.p0.x(), r.p0.y()};
+  j["p0_calibrated"] = r.p0_calibrated;
   j["surfaces_ms"] = r.surfaces_ms;
   nlohmann::json ss = nlohmann::json::array();
   for (const SurfaceScore& s : r.before.surfaces) {
@@ -128,7 +130,8 @@ nlohmann::json RunJson(const RunRow& row) {
   for (const auto& p : r.verification.probes) {
     nlohmann::json e = {{"surface", p.surface}, {"mono", p.mono}, {"outcome", surfaces::ToString(p.outcome)},
                         {"reason", p.reason}, {"travelled_m", p.travelled}, {"stop_force_n", p.stop_force_n},
-                        {"duration_s", p.duration_s}, {"offset_m", p.offset}, {"agrees", p.agrees}};
+                        {"duration_s", p.duration_s}, {"offset_m", p.offset}, {"agrees", p.agrees},
+                        {"p_raw", {p.p_raw.x(), p.p_raw.y()}}};
     if (p.ms.tactile) {
       e["contact"] = {p.ms.tactile->X.x(), p.ms.tactile->X.y(), p.ms.tactile->X.z()};
       e["tactile_normal"] = {p.ms.tactile->n.x(), p.ms.tactile->n.y(), p.ms.tactile->n.z()};

@@ -175,6 +175,12 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
     tip.model = options.fingertips == "micronav" ? haptics::TipResponseModel::MicroNav()
                                                  : haptics::TipResponseModel::MicroJoystick();
     const haptics::FsrTouchReadout readout(tip.readout, {tip.calibration, tip.calibration});
+    // (tip.p0 is set by the zero calibration below, before any surface is probed.)
+    if (options.zero_calibration) {
+      run.p0_calibrated = surfaces::CalibrateZeroDirection(robot, readout, tip, options.calibration_point,
+                                                           Eigen::Vector3d::UnitZ(), pp, 3, &tip.p0);
+      run.p0 = tip.p0;
+    }
     const auto p0 = WallClock::now();
     run.verification = surfaces::VerifySurfaces(robot, readout, tip, todo, pp);
     run.probe_wall_ms = Ms(p0, WallClock::now());

@@ -30,6 +30,10 @@ struct SurfaceRunOptions {
   double settle_time = 0.5;                   // s of physics before the capture
   bool probe = true;                          // run the haptic verification
   int max_surfaces = 12;                      // probe at most this many surfaces (largest first)
+  // Zero-direction calibration before probing (3 touches straight down on the bare table top at this
+  // world point, the reference surface of known normal); off: p0 = 0.
+  bool zero_calibration = true;
+  Eigen::Vector3d calibration_point = Eigen::Vector3d(0.30, -0.25, 0.0);
   StereoFrontEndParams front_end;
   surfaces::MonoParams monos;
   surfaces::VotingParams voting;
@@ -64,6 +68,8 @@ struct SurfaceRun {
   double front_end_ms = 0, surfaces_ms = 0;      // wall time of the two stages
   double probe_wall_ms = 0;                      // wall time of all probes
   std::string scene_path;
+  Eigen::Vector2d p0 = Eigen::Vector2d::Zero();  // zero direction used (calibrated or 0)
+  bool p0_calibrated = false;
   std::map<int, std::string> class_names;        // surface class → "geom/face" (box faces ±x, ±y, ±z)
   // Per predicted surface: the name of the true class it matches, or "false" (not a true surface).
   std::string SurfaceName(int id) const;

@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 
+#include "algorithms/haptics/calibration.h"
 #include "algorithms/haptics/tactile_primitive.h"
 #include "devices/motion.h"
 
@@ -182,6 +183,7 @@ ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip&
   const QuadrantReading& raw = f.value.tips[static_cast<size_t>(params.tip)];
   const haptics::Quad forces = haptics::QuadrantForces(tip.calibration, haptics::CountsToConductance(tip.readout, raw.q));
   const haptics::TipForceEstimate est = haptics::EstimateTipForce(tip.model, forces, tip.p0);
+  rec.p_raw = haptics::DirectionVector(forces);
   haptics::TactilePrimitive tp;
   if (est.valid) {
     tp = haptics::MakeTactilePrimitive(st.value.X_WE, params.X_ET, est);
@@ -240,6 +242,21 @@ std::vector<int> ProbeOrder(const std::vector<Eigen::Vector3d>& points, const st
     }
   }
   return out;
+}
+
+bool CalibrateZeroDirection(Robot& robot, const TouchReadout& readout, const ProbeTip& tip, const Eigen::Vector3d& point,
+                            const Eigen::Vector3d& normal, const ProbeParams& params, int touches, Eigen::Vector2d* p0) {
+  std::vector<Eigen::Vector2d> ps;
+  haptics::VisualMono ref;
+  ref.M = point;
+  ref.n = normal.normalized();
+  for (int k = 0; k < touches; ++k) {
+    const ProbeRecord r = ProbeMono(robot, readout, tip, ref, params);
+    if (r.outcome == ProbeOutcome::kContact) ps.push_back(r.p_raw);
+  }
+  if (ps.empty()) return false;
+  *p0 = haptics::ZeroDirection(ps);
+  return true;
 }
 
 VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, const ProbeTip& tip,

@@ -69,6 +69,7 @@ struct ProbeRecord {
   double offset = 0;                // m, contact point beyond M along −n (travelled − start_offset)
   bool agrees = false;              // contact within agree_tolerance of M
   double stop_force_n = 0;          // N, tip force at the stop (readout)
+  Eigen::Vector2d p_raw = Eigen::Vector2d::Zero();  // direction vector of the hold sample, before p0
   double duration_s = 0;            // device time of the whole probe (transfer, approach, hold, retreat)
 };
 
@@ -97,6 +98,13 @@ struct VerificationResult {
 // Probes one mono (world frame). The robot ends back at the start point (or where it stopped).
 ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip& tip, const haptics::VisualMono& mono,
                       const ProbeParams& params);
+
+// The zero-direction calibration of the paper's MicroNav experiments: `touches` probes of a reference
+// surface whose normal is known to be `normal` at `point` (e.g. the bare table top, straight down); the
+// mean raw direction vector of the contacts is the P of a touch normal to the pad. Returns false (and
+// leaves *p0) if fewer than 1 touch made contact.
+bool CalibrateZeroDirection(Robot& robot, const TouchReadout& readout, const ProbeTip& tip, const Eigen::Vector3d& point,
+                            const Eigen::Vector3d& normal, const ProbeParams& params, int touches, Eigen::Vector2d* p0);
 
 // The verification loop over surfaces, in order: per surface, candidates in order, skipping those closer
 // than min_probe_spacing to an earlier probe point; stops at the first no-contact (the whole group is
