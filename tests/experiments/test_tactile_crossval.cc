@@ -1,7 +1,7 @@
 // Cross-validated tactile response: the response law is fitted on ONE of the paper's tables and must
 // predict ANOTHER table it never saw (the simulated sensors were tuned on all of them, so comparing the
 // simulation with the same tables would only restate its inputs). Pure arithmetic on the published
-// numbers (experiments/paper_data.h); the laws are those of docs: MicroJoystick P = 2α·tan(φ − 22°) past its
+// numbers (experiments/paper_data.h); the laws are those of sim/tactile/README.md: MicroJoystick P = 2α·tan(φ − 22°) past its
 // dead zone, MicroNav P = P0 + k·tan φ·(cos β, −sin β) up to 22.5°.
 #include <catch2/catch.hpp>
 
