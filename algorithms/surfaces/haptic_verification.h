@@ -1,0 +1,126 @@
+// Vision-guided haptic surface verification (docs/haptics_surfaces.md): every predicted surface is a group
+// of visual monos; the robot picks a mono (M, n), puts the probe's tip `start_offset` off the surface along
+// n, and moves in a straight line parallel to n through M, up to `overshoot` past it, guarded by the
+// fingertip's force in newtons (the calibrated inverse of the FSR model, a TouchReadout).
+//   contact     stop; a tactile primitive Πt (X from the end-effector pose, n from the P vector) is paired
+//               with the visual mono as a multi-sensorial primitive; the surface is validated;
+//   no contact  by the end of the move: the surface does not exist; its whole mono group is rejected;
+//   unreachable the start pose is outside the workspace, or the transfer to it was stopped (something in
+//               the way): recorded as such, never counted as "no contact"; the next mono is tried.
+// Device layer only (devices/robot.h): the same code drives a real arm and fingertip.
+// Frames: world W; monos in W (convert from the camera frame with the hand-eye calibration first).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "algorithms/haptics/multisensorial_primitive.h"
+#include "algorithms/haptics/quadrant_readout.h"
+#include "algorithms/haptics/tip_response.h"
+#include "devices/fingertip_sensor.h"
+#include "devices/robot.h"
+
+namespace tb::surfaces {
+
+struct ProbeParams {
+  double start_offset = 0.03;      // m, tip start point off M along n
+  double overshoot = 0.015;        // m, how far past M the move goes before "no contact"
+  double approach_speed = 0.005;   // m/s, guarded straight move along −n
+  double transfer_speed = 0.10;    // m/s, free moves between probes
+  double clearance = 0.08;         // m, via point this far beyond the start point along n
+  double touch_threshold_n = 1.2;  // N, probe tip force that counts as contact (through the readout)
+  double max_wrist_force_n = 8.0;  // N, wrist guard during the approach (a collision of the tool body)
+  double max_transfer_force_n = 2.0;  // N, wrist guard of the free moves (≈ 2× the inertial reading at 0.1 m/s)
+  double safe_height = 0.35;       // m, TCP height of the transfer moves (the pointing-down probe tip then clears 28 cm)
+  double hold_s = 0.3;             // s, hold after the stop before the tactile sample is taken
+  int tip = 0;                     // index of the probe tip in FingertipSensor::tips()
+  Eigen::Isometry3d X_ET = Eigen::Isometry3d::Identity();  // probe tip frame in the TCP frame
+  int probes_per_surface = 3;      // contacts wanted on a validated surface
+  int max_candidates = 8;          // monos tried per surface (unreachable ones are skipped)
+  double min_probe_spacing = 0.02; // m, between the probe points of one surface
+  // m: a contact confirms the mono only if it lies within this distance of M along the line (beyond the
+  // paper, which validates on any contact); a contact farther away found *a* surface, not the predicted
+  // one, and counts against it. 0 disables (any contact confirms, as in the paper).
+  double agree_tolerance = 0.01;
+  void ValidateOrThrow() const;    // throws std::invalid_argument naming "ProbeParams.<field>"
+};
+
+// What the host believes about the probe tip: electronics, per-tip sum calibration, mechanics.
+struct ProbeTip {
+  haptics::ReadoutConfig readout;
+  haptics::SumCalibration calibration;
+  haptics::TipResponseModel model = haptics::TipResponseModel::MicroJoystick();
+  Eigen::Vector2d p0 = Eigen::Vector2d::Zero();  // zero direction vector
+};
+
+enum class ProbeOutcome { kContact, kNoContact, kUnreachable, kFault };
+const char* ToString(ProbeOutcome o);
+
+struct ProbeRecord {
+  int surface = -1, mono = -1;
+  ProbeOutcome outcome = ProbeOutcome::kFault;
+  std::string reason;               // why unreachable / fault
+  haptics::VisualMono visual;       // the probed mono (world)
+  Eigen::Vector3d start = Eigen::Vector3d::Zero(), end = Eigen::Vector3d::Zero();  // tip line, world
+  haptics::MultiSensorialPrimitive ms;   // tactile set on contact
+  double travelled = 0;             // m along the approach
+  double offset = 0;                // m, contact point beyond M along −n (travelled − start_offset)
+  bool agrees = false;              // contact within agree_tolerance of M
+  double stop_force_n = 0;          // N, tip force at the stop (readout)
+  Eigen::Vector2d p_raw = Eigen::Vector2d::Zero();  // direction vector of the hold sample, before p0
+  double duration_s = 0;            // device time of the whole probe (transfer, approach, hold, retreat)
+};
+
+enum class SurfaceVerdict { kValidated, kRejected, kUnverified };
+const char* ToString(SurfaceVerdict v);
+
+struct SurfaceToProbe {
+  int id = -1;
+  std::vector<int> mono_ids;                 // candidate order (caller's ids, reported back)
+  std::vector<haptics::VisualMono> monos;    // world frame, same order
+};
+
+struct SurfaceVerification {
+  int surface = -1;
+  SurfaceVerdict verdict = SurfaceVerdict::kUnverified;
+  std::vector<int> probes;  // indices into VerificationResult::probes
+  // Normal of the plane through the contact points (≥ 3 non-collinear contacts), world; zero otherwise.
+  Eigen::Vector3d contact_plane_normal = Eigen::Vector3d::Zero();
+};
+
+struct VerificationResult {
+  std::vector<ProbeRecord> probes;
+  std::vector<SurfaceVerification> surfaces;  // same order as the input
+};
+
+// Probes one mono (world frame). The robot ends back at the start point (or where it stopped).
+ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip& tip, const haptics::VisualMono& mono,
+                      const ProbeParams& params);
+
+// The zero-direction calibration of the paper's MicroNav experiments: `touches` probes of a reference
+// surface whose normal is known to be `normal` at `point` (e.g. the bare table top, straight down); the
+// mean raw direction vector of the contacts is the P of a touch normal to the pad. Returns false (and
+// leaves *p0) if fewer than 1 touch made contact.
+bool CalibrateZeroDirection(Robot& robot, const TouchReadout& readout, const ProbeTip& tip, const Eigen::Vector3d& point,
+                            const Eigen::Vector3d& normal, const ProbeParams& params, int touches, Eigen::Vector2d* p0);
+
+// The verification loop over surfaces, in order: per surface, candidates in order, skipping those closer
+// than min_probe_spacing to an earlier probe point; stops at the first no-contact (the whole group is
+// rejected) or after probes_per_surface contacts. Then: validated if the agreeing contacts outnumber the
+// disagreeing ones, rejected if not (and there was one), unverified if nothing was reachable.
+VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, const ProbeTip& tip,
+                                  const std::vector<SurfaceToProbe>& surfaces, const ProbeParams& params);
+
+// The TCP pose that puts the probe tip at `tip_point` with its axis (z_T) along −n, y_T horizontal
+// (world x when n is vertical).
+Eigen::Isometry3d ProbePose(const Eigen::Vector3d& tip_point, const Eigen::Vector3d& n, const Eigen::Isometry3d& X_ET);
+
+// Candidate order for a surface. clearance[i]: how far point i lies inside its surface (e.g. grid steps to
+// the nearest cell that is not on the surface; empty = all equal). The points with clearance ≥ min(max, 2)
+// come first, seeded at the largest clearance and then by farthest-point sampling (spread probes, away
+// from the surface's borders, where the tool body would meet what bounds it); then the rest the same way.
+std::vector<int> ProbeOrder(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& clearance);
+
+}  // namespace tb::surfaces
