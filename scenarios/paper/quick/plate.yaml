@@ -24,3 +24,4 @@ execution:
   lift_height: 0.30           # a 200 mm plate pinched at its rim hangs below the jaws: lift it clear
 verdict:
   empty_width: 0.0015         # closed to 1.5 mm or less = nothing between the jaws (a 2 mm edge is not)
+camera: {width: 1280, height: 960}  # N (3D primitives) of the paper's order: docs/grasping.md "Image size"
