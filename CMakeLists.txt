@@ -17,7 +17,7 @@ set(TB_GL_BACKEND "osmesa" CACHE STRING "Default off-screen GL back-end (osmesa 
 include(cmake/TestbedOptions.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d video)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d video videoio)
 find_package(mujoco 2.2 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(PkgConfig REQUIRED)

@@ -9,6 +9,7 @@
 //   testbed perceive             stereo front end on a scene or an image pair: JSON + overlays
 //   testbed perception-report    vision scored against rendered ground truth, ROC curves
 //   testbed experiment FILE      one of the paper's tactile experiments (scenarios/tactile/)
+//   testbed birth SCENARIO       grasp, then turn the object and accumulate its 3D model (docs/objectbirth.md)
 #include <CLI/CLI.hpp>
 
 #include <atomic>
@@ -31,6 +32,7 @@
 #include "devices/drivers/file_stereo_camera.h"
 #include "devices/drivers/stereo_calibrate.h"
 #include "devices/drivers/stereo_calibration_io.h"
+#include "evaluation/birth.h"
 #include "evaluation/perceive.h"
 #include "evaluation/perception_report.h"
 #include "evaluation/real_pair_report.h"
@@ -196,6 +198,33 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   ex->add_option("--out,-o", ex_out, "Output directory")->capture_default_str();
 
+  // birth
+  tb::BirthOptions birth_opts;
+  std::vector<double> birth_axis;
+  CLI::App* birth = app.add_subcommand("birth", "Grasp, then turn the object in front of the cameras and accumulate its 3D primitives");
+  birth->add_option("scenario", birth_opts.scenario, "Scenario YAML (its grasps start the runs)")->required()
+      ->check(CLI::ExistingFile);
+  birth->add_option("--out,-o", birth_opts.out_dir, "Output directory")->capture_default_str();
+  birth->add_option("--db", birth_opts.db, "SQLite results database for the birth_runs rows (created if missing)");
+  birth->add_option("--layout", birth_opts.layout, "Randomised layout of the scenario")->capture_default_str();
+  birth->add_option("--grasp", birth_opts.grasps, "Grasp name to run (repeatable; default: all)");
+  birth->add_option("--frames", birth_opts.params.frames, "Frames (the first is unmoved)")->capture_default_str();
+  birth->add_option("--step", birth_opts.params.step_deg, "Rotation per frame [deg]")->capture_default_str();
+  birth->add_option("--axis", birth_axis, "Rotation axis X Y Z (world frame, through the TCP; default 0 0 1)")
+      ->expected(3);
+  birth->add_option("--r2d", birth_opts.params.accumulator.confirm.r2d_px, "Confirmation radius r_2D [px]")
+      ->capture_default_str();
+  birth->add_option("--t-theta", birth_opts.params.accumulator.confirm.t_theta_deg, "Confirmation angle t_theta [deg]")
+      ->capture_default_str();
+  birth->add_flag("!--no-images", birth_opts.images, "No per-frame PNGs and no video");
+  birth->add_flag("!--no-refine", birth_opts.params.accumulator.refine_positions,
+                  "Positions only moved by the motion, never averaged with new views (the paper)");
+  birth->add_flag("!--keep-unreliable-depth", birth_opts.params.accumulator.skip_unreliable_depth,
+                  "Also accumulate primitives along the epipolar lines (depth not fixed by stereo)");
+  birth->add_option("--calibration", birth_opts.calibration,
+                    "Camera pose: 'model' (the scene's) or 'estimated' (hand-eye calibration by the robot first)")
+      ->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -310,6 +339,10 @@ int main(int argc, char** argv) {
       return tb::RunPerceptionReport(prep);
     }
     if (*ex) return tb::RunTactileExperiment(ex_file, ex_out);
+    if (*birth) {
+      if (!birth_axis.empty()) birth_opts.params.axis = Eigen::Vector3d(birth_axis[0], birth_axis[1], birth_axis[2]);
+      return tb::RunBirth(birth_opts);
+    }
     if (*cal) {
       tb::ChessboardSpec board;
       board.square = cal_square;

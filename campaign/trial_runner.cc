@@ -209,6 +209,17 @@ TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
 
 TrialRunner::~TrialRunner() = default;
 
+void TrialRunner::set_after_grasp(AfterGrasp f) {
+  after_grasp_ = std::move(f);
+  if (after_grasp_ && camera_ == nullptr) {
+    try {
+      camera_ = std::make_unique<SimStereoCamera>(rig_->world());
+    } catch (const std::exception& err) {
+      throw std::runtime_error(scenario_.source_path + ": the phase after the grasp needs the stereo camera: " + err.what());
+    }
+  }
+}
+
 void TrialRunner::set_interrupt(const std::atomic<bool>* flag) { rig_->world().set_interrupt(flag); }
 
 void TrialRunner::EnsureCamera() {
@@ -357,7 +368,7 @@ TrialRecord TrialRunner::Run(int index) {
     // modes) starts from the same settled state, so its trial would repeat that one exactly: reuse it.
     const int original = duplicate_of_[static_cast<size_t>(rec.grasp_index)];
     const bool explain = !explain_dir_.empty() && source_->WantsExplanation(rec.grasp_index);
-    if (original >= 0 && !explain) {
+    if (original >= 0 && !explain && !after_grasp_) {
       const auto it = executed_.find(original);
       if (it != executed_.end()) {
         const TrialRecord& o = it->second;
@@ -416,8 +427,14 @@ TrialRecord TrialRunner::Run(int index) {
       rec.error = world.interrupted() ? "interrupted"
                                       : "step budget of " + std::to_string(step_limit_) + " steps exhausted";
       rec.gt_lifted = rec.gt_held = rec.gt_success = false;
-    } else if (explain) {
-      Explain(rec);
+    } else {
+      if (explain) Explain(rec);
+      if (after_grasp_) {
+        EnsureCamera();
+        world.set_step_limit(-1);  // the grasp's budget does not cover the extra phase
+        TruthView view(rig_->truth(), camera_.get(), &rig_->world());
+        after_grasp_(rec, rig_->robot(), view);
+      }
     }
     if (!world.diverged() && !world.over_budget() && !world.interrupted()) {
       TrialRecord& kept = executed_[rec.grasp_index];

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -47,6 +48,12 @@ class TrialRunner {
   // Explanation images (GraspSource::WantsExplanation) go to this directory ("" = none); it is
   // created when the first image is written. Images are named <scene>_t<trial>_<type>.png.
   void set_explain_dir(std::string dir) { explain_dir_ = std::move(dir); }
+  // A phase after the grasp (e.g. "birth of an object", evaluation/birth.h): called after every
+  // executed grasp that did not end in a simulation error, while the robot still holds what it
+  // grasped, with the trial's record and the experimenter's view (for scoring only). Setting one
+  // gives the robot a stereo camera and turns off the reuse of duplicate grasps' trials.
+  using AfterGrasp = std::function<void(const TrialRecord& record, Robot& robot, const ExperimenterView& view)>;
+  void set_after_grasp(AfterGrasp f);
 
  private:
   void EnsureCamera();
@@ -61,6 +68,7 @@ class TrialRunner {
   std::unique_ptr<SimStereoCamera> camera_;  // only if the source needs_camera()
   std::unique_ptr<TouchReadout> readout_;    // raw-count (FSR) tips: their calibrated inverse
   std::string explain_dir_;
+  AfterGrasp after_grasp_;
   int64_t step_limit_ = -1;  // per trial (TrialStepLimit)
   bool interrupted_ = false;
   // Cache: the plan for the current layout, shared by its slots when run in order.

@@ -4,9 +4,9 @@
 tb_add_library(tb_evaluation
   SOURCES scene_capture.cc edge_truth.cc surface_truth.cc roc.cc overlays.cc perception_json.cc
           atomic_write.cc scoring.cc perceive.cc perception_report.cc vision_benchmark.cc
-          real_pair_report.cc oracle_source.cc
-  DEPS tb_perception tb_render tb_drivers tb_campaign tb_version nlohmann_json::nlohmann_json
-       opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d)
+          real_pair_report.cc oracle_source.cc birth.cc
+  DEPS tb_perception tb_objectbirth tb_render tb_drivers tb_campaign tb_version nlohmann_json::nlohmann_json
+       opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_videoio)
 target_compile_definitions(tb_evaluation PRIVATE TB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # A small command line for trying the above before the lead wires it into apps/testbed.

@@ -37,6 +37,10 @@
         <geom name="gripper_palm_col" type="box" pos="0 0 -0.065" size="0.03 0.075 0.02" mass="0.70"/>
         <geom name="gripper_flange" type="cylinder" pos="0 0 -0.095" size="0.03 0.01" mass="0.0"
               contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
+        <!-- hand-eye fiducial: a magenta ball on the flange, centre (0, 0, -0.113) in the TCP frame
+             (docs/objectbirth.md); massless and collision-free, so the physics is unchanged -->
+        <geom name="gripper_marker" type="sphere" pos="0 0 -0.113" size="0.008" mass="0.0"
+              contype="0" conaffinity="0" rgba="1 0 1 1"/>
 
         <!-- left finger at +y; joint value = half the opening width -->
         <body name="gripper_finger_left">

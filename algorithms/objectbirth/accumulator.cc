@@ -1,0 +1,255 @@
+#include "algorithms/objectbirth/accumulator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <unordered_map>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace tb::objectbirth {
+namespace {
+
+// Uniform grid over one image's 2D primitives, cell = the search radius, for the confirmation test.
+class Grid {
+ public:
+  Grid(const std::vector<Primitive2D>& prims, cv::Size size, double cell) : prims_(prims), cell_(cell) {
+    cols_ = std::max(1, static_cast<int>(std::ceil(size.width / cell)));
+    rows_ = std::max(1, static_cast<int>(std::ceil(size.height / cell)));
+    start_.assign(static_cast<size_t>(cols_ * rows_ + 1), 0);
+    std::vector<int> cell_of(prims.size());
+    for (size_t i = 0; i < prims.size(); ++i) {
+      cell_of[i] = CellOf(prims[i].pos);
+      ++start_[static_cast<size_t>(cell_of[i] + 1)];
+    }
+    for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    index_.resize(prims.size());
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (size_t i = 0; i < prims.size(); ++i) index_[static_cast<size_t>(fill[static_cast<size_t>(cell_of[i])]++)] = static_cast<int>(i);
+  }
+  // Calls f(i) for every primitive within r px of p whose orientation is within t of theta.
+  template <typename F>
+  void ForMatches(cv::Point2d p, double theta, double r, double t, F f) const {
+    const int cx = Clamp(static_cast<int>(std::floor(p.x / cell_)), cols_), cy = Clamp(static_cast<int>(std::floor(p.y / cell_)), rows_);
+    for (int y = std::max(0, cy - 1); y <= std::min(rows_ - 1, cy + 1); ++y) {
+      for (int x = std::max(0, cx - 1); x <= std::min(cols_ - 1, cx + 1); ++x) {
+        const int c = y * cols_ + x;
+        for (int k = start_[static_cast<size_t>(c)]; k < start_[static_cast<size_t>(c + 1)]; ++k) {
+          const int i = index_[static_cast<size_t>(k)];
+          const Primitive2D& q = prims_[static_cast<size_t>(i)];
+          const double dx = q.pos.x - p.x, dy = q.pos.y - p.y;
+          if (dx * dx + dy * dy < r * r && OrientationDistance(q.theta, theta) < t) f(i);
+        }
+      }
+    }
+  }
+
+ private:
+  static int Clamp(int v, int n) { return std::min(std::max(v, 0), n - 1); }
+  int CellOf(cv::Point2d p) const {
+    return Clamp(static_cast<int>(std::floor(p.y / cell_)), rows_) * cols_ +
+           Clamp(static_cast<int>(std::floor(p.x / cell_)), cols_);
+  }
+  const std::vector<Primitive2D>& prims_;
+  double cell_;
+  int cols_ = 1, rows_ = 1;
+  std::vector<int> start_, index_;
+};
+
+bool InImage(cv::Point2d p, cv::Size s) { return p.x >= 0 && p.y >= 0 && p.x <= s.width - 1 && p.y <= s.height - 1; }
+
+}  // namespace
+
+double OrientationDistance(double a, double b) {
+  double d = std::fmod(std::abs(a - b), M_PI);
+  return std::min(d, M_PI - d);
+}
+
+void ConfirmationParams::ValidateOrThrow() const {
+  if (!(r2d_px > 0.0) || !std::isfinite(r2d_px))
+    throw std::invalid_argument("ConfirmationParams.r2d_px: expected a radius > 0 px, got " + std::to_string(r2d_px));
+  if (!(t_theta_deg > 0.0 && t_theta_deg <= 90.0))
+    throw std::invalid_argument("ConfirmationParams.t_theta_deg: expected a value in (0, 90] degrees, got " +
+                                std::to_string(t_theta_deg));
+}
+
+void AccumulatorParams::ValidateOrThrow() const {
+  bayes.ValidateOrThrow();
+  confirm.ValidateOrThrow();
+  if (!(gripper.margin >= 0.0)) throw std::invalid_argument("GripperBoxes.margin: expected >= 0 m");
+}
+
+std::array<Eigen::AlignedBox3d, 3> GripperBoxes::AtWidth(double width) const {
+  const Eigen::Vector3d m = Eigen::Vector3d::Constant(margin);
+  const double h = 0.5 * std::max(0.0, width);
+  std::array<Eigen::AlignedBox3d, 3> out;
+  out[0] = Eigen::AlignedBox3d(body.min() - m, body.max() + m);
+  out[1] = Eigen::AlignedBox3d(finger.min() + Eigen::Vector3d(0, h, 0) - m, finger.max() + Eigen::Vector3d(0, h, 0) + m);
+  // The right finger mirrors the left one in y.
+  out[2] = Eigen::AlignedBox3d(Eigen::Vector3d(finger.min().x(), -finger.max().y() - h, finger.min().z()) - m,
+                               Eigen::Vector3d(finger.max().x(), -finger.min().y() - h, finger.max().z()) + m);
+  return out;
+}
+
+bool GripperBoxes::Contains(const Eigen::Vector3d& p_E, double width) const {
+  for (const Eigen::AlignedBox3d& b : AtWidth(width)) {
+    if (b.contains(p_E)) return true;
+  }
+  return false;
+}
+
+Accumulator::Accumulator(const RectifiedGeometry& geometry, cv::Size image_size, const AccumulatorParams& params)
+    : geometry_(geometry), size_(image_size), params_(params) {
+  params_.ValidateOrThrow();
+  if (image_size.width <= 0 || image_size.height <= 0)
+    throw std::invalid_argument("Accumulator: image_size: expected a positive size, got " +
+                                std::to_string(image_size.width) + "x" + std::to_string(image_size.height));
+}
+
+bool Accumulator::InModel(const AccumulatedPrimitive& a) const {
+  if (!params_.prune) return true;
+  return a.frozen && a.confidence >= params_.bayes.keep;
+}
+
+std::vector<AccumulatedPrimitive> Accumulator::Model() const {
+  std::vector<AccumulatedPrimitive> out;
+  for (const AccumulatedPrimitive& a : prims_) {
+    if (InModel(a)) out.push_back(a);
+  }
+  return out;
+}
+
+FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry3d& motion_C,
+                                const Eigen::Isometry3d& X_C1E, double width) {
+  const auto t0 = std::chrono::steady_clock::now();
+  FrameUpdate u;
+  u.frame = frame_;
+  u.extracted = static_cast<int>(s.primitives.size());
+  const double r = params_.confirm.r2d_px, t = params_.confirm.t_theta_deg * M_PI / 180.0;
+  const Grid left(s.left, size_, r), right(s.right, size_, r);
+  // 2D primitives of this frame that some confirmed prediction matched (in its image).
+  std::vector<uint8_t> explained_l(s.left.size(), 0), explained_r(s.right.size(), 0);
+  std::vector<int> hits_l, hits_r;
+
+  std::vector<AccumulatedPrimitive> kept;
+  kept.reserve(prims_.size() + s.primitives.size());
+  // For refine_positions: each confirmed prediction's index in `kept` and its nearest right-image hit,
+  // and the confirmed predictions by nearest left-image hit.
+  struct Hits {
+    size_t kept_index;
+    int right;
+  };
+  std::vector<Hits> confirmed_hits;
+  std::unordered_multimap<int, int> left_owner;
+  for (AccumulatedPrimitive& a : prims_) {
+    if (frame_ > 0) a.p = TransformPrimitive(a.p, motion_C);
+    a.predicted = a.confirmed = false;
+    cv::Point2d pl, pr;
+    double tl = 0, tr = 0;
+    const bool in_view = frame_ > 0 && ProjectPrimitive(a.p, geometry_, 0, &pl, &tl) &&
+                         ProjectPrimitive(a.p, geometry_, 1, &pr, &tr) && InImage(pl, size_) && InImage(pr, size_);
+    if (in_view) {
+      a.predicted = true;
+      ++u.predicted;
+      hits_l.clear();
+      hits_r.clear();
+      left.ForMatches(pl, tl, r, t, [&](int i) { hits_l.push_back(i); });
+      if (!hits_l.empty()) right.ForMatches(pr, tr, r, t, [&](int i) { hits_r.push_back(i); });
+      a.confirmed = !hits_l.empty() && !hits_r.empty();
+      if (a.confirmed) {
+        ++u.confirmed;
+        for (int i : hits_l) explained_l[static_cast<size_t>(i)] = 1;
+        for (int i : hits_r) explained_r[static_cast<size_t>(i)] = 1;
+        if (params_.refine_positions) {
+          // Only the nearest hit in each image is this primitive's new observation (a neighbour on
+          // the same or a parallel contour may lie within r_2D too).
+          auto nearest = [](const std::vector<Primitive2D>& v, const std::vector<int>& hits, cv::Point2d q) {
+            int best = hits[0];
+            double bd = 1e300;
+            for (int i : hits) {
+              const double d = cv::norm(v[static_cast<size_t>(i)].pos - q);
+              if (d < bd) bd = d, best = i;
+            }
+            return best;
+          };
+          const int k = static_cast<int>(confirmed_hits.size());
+          confirmed_hits.push_back({kept.size(), nearest(s.right, hits_r, pr)});
+          left_owner.emplace(nearest(s.left, hits_l, pl), k);
+        }
+      }
+      // The paper leaves open whether a frame out of view counts: here only frames in view count.
+      if (!a.frozen) {
+        ++a.n;
+        a.m += a.confirmed ? 1 : 0;
+        a.confidence = BayesPosterior(a.n, a.m, params_.bayes);
+        if (a.n >= params_.bayes.window) a.frozen = true;
+      }
+    }
+    if (params_.prune && a.frozen && a.confidence < params_.bayes.keep) {
+      ++u.forgotten;
+      continue;
+    }
+    kept.push_back(a);
+  }
+
+  born_last_.clear();
+  std::unordered_map<size_t, std::pair<Eigen::Vector3d, int>> obs_sum;  // kept index -> sum, count
+  for (const Primitive3D& p : s.primitives) {
+    const bool explained = p.left >= 0 && p.right >= 0 && static_cast<size_t>(p.left) < explained_l.size() &&
+                           static_cast<size_t>(p.right) < explained_r.size() &&
+                           explained_l[static_cast<size_t>(p.left)] && explained_r[static_cast<size_t>(p.right)];
+    if (explained) {
+      ++u.explained;
+      if (params_.refine_positions && p.depth_reliable) {
+        auto range = left_owner.equal_range(p.left);
+        for (auto it = range.first; it != range.second; ++it) {
+          Hits& h = confirmed_hits[static_cast<size_t>(it->second)];
+          if (h.right != p.right) continue;
+          auto ins = obs_sum.try_emplace(h.kept_index, Eigen::Vector3d::Zero(), 0).first;
+          ins->second.first += p.X;
+          ins->second.second += 1;
+        }
+      }
+      continue;
+    }
+    if (params_.skip_unreliable_depth && !p.depth_reliable) continue;
+    AccumulatedPrimitive a;
+    a.p = p;
+    a.id = next_id_++;
+    a.born = frame_;
+    a.confidence = params_.bayes.alpha;
+    kept.push_back(a);
+    born_last_.push_back(a.id);
+    ++u.added;
+  }
+
+  for (auto& [k, sum] : obs_sum) {
+    // The mean of this frame's explained observations counts as one more view.
+    AccumulatedPrimitive& a = kept[k];
+    const Eigen::Vector3d mean = sum.first / static_cast<double>(sum.second);
+    const double w = static_cast<double>(a.observations);
+    a.p.X = (w * a.p.X + mean) / (w + 1.0);
+    ++a.observations;
+  }
+  if (params_.remove_gripper) {
+    const Eigen::Isometry3d X_EC1 = X_C1E.inverse();
+    std::vector<AccumulatedPrimitive> out;
+    out.reserve(kept.size());
+    for (AccumulatedPrimitive& a : kept) {
+      if (params_.gripper.Contains(X_EC1 * a.p.X, width)) {
+        ++u.gripper_removed;
+        continue;
+      }
+      out.push_back(std::move(a));
+    }
+    kept.swap(out);
+  }
+  prims_.swap(kept);
+  u.size = static_cast<int>(prims_.size());
+  for (const AccumulatedPrimitive& a : prims_) u.model += InModel(a) ? 1 : 0;
+  ++frame_;
+  u.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return u;
+}
+
+}  // namespace tb::objectbirth

@@ -1,0 +1,122 @@
+// Accumulation of a held object's 3D primitives under a known motion (docs/objectbirth.md).
+// Each frame: every accumulated primitive is moved by the object's motion since the previous frame
+// (given in the left camera frame C1), projected into both rectified images and confirmed iff each
+// image holds an extracted 2D primitive within r_2d px and t_theta of the prediction; its Bayes
+// confidence (bayes_confidence.h) counts the first `window` frames it was predicted in view, then
+// freezes, and a frozen primitive below `keep` is forgotten. The newly extracted 3D primitives whose
+// left AND right 2D sources no confirmed prediction explained are added. Finally every primitive inside
+// the gripper's three boxes (body, two fingers; TCP frame) is removed.
+// Contract: the accumulator sees perception output and poses only (the caller derives the motion from
+// the robot's own TCP readings); it never reads ground truth. Frames: everything in C1, metres.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "algorithms/objectbirth/bayes_confidence.h"
+#include "algorithms/perception/primitive3d.h"
+#include "algorithms/perception/stereo_front_end.h"
+
+namespace tb::objectbirth {
+
+struct ConfirmationParams {
+  // r_2D: "the size of the primitive itself"; we read it as the patch radius ρ/2 of the default
+  // 11 px patch (docs/objectbirth.md, "Decisions").
+  double r2d_px = 5.5;
+  double t_theta_deg = 15.0;  // t_Θ
+  void ValidateOrThrow() const;
+};
+
+// The gripper as three boxes in the TCP frame (z = approach, y = closing line, left finger at +y),
+// from the gripper's drawing (models/gripper/README.md): the palm with its flange and fiducial, and one box per
+// finger whose inner face is at ±width/2. `margin` grows every box on all sides.
+struct GripperBoxes {
+  Eigen::AlignedBox3d body{Eigen::Vector3d(-0.030, -0.075, -0.121), Eigen::Vector3d(0.030, 0.075, -0.045)};
+  // A finger with its pad, relative to the inner face of the pad (y = 0 there, +y outwards).
+  Eigen::AlignedBox3d finger{Eigen::Vector3d(-0.010, 0.0, -0.045), Eigen::Vector3d(0.010, 0.018, 0.015)};
+  double margin = 0.012;
+  // The three boxes at jaw width `width` [m], TCP frame: body, left finger (+y), right finger (−y).
+  std::array<Eigen::AlignedBox3d, 3> AtWidth(double width) const;
+  // True if a TCP-frame point lies in any of them.
+  bool Contains(const Eigen::Vector3d& p_E, double width) const;
+};
+
+struct AccumulatorParams {
+  BayesParams bayes;
+  ConfirmationParams confirm;
+  GripperBoxes gripper;
+  bool prune = true;             // false: nothing is forgotten (the "without Bayes pruning" baseline)
+  // Beyond the paper: a confirmed primitive's position becomes the running mean of its own and the
+  // positions of the new 3D primitives it explained (seen from other views, so stereo depth errors
+  // average out). false: positions are only moved by the motion (the paper).
+  bool refine_positions = true;
+  // New primitives whose depth stereo cannot fix (contours along the epipolar lines,
+  // Primitive3D::depth_reliable) are not added, as the grasping reflex drops them.
+  bool skip_unreliable_depth = true;
+  bool remove_gripper = true;
+  void ValidateOrThrow() const;
+};
+
+struct AccumulatedPrimitive {
+  Primitive3D p;            // C1 frame of the current frame
+  int64_t id = -1;          // unique, in order of birth
+  int born = 0;             // frame of birth
+  int n = 0, m = 0;         // predictions counted / confirmed, first `window` only
+  double confidence = 0.46; // eq. 12 with (n, m)
+  bool frozen = false;
+  bool predicted = false;   // this frame: projected into both images (an update took place)
+  bool confirmed = false;   // this frame: confirmed in both images
+  int observations = 1;     // 3D positions averaged into p.X (refine_positions)
+};
+
+struct FrameUpdate {
+  int frame = 0;
+  int extracted = 0;        // 3D primitives of this frame
+  int predicted = 0;        // accumulated primitives predicted in view
+  int confirmed = 0;        // of those, confirmed
+  int explained = 0;        // extracted primitives explained by a confirmed prediction (not added)
+  int added = 0;
+  int forgotten = 0;        // frozen below keep, deleted
+  int gripper_removed = 0;
+  int size = 0;             // accumulated primitives after the update
+  int model = 0;            // of those, frozen with confidence >= keep
+  double ms = 0;            // wall time of Update()
+};
+
+class Accumulator {
+ public:
+  // geometry: the rectified rig (RectifiedGeometry::FromCalibration); image_size: for the in-view test.
+  Accumulator(const RectifiedGeometry& geometry, cv::Size image_size, const AccumulatorParams& params);
+
+  // One frame. motion_C: the held object's rigid motion from the previous frame to this one, C1 frame
+  // (ignored on the first frame); X_C1E: the TCP in C1 now; width: the jaw opening now [m].
+  FrameUpdate Update(const StereoPerception& perception, const Eigen::Isometry3d& motion_C,
+                     const Eigen::Isometry3d& X_C1E, double width);
+
+  const std::vector<AccumulatedPrimitive>& primitives() const { return prims_; }
+  // The learnt object: frozen primitives with confidence >= keep (all of them if pruning is off and
+  // all that are frozen).
+  std::vector<AccumulatedPrimitive> Model() const;
+  bool InModel(const AccumulatedPrimitive& a) const;
+  // The ids born at the last Update() (for a referee that labels them).
+  const std::vector<int64_t>& born_last() const { return born_last_; }
+  int frames() const { return frame_; }
+  const AccumulatorParams& params() const { return params_; }
+
+ private:
+  RectifiedGeometry geometry_;
+  cv::Size size_;
+  AccumulatorParams params_;
+  std::vector<AccumulatedPrimitive> prims_;
+  std::vector<int64_t> born_last_;
+  int64_t next_id_ = 0;
+  int frame_ = 0;
+};
+
+// Orientation distance of two image orientations in [0, π): min(|a − b|, π − |a − b|).
+double OrientationDistance(double a, double b);
+
+}  // namespace tb::objectbirth

@@ -1,0 +1,632 @@
+#include "evaluation/birth.h"
+
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+#include <unordered_set>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "algorithms/grasping/outcome.h"
+#include "campaign/campaign_runner.h"
+#include "campaign/scenario_yaml.h"
+#include "campaign/trial_runner.h"
+#include "evaluation/atomic_write.h"
+#include "evaluation/edge_truth.h"
+#include "evaluation/scoring.h"
+#include "evaluation/surface_truth.h"
+#include "sim/render/sim_stereo_camera.h"
+#include "sim/world.h"
+
+namespace tb {
+namespace {
+
+using json = nlohmann::json;
+using objectbirth::AccumulatedPrimitive;
+using objectbirth::Accumulator;
+using objectbirth::FrameUpdate;
+
+// Distance from a point in a geom's frame to its surface.
+double GeomSurfaceDistance(int type, const double* size, const Eigen::Vector3d& q) {
+  switch (type) {
+    case mjGEOM_BOX: {
+      const Eigen::Vector3d h(size[0], size[1], size[2]);
+      const Eigen::Vector3d e = q.cwiseAbs() - h;
+      if ((e.array() <= 0).all()) return -e.maxCoeff();  // inside: to the nearest face
+      return e.cwiseMax(0.0).norm();
+    }
+    case mjGEOM_SPHERE:
+      return std::abs(q.norm() - size[0]);
+    case mjGEOM_CAPSULE: {
+      const double z = std::clamp(q.z(), -size[1], size[1]);
+      return std::abs((q - Eigen::Vector3d(0, 0, z)).norm() - size[0]);
+    }
+    case mjGEOM_CYLINDER: {
+      const double r = q.head<2>().norm(), R = size[0], h = size[1];
+      const double dr = r - R, dz = std::abs(q.z()) - h;
+      if (dr <= 0 && dz <= 0) return std::min(-dr, -dz);
+      return std::hypot(std::max(dr, 0.0), std::max(dz, 0.0));
+    }
+    case mjGEOM_ELLIPSOID: {
+      const Eigen::Vector3d s(size[0], size[1], size[2]);
+      const double k = q.cwiseQuotient(s).norm();
+      if (k < 1e-12) return s.minCoeff();
+      return (q - q / k).norm();  // to the radial projection onto the surface
+    }
+    default:
+      return std::numeric_limits<double>::infinity();
+  }
+}
+
+// Bodies whose name starts with "gripper".
+std::vector<int> GripperBodies(const mjModel* m) {
+  std::vector<int> out;
+  for (int b = 0; b < m->nbody; ++b) {
+    const char* n = mj_id2name(m, mjOBJ_BODY, b);
+    if (n != nullptr && std::string(n).rfind("gripper", 0) == 0) out.push_back(b);
+  }
+  return out;
+}
+
+uint64_t VoxelKey(const Eigen::Vector3d& p, double cell) {
+  auto c = [&](double v) { return static_cast<uint64_t>(static_cast<int64_t>(std::floor(v / cell)) + (1 << 20)) & 0x1fffff; };
+  return (c(p.x()) << 42) | (c(p.y()) << 21) | c(p.z());
+}
+
+// Points hashed in cells of `cell`: is any within `cell` of a query?
+class PointHash {
+ public:
+  explicit PointHash(double cell) : cell_(cell) {}
+  void Add(const Eigen::Vector3d& p) { cells_[VoxelKey(p, cell_)].push_back(p); }
+  bool AnyWithin(const Eigen::Vector3d& q, double r) const {
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto it = cells_.find(VoxelKey(q + cell_ * Eigen::Vector3d(dx, dy, dz), cell_));
+          if (it == cells_.end()) continue;
+          for (const Eigen::Vector3d& p : it->second)
+            if ((p - q).norm() <= r) return true;
+        }
+    return false;
+  }
+
+ private:
+  double cell_;
+  std::unordered_map<uint64_t, std::vector<Eigen::Vector3d>> cells_;
+};
+
+enum Label : char { kObject = 'o', kGripper = 'g', kBackground = 'b' };
+
+struct FrameScore {
+  int frame = 0, model = 0, on_object = 0, background_in_model = 0, background_decided = 0, gripper_in_model = 0;
+  double precision = 0, background_rejection = 0, coverage = 0;
+  int truth_edges = 0;
+};
+
+json ToJson(const FrameScore& s) {
+  return {{"frame", s.frame}, {"model", s.model}, {"on_object", s.on_object}, {"precision", s.precision},
+          {"background_in_model", s.background_in_model}, {"background_decided", s.background_decided},
+          {"background_rejection", s.background_rejection}, {"gripper_residue", s.gripper_in_model},
+          {"coverage", s.coverage}, {"truth_edges", s.truth_edges}};
+}
+
+json ToJson(const FrameUpdate& u) {
+  return {{"frame", u.frame}, {"extracted", u.extracted}, {"predicted", u.predicted}, {"confirmed", u.confirmed},
+          {"explained", u.explained}, {"added", u.added}, {"forgotten", u.forgotten},
+          {"gripper_removed", u.gripper_removed}, {"size", u.size}, {"model", u.model}, {"ms", u.ms}};
+}
+
+// The referee of one birth run: labels each primitive at its birth by ground truth (object surface
+// within tolerance, gripper surface within tolerance, else background), scores both accumulators
+// after every frame, collects the object's true visible edges, and draws the frame picture.
+class BirthReferee : public objectbirth::BirthObserver {
+ public:
+  BirthReferee(const ExperimenterView& view, const std::string& target, const Accumulator* baseline,
+               const StereoCalibration& believed, double tolerance, bool images)
+      : view_(view), target_(target), baseline_(baseline), believed_(believed), tol_(tolerance), images_(images) {
+    camera_ = view.truth_camera();
+    const SimWorld* w = view.world();
+    if (camera_ == nullptr || w == nullptr) throw std::runtime_error("birth: the referee needs the simulated camera");
+    m_ = w->model();
+    d_ = w->data();
+    body_ = mj_name2id(m_, mjOBJ_BODY, target.c_str());
+    if (body_ < 0) throw std::runtime_error("birth: no body '" + target + "' to score against");
+    gripper_ = GripperBodies(m_);
+    geometry_ = RectifiedGeometry::FromCalibration(believed);
+  }
+
+  void OnFrame(int frame, const StereoFrame& images, const StereoPerception& perception, const Accumulator& acc,
+               const FrameUpdate& /*update*/) override {
+    const Eigen::Isometry3d X_WC1 = camera_->calibration().X_WC1;  // truth (the simulated rig)
+    Label(acc, &labels_);
+    if (baseline_ != nullptr) Label(*baseline_, &labels_base_);
+    const Eigen::Isometry3d X_OW = view_.ObjectPose(target_).inverse();
+    if (frame == 0 && std::getenv("TB_BIRTH_DEBUG")) {
+      for (const Primitive3D& p : perception.primitives) {
+        const Eigen::Vector3d w = X_WC1 * p.X;
+        std::fprintf(stderr, "dbg %.1f %.1f rel %d cond %.2f obj %.1f grip %.1f z %.3f\n", p.left_pos.x, p.left_pos.y,
+                     p.depth_reliable ? 1 : 0, p.relative_conditioning, 1000 * BodySurfaceDistance(m_, d_, body_, w),
+                     1000 * GripperDistance(w), p.X.z());
+      }
+    }
+    CollectEdges(X_WC1, X_OW);
+    scores_.push_back(Score(acc, labels_, frame, X_WC1, X_OW));
+    if (baseline_ != nullptr) scores_base_.push_back(Score(*baseline_, labels_base_, frame, X_WC1, X_OW));
+    if (images_) pictures_.push_back(Draw(images.left, acc, frame, scores_.back()));
+  }
+
+  const std::vector<FrameScore>& scores() const { return scores_; }
+  const std::vector<FrameScore>& baseline_scores() const { return scores_base_; }
+  const std::vector<cv::Mat>& pictures() const { return pictures_; }
+  // Per model primitive of `acc` (in order of Model()): its label at birth ('o', 'g', 'b') and the true
+  // distance to the gripper now [m].
+  std::string ModelLabels(const Accumulator& acc) const {
+    std::string out;
+    for (const AccumulatedPrimitive& a : acc.Model()) {
+      auto it = labels_.find(a.id);
+      out.push_back(it == labels_.end() ? '?' : it->second);
+    }
+    return out;
+  }
+  std::vector<double> ModelGripperDistances(const Accumulator& acc) const {
+    const Eigen::Isometry3d X_WC1 = camera_->calibration().X_WC1;
+    std::vector<double> out;
+    for (const AccumulatedPrimitive& a : acc.Model()) out.push_back(GripperDistance(X_WC1 * a.p.X));
+    return out;
+  }
+  // Per model primitive of `acc` (in order of Model()): its true distance to the object now.
+  std::vector<double> ModelDistances(const Accumulator& acc) const {
+    const Eigen::Isometry3d X_WC1 = camera_->calibration().X_WC1;
+    std::vector<double> out;
+    for (const AccumulatedPrimitive& a : acc.Model()) out.push_back(BodySurfaceDistance(m_, d_, body_, X_WC1 * a.p.X));
+    return out;
+  }
+
+ private:
+  double GripperDistance(const Eigen::Vector3d& p_W) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (int b : gripper_) best = std::min(best, BodySurfaceDistance(m_, d_, b, p_W));
+    return best;
+  }
+
+  void Label(const Accumulator& acc, std::unordered_map<int64_t, char>* labels) {
+    const Eigen::Isometry3d X_WC1 = camera_->calibration().X_WC1;
+    std::unordered_set<int64_t> born(acc.born_last().begin(), acc.born_last().end());
+    for (const AccumulatedPrimitive& a : acc.primitives()) {
+      if (!born.count(a.id)) continue;
+      const Eigen::Vector3d p = X_WC1 * a.p.X;
+      char l = kBackground;
+      if (BodySurfaceDistance(m_, d_, body_, p) <= tol_) l = kObject;
+      else if (GripperDistance(p) <= tol_) l = kGripper;
+      (*labels)[a.id] = l;
+      if (l == kBackground) ++background_born_[&acc][a.born];
+    }
+  }
+
+  // The object's true visible edges in the left view, in the object frame, 2 mm voxels.
+  void CollectEdges(const Eigen::Isometry3d& X_WC1, const Eigen::Isometry3d& X_OW) {
+    Result<StereoTruth> t = camera_->RenderTruth();
+    if (!t.ok()) throw std::runtime_error("birth: ground truth render: " + t.status.ToString());
+    const RigIntrinsics rig = CheckIdentityRectification(camera_->calibration());
+    EdgeTruthInput in;
+    in.depth = t.value.depth_left;
+    in.body = t.value.body_left;
+    in.geom = t.value.geom_left;
+    in.normal = SurfaceNormals(m_, d_, in.depth, in.geom, rig.K1, X_WC1, &in.surface);
+    in.K = rig.K1;
+    const EdgeTruth edges(in);
+    for (const EdgeTruth::Crack& c : edges.cracks()) {
+      if (c.geom < 0 || m_->geom_bodyid[c.geom] != body_ || !c.X.allFinite()) continue;
+      const Eigen::Vector3d p_O = X_OW * (X_WC1 * c.X.cast<double>());
+      const uint64_t k = VoxelKey(p_O, 0.002);
+      if (edge_keys_.insert(k).second) edge_points_.push_back(p_O);
+    }
+  }
+
+  FrameScore Score(const Accumulator& acc, const std::unordered_map<int64_t, char>& labels, int frame,
+                   const Eigen::Isometry3d& X_WC1, const Eigen::Isometry3d& X_OW) {
+    FrameScore s;
+    s.frame = frame;
+    PointHash model_O(tol_);
+    const int window = acc.params().bayes.window;
+    for (const AccumulatedPrimitive& a : acc.primitives()) {
+      if (!acc.InModel(a)) continue;
+      ++s.model;
+      const Eigen::Vector3d p_W = X_WC1 * a.p.X;
+      if (BodySurfaceDistance(m_, d_, body_, p_W) <= tol_) ++s.on_object;
+      auto it = labels.find(a.id);
+      const char l = it == labels.end() ? static_cast<char>(kBackground) : it->second;
+      if (l == kBackground && a.born <= frame - window) ++s.background_in_model;
+      if (l == kGripper) ++s.gripper_in_model;
+      model_O.Add(X_OW * p_W);
+    }
+    for (const auto& [born, n] : background_born_[&acc]) {
+      if (born <= frame - window) s.background_decided += n;
+    }
+    s.precision = s.model > 0 ? static_cast<double>(s.on_object) / s.model : 0.0;
+    s.background_rejection =
+        s.background_decided > 0 ? 1.0 - static_cast<double>(s.background_in_model) / s.background_decided : 1.0;
+    int covered = 0;
+    for (const Eigen::Vector3d& e : edge_points_) covered += model_O.AnyWithin(e, tol_) ? 1 : 0;
+    s.truth_edges = static_cast<int>(edge_points_.size());
+    s.coverage = edge_points_.empty() ? 0.0 : static_cast<double>(covered) / edge_points_.size();
+    return s;
+  }
+
+  // Fig. 13's colours: grey = confidence below the cut, green = confirmed in this frame, red = not.
+  cv::Mat Draw(const cv::Mat& left, const Accumulator& acc, int frame, const FrameScore& s) const {
+    cv::Mat img = left.clone();
+    cv::Mat dim;
+    img.convertTo(dim, -1, 0.6, 0);
+    img = dim;
+    for (const AccumulatedPrimitive& a : acc.primitives()) {
+      cv::Point2d p;
+      double th = 0;
+      if (!ProjectPrimitive(a.p, geometry_, 0, &p, &th)) continue;
+      const cv::Point2d dir(4 * std::cos(th), 4 * std::sin(th));
+      cv::Scalar col = a.confidence < acc.params().bayes.keep ? cv::Scalar(150, 150, 150)
+                                                             : a.confirmed ? cv::Scalar(0, 230, 0) : cv::Scalar(0, 0, 255);
+      cv::line(img, p - dir, p + dir, col, 1, cv::LINE_AA);
+    }
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "frame %d  model %d  precision %.0f%%  coverage %.0f%%", frame, s.model,
+                  100 * s.precision, 100 * s.coverage);
+    cv::putText(img, buf, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    cv::putText(img, "green confirmed  red not confirmed  grey low confidence", {8, img.rows - 10},
+                cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    return img;
+  }
+
+  const ExperimenterView& view_;
+  std::string target_;
+  const Accumulator* baseline_;
+  StereoCalibration believed_;
+  double tol_;
+  bool images_;
+  SimStereoCamera* camera_ = nullptr;
+  const mjModel* m_ = nullptr;
+  const mjData* d_ = nullptr;
+  int body_ = -1;
+  std::vector<int> gripper_;
+  RectifiedGeometry geometry_;
+  std::unordered_map<int64_t, char> labels_, labels_base_;
+  std::map<const Accumulator*, std::map<int, int>> background_born_;
+  std::unordered_set<uint64_t> edge_keys_;
+  std::vector<Eigen::Vector3d> edge_points_;
+  std::vector<FrameScore> scores_, scores_base_;
+  std::vector<cv::Mat> pictures_;
+};
+
+std::string Ply(const std::vector<AccumulatedPrimitive>& model, const Eigen::Isometry3d& X_EC1) {
+  std::ostringstream o;
+  o << "ply\nformat ascii 1.0\ncomment graspbed birth of an object: accumulated 3D primitives, TCP frame [m]\n"
+    << "element vertex " << model.size() << "\nproperty float x\nproperty float y\nproperty float z\n"
+    << "property float tx\nproperty float ty\nproperty float tz\n"
+    << "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty float confidence\nend_header\n";
+  o.precision(6);
+  for (const AccumulatedPrimitive& a : model) {
+    const Eigen::Vector3d X = X_EC1 * a.p.X, t = X_EC1.linear() * a.p.t;
+    auto c = [](double v) { return static_cast<int>(std::lround(255 * std::clamp(v, 0.0, 1.0))); };
+    const cv::Vec3d& m = a.p.c_middle;
+    o << X.x() << " " << X.y() << " " << X.z() << " " << t.x() << " " << t.y() << " " << t.z() << " " << c(m[0]) << " "
+      << c(m[1]) << " " << c(m[2]) << " " << a.confidence << "\n";
+  }
+  return o.str();
+}
+
+// The frames as a video through cv::VideoWriter: MP4 (mp4v), else Motion-JPEG AVI. Returns the file
+// name and its bytes ("" if neither codec is available).
+std::pair<std::string, std::string> Video(const std::vector<cv::Mat>& frames) {
+  if (frames.empty()) return {};
+  const std::filesystem::path tmp = std::filesystem::temp_directory_path() / ("tb_birth_" + std::to_string(::getpid()));
+  const std::pair<const char*, int> codecs[] = {{".mp4", cv::VideoWriter::fourcc('m', 'p', '4', 'v')},
+                                                {".avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G')}};
+  for (const auto& [ext, fourcc] : codecs) {
+    const std::string path = tmp.string() + ext;
+    cv::VideoWriter w(path, fourcc, 6.0, frames[0].size());
+    if (!w.isOpened()) continue;
+    for (const cv::Mat& f : frames) w.write(f);
+    w.release();
+    std::ifstream in(path, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::filesystem::remove(path);
+    if (!bytes.empty()) return {std::string("accumulation") + ext, bytes};
+  }
+  return {};
+}
+
+struct RunSummary {
+  std::string grasp, target, outcome, error;
+  bool calibrated = false;           // hand-eye estimated
+  int corners_seen = 0;
+  double calib_mm = 0, calib_deg = 0, calib_rms_mm = 0;
+  bool ran = false;
+  int frames = 0, model = 0;
+  double turned_deg = 0, front_end_ms = 0, accumulate_ms = 0;
+  FrameScore last, last_base;
+  json detail;
+};
+
+void StoreRows(const std::string& db, const std::string& scenario, const std::vector<RunSummary>& runs) {
+  sqlite3* h = nullptr;
+  if (sqlite3_open(db.c_str(), &h) != SQLITE_OK) {
+    const std::string why = h ? sqlite3_errmsg(h) : "out of memory";
+    sqlite3_close(h);
+    throw std::runtime_error(db + ": cannot open the results database: " + why);
+  }
+  auto exec = [&](const std::string& sql) {
+    char* err = nullptr;
+    if (sqlite3_exec(h, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+      const std::string why = err ? err : "?";
+      sqlite3_free(err);
+      sqlite3_close(h);
+      throw std::runtime_error(db + ": birth_runs: " + why);
+    }
+  };
+  exec("CREATE TABLE IF NOT EXISTS birth_runs (id INTEGER PRIMARY KEY, created_at TEXT DEFAULT CURRENT_TIMESTAMP, "
+       "code_version TEXT, scenario TEXT, grasp TEXT, target TEXT, outcome TEXT, error TEXT, frames INTEGER, "
+       "turned_deg REAL, model INTEGER, precision REAL, background_rejection REAL, coverage REAL, "
+       "gripper_residue INTEGER, precision_no_pruning REAL, background_rejection_no_pruning REAL, "
+       "coverage_no_pruning REAL, front_end_ms REAL, accumulate_ms REAL)");
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(h,
+                     "INSERT INTO birth_runs (code_version, scenario, grasp, target, outcome, error, frames, turned_deg, "
+                     "model, precision, background_rejection, coverage, gripper_residue, precision_no_pruning, "
+                     "background_rejection_no_pruning, coverage_no_pruning, front_end_ms, accumulate_ms) VALUES "
+                     "(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+                     -1, &st, nullptr);
+  exec("BEGIN");
+  for (const RunSummary& r : runs) {
+    sqlite3_reset(st);
+    int i = 1;
+    auto text = [&](const std::string& s) { sqlite3_bind_text(st, i++, s.c_str(), -1, SQLITE_TRANSIENT); };
+    auto real = [&](double v) { sqlite3_bind_double(st, i++, v); };
+    text(CodeVersion());
+    text(scenario);
+    text(r.grasp);
+    text(r.target);
+    text(r.outcome);
+    text(r.error);
+    sqlite3_bind_int(st, i++, r.frames);
+    real(r.turned_deg);
+    sqlite3_bind_int(st, i++, r.model);
+    real(r.last.precision);
+    real(r.last.background_rejection);
+    real(r.last.coverage);
+    sqlite3_bind_int(st, i++, r.last.gripper_in_model);
+    real(r.last_base.precision);
+    real(r.last_base.background_rejection);
+    real(r.last_base.coverage);
+    real(r.front_end_ms);
+    real(r.accumulate_ms);
+    if (sqlite3_step(st) != SQLITE_DONE) {
+      const std::string why = sqlite3_errmsg(h);
+      sqlite3_finalize(st);
+      sqlite3_close(h);
+      throw std::runtime_error(db + ": birth_runs: " + why);
+    }
+  }
+  exec("COMMIT");
+  sqlite3_finalize(st);
+  sqlite3_close(h);
+}
+
+std::string Pct(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f %%", 100 * v);
+  return b;
+}
+
+std::string Markdown(const std::string& scenario, const BirthOptions& o, const std::vector<RunSummary>& runs) {
+  std::ostringstream md;
+  md << "## Birth of an object\n\n"
+     << "Scenario `" << scenario << "`, layout " << o.layout << "; " << o.params.frames << " frames of "
+     << o.params.step_deg << "° about (" << o.params.axis.transpose() << ") (world, through the TCP); confirmation r_2D "
+     << o.params.accumulator.confirm.r2d_px << " px, t_Θ " << o.params.accumulator.confirm.t_theta_deg
+     << "°; eq. 12 with α " << o.params.accumulator.bayes.alpha << ", β " << o.params.accumulator.bayes.beta << ", γ "
+     << o.params.accumulator.bayes.gamma << " over " << o.params.accumulator.bayes.window << " frames, cut "
+     << o.params.accumulator.bayes.keep << ". Scores against ground truth within " << 1000 * o.surface_tolerance
+     << " mm (docs/objectbirth.md). Camera calibration: " << o.calibration << ".\n\n"
+     << "| grasp | object | outcome | turned | model | precision | background rejection | coverage | gripper residue "
+        "| precision / rejection / coverage without pruning | accumulation / front end |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const RunSummary& r : runs) {
+    md << "| " << r.grasp << " | " << r.target << " | " << r.outcome;
+    if (!r.ran) {
+      md << " (" << (r.error.empty() ? "no birth phase" : r.error) << ") | | | | | | | | |\n";
+      continue;
+    }
+    char ratio[32];
+    std::snprintf(ratio, sizeof ratio, "%.2f×", r.front_end_ms > 0 ? r.accumulate_ms / r.front_end_ms : 0.0);
+    char turned[32];
+    std::snprintf(turned, sizeof turned, "%.0f°", r.turned_deg);
+    md << " | " << turned << " | " << r.model << " | " << Pct(r.last.precision) << " | "
+       << Pct(r.last.background_rejection) << " | " << Pct(r.last.coverage) << " | " << r.last.gripper_in_model << " | "
+       << Pct(r.last_base.precision) << " / " << Pct(r.last_base.background_rejection) << " / "
+       << Pct(r.last_base.coverage) << " | " << ratio << " |\n";
+  }
+  if (o.calibration == "estimated") {
+    md << "\nHand-eye calibration by the robot (8 cube corners, fiducial on the flange), error against the truth:\n\n"
+       << "| grasp | corners seen | position error [mm] | rotation error [°] | fit rms [mm] |\n|---|---|---|---|---|\n";
+    for (const RunSummary& r : runs) {
+      if (!r.calibrated) continue;
+      char b[160];
+      std::snprintf(b, sizeof b, "| %s | %d | %.2f | %.3f | %.2f |\n", r.grasp.c_str(), r.corners_seen, r.calib_mm,
+                    r.calib_deg, r.calib_rms_mm);
+      md << b;
+    }
+  }
+  md << "\nPer frame count (with pruning; without in brackets):\n\n"
+     << "| grasp | frame | model | precision | background rejection | coverage |\n|---|---|---|---|---|---|\n";
+  for (const RunSummary& r : runs) {
+    if (!r.ran) continue;
+    const json& f = r.detail["scores"];
+    const json& b = r.detail["scores_no_pruning"];
+    for (size_t k = 0; k < f.size(); ++k) {
+      const int fr = f[k]["frame"].get<int>();
+      if (!(fr == 0 || fr % 8 == 7 || k + 1 == f.size())) continue;
+      md << "| " << r.grasp << " | " << fr << " | " << f[k]["model"].get<int>() << " (" << b[k]["model"].get<int>()
+         << ") | " << Pct(f[k]["precision"]) << " (" << Pct(b[k]["precision"]) << ") | "
+         << Pct(f[k]["background_rejection"]) << " (" << Pct(b[k]["background_rejection"]) << ") | "
+         << Pct(f[k]["coverage"]) << " (" << Pct(b[k]["coverage"]) << ") |\n";
+    }
+  }
+  return md.str();
+}
+
+std::string Slug(std::string s) {
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return s;
+}
+
+}  // namespace
+
+double BodySurfaceDistance(const mjModel* m, const mjData* d, int body, const Eigen::Vector3d& p_W) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (m->geom_bodyid[g] != body || m->geom_group[g] > 2) continue;
+    const Eigen::Vector3d x(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1], d->geom_xpos[3 * g + 2]);
+    Eigen::Matrix3d R;
+    for (int i = 0; i < 9; ++i) R(i / 3, i % 3) = d->geom_xmat[9 * g + i];
+    best = std::min(best, GeomSurfaceDistance(m->geom_type[g], m->geom_size + 3 * g, R.transpose() * (p_W - x)));
+  }
+  return best;
+}
+
+int RunBirth(const BirthOptions& o) {
+  o.params.ValidateOrThrow();
+  o.front_end.ValidateOrThrow();
+  if (o.layout < 0) throw std::invalid_argument("birth: --layout: expected >= 0, got " + std::to_string(o.layout));
+  if (!(o.surface_tolerance > 0)) throw std::invalid_argument("birth: surface tolerance: expected > 0 m");
+  if (o.calibration != "model" && o.calibration != "estimated")
+    throw std::invalid_argument("birth: calibration: expected 'model' or 'estimated', got '" + o.calibration + "'");
+  o.hand_eye.ValidateOrThrow();
+  const Scenario scenario = LoadScenario(o.scenario);
+  if (o.layout >= scenario.trials)
+    throw std::invalid_argument(o.scenario + ": --layout " + std::to_string(o.layout) + ": the scenario has " +
+                                std::to_string(scenario.trials) + " layouts (trials)");
+  TrialRunner runner(scenario);
+  const int slots = runner.slots();
+  if (slots <= 0) throw std::runtime_error(o.scenario + ": no grasp to start from: the scenario plans no grasps");
+  std::vector<std::string> names;
+  for (const ScriptedGrasp& g : scenario.grasps) names.push_back(g.name);
+  for (const std::string& want : o.grasps) {
+    if (std::find(names.begin(), names.end(), want) == names.end())
+      throw std::invalid_argument(o.scenario + ": --grasp '" + want + "': no such grasp in the scenario");
+  }
+
+  OutputFiles out;
+  std::vector<RunSummary> runs;
+  const std::string stem = std::filesystem::path(scenario.scene).stem().string();
+  RunSummary* current = nullptr;
+  std::string calibration_error;
+  runner.set_after_grasp([&](const TrialRecord& rec, Robot& robot, const ExperimenterView& view) {
+    RunSummary& r = *current;
+    r.target = rec.target;
+    r.outcome = ToString(rec.outcome);
+    if (!IsRobotSuccess(rec.outcome)) return;  // a failed grasp: recorded, no birth
+    StereoCalibration believed = robot.camera->calibration();
+    if (o.calibration == "estimated") {
+      const objectbirth::HandEyeResult he = objectbirth::CalibrateHandEye(robot, o.hand_eye);
+      r.corners_seen = he.corners_seen;
+      if (!he.ok) {
+        calibration_error = "hand-eye calibration: " + he.error;
+        return;
+      }
+      const Eigen::Isometry3d truth = view.truth_camera()->calibration().X_WC1;  // scoring only
+      r.calibrated = true;
+      r.calib_mm = 1000 * (he.X_WC1.translation() - truth.translation()).norm();
+      r.calib_deg = Eigen::AngleAxisd(he.X_WC1.linear() * truth.linear().transpose()).angle() * 180 / M_PI;
+      r.calib_rms_mm = 1000 * he.rms;
+      believed.X_WC1 = he.X_WC1;
+    }
+    const RectifiedGeometry geometry = RectifiedGeometry::FromCalibration(believed);
+    Accumulator acc(geometry, believed.image_size, o.params.accumulator);
+    objectbirth::AccumulatorParams base_params = o.params.accumulator;
+    base_params.prune = false;
+    Accumulator base(geometry, believed.image_size, base_params);
+    BirthReferee referee(view, rec.target, &base, believed, o.surface_tolerance, o.images);
+    const objectbirth::BirthResult b =
+        objectbirth::RunObjectBirth(robot, believed, o.front_end, o.params, &acc, &base, &referee);
+    r.ran = !b.updates.empty();
+    r.error = b.error;
+    r.frames = b.frames;
+    r.turned_deg = b.turned_deg;
+    r.front_end_ms = b.front_end_ms;
+    r.accumulate_ms = b.accumulate_ms;
+    if (!r.ran) return;
+    r.model = static_cast<int>(acc.Model().size());
+    json dist = json::array();
+    for (double v : referee.ModelDistances(acc)) dist.push_back(std::round(v * 1e5) / 100);  // mm, 0.01
+    json gdist = json::array();
+    for (double v : referee.ModelGripperDistances(acc)) gdist.push_back(std::round(v * 1e5) / 100);
+    r.last = referee.scores().back();
+    r.last_base = referee.baseline_scores().back();
+    json scores = json::array(), base_scores = json::array(), updates = json::array();
+    for (const FrameScore& s : referee.scores()) scores.push_back(ToJson(s));
+    for (const FrameScore& s : referee.baseline_scores()) base_scores.push_back(ToJson(s));
+    for (const FrameUpdate& u : b.updates) updates.push_back(ToJson(u));
+    r.detail = {{"grasp", r.grasp}, {"target", r.target}, {"outcome", r.outcome}, {"error", r.error},
+                {"frames", r.frames}, {"turned_deg", r.turned_deg}, {"front_end_ms", r.front_end_ms},
+                {"accumulate_ms", r.accumulate_ms}, {"model", r.model}, {"calibration", o.calibration},
+                {"hand_eye", {{"corners_seen", r.corners_seen}, {"error_mm", r.calib_mm}, {"error_deg", r.calib_deg},
+                              {"rms_mm", r.calib_rms_mm}}}, {"updates", updates}, {"scores", scores},
+                {"scores_no_pruning", base_scores}, {"model_distance_mm", dist},
+                {"model_gripper_distance_mm", gdist}, {"model_labels", referee.ModelLabels(acc)}};
+    const std::string dir = (std::filesystem::path(o.out_dir) / (stem + "_" + Slug(r.grasp))).string();
+    Result<EndEffectorState> ee = robot.arm->read();
+    const Eigen::Isometry3d X_EC1 = (believed.X_WC1.inverse() * ee.value.X_WE).inverse();
+    out.Add(dir + "/model.ply", Ply(acc.Model(), X_EC1));
+    out.Add(dir + "/birth.json", r.detail.dump(1) + "\n");
+    if (o.images) {
+      const std::vector<cv::Mat>& pics = referee.pictures();
+      for (size_t k = 0; k < pics.size(); ++k) {
+        char name[64];
+        std::snprintf(name, sizeof name, "/frames/frame_%02zu.png", k);
+        out.AddPng(dir + name, pics[k]);
+      }
+      auto [video_name, bytes] = Video(pics);
+      if (!video_name.empty()) out.Add(dir + "/" + video_name, std::move(bytes));
+    }
+  });
+  for (int slot = 0; slot < slots; ++slot) {
+    const std::string name = slot < static_cast<int>(names.size()) ? names[static_cast<size_t>(slot)] : std::to_string(slot);
+    if (!o.grasps.empty() && std::find(o.grasps.begin(), o.grasps.end(), name) == o.grasps.end()) continue;
+    runs.emplace_back();
+    runs.back().grasp = name;
+    current = &runs.back();
+    const TrialRecord rec = runner.Run(o.layout * slots + slot);
+    if (!calibration_error.empty()) throw std::runtime_error(o.scenario + ": " + calibration_error);
+    if (runs.back().outcome.empty()) {  // the hook did not run (simulation error, empty slot)
+      runs.back().outcome = ToString(rec.outcome);
+      runs.back().error = rec.error;
+    }
+    std::fprintf(stderr, "birth: %s (%s): %s%s\n", name.c_str(), runs.back().target.c_str(), runs.back().outcome.c_str(),
+                 runs.back().ran ? "" : (", no birth phase" + (runs.back().error.empty() ? "" : ": " + runs.back().error)).c_str());
+  }
+  json all = json::array();
+  for (const RunSummary& r : runs) all.push_back(r.ran ? r.detail : json{{"grasp", r.grasp}, {"target", r.target},
+                                                                             {"outcome", r.outcome}, {"error", r.error}});
+  out.Add((std::filesystem::path(o.out_dir) / "birth.json").string(), all.dump(1) + "\n");
+  out.Add((std::filesystem::path(o.out_dir) / "birth.md").string(), Markdown(scenario.name, o, runs));
+  out.Commit();
+  if (!o.db.empty()) StoreRows(o.db, scenario.name, runs);
+  std::fprintf(stderr, "birth: %zu run(s) -> %s/birth.md\n", runs.size(), o.out_dir.c_str());
+  return 0;
+}
+
+}  // namespace tb

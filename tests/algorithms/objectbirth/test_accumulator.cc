@@ -1,0 +1,191 @@
+// The accumulator on a synthetic rig: a wire-frame cube turns 5° per frame about its vertical axis in
+// front of a static random background. Closed-form expectations: the cube's primitives move as the
+// given motion predicts and survive; the background does not and is forgotten; a wrong motion kills
+// the cube too; the gripper boxes remove what lies inside them.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "algorithms/objectbirth/accumulator.h"
+
+using namespace tb;
+using namespace tb::objectbirth;
+
+namespace {
+
+constexpr double kF = 580, kCx = 320, kCy = 240, kB = 0.12;
+
+StereoCalibration Rig() {
+  StereoCalibration c;
+  c.image_size = cv::Size(640, 480);
+  c.P1 = (cv::Mat_<double>(3, 4) << kF, 0, kCx, 0, 0, kF, kCy, 0, 0, 0, 1, 0);
+  c.P2 = (cv::Mat_<double>(3, 4) << kF, 0, kCx, -kF * kB, 0, kF, kCy, 0, 0, 0, 1, 0);
+  return c;
+}
+
+struct Feature {
+  Eigen::Vector3d X, t;
+  bool object;
+};
+
+// Cube of side 6 cm centred at c: its 12 edges sampled every 5 mm (the object), and a static plane of
+// random short edges 0.35 m behind it (the background).
+std::vector<Feature> Scene(const Eigen::Vector3d& c, std::mt19937* rng) {
+  std::vector<Feature> f;
+  const double h = 0.03;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int s1 = -1; s1 <= 1; s1 += 2) {
+      for (int s2 = -1; s2 <= 1; s2 += 2) {
+        for (double u = -h + 0.0025; u < h; u += 0.005) {
+          Eigen::Vector3d p, t = Eigen::Vector3d::Zero();
+          p(axis) = u;
+          p((axis + 1) % 3) = s1 * h;
+          p((axis + 2) % 3) = s2 * h;
+          t(axis) = 1;
+          f.push_back({c + p, t, true});
+        }
+      }
+    }
+  }
+  std::uniform_real_distribution<double> ux(-0.25, 0.25), uy(-0.18, 0.18), ang(0, M_PI);
+  for (int i = 0; i < 300; ++i) {
+    const double a = ang(*rng);
+    f.push_back({Eigen::Vector3d(ux(*rng), uy(*rng), c.z() + 0.35), Eigen::Vector3d(std::cos(a), std::sin(a), 0), false});
+  }
+  return f;
+}
+
+// "Perception" of the current features: both projections as 2D primitives, the 3D primitive itself
+// (with a small slide along the contour: views resample contours at shifted points).
+StereoPerception Perceive(const std::vector<Feature>& feats, const RectifiedGeometry& g, std::mt19937* rng,
+                          std::vector<bool>* is_object) {
+  StereoPerception s;
+  std::uniform_real_distribution<double> slide(-0.0015, 0.0015);
+  is_object->clear();
+  for (const Feature& f : feats) {
+    Primitive3D p;
+    p.X = f.X + slide(*rng) * f.t;
+    p.t = f.t;
+    cv::Point2d pl, pr;
+    double tl, tr;
+    if (!ProjectPrimitive(p, g, 0, &pl, &tl) || !ProjectPrimitive(p, g, 1, &pr, &tr)) continue;
+    if (pl.x < 0 || pl.x > 639 || pl.y < 0 || pl.y > 479 || pr.x < 0 || pr.x > 639 || pr.y < 0 || pr.y > 479) continue;
+    Primitive2D l, r;
+    l.pos = pl, l.theta = tl, r.pos = pr, r.theta = tr;
+    p.left = static_cast<int>(s.left.size());
+    p.right = static_cast<int>(s.right.size());
+    s.left.push_back(l);
+    s.right.push_back(r);
+    s.primitives.push_back(p);
+    is_object->push_back(f.object);
+  }
+  return s;
+}
+
+struct Run {
+  std::unique_ptr<Accumulator> acc;
+  int model_object = 0, model_background = 0, extracted_object = 0;
+  std::vector<FrameUpdate> updates;
+};
+
+// `wrong_motion`: the accumulator is told the cube stands still.
+Run Simulate(int frames, bool wrong_motion, const AccumulatorParams& params, const Eigen::Isometry3d& X_C1E,
+             double width) {
+  const RectifiedGeometry g = RectifiedGeometry::FromCalibration(Rig());
+  Run out;
+  out.acc = std::make_unique<Accumulator>(g, cv::Size(640, 480), params);
+  Accumulator* acc = out.acc.get();
+  std::mt19937 rng(7);
+  const Eigen::Vector3d c(0, 0, 0.5);
+  std::vector<Feature> feats = Scene(c, &rng);
+  // Turn about the vertical (camera −y) axis through the cube centre.
+  Eigen::Isometry3d step = Eigen::Translation3d(c) * Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitY()) *
+                           Eigen::Translation3d(-c);
+  std::vector<bool> is_object;
+  for (int f = 0; f < frames; ++f) {
+    if (f > 0) {
+      for (Feature& ft : feats) {
+        if (ft.object) ft.X = step * ft.X, ft.t = step.linear() * ft.t;
+      }
+    }
+    const StereoPerception s = Perceive(feats, g, &rng, &is_object);
+    out.updates.push_back(acc->Update(s, wrong_motion ? Eigen::Isometry3d::Identity() : step, X_C1E, width));
+  }
+  out.extracted_object = 0;
+  for (bool o : is_object) out.extracted_object += o ? 1 : 0;
+  // Label the model by its distance to the cube's current edges (closed form: an axis-aligned cube
+  // in the cube's own frame).
+  const Eigen::Isometry3d to_cube = Eigen::Translation3d(c) *
+                                    Eigen::AngleAxisd(5 * M_PI / 180 * (frames - 1), Eigen::Vector3d::UnitY()) *
+                                    Eigen::Translation3d(-c);
+  for (const AccumulatedPrimitive& a : acc->Model()) {
+    const Eigen::Vector3d q = to_cube.inverse() * a.p.X - c;
+    // Distance to the nearest cube edge: two coordinates at ±h, one within [−h, h].
+    Eigen::Vector3d d = (q.cwiseAbs() - Eigen::Vector3d::Constant(0.03)).cwiseAbs();
+    std::sort(d.data(), d.data() + 3);
+    const bool on_edge = std::hypot(d(0), d(1)) < 0.002;
+    (on_edge ? out.model_object : out.model_background)++;
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the turning cube is kept and the static background forgotten", "[objectbirth]") {
+  AccumulatorParams p;
+  p.remove_gripper = false;
+  const Run r = Simulate(12, false, p, Eigen::Isometry3d::Identity(), 0.05);
+  INFO("model: object " << r.model_object << ", background " << r.model_background << "; extracted object "
+                        << r.extracted_object);
+  CHECK(r.model_background <= r.model_object / 50);  // precision >= 98 %
+  CHECK(r.model_object >= r.extracted_object * 8 / 10);
+  // Nothing is explained twice: the cube is not re-added each frame, the background is.
+  CHECK(r.updates.back().explained >= r.extracted_object * 8 / 10);
+  CHECK(r.updates.back().forgotten > 100);
+}
+
+TEST_CASE("a wrong motion prediction confirms nothing on the moving object", "[objectbirth]") {
+  AccumulatorParams p;
+  p.remove_gripper = false;
+  const Run r = Simulate(12, true, p, Eigen::Isometry3d::Identity(), 0.05);
+  INFO("model: object " << r.model_object << ", background " << r.model_background);
+  // Told "no motion", the static background is what survives, and the cube's off-axis edges die.
+  CHECK(r.model_background > 200);
+  CHECK(r.model_object < r.extracted_object / 2);
+}
+
+TEST_CASE("without pruning nothing is forgotten and everything is in the model", "[objectbirth]") {
+  AccumulatorParams p;
+  p.remove_gripper = false;
+  p.prune = false;
+  const Run r = Simulate(8, false, p, Eigen::Isometry3d::Identity(), 0.05);
+  for (const FrameUpdate& u : r.updates) CHECK(u.forgotten == 0);
+  CHECK(r.model_background > 300 * 6);  // the background is re-added every frame
+}
+
+TEST_CASE("primitives inside the gripper's boxes are removed", "[objectbirth]") {
+  AccumulatorParams p;
+  // The TCP at the cube's top face centre, approach (z) pointing down into the cube (camera +y).
+  Eigen::Isometry3d X_C1E = Eigen::Isometry3d::Identity();
+  X_C1E.linear() << 1, 0, 0, 0, 0, 1, 0, -1, 0;  // columns: x = (1,0,0), y = (0,0,-1), z = (0,1,0)
+  X_C1E.translation() = Eigen::Vector3d(0, -0.03, 0.5);
+  const Run r = Simulate(2, false, p, X_C1E, 0.05);
+  CHECK(r.updates[0].gripper_removed > 0);
+  for (const AccumulatedPrimitive& a : r.acc->primitives()) {
+    CHECK_FALSE(p.gripper.Contains(X_C1E.inverse() * a.p.X, 0.05));
+  }
+}
+
+TEST_CASE("gripper boxes follow the jaw width; orientation distance wraps at pi", "[objectbirth]") {
+  GripperBoxes b;
+  b.margin = 0;
+  CHECK(b.Contains(Eigen::Vector3d(0, 0.04 + 0.009, 0), 0.08));   // inside the left finger at 8 cm
+  CHECK_FALSE(b.Contains(Eigen::Vector3d(0, 0.02, 0), 0.08));     // between the jaws: the object
+  CHECK(b.Contains(Eigen::Vector3d(0, -0.02 - 0.009, 0), 0.04));  // right finger at 4 cm
+  CHECK(b.Contains(Eigen::Vector3d(0, 0.07, -0.08), 0.04));       // the palm
+  CHECK(OrientationDistance(0.05, M_PI - 0.05) == Approx(0.1));
+  CHECK(OrientationDistance(1.0, 1.2) == Approx(0.2));
+}
