@@ -148,20 +148,12 @@ class BirthReferee : public objectbirth::BirthObserver {
     geometry_ = RectifiedGeometry::FromCalibration(believed);
   }
 
-  void OnFrame(int frame, const StereoFrame& images, const StereoPerception& perception, const Accumulator& acc,
+  void OnFrame(int frame, const StereoFrame& images, const StereoPerception& /*perception*/, const Accumulator& acc,
                const FrameUpdate& /*update*/) override {
     const Eigen::Isometry3d X_WC1 = camera_->calibration().X_WC1;  // truth (the simulated rig)
     Label(acc, &labels_);
     if (baseline_ != nullptr) Label(*baseline_, &labels_base_);
     const Eigen::Isometry3d X_OW = view_.ObjectPose(target_).inverse();
-    if (frame == 0 && std::getenv("TB_BIRTH_DEBUG")) {
-      for (const Primitive3D& p : perception.primitives) {
-        const Eigen::Vector3d w = X_WC1 * p.X;
-        std::fprintf(stderr, "dbg %.1f %.1f rel %d cond %.2f obj %.1f grip %.1f z %.3f\n", p.left_pos.x, p.left_pos.y,
-                     p.depth_reliable ? 1 : 0, p.relative_conditioning, 1000 * BodySurfaceDistance(m_, d_, body_, w),
-                     1000 * GripperDistance(w), p.X.z());
-      }
-    }
     CollectEdges(X_WC1, X_OW);
     scores_.push_back(Score(acc, labels_, frame, X_WC1, X_OW));
     if (baseline_ != nullptr) scores_base_.push_back(Score(*baseline_, labels_base_, frame, X_WC1, X_OW));

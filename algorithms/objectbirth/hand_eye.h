@@ -18,7 +18,7 @@
 namespace tb::objectbirth {
 
 struct HandEyeParams {
-  Eigen::Vector3d centre{0.0, -0.15, 0.30};   // cube centre, world [m]
+  Eigen::Vector3d centre{0.0, -0.22, 0.22};   // cube centre, world [m] (the fiducial stays in view)
   double side = 0.10;                         // cube side [m]
   Eigen::Vector3d marker_E{0.0, 0.0, -0.113};  // ball centre in the TCP frame [m] (tool drawing)
   double speed = 0.10;                        // m/s

@@ -73,3 +73,70 @@ TEST_CASE("a failed grasp is a recorded outcome without a birth phase", "[birth]
   CHECK_FALSE(j[0].contains("scores"));
   fs::remove_all(out);
 }
+
+namespace {
+nlohmann::json RunCup(const fs::path& out, const std::string& calibration, int frames) {
+  tb::BirthOptions o;
+  o.scenario = CupScenario();
+  o.out_dir = out.string();
+  o.grasps = {"top_across_rim"};
+  o.params.frames = frames;
+  o.calibration = calibration;
+  REQUIRE(tb::RunBirth(o) == 0);
+  std::ifstream in(out / "birth.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  REQUIRE(j.size() == 1);
+  return j[0];
+}
+}  // namespace
+
+TEST_CASE("turning the grasped cup 160 degrees: the model is the cup, the background is rejected", "[birth][gl]") {
+  const fs::path out = fs::temp_directory_path() / ("tb_birth_cup_" + std::to_string(getpid()));
+  const nlohmann::json r = RunCup(out, "model", 32);
+  REQUIRE(r["outcome"] == "success");
+  CHECK(r["turned_deg"].get<double>() == Approx(160).margin(1.0));  // measured TCP rotation
+  const nlohmann::json& last = r["scores"].back();
+  const nlohmann::json& base = r["scores_no_pruning"].back();
+  INFO(last.dump());
+  CHECK(last["model"].get<int>() >= 60);
+  CHECK(last["precision"].get<double>() >= 0.85);
+  CHECK(last["background_rejection"].get<double>() >= 0.95);
+  // The Bayes pruning is what makes the model precise: without it most of the accumulation is clutter.
+  CHECK(base["precision"].get<double>() < 0.5 * last["precision"].get<double>());
+  CHECK(last["gripper_residue"].get<int>() <= 2);
+  // The outputs exist: one picture per frame, the model and a video.
+  const fs::path dir = out / "cup_top_across_rim";
+  CHECK(fs::exists(dir / "model.ply"));
+  CHECK(fs::exists(dir / "frames" / "frame_32.png"));
+  CHECK((fs::exists(dir / "accumulation.mp4") || fs::exists(dir / "accumulation.avi")));
+  std::ifstream ply(dir / "model.ply");
+  std::string line;
+  std::getline(ply, line);
+  CHECK(line == "ply");
+  fs::remove_all(out);
+}
+
+TEST_CASE("the robot's own hand-eye calibration is within 2 mm and 0.5 degrees of the truth", "[birth][gl]") {
+  const fs::path out = fs::temp_directory_path() / ("tb_birth_he_" + std::to_string(getpid()));
+  const nlohmann::json r = RunCup(out, "estimated", 2);
+  REQUIRE(r["outcome"] == "success");
+  const nlohmann::json& he = r["hand_eye"];
+  INFO(he.dump());
+  CHECK(he["corners_seen"].get<int>() == 8);
+  CHECK(he["error_mm"].get<double>() < 2.0);
+  CHECK(he["error_deg"].get<double>() < 0.5);
+  fs::remove_all(out);
+}
+
+TEST_CASE("a calibration that sees too few corners is a named error and writes nothing", "[birth][gl]") {
+  const fs::path out = fs::temp_directory_path() / ("tb_birth_he_bad_" + std::to_string(getpid()));
+  tb::BirthOptions o;
+  o.scenario = CupScenario();
+  o.out_dir = out.string();
+  o.grasps = {"top_across_rim"};
+  o.params.frames = 2;
+  o.calibration = "estimated";
+  o.hand_eye.centre = Eigen::Vector3d(0.0, 0.3, 0.6);  // behind and above the cameras' view
+  CHECK_THROWS_WITH(tb::RunBirth(o), Catch::Contains("too few corners seen"));
+  CHECK_FALSE(fs::exists(out));
+}
