@@ -93,6 +93,9 @@ struct Scenario {
   // (ideal four-cell pads, newtons), "microjoystick" or "micronav" (the paper's FSR tips, raw counts
   // that the robot turns into newtons through their calibrated inverse).
   std::string fingertips = "load_cell";
+  // The camera pose the robot's perception uses: "model" (copied from the scene, a perfect hand-eye
+  // calibration) or "estimated" (the robot calibrates itself first, docs/objectbirth.md).
+  std::string camera_calibration = "model";
   std::vector<ObjectRandomisation> randomise;
   std::vector<ScriptedGrasp> grasps;
   std::optional<GeneratorSpec> generator;

@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 // Tripwire: a field added to a scenario struct must also be read, written and documented here (and
 // in scenarios/README.md, and compared in the round-trip test); then update the sizes.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(Scenario) == 456 && sizeof(ScriptedGrasp) == 240 && sizeof(ObjectRandomisation) == 80 &&
+static_assert(sizeof(Scenario) == 488 && sizeof(ScriptedGrasp) == 240 && sizeof(ObjectRandomisation) == 80 &&
                   sizeof(ExecutionSettings) == 120 && sizeof(SuccessCriteria) == 16 &&
                   sizeof(VerdictSettings) == 24 && sizeof(GeneratorSpec) == 80,
               "a scenario struct changed: read/write the new field in scenario_yaml.cc");
@@ -486,7 +486,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
     throw std::runtime_error(where + ": YAML syntax error: " + e.msg);
   }
   const MapView top(r, root, "", root,
-                    {"name", "scene", "seed", "trials", "settle_time", "timestep", "fingertips", "randomise",
+                    {"name", "scene", "seed", "trials", "settle_time", "timestep", "fingertips", "camera_calibration", "randomise",
                      "grasps", "generator", "execution", "success", "verdict"});
   Scenario s;
   s.source_path = source_name;
@@ -506,6 +506,10 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
   if (s.fingertips != "load_cell" && s.fingertips != "microjoystick" && s.fingertips != "micronav")
     r.Fail(top.At("fingertips"), "fingertips",
            "expected load_cell, microjoystick or micronav, got '" + s.fingertips + "'");
+  top.OptString("camera_calibration", &s.camera_calibration);
+  if (s.camera_calibration != "model" && s.camera_calibration != "estimated")
+    r.Fail(top.At("camera_calibration"), "camera_calibration",
+           "expected model or estimated, got '" + s.camera_calibration + "'");
 
   if (top.Has("randomise")) {
     const MapView bodies(r, top.Get("randomise"), "randomise", root, {});
@@ -557,6 +561,8 @@ std::string ResolvedScenarioYaml(const Scenario& s) {
   o << "settle_time: " << Num(s.settle_time) << "\n";
   o << "timestep: " << Num(s.timestep) << "\n";
   o << "fingertips: " << Quote(s.fingertips) << "\n";
+  // Only when not the default, so the resolved text (and hash) of older scenarios is unchanged.
+  if (s.camera_calibration != "model") o << "camera_calibration: " << Quote(s.camera_calibration) << "\n";
   if (s.randomise.empty()) {
     o << "randomise: {}\n";
   } else {

@@ -7,9 +7,11 @@
 #include <sstream>
 
 #include "algorithms/grasping/grasp_execution.h"
+#include "algorithms/objectbirth/hand_eye.h"
 #include "algorithms/haptics/touch_readout.h"
 #include "campaign/display.h"
 #include "campaign/trial_budget.h"
+#include "devices/recalibrated_stereo_camera.h"
 #include "sim/mujoco_errors.h"
 #include "sim/render/sim_stereo_camera.h"
 
@@ -223,12 +225,32 @@ void TrialRunner::set_after_grasp(AfterGrasp f) {
 void TrialRunner::set_interrupt(const std::atomic<bool>* flag) { rig_->world().set_interrupt(flag); }
 
 void TrialRunner::EnsureCamera() {
-  if (camera_ == nullptr || camera_->active()) return;
-  if (camera_->state() == LifecycleState::kUnconfigured) {
-    if (Status s = camera_->configure(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+  if (camera_ == nullptr) return;
+  if (!camera_->active()) {
+    if (camera_->state() == LifecycleState::kUnconfigured) {
+      if (Status s = camera_->configure(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+    }
+    if (Status s = camera_->activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
   }
-  if (Status s = camera_->activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
-  rig_->robot().camera = camera_.get();
+  rig_->robot().camera = estimated_camera_ != nullptr ? estimated_camera_.get() : static_cast<StereoCamera*>(camera_.get());
+}
+
+void TrialRunner::CalibrateCamera() {
+  SimWorld& world = rig_->world();
+  if (Status s = rig_->Reset(); !s.ok()) throw std::runtime_error(s.ToString());
+  world.set_step_limit(-1);
+  EnsureCamera();
+  const objectbirth::HandEyeResult he = objectbirth::CalibrateHandEye(rig_->robot(), objectbirth::HandEyeParams{});
+  if (!he.ok) throw std::runtime_error(scenario_.source_path + ": camera_calibration: estimated: " + he.error);
+  auto cam = std::make_unique<RecalibratedStereoCamera>(camera_.get(), he.X_WC1);
+  if (Status s = cam->configure(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+  if (Status s = cam->activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+  estimated_camera_ = std::move(cam);
+  hand_eye_corners_ = he.corners_seen;
+  const Pose truth = camera_->calibration().X_WC1;  // the model's pose: for the report only
+  hand_eye_error_mm_ = 1000 * (he.X_WC1.translation() - truth.translation()).norm();
+  hand_eye_error_deg_ = Eigen::AngleAxisd(he.X_WC1.linear() * truth.linear().transpose()).angle() * 180 / M_PI;
+  EnsureCamera();
 }
 
 void TrialRunner::FindDuplicates() {
@@ -271,8 +293,8 @@ TrialRecord TrialRunner::Run(int index) {
   using WallClock = std::chrono::steady_clock;
   const auto wall0 = WallClock::now();
   SimWorld& world = rig_->world();
-  const int64_t steps0 = world.step_count();
-  const double step_s0 = world.step_seconds();
+  int64_t steps0 = world.step_count();
+  double step_s0 = world.step_seconds();
 
   interrupted_ = false;
   TrialRecord rec;
@@ -313,6 +335,11 @@ TrialRecord TrialRunner::Run(int index) {
   if (empty_slot()) return record_empty();
 
   try {
+    if (scenario_.camera_calibration == "estimated" && camera_ != nullptr && estimated_camera_ == nullptr) {
+      CalibrateCamera();
+      steps0 = world.step_count();  // the calibration is not part of the trial
+      step_s0 = world.step_seconds();
+    }
     if (Status s = rig_->Reset(); !s.ok()) throw std::runtime_error(s.ToString());
     world.set_step_limit(world.step_count() + step_limit_);
     layout_->Apply(rec.trial_seed);

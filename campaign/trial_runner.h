@@ -44,6 +44,11 @@ class TrialRunner {
   bool interrupted() const { return interrupted_; }  // of the last Run()
 
   SimRig& rig() { return *rig_; }
+  // The hand-eye estimate's error against the model's camera pose (camera_calibration: estimated,
+  // after the first trial that needed the camera); negative before.
+  double hand_eye_error_mm() const { return hand_eye_error_mm_; }
+  double hand_eye_error_deg() const { return hand_eye_error_deg_; }
+  int hand_eye_corners() const { return hand_eye_corners_; }
   GraspSource& source() { return *source_; }
   // Explanation images (GraspSource::WantsExplanation) go to this directory ("" = none); it is
   // created when the first image is written. Images are named <scene>_t<trial>_<type>.png.
@@ -57,6 +62,11 @@ class TrialRunner {
 
  private:
   void EnsureCamera();
+  // camera_calibration "estimated": from a freshly reset world the robot calibrates its camera pose
+  // itself (algorithms/objectbirth/hand_eye.h), once per runner; every later trial starts from a reset
+  // again, so the trials do not depend on it (only the perception's X_WC1 does). Throws naming the
+  // scenario field if the calibration fails.
+  void CalibrateCamera();
   void Explain(const TrialRecord& record);
   void FindDuplicates();  // duplicate_of_ for plan_
 
@@ -66,9 +76,12 @@ class TrialRunner {
   std::unique_ptr<GraspSource> source_;
   std::string scene_stem_;
   std::unique_ptr<SimStereoCamera> camera_;  // only if the source needs_camera()
+  std::unique_ptr<StereoCamera> estimated_camera_;  // camera_ seen through the robot's own calibration
   std::unique_ptr<TouchReadout> readout_;    // raw-count (FSR) tips: their calibrated inverse
   std::string explain_dir_;
   AfterGrasp after_grasp_;
+  double hand_eye_error_mm_ = -1, hand_eye_error_deg_ = -1;
+  int hand_eye_corners_ = 0;
   int64_t step_limit_ = -1;  // per trial (TrialStepLimit)
   bool interrupted_ = false;
   // Cache: the plan for the current layout, shared by its slots when run in order.

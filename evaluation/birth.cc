@@ -450,7 +450,7 @@ std::string Markdown(const std::string& scenario, const BirthOptions& o, const s
        << Pct(r.last_base.precision) << " / " << Pct(r.last_base.background_rejection) << " / "
        << Pct(r.last_base.coverage) << " | " << ratio << " |\n";
   }
-  if (o.calibration == "estimated") {
+  if (o.calibration == "estimated" || std::any_of(runs.begin(), runs.end(), [](const RunSummary& r) { return r.calibrated; })) {
     md << "\nHand-eye calibration by the robot (8 cube corners, fiducial on the flange), error against the truth:\n\n"
        << "| grasp | corners seen | position error [mm] | rotation error [°] | fit rms [mm] |\n|---|---|---|---|---|\n";
     for (const RunSummary& r : runs) {
@@ -532,7 +532,14 @@ int RunBirth(const BirthOptions& o) {
     r.outcome = ToString(rec.outcome);
     if (!IsRobotSuccess(rec.outcome)) return;  // a failed grasp: recorded, no birth
     StereoCalibration believed = robot.camera->calibration();
-    if (o.calibration == "estimated") {
+    if (scenario.camera_calibration == "estimated") {
+      // The trial runner calibrated already: robot.camera is seen through its estimate.
+      const Eigen::Isometry3d truth = view.truth_camera()->calibration().X_WC1;  // scoring only
+      r.calibrated = true;
+      r.corners_seen = runner.hand_eye_corners();
+      r.calib_mm = 1000 * (believed.X_WC1.translation() - truth.translation()).norm();
+      r.calib_deg = Eigen::AngleAxisd(believed.X_WC1.linear() * truth.linear().transpose()).angle() * 180 / M_PI;
+    } else if (o.calibration == "estimated") {
       const objectbirth::HandEyeResult he = objectbirth::CalibrateHandEye(robot, o.hand_eye);
       r.corners_seen = he.corners_seen;
       if (!he.ok) {

@@ -40,6 +40,8 @@ void RequireSame(const tb::Scenario& a, const tb::Scenario& b, double angle_tol 
   CHECK(a.trials == b.trials);
   CHECK(a.settle_time == b.settle_time);
   CHECK(a.timestep == b.timestep);
+  CHECK(a.fingertips == b.fingertips);
+  CHECK(a.camera_calibration == b.camera_calibration);
   REQUIRE(a.randomise.size() == b.randomise.size());
   for (size_t i = 0; i < a.randomise.size(); ++i) {
     const auto &x = a.randomise[i], &y = b.randomise[i];
@@ -425,4 +427,21 @@ TEST_CASE("bad scenarios give file, line, path and what was expected", "[campaig
     CHECK_THAT(ErrorOf("- a\n- b\n", base), Contains("expected a map, got a list of 2 items"));
     CHECK_THAT(ErrorOf(head + "grasps: [\n", base), Contains("my.yaml:") && Contains("YAML syntax error"));
   }
+}
+
+TEST_CASE("camera_calibration: model by default, estimated round-trips, anything else is named", "[campaign][scenario]") {
+  const Scratch s;
+  const std::string base = s.dir.string();
+  const std::string head = "scene: models/table.xml\ngrasps:\n  - {name: g, position: [0.4, 0, 0.1]}\n";
+  const tb::Scenario def = tb::ParseScenario(head, "a.yaml", base);
+  CHECK(def.camera_calibration == "model");
+  // The default is not written, so older scenarios keep their resolved text and hash.
+  CHECK(tb::ResolvedScenarioYaml(def).find("camera_calibration") == std::string::npos);
+  const tb::Scenario est = tb::ParseScenario(head + "camera_calibration: estimated\n", "a.yaml", base);
+  CHECK(est.camera_calibration == "estimated");
+  const tb::Scenario back = tb::ParseScenario(tb::ResolvedScenarioYaml(est), "a.yaml", "/nonexistent-dir");
+  CHECK(back.camera_calibration == "estimated");
+  CHECK(tb::ScenarioHash(est) != tb::ScenarioHash(def));
+  CHECK_THAT(ErrorOf(head + "camera_calibration: perfect\n", base),
+             Contains("camera_calibration: expected model or estimated, got 'perfect'"));
 }

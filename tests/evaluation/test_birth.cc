@@ -140,3 +140,30 @@ TEST_CASE("a calibration that sees too few corners is a named error and writes n
   CHECK_THROWS_WITH(tb::RunBirth(o), Catch::Contains("too few corners seen"));
   CHECK_FALSE(fs::exists(out));
 }
+
+TEST_CASE("camera_calibration: estimated in the scenario: the trial runner calibrates, perception uses it", "[birth][gl]") {
+  const fs::path dir = fs::temp_directory_path() / ("tb_birth_key_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const fs::path yaml = dir / "cup_estimated.yaml";
+  std::ofstream(yaml) << "name: cup_estimated\nscene: " << TB_SOURCE_DIR << "/models/scenes/cup.xml\nseed: 11\n"
+                      << "trials: 1\ncamera_calibration: estimated\nverdict: {empty_width: 0.002}\n"
+                      << "grasps:\n  - {name: top, type: top, frame: cup, position: [0, 0, 0.075], approach: [0, 0, -1],"
+                      << " closing: [0, 1, 0], opening: 0.095}\n";
+  tb::BirthOptions o;
+  o.scenario = yaml.string();
+  o.out_dir = (dir / "out").string();
+  o.params.frames = 2;
+  o.images = false;
+  REQUIRE(tb::RunBirth(o) == 0);
+  std::ifstream in(dir / "out" / "birth.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  REQUIRE(j.size() == 1);
+  const nlohmann::json& he = j[0]["hand_eye"];
+  INFO(he.dump());
+  CHECK(he["corners_seen"].get<int>() == 8);
+  // The believed pose is the estimate (not the model's: a nonzero error), within the targets.
+  CHECK(he["error_mm"].get<double>() > 0.0);
+  CHECK(he["error_mm"].get<double>() < 2.0);
+  CHECK(he["error_deg"].get<double>() < 0.5);
+  fs::remove_all(dir);
+}
