@@ -217,8 +217,8 @@ int main(int argc, char** argv) {
   birth->add_option("--t-theta", birth_opts.params.accumulator.confirm.t_theta_deg, "Confirmation angle t_theta [deg]")
       ->capture_default_str();
   birth->add_flag("!--no-images", birth_opts.images, "No per-frame PNGs and no video");
-  birth->add_flag("!--no-refine", birth_opts.params.accumulator.refine_positions,
-                  "Positions only moved by the motion, never averaged with new views (the paper)");
+  birth->add_flag("--refine", birth_opts.params.accumulator.refine_positions,
+                  "Average each confirmed primitive's position over the views that confirm it (beyond the paper)");
   birth->add_flag("!--keep-unreliable-depth", birth_opts.params.accumulator.skip_unreliable_depth,
                   "Also accumulate primitives along the epipolar lines (depth not fixed by stereo)");
   birth->add_option("--calibration", birth_opts.calibration,

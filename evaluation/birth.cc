@@ -114,13 +114,16 @@ struct FrameScore {
   int frame = 0, model = 0, on_object = 0, background_in_model = 0, background_decided = 0, gripper_in_model = 0;
   double precision = 0, background_rejection = 0, coverage = 0;
   int truth_edges = 0;
+  int round_edges = 0;                          // of truth_edges: occluding contours of round surfaces
+  double coverage_round = 0, coverage_rigid = 0;  // coverage of those, and of all other true edges
 };
 
 json ToJson(const FrameScore& s) {
   return {{"frame", s.frame}, {"model", s.model}, {"on_object", s.on_object}, {"precision", s.precision},
           {"background_in_model", s.background_in_model}, {"background_decided", s.background_decided},
           {"background_rejection", s.background_rejection}, {"gripper_residue", s.gripper_in_model},
-          {"coverage", s.coverage}, {"truth_edges", s.truth_edges}};
+          {"coverage", s.coverage}, {"truth_edges", s.truth_edges}, {"round_edges", s.round_edges},
+          {"coverage_round", s.coverage_round}, {"coverage_rigid", s.coverage_rigid}};
 }
 
 json ToJson(const FrameUpdate& u) {
@@ -224,7 +227,17 @@ class BirthReferee : public objectbirth::BirthObserver {
       if (c.geom < 0 || m_->geom_bodyid[c.geom] != body_ || !c.X.allFinite()) continue;
       const Eigen::Vector3d p_O = X_OW * (X_WC1 * c.X.cast<double>());
       const uint64_t k = VoxelKey(p_O, 0.002);
-      if (edge_keys_.insert(k).second) edge_points_.push_back(p_O);
+      if (!edge_keys_.insert(k).second) continue;
+      edge_points_.push_back(p_O);
+      // The paper's stated limitation: an occluding contour of a round surface is not a fixed curve
+      // on the object, so it cannot move rigidly. Such a boundary point: an occluding (body or depth)
+      // boundary whose nearer side is a curved geom (or, for the polygonal cup, a wall segment: a
+      // box less than 1 cm wide in both horizontal axes).
+      const int t = m_->geom_type[c.geom];
+      const double* sz = m_->geom_size + 3 * c.geom;
+      const bool curved = t == mjGEOM_CYLINDER || t == mjGEOM_ELLIPSOID || t == mjGEOM_SPHERE || t == mjGEOM_CAPSULE ||
+                          (t == mjGEOM_BOX && std::min(sz[0], sz[1]) < 0.005 && sz[2] > 0.02);
+      edge_round_.push_back(curved && (c.kind & (kEdgeBody | kEdgeDepth)) != 0 && (c.kind & kEdgeCrease) == 0);
     }
   }
 
@@ -251,9 +264,17 @@ class BirthReferee : public objectbirth::BirthObserver {
     s.precision = s.model > 0 ? static_cast<double>(s.on_object) / s.model : 0.0;
     s.background_rejection =
         s.background_decided > 0 ? 1.0 - static_cast<double>(s.background_in_model) / s.background_decided : 1.0;
-    int covered = 0;
-    for (const Eigen::Vector3d& e : edge_points_) covered += model_O.AnyWithin(e, tol_) ? 1 : 0;
+    int covered = 0, round = 0, round_covered = 0;
+    for (size_t i = 0; i < edge_points_.size(); ++i) {
+      const bool hit = model_O.AnyWithin(edge_points_[i], tol_);
+      covered += hit ? 1 : 0;
+      if (edge_round_[i]) ++round, round_covered += hit ? 1 : 0;
+    }
     s.truth_edges = static_cast<int>(edge_points_.size());
+    s.round_edges = round;
+    s.coverage_round = round > 0 ? static_cast<double>(round_covered) / round : 0.0;
+    const int rigid = s.truth_edges - round;
+    s.coverage_rigid = rigid > 0 ? static_cast<double>(covered - round_covered) / rigid : 0.0;
     s.coverage = edge_points_.empty() ? 0.0 : static_cast<double>(covered) / edge_points_.size();
     return s;
   }
@@ -298,6 +319,7 @@ class BirthReferee : public objectbirth::BirthObserver {
   std::map<const Accumulator*, std::map<int, int>> background_born_;
   std::unordered_set<uint64_t> edge_keys_;
   std::vector<Eigen::Vector3d> edge_points_;
+  std::vector<bool> edge_round_;
   std::vector<FrameScore> scores_, scores_base_;
   std::vector<cv::Mat> pictures_;
 };
@@ -460,6 +482,18 @@ std::string Markdown(const std::string& scenario, const BirthOptions& o, const s
                     r.calib_deg, r.calib_rms_mm);
       md << b;
     }
+  }
+  md << "\nThe round-contour limitation: the true visible edges split into occluding contours of round "
+        "surfaces (they do not move rigidly with the object) and all others, coverage of each (with pruning; "
+        "without in brackets):\n\n| grasp | round contours / all true edges | coverage, round | coverage, others |\n"
+        "|---|---|---|---|\n";
+  for (const RunSummary& r : runs) {
+    if (!r.ran) continue;
+    char b[256];
+    std::snprintf(b, sizeof b, "| %s | %d / %d | %s (%s) | %s (%s) |\n", r.grasp.c_str(), r.last.round_edges,
+                  r.last.truth_edges, Pct(r.last.coverage_round).c_str(), Pct(r.last_base.coverage_round).c_str(),
+                  Pct(r.last.coverage_rigid).c_str(), Pct(r.last_base.coverage_rigid).c_str());
+    md << b;
   }
   md << "\nPer frame count (with pruning; without in brackets):\n\n"
      << "| grasp | frame | model | precision | background rejection | coverage |\n|---|---|---|---|---|---|\n";

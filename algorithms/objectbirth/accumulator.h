@@ -49,10 +49,12 @@ struct AccumulatorParams {
   ConfirmationParams confirm;
   GripperBoxes gripper;
   bool prune = true;             // false: nothing is forgotten (the "without Bayes pruning" baseline)
-  // Beyond the paper: a confirmed primitive's position becomes the running mean of its own and the
-  // positions of the new 3D primitives it explained (seen from other views, so stereo depth errors
-  // average out). false: positions are only moved by the motion (the paper).
-  bool refine_positions = true;
+  // Beyond the paper (off by default): a confirmed primitive's position becomes the running mean of
+  // its own and the positions of the new 3D primitives it explained (other views, so stereo depth
+  // errors average out). Measured to help nothing on the box and to hurt on round objects, whose
+  // occluding contours are re-observed elsewhere on the surface (docs/objectbirth.md). false: positions
+  // are only moved by the motion (the paper).
+  bool refine_positions = false;
   // New primitives whose depth stereo cannot fix (contours along the epipolar lines,
   // Primitive3D::depth_reliable) are not added, as the grasping reflex drops them.
   bool skip_unreliable_depth = true;

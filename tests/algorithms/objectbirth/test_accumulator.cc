@@ -61,9 +61,10 @@ std::vector<Feature> Scene(const Eigen::Vector3d& c, std::mt19937* rng) {
 // "Perception" of the current features: both projections as 2D primitives, the 3D primitive itself
 // (with a small slide along the contour: views resample contours at shifted points).
 StereoPerception Perceive(const std::vector<Feature>& feats, const RectifiedGeometry& g, std::mt19937* rng,
-                          std::vector<bool>* is_object) {
+                          std::vector<bool>* is_object, double depth_noise = 0.0) {
   StereoPerception s;
   std::uniform_real_distribution<double> slide(-0.0015, 0.0015);
+  std::normal_distribution<double> along_ray(0.0, 1.0);
   is_object->clear();
   for (const Feature& f : feats) {
     Primitive3D p;
@@ -75,6 +76,8 @@ StereoPerception Perceive(const std::vector<Feature>& feats, const RectifiedGeom
     if (pl.x < 0 || pl.x > 639 || pl.y < 0 || pl.y > 479 || pr.x < 0 || pr.x > 639 || pr.y < 0 || pr.y > 479) continue;
     Primitive2D l, r;
     l.pos = pl, l.theta = tl, r.pos = pr, r.theta = tr;
+    // Stereo depth error: along the line of sight, after the projections were taken.
+    if (depth_noise > 0) p.X += depth_noise * along_ray(*rng) * p.X.normalized();
     p.left = static_cast<int>(s.left.size());
     p.right = static_cast<int>(s.right.size());
     s.left.push_back(l);
@@ -88,12 +91,13 @@ StereoPerception Perceive(const std::vector<Feature>& feats, const RectifiedGeom
 struct Run {
   std::unique_ptr<Accumulator> acc;
   int model_object = 0, model_background = 0, extracted_object = 0;
+  double mean_edge_distance = 0;  // of the model primitives [m]
   std::vector<FrameUpdate> updates;
 };
 
 // `wrong_motion`: the accumulator is told the cube stands still.
 Run Simulate(int frames, bool wrong_motion, const AccumulatorParams& params, const Eigen::Isometry3d& X_C1E,
-             double width) {
+             double width, double depth_noise = 0.0) {
   const RectifiedGeometry g = RectifiedGeometry::FromCalibration(Rig());
   Run out;
   out.acc = std::make_unique<Accumulator>(g, cv::Size(640, 480), params);
@@ -111,7 +115,7 @@ Run Simulate(int frames, bool wrong_motion, const AccumulatorParams& params, con
         if (ft.object) ft.X = step * ft.X, ft.t = step.linear() * ft.t;
       }
     }
-    const StereoPerception s = Perceive(feats, g, &rng, &is_object);
+    const StereoPerception s = Perceive(feats, g, &rng, &is_object, depth_noise);
     out.updates.push_back(acc->Update(s, wrong_motion ? Eigen::Isometry3d::Identity() : step, X_C1E, width));
   }
   out.extracted_object = 0;
@@ -128,7 +132,9 @@ Run Simulate(int frames, bool wrong_motion, const AccumulatorParams& params, con
     std::sort(d.data(), d.data() + 3);
     const bool on_edge = std::hypot(d(0), d(1)) < 0.002;
     (on_edge ? out.model_object : out.model_background)++;
+    out.mean_edge_distance += std::hypot(d(0), d(1));
   }
+  if (out.model_object + out.model_background > 0) out.mean_edge_distance /= out.model_object + out.model_background;
   return out;
 }
 
@@ -188,4 +194,18 @@ TEST_CASE("gripper boxes follow the jaw width; orientation distance wraps at pi"
   CHECK(b.Contains(Eigen::Vector3d(0, 0.07, -0.08), 0.04));       // the palm
   CHECK(OrientationDistance(0.05, M_PI - 0.05) == Approx(0.1));
   CHECK(OrientationDistance(1.0, 1.2) == Approx(0.2));
+}
+
+TEST_CASE("averaging positions over confirming views reduces stereo depth noise on a rigid object", "[objectbirth]") {
+  AccumulatorParams p;
+  p.remove_gripper = false;
+  p.refine_positions = false;
+  const Run plain = Simulate(14, false, p, Eigen::Isometry3d::Identity(), 0.05, 0.002);
+  p.refine_positions = true;
+  const Run refined = Simulate(14, false, p, Eigen::Isometry3d::Identity(), 0.05, 0.002);
+  INFO("mean distance to the cube's edges: plain " << plain.mean_edge_distance << " m, refined "
+                                                   << refined.mean_edge_distance << " m");
+  // Background primitives are far (> 1 cm) from the cube's edges: keep the comparison to cube-like models.
+  REQUIRE(plain.model_object > 50);
+  CHECK(refined.mean_edge_distance < 0.8 * plain.mean_edge_distance);
 }
