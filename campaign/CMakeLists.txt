@@ -10,5 +10,5 @@ tb_add_library(tb_campaign_data
 tb_add_library(tb_campaign
   SOURCES layout.cc grasp_source.cc ega_source.cc trial_runner.cc trial_recording.cc campaign_runner.cc
           trial_budget.cc
-  DEPS tb_campaign_data tb_sim tb_drivers tb_render tb_perception tb_grasping tb_haptics tb_version Threads::Threads
+  DEPS tb_campaign_data tb_sim tb_drivers tb_render tb_perception tb_grasping tb_haptics tb_objectbirth tb_version Threads::Threads
        opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d)

@@ -8,11 +8,13 @@
 #include <sstream>
 
 #include "algorithms/grasping/grasp_execution.h"
+#include "algorithms/objectbirth/hand_eye.h"
 #include "algorithms/haptics/touch_readout.h"
 #include "campaign/display.h"
 #include "campaign/trial_budget.h"
 #include "campaign/trial_recording.h"
 #include "devices/drivers/recording.h"
+#include "devices/recalibrated_stereo_camera.h"
 #include "sim/mujoco_errors.h"
 #include "sim/render/sim_stereo_camera.h"
 
@@ -203,8 +205,7 @@ void TrialRunner::set_record_dir(const std::string& dir) {
 
 void TrialRunner::BeginRecording(int index) {
   if (recording_ == nullptr) return;
-  EnsureCamera();  // the camera's calibration goes into the folder
-  recording_->set_camera(camera_.get());
+  EnsureCamera();  // the camera's calibration goes into the folder (set by EnsureCamera)
   const std::filesystem::path final_dir(TrialRecordingDir(record_dir_, index));
   record_tmp_ = (final_dir.parent_path() / ("." + final_dir.filename().string() + ".tmp")).string();
   std::filesystem::remove_all(record_tmp_);
@@ -245,16 +246,51 @@ void TrialRunner::EndRecording(const TrialRecord& r) {
   std::filesystem::rename(tmp, final_dir);
 }
 
+void TrialRunner::set_after_grasp(AfterGrasp f) {
+  after_grasp_ = std::move(f);
+  if (after_grasp_ && camera_ == nullptr) {
+    try {
+      SimStereoCameraOptions options;
+      options.render.width = scenario_.camera.width;
+      options.render.height = scenario_.camera.height;
+      camera_ = std::make_unique<SimStereoCamera>(rig_->world(), options);
+    } catch (const std::exception& err) {
+      throw std::runtime_error(scenario_.source_path + ": the phase after the grasp needs the stereo camera: " + err.what());
+    }
+  }
+}
+
 void TrialRunner::set_interrupt(const std::atomic<bool>* flag) { rig_->world().set_interrupt(flag); }
 
 void TrialRunner::EnsureCamera() {
-  if (camera_ == nullptr || camera_->active()) return;
-  if (camera_->state() == LifecycleState::kUnconfigured) {
-    if (Status s = camera_->configure(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+  if (camera_ == nullptr) return;
+  if (!camera_->active()) {
+    if (camera_->state() == LifecycleState::kUnconfigured) {
+      if (Status s = camera_->configure(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+    }
+    if (Status s = camera_->activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
   }
-  if (Status s = camera_->activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
-  rig_->robot().camera = camera_.get();
-  if (recording_ != nullptr) recording_->set_camera(camera_.get());
+  StereoCamera* cam = estimated_camera_ != nullptr ? estimated_camera_.get() : static_cast<StereoCamera*>(camera_.get());
+  rig_->robot().camera = cam;
+  if (recording_ != nullptr) recording_->set_camera(cam);
+}
+
+void TrialRunner::CalibrateCamera() {
+  SimWorld& world = rig_->world();
+  if (Status s = rig_->Reset(); !s.ok()) throw std::runtime_error(s.ToString());
+  world.set_step_limit(-1);
+  EnsureCamera();
+  const objectbirth::HandEyeResult he = objectbirth::CalibrateHandEye(rig_->robot(), objectbirth::HandEyeParams{});
+  if (!he.ok) throw std::runtime_error(scenario_.source_path + ": camera_calibration: estimated: " + he.error);
+  auto cam = std::make_unique<RecalibratedStereoCamera>(camera_.get(), he.X_WC1);
+  if (Status s = cam->configure(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+  if (Status s = cam->activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+  estimated_camera_ = std::move(cam);
+  hand_eye_corners_ = he.corners_seen;
+  const Pose truth = camera_->calibration().X_WC1;  // the model's pose: for the report only
+  hand_eye_error_mm_ = 1000 * (he.X_WC1.translation() - truth.translation()).norm();
+  hand_eye_error_deg_ = Eigen::AngleAxisd(he.X_WC1.linear() * truth.linear().transpose()).angle() * 180 / M_PI;
+  EnsureCamera();
 }
 
 void TrialRunner::FindDuplicates() {
@@ -297,8 +333,8 @@ TrialRecord TrialRunner::Run(int index) {
   using WallClock = std::chrono::steady_clock;
   const auto wall0 = WallClock::now();
   SimWorld& world = rig_->world();
-  const int64_t steps0 = world.step_count();
-  const double step_s0 = world.step_seconds();
+  int64_t steps0 = world.step_count();
+  double step_s0 = world.step_seconds();
 
   interrupted_ = false;
   TrialRecord rec;
@@ -340,6 +376,11 @@ TrialRecord TrialRunner::Run(int index) {
   if (empty_slot()) return record_empty();
 
   try {
+    if (scenario_.camera_calibration == "estimated" && camera_ != nullptr && estimated_camera_ == nullptr) {
+      CalibrateCamera();
+      steps0 = world.step_count();  // the calibration is not part of the trial
+      step_s0 = world.step_seconds();
+    }
     if (Status s = rig_->Reset(); !s.ok()) throw std::runtime_error(s.ToString());
     world.set_step_limit(world.step_count() + step_limit_);
     layout_->Apply(rec.trial_seed);
@@ -403,7 +444,7 @@ TrialRecord TrialRunner::Run(int index) {
     // modes) starts from the same settled state, so its trial would repeat that one exactly: reuse it.
     const int original = duplicate_of_[static_cast<size_t>(rec.grasp_index)];
     const bool explain = !explain_dir_.empty() && source_->WantsExplanation(rec.grasp_index);
-    if (original >= 0 && !explain) {
+    if (original >= 0 && !explain && !after_grasp_) {
       const auto it = executed_.find(original);
       if (it != executed_.end()) {
         const TrialRecord& o = it->second;
@@ -467,8 +508,14 @@ TrialRecord TrialRunner::Run(int index) {
       rec.error = world.interrupted() ? "interrupted"
                                       : "step budget of " + std::to_string(step_limit_) + " steps exhausted";
       rec.gt_lifted = rec.gt_held = rec.gt_success = false;
-    } else if (explain) {
-      Explain(rec);
+    } else {
+      if (explain) Explain(rec);
+      if (after_grasp_) {
+        EnsureCamera();
+        world.set_step_limit(-1);  // the grasp's budget does not cover the extra phase
+        TruthView view(rig_->truth(), camera_.get(), &rig_->world());
+        after_grasp_(rec, rig_->robot(), view);
+      }
     }
     if (!world.diverged() && !world.over_budget() && !world.interrupted()) {
       TrialRecord& kept = executed_[rec.grasp_index];

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -44,6 +45,11 @@ class TrialRunner {
   bool interrupted() const { return interrupted_; }  // of the last Run()
 
   SimRig& rig() { return *rig_; }
+  // The hand-eye estimate's error against the model's camera pose (camera_calibration: estimated,
+  // after the first trial that needed the camera); negative before.
+  double hand_eye_error_mm() const { return hand_eye_error_mm_; }
+  double hand_eye_error_deg() const { return hand_eye_error_deg_; }
+  int hand_eye_corners() const { return hand_eye_corners_; }
   GraspSource& source() { return *source_; }
   // Explanation images (GraspSource::WantsExplanation) go to this directory ("" = none); it is
   // created when the first image is written. Images are named <scene>_t<trial>_<type>.png.
@@ -52,12 +58,23 @@ class TrialRunner {
   // docs/record_replay.md): the algorithms then run on recording drivers wrapping the rig's. A
   // trial's folder appears complete (written aside and renamed) or not at all; "" = no recording.
   void set_record_dir(const std::string& dir);
+  // A phase after the grasp (e.g. "birth of an object", evaluation/birth.h): called after every
+  // executed grasp that did not end in a simulation error, while the robot still holds what it
+  // grasped, with the trial's record and the experimenter's view (for scoring only). Setting one
+  // gives the robot a stereo camera and turns off the reuse of duplicate grasps' trials.
+  using AfterGrasp = std::function<void(const TrialRecord& record, Robot& robot, const ExperimenterView& view)>;
+  void set_after_grasp(AfterGrasp f);
 
  private:
   void EnsureCamera();
   Robot& robot();  // the rig's robot, or the recording one
   void BeginRecording(int index);
   void EndRecording(const TrialRecord& record);
+  // camera_calibration "estimated": from a freshly reset world the robot calibrates its camera pose
+  // itself (algorithms/objectbirth/hand_eye.h), once per runner; every later trial starts from a reset
+  // again, so the trials do not depend on it (only the perception's X_WC1 does). Throws naming the
+  // scenario field if the calibration fails.
+  void CalibrateCamera();
   void Explain(const TrialRecord& record);
   void FindDuplicates();  // duplicate_of_ for plan_
 
@@ -67,6 +84,7 @@ class TrialRunner {
   std::unique_ptr<GraspSource> source_;
   std::string scene_stem_;
   std::unique_ptr<SimStereoCamera> camera_;  // only if the source needs_camera()
+  std::unique_ptr<StereoCamera> estimated_camera_;  // camera_ seen through the robot's own calibration
   std::unique_ptr<TouchReadout> readout_;    // raw-count (FSR) tips: their calibrated inverse
   std::string explain_dir_;
   std::string record_dir_;
@@ -75,6 +93,9 @@ class TrialRunner {
   bool record_planned_ = false;  // this trial planned its layout (plan.json written)
   bool record_executed_ = false;
   std::string record_grasp_, record_log_;  // JSON of the executed grasp and its verdict
+  AfterGrasp after_grasp_;
+  double hand_eye_error_mm_ = -1, hand_eye_error_deg_ = -1;
+  int hand_eye_corners_ = 0;
   int64_t step_limit_ = -1;  // per trial (TrialStepLimit)
   bool interrupted_ = false;
   // Cache: the plan for the current layout, shared by its slots when run in order.

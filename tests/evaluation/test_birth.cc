@@ -1,0 +1,169 @@
+// The birth-of-an-object evaluation: the analytic surface distance against closed forms, and the
+// `testbed birth` run end to end on the scripted cup (a short turn), with its bad inputs.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "../sim/sim_test_util.h"
+#include "evaluation/birth.h"
+#include "sim/world.h"
+
+namespace fs = std::filesystem;
+
+TEST_CASE("body surface distance matches the closed forms of box, cylinder, capsule and sphere", "[birth]") {
+  tb::testing::TempMjcf xml(R"(<mujoco><worldbody>
+    <body name="b" pos="0.1 0 0" euler="0 0 90">
+      <geom type="box" size="0.02 0.03 0.04"/>
+    </body>
+    <body name="c" pos="0 0.3 0"><geom type="cylinder" size="0.05 0.1"/></body>
+    <body name="k" pos="0 -0.3 0"><geom type="capsule" size="0.01 0.05"/></body>
+    <body name="s" pos="0.5 0 0"><geom type="sphere" size="0.03"/><geom type="sphere" size="0.5" group="3"/></body>
+  </worldbody></mujoco>)");
+  auto w = tb::SimWorld::Load(xml.path());
+  w->Forward();
+  const mjModel* m = w->model();
+  const mjData* d = w->data();
+  auto id = [&](const char* n) { return mj_name2id(m, mjOBJ_BODY, n); };
+  // The box is yawed 90°: its 0.03 half-size runs along world x.
+  CHECK(tb::BodySurfaceDistance(m, d, id("b"), {0.1 + 0.05, 0, 0}) == Approx(0.02));
+  CHECK(tb::BodySurfaceDistance(m, d, id("b"), {0.1, 0.03, 0}) == Approx(0.01));  // inside, 1 cm from a face
+  CHECK(tb::BodySurfaceDistance(m, d, id("b"), {0.1 + 0.03 + 0.003, 0.02 + 0.004, 0}) == Approx(0.005));
+  CHECK(tb::BodySurfaceDistance(m, d, id("c"), {0.08, 0.3, 0}) == Approx(0.03));
+  CHECK(tb::BodySurfaceDistance(m, d, id("c"), {0.0, 0.3, 0.09}) == Approx(0.01));
+  CHECK(tb::BodySurfaceDistance(m, d, id("c"), {0.08, 0.3, 0.14}) == Approx(0.05));  // 3-4-5 from the rim
+  CHECK(tb::BodySurfaceDistance(m, d, id("k"), {0, -0.3, 0.07}) == Approx(0.01));
+  // Invisible (group 3) geoms do not count.
+  CHECK(tb::BodySurfaceDistance(m, d, id("s"), {0.5, 0, 0.1}) == Approx(0.07));
+}
+
+namespace {
+std::string CupScenario() { return std::string(TB_SOURCE_DIR) + "/scenarios/scripted/cup.yaml"; }
+}  // namespace
+
+TEST_CASE("bad birth options are named errors and write nothing", "[birth]") {
+  const fs::path out = fs::temp_directory_path() / ("tb_birth_bad_" + std::to_string(getpid()));
+  tb::BirthOptions o;
+  o.scenario = CupScenario();
+  o.out_dir = out.string();
+  o.params.axis = Eigen::Vector3d::Zero();
+  CHECK_THROWS_WITH(tb::RunBirth(o), Catch::Contains("BirthParams.axis"));
+  o.params.axis = Eigen::Vector3d::UnitZ();
+  o.grasps = {"no_such_grasp"};
+  CHECK_THROWS_WITH(tb::RunBirth(o), Catch::Contains("no_such_grasp"));
+  CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("a failed grasp is a recorded outcome without a birth phase", "[birth][gl]") {
+  const fs::path out = fs::temp_directory_path() / ("tb_birth_miss_" + std::to_string(getpid()));
+  tb::BirthOptions o;
+  o.scenario = CupScenario();
+  o.out_dir = out.string();
+  o.grasps = {"miss_beside"};
+  o.params.frames = 3;
+  REQUIRE(tb::RunBirth(o) == 0);
+  std::ifstream in(out / "birth.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  REQUIRE(j.size() == 1);
+  CHECK(j[0]["outcome"] != "success");
+  CHECK_FALSE(j[0].contains("scores"));
+  fs::remove_all(out);
+}
+
+namespace {
+nlohmann::json RunCup(const fs::path& out, const std::string& calibration, int frames) {
+  tb::BirthOptions o;
+  o.scenario = CupScenario();
+  o.out_dir = out.string();
+  o.grasps = {"top_across_rim"};
+  o.params.frames = frames;
+  o.calibration = calibration;
+  REQUIRE(tb::RunBirth(o) == 0);
+  std::ifstream in(out / "birth.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  REQUIRE(j.size() == 1);
+  return j[0];
+}
+}  // namespace
+
+TEST_CASE("turning the grasped cup 160 degrees: the model is the cup, the background is rejected", "[birth][gl]") {
+  const fs::path out = fs::temp_directory_path() / ("tb_birth_cup_" + std::to_string(getpid()));
+  const nlohmann::json r = RunCup(out, "model", 32);
+  REQUIRE(r["outcome"] == "success");
+  CHECK(r["turned_deg"].get<double>() == Approx(160).margin(1.0));  // measured TCP rotation
+  const nlohmann::json& last = r["scores"].back();
+  const nlohmann::json& base = r["scores_no_pruning"].back();
+  INFO(last.dump());
+  CHECK(last["model"].get<int>() >= 60);
+  CHECK(last["precision"].get<double>() >= 0.85);
+  CHECK(last["background_rejection"].get<double>() >= 0.95);
+  // The Bayes pruning is what makes the model precise: without it most of the accumulation is clutter.
+  CHECK(base["precision"].get<double>() < 0.5 * last["precision"].get<double>());
+  CHECK(last["gripper_residue"].get<int>() <= 2);
+  // The outputs exist: one picture per frame, the model and a video.
+  const fs::path dir = out / "cup_top_across_rim";
+  CHECK(fs::exists(dir / "model.ply"));
+  CHECK(fs::exists(dir / "frames" / "frame_32.png"));
+  CHECK((fs::exists(dir / "accumulation.mp4") || fs::exists(dir / "accumulation.avi")));
+  std::ifstream ply(dir / "model.ply");
+  std::string line;
+  std::getline(ply, line);
+  CHECK(line == "ply");
+  fs::remove_all(out);
+}
+
+TEST_CASE("the robot's own hand-eye calibration is within 2 mm and 0.5 degrees of the truth", "[birth][gl]") {
+  const fs::path out = fs::temp_directory_path() / ("tb_birth_he_" + std::to_string(getpid()));
+  const nlohmann::json r = RunCup(out, "estimated", 2);
+  REQUIRE(r["outcome"] == "success");
+  const nlohmann::json& he = r["hand_eye"];
+  INFO(he.dump());
+  CHECK(he["corners_seen"].get<int>() == 8);
+  CHECK(he["error_mm"].get<double>() < 2.0);
+  CHECK(he["error_deg"].get<double>() < 0.5);
+  fs::remove_all(out);
+}
+
+TEST_CASE("a calibration that sees too few corners is a named error and writes nothing", "[birth][gl]") {
+  const fs::path out = fs::temp_directory_path() / ("tb_birth_he_bad_" + std::to_string(getpid()));
+  tb::BirthOptions o;
+  o.scenario = CupScenario();
+  o.out_dir = out.string();
+  o.grasps = {"top_across_rim"};
+  o.params.frames = 2;
+  o.calibration = "estimated";
+  o.hand_eye.centre = Eigen::Vector3d(0.0, 0.3, 0.6);  // behind and above the cameras' view
+  CHECK_THROWS_WITH(tb::RunBirth(o), Catch::Contains("too few corners seen"));
+  CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("camera_calibration: estimated in the scenario: the trial runner calibrates, perception uses it", "[birth][gl]") {
+  const fs::path dir = fs::temp_directory_path() / ("tb_birth_key_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const fs::path yaml = dir / "cup_estimated.yaml";
+  std::ofstream(yaml) << "name: cup_estimated\nscene: " << TB_SOURCE_DIR << "/models/scenes/cup.xml\nseed: 11\n"
+                      << "trials: 1\ncamera_calibration: estimated\nverdict: {empty_width: 0.002}\n"
+                      << "grasps:\n  - {name: top, type: top, frame: cup, position: [0, 0, 0.075], approach: [0, 0, -1],"
+                      << " closing: [0, 1, 0], opening: 0.095}\n";
+  tb::BirthOptions o;
+  o.scenario = yaml.string();
+  o.out_dir = (dir / "out").string();
+  o.params.frames = 2;
+  o.images = false;
+  REQUIRE(tb::RunBirth(o) == 0);
+  std::ifstream in(dir / "out" / "birth.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  REQUIRE(j.size() == 1);
+  const nlohmann::json& he = j[0]["hand_eye"];
+  INFO(he.dump());
+  CHECK(he["corners_seen"].get<int>() == 8);
+  // The believed pose is the estimate (not the model's: a nonzero error), within the targets.
+  CHECK(he["error_mm"].get<double>() > 0.0);
+  CHECK(he["error_mm"].get<double>() < 2.0);
+  CHECK(he["error_deg"].get<double>() < 0.5);
+  fs::remove_all(dir);
+}
