@@ -6,9 +6,20 @@ target_compile_options(tb_warnings INTERFACE
   -Woverloaded-virtual -Wnull-dereference -Wformat=2 -Wimplicit-fallthrough
   $<$<BOOL:${TB_WERROR}>:-Werror>)
 
-if(TB_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+option(TB_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies ASan + UBSan)" OFF)
+# -fno-sanitize-recover: a UBSan finding fails the test that triggers it instead of only printing.
+if(TB_SANITIZE OR TB_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
+endif()
+
+# TB_FUZZ (clang only): every library gets libFuzzer's coverage instrumentation, and fuzz/ builds the
+# fuzz_<name> binaries beside the replay ones (scripts/fuzz.sh configures build-fuzz/ this way).
+if(TB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TB_FUZZ needs clang (CXX=clang++-14), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # tb_add_library(name SOURCES ... DEPS ...): a static library rooted at the repo top, warnings on.

@@ -15,6 +15,8 @@ PACKAGES=(
   gnuplot-nox                                   # PNG plots of the report tables
   opencv-doc                                    # real stereo photographs and chessboard pairs for tests
   slurm-wlm                                     # ctest -L slurm: a single-node cluster for scripts/slurm/
+  clang-14 libclang-rt-14-dev                   # scripts/fuzz.sh: libFuzzer targets (ASan + UBSan)
+  sqlite3                                       # scripts/fuzz.sh corpus, scripts/slurm/bench.sh: shard files
 )
 
 missing=()

@@ -22,11 +22,39 @@ bool Present(const cv::FileStorage& fs, const char* key) {
   return !n.empty() && !n.isNone();
 }
 
+// Checks an opencv-matrix node's declared header before OpenCV allocates it: OpenCV sizes the matrix
+// from `rows` x `cols` first and compares the data length after, so a damaged header (found by
+// fuzzing: `cols: %`) made it allocate and zero gigabytes. Every matrix of a calibration is at most
+// 4x4 or 1x14, so 16 per side is generous. A node that is not a map is left to the caller's checks.
+void CheckDeclaredHeader(const cv::FileNode& node, const std::string& path, const char* key) {
+  if (!node.isMap()) return;
+  const cv::FileNode rows = node["rows"], cols = node["cols"], dt = node["dt"], data = node["data"];
+  if (!rows.isInt() || !cols.isInt()) Fail(path, key, "matrix 'rows' and 'cols' must be integers");
+  const int r = static_cast<int>(rows), c = static_cast<int>(cols);
+  constexpr int kMaxSide = 16;
+  if (r < 1 || c < 1 || r > kMaxSide || c > kMaxSide) {
+    Fail(path, key, "declares a " + std::to_string(r) + "x" + std::to_string(c) +
+                        " matrix (a calibration matrix has 1 to " + std::to_string(kMaxSide) + " rows and columns)");
+  }
+  if (!dt.isString()) Fail(path, key, "matrix 'dt' must be a type string such as d");
+  const std::string type = static_cast<std::string>(dt);
+  int channels = 0;
+  size_t i = 0;
+  while (i < type.size() && i < 2 && type[i] >= '0' && type[i] <= '9') channels = channels * 10 + (type[i++] - '0');
+  if (i == 0) channels = 1;
+  if (channels != 1) Fail(path, key, "matrix 'dt' must have one channel, got '" + type + "'");
+  if (!data.isSeq() || static_cast<long>(data.size()) != static_cast<long>(r) * c) {
+    Fail(path, key, "declares a " + std::to_string(r) + "x" + std::to_string(c) + " matrix but 'data' holds " +
+                        (data.isSeq() ? std::to_string(data.size()) : std::string("no list of")) + " values");
+  }
+}
+
 cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& path, const char* key, int rows, int cols) {
   const cv::FileNode node = fs[key];
   if (node.empty() || node.isNone()) {
     Fail(path, key, "missing (expected a " + std::to_string(rows) + "x" + std::to_string(cols) + " matrix)");
   }
+  CheckDeclaredHeader(node, path, key);
   cv::Mat m;
   try {
     node >> m;
@@ -48,6 +76,7 @@ cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& path, const cha
 cv::Mat ReadDistortion(const cv::FileStorage& fs, const std::string& path, const char* key) {
   const cv::FileNode node = fs[key];
   if (node.empty() || node.isNone()) Fail(path, key, "missing (expected a 1xN distortion vector)");
+  CheckDeclaredHeader(node, path, key);
   cv::Mat m;
   try {
     node >> m;
@@ -68,6 +97,7 @@ cv::Mat ReadDistortion(const cv::FileStorage& fs, const std::string& path, const
 cv::Mat ReadTranslation(const cv::FileStorage& fs, const std::string& path, const char* key) {
   const cv::FileNode node = fs[key];
   if (node.empty() || node.isNone()) Fail(path, key, "missing (expected a 3x1 translation in metres)");
+  CheckDeclaredHeader(node, path, key);
   cv::Mat m;
   try {
     node >> m;
@@ -172,6 +202,12 @@ StereoCalibration ReadStereoCalibration(const std::string& path) {
     return ReadStereoCalibrationChecked(path);
   } catch (const cv::Exception& e) {
     throw std::runtime_error(path + ": cannot read the stereo calibration: " + e.what());
+  } catch (const std::runtime_error&) {
+    throw;  // ours, already naming the file and the key
+  } catch (const std::exception& e) {
+    // OpenCV's parser lets standard exceptions escape on some malformed bytes (found by fuzzing: a
+    // std::length_error on a comment of non-UTF-8 bytes).
+    throw std::runtime_error(path + ": cannot parse the stereo calibration: " + e.what());
   }
 }
 

@@ -13,57 +13,10 @@ done
 
 dir="$scratch/slurm_$$"
 rm -rf "$dir"
-mkdir -p "$dir/state" "$dir/spool" "$dir/log"
-host=$(hostname -s)
-port=$((20000 + $$ % 20000))  # not 6817/6818: another cluster (or test) may own those
-export SLURM_CONF="$dir/slurm.conf"
-cat > "$SLURM_CONF" <<CONF
-ClusterName=tbtest
-SlurmctldHost=$host(127.0.0.1)
-SlurmctldPort=$port
-SlurmdPort=$((port + 1))
-AuthType=auth/none
-CredType=cred/none
-SlurmUser=root
-SlurmdUser=root
-StateSaveLocation=$dir/state
-SlurmdSpoolDir=$dir/spool
-SlurmctldPidFile=$dir/slurmctld.pid
-SlurmdPidFile=$dir/slurmd.pid
-SlurmctldLogFile=$dir/log/slurmctld.log
-SlurmdLogFile=$dir/log/slurmd.log
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-JobAcctGatherType=jobacct_gather/none
-AccountingStorageType=accounting_storage/none
-MpiDefault=none
-SwitchType=switch/none
-SelectType=select/cons_tres
-SelectTypeParameters=CR_Core
-MailProg=/bin/true
-SchedulerParameters=batch_sched_delay=0
-ReturnToService=2
-$(slurmd -C | head -n 1) NodeAddr=127.0.0.1 State=UNKNOWN
-PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
-CONF
-
-ctld=""; sd=""
-cleanup() {
-  scontrol shutdown > /dev/null 2>&1 || true
-  sleep 1
-  for p in $sd $ctld; do kill "$p" 2> /dev/null || true; done
-  for p in $sd $ctld; do wait "$p" 2> /dev/null || true; done
-}
-trap cleanup EXIT
-slurmctld -D -i -f "$SLURM_CONF" > "$dir/log/ctld.out" 2>&1 &
-ctld=$!
-slurmd -D -f "$SLURM_CONF" > "$dir/log/slurmd.out" 2>&1 &
-sd=$!
-for _ in $(seq 1 300); do
-  [ "$(sinfo -h -N -o %t 2> /dev/null | head -n 1)" = "idle" ] && break
-  sleep 0.2
-done
-[ "$(sinfo -h -N -o %t | head -n 1)" = "idle" ] || { echo "FAIL: node not idle"; cat "$dir/log/"*; exit 1; }
+# shellcheck source=../../scripts/slurm/local_cluster.sh
+. "$src/scripts/slurm/local_cluster.sh"
+trap tb_slurm_stop EXIT
+tb_slurm_start "$dir" || { echo "FAIL: node not idle"; exit 1; }
 
 scenario="$src/tests/data/cup_resume.yaml"
 "$src/scripts/slurm/submit.sh" "$scenario" --shards 3 --out "$dir/out" --testbed "$exe" --wait \

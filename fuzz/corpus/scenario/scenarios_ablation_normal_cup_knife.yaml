@@ -1,0 +1,27 @@
+# The paper's unsigned normal ∇(p) instead of our "towards the cameras" (same seed, same layouts).
+name: normal_as_computed_cup_knife
+scene: models/scenes/cup_knife.xml
+seed: 103
+fingertips: microjoystick       # the paper's FSR tips (raw counts; the robot reads newtons through their inverse)
+trials: 4                     # layouts (2 per worker on 2 cores)
+randomise:
+  cup: {xy: [0.03, 0.03], yaw_deg: 180, colour: true}
+  knife: {xy: [0.03, 0.03], yaw_deg: 30, colour: true}
+generator:
+  name: ega
+  params:
+    modes: "gr,gr+pl,gr+col,gr+pl+col"
+    max_pairs: 150             # pairs per mode and layout run with their chosen EGA (more: sampled)
+    all_eight_pairs: 1         # pairs per mode and layout also run with all 8 EGAs
+    seed: 1
+    min_coplanarity: 0.7       # calibrated on the paper's ungrouped pl retention (scenarios/paper/README.md)
+    normal_sign: as_computed   # the paper's unsigned plane normal instead of "towards the cameras"
+    grasp_depth: 0.005        # fingertips only 5 mm past the edge: no surface is reconstructed, so
+                              # deeper jaws hit what lies beyond it (a plate's floor, a cup's inside)
+execution:
+  transfer_speed: 0.25        # faster free moves and a shorter hold than the defaults (the same
+  lift_speed: 0.15            # verdicts on the cup scene, 25 % less simulated time per trial)
+  hold_time: 1.0
+  lift_height: 0.30           # a 200 mm plate pinched at its rim hangs below the jaws: lift it clear
+verdict:
+  empty_width: 0.0015         # closed to 1.5 mm or less = nothing between the jaws (the 2 mm blade is not)

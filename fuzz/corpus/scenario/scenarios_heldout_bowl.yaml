@@ -1,0 +1,26 @@
+# Held-out scene "bowl", a ceramic bowl: the paper campaign's settings unchanged, on an object no
+# default was chosen on. Reported as a held-out row beside the paper scenes (scripts/run_campaign.sh).
+name: heldout_bowl
+scene: models/scenes/bowl.xml
+seed: 201
+fingertips: microjoystick       # the paper's FSR tips (raw counts; the robot reads newtons through their inverse)
+trials: 4                     # layouts (2 per worker on 2 cores)
+randomise:
+  bowl: {xy: [0.05, 0.05], yaw_deg: 180, colour: true}
+generator:
+  name: ega
+  params:
+    modes: "gr,gr+pl,gr+col,gr+pl+col"
+    max_pairs: 150             # pairs per mode and layout run with their chosen EGA (more: sampled)
+    all_eight_pairs: 1         # pairs per mode and layout also run with all 8 EGAs
+    seed: 1
+    min_coplanarity: 0.7       # calibrated on the paper's ungrouped pl retention (scenarios/paper/README.md)
+    grasp_depth: 0.005        # fingertips only 5 mm past the edge: no surface is reconstructed, so
+                              # deeper jaws hit what lies beyond it (a plate's floor, a cup's inside)
+execution:
+  transfer_speed: 0.25        # faster free moves and a shorter hold than the defaults (the same
+  lift_speed: 0.15            # verdicts on the cup scene, 25 % less simulated time per trial)
+  hold_time: 1.0
+  lift_height: 0.30           # a 200 mm plate pinched at its rim hangs below the jaws: lift it clear
+verdict:
+  empty_width: 0.0015         # closed to 1.5 mm or less = nothing between the jaws (a 4 mm wall is not)
