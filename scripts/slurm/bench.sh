@@ -2,10 +2,10 @@
 # Scale-out benchmark on a single-node Slurm cluster started here (scripts/slurm/local_cluster.sh);
 # docs/scale_out.md explains the figures. Three measurements, each against its reference in the same run:
 #   1. speed-up: one campaign (scenarios/bench_cup.yaml cut to --trials) as --shards array tasks via
-#      submit.sh --wait (shards + merge + report), against one process (`testbed run`, report
+#      submit.sh (shards + merge + report, until the merge job leaves the queue), against one process (`testbed run`, report
 #      included) with --workers 1 and with --workers $(nproc); best of --repeat;
 #   2. Slurm's scheduling overhead per shard: arrays of K no-op tasks (K = 1 and --shards*2), wall
-#      time from sbatch to the end of `sbatch --wait`; the slope is the cost of one more shard;
+#      time from sbatch until the array has left the queue; the slope is the cost of one more shard;
 #   3. merge time per 10^5 trials: 4 shard databases of a 100000-trial campaign, each holding one
 #      real trial copied to every trial index of its shard (sqlite3), merged by `testbed merge`;
 #      then the same merge again (idempotent: nothing written).
@@ -35,6 +35,13 @@ now() { date +%s.%N; }
 secs() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", b - a }'; }
 min() { printf '%s\n' "$@" | sort -g | head -n 1; }
 load() { cut -d' ' -f1-3 /proc/loadavg; }
+# Polls (every 0.1 s) until the job, or every task of the array, has left the queue: finer than
+# `sbatch --wait`, whose poll interval grows to several seconds.
+wait_job() {
+  local id="${1%%;*}"
+  [ -n "$id" ] || { echo "bench.sh: no job id" >&2; exit 1; }
+  while [ -n "$(squeue -h -j "$id" 2> /dev/null)" ]; do sleep 0.1; done
+}
 
 # The benchmark scenario, cut to $trials layouts, scene path made absolute.
 scen="$dir/bench.yaml"
@@ -54,7 +61,9 @@ for r in $(seq 1 "$repeat"); do
   t0=$(now); "$exe" run "$scen" --db "$dir/single/b.sqlite" --report "$dir/single/repN" -q --workers "$(nproc)"; t1=$(now)
   par+=("$(secs "$t0" "$t1")")
   t0=$(now)
-  "$src/scripts/slurm/submit.sh" "$scen" --shards "$shards" --out "$dir/out" --testbed "$exe" --wait > /dev/null
+  merge_id=$("$src/scripts/slurm/submit.sh" "$scen" --shards "$shards" --out "$dir/out" --testbed "$exe" \
+    | sed -n 's/^submitted merge + report: job \([0-9]*\).*/\1/p')
+  wait_job "$merge_id"
   t1=$(now)
   sl+=("$(secs "$t0" "$t1")")
   for f in "$dir/single/rep1"/*.csv; do  # the sharded run must give the same tables
@@ -68,7 +77,7 @@ t_one=$(min "${one[@]}") t_par=$(min "${par[@]}") t_sl=$(min "${sl[@]}")
 noop() {
   local k=$1 t0 t1
   t0=$(now)
-  sbatch --wait --array=0-$((k - 1)) --output=/dev/null --wrap=true > /dev/null
+  wait_job "$(sbatch --parsable --array=0-$((k - 1)) --output=/dev/null --wrap=true)"
   t1=$(now)
   secs "$t0" "$t1"
 }
@@ -113,10 +122,10 @@ Command: \`scripts/slurm/bench.sh --trials $trials --shards $shards --repeat $re
 |---|---|
 | one process, --workers 1 ($trials trials + report) | ${t_one} s (runs: ${one[*]}) |
 | one process, --workers $(nproc) | ${t_par} s (runs: ${par[*]}) |
-| Slurm, $shards shards + merge + report (submit.sh --wait) | ${t_sl} s (runs: ${sl[*]}) |
+| Slurm, $shards shards + merge + report (submit.sh, until the merge job ends) | ${t_sl} s (runs: ${sl[*]}) |
 | **speed-up Slurm vs one process --workers 1** | **$(ratio "$t_one" "$t_sl")x** |
 | speed-up Slurm vs one process --workers $(nproc) | $(ratio "$t_par" "$t_sl")x |
-| no-op array, 1 task (sbatch to --wait return) | ${t_n1} s (runs: ${n1[*]}) |
+| no-op array, 1 task (sbatch until it has left the queue) | ${t_n1} s (runs: ${n1[*]}) |
 | no-op array, $k2 tasks | ${t_n2} s (runs: ${n2[*]}) |
 | **Slurm scheduling overhead per extra shard** | **${per_shard} s** (fixed cost per submission ${t_n1} s) |
 | **merge of 4 shards, 10^5 trials in all** | **${t_merge} s** per 10^5 trials (${size} KiB per shard file) |
