@@ -2,7 +2,7 @@
 # Builds the project with AddressSanitizer + UndefinedBehaviorSanitizer (TB_SANITIZE=ON) into
 # build-asan/ and runs the tests there. Any sanitizer finding fails the test that triggers it
 # (UBSan does not recover; ASan aborts).
-# Usage: scripts/test_sanitize.sh [ctest options]; default: the CI subset below.
+# Usage: scripts/test_sanitize.sh [ctest options]; default: the CI subset below (its executables only).
 # CI runs the subset TB_SANITIZE_LABELS (a ctest -L regex); the reason and the measured times are in
 # docs/hardening.md. Pass -L . (or any ctest options) to run something else, e.g. the whole suite.
 set -euo pipefail
@@ -13,11 +13,17 @@ jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S . -B build-asan -DTB_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
   > build-asan.log 2>&1 || { cat build-asan.log; exit 1; }
-cmake --build build-asan -j"$jobs" >> build-asan.log 2>&1 || { tail -n 60 build-asan.log; exit 1; }
+# The CI subset's executables only (their libraries follow); TB_SANITIZE_TARGETS=all builds everything.
+targets="${TB_SANITIZE_TARGETS:-testbed test_scenario_yaml test_results_store test_wilson test_report test_paper_tables
+  test_campaign_runner test_ega_campaign test_cli test_cli_hardening test_bad_corpus test_drivers
+  fuzz_replay_scenario fuzz_replay_calibration fuzz_replay_results_store}"
+# shellcheck disable=SC2086
+cmake --build build-asan -j"$jobs" --target $targets >> build-asan.log 2>&1 || { tail -n 60 build-asan.log; exit 1; }
 echo "build-asan: ok (log in build-asan.log)"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:suppressions=$(pwd)/scripts/sanitize/lsan.supp}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$(pwd)/scripts/sanitize/lsan.supp}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+# The kill/resume soak is left out: it tests signal timing, not memory safety, and is the slowest case.
 labels="${TB_SANITIZE_LABELS:-campaign|apps|fuzz|drivers}"
-if [ $# -eq 0 ]; then set -- -L "$labels"; fi
+if [ $# -eq 0 ]; then set -- -L "$labels" -E "SIGKILL at 12 random moments"; fi
 ctest --test-dir build-asan --output-on-failure -j"$jobs" "$@"
