@@ -100,7 +100,8 @@ for t in "${run[@]}"; do
   rc=$?
   set -e
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
-  secs=$(sed -n 's/^stat::total_time_in_seconds: *//p' "$log" | tail -n 1)  # absent in libFuzzer 14
+  # -fork mode prints no final stats: its last progress line "#N: cov: ..." has the total.
+  [ -n "$execs" ] || execs=$(sed -n 's/^#\([0-9]*\): cov:.*/\1/p' "$log" | tail -n 1)
   crashes=$(find "$art" -type f | wc -l)
   echo "fuzz: $t: ${execs:-?} executions, ${seconds} s budget, exit $rc, $crashes crash file(s) in $art (log $log)"
   if [ "$rc" -ne 0 ]; then
