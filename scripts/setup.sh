@@ -16,6 +16,8 @@ PACKAGES=(
   opencv-doc                                    # real stereo photographs and chessboard pairs for tests
   slurm-wlm                                     # ctest -L slurm: a single-node cluster for scripts/slurm/
   libmodbus-dev                                 # Modbus RTU gripper driver (devices/drivers/robotiq_gripper.h)
+  clang-14 libclang-rt-14-dev                   # scripts/fuzz.sh: libFuzzer targets (ASan + UBSan)
+  sqlite3                                       # scripts/fuzz.sh corpus, scripts/slurm/bench.sh: shard files
 )
 
 missing=()
