@@ -226,6 +226,8 @@ int main(int argc, char** argv) {
   vrf->add_option("--out,-o", ver.out_dir, "Output directory")->capture_default_str();
   vrf->add_option("--agree-tolerance", ver.run.probe_params.agree_tolerance,
                   "m: a contact confirms the mono only this close to it (0: any contact, as the paper)")
+      ->capture_default_str();
+
   // birth
   tb::BirthOptions birth_opts;
   std::vector<double> birth_axis;

@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <opencv2/core/persistence.hpp>
+#include <yaml-cpp/yaml.h>
 #include <stdexcept>
 #include <vector>
 
@@ -211,7 +214,45 @@ StereoCalibration ReadStereoCalibration(const std::string& path) {
   }
 }
 
+// OpenCV 4.6's YAML parser loops forever on some malformed files (found by fuzzing: a top-level key
+// indented, then one that is not; fuzz/regressions/calibration/opencv_yaml_parser_loop*.yaml). So a
+// YAML file that yaml-cpp can read (OpenCV's non-standard "%YAML:1.0" line aside) must be a map with
+// at least one calibration key at its top level before OpenCV sees it; the keys themselves are then
+// checked after OpenCV's parse, as before. yaml-cpp accepts the
+// looping inputs as YAML, but not as a map with any calibration key. This narrows the hang; it
+// cannot prove that no other input loops inside OpenCV (docs/hardening.md).
+static void CheckYamlStructure(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  std::string text = buf.str();
+  const size_t start = text.find_first_not_of(" \t\r\n");
+  if (start == std::string::npos || text[start] == '<' || text[start] == '{') return;  // XML or JSON
+  if (text.compare(start, 5, "%YAML") == 0) {
+    const size_t eol = text.find('\n', start);
+    text = eol == std::string::npos ? std::string() : "\n" + text.substr(eol + 1);  // keep line numbers
+  }
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(text);
+  } catch (const YAML::Exception&) {
+    return;  // yaml-cpp is stricter than OpenCV on some valid files: OpenCV's own checks decide
+  }
+  bool any_key = false;
+  if (docs.size() == 1 && docs[0].IsMap()) {
+    for (const auto& kv : docs[0]) {
+      for (const char* key : {"image_width", "image_height", "K1", "D1", "K2", "D2", "R", "T"}) {
+        if (kv.first.IsScalar() && kv.first.Scalar() == key) any_key = true;
+      }
+    }
+  }
+  if (!any_key)
+    throw std::runtime_error(path + ": cannot parse the stereo calibration: expected one YAML map of the keys "
+                                    "image_width, image_height, K1, D1, K2, D2, R, T at its top level");
+}
+
 static StereoCalibration ReadStereoCalibrationChecked(const std::string& path) {
+  CheckYamlStructure(path);
   cv::FileStorage fs;
   try {
     fs.open(path, cv::FileStorage::READ);
