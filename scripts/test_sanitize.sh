@@ -20,7 +20,7 @@ targets="${TB_SANITIZE_TARGETS:-testbed test_scenario_yaml test_results_store te
 # shellcheck disable=SC2086
 cmake --build build-asan -j"$jobs" --target $targets >> build-asan.log 2>&1 || { tail -n 60 build-asan.log; exit 1; }
 echo "build-asan: ok (log in build-asan.log)"
-export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:suppressions=$(pwd)/scripts/sanitize/lsan.supp}"
+export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}"  # LSan reads its suppressions below
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$(pwd)/scripts/sanitize/lsan.supp}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 # The kill/resume soak is left out: it tests signal timing, not memory safety, and is the slowest case.

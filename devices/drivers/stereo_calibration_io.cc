@@ -216,10 +216,10 @@ StereoCalibration ReadStereoCalibration(const std::string& path) {
 
 // OpenCV 4.6's YAML parser loops forever on some malformed files (found by fuzzing: a top-level key
 // indented, then one that is not; fuzz/regressions/calibration/opencv_yaml_parser_loop*.yaml). So a
-// YAML file that yaml-cpp can read (OpenCV's non-standard "%YAML:1.0" line aside) must be a map with
-// at least one calibration key at its top level before OpenCV sees it; the keys themselves are then
-// checked after OpenCV's parse, as before. yaml-cpp accepts the
-// looping inputs as YAML, but not as a map with any calibration key. This narrows the hang; it
+// YAML file must be valid YAML to yaml-cpp (OpenCV's non-standard "%YAML:1.0" line aside) and a map
+// with at least one calibration key at its top level before OpenCV sees it; the keys themselves are
+// then checked after OpenCV's parse, as before. yaml-cpp accepts the known looping inputs as YAML,
+// but not as a map with any calibration key. This narrows the hang; it
 // cannot prove that no other input loops inside OpenCV (docs/hardening.md).
 static void CheckYamlStructure(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -232,15 +232,19 @@ static void CheckYamlStructure(const std::string& path) {
     const size_t eol = text.find('\n', start);
     text = eol == std::string::npos ? std::string() : "\n" + text.substr(eol + 1);  // keep line numbers
   }
-  std::vector<YAML::Node> docs;
+  YAML::Node doc;
   try {
-    docs = YAML::LoadAll(text);
-  } catch (const YAML::Exception&) {
-    return;  // yaml-cpp is stricter than OpenCV on some valid files: OpenCV's own checks decide
+    doc = YAML::Load(text);  // the first document; yaml-cpp 0.7's LoadAll loops on some inputs
+  } catch (const YAML::Exception& e) {
+    // Not YAML at all: refused here, since OpenCV may loop on it (a fuzzer found such a variant of
+    // the known inputs within 60 runs once those were seeds).
+    std::string where = path;
+    if (!e.mark.is_null()) where += ":" + std::to_string(e.mark.line + 1);
+    throw std::runtime_error(where + ": cannot parse the stereo calibration: not valid YAML: " + e.msg);
   }
   bool any_key = false;
-  if (docs.size() == 1 && docs[0].IsMap()) {
-    for (const auto& kv : docs[0]) {
+  if (doc.IsMap()) {
+    for (const auto& kv : doc) {
       for (const char* key : {"image_width", "image_height", "K1", "D1", "K2", "D2", "R", "T"}) {
         if (kv.first.IsScalar() && kv.first.Scalar() == key) any_key = true;
       }

@@ -188,13 +188,14 @@ TEST_CASE("the file driver rejects missing, unreadable and mismatched inputs wit
 
 // Fuzz regression (fuzz/regressions/calibration/): a damaged matrix header made OpenCV allocate and
 // zero a matrix of the declared size before noticing the data was short; the run took > 10 s and
-// gigabytes. The header is now checked first, and the error names the file and the key.
+// gigabytes. The header is now checked first, and the error names the file and the key. (That file,
+// `cols: %`, is not valid YAML either, and the YAML pre-check refuses it first, naming its line.)
 TEST_CASE("a calibration matrix whose header declares a huge or inconsistent size is refused up front",
           "[drivers]") {
   const std::string found = std::string(TB_SOURCE_DIR) + "/fuzz/regressions/calibration/huge_matrix_header.yaml";
   REQUIRE(fs::exists(found));
   CHECK_THROWS_WITH(tb::ReadStereoCalibration(found),
-                    Catch::Contains("huge_matrix_header.yaml") && Catch::Contains("key 'D2'"));
+                    Catch::Contains("huge_matrix_header.yaml:22") && Catch::Contains("not valid YAML"));
 
   const fs::path dir = Scratch("header");
   const auto with_d1 = [&](const std::string& name, const std::string& d1) {
