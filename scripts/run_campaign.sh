@@ -10,7 +10,7 @@
 # Usage: scripts/run_campaign.sh [--quick | --ablations | --scripted] [testbed run options], e.g. --workers 1
 #   (default)   scenarios/paper/*.yaml (4 layouts per scene; every emitted pair tested once with its
 #               chosen EGA, one pair per mode with all 8) and the held-out scenes scenarios/heldout/*.yaml
-#               (bowl, pan, mug: objects no default was chosen on); about 4 minutes on 2 cores
+#               (bowl, pan, mug: objects no default was chosen on); about 5 minutes on 2 cores
 #   --ablations the default set plus scenarios/ablation/*.yaml: the oracle ablation (ground-truth 3D
 #               primitives: the "why grasps fail" table) and the paper's unsigned plane normal, on the
 #               same layouts (about 12 minutes); report in results/ablations/

@@ -10,8 +10,10 @@
 //   link(i, j)  a candidate link whose two primitives are near in 3D, |v| <= max_link_distance
 //               (v = X_j − X_i: a stereo mismatch puts a neighbour at another depth), and collinear in
 //               3D: with α_k the angle between the line of t_k and v, col3 = 1 − |sin((α_i + α_j)/2)|
-//               >= min_collinearity (0: off; the default while single-primitive 3D orientations are
-//               tens of degrees off: the 2D links already require collinearity in both images).
+//               >= min_collinearity (0: off). A link thus needs collinearity in both images (the 2D
+//               links) and in 3D, as the paper's small groups are collinear neighbourhoods of 3D
+//               primitives; the default 0.7 was calibrated on the paper's grouped counts, on layouts
+//               other than the reported ones too (docs/grasping.md "Grouping").
 //   small group g(i) = {i} ∪ {j : link(i, j)}.
 //   large groups: union–find over the links, visited in order of decreasing col3 (ties by index), where
 //               a union is refused if the two groups together would hold two primitives whose lines
@@ -33,7 +35,7 @@
 namespace tb {
 
 struct GraspGroupParams {
-  double min_collinearity = 0.0;   // col3 of a link (0.8: mean angle to the joining line ≤ 11.5°); 0: off
+  double min_collinearity = 0.7;   // col3 of a link (0.7: mean angle to the joining line ≤ 17.5°); 0: off
   double max_link_distance = 0.03;  // m; links longer than this are not local
   // Defaults calibrated on paper [A]'s grouped hypothesis counts (docs/grasping.md "Grouping"): no
   // cumulative cut (a plate's rim stays one contour, as in the paper), corners cut at 20° per link.

@@ -11,3 +11,17 @@ tb_add_test(test_campaign_runner SOURCES test_campaign_runner.cc DEPS tb_campaig
 tb_add_test(test_ega_campaign SOURCES test_ega_campaign.cc DEPS tb_campaign LABELS campaign)
 # Record and replay: recorded campaigns replay bit for bit; tampering is caught (about 40 s).
 tb_add_test(test_record_replay SOURCES test_record_replay.cc DEPS tb_campaign tb_drivers LABELS campaign)
+# Paper [A] Table II reproduced (docs/grasping.md "Grouping"): the grouped hypothesis counts of the
+# four paper scenes, counted by the real pipeline from the robot's camera, lie within 2x of the
+# paper's in at least 12 of its 16 cells -- on the calibration layouts, and on 8 layouts of other
+# seeds that nothing was calibrated on. Counting only (one grasp per layout): about 10 s.
+find_program(TB_BASH bash REQUIRED)
+foreach(check "calibration;4;0" "other_layouts;8;2000")
+  list(GET check 0 what)
+  list(GET check 1 layouts)
+  list(GET check 2 offset)
+  add_test(NAME campaign.table2_reproduction.${what}
+           COMMAND ${TB_BASH} ${PROJECT_SOURCE_DIR}/scripts/sweep_grouping.sh defaults)
+  set_tests_properties(campaign.table2_reproduction.${what} PROPERTIES LABELS paper
+    ENVIRONMENT "TB_BUILD_DIR=${CMAKE_BINARY_DIR};TB_SWEEP_MIN_WITHIN=12;TB_SWEEP_LAYOUTS=${layouts};TB_SWEEP_SEED_OFFSET=${offset}")
+endforeach()
