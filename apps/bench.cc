@@ -27,8 +27,8 @@ long CurrentRssKb() {
 int RunBenchmark(const BenchOptions& o) {
   Scenario s = LoadScenario(o.scenario);
   const int slots = s.grasp_count() > 0 ? s.grasp_count() : 1;
-  s.trials = std::max(1, (o.trials + slots - 1) / slots);
-  const int total = s.trials * slots;
+  s.layouts = std::max(1, (o.trials + slots - 1) / slots);
+  const int total = s.layouts * slots;
 
   // Memory of one worker: a runner built and used for a few trials.
   const long rss0 = CurrentRssKb();

@@ -49,6 +49,13 @@ std::atomic<bool> g_interrupt{false};
 std::atomic<int> g_signal{0};
 // The campaign runner and the simulated world poll the flag, so a running trial ends within a step.
 // A second signal of the same kind gets the default action (kill), as users expect of Ctrl-C twice.
+// A scenario file, with the parser's notes (a deprecated key) printed to stderr.
+tb::Scenario LoadScenarioWarning(const std::string& path) {
+  tb::Scenario s = tb::LoadScenario(path);
+  for (const std::string& w : s.warnings) std::cerr << "warning: " << w << "\n";
+  return s;
+}
+
 void OnSignal(int sig) {
   g_signal.store(sig);
   g_interrupt.store(true);
@@ -293,7 +300,7 @@ int main(int argc, char** argv) {
       }
       // Parse and validate every file first, so a bad one stops the run before anything is written.
       std::vector<tb::Scenario> scenarios;
-      for (const std::string& f : run_scenarios) scenarios.push_back(tb::LoadScenario(f));
+      for (const std::string& f : run_scenarios) scenarios.push_back(LoadScenarioWarning(f));
       for (const tb::Scenario& s : scenarios) tb::TrialRunner check(s);
       std::vector<int64_t> ids;
       bool all_finished = true;
@@ -346,7 +353,7 @@ int main(int argc, char** argv) {
     }
     if (*val) {
       for (const std::string& f : val_scenarios) {
-        const tb::Scenario s = tb::LoadScenario(f);
+        const tb::Scenario s = LoadScenarioWarning(f);
         tb::TrialRunner runner(s);
         std::cout << "# " << f << ": ok, " << runner.total_trials() << " trials, hash " << tb::ScenarioHash(s)
                   << "\n" << tb::ResolvedScenarioYaml(s) << "\n";

@@ -97,7 +97,9 @@ struct Scenario {
   std::string source_path;     // the YAML file it came from ("" if built in code)
   std::string scene;           // MJCF path, resolved to absolute when loaded
   uint64_t seed = 1;
-  int trials = 10;             // randomised layouts; each grasp is tried once on each layout
+  // Randomised layouts; each grasp is tried once on each layout (a trial = one grasp on one layout).
+  // YAML key `layouts`; the former key `trials` (which meant the same) is still read, with a warning.
+  int layouts = 10;
   double settle_time = 0.3;    // s of physics after randomising, before the trial starts
   double timestep = 0.0;       // s; 0 = the scene's own
   // The fingertip sensor model of the rig (sim/sim_rig.h SimRigOptions::fingertips): "load_cell"
@@ -116,7 +118,10 @@ struct Scenario {
   CameraSettings camera;
 
   int grasp_count() const { return static_cast<int>(grasps.size()); }
-  int total_trials() const { return trials * grasp_count(); }
+  int total_trials() const { return layouts * grasp_count(); }
+  // Notes for the user from the parser (a deprecated key), printed by the tools; not part of the
+  // resolved scenario, its YAML or its hash.
+  std::vector<std::string> warnings;
 };
 
 }  // namespace tb

@@ -23,9 +23,10 @@ namespace {
 namespace fs = std::filesystem;
 
 // Tripwire: a field added to a scenario struct must also be read, written and documented here (and
-// in scenarios/README.md, and compared in the round-trip test); then update the sizes.
+// in scenarios/README.md, and compared in the round-trip test); then update the sizes. (Scenario::warnings
+// is the one field never written: parser notes, not part of the scenario.)
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(Scenario) == 552 && sizeof(ScriptedGrasp) == 240 && sizeof(ObjectRandomisation) == 80 &&
+static_assert(sizeof(Scenario) == 576 && sizeof(ScriptedGrasp) == 240 && sizeof(ObjectRandomisation) == 80 &&
                   sizeof(ExecutionSettings) == 120 && sizeof(SuccessCriteria) == 16 &&
                   sizeof(VerdictSettings) == 24 && sizeof(CameraSettings) == 64 &&
                   sizeof(ImageRealism) == 56 && sizeof(GeneratorSpec) == 80,
@@ -89,6 +90,11 @@ class Reader {
   }
 
   const std::string& file() const { return file_; }
+  // "file:line" of a node (the file alone when the node has no position).
+  std::string Where(const YAML::Node& at) const {
+    if (!at.IsDefined() || at.Mark().is_null()) return file_;
+    return file_ + ":" + std::to_string(at.Mark().line + 1);
+  }
 
  private:
   std::string file_;
@@ -535,7 +541,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
     throw std::runtime_error(where + ": YAML syntax error: " + e.msg);
   }
   const MapView top(r, root, "", root,
-                    {"name", "scene", "seed", "trials", "settle_time", "timestep", "fingertips", "camera_calibration", "randomise",
+                    {"name", "scene", "seed", "layouts", "trials", "settle_time", "timestep", "fingertips", "camera_calibration", "randomise",
                      "grasps", "generator", "execution", "success", "verdict", "camera"});
   Scenario s;
   s.source_path = source_name;
@@ -544,9 +550,20 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
   if (s.name.empty()) r.Fail(top.At("name"), "name", "expected a non-empty name, got ''");
   s.scene = ResolveScene(r, top.At("scene"), top.ReqString("scene"), base_dir);
   top.OptUint64("seed", &s.seed);
-  top.OptInt("trials", &s.trials);
-  if (s.trials < 1)
-    r.Fail(top.At("trials"), "trials", "expected an integer >= 1, got " + std::to_string(s.trials));
+  // `trials` was this key's first name, though it always counted layouts (a trial is one grasp on one
+  // layout): still read, with a warning, so existing scenarios keep working.
+  const char* layouts_key = "layouts";
+  if (top.Has("trials")) {
+    if (top.Has("layouts"))
+      r.Fail(top.At("trials"), "trials", "give 'layouts' or its deprecated name 'trials', not both");
+    layouts_key = "trials";
+    s.warnings.push_back(r.Where(top.Get("trials")) + ": trials: deprecated: the key counts layouts; write 'layouts: " +
+                         (top.Get("trials").IsScalar() ? top.Get("trials").Scalar() : std::string("N")) +
+                         "' instead (read as layouts)");
+  }
+  top.OptInt(layouts_key, &s.layouts);
+  if (s.layouts < 1)
+    r.Fail(top.At(layouts_key), layouts_key, "expected an integer >= 1, got " + std::to_string(s.layouts));
   top.OptDouble("settle_time", &s.settle_time);
   top.RequireNonNegative("settle_time", s.settle_time);
   top.OptDouble("timestep", &s.timestep);
@@ -607,7 +624,7 @@ std::string ResolvedScenarioYaml(const Scenario& s) {
   o << "name: " << Quote(s.name) << "\n";
   o << "scene: " << Quote(s.scene) << "\n";
   o << "seed: " << s.seed << "\n";
-  o << "trials: " << s.trials << "\n";
+  o << "layouts: " << s.layouts << "\n";
   o << "settle_time: " << Num(s.settle_time) << "\n";
   o << "timestep: " << Num(s.timestep) << "\n";
   o << "fingertips: " << Quote(s.fingertips) << "\n";

@@ -27,10 +27,11 @@
 //   name: string                     default: the file name's stem
 //   scene: path                      REQUIRED, MJCF file (see resolution above)
 //   seed: unsigned integer           default 1
-//   trials: integer >= 1             default 10 (randomised layouts; every grasp runs on each)
+//   layouts: integer >= 1            default 10 (randomised layouts; every grasp runs on each); the
+//                                    former name `trials` is read too, with a warning (Scenario::warnings)
 //   settle_time: s >= 0              default 0.3
 //   timestep: s >= 0                 default 0 (= the scene's own)
-//   (trials x grasp slots, the timestep and the step count of one trial are bounded too: see
+//   (layouts x grasp slots, the timestep and the step count of one trial are bounded too: see
 //   campaign/trial_budget.h; the trial runner checks them once the scene is loaded)
 //   randomise:                       map: object body name -> settings
 //     <body>:

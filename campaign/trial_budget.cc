@@ -66,9 +66,9 @@ int64_t TrialStepLimit(const TrialBudget& b) {
 void ValidateTrialBudget(const Scenario& s, int64_t slots, double timestep, const SafetyLimits& limits) {
   const std::string file = Where(s);
   // 64-bit product of two values that each fit in 32 bits: cannot overflow.
-  const int64_t total = static_cast<int64_t>(s.trials) * slots;
+  const int64_t total = static_cast<int64_t>(s.layouts) * slots;
   if (total > kMaxCampaignTrials) {
-    throw std::runtime_error(file + ": trials: " + std::to_string(s.trials) + " layouts x " +
+    throw std::runtime_error(file + ": layouts: " + std::to_string(s.layouts) + " x " +
                              std::to_string(slots) + " grasp slots = " + std::to_string(total) +
                              " trials; expected at most " + std::to_string(kMaxCampaignTrials) +
                              " trials per campaign (split the work into several scenarios or seeds)");

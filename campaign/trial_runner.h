@@ -33,7 +33,7 @@ class TrialRunner {
 
   int slots() const { return source_->slots(); }
   // 64-bit; the constructor checks it against kMaxCampaignTrials (campaign/trial_budget.h).
-  int64_t total_trials() const { return static_cast<int64_t>(scenario_.trials) * slots(); }
+  int64_t total_trials() const { return static_cast<int64_t>(scenario_.layouts) * slots(); }
 
   // Runs trial `index` (0 <= index < total_trials()). Never throws for a simulation failure: that is
   // recorded as Outcome::kSimError.

@@ -542,9 +542,9 @@ int RunBirth(const BirthOptions& o) {
     throw std::invalid_argument("birth: calibration: expected 'model' or 'estimated', got '" + o.calibration + "'");
   o.hand_eye.ValidateOrThrow();
   const Scenario scenario = LoadScenario(o.scenario);
-  if (o.layout >= scenario.trials)
+  if (o.layout >= scenario.layouts)
     throw std::invalid_argument(o.scenario + ": --layout " + std::to_string(o.layout) + ": the scenario has " +
-                                std::to_string(scenario.trials) + " layouts (trials)");
+                                std::to_string(scenario.layouts) + " layouts");
   TrialRunner runner(scenario);
   const int slots = runner.slots();
   if (slots <= 0) throw std::runtime_error(o.scenario + ": no grasp to start from: the scenario plans no grasps");

@@ -2,7 +2,7 @@
 name: bench_cup
 scene: ../models/scenes/cup.xml
 seed: 5
-trials: 200
+layouts: 200
 randomise:
   cup: {xy: [0.04, 0.04], yaw_deg: 180}
 grasps:

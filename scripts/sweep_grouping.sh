@@ -43,7 +43,7 @@ for setting in "${settings[@]}"; do
         -e "s|^scene: \.\./\.\./|scene: $root/|" \
         -e "s/^    max_pairs: .*/    max_pairs: 1/" -e "s/^    all_eight_pairs: .*/    all_eight_pairs: 0/" \
         -e "s/^    modes: .*/    modes: \"gr\"/" "$src" > "$f"
-    [ -z "${TB_SWEEP_LAYOUTS:-}" ] || sed -i "s/^trials: .*/trials: $TB_SWEEP_LAYOUTS/" "$f"
+    [ -z "${TB_SWEEP_LAYOUTS:-}" ] || sed -i "s/^layouts: .*/layouts: $TB_SWEEP_LAYOUTS/" "$f"
     if [ -n "$extra" ]; then
       for kv in "${kvs[@]}"; do sed -i "/^    ${kv%%=*}:/d" "$f"; done
       sed -i "s/^    seed: 1$/    seed: 1$extra/" "$f"

@@ -4,7 +4,7 @@
 name: example_ega_plain_plate
 scene: ../../models/scenes/plate.xml
 seed: 101
-trials: 2
+layouts: 2
 randomise:
   plate: {xy: [0.05, 0.05], yaw_deg: 180, colour: true}
 generator:

@@ -3,7 +3,7 @@
 name: example_top_edge_pinch_plate
 scene: ../../models/scenes/plate.xml
 seed: 7
-trials: 3                      # layouts (3 x 2 pinches: well under a minute on 2 cores)
+layouts: 3                      # 3 x 2 pinches: well under a minute on 2 cores
 randomise:
   plate: {xy: [0.05, 0.05], yaw_deg: 180, colour: true}
 generator:

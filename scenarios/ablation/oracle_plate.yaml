@@ -4,7 +4,7 @@ name: oracle_plate
 scene: ../../models/scenes/plate.xml
 seed: 101
 fingertips: microjoystick       # the paper's FSR tips (raw counts; the robot reads newtons through their inverse)
-trials: 4                     # layouts (2 per worker on 2 cores)
+layouts: 4                     # 2 per worker on 2 cores
 randomise:
   plate: {xy: [0.05, 0.05], yaw_deg: 180, colour: true}
 generator:

@@ -4,7 +4,7 @@ name: paper_cup_knife
 scene: ../../models/scenes/cup_knife.xml
 seed: 103
 fingertips: microjoystick       # the paper's FSR tips (raw counts; the robot reads newtons through their inverse)
-trials: 4                     # layouts (2 per worker on 2 cores)
+layouts: 4                     # 2 per worker on 2 cores
 randomise:
   cup: {xy: [0.03, 0.03], yaw_deg: 180, colour: true}
   knife: {xy: [0.03, 0.03], yaw_deg: 30, colour: true}

@@ -4,7 +4,7 @@ name: realism_cup_quick
 scene: ../../models/scenes/cup.xml
 seed: 102
 fingertips: microjoystick       # the paper's FSR tips (raw counts; the robot reads newtons through their inverse)
-trials: 2                     # layouts
+layouts: 2
 randomise:
   cup: {xy: [0.05, 0.05], yaw_deg: 180, colour: true}
 generator:

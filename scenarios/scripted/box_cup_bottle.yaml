@@ -2,7 +2,7 @@
 name: box_cup_bottle_scripted
 scene: ../../models/scenes/box_cup_bottle.xml
 seed: 14
-trials: 10
+layouts: 10
 randomise:
   box: {xy: [0.01, 0.01], yaw_deg: 10}
   cup: {xy: [0.01, 0.01], yaw_deg: 180}

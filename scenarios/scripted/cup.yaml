@@ -4,7 +4,7 @@
 name: cup_scripted
 scene: ../../models/scenes/cup.xml
 seed: 11
-trials: 10
+layouts: 10
 randomise:
   cup: {xy: [0.04, 0.04], yaw_deg: 180}
 verdict:

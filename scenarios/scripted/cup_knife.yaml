@@ -3,7 +3,7 @@
 name: cup_knife_scripted
 scene: ../../models/scenes/cup_knife.xml
 seed: 13
-trials: 10
+layouts: 10
 randomise:
   cup: {xy: [0.02, 0.02], yaw_deg: 180}
   knife: {xy: [0.02, 0.02], yaw_deg: 20}

@@ -3,7 +3,7 @@
 name: plate_scripted
 scene: ../../models/scenes/plate.xml
 seed: 12
-trials: 10
+layouts: 10
 randomise:
   plate: {xy: [0.04, 0.04], yaw_deg: 180}
 verdict:

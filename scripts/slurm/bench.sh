@@ -45,7 +45,7 @@ wait_job() {
 
 # The benchmark scenario, cut to $trials layouts, scene path made absolute.
 scen="$dir/bench.yaml"
-sed -e "s|^scene: .*|scene: $src/models/scenes/cup.xml|" -e "s|^trials: .*|trials: $trials|" \
+sed -e "s|^scene: .*|scene: $src/models/scenes/cup.xml|" -e "s|^layouts: .*|layouts: $trials|" \
   "$src/scenarios/bench_cup.yaml" > "$scen"
 "$exe" validate "$scen" > /dev/null
 
@@ -92,7 +92,7 @@ tb_slurm_stop
 m="$dir/merge"
 mkdir -p "$m"
 big="$m/big.yaml"
-sed -e "s|^trials: .*|trials: 100000|" "$scen" > "$big"
+sed -e "s|^layouts: .*|layouts: 100000|" "$scen" > "$big"
 cols=$(sqlite3 "$dir/single/a.sqlite" "SELECT group_concat(name, ',') FROM pragma_table_info('trials')")
 sel=$(echo "$cols" | sed -e 's/\btrial_index\b/L.x/' -e 's/\blayout_index\b/L.x/')
 for i in 0 1 2 3; do

@@ -74,7 +74,7 @@ inline CliResult RunTestbed(const std::vector<std::string>& args, const std::fil
 }
 
 // cup_small.yaml (2 layouts x 3 grasps) written to dir/name with an absolute scene path, its
-// execution line replaced by `execution` and an `extra` top-level line added (a "trials: " line
+// execution line replaced by `execution` and an `extra` top-level line added (a "layouts: " line
 // replaces the file's own).
 inline std::filesystem::path CupSmallScenario(const std::filesystem::path& dir, const std::string& name,
                                               const std::string& extra = "",
@@ -88,8 +88,8 @@ inline std::filesystem::path CupSmallScenario(const std::filesystem::path& dir, 
   replace("scene: ../../models/scenes/cup.xml\n",
           "scene: " + (std::filesystem::path(TB_SOURCE_DIR) / "models" / "scenes" / "cup.xml").string() + "\n");
   std::string added = extra;
-  if (added.rfind("trials: ", 0) == 0) {  // cup_small sets trials: replace its line
-    replace("trials: 2\n", added);
+  if (added.rfind("layouts: ", 0) == 0) {  // cup_small sets layouts: replace its line
+    replace("layouts: 2\n", added);
     added.clear();
   }
   replace("execution: {hold_time: 0.3}\n", "execution: " + execution + "\n" + added);

@@ -83,7 +83,7 @@ const std::map<std::string, std::vector<std::string>> kScenarioCases = {
     {"duplicate_grasp.yaml", {"grasps[1].name", "unique"}},
     {"empty.yaml", {"(top level)", "expected a map"}},
     {"grip_force_limit.yaml", {"execution.grip_force", "safety limit"}},
-    {"huge_trials.yaml", {"trials: ", "1073741825 trials", "at most 10000000"}},
+    {"huge_trials.yaml", {"layouts: ", "1073741825 x 1 grasp slots = 1073741825 trials", "at most 10000000"}},
     {"long_hold.yaml", {"execution.hold_time", "steps per trial"}},
     {"long_settle.yaml", {"settle_time", "steps per trial"}},
     {"missing_scene.yaml", {"scene: ", "no_such_scene.xml"}},
@@ -103,10 +103,10 @@ const std::map<std::string, std::vector<std::string>> kScenarioCases = {
     {"unknown_body.yaml", {"randomise.mug", "'mug'"}},
     {"unknown_frame.yaml", {"grasps.on_bottle.frame", "'bottle'"}},
     {"unknown_generator.yaml", {"generator.name", "telepathy"}},
-    {"wrong_type.yaml", {":4:", "trials", "expected an integer"}},
+    {"wrong_type.yaml", {":4:", "layouts", "expected an integer"}},
     {"yaw_range.yaml", {"randomise.cup.yaw_deg"}},
     {"zero_approach.yaml", {"grasps[0].approach", "non-zero"}},
-    {"zero_trials.yaml", {"trials", ">= 1"}},
+    {"zero_trials.yaml", {"layouts", ">= 1"}},
 };
 // Scene files used by the cases above (not run on their own).
 const std::set<std::string> kSceneFiles = {"badattr_scene.xml", "broken_scene.xml", "nogripper_scene.xml"};

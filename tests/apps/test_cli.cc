@@ -268,7 +268,7 @@ TEST_CASE("bad input: non-zero exit, message naming file and field on stderr, no
   std::vector<std::pair<fs::path, std::vector<std::string>>> cases = {
       {bad / "syntax.yaml", {":4:", "YAML syntax error"}},
       {bad / "typo.yaml", {":5:", "execution.grip_forse", "grip_force"}},
-      {bad / "wrong_type.yaml", {":4:", "trials", "expected an integer"}},
+      {bad / "wrong_type.yaml", {":4:", "layouts", "expected an integer"}},
       {bad / "missing_scene.yaml", {"scene", "no_such_scene.xml"}},
       {bad / "unknown_body.yaml", {"randomise.mug", "'mug'"}},
       {bad / "unknown_frame.yaml", {"on_bottle", "frame", "'bottle'"}},

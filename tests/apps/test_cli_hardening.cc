@@ -102,9 +102,9 @@ void RequireRefused(const fs::path& dir, const fs::path& file, const std::vector
 TEST_CASE("trial counts past 32 bits are refused, never wrapped", "[apps][cli][errors][issue12]") {
   const fs::path dir = FreshDir("counts");
   // 3 grasps: 1073741825 x 3 = 3221225475 wraps to a negative int; 1e9 x 3 as well.
-  RequireRefused(dir, CupSmallScenario(dir, "wrap.yaml", "trials: 1073741825\n"),
-                 {"trials: 1073741825 layouts x 3 grasp slots = 3221225475 trials", "at most 10000000"});
-  RequireRefused(dir, CupSmallScenario(dir, "billion.yaml", "trials: 1000000000\n"), {"= 3000000000 trials"});
+  RequireRefused(dir, CupSmallScenario(dir, "wrap.yaml", "layouts: 1073741825\n"),
+                 {"layouts: 1073741825 x 3 grasp slots = 3221225475 trials", "at most 10000000"});
+  RequireRefused(dir, CupSmallScenario(dir, "billion.yaml", "layouts: 1000000000\n"), {"= 3000000000 trials"});
 }
 
 TEST_CASE("time and step budgets are refused up front, naming file and field",

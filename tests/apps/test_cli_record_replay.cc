@@ -20,7 +20,7 @@ TEST_CASE("testbed run --record and testbed replay", "[apps][cli][replay]") {
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::string yaml = tb_test::ReadBytes(std::string(TB_SOURCE_DIR) + "/tests/data/cup_small.yaml");
-  yaml.replace(yaml.find("trials: 2"), 9, "trials: 1");
+  yaml.replace(yaml.find("layouts: 2"), 10, "layouts: 1");
   yaml.replace(yaml.find("../../models"), 12, std::string(TB_SOURCE_DIR) + "/models");
   tb_test::WriteBytes(dir / "cup.yaml", yaml);
   const fs::path rec = dir / "rec";

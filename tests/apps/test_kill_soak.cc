@@ -50,7 +50,7 @@ TEST_CASE("SIGKILL at 12 random moments, report window included: the same trials
   const fs::path dir = tb::testing::ScratchRoot() / "kill_soak";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const fs::path file = tb_test::CupSmallScenario(dir, "soak.yaml", "trials: 12\n");  // 36 trials, no GL
+  const fs::path file = tb_test::CupSmallScenario(dir, "soak.yaml", "layouts: 12\n");  // 36 trials, no GL
 
   // The reference: one uninterrupted run, timed.
   const fs::path ref_db = dir / "ref.sqlite", ref_report = dir / "ref_report";

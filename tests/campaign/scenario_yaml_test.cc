@@ -37,7 +37,7 @@ void RequireSame(const tb::Scenario& a, const tb::Scenario& b, double angle_tol 
   CHECK(a.source_path == b.source_path);
   CHECK(a.scene == b.scene);
   CHECK(a.seed == b.seed);
-  CHECK(a.trials == b.trials);
+  CHECK(a.layouts == b.layouts);
   CHECK(a.settle_time == b.settle_time);
   CHECK(a.timestep == b.timestep);
   CHECK(a.fingertips == b.fingertips);
@@ -111,7 +111,7 @@ const char* kFull = R"(
 name: full test
 scene: models/../models/./table.xml
 seed: 18446744073709551615
-trials: 7
+layouts: 7
 settle_time: 0.25
 timestep: 0.001
 randomise:
@@ -197,7 +197,7 @@ TEST_CASE("minimal scenario gets every default", "[campaign][scenario]") {
   CHECK(sc.scene == s.scene());
   CHECK(fs::path(sc.scene).is_absolute());
   CHECK(sc.seed == def.seed);
-  CHECK(sc.trials == def.trials);
+  CHECK(sc.layouts == def.layouts);
   CHECK(sc.settle_time == def.settle_time);
   CHECK(sc.timestep == def.timestep);
   CHECK(sc.randomise.empty());
@@ -219,7 +219,7 @@ TEST_CASE("minimal scenario gets every default", "[campaign][scenario]") {
   CHECK(sc.camera.height == 480);
   CHECK_FALSE(sc.camera.realism.enabled);  // off unless asked for
   CHECK(tb::ResolvedScenarioYaml(sc).find("realism") == std::string::npos);  // old hashes are kept
-  CHECK(sc.total_trials() == def.trials);
+  CHECK(sc.total_trials() == def.layouts);
 }
 
 TEST_CASE("full scenario reads every field", "[campaign][scenario]") {
@@ -228,7 +228,7 @@ TEST_CASE("full scenario reads every field", "[campaign][scenario]") {
   CHECK(sc.name == "full test");
   CHECK(sc.scene == s.scene());  // "models/../models/./" normalised away
   CHECK(sc.seed == 18446744073709551615ULL);
-  CHECK(sc.trials == 7);
+  CHECK(sc.layouts == 7);
   CHECK(sc.settle_time == 0.25);
   CHECK(sc.timestep == 0.001);
   REQUIRE(sc.randomise.size() == 2);
@@ -291,7 +291,7 @@ TEST_CASE("resolved YAML parses back to the same scenario", "[campaign][scenario
     a.source_path = "code";
     a.scene = s.scene();
     a.seed = 0;
-    a.trials = 3;
+    a.layouts = 3;
     a.settle_time = 0.1 + 0.2;  // 0.30000000000000004: needs all 17 digits
     a.randomise.push_back({"true", Eigen::Vector2d(1e-7, 1.0 / 3.0), 1.0, true, 0.0, 1.0});
     tb::ScriptedGrasp g;
@@ -358,6 +358,30 @@ TEST_CASE("TB_MODELS_ROOT is the fallback for relative scene paths", "[campaign]
   CHECK(sc.scene == s.scene());
 }
 
+TEST_CASE("layouts: the former key name trials is read with a warning", "[campaign][scenario]") {
+  const Scratch s;
+  const std::string base = s.dir.string();
+  const std::string head = "scene: models/table.xml\ngrasps:\n  - {name: g, position: [0, 0, 0]}\n";
+  const tb::Scenario now = tb::ParseScenario(head + "layouts: 6\n", "new.yaml", base);
+  CHECK(now.layouts == 6);
+  CHECK(now.total_trials() == 6);
+  CHECK(now.warnings.empty());
+
+  const tb::Scenario old = tb::ParseScenario(head + "trials: 6\n", "old.yaml", base);
+  CHECK(old.layouts == 6);
+  REQUIRE(old.warnings.size() == 1);
+  CHECK_THAT(old.warnings[0], Contains("old.yaml:4: trials: deprecated") && Contains("write 'layouts: 6'"));
+  // The same campaign whichever name was used: the resolved text (and so the hash) says layouts.
+  CHECK(tb::ResolvedScenarioYaml(old) == tb::ResolvedScenarioYaml(now));
+  CHECK(tb::ScenarioHash(old) == tb::ScenarioHash(now));
+  CHECK_THAT(tb::ResolvedScenarioYaml(old), Contains("\nlayouts: 6\n"));
+  CHECK(tb::ParseScenario(tb::ResolvedScenarioYaml(old), "resolved.yaml", base).warnings.empty());
+
+  CHECK_THAT(ErrorOf(head + "layouts: 6\ntrials: 6\n", base),
+             Contains("my.yaml:5: trials: give 'layouts' or its deprecated name 'trials', not both"));
+  CHECK_THAT(ErrorOf(head + "trials: 0\n", base), Contains("my.yaml:4: trials: expected an integer >= 1, got 0"));
+}
+
 TEST_CASE("bad scenarios give file, line, path and what was expected", "[campaign][scenario]") {
   const Scratch s;
   const std::string base = s.dir.string();
@@ -365,9 +389,9 @@ TEST_CASE("bad scenarios give file, line, path and what was expected", "[campaig
   const std::string one_grasp = "grasps:\n  - {name: g, position: [0, 0, 0]}\n";
 
   SECTION("unknown top-level key") {
-    const std::string e = ErrorOf(head + one_grasp + "trails: 5\n", base);
-    CHECK_THAT(e, Contains("my.yaml:4: trails: unknown key 'trails' (did you mean 'trials'?)"));
-    CHECK_THAT(e, Contains("allowed keys: name, scene, seed, trials"));
+    const std::string e = ErrorOf(head + one_grasp + "layuots: 5\n", base);
+    CHECK_THAT(e, Contains("my.yaml:4: layuots: unknown key 'layuots' (did you mean 'layouts'?)"));
+    CHECK_THAT(e, Contains("allowed keys: name, scene, seed, layouts"));
   }
   SECTION("camera size out of range") {
     const std::string e = ErrorOf(head + one_grasp + "camera:\n  width: 8\n", base);
@@ -392,8 +416,8 @@ TEST_CASE("bad scenarios give file, line, path and what was expected", "[campaig
   SECTION("wrong scalar type") {
     CHECK_THAT(ErrorOf(head + one_grasp + "settle_time: soon\n", base),
                Contains("my.yaml:4: settle_time: expected a finite number, got 'soon'"));
-    CHECK_THAT(ErrorOf(head + one_grasp + "trials: 2.5\n", base),
-               Contains("my.yaml:4: trials: expected an integer, got '2.5'"));
+    CHECK_THAT(ErrorOf(head + one_grasp + "layouts: 2.5\n", base),
+               Contains("my.yaml:4: layouts: expected an integer, got '2.5'"));
     CHECK_THAT(ErrorOf(head + one_grasp + "seed: -3\n", base),
                Contains("my.yaml:4: seed: expected an unsigned 64-bit integer, got '-3'"));
     CHECK_THAT(ErrorOf(head + one_grasp + "execution:\n  shake: maybe\n", base),
@@ -418,8 +442,8 @@ TEST_CASE("bad scenarios give file, line, path and what was expected", "[campaig
     CHECK_THAT(ErrorOf(one_grasp, base), Contains("my.yaml:1: scene: expected a string, got nothing"));
   }
   SECTION("out-of-range numbers") {
-    CHECK_THAT(ErrorOf(head + one_grasp + "trials: 0\n", base),
-               Contains("my.yaml:4: trials: expected an integer >= 1, got 0"));
+    CHECK_THAT(ErrorOf(head + one_grasp + "layouts: 0\n", base),
+               Contains("my.yaml:4: layouts: expected an integer >= 1, got 0"));
     CHECK_THAT(ErrorOf(head + one_grasp + "settle_time: -0.1\n", base),
                Contains("settle_time: expected a number >= 0, got -0.1"));
     CHECK_THAT(ErrorOf(head + one_grasp + "execution:\n  grip_force: 0\n", base),

@@ -305,7 +305,7 @@ TEST_CASE("bad scenario files are rejected, naming file and field, before anythi
   }
   SECTION("wrong type") {
     RequireRejected(bad / "wrong_type.yaml",
-                    {(bad / "wrong_type.yaml").string() + ":4:", "trials", "expected an integer", "many"}, dir);
+                    {(bad / "wrong_type.yaml").string() + ":4:", "layouts", "expected an integer", "many"}, dir);
   }
   SECTION("missing scene file") {
     RequireRejected(bad / "missing_scene.yaml",
@@ -431,7 +431,7 @@ TEST_CASE("a diverging trial is stored as sim_error and the campaign goes on", "
   REQUIRE(s.total_trials() == 8);
   std::map<Expect, int> layouts;
   std::vector<Expect> expect;
-  for (int i = 0; i < s.trials; ++i) {
+  for (int i = 0; i < s.layouts; ++i) {
     expect.push_back(Predict(s, i));
     ++layouts[expect.back()];
   }
@@ -523,15 +523,15 @@ TEST_CASE("trial counts are 64-bit and bounded: no wrap-around", "[campaign][run
   // 1073741825 layouts x 3 grasps wraps a 32-bit int to 3221225475 - 2^32 < 0; x 4 would give 4.
   const tb::Scenario s = Variant("", "{hold_time: 0.3}");
   tb::Scenario big = s;
-  big.trials = 1073741825;
+  big.layouts = 1073741825;
   CHECK_THROWS_WITH(tb::TrialRunner(big), Contains("variant.yaml") &&
-                                              Contains("trials: 1073741825 layouts x 3") &&
+                                              Contains("layouts: 1073741825 x 3") &&
                                               Contains("3221225475 trials") && Contains("at most 10000000"));
-  big.trials = 1000000000;
+  big.layouts = 1000000000;
   CHECK_THROWS_WITH(tb::TrialRunner(big), Contains("3000000000 trials"));
-  big.trials = static_cast<int>(tb::kMaxCampaignTrials / 3);  // at the bound: accepted, and counted right
+  big.layouts = static_cast<int>(tb::kMaxCampaignTrials / 3);  // at the bound: accepted, and counted right
   const tb::TrialRunner ok(big);
-  CHECK(ok.total_trials() == 3 * big.trials);
+  CHECK(ok.total_trials() == 3 * big.layouts);
 }
 
 TEST_CASE("time and step budgets are checked up front, naming file and field", "[campaign][runner][errors]") {

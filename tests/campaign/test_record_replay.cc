@@ -69,7 +69,7 @@ const char* kPlate =
     "name: plate_record\n"
     "scene: " TB_SOURCE_DIR "/models/scenes/plate.xml\n"
     "seed: 8\n"
-    "trials: 2\n"
+    "layouts: 2\n"
     "randomise:\n"
     "  plate: {xy: [0.05, 0.05], yaw_deg: 180, colour: true}\n"
     "generator:\n"

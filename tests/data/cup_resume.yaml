@@ -2,7 +2,7 @@
 name: cup_resume
 scene: ../../models/scenes/cup.xml
 seed: 77
-trials: 5
+layouts: 5
 randomise:
   cup: {xy: [0.03, 0.03], yaw_deg: 90}
 execution: {hold_time: 0.3}

@@ -4,7 +4,7 @@
 name: cup_small
 scene: ../../models/scenes/cup.xml
 seed: 20240501
-trials: 2
+layouts: 2
 randomise:
   cup: {xy: [0.03, 0.03], yaw_deg: 180, colour: true}
 execution: {hold_time: 0.3}

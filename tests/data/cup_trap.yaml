@@ -5,7 +5,7 @@
 name: cup_trap
 scene: cup_trap.xml
 seed: 328
-trials: 4
+layouts: 4
 randomise:
   cup: {xy: [0.04, 0.04]}
 execution: {hold_time: 0.2}

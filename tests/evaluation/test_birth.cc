@@ -146,7 +146,7 @@ TEST_CASE("camera_calibration: estimated in the scenario: the trial runner calib
   fs::create_directories(dir);
   const fs::path yaml = dir / "cup_estimated.yaml";
   std::ofstream(yaml) << "name: cup_estimated\nscene: " << TB_SOURCE_DIR << "/models/scenes/cup.xml\nseed: 11\n"
-                      << "trials: 1\ncamera_calibration: estimated\nverdict: {empty_width: 0.002}\n"
+                      << "layouts: 1\ncamera_calibration: estimated\nverdict: {empty_width: 0.002}\n"
                       << "grasps:\n  - {name: top, type: top, frame: cup, position: [0, 0, 0.075], approach: [0, 0, -1],"
                       << " closing: [0, 1, 0], opening: 0.095}\n";
   tb::BirthOptions o;

@@ -17,7 +17,7 @@ std::string PlateScenario(const std::string& generator) {
   return "name: oracle_plate\n"
          "scene: " + std::string(TB_SOURCE_DIR) + "/models/scenes/plate.xml\n"
          "seed: 8\n"
-         "trials: 1\n"
+         "layouts: 1\n"
          "randomise:\n"
          "  plate: {xy: [0.05, 0.05], yaw_deg: 180, colour: true}\n"
          "generator:\n"

@@ -4,7 +4,7 @@ name: paper_box_cup_bottle_quick
 scene: ../../../models/scenes/box_cup_bottle.xml
 seed: 104
 fingertips: microjoystick       # the paper's FSR tips (raw counts; the robot reads newtons through their inverse)
-trials: 2                     # layouts
+layouts: 2
 randomise:
   box: {xy: [0.015, 0.015], yaw_deg: 20, colour: true}
   cup: {xy: [0.015, 0.015], yaw_deg: 180, colour: true}

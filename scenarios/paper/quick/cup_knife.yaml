@@ -4,7 +4,7 @@ name: paper_cup_knife_quick
 scene: ../../../models/scenes/cup_knife.xml
 seed: 103
 fingertips: microjoystick       # the paper's FSR tips (raw counts; the robot reads newtons through their inverse)
-trials: 2                     # layouts
+layouts: 2
 randomise:
   cup: {xy: [0.03, 0.03], yaw_deg: 180, colour: true}
   knife: {xy: [0.03, 0.03], yaw_deg: 30, colour: true}

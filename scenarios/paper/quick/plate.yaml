@@ -4,7 +4,7 @@ name: paper_plate_quick
 scene: ../../../models/scenes/plate.xml
 seed: 101
 fingertips: microjoystick       # the paper's FSR tips (raw counts; the robot reads newtons through their inverse)
-trials: 2                     # layouts
+layouts: 2
 randomise:
   plate: {xy: [0.05, 0.05], yaw_deg: 180, colour: true}
 generator:

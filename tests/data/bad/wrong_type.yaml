@@ -1,6 +1,6 @@
-# Bad input: `trials` is not an integer (line 4).
+# Bad input: `layouts` is not an integer (line 4).
 name: bad_type
 scene: ../../../models/scenes/cup.xml
-trials: many
+layouts: many
 grasps:
   - {name: g, position: [0, 0, 0.1]}

@@ -1,6 +1,6 @@
-# Bad input: trials must be >= 1.
+# Bad input: layouts must be >= 1.
 name: bad_zero_trials
 scene: ../../../models/scenes/cup.xml
-trials: 0
+layouts: 0
 grasps:
   - {name: g, position: [0, 0, 0.1]}
