@@ -362,15 +362,15 @@ TEST_CASE("layouts: the former key name trials is read with a warning", "[campai
   const Scratch s;
   const std::string base = s.dir.string();
   const std::string head = "scene: models/table.xml\ngrasps:\n  - {name: g, position: [0, 0, 0]}\n";
-  const tb::Scenario now = tb::ParseScenario(head + "layouts: 6\n", "new.yaml", base);
+  const tb::Scenario now = tb::ParseScenario(head + "layouts: 6\n", "cup.yaml", base);
   CHECK(now.layouts == 6);
   CHECK(now.total_trials() == 6);
   CHECK(now.warnings.empty());
 
-  const tb::Scenario old = tb::ParseScenario(head + "trials: 6\n", "old.yaml", base);
+  const tb::Scenario old = tb::ParseScenario(head + "trials: 6\n", "cup.yaml", base);
   CHECK(old.layouts == 6);
   REQUIRE(old.warnings.size() == 1);
-  CHECK_THAT(old.warnings[0], Contains("old.yaml:4: trials: deprecated") && Contains("write 'layouts: 6'"));
+  CHECK_THAT(old.warnings[0], Contains("cup.yaml:4: trials: deprecated") && Contains("write 'layouts: 6'"));
   // The same campaign whichever name was used: the resolved text (and so the hash) says layouts.
   CHECK(tb::ResolvedScenarioYaml(old) == tb::ResolvedScenarioYaml(now));
   CHECK(tb::ScenarioHash(old) == tb::ScenarioHash(now));
