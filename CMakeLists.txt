@@ -22,7 +22,7 @@ find_package(mujoco 2.2 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
-find_package(CLI11 CONFIG QUIET)
+find_package(CLI11 2 CONFIG REQUIRED)  # the command-line parser of apps/testbed
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
@@ -30,9 +30,7 @@ find_package(Threads REQUIRED)
 include(cmake/CodeVersion.cmake)
 
 foreach(dir devices algorithms sim campaign experiments evaluation apps examples fuzz)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()
 
 include(CTest)

@@ -1,7 +1,5 @@
 # Algorithms see only the device layer: no target here may link MuJoCo (checked by a test).
 tb_hot_code()
 foreach(sub perception relations grasping haptics surfaces objectbirth)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
-    add_subdirectory(${sub})
-  endif()
+  add_subdirectory(${sub})
 endforeach()

@@ -6,6 +6,4 @@ tb_add_library(tb_devices
           fingertip_sensor.cc stereo_camera.cc motion.cc
   DEPS Eigen3::Eigen opencv_core)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/drivers/stereo_calibration_io.cc)
-  add_subdirectory(drivers)
-endif()
+add_subdirectory(drivers)

@@ -11,7 +11,7 @@ PACKAGES=(
   libopencv-dev                                 # image processing, stereo, calibration
   libeigen3-dev
   catch2
-  libyaml-cpp-dev libsqlite3-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
+  libyaml-cpp-dev libsqlite3-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox                                   # PNG plots of the report tables
   opencv-doc                                    # real stereo photographs and chessboard pairs for tests
   slurm-wlm                                     # ctest -L slurm: a single-node cluster for scripts/slurm/

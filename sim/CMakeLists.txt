@@ -7,9 +7,5 @@ tb_add_library(tb_sim_core
 tb_add_library(tb_sim
   SOURCES world.cc sim_devices.cc ground_truth.cc sim_rig.cc sim_tactile_fingertips.cc
   DEPS tb_sim_core tb_devices tb_tactile_model mujoco::mujoco)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tactile/CMakeLists.txt)
-  add_subdirectory(tactile)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
-  add_subdirectory(render)
-endif()
+add_subdirectory(tactile)
+add_subdirectory(render)

@@ -8,7 +8,5 @@ if(TB_TEST_DIRS)
   set(all_test_dirs ${TB_TEST_DIRS})
 endif()
 foreach(sub ${all_test_dirs})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
-    add_subdirectory(${sub})
-  endif()
+  add_subdirectory(${sub})  # a listed folder that is missing fails the configuration
 endforeach()

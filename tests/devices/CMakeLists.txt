@@ -3,6 +3,4 @@ tb_add_test(test_devices
   DEPS tb_devices
   LABELS devices)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/drivers/CMakeLists.txt)
-  add_subdirectory(drivers)
-endif()
+add_subdirectory(drivers)

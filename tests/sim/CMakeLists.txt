@@ -4,7 +4,5 @@ tb_add_test(test_sim
   LABELS sim)
 
 foreach(sub tactile render tactile_driver)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
-    add_subdirectory(${sub})
-  endif()
+  add_subdirectory(${sub})
 endforeach()
