@@ -7,3 +7,8 @@ set_tests_properties(architecture.no_simulator_in_algorithms PROPERTIES LABELS a
 add_test(NAME architecture.self_contained_citations
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_citations.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(architecture.self_contained_citations PROPERTIES LABELS architecture)
+
+# One test-file naming pattern (test_<what>.cc), so a newcomer finds a source's tests by name.
+add_test(NAME architecture.test_file_names
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(architecture.test_file_names PROPERTIES LABELS architecture)

@@ -1,9 +1,9 @@
-tb_add_test(test_scenario_yaml SOURCES scenario_yaml_test.cc DEPS tb_campaign_data LABELS campaign)
-tb_add_test(test_results_store SOURCES results_store_test.cc DEPS tb_campaign_data LABELS campaign)
-tb_add_test(test_wilson SOURCES wilson_test.cc DEPS tb_campaign_data LABELS campaign)
-tb_add_test(test_report SOURCES report_test.cc DEPS tb_campaign_data LABELS campaign)
+tb_add_test(test_scenario_yaml SOURCES test_scenario_yaml.cc DEPS tb_campaign_data LABELS campaign)
+tb_add_test(test_results_store SOURCES test_results_store.cc DEPS tb_campaign_data LABELS campaign)
+tb_add_test(test_wilson SOURCES test_wilson.cc DEPS tb_campaign_data LABELS campaign)
+tb_add_test(test_report SOURCES test_report.cc DEPS tb_campaign_data LABELS campaign)
 # Paper [A] Table I / II builders and their files, on hand-built trials.
-tb_add_test(test_paper_tables SOURCES paper_tables_test.cc DEPS tb_campaign_data LABELS campaign)
+tb_add_test(test_paper_tables SOURCES test_paper_tables.cc DEPS tb_campaign_data LABELS campaign)
 # The campaign runner end to end (simulates small campaigns from tests/data/; a few seconds).
 tb_add_test(test_campaign_runner SOURCES test_campaign_runner.cc DEPS tb_campaign LABELS campaign)
 # The "ega" grasp source end to end: the robot's simulated stereo camera, perception, EGAs, execution
