@@ -44,3 +44,7 @@ endif()
 
 include(cmake/CheckLayering.cmake)
 tb_check_layering()
+
+# cmake --install: the exported libraries (tb_add_library ... EXPORT) and their CMake package.
+include(cmake/InstallPackage.cmake)
+tb_install_package()

@@ -26,9 +26,14 @@ function(tb_link_closure target out)
   set(${out} ${seen} PARENT_SCOPE)
 endfunction()
 
+# Every installed library (tb_add_library ... EXPORT) is checked too: what others link must not need MuJoCo.
 function(tb_check_layering)
-  foreach(t tb_devices tb_drivers tb_grasping tb_perception tb_relations tb_haptics tb_objectbirth tb_surfaces
-            tb_surfaces_front_end tb_surface_verification tb_example_top_edge_pinch tb_example_perception_stage)
+  get_property(exported GLOBAL PROPERTY TB_EXPORTED_LIBRARIES)
+  set(checked tb_devices tb_drivers tb_grasping tb_perception tb_relations tb_haptics tb_objectbirth tb_surfaces
+              tb_surfaces_front_end tb_surface_verification tb_example_top_edge_pinch tb_example_perception_stage
+              ${exported})
+  list(REMOVE_DUPLICATES checked)
+  foreach(t ${checked})
     if(TARGET ${t})
       tb_link_closure(${t} closure)
       foreach(dep ${closure})

@@ -1,4 +1,5 @@
 # Warnings, sanitizers and the one helper every library and test uses.
+include(GNUInstallDirs)
 
 add_library(tb_warnings INTERFACE)
 target_compile_options(tb_warnings INTERFACE
@@ -33,12 +34,45 @@ if(TB_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
-# tb_add_library(name SOURCES ... DEPS ...): a static library rooted at the repo top, warnings on.
+# tb_add_library(name SOURCES ... DEPS ... [PRIVATE_DEPS ...] [EXPORT]): a static library rooted at
+# the repo top, warnings on. EXPORT: also installed (cmake --install) with the headers of its folder and
+# exported as graspbed::<name without tb_> (cmake/InstallPackage.cmake; docs/developing.md "Using the
+# libraries from another project"). Only MuJoCo-free libraries (algorithms/, devices/) may be exported:
+# cmake/CheckLayering.cmake checks every one. tb_warnings is build-only, never part of what is installed.
 function(tb_add_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "EXPORT" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE tb_warnings ${ARG_PRIVATE_DEPS})
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE $<BUILD_INTERFACE:tb_warnings> ${ARG_PRIVATE_DEPS})
+  if(ARG_EXPORT)
+    tb_export_library(${name})
+  endif()
+endfunction()
+
+# tb_export_library(name): install rules for one exported library, called by tb_add_library(... EXPORT)
+# in the library's folder. The headers of that folder (not its subfolders) go to
+# include/graspbed/<folder>/, so installed code includes them as in the tree ("algorithms/grasping/ega.h")
+# once include/graspbed is on the include path, which the exported target sets.
+function(tb_export_library name)
+  string(REGEX REPLACE "^tb_" "" short ${name})
+  set_target_properties(${name} PROPERTIES EXPORT_NAME ${short})
+  add_library(graspbed::${short} ALIAS ${name})
+  set_property(GLOBAL APPEND PROPERTY TB_EXPORTED_LIBRARIES ${name})
+  # A sanitized build's libraries need the sanitizer runtimes in whatever links them.
+  if(TB_SANITIZE OR TB_FUZZ)
+    target_link_options(${name} INTERFACE $<INSTALL_INTERFACE:-fsanitize=address>
+                                                $<INSTALL_INTERFACE:-fsanitize=undefined>)
+  endif()
+  install(TARGETS ${name} EXPORT graspbedTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/graspbed)
+  file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  get_property(installed GLOBAL PROPERTY TB_EXPORTED_HEADER_DIRS)
+  if(NOT folder IN_LIST installed)  # algorithms/surfaces holds three libraries
+    set_property(GLOBAL APPEND PROPERTY TB_EXPORTED_HEADER_DIRS ${folder})
+    file(GLOB headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+    install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/graspbed/${folder})
+  endif()
 endfunction()
 
 # tb_add_test(name SOURCES ... DEPS ... [LABELS ...]): one Catch2 executable, its cases discovered by ctest.

@@ -4,7 +4,8 @@ tb_hot_code()
 tb_add_library(tb_devices
   SOURCES status.cc lifecycle.cc types.cc safety_limits.cc gripper.cc end_effector.cc
           fingertip_sensor.cc stereo_camera.cc motion.cc
-  DEPS Eigen3::Eigen opencv_core)
+  DEPS Eigen3::Eigen opencv_core
+  EXPORT)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/drivers/stereo_calibration_io.cc)
   add_subdirectory(drivers)

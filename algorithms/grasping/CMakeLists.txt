@@ -5,7 +5,8 @@
 #   grasp_groups, reflex: the reflex pipeline (3D primitives -> groups -> filters -> one EGA per pair).
 tb_add_library(tb_grasping
   SOURCES grasp_execution.cc ega.cc ega_filters.cc grasp_groups.cc reflex.cc
-  DEPS tb_devices tb_perception)
+  DEPS tb_devices tb_perception
+  EXPORT)
 
 # Benchmark (not a test): hypothesis generation time against the number of primitives, one core.
 add_executable(bench_ega bench_ega.cc)

@@ -3,4 +3,5 @@
 tb_add_library(tb_haptics
   SOURCES quadrant_readout.cc tip_response.cc calibration.cc tactile_primitive.cc multisensorial_primitive.cc
           touch_readout.cc
-  DEPS Eigen3::Eigen tb_devices)
+  DEPS Eigen3::Eigen tb_devices
+  EXPORT)

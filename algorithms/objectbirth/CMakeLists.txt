@@ -2,4 +2,5 @@
 # motion, gripper elimination, and the motion routine. Device layer and perception only: no MuJoCo.
 tb_add_library(tb_objectbirth
   SOURCES bayes_confidence.cc accumulator.cc object_birth.cc hand_eye.cc
-  DEPS tb_devices tb_perception opencv_imgproc)
+  DEPS tb_devices tb_perception opencv_imgproc
+  EXPORT)

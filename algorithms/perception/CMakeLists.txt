@@ -3,7 +3,8 @@
 tb_add_library(tb_perception
   SOURCES local_signal.cc primitive2d.cc primitive_distance.cc stereo_matching.cc primitive3d.cc
           grouping.cc stereo_front_end.cc
-  DEPS tb_relations tb_devices Eigen3::Eigen opencv_core opencv_imgproc opencv_video)
+  DEPS tb_relations tb_devices Eigen3::Eigen opencv_core opencv_imgproc opencv_video
+  EXPORT)
 
 # Benchmark (not a test): times the front end against cv::StereoBM / StereoSGBM on one core.
 add_executable(bench_perception bench_perception.cc)

@@ -2,4 +2,5 @@
 # co-colority, parallelism). Plain types only: Eigen and OpenCV core.
 tb_add_library(tb_relations
   SOURCES primitive_relations.cc
-  DEPS Eigen3::Eigen opencv_core)
+  DEPS Eigen3::Eigen opencv_core
+  EXPORT)

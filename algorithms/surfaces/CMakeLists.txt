@@ -3,10 +3,13 @@
 # device layer (docs/surfaces.md, docs/haptics_surfaces.md).
 tb_add_library(tb_surfaces
   SOURCES monos.cc voting.cc
-  DEPS Eigen3::Eigen opencv_core opencv_imgproc tb_relations)
+  DEPS Eigen3::Eigen opencv_core opencv_imgproc tb_relations
+  EXPORT)
 tb_add_library(tb_surfaces_front_end
   SOURCES front_end_adapter.cc
-  DEPS tb_surfaces tb_perception)
+  DEPS tb_surfaces tb_perception
+  EXPORT)
 tb_add_library(tb_surface_verification
   SOURCES haptic_verification.cc
-  DEPS tb_surfaces tb_haptics tb_devices)
+  DEPS tb_surfaces tb_haptics tb_devices
+  EXPORT)
