@@ -34,6 +34,10 @@ foreach(plugin ${tb_gl_plugins})
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
 endforeach()
+# An installed testbed (apps/CMakeLists.txt) finds them in <prefix>/bin/../lib/ (gl_context.cc).
+if(tb_gl_plugins)
+  install(TARGETS ${tb_gl_plugins} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()
 
 # --- renderer + simulated stereo camera (links neither libOSMesa nor libEGL) ----------------------
 tb_add_library(tb_render
