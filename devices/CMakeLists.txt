@@ -4,6 +4,7 @@ tb_hot_code()
 tb_add_library(tb_devices
   SOURCES status.cc lifecycle.cc types.cc safety_limits.cc gripper.cc end_effector.cc
           fingertip_sensor.cc stereo_camera.cc motion.cc
-  DEPS Eigen3::Eigen opencv_core)
+  DEPS Eigen3::Eigen opencv_core
+  EXPORT)
 
 add_subdirectory(drivers)
