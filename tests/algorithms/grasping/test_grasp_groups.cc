@@ -144,10 +144,20 @@ TEST_CASE("with the defaults a smooth rim is one group and a square's corners cu
   for (int side = 0; side < 4; ++side) sq.links.emplace_back(side * 10 + 9, ((side + 1) % 4) * 10);
   GraspGroupParams p;
   p.max_link_distance = 0.02;
+  // With the defaults, a corner link fails the 3D test first: each of its lines makes 45° with the line
+  // joining them (col3 = 1 − sin 45° ≈ 0.29 < 0.7), so only the 4 × 9 links along the sides are kept.
   const GraspGroups s4 = GroupGraspPrimitives(sq.X, sq.t, sq.links, p);
   CHECK(s4.num_groups == 4);
-  CHECK(s4.unions_refused == 4);
+  CHECK(s4.links_kept == 36);
+  CHECK(s4.unions_refused == 0);
   for (int side = 0; side < 4; ++side) CHECK(s4.group_size[static_cast<size_t>(s4.group[side * 10])] == 10);
+  // With the 3D test off, the corner rule (max_link_turn_deg) cuts the same four corners.
+  p.min_collinearity = 0.0;
+  const GraspGroups c4 = GroupGraspPrimitives(sq.X, sq.t, sq.links, p);
+  CHECK(c4.num_groups == 4);
+  CHECK(c4.links_kept == 40);
+  CHECK(c4.unions_refused == 4);
+  CHECK(c4.group == s4.group);
 }
 
 TEST_CASE("grouping is independent of the order of the candidate links", "[grasping][groups]") {
@@ -189,9 +199,9 @@ TEST_CASE("links that are long, not 3D collinear, or bad input", "[grasping][gro
   s.t = {{1, 0, 0}, {1, 0, 0}};
   s.links = {{0, 1}};
   GraspGroupParams p;
-  CHECK(GroupGraspPrimitives(s.X, s.t, s.links, p).num_groups == 1);  // off by default
-  p.min_collinearity = 0.8;
-  CHECK(GroupGraspPrimitives(s.X, s.t, s.links, p).num_groups == 2);
+  CHECK(GroupGraspPrimitives(s.X, s.t, s.links, p).num_groups == 2);  // on by default (0.7)
+  p.min_collinearity = 0.0;
+  CHECK(GroupGraspPrimitives(s.X, s.t, s.links, p).num_groups == 1);  // off: the 2D link alone joins them
 
   CHECK_THROWS_WITH(GroupGraspPrimitives(s.X, s.t, {{0, 2}}), Catch::Matchers::Contains("candidates[0]"));
   CHECK_THROWS_AS(GroupGraspPrimitives(s.X, {s.t[0]}, {}), std::invalid_argument);
