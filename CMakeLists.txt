@@ -12,6 +12,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(TB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TB_WERROR "Treat warnings as errors" OFF)
+option(TB_BUILD_BENCHMARKS "Build the benchmarks in bench/ (they measure, they assert nothing)" ON)
 set(TB_GL_BACKEND "osmesa" CACHE STRING "Default off-screen GL back-end (osmesa or egl)")
 
 include(cmake/TestbedOptions.cmake)
@@ -32,6 +33,9 @@ include(cmake/CodeVersion.cmake)
 foreach(dir devices algorithms sim campaign experiments evaluation apps examples fuzz)
   add_subdirectory(${dir})
 endforeach()
+if(TB_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

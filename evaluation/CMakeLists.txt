@@ -9,11 +9,3 @@ tb_add_library(tb_evaluation
   DEPS tb_perception tb_surfaces tb_surfaces_front_end tb_surface_verification tb_objectbirth tb_render tb_drivers tb_campaign tb_version nlohmann_json::nlohmann_json
        opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_videoio)
 target_compile_definitions(tb_evaluation PRIVATE TB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-
-# A small command line for trying the above before the lead wires it into apps/testbed.
-add_executable(tb_perceive_dev perceive_dev_main.cc)
-target_link_libraries(tb_perceive_dev PRIVATE tb_evaluation tb_warnings)
-
-# Monos + voting against the front end, one thread (docs/haptics_surfaces.md, "Benchmark").
-add_executable(bench_surfaces bench_surfaces.cc)
-target_link_libraries(bench_surfaces PRIVATE tb_evaluation tb_warnings)

@@ -7,7 +7,3 @@ tb_add_library(tb_grasping
   SOURCES grasp_execution.cc ega.cc ega_filters.cc grasp_groups.cc reflex.cc
   DEPS tb_devices tb_perception
   EXPORT)
-
-# Benchmark (not a test): hypothesis generation time against the number of primitives, one core.
-add_executable(bench_ega bench_ega.cc)
-target_link_libraries(bench_ega PRIVATE tb_grasping tb_warnings)

@@ -5,7 +5,3 @@ tb_add_library(tb_perception
           grouping.cc stereo_front_end.cc
   DEPS tb_relations tb_devices Eigen3::Eigen opencv_core opencv_imgproc opencv_video
   EXPORT)
-
-# Benchmark (not a test): times the front end against cv::StereoBM / StereoSGBM on one core.
-add_executable(bench_perception bench_perception.cc)
-target_link_libraries(bench_perception PRIVATE tb_perception opencv_calib3d opencv_imgcodecs tb_warnings)

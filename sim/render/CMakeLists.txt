@@ -55,12 +55,6 @@ endif()
 add_executable(tb_render_scene render_scene_main.cc)
 target_link_libraries(tb_render_scene PRIVATE tb_render opencv_imgcodecs tb_warnings)
 target_compile_definitions(tb_render_scene PRIVATE TB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-
-# Benchmark (not a test): ms per stereo pair for each render configuration vs bare mjr_render.
-add_executable(bench_render bench_render.cc)
-target_link_libraries(bench_render PRIVATE tb_render tb_warnings)
-target_compile_definitions(bench_render PRIVATE TB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(tb_gl_plugins)
   add_dependencies(tb_render_scene ${tb_gl_plugins})
-  add_dependencies(bench_render ${tb_gl_plugins})
 endif()
