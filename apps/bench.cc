@@ -39,8 +39,7 @@ int RunBenchmark(const BenchOptions& o) {
     worker_kb = CurrentRssKb() - rss0;
   }
 
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("tb_bench_" + std::to_string(getpid()));
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("tb_bench_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   CampaignOptions opt;
   opt.progress = false;

@@ -9,8 +9,8 @@ namespace tb {
 
 struct BenchOptions {
   std::string scenario = "scenarios/bench_cup.yaml";
-  int trials = 200;   // trials to run (the scenario's layouts are cut or repeated to this many)
-  int workers = 2;    // for the parallel run
+  int trials = 200;  // trials to run (the scenario's layouts are cut or repeated to this many)
+  int workers = 2;   // for the parallel run
 };
 
 int RunBenchmark(const BenchOptions& options);

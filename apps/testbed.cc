@@ -24,7 +24,6 @@
 #include <map>
 #include <memory>
 
-#include "evaluation/oracle_source.h"
 #include "apps/bench.h"
 #include "campaign/campaign_runner.h"
 #include "campaign/display.h"
@@ -39,11 +38,12 @@
 #include "devices/drivers/stereo_calibrate.h"
 #include "devices/drivers/stereo_calibration_io.h"
 #include "evaluation/birth.h"
+#include "evaluation/oracle_source.h"
 #include "evaluation/perceive.h"
 #include "evaluation/perception_realism.h"
 #include "evaluation/perception_report.h"
-#include "evaluation/surface_verification_report.h"
 #include "evaluation/real_pair_report.h"
+#include "evaluation/surface_verification_report.h"
 #include "experiments/tactile_experiments.h"
 
 namespace {
@@ -108,9 +108,9 @@ class RunCommand final : public Command {
   explicit RunCommand(CLI::App& app) {
     sub = app.add_subcommand("run", "Run (or resume) one campaign per scenario file, then report");
     sub->add_option("scenarios", run_scenarios, "Scenario YAML files")->required()->check(CLI::ExistingFile);
-    sub->add_option("--db", run_opts.db_path, "SQLite results database (created if missing)")
-        ->capture_default_str();
-    sub->add_option("--workers,-j", run_opts.workers, "Parallel workers (threads)")->capture_default_str()
+    sub->add_option("--db", run_opts.db_path, "SQLite results database (created if missing)")->capture_default_str();
+    sub->add_option("--workers,-j", run_opts.workers, "Parallel workers (threads)")
+        ->capture_default_str()
         ->check(CLI::Range(1, 256));
     sub->add_flag("--fresh", run_opts.fresh, "Start new campaigns even if unfinished matching ones exist");
     sub->add_option("--report", run_report, "Directory for the report of the campaigns just run")
@@ -151,7 +151,8 @@ class RunCommand final : public Command {
     bool all_finished = true;
     for (const tb::Scenario& s : scenarios) {
       if (!run_record.empty()) {
-        run_opts.record_dir = scenarios.size() == 1 ? run_record : (std::filesystem::path(run_record) / s.name).string();
+        run_opts.record_dir =
+            scenarios.size() == 1 ? run_record : (std::filesystem::path(run_record) / s.name).string();
       }
       const tb::CampaignSummary r = tb::RunCampaign(s, run_opts);
       ids.push_back(r.campaign_id);
@@ -191,9 +192,11 @@ class RunCommand final : public Command {
 class ReplayCommand final : public Command {
  public:
   explicit ReplayCommand(CLI::App& app) {
-    sub = app.add_subcommand("replay", "Re-run perception, planning and execution on a recording and "
-                                                 "check them against it, bit for bit");
-    sub->add_option("dir", replay_dir, "Recording directory (testbed run --record DIR)")->required()
+    sub = app.add_subcommand("replay",
+                             "Re-run perception, planning and execution on a recording and "
+                             "check them against it, bit for bit");
+    sub->add_option("dir", replay_dir, "Recording directory (testbed run --record DIR)")
+        ->required()
         ->check(CLI::ExistingDirectory);
     sub->add_option("--out,-o", replay_out, "Write each replayed trial's plan (plan.json) under this directory");
   }
@@ -201,8 +204,10 @@ class ReplayCommand final : public Command {
     const std::vector<tb::TrialReplay> trials = tb::ReplayRecording(replay_dir);
     int bad = 0, plans = 0, executions = 0;
     for (const tb::TrialReplay& t : trials) {
-      std::string plan = !t.planned ? "-" : !t.plan_replayable ? "not replayable (ground-truth source)"
-                         : t.plan_identical ? "identical" : "DIFFERS";
+      std::string plan = !t.planned           ? "-"
+                         : !t.plan_replayable ? "not replayable (ground-truth source)"
+                         : t.plan_identical   ? "identical"
+                                              : "DIFFERS";
       std::string exec = !t.executed ? "-" : t.execution_identical ? "identical (" + t.outcome + ")" : "DIFFERS";
       std::printf("trial %d: plan %s, execution %s%s%s\n", t.trial_index, plan.c_str(), exec.c_str(),
                   t.detail.empty() ? "" : ": ", t.detail.c_str());
@@ -270,8 +275,8 @@ class ValidateCommand final : public Command {
     for (const std::string& f : val_scenarios) {
       const tb::Scenario s = LoadScenarioWarning(f);
       tb::TrialRunner runner(s);
-      std::cout << "# " << f << ": ok, " << runner.total_trials() << " trials, hash " << tb::ScenarioHash(s)
-                << "\n" << tb::ResolvedScenarioYaml(s) << "\n";
+      std::cout << "# " << f << ": ok, " << runner.total_trials() << " trials, hash " << tb::ScenarioHash(s) << "\n"
+                << tb::ResolvedScenarioYaml(s) << "\n";
     }
     return 0;
   }
@@ -306,9 +311,7 @@ class MergeCommand final : public Command {
  public:
   explicit MergeCommand(CLI::App& app) {
     sub = app.add_subcommand("merge", "Merge shard databases (run --shard I/N) into one campaign");
-    sub->add_option("shards", merge_inputs, "Shard databases, one campaign each")
-        ->required()
-        ->check(CLI::ExistingFile);
+    sub->add_option("shards", merge_inputs, "Shard databases, one campaign each")->required()->check(CLI::ExistingFile);
     sub->add_option("--db", merge_db, "Output database (created if missing)")->required();
   }
   int Run() override {
@@ -332,9 +335,7 @@ class BenchCommand final : public Command {
     sub->add_option("--trials", bench_opts.trials, "Trials to run")->capture_default_str();
     sub->add_option("--workers", bench_opts.workers, "Workers for the parallel run")->capture_default_str();
   }
-  int Run() override {
-    return tb::RunBenchmark(bench_opts);
-  }
+  int Run() override { return tb::RunBenchmark(bench_opts); }
 
  private:
   tb::BenchOptions bench_opts;
@@ -347,7 +348,8 @@ class CalibrateCommand final : public Command {
     sub->add_option("--left", cal_left, "Left images: a directory or a glob pattern")->required();
     sub->add_option("--right", cal_right, "Right images: a directory or a glob pattern")->required();
     sub->add_option("--board", cal_board, "Inner corners per row x per column")->capture_default_str();
-    sub->add_option("--square", cal_square, "Square size in metres (sets the unit of T)")->capture_default_str()
+    sub->add_option("--square", cal_square, "Square size in metres (sets the unit of T)")
+        ->capture_default_str()
         ->check(CLI::PositiveNumber);
     sub->add_option("--out,-o", cal_out, "Calibration file to write (.yaml, .xml or .json)")->capture_default_str();
   }
@@ -387,7 +389,7 @@ class PerceiveCommand final : public Command {
     sub->add_option("--out,-o", per.output, "JSON output; overlays are written beside it")->capture_default_str();
     sub->add_flag("--save-inputs", per.save_inputs, "Also write the input pair and calibration");
     sub->add_option("--hypotheses", per.params.hypotheses.max_hypotheses,
-                     "Stereo hypotheses kept per primitive (K); K > 1 adds alternatives3d to the JSON")
+                    "Stereo hypotheses kept per primitive (K); K > 1 adds alternatives3d to the JSON")
         ->capture_default_str();
   }
   int Run() override {
@@ -471,13 +473,12 @@ class ExperimentCommand final : public Command {
  public:
   explicit ExperimentCommand(CLI::App& app) {
     sub = app.add_subcommand("experiment", "Run one of the paper's tactile experiments");
-    sub->add_option("file", ex_file, "Experiment scenario (scenarios/tactile/*.yaml)")->required()
+    sub->add_option("file", ex_file, "Experiment scenario (scenarios/tactile/*.yaml)")
+        ->required()
         ->check(CLI::ExistingFile);
     sub->add_option("--out,-o", ex_out, "Output directory")->capture_default_str();
   }
-  int Run() override {
-    return tb::RunTactileExperiment(ex_file, ex_out);
-  }
+  int Run() override { return tb::RunTactileExperiment(ex_file, ex_out); }
 
  private:
   std::string ex_file, ex_out = "results/tactile";
@@ -497,9 +498,7 @@ class VerifyCommand final : public Command {
                     "m: a contact confirms the mono only this close to it (0: any contact, as the paper)")
         ->capture_default_str();
   }
-  int Run() override {
-    return tb::RunVerify(ver);
-  }
+  int Run() override { return tb::RunVerify(ver); }
 
  private:
   tb::VerifyOptions ver;
@@ -508,8 +507,10 @@ class VerifyCommand final : public Command {
 class BirthCommand final : public Command {
  public:
   explicit BirthCommand(CLI::App& app) {
-    sub = app.add_subcommand("birth", "Grasp, then turn the object in front of the cameras and accumulate its 3D primitives");
-    sub->add_option("scenario", birth_opts.scenario, "Scenario YAML (its grasps start the runs)")->required()
+    sub = app.add_subcommand("birth",
+                             "Grasp, then turn the object in front of the cameras and accumulate its 3D primitives");
+    sub->add_option("scenario", birth_opts.scenario, "Scenario YAML (its grasps start the runs)")
+        ->required()
         ->check(CLI::ExistingFile);
     sub->add_option("--out,-o", birth_opts.out_dir, "Output directory")->capture_default_str();
     sub->add_option("--db", birth_opts.db, "SQLite results database for the birth_runs rows (created if missing)");
@@ -525,15 +526,15 @@ class BirthCommand final : public Command {
         ->capture_default_str();
     sub->add_flag("!--no-images", birth_opts.images, "No per-frame PNGs and no video");
     sub->add_flag("--refine", birth_opts.params.accumulator.refine_positions,
-                    "Average each confirmed primitive's position over the views that confirm it (beyond the paper)");
+                  "Average each confirmed primitive's position over the views that confirm it (beyond the paper)");
     sub->add_flag("!--keep-unreliable-depth", birth_opts.params.accumulator.skip_unreliable_depth,
-                    "Also accumulate primitives along the epipolar lines (depth not fixed by stereo)");
+                  "Also accumulate primitives along the epipolar lines (depth not fixed by stereo)");
     sub->add_option("--hypotheses", birth_hypotheses,
-                      "Stereo hypotheses kept per primitive (K); K > 1 lets all of them compete in the accumulator "
-                      "(docs/primitives_stereo.md, Multiple hypotheses)")
+                    "Stereo hypotheses kept per primitive (K); K > 1 lets all of them compete in the accumulator "
+                    "(docs/primitives_stereo.md, Multiple hypotheses)")
         ->capture_default_str();
     sub->add_option("--calibration", birth_opts.calibration,
-                      "Camera pose: 'model' (the scene's) or 'estimated' (hand-eye calibration by the robot first)")
+                    "Camera pose: 'model' (the scene's) or 'estimated' (hand-eye calibration by the robot first)")
         ->capture_default_str();
   }
   int Run() override {

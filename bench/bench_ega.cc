@@ -35,8 +35,7 @@ class SceneBuilder {
 
   // A contour X(s) with tangent X'(s), s in [0, length], one primitive every `spacing`.
   template <class Curve>
-  void AddContour(const Curve& curve, double length, double spacing, const Vector3d& inside,
-                  const Vector3d& outside) {
+  void AddContour(const Curve& curve, double length, double spacing, const Vector3d& inside, const Vector3d& outside) {
     const int count = std::max(1, static_cast<int>(std::floor(length / spacing)));
     const int first = static_cast<int>(scene_.primitives.size());
     for (int k = 0; k < count; ++k) {
@@ -59,8 +58,7 @@ class SceneBuilder {
     }
     ++group_;
   }
-  void AddLine(const Vector3d& a, const Vector3d& b, double spacing, const Vector3d& in,
-               const Vector3d& out) {
+  void AddLine(const Vector3d& a, const Vector3d& b, double spacing, const Vector3d& in, const Vector3d& out) {
     AddContour(
         [&](double s, Vector3d* X, Vector3d* t) {
           *X = a + s * (b - a).normalized();
@@ -173,9 +171,7 @@ Scene RandomScene(int n, unsigned seed) {
   return s;
 }
 
-double Ms(std::chrono::steady_clock::duration d) {
-  return std::chrono::duration<double, std::milli>(d).count();
-}
+double Ms(std::chrono::steady_clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
 template <class F>
 double MedianMs(int repeats, F&& f) {
@@ -240,8 +236,7 @@ void TableTwo(const Scene& scene0) {
   tb::MarkLargeGroups(&scene.primitives, 5);
   const tb::HypothesisGenerator gen;
   std::printf("\nTable II analogue, synthetic 3-object scene (482 primitives; min large group 5):\n");
-  std::printf("%-10s %10s %10s %10s %10s %10s\n", "mode", "hypoth.", "emitted", "examined", "degen.",
-              "rejected");
+  std::printf("%-10s %10s %10s %10s %10s %10s\n", "mode", "hypoth.", "emitted", "examined", "degen.", "rejected");
   const char* names[] = {"none", "pl", "col", "pl+col", "gr", "gr+pl", "gr+col", "gr+pl+col"};
   for (const char* m : names) {
     const tb::GenerationCounts c = gen.Count(scene.primitives, tb::ParseFilterMode(m), scene.small);
@@ -257,9 +252,8 @@ int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   std::printf("sizeof(GraspHypothesis) = %zu bytes; times are medians in ms, one thread\n",
               sizeof(tb::GraspHypothesis));
-  std::printf("%-6s %6s %9s %9s %7s | %8s %8s %8s %6s | %4s %6s %8s | %6s %8s\n", "scene", "N", "pairs",
-              "hypoth", "degen", "warm", "cold", "count", "ns/pr", "grps", "gr-hyp", "gr ms", "gpc-hy",
-              "gpc ms");
+  std::printf("%-6s %6s %9s %9s %7s | %8s %8s %8s %6s | %4s %6s %8s | %6s %8s\n", "scene", "N", "pairs", "hypoth",
+              "degen", "warm", "cold", "count", "ns/pr", "grps", "gr-hyp", "gr ms", "gpc-hy", "gpc ms");
   const Scene three = ThreeObjectScene();
   Bench("3obj", three, quick);
   for (int n : {100, 200, 500, 1000, 2000, 5000}) {

@@ -78,7 +78,8 @@ Scene MakeScene(cv::Size size, int count, unsigned seed) {
     Layer l;
     const double cx = ux(rng), cy = uy(rng), r = ur(rng), a0 = ua(rng);
     const int nv = 3 + static_cast<int>(rng() % 5);
-    for (int i = 0; i < nv; ++i) l.v.push_back({cx + r * std::cos(a0 + 2 * M_PI * i / nv), cy + r * std::sin(a0 + 2 * M_PI * i / nv)});
+    for (int i = 0; i < nv; ++i)
+      l.v.push_back({cx + r * std::cos(a0 + 2 * M_PI * i / nv), cy + r * std::sin(a0 + 2 * M_PI * i / nv)});
     l.rgb = {uc(rng), uc(rng), uc(rng)};
     l.disparity = ud(rng);
     s.layers.push_back(l);
@@ -99,9 +100,9 @@ cv::Mat Render(const Scene& s, cv::Size size, double view, cv::Mat* gt, unsigned
       for (int j = 0; j < S; ++j)
         for (int i = 0; i < S; ++i) acc += s.At(x - 0.5 + (i + 0.5) / S, y - 0.5 + (j + 0.5) / S, view, nullptr);
       acc *= 255.0 / (S * S);
-      img.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<uchar>(acc[2] + noise(rng)),
-                                          cv::saturate_cast<uchar>(acc[1] + noise(rng)),
-                                          cv::saturate_cast<uchar>(acc[0] + noise(rng)));
+      img.at<cv::Vec3b>(y, x) =
+          cv::Vec3b(cv::saturate_cast<uchar>(acc[2] + noise(rng)), cv::saturate_cast<uchar>(acc[1] + noise(rng)),
+                    cv::saturate_cast<uchar>(acc[0] + noise(rng)));
       if (gt) {
         double d;
         s.At(x, y, view, &d);
@@ -262,7 +263,10 @@ int main(int argc, char** argv) {
   const int dense_px = size.height * (size.width - 64);
 
   const double total = Median(t_total), t_bm_med = Median(t_bm), t_sgbm_med = Median(t_sgbm);
-  std::printf("bench_perception: 640x480 synthetic pair, %d runs, one core (cv::setNumThreads(1)), median thread CPU time [ms]\n", runs);
+  std::printf(
+      "bench_perception: 640x480 synthetic pair, %d runs, one core (cv::setNumThreads(1)), median thread CPU time "
+      "[ms]\n",
+      runs);
   std::printf("  primitives: left %zu, right %zu; hypotheses per left primitive %.1f; 3D primitives %zu\n",
               res.left.size(), res.right.size(), res.left.empty() ? 0.0 : static_cast<double>(n_all) / res.left.size(),
               res.primitives.size());
@@ -274,21 +278,27 @@ int main(int argc, char** argv) {
   std::printf("  reconstruct 3D          %7.2f\n", Median(t_rec));
   std::printf("  smooth + contour Theta  %7.2f\n", Median(t_smooth));
   std::printf("  front end total         %7.2f\n", total);
-  std::printf("  front end + DIS flow    %7.2f   (optional; flow preset %d)\n", Median(t_flow), params.primitives.flow_preset);
+  std::printf("  front end + DIS flow    %7.2f   (optional; flow preset %d)\n", Median(t_flow),
+              params.primitives.flow_preset);
   std::printf("  cv::StereoBM  (64, 15)  %7.2f   ratio front end / BM   %.2f\n", t_bm_med, total / t_bm_med);
   std::printf("  cv::StereoSGBM(64, 5)   %7.2f   ratio front end / SGBM %.2f\n", t_sgbm_med, total / t_sgbm_med);
   std::printf("accuracy (|d - d_true| < 1 px):\n");
   auto pct = [](int a, int b) { return b ? 100.0 * a / b : 0.0; };
-  std::printf("  primitives, WTA only:    %5.1f%% of %d matched (non-horizontal), %5.1f%% of %d (within 20 deg of horizontal)\n",
-              pct(ok_best[0][0], n_best[0][0]), n_best[0][0], pct(ok_best[0][1], n_best[0][1]), n_best[0][1]);
-  std::printf("  primitives, after BSCE:  %5.1f%% of %d matched (non-horizontal), %5.1f%% of %d (within 20 deg of horizontal)\n",
-              pct(ok_best[1][0], n_best[1][0]), n_best[1][0], pct(ok_best[1][1], n_best[1][1]), n_best[1][1]);
-  std::printf("  c_ext > 0 for %.1f%% of %d correct hypotheses; c_ext < 0 for %.1f%% of %d wrong ones (non-horizontal)\n",
-              pct(pos_ok, n_ok), n_ok, pct(neg_bad, n_bad), n_bad);
-  std::printf("  StereoBM:   %.1f%% of %d valid pixels (%.1f%% of pixels valid)\n", bm_valid ? 100.0 * bm_good / bm_valid : 0.0,
-              bm_valid, 100.0 * bm_valid / dense_px);
-  std::printf("  StereoSGBM: %.1f%% of %d valid pixels (%.1f%% of pixels valid)\n", sg_valid ? 100.0 * sg_good / sg_valid : 0.0,
-              sg_valid, 100.0 * sg_valid / dense_px);
+  std::printf(
+      "  primitives, WTA only:    %5.1f%% of %d matched (non-horizontal), %5.1f%% of %d (within 20 deg of "
+      "horizontal)\n",
+      pct(ok_best[0][0], n_best[0][0]), n_best[0][0], pct(ok_best[0][1], n_best[0][1]), n_best[0][1]);
+  std::printf(
+      "  primitives, after BSCE:  %5.1f%% of %d matched (non-horizontal), %5.1f%% of %d (within 20 deg of "
+      "horizontal)\n",
+      pct(ok_best[1][0], n_best[1][0]), n_best[1][0], pct(ok_best[1][1], n_best[1][1]), n_best[1][1]);
+  std::printf(
+      "  c_ext > 0 for %.1f%% of %d correct hypotheses; c_ext < 0 for %.1f%% of %d wrong ones (non-horizontal)\n",
+      pct(pos_ok, n_ok), n_ok, pct(neg_bad, n_bad), n_bad);
+  std::printf("  StereoBM:   %.1f%% of %d valid pixels (%.1f%% of pixels valid)\n",
+              bm_valid ? 100.0 * bm_good / bm_valid : 0.0, bm_valid, 100.0 * bm_valid / dense_px);
+  std::printf("  StereoSGBM: %.1f%% of %d valid pixels (%.1f%% of pixels valid)\n",
+              sg_valid ? 100.0 * sg_good / sg_valid : 0.0, sg_valid, 100.0 * sg_valid / dense_px);
 
   // The real pair (Middlebury Aloe from opencv-doc, half size), if installed: the same front end
   // against BM / SGBM with 80 disparities (the pair's range), one thread.
@@ -326,18 +336,20 @@ int main(int argc, char** argv) {
     r_bm.push_back(c2 - c1);
     r_sg.push_back(c3 - c2);
     const tb::StereoFrontEndTiming& t = p.timing;
-    const double v[9] = {t.extract_left, t.extract_right, t.match, t.group, t.external, t.filter,
-                         t.reconstruct, t.smooth, t.orientation};
+    const double v[9] = {t.extract_left, t.extract_right, t.match,  t.group,      t.external,
+                         t.filter,       t.reconstruct,   t.smooth, t.orientation};
     for (int k = 0; k < 9; ++k) r_st[k].push_back(v[k]);
     nl = p.left.size();
   }
   const double rfe = Median(r_fe), rbm_t = Median(r_bm), rsg_t = Median(r_sg);
-  std::printf("real pair (Aloe, %dx%d, %zu left primitives), thread CPU [ms]: front end %.1f, StereoBM (80, 15) %.1f, "
-              "StereoSGBM (80, 5) %.1f; front end / BM %.2f, / SGBM %.2f\n",
-              al.cols, al.rows, nl, rfe, rbm_t, rsg_t, rfe / rbm_t, rfe / rsg_t);
-  std::printf("  stages (wall): extract %.1f + %.1f, match %.1f, group %.1f, c_ext %.1f, filters %.1f, reconstruct %.1f, "
-              "smooth %.1f, contour Theta %.1f\n",
-              Median(r_st[0]), Median(r_st[1]), Median(r_st[2]), Median(r_st[3]), Median(r_st[4]), Median(r_st[5]),
-              Median(r_st[6]), Median(r_st[7]), Median(r_st[8]));
+  std::printf(
+      "real pair (Aloe, %dx%d, %zu left primitives), thread CPU [ms]: front end %.1f, StereoBM (80, 15) %.1f, "
+      "StereoSGBM (80, 5) %.1f; front end / BM %.2f, / SGBM %.2f\n",
+      al.cols, al.rows, nl, rfe, rbm_t, rsg_t, rfe / rbm_t, rfe / rsg_t);
+  std::printf(
+      "  stages (wall): extract %.1f + %.1f, match %.1f, group %.1f, c_ext %.1f, filters %.1f, reconstruct %.1f, "
+      "smooth %.1f, contour Theta %.1f\n",
+      Median(r_st[0]), Median(r_st[1]), Median(r_st[2]), Median(r_st[3]), Median(r_st[4]), Median(r_st[5]),
+      Median(r_st[6]), Median(r_st[7]), Median(r_st[8]));
   return 0;
 }

@@ -143,8 +143,7 @@ int main(int argc, char** argv) {
                               {"RGB+depth, no shadows, 4x MSAA", false, 4},
                               {"RGB+depth, shadows, 4x MSAA", true, 4}};
     std::string gl_renderer;
-    std::printf("%s, %dx%d, %d iterations, ms per stereo pair (median / p90)\n", scene.c_str(), width, height,
-                iters);
+    std::printf("%s, %dx%d, %d iterations, ms per stereo pair (median / p90)\n", scene.c_str(), width, height, iters);
     std::printf("%-38s %17s %17s %9s\n", "configuration", "bare MuJoCo", "tb renderer", "overhead");
     for (const Config& c : configs) {
       BareRenderer b(m, width, height, c.msaa, backend);
@@ -166,8 +165,8 @@ int main(int argc, char** argv) {
             r.Render(d, left, tb::kRenderColor | tb::kRenderDepth);
             r.Render(d, right, tb::kRenderColor | tb::kRenderDepth);
           });
-      std::printf("%-38s %7.1f / %7.1f %7.1f / %7.1f %+8.1f\n", c.label, bare.median, bare.p90, ours.median,
-                  ours.p90, ours.median - bare.median);
+      std::printf("%-38s %7.1f / %7.1f %7.1f / %7.1f %+8.1f\n", c.label, bare.median, bare.p90, ours.median, ours.p90,
+                  ours.median - bare.median);
     }
     {
       BareRenderer b(m, width, height, 0, backend);
@@ -186,8 +185,8 @@ int main(int argc, char** argv) {
             r.Render(d, left, tb::kRenderDepth | tb::kRenderSegmentation);
             r.Render(d, right, tb::kRenderDepth | tb::kRenderSegmentation);
           });
-      std::printf("%-38s %7.1f / %7.1f %7.1f / %7.1f %+8.1f\n", "segmentation+depth (truth)", bare.median,
-                  bare.p90, ours.median, ours.p90, ours.median - bare.median);
+      std::printf("%-38s %7.1f / %7.1f %7.1f / %7.1f %+8.1f\n", "segmentation+depth (truth)", bare.median, bare.p90,
+                  ours.median, ours.p90, ours.median - bare.median);
       const auto [bare_rgb, rgb_only] = TimePair(
           iters,
           [&] {
@@ -199,8 +198,7 @@ int main(int argc, char** argv) {
             r.Render(d, right, tb::kRenderColor);
           });
       std::printf("%-38s %7.1f / %7.1f %7.1f / %7.1f %+8.1f\n", "RGB only (capture()), no shadows/MSAA",
-                  bare_rgb.median, bare_rgb.p90, rgb_only.median, rgb_only.p90,
-                  rgb_only.median - bare_rgb.median);
+                  bare_rgb.median, bare_rgb.p90, rgb_only.median, rgb_only.p90, rgb_only.median - bare_rgb.median);
     }
     std::printf("GL back-end %s: %s\n", tb::LoadedGlBackend().c_str(), gl_renderer.c_str());
   } catch (const std::exception& e) {

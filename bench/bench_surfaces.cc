@@ -35,8 +35,9 @@ int main(int argc, char** argv) {
   for (int i = 2; i < argc; ++i) scenes.push_back(argv[i]);
   if (scenes.empty()) scenes = {"white_box_mat", "verify_box_cup_bottle"};
   cv::setNumThreads(1);
-  std::printf("| scene | edges (left) | monos | predicted | surfaces | front end, ms | monos, ms | voting+areas+fit, ms | "
-              "monos+voting, ms | ratio to front end |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| scene | edges (left) | monos | predicted | surfaces | front end, ms | monos, ms | voting+areas+fit, ms | "
+      "monos+voting, ms | ratio to front end |\n|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& scene : scenes) {
     tb::SceneCapturer cap(tb::ResolveScenePath(scene));
     const tb::SceneCapture c = cap.Capture(std::nullopt, 0.3, false);
@@ -56,7 +57,9 @@ int main(int argc, char** argv) {
       t_fe.push_back(t1 - t0);
       t_monos.push_back(t2 - t1);
       t_vote.push_back(t3 - t2);
-      if (r == 0 && std::getenv("BENCH_STAGES")) std::fprintf(stderr, "stages: votes %.1f areas %.1f fit %.1f ms\n", sp.timing.votes_ms, sp.timing.areas_ms, sp.timing.fit_ms);
+      if (r == 0 && std::getenv("BENCH_STAGES"))
+        std::fprintf(stderr, "stages: votes %.1f areas %.1f fit %.1f ms\n", sp.timing.votes_ms, sp.timing.areas_ms,
+                     sp.timing.fit_ms);
       n_edges = per.left.size();
       n_monos = grid.monos.size();
       n_pred = 0;

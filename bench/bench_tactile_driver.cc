@@ -23,7 +23,7 @@
 namespace {
 
 struct Sample {
-  double step_us = 0;        // inside mj_step, per step
+  double step_us = 0;         // inside mj_step, per step
   double controllers_us = 0;  // the rest of SimWorld::Step, per step
   int pad_contacts = 0;
 };
@@ -36,7 +36,8 @@ Sample RunOnce(const std::string& scene, const std::string& preset, int steps) {
   tb::SimEndEffector arm(world.get(), tb::SafetyLimits{});
   tb::SimGripper gripper(world.get(), tb::SafetyLimits{});
   std::unique_ptr<tb::SimTactileFingertips> tips;
-  if (!preset.empty()) tips = std::make_unique<tb::SimTactileFingertips>(world.get(), tb::MakeSimTactileOptions(preset));
+  if (!preset.empty())
+    tips = std::make_unique<tb::SimTactileFingertips>(world.get(), tb::MakeSimTactileOptions(preset));
   std::vector<tb::Component*> devices{&arm, &gripper};
   if (tips) devices.push_back(tips.get());
   for (tb::Component* c : devices) {
@@ -70,7 +71,8 @@ Sample RunOnce(const std::string& scene, const std::string& preset, int steps) {
   tb::MoveLinear(robot, X, 0.05, free);
   tb::GripperMoveAndWait(robot, {0.0, 0.05, 20});
   if (world->diverged()) {
-    std::fprintf(stderr, "bench_tactile_driver: %s: the grasp diverged: %s\n", scene.c_str(), world->divergence().c_str());
+    std::fprintf(stderr, "bench_tactile_driver: %s: the grasp diverged: %s\n", scene.c_str(),
+                 world->divergence().c_str());
     std::exit(1);
   }
   // Count the pad contacts of the held state.
@@ -111,8 +113,8 @@ int main(int argc, char** argv) {
   }
   const int repeats = 5;
   std::printf("scene %s, %d steps x %d repeats, holding the scene's first object\n", scene.c_str(), steps, repeats);
-  std::printf("%-14s %12s %16s %14s %12s %8s\n", "fingertips", "mj_step_us", "controllers_us", "driver_us",
-              "driver_%", "pad_con");
+  std::printf("%-14s %12s %16s %14s %12s %8s\n", "fingertips", "mj_step_us", "controllers_us", "driver_us", "driver_%",
+              "pad_con");
   std::vector<double> base_step, base_ctrl;
   for (int r = 0; r < repeats; ++r) {
     const Sample s = RunOnce(scene, "", steps);

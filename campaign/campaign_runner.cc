@@ -30,8 +30,7 @@ long PeakRssKb() {
 
 class Progress {
  public:
-  Progress(bool enabled, int total, int done)
-      : enabled_(enabled), tty_(isatty(2) != 0), total_(total), done_(done) {
+  Progress(bool enabled, int total, int done) : enabled_(enabled), tty_(isatty(2) != 0), total_(total), done_(done) {
     start_ = std::chrono::steady_clock::now();
   }
   void Update(int ran, int gt_ok, int robot_ok, int errors, bool final_line = false) {
@@ -43,10 +42,9 @@ class Progress {
     const int done = done_ + ran;
     const double rate = el > 0 ? ran / el : 0.0;
     const double eta = rate > 0 ? (total_ - done) / rate : 0.0;
-    std::fprintf(stderr,
-                 "%s[%5d/%5d] %5.1f%%  %6.1f trials/s  ETA %5.0f s  success gt %d robot %d  sim_error %d%s",
-                 tty_ ? "\r" : "", done, total_, 100.0 * done / std::max(1, total_), rate, eta, gt_ok,
-                 robot_ok, errors, tty_ && !final_line ? "" : "\n");
+    std::fprintf(stderr, "%s[%5d/%5d] %5.1f%%  %6.1f trials/s  ETA %5.0f s  success gt %d robot %d  sim_error %d%s",
+                 tty_ ? "\r" : "", done, total_, 100.0 * done / std::max(1, total_), rate, eta, gt_ok, robot_ok, errors,
+                 tty_ && !final_line ? "" : "\n");
     std::fflush(stderr);
   }
 
@@ -63,8 +61,8 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
   const auto t0 = std::chrono::steady_clock::now();
   if (options.workers < 1) throw std::runtime_error("--workers: expected at least 1");
   if (options.shard_count < 1 || options.shard_index < 0 || options.shard_index >= options.shard_count)
-    throw std::runtime_error("--shard: expected I/N with 0 <= I < N, got " +
-                             std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count));
+    throw std::runtime_error("--shard: expected I/N with 0 <= I < N, got " + std::to_string(options.shard_index) + "/" +
+                             std::to_string(options.shard_count));
 
   // Validate everything before touching the store: the scene loads, the names resolve.
   auto first = std::make_unique<TrialRunner>(scenario);
@@ -118,8 +116,8 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
   }
   if (options.progress) {
     const std::string shard = options.shard_count == 1 ? std::string()
-                                                       : " shard " + std::to_string(options.shard_index) +
-                                                             "/" + std::to_string(options.shard_count);
+                                                       : " shard " + std::to_string(options.shard_index) + "/" +
+                                                             std::to_string(options.shard_count);
     std::fprintf(stderr, "%s campaign %lld '%s'%s: %d trials (%d stored, %d to run) on %d worker%s\n",
                  sum.resumed ? "resuming" : "starting", static_cast<long long>(info->id),
                  ShortForDisplay(scenario.name).c_str(), shard.c_str(), shard_total, sum.already_done,

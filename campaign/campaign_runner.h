@@ -26,11 +26,11 @@ namespace tb {
 struct CampaignOptions {
   std::string db_path = "results.sqlite";
   int workers = 1;
-  bool fresh = false;          // start a new campaign even if an unfinished one matches
-  bool progress = true;        // progress line on stderr
-  int stop_after = -1;         // stop (as if interrupted) after this many new trials; -1 = never
+  bool fresh = false;                            // start a new campaign even if an unfinished one matches
+  bool progress = true;                          // progress line on stderr
+  int stop_after = -1;                           // stop (as if interrupted) after this many new trials; -1 = never
   const std::atomic<bool>* interrupt = nullptr;  // set by a signal handler to stop cleanly
-  std::string explain_dir;     // explanation images of generated grasps go here ("" = none)
+  std::string explain_dir;                       // explanation images of generated grasps go here ("" = none)
   // Every trial's device streams are recorded here (testbed run --record; docs/record_replay.md).
   std::string record_dir;
   // Run only layouts L with L % shard_count == shard_index (testbed run --shard I/N): whole
@@ -43,13 +43,14 @@ struct CampaignOptions {
 struct CampaignSummary {
   int64_t campaign_id = 0;
   bool resumed = false;
-  bool finished = false;       // every trial is stored
-  int total = 0;               // trials of this shard (all of them unless sharded)
-  int already_done = 0;        // stored before this run (resume)
-  int ran = 0;                 // run and stored now
-  int robot_success = 0, gt_success = 0, sim_errors = 0;  // among `ran`; sim_errors: no verdict (sim error or hardware fault)
+  bool finished = false;  // every trial is stored
+  int total = 0;          // trials of this shard (all of them unless sharded)
+  int already_done = 0;   // stored before this run (resume)
+  int ran = 0;            // run and stored now
+  int robot_success = 0, gt_success = 0,
+      sim_errors = 0;  // among `ran`; sim_errors: no verdict (sim error or hardware fault)
   double wall_seconds = 0.0;
-  double step_seconds = 0.0;   // inside mj_step, all workers
+  double step_seconds = 0.0;  // inside mj_step, all workers
   int64_t steps = 0;
   double trial_wall_seconds = 0.0;  // sum of per-trial wall time, all workers
   long peak_rss_kb = 0;

@@ -3,14 +3,14 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <map>
-#include <optional>
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -23,7 +23,9 @@ namespace tb {
 namespace {
 
 using WallClock = std::chrono::steady_clock;
-double Ms(WallClock::time_point a, WallClock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+double Ms(WallClock::time_point a, WallClock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
 
 [[noreturn]] void BadParam(const std::string& where, const std::string& key, const std::string& expected,
                            const std::string& got) {
@@ -76,20 +78,37 @@ nlohmann::json CountsJson(const GenerationCounts& c) {
 EgaSourceParams EgaSourceParams::FromParams(const std::map<std::string, std::string>& params,
                                             const std::string& where) {
   EgaSourceParams p;
-  p.modes = {ParseFilterMode("gr"), ParseFilterMode("gr+pl"), ParseFilterMode("gr+col"),
-             ParseFilterMode("gr+pl+col")};
-  static const std::set<std::string> kKeys{
-      "modes",          "max_pairs",        "all_eight_pairs",   "seed",           "choice",
-      "normal_sign",    "min_group_size",   "group_max_turn_deg", "group_min_collinearity", "group_max_link_turn_deg",
-      "scale",          "scales",           "min_conditioning", "workspace_only",    "max_pinch_width", "grasp_depth",
-      "max_pair_distance", "floor_z",       "one_per_group_pair", "explain_layouts", "explain_all",
-      "reliable_depth_only", "min_coplanarity", "min_cocolority"};
+  p.modes = {ParseFilterMode("gr"), ParseFilterMode("gr+pl"), ParseFilterMode("gr+col"), ParseFilterMode("gr+pl+col")};
+  static const std::set<std::string> kKeys{"modes",
+                                           "max_pairs",
+                                           "all_eight_pairs",
+                                           "seed",
+                                           "choice",
+                                           "normal_sign",
+                                           "min_group_size",
+                                           "group_max_turn_deg",
+                                           "group_min_collinearity",
+                                           "group_max_link_turn_deg",
+                                           "scale",
+                                           "scales",
+                                           "min_conditioning",
+                                           "workspace_only",
+                                           "max_pinch_width",
+                                           "grasp_depth",
+                                           "max_pair_distance",
+                                           "floor_z",
+                                           "one_per_group_pair",
+                                           "explain_layouts",
+                                           "explain_all",
+                                           "reliable_depth_only",
+                                           "min_coplanarity",
+                                           "min_cocolority"};
   for (const auto& [key, value] : params) {
     if (!kKeys.count(key)) {
       std::string allowed;
       for (const std::string& k : kKeys) allowed += (allowed.empty() ? "" : ", ") + k;
-      throw std::runtime_error(where + ": generator.params." + key + ": unknown parameter of the ega generator; allowed: " +
-                               allowed);
+      throw std::runtime_error(where + ": generator.params." + key +
+                               ": unknown parameter of the ega generator; allowed: " + allowed);
     }
     if (key == "modes") {
       p.modes.clear();
@@ -123,9 +142,12 @@ EgaSourceParams EgaSourceParams::FromParams(const std::map<std::string, std::str
     } else if (key == "choice") {
       if (!ParseEgaChoice(value, &p.reflex.choice)) BadParam(where, key, "fit or first", value);
     } else if (key == "normal_sign") {
-      if (value == "camera") p.reflex.ega.normal_sign = NormalSign::kTowardsViewpoint;
-      else if (value == "as_computed") p.reflex.ega.normal_sign = NormalSign::kAsComputed;
-      else BadParam(where, key, "camera or as_computed", value);
+      if (value == "camera")
+        p.reflex.ega.normal_sign = NormalSign::kTowardsViewpoint;
+      else if (value == "as_computed")
+        p.reflex.ega.normal_sign = NormalSign::kAsComputed;
+      else
+        BadParam(where, key, "camera or as_computed", value);
     } else if (key == "min_group_size") {
       p.reflex.min_group_size = static_cast<int>(ParseInt(where, key, value, 1, 1000000));
     } else if (key == "group_max_turn_deg") {
@@ -185,9 +207,8 @@ GraspSourceFactory EgaGraspSourceFactory() {
 
 EgaGraspSource::EgaGraspSource(const Scenario& scenario) : where_(scenario.source_path) {
   if (where_.empty()) where_ = "scenario '" + scenario.name + "'";
-  params_ = EgaSourceParams::FromParams(scenario.generator ? scenario.generator->params
-                                                           : std::map<std::string, std::string>{},
-                                        where_);
+  params_ = EgaSourceParams::FromParams(
+      scenario.generator ? scenario.generator->params : std::map<std::string, std::string>{}, where_);
   pregrasp_distance_ = scenario.execution.pregrasp_distance;
   params_.reflex.pregrasp_distance = pregrasp_distance_;
   try {
@@ -394,8 +415,8 @@ void EgaGraspSource::Explain(int slot, const TrialRecord& r, const cv::Mat& end_
   if (slot < 0 || slot >= static_cast<int>(layout_.slots.size())) return;
   std::ostringstream cap;
   cap.precision(3);
-  cap << r.scene << "  layout " << r.layout_index << "  trial " << r.trial_index << "  " << r.grasp_name
-      << "  pair (" << r.prim_i << ", " << r.prim_j << ")  ->  " << ToString(r.outcome)
+  cap << r.scene << "  layout " << r.layout_index << "  trial " << r.trial_index << "  " << r.grasp_name << "  pair ("
+      << r.prim_i << ", " << r.prim_j << ")  ->  " << ToString(r.outcome)
       << (r.gt_success ? "  [GT: lifted and held]" : "  [GT: not held]");
   const cv::Mat img = DrawExplanation(layout_, layout_.slots[static_cast<size_t>(slot)], params_.reflex.ega,
                                       pregrasp_distance_, end_left, cap.str());
@@ -477,8 +498,8 @@ cv::Mat DrawExplanation(const EgaLayout& layout, const EgaSlot& slot, const EgaP
   const double half = 0.5 * slot.hypothesis.opening, jaw = 0.018, palm = 0.045, tip = ega.tip_offset;
   std::vector<std::array<Eigen::Vector3d, 4>> fingers;
   for (double sgn : {1.0, -1.0}) {
-    fingers.push_back({o + sgn * half * y - palm * z, o + sgn * half * y + tip * z, o + sgn * (half + jaw) * y + tip * z,
-                       o + sgn * (half + jaw) * y - palm * z});
+    fingers.push_back({o + sgn * half * y - palm * z, o + sgn * half * y + tip * z,
+                       o + sgn * (half + jaw) * y + tip * z, o + sgn * (half + jaw) * y - palm * z});
   }
   const Eigen::Vector3d pre = o - pregrasp_distance * z;
 
@@ -502,7 +523,10 @@ cv::Mat DrawExplanation(const EgaLayout& layout, const EgaSlot& slot, const EgaP
     const cv::Rect2d box(x_lo, y_lo, x_hi - x_lo, y_hi - y_lo);
     const double W = out_size.width, H = out_size.height, aspect = W / H;
     double w = std::max(box.width + 120.0, 240.0), h = std::max(box.height + 120.0, 180.0);
-    if (w / h > aspect) h = w / aspect; else w = h * aspect;
+    if (w / h > aspect)
+      h = w / aspect;
+    else
+      w = h * aspect;
     w = std::min(w, W), h = std::min(h, H);
     const double cx = box.x + 0.5 * box.width, cy = box.y + 0.5 * box.height;
     const double x0 = std::clamp(cx - 0.5 * w, 0.0, W - w), y0 = std::clamp(cy - 0.5 * h, 0.0, H - h);
@@ -561,16 +585,19 @@ cv::Mat DrawExplanation(const EgaLayout& layout, const EgaSlot& slot, const EgaP
   std::ostringstream zoom;
   zoom.precision(2);
   zoom << view.scale;
-  Label(&plan, "plan: " + ToString(slot.mode) + " pair " + std::to_string(slot.pair_rank) + ", " +
-                   ToString(slot.hypothesis.type) + " v" + std::to_string(slot.hypothesis.variant) +
-                   (slot.hypothesis.close ? ", closes" : ", opens") + " from " +
-                   std::to_string(static_cast<int>(std::lround(1000 * slot.hypothesis.opening))) + " mm  (zoom x" +
-                   zoom.str() + ")",
+  Label(&plan,
+        "plan: " + ToString(slot.mode) + " pair " + std::to_string(slot.pair_rank) + ", " +
+            ToString(slot.hypothesis.type) + " v" + std::to_string(slot.hypothesis.variant) +
+            (slot.hypothesis.close ? ", closes" : ", opens") + " from " +
+            std::to_string(static_cast<int>(std::lround(1000 * slot.hypothesis.opening))) + " mm  (zoom x" +
+            zoom.str() + ")",
         cv::Point(8, 20));
   Label(&plan, "pair: magenta (1), orange (2)   plane + normal: yellow   fingers: white", cv::Point(8, 40), 0.4);
   Label(&plan, "TCP x/y/z: red/green/blue   pre-grasp + approach: light blue", cv::Point(8, 58), 0.4);
-  Label(&plan, std::to_string(layout.primitives.size()) + " primitives, " + std::to_string(layout.large_groups) + " large groups (one colour each)", cv::Point(8, 76),
-        0.4);
+  Label(&plan,
+        std::to_string(layout.primitives.size()) + " primitives, " + std::to_string(layout.large_groups) +
+            " large groups (one colour each)",
+        cv::Point(8, 76), 0.4);
 
   cv::Mat end = end_left.empty() ? cv::Mat(out_size, CV_8UC3, cv::Scalar(40, 40, 40)) : end_left.clone();
   if (end.size() != out_size) cv::resize(end, end, out_size);

@@ -64,8 +64,8 @@
 #pragma once
 
 #include <array>
-#include <functional>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -74,9 +74,9 @@
 #include "algorithms/grasping/ega.h"
 #include "algorithms/grasping/ega_filters.h"
 #include "algorithms/grasping/reflex.h"
-#include "devices/drivers/stereo_rectifier.h"
 #include "algorithms/perception/stereo_front_end.h"
 #include "campaign/grasp_source.h"
+#include "devices/drivers/stereo_rectifier.h"
 
 namespace tb {
 
@@ -101,8 +101,8 @@ struct EgaSourceParams {
 struct EgaSlot {
   FilterMode mode;
   bool all_eight = false;  // one of the all-8 sample (else the pair's chosen EGA)
-  int pair_rank = 0;  // rank of the pair: its index in the mode's output (chosen) or in the all-8 draw
-  PairRecord pair;    // indices into EgaLayout::primitives, and the pair's index in the mode's output
+  int pair_rank = 0;       // rank of the pair: its index in the mode's output (chosen) or in the all-8 draw
+  PairRecord pair;         // indices into EgaLayout::primitives, and the pair's index in the mode's output
   int pair_index = 0;
   PairPlane plane;
   GraspHypothesis hypothesis;
@@ -121,8 +121,8 @@ struct EgaLayout {
 
 // Adjusts the reflex input between perception and grouping (the oracle ablation replaces the
 // perceived geometry by ground truth; evaluation/oracle_source.h). perception: the front end's output.
-using ReflexInputHook = std::function<void(const StereoPerception& perception, const StereoCalibration& calibration,
-                                           ReflexInput* input)>;
+using ReflexInputHook =
+    std::function<void(const StereoPerception& perception, const StereoCalibration& calibration, ReflexInput* input)>;
 
 class EgaGraspSource : public RobotGraspSource {
  public:
@@ -172,8 +172,8 @@ class EgaGraspSource : public RobotGraspSource {
 // Draws the explanation image of one slot: the left view with all primitives (thin), the pair (thick),
 // its plane (outline and normal arrow), the planned TCP (axes, finger outlines, pre-grasp and
 // approach line), beside `end_left` (a frame after the trial), with a caption. BGR, CV_8UC3.
-cv::Mat DrawExplanation(const EgaLayout& layout, const EgaSlot& slot, const EgaParams& ega,
-                        double pregrasp_distance, const cv::Mat& end_left, const std::string& caption);
+cv::Mat DrawExplanation(const EgaLayout& layout, const EgaSlot& slot, const EgaParams& ega, double pregrasp_distance,
+                        const cv::Mat& end_left, const std::string& caption);
 
 // Projects a world point into the rectified left image of `calibration`; false if behind the camera.
 bool ProjectToLeft(const StereoCalibration& calibration, const Eigen::Vector3d& X_W, cv::Point2d* px);

@@ -28,17 +28,17 @@ class SimWorld;
 namespace tb {
 
 struct PlannedGrasp {
-  bool none = false;               // no grasp for this slot (nothing else is read)
+  bool none = false;  // no grasp for this slot (nothing else is read)
   // target: object body meant to be lifted; "" = the object nearest the TCP; "*" = whichever object
   // the grasp lifts (the referee takes the one that rose most; for grasps planned without knowing
   // the objects, e.g. from perception).
   std::string name, type, target;
-  Pose X_WE = Pose::Identity();    // TCP at grasp time
-  double opening = 0.08;           // m
+  Pose X_WE = Pose::Identity();  // TCP at grasp time
+  double opening = 0.08;         // m
   bool close = true;
   bool pinch = false;
-  bool side_contact = false;       // an opening grasp that must touch with the fingers' outer sides (EGA4)
-  double max_pinch_width = -1.0;   // m; >= 0 overrides the scenario's verdict.max_pinch_width
+  bool side_contact = false;      // an opening grasp that must touch with the fingers' outer sides (EGA4)
+  double max_pinch_width = -1.0;  // m; >= 0 overrides the scenario's verdict.max_pinch_width
   // Where a generated grasp came from (TrialRecord's hypothesis fields; defaults for scripted ones).
   std::string filter_mode;
   int variant = -1, pair_rank = -1, pair_index = -1, prim_i = -1, prim_j = -1;

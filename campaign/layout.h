@@ -18,8 +18,8 @@ class SplitMix64 {
  public:
   explicit SplitMix64(uint64_t seed) : state_(seed) {}
   uint64_t next();
-  double uniform();                     // [0, 1)
-  double uniform(double lo, double hi); // [lo, hi)
+  double uniform();                      // [0, 1)
+  double uniform(double lo, double hi);  // [lo, hi)
 
  private:
   uint64_t state_;

@@ -12,11 +12,11 @@ namespace {
 
 // The fields a rerun of the same trial reproduces, plus its costs (equal only for the same run).
 bool SameTrial(const TrialRecord& a, const TrialRecord& b) {
-  return a.trial_index == b.trial_index && a.layout_index == b.layout_index &&
-         a.grasp_index == b.grasp_index && a.trial_seed == b.trial_seed && a.grasp_name == b.grasp_name &&
-         a.grasp_type == b.grasp_type && a.target == b.target && a.layout_json == b.layout_json &&
-         a.outcome == b.outcome && a.gt_success == b.gt_success && a.gt_lifted == b.gt_lifted &&
-         a.gt_held == b.gt_held && a.steps == b.steps && a.error == b.error && a.plan_info == b.plan_info &&
+  return a.trial_index == b.trial_index && a.layout_index == b.layout_index && a.grasp_index == b.grasp_index &&
+         a.trial_seed == b.trial_seed && a.grasp_name == b.grasp_name && a.grasp_type == b.grasp_type &&
+         a.target == b.target && a.layout_json == b.layout_json && a.outcome == b.outcome &&
+         a.gt_success == b.gt_success && a.gt_lifted == b.gt_lifted && a.gt_held == b.gt_held && a.steps == b.steps &&
+         a.error == b.error && a.plan_info == b.plan_info &&
          (a.wall_time == b.wall_time || (a.wall_time != a.wall_time && b.wall_time != b.wall_time));
 }
 
@@ -52,8 +52,8 @@ MergeSummary MergeShards(const std::vector<std::string>& inputs, const std::stri
     if (k == 0) {
       first = c;
     } else if (c.scenario_hash != first.scenario_hash) {
-      throw std::runtime_error(in + ": scenario hash " + c.scenario_hash + " ('" + c.name + "'), but " +
-                               inputs[0] + " has " + first.scenario_hash + " ('" + first.name +
+      throw std::runtime_error(in + ": scenario hash " + c.scenario_hash + " ('" + c.name + "'), but " + inputs[0] +
+                               " has " + first.scenario_hash + " ('" + first.name +
                                "'): shards of different scenarios cannot be merged");
     } else if (c.code_version != first.code_version) {
       throw std::runtime_error(in + ": code version " + c.code_version + ", but " + inputs[0] + " has " +
@@ -78,8 +78,7 @@ MergeSummary MergeShards(const std::vector<std::string>& inputs, const std::stri
   }
   if (by_index.empty()) throw std::runtime_error(inputs[0] + ": the shards hold no trials");
   if (!missing.empty())
-    throw std::runtime_error("merge: gaps: " + std::to_string(missing.size()) + " of " +
-                             std::to_string(total) +
+    throw std::runtime_error("merge: gaps: " + std::to_string(missing.size()) + " of " + std::to_string(total) +
                              " trials are in none of the inputs (missing trial indices: " + List(missing) +
                              "); a shard is missing or unfinished");
 

@@ -33,10 +33,9 @@ const char* ToString(Outcome outcome) {
 }
 
 bool ParseOutcome(const std::string& text, Outcome* outcome) {
-  for (const Outcome o : {Outcome::kSuccess, Outcome::kEarlyContact, Outcome::kClosedEmpty, Outcome::kTooWide,
-                          Outcome::kOpenedNoContact, Outcome::kNoSideContact, Outcome::kLost,
-                          Outcome::kUnreachable, Outcome::kSimError,
-                          Outcome::kHardwareFault}) {
+  for (const Outcome o :
+       {Outcome::kSuccess, Outcome::kEarlyContact, Outcome::kClosedEmpty, Outcome::kTooWide, Outcome::kOpenedNoContact,
+        Outcome::kNoSideContact, Outcome::kLost, Outcome::kUnreachable, Outcome::kSimError, Outcome::kHardwareFault}) {
     if (text == ToString(o)) {
       *outcome = o;
       return true;

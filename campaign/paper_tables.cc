@@ -97,13 +97,20 @@ void WriteFile(const fs::path& path, const std::string& content) {
 
 const char* Signal(Outcome o) {
   switch (o) {
-    case Outcome::kSuccess: return "R_g";
-    case Outcome::kEarlyContact: return "R_fe";
-    case Outcome::kClosedEmpty: return "R_fl";
-    case Outcome::kTooWide: return "R_ft";
-    case Outcome::kOpenedNoContact: return "R_fh";
-    case Outcome::kNoSideContact: return "R_fc";
-    default: return "";
+    case Outcome::kSuccess:
+      return "R_g";
+    case Outcome::kEarlyContact:
+      return "R_fe";
+    case Outcome::kClosedEmpty:
+      return "R_fl";
+    case Outcome::kTooWide:
+      return "R_ft";
+    case Outcome::kOpenedNoContact:
+      return "R_fh";
+    case Outcome::kNoSideContact:
+      return "R_fc";
+    default:
+      return "";
   }
 }
 
@@ -142,10 +149,18 @@ const std::array<PaperScene, 4>& PaperScenes() {
   static const std::array<PaperScene, 4> scenes{{
       {"plate", "Plane", {7, 5, 4, 5}, {10, 6, 7, 5}, {46224, 35608, 38512, 30224, 80, 48, 56, 40}, 108},
       {"cup", "Cup", {17, 14, 13, 8}, {66, 37, 49, 24}, {172224, 96112, 89392, 56120, 528, 296, 392, 192}, 208},
-      {"cup_knife", "Cup/Knife", {14, 9, 11, 5}, {45, 32, 35, 20},
-       {269360, 140920, 139136, 79104, 360, 256, 280, 160}, 260},
-      {"box_cup_bottle", "3 objects", {33, 9, 18, 8}, {434, 98, 139, 53},
-       {927368, 303960, 315336, 166008, 3472, 784, 1112, 424}, 482},
+      {"cup_knife",
+       "Cup/Knife",
+       {14, 9, 11, 5},
+       {45, 32, 35, 20},
+       {269360, 140920, 139136, 79104, 360, 256, 280, 160},
+       260},
+      {"box_cup_bottle",
+       "3 objects",
+       {33, 9, 18, 8},
+       {434, 98, 139, 53},
+       {927368, 303960, 315336, 166008, 3472, 784, 1112, 424},
+       482},
   }};
   return scenes;
 }
@@ -229,10 +244,10 @@ PaperTables BuildPaperTables(const std::vector<TrialRecord>& records) {
       if (sl.contains("modes") && sl["modes"].is_array())
         for (const auto& m : sl["modes"]) p.modes.push_back(m.get<std::string>());
     }
-    for (const char* key : {"population", "infeasible"}) {
-      if (!j.contains(key) || !j[key].is_object()) continue;
-      for (const auto& [m, v] : j[key].items())
-        (std::string(key) == "population" ? p.population : p.infeasible)[m] = v.get<int>();
+    for (const char* field : {"population", "infeasible"}) {
+      if (!j.contains(field) || !j[field].is_object()) continue;
+      for (const auto& [m, v] : j[field].items())
+        (std::string(field) == "population" ? p.population : p.infeasible)[m] = v.get<int>();
     }
     if (j.contains("sampled") && j["sampled"].is_object())
       for (const auto& [m, v] : j["sampled"].items()) p.sampled[m] = v.get<bool>();
@@ -293,10 +308,14 @@ PaperTables BuildPaperTables(const std::vector<TrialRecord>& records) {
     if (verdict) {
       for (const std::string& s : {row, std::string()}) {
         VerdictRow& v = verdicts[s];
-        if (robot && r.gt_success) ++v.tp;
-        else if (robot) ++v.fp;
-        else if (r.gt_success) ++v.fn;
-        else ++v.tn;
+        if (robot && r.gt_success)
+          ++v.tp;
+        else if (robot)
+          ++v.fp;
+        else if (r.gt_success)
+          ++v.fn;
+        else
+          ++v.tn;
       }
     }
     if (chosen) {
@@ -400,8 +419,8 @@ PaperTables BuildPaperTables(const std::vector<TrialRecord>& records) {
         Count(&cell.any8_gt, pa.gt);
         Count(&cell.any8_robot, pa.robot);
       }
-      for (Rate* r : {&cell.chosen_robot, &cell.chosen_gt, &cell.any8_gt, &cell.any8_robot, &cell.egas_gt,
-                      &cell.egas_robot})
+      for (Rate* r :
+           {&cell.chosen_robot, &cell.chosen_gt, &cell.any8_gt, &cell.any8_robot, &cell.egas_gt, &cell.egas_robot})
         Finish(r);
       const int m2 = ModeIndex(mode, TableTwoModeNames().data(), 8);
       cell.population = population.count(mode) && nl > 0 ? population[mode] / nl : row2.pairs[static_cast<size_t>(m2)];
@@ -473,8 +492,10 @@ std::string WritePaperTables(const PaperTables& t, const std::string& dir_name) 
       c << CsvField(x.scene) << "," << x.mode << "," << x.layouts << "," << Fixed(x.population, 6) << ","
         << x.chosen_robot.tested << "," << x.chosen_robot.successes << "," << x.chosen_gt.successes << ","
         << x.any8_gt.successes << "," << x.egas_robot.successes << "," << x.egas_robot.tested << ",";
-      if (x.paper_tested >= 0) c << x.paper_tested << "," << x.paper_successes;
-      else c << ",";
+      if (x.paper_tested >= 0)
+        c << x.paper_tested << "," << x.paper_successes;
+      else
+        c << ",";
       c << "," << CsvField(p ? p->label : "") << "," << Fixed(x.chosen_robot.rate(), 6) << ","
         << Fixed(x.chosen_robot.tested ? x.chosen_robot.ci.lo : kNaN, 6) << ","
         << Fixed(x.chosen_robot.tested ? x.chosen_robot.ci.hi : kNaN, 6) << "," << Fixed(x.chosen_gt.rate(), 6) << ","
@@ -487,7 +508,8 @@ std::string WritePaperTables(const PaperTables& t, const std::string& dir_name) 
   }
   {
     std::ostringstream c;
-    c << "scene,mode,hypotheses_mean,paper_hypotheses,groups_mean,pairs_mean,primitives_mean,paper_primitives,layouts\n";
+    c << "scene,mode,hypotheses_mean,paper_hypotheses,groups_mean,pairs_mean,primitives_mean,paper_primitives,"
+         "layouts\n";
     for (const TableTwoRow& r : t.table2) {
       for (size_t m = 0; m < 8; ++m) {
         c << CsvField(r.scene) << "," << TableTwoModeNames()[m] << "," << Fixed(r.hypotheses[m], 3) << ","

@@ -40,8 +40,8 @@ namespace tb {
 
 // The paper's numbers (docs/grasping.md, "Results"). Scenes in the paper's row order.
 struct PaperScene {
-  const char* stem;   // our scene file stem
-  const char* label;  // the paper's row label
+  const char* stem;                                    // our scene file stem
+  const char* label;                                   // the paper's row label
   std::array<int, 4> table1_successes, table1_tested;  // gr, gr+pl, gr+col, gr+pl+col
   std::array<int, 8> table2;                           // TableTwoModes() order
   int primitives;                                      // N with 8·C(N, 2) = Table II "no gr"
@@ -59,15 +59,15 @@ struct Rate {
 };
 
 struct TableOneCell {
-  std::string scene, mode;      // scene = row key ("cup", "cup [oracle]")
-  int layouts = 0;              // layouts of the row with plan info
-  int sim_errors = 0;           // generated trials without a verdict
-  double population = 0;        // mean pairs emitted per layout (NaN without plan info)
-  int sampled_layouts = 0;      // layouts whose population exceeded max_pairs (chosen pairs sampled)
-  int infeasible = 0;           // chosen EGAs that failed the embodiment check (still tested)
-  Rate chosen_robot, chosen_gt; // headline: per pair, its chosen EGA
-  Rate any8_gt, any8_robot;     // all-8 sample: per pair, any of its EGAs
-  Rate egas_gt, egas_robot;     // all-8 sample: per EGA ("random EGA")
+  std::string scene, mode;                      // scene = row key ("cup", "cup [oracle]")
+  int layouts = 0;                              // layouts of the row with plan info
+  int sim_errors = 0;                           // generated trials without a verdict
+  double population = 0;                        // mean pairs emitted per layout (NaN without plan info)
+  int sampled_layouts = 0;                      // layouts whose population exceeded max_pairs (chosen pairs sampled)
+  int infeasible = 0;                           // chosen EGAs that failed the embodiment check (still tested)
+  Rate chosen_robot, chosen_gt;                 // headline: per pair, its chosen EGA
+  Rate any8_gt, any8_robot;                     // all-8 sample: per pair, any of its EGAs
+  Rate egas_gt, egas_robot;                     // all-8 sample: per EGA ("random EGA")
   int paper_successes = -1, paper_tested = -1;  // -1: no paper number
 };
 
@@ -83,12 +83,12 @@ struct TableTwoRow {
 };
 
 struct EgaTypeRow {
-  std::string scene;  // "" = all rows
-  std::string type;   // EGA1 … EGA5
-  int trials = 0;     // all-8 sample, including sim errors
-  Rate gt, robot;     // all-8 sample
+  std::string scene;                          // "" = all rows
+  std::string type;                           // EGA1 … EGA5
+  int trials = 0;                             // all-8 sample, including sim errors
+  Rate gt, robot;                             // all-8 sample
   std::array<int, kOutcomeCount> outcomes{};  // all-8 sample, AllOutcomes() order
-  Rate chosen_robot;  // pairs whose chosen EGA is of this type
+  Rate chosen_robot;                          // pairs whose chosen EGA is of this type
 };
 
 // The robot's verdict (R_g) against ground truth over generated trials with a verdict.
@@ -108,18 +108,18 @@ struct AttributionRow {
 
 struct TimingRow {
   std::string scene;
-  int layouts = 0;  // with plan info
+  int layouts = 0;                                              // with plan info
   double capture_ms = 0, perception_ms = 0, generation_ms = 0;  // mean per layout plan
-  int trials = 0;                  // generated trials (slots with a grasp)
-  int empty_slots = 0;             // slots the source left without a grasp
-  double trial_wall_s = 0, trial_step_s = 0;  // sums over the scene's trials
+  int trials = 0;                                               // generated trials (slots with a grasp)
+  int empty_slots = 0;                                          // slots the source left without a grasp
+  double trial_wall_s = 0, trial_step_s = 0;                    // sums over the scene's trials
 };
 
 struct PaperTables {
   std::vector<TableOneCell> table1;  // scene-major (paper order, then others by name), TableOneModes()
   std::vector<TableTwoRow> table2;
-  std::vector<EgaTypeRow> by_type;   // per scene, then the all-scene rows (scene "")
-  std::vector<VerdictRow> verdict;   // per row, then all (scene "")
+  std::vector<EgaTypeRow> by_type;          // per scene, then the all-scene rows (scene "")
+  std::vector<VerdictRow> verdict;          // per row, then all (scene "")
   std::vector<AttributionRow> attribution;  // scenes with both a perceived and an oracle row
   // Oracle plan info, per oracle row: median shift of X and turn of Θ perception had, over layouts.
   std::vector<std::pair<std::string, std::array<double, 2>>> oracle_errors;

@@ -81,15 +81,15 @@ std::string Md(const std::string& s) {
 
 std::string MdCell(int successes, int tested, const Interval& ci) {
   if (tested == 0) return "0/0 | n/a";
-  return std::to_string(successes) + "/" + std::to_string(tested) + " (" + Pct(Ratio(successes, tested)) +
-         ") | " + Fixed(100.0 * ci.lo, 1) + "-" + Fixed(100.0 * ci.hi, 1) + " %";
+  return std::to_string(successes) + "/" + std::to_string(tested) + " (" + Pct(Ratio(successes, tested)) + ") | " +
+         Fixed(100.0 * ci.lo, 1) + "-" + Fixed(100.0 * ci.hi, 1) + " %";
 }
 
 std::string CsvRateColumns(const SuccessRow& r) {
-  return std::to_string(r.trials) + "," + std::to_string(r.sim_errors) + "," + std::to_string(r.tested) +
-         "," + std::to_string(r.gt_successes) + "," + Fixed(r.gt_rate(), 6) + "," + Fixed(r.gt_ci.lo, 6) +
-         "," + Fixed(r.gt_ci.hi, 6) + "," + std::to_string(r.robot_successes) + "," +
-         Fixed(r.robot_rate(), 6) + "," + Fixed(r.robot_ci.lo, 6) + "," + Fixed(r.robot_ci.hi, 6);
+  return std::to_string(r.trials) + "," + std::to_string(r.sim_errors) + "," + std::to_string(r.tested) + "," +
+         std::to_string(r.gt_successes) + "," + Fixed(r.gt_rate(), 6) + "," + Fixed(r.gt_ci.lo, 6) + "," +
+         Fixed(r.gt_ci.hi, 6) + "," + std::to_string(r.robot_successes) + "," + Fixed(r.robot_rate(), 6) + "," +
+         Fixed(r.robot_ci.lo, 6) + "," + Fixed(r.robot_ci.hi, 6);
 }
 constexpr const char* kCsvRateHeader =
     "trials,sim_errors,tested,gt_successes,gt_rate,gt_ci_lo,gt_ci_hi,robot_successes,robot_rate,robot_ci_lo,"
@@ -226,12 +226,13 @@ std::string Markdown(const ReportTables& t, const std::vector<CampaignInfo>& inf
     o << "| trials stored / planned | " << t.overall.trials << " / " << info.total_trials << " |\n\n";
   } else {
     o << "# Report over " << infos.size() << " campaigns\n\n";
-    o << "| campaign id | name | scene | seed | code version | scenario hash | created at | finished | planned trials |\n";
+    o << "| campaign id | name | scene | seed | code version | scenario hash | created at | finished | planned trials "
+         "|\n";
     o << "|--:|---|---|--:|---|---|---|---|--:|\n";
     for (const CampaignInfo& c : infos) {
-      o << "| " << c.id << " | " << Md(c.name) << " | " << Md(c.scene) << " | " << c.seed << " | "
-        << Md(c.code_version) << " | " << Md(c.scenario_hash) << " | " << Md(c.created_at) << " | "
-        << (c.finished ? "yes" : "no") << " | " << c.total_trials << " |\n";
+      o << "| " << c.id << " | " << Md(c.name) << " | " << Md(c.scene) << " | " << c.seed << " | " << Md(c.code_version)
+        << " | " << Md(c.scenario_hash) << " | " << Md(c.created_at) << " | " << (c.finished ? "yes" : "no") << " | "
+        << c.total_trials << " |\n";
     }
     o << "\nTrials stored / planned: " << t.overall.trials << " / " << planned
       << ". The resolved scenario of each campaign is in `scenarios/<id>_<name>.yaml`.\n\n";
@@ -241,12 +242,12 @@ std::string Markdown(const ReportTables& t, const std::vector<CampaignInfo>& inf
        "is the simulator's lift-and-hold check; *robot* is the robot's own verdict (outcome `success`).\n\n";
   if (t.empty_slots > 0) {
     o << "Slots the grasp source left without a grasp (stored as `unreachable`, \"the grasp source produced no "
-         "grasp for this slot\"): " << t.empty_slots << ", left out of every table below.\n\n";
+         "grasp for this slot\"): "
+      << t.empty_slots << ", left out of every table below.\n\n";
   }
   o << extra;
 
-  const auto success_table = [&o](const std::vector<SuccessRow>& rows, bool scene, bool type,
-                                  const SuccessRow* total) {
+  const auto success_table = [&o](const std::vector<SuccessRow>& rows, bool scene, bool type, const SuccessRow* total) {
     if (scene) o << "| scene ";
     if (type) o << "| grasp type ";
     o << "| tested | sim errors | ground truth | GT 95 % CI | robot | robot 95 % CI |\n";
@@ -256,8 +257,8 @@ std::string Markdown(const ReportTables& t, const std::vector<CampaignInfo>& inf
     const auto line = [&](const SuccessRow& r, bool is_total) {
       if (scene) o << "| " << (is_total ? "**all**" : Md(r.scene)) << " ";
       if (type) o << "| " << (is_total && !scene ? "**all**" : (is_total ? "" : Md(r.grasp_type))) << " ";
-      o << "| " << r.tested << " | " << r.sim_errors << " | " << MdCell(r.gt_successes, r.tested, r.gt_ci)
-        << " | " << MdCell(r.robot_successes, r.tested, r.robot_ci) << " |\n";
+      o << "| " << r.tested << " | " << r.sim_errors << " | " << MdCell(r.gt_successes, r.tested, r.gt_ci) << " | "
+        << MdCell(r.robot_successes, r.tested, r.robot_ci) << " |\n";
     };
     for (const auto& r : rows) line(r, false);
     if (total) line(*total, true);
@@ -326,14 +327,12 @@ void Publish(const fs::path& tmp, const fs::path& out) {
   std::error_code ec;
   if (!fs::exists(out, ec)) {
     fs::rename(tmp, out, ec);
-    if (ec)
-      throw std::runtime_error(out.string() + ": moving the finished report into place: " + ec.message());
+    if (ec) throw std::runtime_error(out.string() + ": moving the finished report into place: " + ec.message());
     return;
   }
   if (!fs::is_directory(out, ec)) throw std::runtime_error(out.string() + ": exists and is not a directory");
   if (!fs::is_empty(out, ec) && !fs::exists(out / "report.md", ec))
-    throw std::runtime_error(out.string() +
-                             ": refusing to replace a non-empty directory that holds no report.md");
+    throw std::runtime_error(out.string() + ": refusing to replace a non-empty directory that holds no report.md");
   if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, out.c_str(), RENAME_EXCHANGE) == 0) {
     fs::remove_all(tmp, ec);  // now the old report
     return;
@@ -356,10 +355,9 @@ void Publish(const fs::path& tmp, const fs::path& out) {
 
 const std::array<Outcome, kOutcomeCount>& AllOutcomes() {
   static const std::array<Outcome, kOutcomeCount> all = {
-      Outcome::kSuccess, Outcome::kEarlyContact,    Outcome::kClosedEmpty,
-      Outcome::kTooWide, Outcome::kOpenedNoContact, Outcome::kNoSideContact,
-      Outcome::kLost,    Outcome::kUnreachable,     Outcome::kSimError,
-      Outcome::kHardwareFault};
+      Outcome::kSuccess,         Outcome::kEarlyContact,  Outcome::kClosedEmpty, Outcome::kTooWide,
+      Outcome::kOpenedNoContact, Outcome::kNoSideContact, Outcome::kLost,        Outcome::kUnreachable,
+      Outcome::kSimError,        Outcome::kHardwareFault};
   return all;
 }
 
@@ -472,8 +470,8 @@ void WriteReport(const ReportTables& tables, const std::vector<CampaignInfo>& in
 
   RemoveStaleTemporaries(parent, out.filename().string());
   static std::atomic<int> counter{0};
-  const fs::path tmp = parent / ("." + out.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                                 std::to_string(counter++));
+  const fs::path tmp =
+      parent / ("." + out.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
   fs::remove_all(tmp, ec);
   if (!fs::create_directory(tmp, ec) || ec)
     throw std::runtime_error(tmp.string() + ": creating temporary report directory: " + ec.message());
@@ -508,8 +506,7 @@ void WriteReport(const ReportTables& tables, const std::vector<CampaignInfo>& in
     } else {
       const int rc = RunIn(tmp, gnuplot, "success_by_scene.gp");
       have_plot = rc == 0 && fs::exists(tmp / "success_by_scene.png", ec);
-      if (!have_plot)
-        std::cerr << "report: gnuplot failed (exit status " << rc << "); success_by_scene.png not made\n";
+      if (!have_plot) std::cerr << "report: gnuplot failed (exit status " << rc << "); success_by_scene.png not made\n";
     }
     std::string extra;
     for (const ReportSection& section : sections) {

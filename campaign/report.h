@@ -83,7 +83,7 @@ bool IsEmptySlot(const TrialRecord& r);
 
 struct ReportTables {
   int empty_slots = 0;  // slots without a grasp, left out of every table
-  SuccessRow overall;  // scene and grasp_type ""
+  SuccessRow overall;   // scene and grasp_type ""
   std::vector<SuccessRow> by_scene;
   std::vector<SuccessRow> by_type;
   std::vector<SuccessRow> by_scene_type;

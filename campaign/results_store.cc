@@ -19,52 +19,29 @@ static_assert(sizeof(TrialRecord) == 560, "TrialRecord changed: store the new fi
 #endif
 
 // The trials table, one column per TrialRecord field, in the order they are bound and read.
-constexpr const char* kTrialColumns[] = {"campaign_id",
-                                         "trial_index",
-                                         "layout_index",
-                                         "grasp_index",
-                                         "trial_seed",
-                                         "scene",
-                                         "grasp_name",
-                                         "grasp_type",
-                                         "target",
-                                         "layout_json",
-                                         "gx",
-                                         "gy",
-                                         "gz",
-                                         "qw",
-                                         "qx",
-                                         "qy",
-                                         "qz",
-                                         "opening",
-                                         "filter_mode",
-                                         "ega_variant",
-                                         "pair_rank",
-                                         "pair_index",
-                                         "prim_i",
-                                         "prim_j",
-                                         "pix",
-                                         "piy",
-                                         "piz",
-                                         "pjx",
-                                         "pjy",
-                                         "pjz",
-                                         "plan_info",
-                                         "outcome",
-                                         "stop_reason",
-                                         "width_after_close",
-                                         "width_final",
-                                         "approach_travel",
-                                         "peak_force",
-                                         "gt_lifted",
-                                         "gt_held",
-                                         "gt_success",
-                                         "gt_lift",
-                                         "gt_slip",
-                                         "sim_time",
-                                         "wall_time",
-                                         "steps",
-                                         "step_time",
+constexpr const char* kTrialColumns[] = {"campaign_id",  "trial_index",
+                                         "layout_index", "grasp_index",
+                                         "trial_seed",   "scene",
+                                         "grasp_name",   "grasp_type",
+                                         "target",       "layout_json",
+                                         "gx",           "gy",
+                                         "gz",           "qw",
+                                         "qx",           "qy",
+                                         "qz",           "opening",
+                                         "filter_mode",  "ega_variant",
+                                         "pair_rank",    "pair_index",
+                                         "prim_i",       "prim_j",
+                                         "pix",          "piy",
+                                         "piz",          "pjx",
+                                         "pjy",          "pjz",
+                                         "plan_info",    "outcome",
+                                         "stop_reason",  "width_after_close",
+                                         "width_final",  "approach_travel",
+                                         "peak_force",   "gt_lifted",
+                                         "gt_held",      "gt_success",
+                                         "gt_lift",      "gt_slip",
+                                         "sim_time",     "wall_time",
+                                         "steps",        "step_time",
                                          "error"};
 constexpr int kTrialColumnCount = static_cast<int>(sizeof(kTrialColumns) / sizeof(kTrialColumns[0]));
 
@@ -172,9 +149,7 @@ class Stmt {
   void Bind(int i, int64_t v) { Check(sqlite3_bind_int64(s_, i, v)); }
   void Bind(int i, int v) { Check(sqlite3_bind_int64(s_, i, v)); }
   void Bind(int i, bool v) { Check(sqlite3_bind_int(s_, i, v ? 1 : 0)); }
-  void Bind(int i, double v) {
-    Check(std::isnan(v) ? sqlite3_bind_null(s_, i) : sqlite3_bind_double(s_, i, v));
-  }
+  void Bind(int i, double v) { Check(std::isnan(v) ? sqlite3_bind_null(s_, i) : sqlite3_bind_double(s_, i, v)); }
   void Bind(int i, const std::string& v) {
     Check(sqlite3_bind_text(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
   }
@@ -200,8 +175,7 @@ class Stmt {
     uint64_t v = 0;
     const auto res = std::from_chars(t.data(), t.data() + t.size(), v);
     if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size())
-      throw std::runtime_error(path_ + ": reading an unsigned 64-bit value: expected decimal digits, got '" +
-                               t + "'");
+      throw std::runtime_error(path_ + ": reading an unsigned 64-bit value: expected decimal digits, got '" + t + "'");
     return v;
   }
 
@@ -259,11 +233,9 @@ int64_t QueryInt(sqlite3* db, const std::string& path, const char* sql, const ch
   const std::string msg = sqlite3_errmsg(db);
   sqlite3_finalize(st);
   if (rc == SQLITE_ROW || rc == SQLITE_DONE) return v;
-  if ((rc & 0xff) == SQLITE_NOTADB)
-    throw std::runtime_error(path + ": not an SQLite results database (" + msg + ")");
+  if ((rc & 0xff) == SQLITE_NOTADB) throw std::runtime_error(path + ": not an SQLite results database (" + msg + ")");
   if (IsCorruptCode(rc))
-    throw std::runtime_error(path + ": the results database is corrupt (" + msg +
-                             "); restore it from a backup");
+    throw std::runtime_error(path + ": the results database is corrupt (" + msg + "); restore it from a backup");
   throw std::runtime_error(path + ": " + what + ": " + msg);
 }
 
@@ -282,8 +254,7 @@ void QuickCheck(sqlite3* db, const std::string& path) {
   const std::string msg = sqlite3_errmsg(db);
   sqlite3_finalize(st);
   if (rc != SQLITE_DONE) {
-    if ((rc & 0xff) == SQLITE_NOTADB)
-      throw std::runtime_error(path + ": not an SQLite results database (" + msg + ")");
+    if ((rc & 0xff) == SQLITE_NOTADB) throw std::runtime_error(path + ": not an SQLite results database (" + msg + ")");
     throw std::runtime_error(path + ": the results database is corrupt (integrity check failed: " + msg +
                              "); restore it from a backup");
   }
@@ -309,8 +280,7 @@ void ValidateSchema(sqlite3* db, const std::string& path, bool shard_columns = t
     }
     const std::string msg = sqlite3_errmsg(db);
     sqlite3_finalize(st);
-    if (rc != SQLITE_DONE)
-      throw std::runtime_error(path + ": reading the schema of table '" + table + "': " + msg);
+    if (rc != SQLITE_DONE) throw std::runtime_error(path + ": reading the schema of table '" + table + "': " + msg);
     return out;
   };
   auto require = [&](const std::string& table, const std::vector<std::string>& want) {
@@ -320,8 +290,8 @@ void ValidateSchema(sqlite3* db, const std::string& path, bool shard_columns = t
                                "' is missing; nothing was written");
     for (const std::string& c : want) {
       if (!have.count(c))
-        throw std::runtime_error(path + ": damaged results database schema: table '" + table +
-                                 "' has no column '" + c + "'; nothing was written");
+        throw std::runtime_error(path + ": damaged results database schema: table '" + table + "' has no column '" + c +
+                                 "'; nothing was written");
     }
   };
   std::vector<std::string> campaign_cols;
@@ -369,8 +339,7 @@ ResultsStore ResultsStore::OpenReadOnly(const std::string& path) {
       QueryInt(db, path, "SELECT count(*) FROM sqlite_master WHERE type = 'table'", "listing tables");
   const int64_t version = QueryInt(db, path, "PRAGMA user_version", "reading schema version");
   QuickCheck(db, path);
-  if (version == 0 && tables == 0)
-    throw std::runtime_error(path + ": not a results database: it is empty (no tables)");
+  if (version == 0 && tables == 0) throw std::runtime_error(path + ": not a results database: it is empty (no tables)");
   if (version == 0)
     throw std::runtime_error(path + ": not a results database: it has " + std::to_string(tables) +
                              " table(s) but no schema version (PRAGMA user_version = 0)");
@@ -480,11 +449,10 @@ void ResultsStore::Exec(const char* sql, const char* what) const {
 }
 
 int64_t ResultsStore::CreateCampaign(const CampaignInfo& info) {
-  Stmt st(
-      db_,
-      "INSERT INTO campaigns (name, scenario_yaml, scenario_hash, code_version, seed, scene, total_trials,"
-      " created_at, finished, shard_index, shard_count) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-      path_);
+  Stmt st(db_,
+          "INSERT INTO campaigns (name, scenario_yaml, scenario_hash, code_version, seed, scene, total_trials,"
+          " created_at, finished, shard_index, shard_count) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+          path_);
   st.Bind(1, info.name);
   st.Bind(2, info.scenario_yaml);
   st.Bind(3, info.scenario_hash);
@@ -504,10 +472,10 @@ int64_t ResultsStore::CreateCampaign(const CampaignInfo& info) {
 
 std::vector<CampaignInfo> ResultsStore::QueryCampaigns(const char* sql, const std::string* text_arg,
                                                        std::optional<int64_t> int_arg) const {
-  Stmt st(db_,
-          std::string("SELECT ") + (has_shard_columns_ ? kCampaignColumns : kCampaignColumnsV2) +
-              " FROM campaigns " + sql,
-          path_);
+  Stmt st(
+      db_,
+      std::string("SELECT ") + (has_shard_columns_ ? kCampaignColumns : kCampaignColumnsV2) + " FROM campaigns " + sql,
+      path_);
   if (text_arg) st.Bind(1, *text_arg);
   if (int_arg) st.Bind(1, *int_arg);
   std::vector<CampaignInfo> out;
@@ -534,9 +502,8 @@ std::optional<CampaignInfo> ResultsStore::FindResumable(const std::string& scena
   const std::string shard = has_shard_columns_ ? " AND shard_index = " + std::to_string(shard_index) +
                                                      " AND shard_count = " + std::to_string(shard_count)
                                                : std::string(shard_count == 1 ? "" : " AND 0");
-  auto v = QueryCampaigns(
-      ("WHERE scenario_hash = ?1 AND finished = 0" + shard + " ORDER BY id DESC LIMIT 1").c_str(),
-      &scenario_hash, std::nullopt);
+  auto v = QueryCampaigns(("WHERE scenario_hash = ?1 AND finished = 0" + shard + " ORDER BY id DESC LIMIT 1").c_str(),
+                          &scenario_hash, std::nullopt);
   if (v.empty()) return std::nullopt;
   return v.front();
 }
@@ -546,9 +513,8 @@ std::optional<CampaignInfo> ResultsStore::FindFinished(const std::string& scenar
   const std::string shard = has_shard_columns_ ? " AND shard_index = " + std::to_string(shard_index) +
                                                      " AND shard_count = " + std::to_string(shard_count)
                                                : std::string(shard_count == 1 ? "" : " AND 0");
-  auto v = QueryCampaigns(
-      ("WHERE scenario_hash = ?1 AND finished = 1" + shard + " ORDER BY id DESC LIMIT 1").c_str(),
-      &scenario_hash, std::nullopt);
+  auto v = QueryCampaigns(("WHERE scenario_hash = ?1 AND finished = 1" + shard + " ORDER BY id DESC LIMIT 1").c_str(),
+                          &scenario_hash, std::nullopt);
   if (v.empty()) return std::nullopt;
   return v.front();
 }
@@ -659,8 +625,7 @@ void ResultsStore::InsertTrialsLocked(const std::vector<TrialRecord>& records) {
     const std::string what =
         "inserting trial " + std::to_string(r.trial_index) + " of campaign " + std::to_string(r.campaign_id);
     if (rc == SQLITE_CONSTRAINT_UNIQUE || rc == SQLITE_CONSTRAINT_PRIMARYKEY)
-      throw std::runtime_error(path_ + ": " + what + ": that trial is already stored (" +
-                               sqlite3_errmsg(db_) + ")");
+      throw std::runtime_error(path_ + ": " + what + ": that trial is already stored (" + sqlite3_errmsg(db_) + ")");
     if (rc == SQLITE_CONSTRAINT_FOREIGNKEY)
       throw std::runtime_error(path_ + ": " + what + ": no such campaign (" + sqlite3_errmsg(db_) + ")");
     Fail(what);
@@ -703,8 +668,8 @@ std::vector<TrialRecord> ResultsStore::Trials(int64_t campaign_id) const {
     const std::string outcome = st.Text(c++);
     if (!ParseOutcome(outcome, &r.outcome))
       throw std::runtime_error(path_ + ": trial " + std::to_string(r.trial_index) + " of campaign " +
-                               std::to_string(campaign_id) + ": outcome: expected an outcome name, got '" +
-                               outcome + "'");
+                               std::to_string(campaign_id) + ": outcome: expected an outcome name, got '" + outcome +
+                               "'");
     r.stop_reason = st.Text(c++);
     r.width_after_close = st.Real(c++);
     r.width_final = st.Real(c++);

@@ -32,16 +32,16 @@ struct ObjectRandomisation {
 // with ground truth, as a human would; the robot's verdict still uses only its own signals).
 struct ScriptedGrasp {
   std::string name;
-  std::string type = "pinch";     // free label, reported per type: pinch, wide, top, side, ...
+  std::string type = "pinch";  // free label, reported per type: pinch, wide, top, side, ...
   std::string frame = "world";
   Eigen::Vector3d position{0, 0, 0};
   Eigen::Vector3d approach{0, 0, -1};
   Eigen::Vector3d closing{0, 1, 0};
-  double opening = 0.08;          // m, initial jaw width
+  double opening = 0.08;  // m, initial jaw width
   // "close": start at `opening` and close on the object (pinch, wide grasp);
   // "open": start at `opening` (small) and open against the object from inside (EGA2/EGA4 style).
   std::string mode = "close";
-  std::string target;             // object body the grasp is meant to lift ("" = frame if an object)
+  std::string target;  // object body the grasp is meant to lift ("" = frame if an object)
 };
 
 // A plug-in grasp source (see campaign/grasp_source.h), e.g. "scripted" or, later, "ega".
@@ -65,21 +65,21 @@ struct ExecutionSettings {
   bool shake = false;               // shake after the hold: +-shake_amplitude along y, shake_cycles
   double shake_amplitude = 0.03;    // m
   int shake_cycles = 2;
-  double shake_speed = 0.2;         // m/s
+  double shake_speed = 0.2;  // m/s
 };
 
 // Ground-truth success: the target rose at least min_lift above its start at the end of the lift
 // and was still at least min_lift up, having slipped less than max_slip relative to the TCP, at the
 // end of the hold (and shake).
 struct SuccessCriteria {
-  double min_lift = 0.10;   // m
-  double max_slip = 0.02;   // m
+  double min_lift = 0.10;  // m
+  double max_slip = 0.02;  // m
 };
 
 // Thresholds of the robot's own verdict (campaign/outcome.h).
 struct VerdictSettings {
-  double empty_width = 0.004;   // m: closed to or below this = nothing in the jaws
-  double max_pinch_width = 0.0; // m: a pinch that stops wider than this is "too wide"; 0 = no check
+  double empty_width = 0.004;       // m: closed to or below this = nothing in the jaws
+  double max_pinch_width = 0.0;     // m: a pinch that stops wider than this is "too wide"; 0 = no check
   double drop_width_delta = 0.004;  // m: width shrinking by more than this during lift/hold = lost it
 };
 
@@ -94,14 +94,14 @@ struct CameraSettings {
 
 struct Scenario {
   std::string name;
-  std::string source_path;     // the YAML file it came from ("" if built in code)
-  std::string scene;           // MJCF path, resolved to absolute when loaded
+  std::string source_path;  // the YAML file it came from ("" if built in code)
+  std::string scene;        // MJCF path, resolved to absolute when loaded
   uint64_t seed = 1;
   // Randomised layouts; each grasp is tried once on each layout (a trial = one grasp on one layout).
   // YAML key `layouts`; the former key `trials` (which meant the same) is still read, with a warning.
   int layouts = 10;
-  double settle_time = 0.3;    // s of physics after randomising, before the trial starts
-  double timestep = 0.0;       // s; 0 = the scene's own
+  double settle_time = 0.3;  // s of physics after randomising, before the trial starts
+  double timestep = 0.0;     // s; 0 = the scene's own
   // The fingertip sensor model of the rig (sim/sim_rig.h SimRigOptions::fingertips): "load_cell"
   // (ideal four-cell pads, newtons), "microjoystick" or "micronav" (the paper's FSR tips, raw counts
   // that the robot turns into newtons through their calibrated inverse).

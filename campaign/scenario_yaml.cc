@@ -27,9 +27,8 @@ namespace fs = std::filesystem;
 // is the one field never written: parser notes, not part of the scenario.)
 #if defined(__x86_64__) && defined(__GLIBCXX__)
 static_assert(sizeof(Scenario) == 576 && sizeof(ScriptedGrasp) == 240 && sizeof(ObjectRandomisation) == 80 &&
-                  sizeof(ExecutionSettings) == 120 && sizeof(SuccessCriteria) == 16 &&
-                  sizeof(VerdictSettings) == 24 && sizeof(CameraSettings) == 64 &&
-                  sizeof(ImageRealism) == 56 && sizeof(GeneratorSpec) == 80,
+                  sizeof(ExecutionSettings) == 120 && sizeof(SuccessCriteria) == 16 && sizeof(VerdictSettings) == 24 &&
+                  sizeof(CameraSettings) == 64 && sizeof(ImageRealism) == 56 && sizeof(GeneratorSpec) == 80,
               "a scenario struct changed: read/write the new field in scenario_yaml.cc");
 #endif
 
@@ -100,9 +99,7 @@ class Reader {
   std::string file_;
 };
 
-std::string Join(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
+std::string Join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
 // A YAML map with its keys checked against an allow-list (typos are errors) and duplicates rejected.
 class MapView {
@@ -214,8 +211,7 @@ class MapView {
     const std::string t = StripPlus(n.Scalar());
     int64_t v = 0;
     const auto res = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size())
-      r_.Expected(n, node_, path, "an integer");
+    if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size()) r_.Expected(n, node_, path, "an integer");
     return v;
   }
   std::string ToString(const YAML::Node& n, const std::string& path) const {
@@ -227,8 +223,7 @@ class MapView {
     const std::string what = "a list of " + std::to_string(N) + " numbers";
     if (!n.IsSequence() || n.size() != static_cast<size_t>(N)) r_.Expected(n, node_, path, what);
     Eigen::Matrix<double, N, 1> v;
-    for (int i = 0; i < N; ++i)
-      v[i] = ToDouble(n[static_cast<size_t>(i)], path + "[" + std::to_string(i) + "]");
+    for (int i = 0; i < N; ++i) v[i] = ToDouble(n[static_cast<size_t>(i)], path + "[" + std::to_string(i) + "]");
     return v;
   }
 
@@ -251,9 +246,7 @@ class MapView {
   }
 
  private:
-  static std::string StripPlus(const std::string& t) {
-    return (t.size() > 1 && t[0] == '+') ? t.substr(1) : t;
-  }
+  static std::string StripPlus(const std::string& t) { return (t.size() > 1 && t[0] == '+') ? t.substr(1) : t; }
 
   const Reader& r_;
   YAML::Node node_;
@@ -264,8 +257,7 @@ class MapView {
 // ---------------------------------------------------------------------------------------------
 // Section readers
 
-std::string ResolveScene(const Reader& r, const YAML::Node& at, const std::string& scene,
-                         const std::string& base_dir) {
+std::string ResolveScene(const Reader& r, const YAML::Node& at, const std::string& scene, const std::string& base_dir) {
   if (scene.empty()) r.Fail(at, "scene", "expected a path to an MJCF file, got ''");
   const fs::path p(scene);
   std::vector<fs::path> tried;
@@ -308,15 +300,14 @@ ObjectRandomisation ReadRandomisation(const Reader& r, const std::string& body, 
   m.OptVector<2>("colour_range", &range);
   if (!(range[0] >= 0 && range[0] <= range[1] && range[1] <= 1))
     r.Fail(m.At("colour_range"), m.PathOf("colour_range"),
-           "expected [lo, hi] with 0 <= lo <= hi <= 1, got [" + MapView::Num(range[0]) + ", " +
-               MapView::Num(range[1]) + "]");
+           "expected [lo, hi] with 0 <= lo <= hi <= 1, got [" + MapView::Num(range[0]) + ", " + MapView::Num(range[1]) +
+               "]");
   o.colour_lo = range[0];
   o.colour_hi = range[1];
   return o;
 }
 
-ScriptedGrasp ReadGrasp(const Reader& r, const YAML::Node& node, const std::string& path,
-                        const YAML::Node& parent) {
+ScriptedGrasp ReadGrasp(const Reader& r, const YAML::Node& node, const std::string& path, const YAML::Node& parent) {
   const MapView m(r, node, path, parent,
                   {"name", "type", "frame", "position", "approach", "closing", "opening", "mode", "target"});
   ScriptedGrasp g;
@@ -325,16 +316,13 @@ ScriptedGrasp ReadGrasp(const Reader& r, const YAML::Node& node, const std::stri
   m.OptString("type", &g.type);
   if (g.type.empty()) r.Fail(m.At("type"), m.PathOf("type"), "expected a non-empty type label, got ''");
   m.OptString("frame", &g.frame);
-  if (g.frame.empty())
-    r.Fail(m.At("frame"), m.PathOf("frame"), "expected 'world' or an object body name, got ''");
+  if (g.frame.empty()) r.Fail(m.At("frame"), m.PathOf("frame"), "expected 'world' or an object body name, got ''");
   g.position = m.ReqVector<3>("position");
   m.OptVector<3>("approach", &g.approach);
   m.OptVector<3>("closing", &g.closing);
   const double na = g.approach.norm(), nc = g.closing.norm();
-  if (!(na > 1e-9))
-    r.Fail(m.At("approach"), m.PathOf("approach"), "expected a non-zero direction, got [0, 0, 0]");
-  if (!(nc > 1e-9))
-    r.Fail(m.At("closing"), m.PathOf("closing"), "expected a non-zero direction, got [0, 0, 0]");
+  if (!(na > 1e-9)) r.Fail(m.At("approach"), m.PathOf("approach"), "expected a non-zero direction, got [0, 0, 0]");
+  if (!(nc > 1e-9)) r.Fail(m.At("closing"), m.PathOf("closing"), "expected a non-zero direction, got [0, 0, 0]");
   const double sin_angle = g.approach.cross(g.closing).norm() / (na * nc);
   if (sin_angle < 0.1)
     r.Fail(m.At("closing"), m.PathOf("closing"),
@@ -368,8 +356,8 @@ GeneratorSpec ReadGenerator(const Reader& r, const YAML::Node& node, const YAML:
 ExecutionSettings ReadExecution(const Reader& r, const YAML::Node& node, const YAML::Node& parent) {
   const MapView m(r, node, "execution", parent,
                   {"pregrasp_distance", "transfer_speed", "transfer_height", "approach_speed", "approach_max_force",
-                   "approach_max_touch", "grip_force", "close_speed", "lift_height", "lift_speed",
-                   "hold_time", "shake", "shake_amplitude", "shake_cycles", "shake_speed"});
+                   "approach_max_touch", "grip_force", "close_speed", "lift_height", "lift_speed", "hold_time", "shake",
+                   "shake_amplitude", "shake_cycles", "shake_speed"});
   ExecutionSettings e;
   m.OptDouble("pregrasp_distance", &e.pregrasp_distance);
   m.RequireNonNegative("pregrasp_distance", e.pregrasp_distance);
@@ -414,8 +402,7 @@ SuccessCriteria ReadSuccess(const Reader& r, const YAML::Node& node, const YAML:
 }
 
 // `realism: clean | realistic`, or a map: the realistic preset with some of its numbers replaced.
-ImageRealism ReadRealism(const Reader& r, const YAML::Node& node, const std::string& path,
-                         const YAML::Node& parent) {
+ImageRealism ReadRealism(const Reader& r, const YAML::Node& node, const std::string& path, const YAML::Node& parent) {
   if (node.IsScalar()) {
     try {
       return ImageRealismPreset(node.Scalar());
@@ -454,7 +441,8 @@ CameraSettings ReadCamera(const Reader& r, const YAML::Node& node, const YAML::N
   m.OptInt("height", &c.height);
   // Bounds of any sensible camera; the scene's off-screen buffer is checked when the camera is made.
   if (c.width < 32 || c.width > 4096)
-    r.Fail(m.At("width"), m.PathOf("width"), "expected an image width in pixels in [32, 4096], got " + std::to_string(c.width));
+    r.Fail(m.At("width"), m.PathOf("width"),
+           "expected an image width in pixels in [32, 4096], got " + std::to_string(c.width));
   if (c.height < 32 || c.height > 4096)
     r.Fail(m.At("height"), m.PathOf("height"),
            "expected an image height in pixels in [32, 4096], got " + std::to_string(c.height));
@@ -523,8 +511,7 @@ uint64_t Fnv1a64(const std::string& bytes) {
   return h;
 }
 
-Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name,
-                       const std::string& base_dir) {
+Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir) {
   const Reader r(source_name);
   YAML::Node root;
   try {
@@ -540,9 +527,10 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
     if (!e.mark.is_null()) where += ":" + std::to_string(e.mark.line + 1);
     throw std::runtime_error(where + ": YAML syntax error: " + e.msg);
   }
-  const MapView top(r, root, "", root,
-                    {"name", "scene", "seed", "layouts", "trials", "settle_time", "timestep", "fingertips", "camera_calibration", "randomise",
-                     "grasps", "generator", "execution", "success", "verdict", "camera"});
+  const MapView top(
+      r, root, "", root,
+      {"name", "scene", "seed", "layouts", "trials", "settle_time", "timestep", "fingertips", "camera_calibration",
+       "randomise", "grasps", "generator", "execution", "success", "verdict", "camera"});
   Scenario s;
   s.source_path = source_name;
   s.name = fs::path(source_name).stem().string();
@@ -712,8 +700,7 @@ std::string ResolvedScenarioYaml(const Scenario& s) {
 
 std::string ScenarioHash(const Scenario& s) {
   char buf[17];
-  std::snprintf(buf, sizeof(buf), "%016llx",
-                static_cast<unsigned long long>(Fnv1a64(ResolvedScenarioYaml(s))));
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(Fnv1a64(ResolvedScenarioYaml(s))));
   return buf;
 }
 

@@ -75,8 +75,7 @@ Scenario LoadScenario(const std::string& path);
 
 // Parses YAML text. `source_name` is used in error messages and stored as source_path; `base_dir`
 // is the directory relative scene paths are resolved against ("" = the current directory).
-Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name,
-                       const std::string& base_dir);
+Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir);
 
 // Every field of `s`, defaults included, as YAML (source_path is not written: it is not a setting).
 std::string ResolvedScenarioYaml(const Scenario& s);

@@ -29,9 +29,7 @@ std::vector<std::pair<const char*, double>> Phases(const Scenario& s, const Safe
   const ExecutionSettings& e = s.execution;
   const double reach = (lim.workspace.max() - lim.workspace.min()).norm();  // longest straight move
   const double turn = kPi / (0.8 * lim.max_angular_speed);                  // largest reorientation
-  auto move = [](double length, double speed, double settle) {
-    return length / speed + kRampTime + settle + kMargin;
-  };
+  auto move = [](double length, double speed, double settle) { return length / speed + kRampTime + settle + kMargin; };
   std::vector<std::pair<const char*, double>> p;
   p.emplace_back("settle_time", s.settle_time + kMargin);
   p.emplace_back("timestep", kPreShapeTimeout + kMargin);
@@ -59,18 +57,16 @@ TrialBudget EstimateTrialBudget(const Scenario& s, double timestep, const Safety
   return b;
 }
 
-int64_t TrialStepLimit(const TrialBudget& b) {
-  return b.steps > INT64_MAX / 4 ? INT64_MAX : 2 * b.steps + 1000;
-}
+int64_t TrialStepLimit(const TrialBudget& b) { return b.steps > INT64_MAX / 4 ? INT64_MAX : 2 * b.steps + 1000; }
 
 void ValidateTrialBudget(const Scenario& s, int64_t slots, double timestep, const SafetyLimits& limits) {
   const std::string file = Where(s);
   // 64-bit product of two values that each fit in 32 bits: cannot overflow.
   const int64_t total = static_cast<int64_t>(s.layouts) * slots;
   if (total > kMaxCampaignTrials) {
-    throw std::runtime_error(file + ": layouts: " + std::to_string(s.layouts) + " x " +
-                             std::to_string(slots) + " grasp slots = " + std::to_string(total) +
-                             " trials; expected at most " + std::to_string(kMaxCampaignTrials) +
+    throw std::runtime_error(file + ": layouts: " + std::to_string(s.layouts) + " x " + std::to_string(slots) +
+                             " grasp slots = " + std::to_string(total) + " trials; expected at most " +
+                             std::to_string(kMaxCampaignTrials) +
                              " trials per campaign (split the work into several scenarios or seeds)");
   }
   if (!(timestep >= kMinTimestep)) {
@@ -80,9 +76,9 @@ void ValidateTrialBudget(const Scenario& s, int64_t slots, double timestep, cons
     throw std::runtime_error(file + ": scene: the scene's timestep " + Num(timestep) + " s is below " +
                              Num(kMinTimestep) + " s; set `timestep` in the scenario");
   }
-  const std::string limit_text = "expected at most " + std::to_string(kMaxStepsPerTrial) +
-                                 " steps per trial (" + Num(kMaxStepsPerTrial * timestep) +
-                                 " s simulated at a timestep of " + Num(timestep) + " s)";
+  const std::string limit_text = "expected at most " + std::to_string(kMaxStepsPerTrial) + " steps per trial (" +
+                                 Num(kMaxStepsPerTrial * timestep) + " s simulated at a timestep of " + Num(timestep) +
+                                 " s)";
   // The field whose phase alone is too long is the one to name; else the sum.
   double sum = 0.0;
   for (const auto& [field, seconds] : Phases(s, limits)) {
@@ -93,8 +89,8 @@ void ValidateTrialBudget(const Scenario& s, int64_t slots, double timestep, cons
     }
   }
   if (sum / timestep > static_cast<double>(kMaxStepsPerTrial)) {
-    throw std::runtime_error(file + ": execution: one trial lasts up to " + Num(sum) + " s = " +
-                             Num(sum / timestep) + " steps (settle, moves, hold, shake); " + limit_text);
+    throw std::runtime_error(file + ": execution: one trial lasts up to " + Num(sum) + " s = " + Num(sum / timestep) +
+                             " steps (settle, moves, hold, shake); " + limit_text);
   }
 }
 

@@ -91,8 +91,10 @@ Json PlanRecordJson(const GraspSource& source, const std::vector<PlannedGrasp>& 
                        {"group", p.group},
                        {"large_group", p.large_group}});
     }
-    out["perception"] = {{"primitives_2d", L.primitives_2d}, {"primitives_3d", L.primitives_3d},
-                         {"groups", L.groups},           {"large_groups", L.large_groups},
+    out["perception"] = {{"primitives_2d", L.primitives_2d},
+                         {"primitives_3d", L.primitives_3d},
+                         {"groups", L.groups},
+                         {"large_groups", L.large_groups},
                          {"primitives", prims}};
   }
   const std::string info = source.LayoutInfo();
@@ -158,8 +160,8 @@ void WriteRecordingHeader(const std::string& dir, const Scenario& scenario) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir + ": cannot create the recording folder: " + ec.message());
-  const Json header = {{"format", "graspbed-recording"}, {"version", 1}, {"scenario", "scenario.yaml"},
-                       {"name", scenario.name}};
+  const Json header = {
+      {"format", "graspbed-recording"}, {"version", 1}, {"scenario", "scenario.yaml"}, {"name", scenario.name}};
   WriteAtomically(fs::path(dir) / "recording.json", header.dump(2) + "\n");
   WriteAtomically(fs::path(dir) / "scenario.yaml", ResolvedScenarioYaml(scenario));
 }
@@ -236,8 +238,8 @@ TrialReplay ReplayTrial(const std::string& trial_dir, const Scenario& scenario) 
     const Json replayed = ExecutionLogJson(log);
     out.outcome = ToString(log.outcome);
     const Json& recorded = stream::At(trial, "log");
-    out.execution_identical = !replay.diverged() && replayed.dump() == recorded.dump() &&
-                              replay.consumed() == replay.total();
+    out.execution_identical =
+        !replay.diverged() && replayed.dump() == recorded.dump() && replay.consumed() == replay.total();
     if (!out.execution_identical && out.detail.empty()) {
       if (replay.diverged()) {
         out.detail = replay.divergence();

@@ -44,19 +44,17 @@ std::string TrialRecordingDir(const std::string& dir, int index);
 struct TrialReplay {
   std::string dir;
   int trial_index = -1;
-  bool planned = false;             // the recorded trial planned its layout
-  bool plan_replayable = false;     // ... with a source that plans from the robot alone
-  bool plan_identical = false;      // replayed perception + plan == recorded, bit for bit
-  int plan_grasps = 0;              // non-empty slots of the replayed plan
-  int primitives = -1;              // 3D primitives of the replayed perception (ega), else -1
-  bool executed = false;            // the recorded trial executed a grasp (not a reused duplicate)
-  bool execution_identical = false; // the same calls, data and verdict
-  std::string outcome;              // replayed verdict
-  std::string detail;               // the first difference, or "" when identical
-  nlohmann::json replayed_plan;     // PlanRecordJson of the replay (null if not planned)
-  bool ok() const {
-    return (!planned || !plan_replayable || plan_identical) && (!executed || execution_identical);
-  }
+  bool planned = false;              // the recorded trial planned its layout
+  bool plan_replayable = false;      // ... with a source that plans from the robot alone
+  bool plan_identical = false;       // replayed perception + plan == recorded, bit for bit
+  int plan_grasps = 0;               // non-empty slots of the replayed plan
+  int primitives = -1;               // 3D primitives of the replayed perception (ega), else -1
+  bool executed = false;             // the recorded trial executed a grasp (not a reused duplicate)
+  bool execution_identical = false;  // the same calls, data and verdict
+  std::string outcome;               // replayed verdict
+  std::string detail;                // the first difference, or "" when identical
+  nlohmann::json replayed_plan;      // PlanRecordJson of the replay (null if not planned)
+  bool ok() const { return (!planned || !plan_replayable || plan_identical) && (!executed || execution_identical); }
 };
 
 // Replays one trial folder with `scenario` (the recording's).

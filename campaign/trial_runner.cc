@@ -1,15 +1,15 @@
 #include "campaign/trial_runner.h"
 
-#include <chrono>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "algorithms/grasping/grasp_execution.h"
-#include "algorithms/objectbirth/hand_eye.h"
 #include "algorithms/haptics/touch_readout.h"
+#include "algorithms/objectbirth/hand_eye.h"
 #include "campaign/display.h"
 #include "campaign/trial_budget.h"
 #include "campaign/trial_recording.h"
@@ -23,7 +23,8 @@ namespace {
 
 class TruthView : public ExperimenterView {
  public:
-  TruthView(const GroundTruth& t, SimStereoCamera* camera, const SimWorld* world) : t_(t), camera_(camera), world_(world) {}
+  TruthView(const GroundTruth& t, SimStereoCamera* camera, const SimWorld* world)
+      : t_(t), camera_(camera), world_(world) {}
   bool HasObject(const std::string& body) const override { return t_.HasObject(body); }
   Pose ObjectPose(const std::string& body) const override { return t_.BodyPose(body); }
   std::vector<std::string> Objects() const override { return t_.Objects(); }
@@ -131,8 +132,7 @@ TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
   auto require_object = [&](const std::string& field, const std::string& body) {
     if (!truth.HasObject(body)) {
       throw std::runtime_error(scenario.source_path + ": " + field + ": no free-floating object '" +
-                               ShortForDisplay(body) + "' in " + scenario.scene + " (objects: " + objects +
-                               ")");
+                               ShortForDisplay(body) + "' in " + scenario.scene + " (objects: " + objects + ")");
     }
   };
   for (const ObjectRandomisation& r : scenario.randomise)
@@ -257,7 +257,8 @@ void TrialRunner::set_after_grasp(AfterGrasp f) {
     try {
       camera_ = MakeCamera(scenario_);
     } catch (const std::exception& err) {
-      throw std::runtime_error(scenario_.source_path + ": the phase after the grasp needs the stereo camera: " + err.what());
+      throw std::runtime_error(scenario_.source_path +
+                               ": the phase after the grasp needs the stereo camera: " + err.what());
     }
   }
 }
@@ -272,7 +273,8 @@ void TrialRunner::EnsureCamera() {
     }
     if (Status s = camera_->activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
   }
-  StereoCamera* cam = estimated_camera_ != nullptr ? estimated_camera_.get() : static_cast<StereoCamera*>(camera_.get());
+  StereoCamera* cam =
+      estimated_camera_ != nullptr ? estimated_camera_.get() : static_cast<StereoCamera*>(camera_.get());
   rig_->robot().camera = cam;
   if (recording_ != nullptr) recording_->set_camera(cam);
 }
@@ -387,8 +389,7 @@ TrialRecord TrialRunner::Run(int index) {
     world.set_step_limit(world.step_count() + step_limit_);
     layout_->Apply(rec.trial_seed);
     if (Status s = rig_->Resync(); !s.ok()) throw std::runtime_error(s.ToString());
-    if (Status s =
-            world.Step(std::max(1, static_cast<int>(std::lround(scenario_.settle_time / world.timestep()))));
+    if (Status s = world.Step(std::max(1, static_cast<int>(std::lround(scenario_.settle_time / world.timestep()))));
         !s.ok()) {
       rec.outcome = Outcome::kSimError;
       rec.error = "settling: " + s.message();
@@ -500,8 +501,8 @@ TrialRecord TrialRunner::Run(int index) {
     rec.gt_lifted = referee.lifted_ && referee.rise_lift_ >= scenario_.success.min_lift;
     rec.gt_lift = referee.done_ ? referee.rise_end_ : (referee.lifted_ ? referee.rise_lift_ : 0.0);
     rec.gt_slip = referee.slip_;
-    rec.gt_held = referee.done_ && referee.rise_end_ >= scenario_.success.min_lift &&
-                  referee.slip_ <= scenario_.success.max_slip;
+    rec.gt_held =
+        referee.done_ && referee.rise_end_ >= scenario_.success.min_lift && referee.slip_ <= scenario_.success.max_slip;
     rec.gt_success = rec.gt_lifted && rec.gt_held;
     if (world.diverged()) {
       rec.outcome = Outcome::kSimError;
@@ -509,8 +510,8 @@ TrialRecord TrialRunner::Run(int index) {
       rec.gt_lifted = rec.gt_held = rec.gt_success = false;
     } else if (world.over_budget() || world.interrupted()) {
       rec.outcome = Outcome::kSimError;
-      rec.error = world.interrupted() ? "interrupted"
-                                      : "step budget of " + std::to_string(step_limit_) + " steps exhausted";
+      rec.error =
+          world.interrupted() ? "interrupted" : "step budget of " + std::to_string(step_limit_) + " steps exhausted";
       rec.gt_lifted = rec.gt_held = rec.gt_success = false;
     } else {
       if (explain) Explain(rec);

@@ -86,9 +86,9 @@ class TrialRunner {
   // The robot's stereo camera as the scenario's camera block sets it (size, realism).
   std::unique_ptr<SimStereoCamera> MakeCamera(const Scenario& scenario) const;
 
-  std::unique_ptr<SimStereoCamera> camera_;  // only if the source needs_camera()
+  std::unique_ptr<SimStereoCamera> camera_;         // only if the source needs_camera()
   std::unique_ptr<StereoCamera> estimated_camera_;  // camera_ seen through the robot's own calibration
-  std::unique_ptr<TouchReadout> readout_;    // raw-count (FSR) tips: their calibrated inverse
+  std::unique_ptr<TouchReadout> readout_;           // raw-count (FSR) tips: their calibrated inverse
   std::string explain_dir_;
   std::string record_dir_;
   std::unique_ptr<RecordingRobot> recording_;

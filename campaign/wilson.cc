@@ -9,8 +9,8 @@ namespace tb {
 
 Interval WilsonInterval(int successes, int n, double z) {
   if (n < 0 || successes < 0 || successes > n)
-    throw std::invalid_argument("Wilson interval: expected 0 <= successes <= n, got " +
-                                std::to_string(successes) + "/" + std::to_string(n));
+    throw std::invalid_argument("Wilson interval: expected 0 <= successes <= n, got " + std::to_string(successes) +
+                                "/" + std::to_string(n));
   if (n == 0) return {0.0, 1.0};
   const double nn = n;
   const double p = successes / nn;

@@ -17,9 +17,9 @@ namespace tb {
 
 struct EndEffectorState {
   Timestamp stamp = 0.0;
-  Pose X_WE = Pose::Identity();   // measured TCP pose
+  Pose X_WE = Pose::Identity();  // measured TCP pose
   Pose setpoint = Pose::Identity();
-  Wrench wrench;                  // contact wrench on the tool, world frame
+  Wrench wrench;  // contact wrench on the tool, world frame
 };
 
 class EndEffector : public Component {

@@ -24,14 +24,14 @@ struct QuadrantReading {
 
 struct TactileFrame {
   Timestamp stamp = 0.0;
-  std::vector<QuadrantReading> tips;   // indexed like FingertipSensor::tips()
+  std::vector<QuadrantReading> tips;  // indexed like FingertipSensor::tips()
   // Touch on the outer (back) faces of the fingers, N. Used to detect side contacts.
   std::vector<double> outer;
 };
 
 struct TipInfo {
-  std::string name;        // e.g. "left", "right"
-  std::string unit = "N";  // "N" for force-calibrated output, "counts" for raw ADC
+  std::string name;            // e.g. "left", "right"
+  std::string unit = "N";      // "N" for force-calibrated output, "counts" for raw ADC
   double sample_rate = 500.0;  // Hz
 };
 

@@ -13,8 +13,7 @@ Status Gripper::command(const GripperCommand& cmd) {
   const GripperInfo range = info();
   std::ostringstream why;
   if (cmd.width < range.min_width - 1e-9 || cmd.width > range.max_width + 1e-9) {
-    why << "width " << cmd.width << " m outside the jaw range [" << range.min_width << ", " << range.max_width
-        << "] m";
+    why << "width " << cmd.width << " m outside the jaw range [" << range.min_width << ", " << range.max_width << "] m";
     return {StatusCode::kInvalidArgument, name() + ": " + why.str()};
   }
   if (!(cmd.speed > 0.0)) return {StatusCode::kInvalidArgument, name() + ": speed must be positive"};

@@ -12,25 +12,25 @@
 namespace tb {
 
 struct GripperCommand {
-  double width = 0.0;  // m, target distance between the pads
-  double speed = 0.05; // m/s, width rate
-  double force = 20.0; // N, per-jaw force limit
+  double width = 0.0;   // m, target distance between the pads
+  double speed = 0.05;  // m/s, width rate
+  double force = 20.0;  // N, per-jaw force limit
 };
 
 struct GripperState {
   Timestamp stamp = 0.0;
-  double width = 0.0;        // m, measured distance between the pads
-  double width_rate = 0.0;   // m/s
-  double target_width = 0.0; // m, last accepted target
-  bool moving = false;       // the width is still changing
-  bool stalled = false;      // stopped before the target: something is between (or against) the jaws
+  double width = 0.0;         // m, measured distance between the pads
+  double width_rate = 0.0;    // m/s
+  double target_width = 0.0;  // m, last accepted target
+  bool moving = false;        // the width is still changing
+  bool stalled = false;       // stopped before the target: something is between (or against) the jaws
 };
 
 struct GripperInfo {
-  double min_width = 0.0;  // m
-  double max_width = 0.1;  // m
-  double max_force = 60.0; // N, hardware maximum per jaw
-  double max_speed = 0.15; // m/s
+  double min_width = 0.0;   // m
+  double max_width = 0.1;   // m
+  double max_force = 60.0;  // N, hardware maximum per jaw
+  double max_speed = 0.15;  // m/s
 };
 
 class Gripper : public Component {

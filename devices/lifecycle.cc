@@ -4,20 +4,24 @@ namespace tb {
 
 const char* ToString(LifecycleState state) {
   switch (state) {
-    case LifecycleState::kUnconfigured: return "unconfigured";
-    case LifecycleState::kInactive: return "inactive";
-    case LifecycleState::kActive: return "active";
-    case LifecycleState::kError: return "error";
-    case LifecycleState::kFinalized: return "finalized";
+    case LifecycleState::kUnconfigured:
+      return "unconfigured";
+    case LifecycleState::kInactive:
+      return "inactive";
+    case LifecycleState::kActive:
+      return "active";
+    case LifecycleState::kError:
+      return "error";
+    case LifecycleState::kFinalized:
+      return "finalized";
   }
   return "unknown";
 }
 
-Status Component::transition(LifecycleState from, LifecycleState to, Status (Component::*hook)(),
-                             const char* verb) {
+Status Component::transition(LifecycleState from, LifecycleState to, Status (Component::*hook)(), const char* verb) {
   if (state_ != from) {
-    return {StatusCode::kInvalidArgument, name_ + ": cannot " + verb + " from state " + ToString(state_) +
-                                              " (needs " + ToString(from) + ")"};
+    return {StatusCode::kInvalidArgument,
+            name_ + ": cannot " + verb + " from state " + ToString(state_) + " (needs " + ToString(from) + ")"};
   }
   Status s = (this->*hook)();
   if (!s.ok()) return s;
@@ -26,25 +30,22 @@ Status Component::transition(LifecycleState from, LifecycleState to, Status (Com
 }
 
 Status Component::configure() {
-  return transition(LifecycleState::kUnconfigured, LifecycleState::kInactive, &Component::on_configure,
-                    "configure");
+  return transition(LifecycleState::kUnconfigured, LifecycleState::kInactive, &Component::on_configure, "configure");
 }
 Status Component::activate() {
   return transition(LifecycleState::kInactive, LifecycleState::kActive, &Component::on_activate, "activate");
 }
 Status Component::deactivate() {
-  return transition(LifecycleState::kActive, LifecycleState::kInactive, &Component::on_deactivate,
-                    "deactivate");
+  return transition(LifecycleState::kActive, LifecycleState::kInactive, &Component::on_deactivate, "deactivate");
 }
 Status Component::cleanup() {
-  return transition(LifecycleState::kInactive, LifecycleState::kUnconfigured, &Component::on_cleanup,
-                    "clean up");
+  return transition(LifecycleState::kInactive, LifecycleState::kUnconfigured, &Component::on_cleanup, "clean up");
 }
 
 Status Component::recover() {
   if (state_ != LifecycleState::kError) {
-    return {StatusCode::kInvalidArgument, name_ + ": recover() only from error, state is " +
-                                              std::string(ToString(state_))};
+    return {StatusCode::kInvalidArgument,
+            name_ + ": recover() only from error, state is " + std::string(ToString(state_))};
   }
   on_recover();
   fault_reason_.clear();
@@ -66,8 +67,7 @@ Status Component::require_active(const char* operation) const {
   if (state_ == LifecycleState::kError) {
     return {StatusCode::kFault, name_ + ": " + operation + " refused, device faulted: " + fault_reason_};
   }
-  return {StatusCode::kNotActive,
-          name_ + ": " + operation + " needs state active, device is " + ToString(state_)};
+  return {StatusCode::kNotActive, name_ + ": " + operation + " needs state active, device is " + ToString(state_)};
 }
 
 Status Component::fault(const std::string& why) {

@@ -8,12 +8,18 @@ namespace tb {
 
 const char* ToString(MoveStop stop) {
   switch (stop) {
-    case MoveStop::kReached: return "reached";
-    case MoveStop::kForce: return "force";
-    case MoveStop::kTouch: return "touch";
-    case MoveStop::kSafetyLimit: return "safety_limit";
-    case MoveStop::kTimeout: return "timeout";
-    case MoveStop::kFault: return "fault";
+    case MoveStop::kReached:
+      return "reached";
+    case MoveStop::kForce:
+      return "force";
+    case MoveStop::kTouch:
+      return "touch";
+    case MoveStop::kSafetyLimit:
+      return "safety_limit";
+    case MoveStop::kTimeout:
+      return "timeout";
+    case MoveStop::kFault:
+      return "fault";
   }
   return "unknown";
 }
@@ -83,8 +89,8 @@ MoveResult MoveLinear(Robot& robot, const Pose& target, double speed, const Guar
   const SafetyLimits& lim = arm.limits();
   if (!(speed > 0.0) || speed > lim.max_linear_speed + 1e-12) {
     out.stop = MoveStop::kSafetyLimit;
-    out.status = {StatusCode::kLimitExceeded, "requested speed " + std::to_string(speed) +
-                                                  " m/s outside (0, " + std::to_string(lim.max_linear_speed) + "]"};
+    out.status = {StatusCode::kLimitExceeded, "requested speed " + std::to_string(speed) + " m/s outside (0, " +
+                                                  std::to_string(lim.max_linear_speed) + "]"};
     out.X_WE = st.value.X_WE;
     return out;
   }
@@ -219,7 +225,8 @@ Status Wait(Robot& robot, double seconds) {
     if (!ee.ok()) return ee.status;
     const double f = ee.value.wrench.force.norm();
     if (f > robot.arm->limits().max_wrist_force) {
-      return {StatusCode::kLimitExceeded, "wrist force " + std::to_string(f) + " N above the safety limit while waiting"};
+      return {StatusCode::kLimitExceeded,
+              "wrist force " + std::to_string(f) + " N above the safety limit while waiting"};
     }
   }
   return Status::Ok();

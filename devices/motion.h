@@ -7,18 +7,18 @@
 namespace tb {
 
 enum class MoveStop {
-  kReached,        // the target was reached (within tolerance)
-  kForce,          // wrist contact force exceeded the guard's threshold
-  kTouch,          // a fingertip or finger-side reading exceeded the guard's threshold
-  kSafetyLimit,    // a safety limit was hit (force above SafetyLimits::max_wrist_force, workspace)
-  kTimeout,        // the TCP did not settle on the target in time
-  kFault,          // a device fault (e.g. the simulation diverged)
+  kReached,      // the target was reached (within tolerance)
+  kForce,        // wrist contact force exceeded the guard's threshold
+  kTouch,        // a fingertip or finger-side reading exceeded the guard's threshold
+  kSafetyLimit,  // a safety limit was hit (force above SafetyLimits::max_wrist_force, workspace)
+  kTimeout,      // the TCP did not settle on the target in time
+  kFault,        // a device fault (e.g. the simulation diverged)
 };
 const char* ToString(MoveStop stop);
 
 struct Guard {
-  double max_force = 5.0;       // N; stop when |contact force| exceeds this. <= 0 disables
-  double max_touch = 0.5;       // N; stop when any tip's force or outer touch exceeds. <= 0 disables
+  double max_force = 5.0;  // N; stop when |contact force| exceeds this. <= 0 disables
+  double max_touch = 0.5;  // N; stop when any tip's force or outer touch exceeds. <= 0 disables
   // Raw tip readings → newtons (fingertip_sensor.h); null: the tips report newtons (quadrant sum).
   const TouchReadout* readout = nullptr;
   double settle_timeout = 1.0;  // s after the setpoint arrives to settle within tolerance
@@ -41,7 +41,7 @@ MoveResult MoveLinear(Robot& robot, const Pose& target, double speed, const Guar
 
 struct GripResult {
   Status status;
-  GripperState state;   // when it stopped
+  GripperState state;  // when it stopped
   double duration = 0.0;
 };
 

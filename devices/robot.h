@@ -14,8 +14,8 @@ struct Robot {
   Clock* clock = nullptr;
   EndEffector* arm = nullptr;
   Gripper* gripper = nullptr;
-  FingertipSensor* tactile = nullptr;   // may be null: no tactile sensing
-  StereoCamera* camera = nullptr;       // may be null: no vision
+  FingertipSensor* tactile = nullptr;  // may be null: no tactile sensing
+  StereoCamera* camera = nullptr;      // may be null: no vision
 };
 
 }  // namespace tb

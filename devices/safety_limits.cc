@@ -7,8 +7,8 @@ namespace tb {
 namespace {
 void RequirePositive(double v, const char* field, const char* unit) {
   if (!(v > 0.0)) {
-    throw std::invalid_argument(std::string("safety limits: ") + field + ": expected a positive value in " +
-                                unit + ", got " + std::to_string(v));
+    throw std::invalid_argument(std::string("safety limits: ") + field + ": expected a positive value in " + unit +
+                                ", got " + std::to_string(v));
   }
 }
 }  // namespace

@@ -11,9 +11,9 @@ namespace tb {
 
 struct StereoCalibration {
   cv::Size image_size;
-  cv::Mat K1, D1, K2, D2;  // intrinsics and distortion of each camera
-  cv::Mat R, T;            // pose of camera 1 in camera 2: x2 = R x1 + T (T in metres)
-  cv::Mat R1, R2, P1, P2, Q;  // rectification; empty if not computed
+  cv::Mat K1, D1, K2, D2;         // intrinsics and distortion of each camera
+  cv::Mat R, T;                   // pose of camera 1 in camera 2: x2 = R x1 + T (T in metres)
+  cv::Mat R1, R2, P1, P2, Q;      // rectification; empty if not computed
   Pose X_WC1 = Pose::Identity();  // left camera optical frame in world (hand-eye calibration)
   bool rectified() const { return !P1.empty(); }
 };

@@ -82,7 +82,9 @@ std::vector<int> GripperBodies(const mjModel* m) {
 }
 
 uint64_t VoxelKey(const Eigen::Vector3d& p, double cell) {
-  auto c = [&](double v) { return static_cast<uint64_t>(static_cast<int64_t>(std::floor(v / cell)) + (1 << 20)) & 0x1fffff; };
+  auto c = [&](double v) {
+    return static_cast<uint64_t>(static_cast<int64_t>(std::floor(v / cell)) + (1 << 20)) & 0x1fffff;
+  };
   return (c(p.x()) << 42) | (c(p.y()) << 21) | c(p.z());
 }
 
@@ -114,22 +116,38 @@ struct FrameScore {
   int frame = 0, model = 0, on_object = 0, background_in_model = 0, background_decided = 0, gripper_in_model = 0;
   double precision = 0, background_rejection = 0, coverage = 0;
   int truth_edges = 0;
-  int round_edges = 0;                          // of truth_edges: occluding contours of round surfaces
+  int round_edges = 0;                            // of truth_edges: occluding contours of round surfaces
   double coverage_round = 0, coverage_rigid = 0;  // coverage of those, and of all other true edges
 };
 
 json ToJson(const FrameScore& s) {
-  return {{"frame", s.frame}, {"model", s.model}, {"on_object", s.on_object}, {"precision", s.precision},
-          {"background_in_model", s.background_in_model}, {"background_decided", s.background_decided},
-          {"background_rejection", s.background_rejection}, {"gripper_residue", s.gripper_in_model},
-          {"coverage", s.coverage}, {"truth_edges", s.truth_edges}, {"round_edges", s.round_edges},
-          {"coverage_round", s.coverage_round}, {"coverage_rigid", s.coverage_rigid}};
+  return {{"frame", s.frame},
+          {"model", s.model},
+          {"on_object", s.on_object},
+          {"precision", s.precision},
+          {"background_in_model", s.background_in_model},
+          {"background_decided", s.background_decided},
+          {"background_rejection", s.background_rejection},
+          {"gripper_residue", s.gripper_in_model},
+          {"coverage", s.coverage},
+          {"truth_edges", s.truth_edges},
+          {"round_edges", s.round_edges},
+          {"coverage_round", s.coverage_round},
+          {"coverage_rigid", s.coverage_rigid}};
 }
 
 json ToJson(const FrameUpdate& u) {
-  return {{"frame", u.frame}, {"extracted", u.extracted}, {"predicted", u.predicted}, {"confirmed", u.confirmed},
-          {"explained", u.explained}, {"added", u.added}, {"forgotten", u.forgotten},
-          {"gripper_removed", u.gripper_removed}, {"size", u.size}, {"model", u.model}, {"ms", u.ms}};
+  return {{"frame", u.frame},
+          {"extracted", u.extracted},
+          {"predicted", u.predicted},
+          {"confirmed", u.confirmed},
+          {"explained", u.explained},
+          {"added", u.added},
+          {"forgotten", u.forgotten},
+          {"gripper_removed", u.gripper_removed},
+          {"size", u.size},
+          {"model", u.model},
+          {"ms", u.ms}};
 }
 
 // The referee of one birth run: labels each primitive at its birth by ground truth (object surface
@@ -204,8 +222,10 @@ class BirthReferee : public objectbirth::BirthObserver {
       if (!born.count(a.id)) continue;
       const Eigen::Vector3d p = X_WC1 * a.p.X;
       char l = kBackground;
-      if (BodySurfaceDistance(m_, d_, body_, p) <= tol_) l = kObject;
-      else if (GripperDistance(p) <= tol_) l = kGripper;
+      if (BodySurfaceDistance(m_, d_, body_, p) <= tol_)
+        l = kObject;
+      else if (GripperDistance(p) <= tol_)
+        l = kGripper;
       (*labels)[a.id] = l;
       if (l == kBackground) ++background_born_[&acc][a.born];
     }
@@ -236,7 +256,8 @@ class BirthReferee : public objectbirth::BirthObserver {
       const int type = m_->geom_type[c.geom];
       const double* sz = m_->geom_size + 3 * c.geom;
       const bool curved = type == mjGEOM_CYLINDER || type == mjGEOM_ELLIPSOID || type == mjGEOM_SPHERE ||
-                          type == mjGEOM_CAPSULE || (type == mjGEOM_BOX && std::min(sz[0], sz[1]) < 0.005 && sz[2] > 0.02);
+                          type == mjGEOM_CAPSULE ||
+                          (type == mjGEOM_BOX && std::min(sz[0], sz[1]) < 0.005 && sz[2] > 0.02);
       edge_round_.push_back(curved && (c.kind & (kEdgeBody | kEdgeDepth)) != 0 && (c.kind & kEdgeCrease) == 0);
     }
   }
@@ -291,7 +312,8 @@ class BirthReferee : public objectbirth::BirthObserver {
       if (!ProjectPrimitive(a.p, geometry_, 0, &p, &th)) continue;
       const cv::Point2d dir(4 * std::cos(th), 4 * std::sin(th));
       cv::Scalar col = a.confidence < acc.params().bayes.keep ? cv::Scalar(150, 150, 150)
-                                                             : a.confirmed ? cv::Scalar(0, 230, 0) : cv::Scalar(0, 0, 255);
+                       : a.confirmed                          ? cv::Scalar(0, 230, 0)
+                                                              : cv::Scalar(0, 0, 255);
       cv::line(img, p - dir, p + dir, col, 1, cv::LINE_AA);
     }
     char buf[200];
@@ -364,7 +386,7 @@ std::pair<std::string, std::string> Video(const std::vector<cv::Mat>& frames) {
 
 struct RunSummary {
   std::string grasp, target, outcome, error;
-  bool calibrated = false;           // hand-eye estimated
+  bool calibrated = false;  // hand-eye estimated
   int corners_seen = 0;
   double calib_mm = 0, calib_deg = 0, calib_rms_mm = 0;
   bool ran = false;
@@ -390,18 +412,20 @@ void StoreRows(const std::string& db, const std::string& scenario, const std::ve
       throw std::runtime_error(db + ": birth_runs: " + why);
     }
   };
-  exec("CREATE TABLE IF NOT EXISTS birth_runs (id INTEGER PRIMARY KEY, created_at TEXT DEFAULT CURRENT_TIMESTAMP, "
-       "code_version TEXT, scenario TEXT, grasp TEXT, target TEXT, outcome TEXT, error TEXT, frames INTEGER, "
-       "turned_deg REAL, model INTEGER, precision REAL, background_rejection REAL, coverage REAL, "
-       "gripper_residue INTEGER, precision_no_pruning REAL, background_rejection_no_pruning REAL, "
-       "coverage_no_pruning REAL, front_end_ms REAL, accumulate_ms REAL)");
+  exec(
+      "CREATE TABLE IF NOT EXISTS birth_runs (id INTEGER PRIMARY KEY, created_at TEXT DEFAULT CURRENT_TIMESTAMP, "
+      "code_version TEXT, scenario TEXT, grasp TEXT, target TEXT, outcome TEXT, error TEXT, frames INTEGER, "
+      "turned_deg REAL, model INTEGER, precision REAL, background_rejection REAL, coverage REAL, "
+      "gripper_residue INTEGER, precision_no_pruning REAL, background_rejection_no_pruning REAL, "
+      "coverage_no_pruning REAL, front_end_ms REAL, accumulate_ms REAL)");
   sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(h,
-                     "INSERT INTO birth_runs (code_version, scenario, grasp, target, outcome, error, frames, turned_deg, "
-                     "model, precision, background_rejection, coverage, gripper_residue, precision_no_pruning, "
-                     "background_rejection_no_pruning, coverage_no_pruning, front_end_ms, accumulate_ms) VALUES "
-                     "(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
-                     -1, &st, nullptr);
+  sqlite3_prepare_v2(
+      h,
+      "INSERT INTO birth_runs (code_version, scenario, grasp, target, outcome, error, frames, turned_deg, "
+      "model, precision, background_rejection, coverage, gripper_residue, precision_no_pruning, "
+      "background_rejection_no_pruning, coverage_no_pruning, front_end_ms, accumulate_ms) VALUES "
+      "(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+      -1, &st, nullptr);
   exec("BEGIN");
   for (const RunSummary& r : runs) {
     sqlite3_reset(st);
@@ -448,11 +472,12 @@ std::string Markdown(const std::string& scenario, const BirthOptions& o, const s
   std::ostringstream md;
   md << "## Birth of an object\n\n"
      << "Scenario `" << scenario << "`, layout " << o.layout << "; " << o.params.frames << " frames of "
-     << o.params.step_deg << "° about (" << o.params.axis.transpose() << ") (world, through the TCP); confirmation r_2D "
-     << o.params.accumulator.confirm.r2d_px << " px, t_Θ " << o.params.accumulator.confirm.t_theta_deg
-     << "°; eq. 12 with α " << o.params.accumulator.bayes.alpha << ", β " << o.params.accumulator.bayes.beta << ", γ "
-     << o.params.accumulator.bayes.gamma << " over " << o.params.accumulator.bayes.window << " frames, cut "
-     << o.params.accumulator.bayes.keep << ". Scores against ground truth within " << 1000 * o.surface_tolerance
+     << o.params.step_deg << "° about (" << o.params.axis.transpose()
+     << ") (world, through the TCP); confirmation r_2D " << o.params.accumulator.confirm.r2d_px << " px, t_Θ "
+     << o.params.accumulator.confirm.t_theta_deg << "°; eq. 12 with α " << o.params.accumulator.bayes.alpha << ", β "
+     << o.params.accumulator.bayes.beta << ", γ " << o.params.accumulator.bayes.gamma << " over "
+     << o.params.accumulator.bayes.window << " frames, cut " << o.params.accumulator.bayes.keep
+     << ". Scores against ground truth within " << 1000 * o.surface_tolerance
      << " mm (docs/objectbirth.md). Camera calibration: " << o.calibration << ".\n\n"
      << "| grasp | object | outcome | turned | model | precision | background rejection | coverage | gripper residue "
         "| precision / rejection / coverage without pruning | accumulation / front end |\n"
@@ -472,7 +497,8 @@ std::string Markdown(const std::string& scenario, const BirthOptions& o, const s
        << Pct(r.last_base.precision) << " / " << Pct(r.last_base.background_rejection) << " / "
        << Pct(r.last_base.coverage) << " | " << ratio << " |\n";
   }
-  if (o.calibration == "estimated" || std::any_of(runs.begin(), runs.end(), [](const RunSummary& r) { return r.calibrated; })) {
+  if (o.calibration == "estimated" ||
+      std::any_of(runs.begin(), runs.end(), [](const RunSummary& r) { return r.calibrated; })) {
     md << "\nHand-eye calibration by the robot (8 cube corners, fiducial on the flange), error against the truth:\n\n"
        << "| grasp | corners seen | position error [mm] | rotation error [°] | fit rms [mm] |\n|---|---|---|---|---|\n";
     for (const RunSummary& r : runs) {
@@ -615,13 +641,27 @@ int RunBirth(const BirthOptions& o) {
     for (const FrameScore& s : referee.scores()) scores.push_back(ToJson(s));
     for (const FrameScore& s : referee.baseline_scores()) base_scores.push_back(ToJson(s));
     for (const FrameUpdate& u : b.updates) updates.push_back(ToJson(u));
-    r.detail = {{"grasp", r.grasp}, {"target", r.target}, {"outcome", r.outcome}, {"error", r.error},
-                {"frames", r.frames}, {"turned_deg", r.turned_deg}, {"front_end_ms", r.front_end_ms},
-                {"accumulate_ms", r.accumulate_ms}, {"model", r.model}, {"calibration", o.calibration},
-                {"hand_eye", {{"corners_seen", r.corners_seen}, {"error_mm", r.calib_mm}, {"error_deg", r.calib_deg},
-                              {"rms_mm", r.calib_rms_mm}}}, {"updates", updates}, {"scores", scores},
-                {"scores_no_pruning", base_scores}, {"model_distance_mm", dist},
-                {"model_gripper_distance_mm", gdist}, {"model_labels", referee.ModelLabels(acc)}};
+    r.detail = {{"grasp", r.grasp},
+                {"target", r.target},
+                {"outcome", r.outcome},
+                {"error", r.error},
+                {"frames", r.frames},
+                {"turned_deg", r.turned_deg},
+                {"front_end_ms", r.front_end_ms},
+                {"accumulate_ms", r.accumulate_ms},
+                {"model", r.model},
+                {"calibration", o.calibration},
+                {"hand_eye",
+                 {{"corners_seen", r.corners_seen},
+                  {"error_mm", r.calib_mm},
+                  {"error_deg", r.calib_deg},
+                  {"rms_mm", r.calib_rms_mm}}},
+                {"updates", updates},
+                {"scores", scores},
+                {"scores_no_pruning", base_scores},
+                {"model_distance_mm", dist},
+                {"model_gripper_distance_mm", gdist},
+                {"model_labels", referee.ModelLabels(acc)}};
     const std::string dir = (std::filesystem::path(o.out_dir) / (stem + "_" + Slug(r.grasp))).string();
     Result<EndEffectorState> ee = robot.arm->read();
     const Eigen::Isometry3d X_EC1 = (believed.X_WC1.inverse() * ee.value.X_WE).inverse();
@@ -639,7 +679,8 @@ int RunBirth(const BirthOptions& o) {
     }
   });
   for (int slot = 0; slot < slots; ++slot) {
-    const std::string name = slot < static_cast<int>(names.size()) ? names[static_cast<size_t>(slot)] : std::to_string(slot);
+    const std::string name =
+        slot < static_cast<int>(names.size()) ? names[static_cast<size_t>(slot)] : std::to_string(slot);
     if (!o.grasps.empty() && std::find(o.grasps.begin(), o.grasps.end(), name) == o.grasps.end()) continue;
     runs.emplace_back();
     runs.back().grasp = name;
@@ -650,12 +691,15 @@ int RunBirth(const BirthOptions& o) {
       runs.back().outcome = ToString(rec.outcome);
       runs.back().error = rec.error;
     }
-    std::fprintf(stderr, "birth: %s (%s): %s%s\n", name.c_str(), runs.back().target.c_str(), runs.back().outcome.c_str(),
-                 runs.back().ran ? "" : (", no birth phase" + (runs.back().error.empty() ? "" : ": " + runs.back().error)).c_str());
+    std::fprintf(
+        stderr, "birth: %s (%s): %s%s\n", name.c_str(), runs.back().target.c_str(), runs.back().outcome.c_str(),
+        runs.back().ran ? ""
+                        : (", no birth phase" + (runs.back().error.empty() ? "" : ": " + runs.back().error)).c_str());
   }
   json all = json::array();
-  for (const RunSummary& r : runs) all.push_back(r.ran ? r.detail : json{{"grasp", r.grasp}, {"target", r.target},
-                                                                             {"outcome", r.outcome}, {"error", r.error}});
+  for (const RunSummary& r : runs)
+    all.push_back(r.ran ? r.detail
+                        : json{{"grasp", r.grasp}, {"target", r.target}, {"outcome", r.outcome}, {"error", r.error}});
   out.Add((std::filesystem::path(o.out_dir) / "birth.json").string(), all.dump(1) + "\n");
   out.Add((std::filesystem::path(o.out_dir) / "birth.md").string(), Markdown(scenario.name, o, runs));
   out.Commit();

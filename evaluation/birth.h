@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
 #include <mujoco/mujoco.h>
+#include <Eigen/Core>
 
 #include "algorithms/objectbirth/hand_eye.h"
 #include "algorithms/objectbirth/object_birth.h"
@@ -21,15 +21,15 @@
 namespace tb {
 
 struct BirthOptions {
-  std::string scenario;               // scenario YAML
+  std::string scenario;  // scenario YAML
   std::string out_dir = "results/birth";
-  std::string db;                     // SQLite results database ("" = none)
-  int layout = 0;                     // which randomised layout of the scenario
-  std::vector<std::string> grasps;    // grasp names to run (empty = all of the layout's grasps)
+  std::string db;                   // SQLite results database ("" = none)
+  int layout = 0;                   // which randomised layout of the scenario
+  std::vector<std::string> grasps;  // grasp names to run (empty = all of the layout's grasps)
   objectbirth::BirthParams params;
   StereoFrontEndParams front_end;
-  bool images = true;                 // per-frame PNGs and the video
-  double surface_tolerance = 0.003;   // m: "on the object" for precision and coverage
+  bool images = true;                // per-frame PNGs and the video
+  double surface_tolerance = 0.003;  // m: "on the object" for precision and coverage
   // "model": the camera pose of the scene model (a perfect calibration); "estimated": the robot
   // calibrates itself first (hand_eye.h) and the accumulation uses its estimate.
   std::string calibration = "model";

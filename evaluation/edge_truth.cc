@@ -212,7 +212,8 @@ EdgeTruth::Match EdgeTruth::Nearest(cv::Point2d p) const {
   // 3D direction of the inliers with depth on the nearest crack's geom.
   std::vector<Eigen::Vector3d> X;
   for (int i : idx) {
-    if (std::isfinite(cracks_[i].X.x()) && cracks_[i].geom == cracks_[best].geom) X.push_back(cracks_[i].X.cast<double>());
+    if (std::isfinite(cracks_[i].X.x()) && cracks_[i].geom == cracks_[best].geom)
+      X.push_back(cracks_[i].X.cast<double>());
   }
   if (X.size() >= 3) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();

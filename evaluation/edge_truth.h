@@ -19,15 +19,14 @@
 //
 // Scoring a primitive at p (Nearest): the nearest crack point c0 within search_radius; the crack
 // points within fit_radius of c0 are fitted with a line (PCA), refitted once on those within 0.75 px
-// of the parallel through c0 (dropping the other edge at a junction and a parallel edge nearby); the distance is p's perpendicular distance to that line, the orientation the line's;
-// the 3D direction is the principal axis of the 3D points of the inliers whose nearer side is the same
-// geom as c0's (a polygonal cylinder's silhouette runs along one wall box's edge, then jumps to the
-// next one's: a fit across the jump would tilt the direction).
-// Own error of the method (tests/evaluation/test_edge_truth.cc, binary half-plane labels): the labels
-// are sampled at pixel centres, so an edge is only known to lie between two centres. For oblique
-// edges the fit averages the staircase out (distance error ≲ 0.1 px, orientation ≲ 2°); for edges
-// within a few degrees of the axes it cannot: up to 0.5 px, 0.25 px on average. Near junctions the
-// fit mixes two edges (larger orientation errors there).
+// of the parallel through c0 (dropping the other edge at a junction and a parallel edge nearby); the distance is p's
+// perpendicular distance to that line, the orientation the line's; the 3D direction is the principal axis of the 3D
+// points of the inliers whose nearer side is the same geom as c0's (a polygonal cylinder's silhouette runs along one
+// wall box's edge, then jumps to the next one's: a fit across the jump would tilt the direction). Own error of the
+// method (tests/evaluation/test_edge_truth.cc, binary half-plane labels): the labels are sampled at pixel centres, so
+// an edge is only known to lie between two centres. For oblique edges the fit averages the staircase out (distance
+// error ≲ 0.1 px, orientation ≲ 2°); for edges within a few degrees of the axes it cannot: up to 0.5 px, 0.25 px on
+// average. Near junctions the fit mixes two edges (larger orientation errors there).
 #pragma once
 
 #include <cstdint>
@@ -51,13 +50,13 @@ struct EdgeTruthParams {
 };
 
 struct EdgeTruthInput {
-  cv::Mat depth;   // CV_32FC1 metres along the optical axis, +inf = nothing
-  cv::Mat body;    // CV_32SC1, −1 = background
-  cv::Mat geom;    // CV_32SC1, −1 = background
-  cv::Mat normal;  // optional CV_32FC3 unit surface normals (camera frame), zero = unknown; empty = no creases
-  cv::Mat surface; // optional CV_32SC1 smooth-patch id (SurfaceNormals' surface_class): a crease needs two
-                   // patches (near a curved silhouette the normal turns by > 20° within one pixel)
-  std::vector<cv::Vec3f> geom_rgb;  // optional effective RGB per geom id; empty = no colour edges
+  cv::Mat depth;    // CV_32FC1 metres along the optical axis, +inf = nothing
+  cv::Mat body;     // CV_32SC1, −1 = background
+  cv::Mat geom;     // CV_32SC1, −1 = background
+  cv::Mat normal;   // optional CV_32FC3 unit surface normals (camera frame), zero = unknown; empty = no creases
+  cv::Mat surface;  // optional CV_32SC1 smooth-patch id (SurfaceNormals' surface_class): a crease needs two
+                    // patches (near a curved silhouette the normal turns by > 20° within one pixel)
+  std::vector<cv::Vec3f> geom_rgb;     // optional effective RGB per geom id; empty = no colour edges
   cv::Matx33d K = cv::Matx33d::eye();  // intrinsics of this view
   // Optional sub-pixel refinement of each crack (e.g. BoundaryRefiner::Refine, surface_truth.h): given
   // the pixel centres on the nearer and the other side, the boundary point between them and the
@@ -78,12 +77,12 @@ class EdgeTruth {
     int geom;           // geom id on the nearer side (−1: background)
   };
   struct Match {
-    bool found = false;     // a crack point within search_radius
-    double distance = 0;    // [px] perpendicular distance to the fitted local line (or to c0 if support < 3)
-    bool has_theta = false; // the fit had >= 3 points
-    double theta = 0;       // local boundary tangent orientation [rad], [0, π)
-    int support = 0;        // inliers of the fit
-    uint8_t kinds = 0;      // EdgeKind bits of the inliers
+    bool found = false;      // a crack point within search_radius
+    double distance = 0;     // [px] perpendicular distance to the fitted local line (or to c0 if support < 3)
+    bool has_theta = false;  // the fit had >= 3 points
+    double theta = 0;        // local boundary tangent orientation [rad], [0, π)
+    int support = 0;         // inliers of the fit
+    uint8_t kinds = 0;       // EdgeKind bits of the inliers
     bool has_direction3d = false;
     Eigen::Vector3d direction3d = Eigen::Vector3d::UnitX();  // unit, camera frame, sign arbitrary
   };
@@ -101,8 +100,8 @@ class EdgeTruth {
  private:
   EdgeTruthParams params_;
   cv::Size size_;
-  std::vector<Crack> cracks_;      // sorted by cell
-  std::vector<int> cell_start_;    // cracks of cell (x, y) are [cell_start_[y*W+x], cell_start_[y*W+x+1])
+  std::vector<Crack> cracks_;    // sorted by cell
+  std::vector<int> cell_start_;  // cracks of cell (x, y) are [cell_start_[y*W+x], cell_start_[y*W+x+1])
 };
 
 // The method's own error on ideal data: binary half-plane label images (64×64, depth 1 m) for

@@ -29,8 +29,8 @@ struct OracleStats {
 };
 
 // Replaces the geometry of `input` by the truth of the left view (see the header).
-void ApplyTruth(const StereoPerception& per, const StereoCalibration& calib, const StereoTruth& truth,
-                const mjModel* m, const mjData* d, ReflexInput* input, OracleStats* stats) {
+void ApplyTruth(const StereoPerception& per, const StereoCalibration& calib, const StereoTruth& truth, const mjModel* m,
+                const mjData* d, ReflexInput* input, OracleStats* stats) {
   const RigIntrinsics rig = CheckIdentityRectification(calib);
   EdgeTruthInput in;
   in.depth = truth.depth_left;
@@ -52,7 +52,8 @@ void ApplyTruth(const StereoPerception& per, const StereoCalibration& calib, con
       ++stats->dropped;
       continue;
     }
-    const Eigen::Vector3d ray((p.left_pos.x - rig.K1(0, 2)) / rig.K1(0, 0), (p.left_pos.y - rig.K1(1, 2)) / rig.K1(1, 1), 1.0);
+    const Eigen::Vector3d ray((p.left_pos.x - rig.K1(0, 2)) / rig.K1(0, 0),
+                              (p.left_pos.y - rig.K1(1, 2)) / rig.K1(1, 1), 1.0);
     GraspPrimitive g = input->primitives[k];
     const Eigen::Vector3d X = calib.X_WC1 * (z * ray);
     Eigen::Vector3d t = R_WC * e.direction3d;
@@ -65,7 +66,8 @@ void ApplyTruth(const StereoPerception& per, const StereoCalibration& calib, con
     new_index[k] = g.id;
     out.primitives.push_back(g);
     out.source.push_back(input->source[k]);
-    if (input->image_direction.size() == input->primitives.size()) out.image_direction.push_back(input->image_direction[k]);
+    if (input->image_direction.size() == input->primitives.size())
+      out.image_direction.push_back(input->image_direction[k]);
     ++stats->replaced;
   }
   for (const auto& [a, b] : input->links) {

@@ -74,8 +74,7 @@ cv::Mat DrawOrientationOverlay(const cv::Mat& bgr, const std::vector<Primitive2D
   return out;
 }
 
-cv::Mat DrawColourOverlay(const cv::Mat& bgr, const std::vector<Primitive2D>& primitives,
-                          const OverlayStyle& style) {
+cv::Mat DrawColourOverlay(const cv::Mat& bgr, const std::vector<Primitive2D>& primitives, const OverlayStyle& style) {
   cv::Mat out(bgr.rows * style.scale, bgr.cols * style.scale, CV_8UC3, cv::Scalar(128, 128, 128));
   const double half = 0.5 * style.segment;
   for (const Primitive2D& p : primitives) {
@@ -99,8 +98,9 @@ cv::Mat DrawGroupOverlay(const cv::Mat& bgr, const std::vector<Primitive2D>& pri
     const cv::Scalar c = single ? cv::Scalar(150, 150, 150) : Hsv(std::fmod(0.61803398875 * g, 1.0) * 360.0, 230, 255);
     Segment(&out, primitives[i].pos, primitives[i].tangent(), 0.5 * style.segment, c, style.scale, single ? 1 : 2);
   }
-  Label(&out, std::to_string(multi) + " groups of 2+ (colours), " + std::to_string(groups.num_groups - multi) +
-                  " single primitives (grey)",
+  Label(&out,
+        std::to_string(multi) + " groups of 2+ (colours), " + std::to_string(groups.num_groups - multi) +
+            " single primitives (grey)",
         {8, 20});
   return out;
 }
@@ -125,8 +125,8 @@ cv::Mat DrawReprojectionOverlay(const cv::Mat& right_bgr, const std::vector<Prim
     if (!ProjectPrimitive(p, geo, 1, &pos, &theta)) continue;
     const cv::Point2d t(std::cos(theta), std::sin(theta));
     if (cv::norm(pos - p.right_pos) > 1.0) {
-      cv::line(out, Fixed(pos, style.scale), Fixed(p.right_pos, style.scale), cv::Scalar(255, 255, 255), 1,
-               cv::LINE_AA, kShift);
+      cv::line(out, Fixed(pos, style.scale), Fixed(p.right_pos, style.scale), cv::Scalar(255, 255, 255), 1, cv::LINE_AA,
+               kShift);
     }
     Segment(&out, pos, t, 0.5 * style.segment, Turbo(1.0 - (p.X.z() - z0) / (z1 - z0)), style.scale, 2);
     ++drawn;
@@ -163,11 +163,13 @@ cv::Mat DrawTopDown(const std::vector<Primitive3D>& prims, cv::Size size, double
   const double half = 0.5 * span + grid;
   for (double g = std::floor((cx - half) / grid) * grid; g <= cx + half; g += grid) {
     const bool axis = std::abs(g) < 1e-9;
-    cv::line(out, to_px(g, cy - half), to_px(g, cy + half), axis ? cv::Scalar(120, 120, 120) : cv::Scalar(215, 215, 215), 1);
+    cv::line(out, to_px(g, cy - half), to_px(g, cy + half),
+             axis ? cv::Scalar(120, 120, 120) : cv::Scalar(215, 215, 215), 1);
   }
   for (double g = std::floor((cy - half) / grid) * grid; g <= cy + half; g += grid) {
     const bool axis = std::abs(g) < 1e-9;
-    cv::line(out, to_px(cx - half, g), to_px(cx + half, g), axis ? cv::Scalar(120, 120, 120) : cv::Scalar(215, 215, 215), 1);
+    cv::line(out, to_px(cx - half, g), to_px(cx + half, g),
+             axis ? cv::Scalar(120, 120, 120) : cv::Scalar(215, 215, 215), 1);
   }
   const double z0 = std::min(0.0, Percentile(gz, 0.05)), z1 = std::max(Percentile(gz, 0.95), z0 + 0.05);
   // Low first, so the tops of objects are drawn over the table.
@@ -192,8 +194,7 @@ cv::Mat DrawTopDown(const std::vector<Primitive3D>& prims, cv::Size size, double
     }
     t /= len;
     const double h = 0.006 * ppm;
-    cv::line(out, c - cv::Point2d(t.x() * h, -t.y() * h), c + cv::Point2d(t.x() * h, -t.y() * h), col, 2,
-             cv::LINE_AA);
+    cv::line(out, c - cv::Point2d(t.x() * h, -t.y() * h), c + cv::Point2d(t.x() * h, -t.y() * h), col, 2, cv::LINE_AA);
   }
   char buf[240];
   std::snprintf(buf, sizeof buf,
@@ -201,7 +202,8 @@ cv::Mat DrawTopDown(const std::vector<Primitive3D>& prims, cv::Size size, double
                 "%.2f m",
                 z0, z1);
   cv::putText(out, buf, {8, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  std::snprintf(buf, sizeof buf, "%zu 3D primitives, %d outside this %.2f m view (not drawn); segments = Theta, dots = vertical",
+  std::snprintf(buf, sizeof buf,
+                "%zu 3D primitives, %d outside this %.2f m view (not drawn); segments = Theta, dots = vertical",
                 prims.size(), outside, span);
   cv::putText(out, buf, {8, 34}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   return out;

@@ -16,8 +16,8 @@
 namespace tb {
 
 struct OverlayStyle {
-  int scale = 2;          // output pixels per input pixel
-  double segment = 7.0;   // segment length [input px]
+  int scale = 2;         // output pixels per input pixel
+  double segment = 7.0;  // segment length [input px]
 };
 
 // On the dimmed grey image; hue = orientation θ (0 → red, π/3 → green, 2π/3 → blue, continuous at π).
@@ -39,9 +39,9 @@ cv::Mat DrawReprojectionOverlay(const cv::Mat& right_bgr, const std::vector<Prim
                                 const StereoCalibration& calibration, const OverlayStyle& style = {});
 // Top-down plot of the 3D primitives in the WORLD frame (x right, y up the picture, 5 cm grid), a
 // square of `span` metres centred on the median x/y of the well-conditioned primitives (conditioning
-// > 0.3; primitives outside the square are counted, not drawn): each drawn as its Θ projected onto the x–y plane (1.2 cm long; a dot if Θ is nearly
-// vertical), coloured by height z (turbo: blue low, red high; range [min(0, 5th pct), 95th pct] of the
-// well-conditioned ones).
+// > 0.3; primitives outside the square are counted, not drawn): each drawn as its Θ projected onto the x–y plane (1.2
+// cm long; a dot if Θ is nearly vertical), coloured by height z (turbo: blue low, red high; range [min(0, 5th pct),
+// 95th pct] of the well-conditioned ones).
 cv::Mat DrawTopDown(const std::vector<Primitive3D>& primitives_world, cv::Size size = {800, 800}, double span = 0.6);
 
 }  // namespace tb

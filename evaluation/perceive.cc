@@ -160,8 +160,7 @@ PerceiveResult PerceiveImpl(const PerceiveOptions& o) {
     out.AddPng(prefix + "_orientation.png", DrawOrientationOverlay(r.left, r.perception.left, o.style));
     out.AddPng(prefix + "_colour.png", DrawColourOverlay(r.left, r.perception.left, o.style));
     out.AddPng(prefix + "_groups.png", DrawGroupOverlay(r.left, r.perception.left, r.perception.left_groups, o.style));
-    out.AddPng(prefix + "_reprojection.png",
-               DrawReprojectionOverlay(r.right, best.primitives, r.calibration, o.style));
+    out.AddPng(prefix + "_reprojection.png", DrawReprojectionOverlay(r.right, best.primitives, r.calibration, o.style));
     out.AddPng(prefix + "_topdown.png", DrawTopDown(world));
   }
   if (o.save_inputs) {
@@ -190,8 +189,8 @@ int RunPerceive(const PerceiveOptions& options) {
   const PerceiveResult r = Perceive(options);
   const StereoPerception& p = r.perception;
   std::printf("perceive: %zu left / %zu right primitives, %zu hypotheses, %zu 3D primitives, front end %.1f ms -> %s",
-              p.left.size(), p.right.size(), p.matches.hypotheses.size(), static_cast<size_t>(CountBestHypotheses(p.primitives)), p.timing.total,
-              options.output.c_str());
+              p.left.size(), p.right.size(), p.matches.hypotheses.size(),
+              static_cast<size_t>(CountBestHypotheses(p.primitives)), p.timing.total, options.output.c_str());
   if (r.written.size() > 1) std::printf(" (+%zu files)", r.written.size() - 1);
   std::printf("\n");
   return 0;

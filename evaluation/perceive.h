@@ -36,19 +36,19 @@ namespace tb {
 struct PerceiveOptions {
   // Input A: a simulated scene (MJCF path, or a name under models/scenes/ such as "cup").
   std::string scene;
-  double settle_time = 0.0;              // s of physics before the capture
-  std::optional<uint64_t> layout_seed;   // randomise object poses and colours with this seed
-  SimStereoCameraOptions camera;         // image size, shadows, MSAA, GL back-end
+  double settle_time = 0.0;             // s of physics before the capture
+  std::optional<uint64_t> layout_seed;  // randomise object poses and colours with this seed
+  SimStereoCameraOptions camera;        // image size, shadows, MSAA, GL back-end
   // Input B: an image pair and its calibration (cv::FileStorage YAML/XML/JSON).
   std::string left_image, right_image, calibration_file;
-  bool already_rectified = false;        // the images are rectified already (e.g. written by save_inputs)
+  bool already_rectified = false;  // the images are rectified already (e.g. written by save_inputs)
   // Output.
   std::string output = "perception.json";
-  std::string overlay_prefix;            // "" = output without ".json"
+  std::string overlay_prefix;  // "" = output without ".json"
   bool overlays = true;
   bool save_inputs = false;
-  bool all_hypotheses = false;           // list every candidate hypothesis in the JSON, not only the chosen
-  int threads = 0;                       // > 0: cv::setNumThreads(threads) while processing
+  bool all_hypotheses = false;  // list every candidate hypothesis in the JSON, not only the chosen
+  int threads = 0;              // > 0: cv::setNumThreads(threads) while processing
   StereoFrontEndParams params;
   OverlayStyle style;
 };
@@ -56,9 +56,9 @@ struct PerceiveOptions {
 struct PerceiveResult {
   StereoPerception perception;
   StereoCalibration calibration;
-  cv::Mat left, right;                   // the rectified pair that was processed
-  nlohmann::json document;               // what was written to `output`
-  std::vector<std::string> written;      // every file written, in order
+  cv::Mat left, right;               // the rectified pair that was processed
+  nlohmann::json document;           // what was written to `output`
+  std::vector<std::string> written;  // every file written, in order
 };
 
 // Does the work; throws std::runtime_error on bad input (nothing written then).

@@ -108,24 +108,24 @@ json CalibrationSummary(const StereoCalibration& c) {
 
 json ParamsSummary(const StereoFrontEndParams& p) {
   json j = {{"sigma", p.primitives.sigma},
-          {"d_leb", p.primitives.d_leb},
-          {"rho", p.primitives.rho},
-          {"min_origin_variance", p.primitives.min_origin_variance},
-          {"max_line_variance", p.primitives.max_line_variance},
-          {"min_disparity", p.matching.min_disparity},
-          {"max_disparity", p.matching.max_disparity},
-          {"epipolar_tolerance", p.matching.epipolar_tolerance},
-          {"weights",
-           {{"orientation", p.matching.weights.orientation},
-            {"phase", p.matching.weights.phase},
-            {"colour", p.matching.weights.colour},
-            {"flow", p.matching.weights.flow}}},
-          {"use_external_confidence", p.use_external_confidence},
-          {"external_threshold", p.external.threshold},
-          {"external_iterations", p.external.iterations},
-          {"smoothing_iterations", p.smoothing_iterations},
-          {"best_only", p.reconstruction.best_only},
-          {"min_conditioning", p.reconstruction.min_conditioning}};
+            {"d_leb", p.primitives.d_leb},
+            {"rho", p.primitives.rho},
+            {"min_origin_variance", p.primitives.min_origin_variance},
+            {"max_line_variance", p.primitives.max_line_variance},
+            {"min_disparity", p.matching.min_disparity},
+            {"max_disparity", p.matching.max_disparity},
+            {"epipolar_tolerance", p.matching.epipolar_tolerance},
+            {"weights",
+             {{"orientation", p.matching.weights.orientation},
+              {"phase", p.matching.weights.phase},
+              {"colour", p.matching.weights.colour},
+              {"flow", p.matching.weights.flow}}},
+            {"use_external_confidence", p.use_external_confidence},
+            {"external_threshold", p.external.threshold},
+            {"external_iterations", p.external.iterations},
+            {"smoothing_iterations", p.smoothing_iterations},
+            {"best_only", p.reconstruction.best_only},
+            {"min_conditioning", p.reconstruction.min_conditioning}};
   // Only when on, so that the default document is unchanged.
   if (p.hypotheses.max_hypotheses > 1) {
     j["hypotheses"] = {{"max_hypotheses", p.hypotheses.max_hypotheses},
@@ -144,10 +144,14 @@ json PerceptionToJson(const StereoPerception& s, const StereoCalibration& calibr
   doc["input"] = input;
   doc["calibration"] = CalibrationSummary(calibration);
   doc["params"] = ParamsSummary(params);
-  json timing = {{"extract_left", s.timing.extract_left}, {"extract_right", s.timing.extract_right},
-                 {"match", s.timing.match},               {"group", s.timing.group},
-                 {"external", s.timing.external},         {"reconstruct", s.timing.reconstruct},
-                 {"smooth", s.timing.smooth},             {"front_end_total", s.timing.total}};
+  json timing = {{"extract_left", s.timing.extract_left},
+                 {"extract_right", s.timing.extract_right},
+                 {"match", s.timing.match},
+                 {"group", s.timing.group},
+                 {"external", s.timing.external},
+                 {"reconstruct", s.timing.reconstruct},
+                 {"smooth", s.timing.smooth},
+                 {"front_end_total", s.timing.total}};
   for (const auto& [k, v] : extra_timing_ms.items()) timing[k] = v;
   doc["timing_ms"] = timing;
 
@@ -186,7 +190,8 @@ json PerceptionToJson(const StereoPerception& s, const StereoCalibration& calibr
   doc["matches"] = chosen;
   if (options.all_hypotheses) {
     json all = json::array();
-    for (size_t h = 0; h < s.matches.hypotheses.size(); ++h) all.push_back(ToJson(s.matches.hypotheses[h], static_cast<int>(h)));
+    for (size_t h = 0; h < s.matches.hypotheses.size(); ++h)
+      all.push_back(ToJson(s.matches.hypotheses[h], static_cast<int>(h)));
     doc["hypotheses"] = all;
   }
 

@@ -69,8 +69,7 @@ std::string Change(const std::string& a, const std::string& b) {
   char* ea = nullptr;
   char* eb = nullptr;
   const double x = std::strtod(a.c_str(), &ea), y = std::strtod(b.c_str(), &eb);
-  if (a.empty() || b.empty() || *ea != '\0' || *eb != '\0' || !std::isfinite(x) || !std::isfinite(y))
-    return "";
+  if (a.empty() || b.empty() || *ea != '\0' || *eb != '\0' || !std::isfinite(x) || !std::isfinite(y)) return "";
   char buf[64];
   std::snprintf(buf, sizeof buf, "%+.4g", y - x);
   return buf;
@@ -79,23 +78,21 @@ std::string Change(const std::string& a, const std::string& b) {
 std::string Describe(const ImageRealism& r) {
   std::ostringstream o;
   o << "shadows " << (r.shadows ? "on" : "off") << ", MSAA " << r.msaa_samples << ", exposure gain ±"
-    << 100 * r.gain_jitter << " %, gamma ±" << r.gamma_jitter << ", PSF σ " << r.psf_sigma_px
-    << " px, full well " << r.full_well_e << " e⁻ at 255 DN, read noise " << r.read_noise_dn << " DN, seed "
-    << r.seed;
+    << 100 * r.gain_jitter << " %, gamma ±" << r.gamma_jitter << ", PSF σ " << r.psf_sigma_px << " px, full well "
+    << r.full_well_e << " e⁻ at 255 DN, read noise " << r.read_noise_dn << " DN, seed " << r.seed;
   return o.str();
 }
 
 }  // namespace
 
 const std::vector<std::string>& RealismKeyMetrics() {
-  static const std::vector<std::string> k = {
-      "matched_correct_nonh_frac", "ori3d_nonh_median_deg", "pos3d_nonh_p90_mm", "pos3d_nonh_median_mm",
-      "within_1px_frac",           "dist2d_median_px",      "auc_combined_nonh", "left_per_pair"};
+  static const std::vector<std::string> k = {"matched_correct_nonh_frac", "ori3d_nonh_median_deg", "pos3d_nonh_p90_mm",
+                                             "pos3d_nonh_median_mm",      "within_1px_frac",       "dist2d_median_px",
+                                             "auc_combined_nonh",         "left_per_pair"};
   return k;
 }
 
-RealismComparisonResult MakeRealismComparison(const PerceptionReportOptions& options,
-                                              const ImageRealism& realistic) {
+RealismComparisonResult MakeRealismComparison(const PerceptionReportOptions& options, const ImageRealism& realistic) {
   ImageRealism on = realistic;
   on.enabled = true;
   try {
@@ -129,8 +126,8 @@ RealismComparisonResult MakeRealismComparison(const PerceptionReportOptions& opt
   md << "# Perception report: clean against realistic renders\n\n"
      << "The same " << options.layouts << " layouts per scene (seed " << options.seed
      << "), the same front end; only the simulated camera differs. Clean: the render as drawn ("
-     << (options.camera.render.shadows ? "shadows on" : "no shadows") << ", MSAA "
-     << options.camera.render.msaa_samples << ", no noise). Realistic: " << Describe(on)
+     << (options.camera.render.shadows ? "shadows on" : "no shadows") << ", MSAA " << options.camera.render.msaa_samples
+     << ", no noise). Realistic: " << Describe(on)
      << " (docs/realistic_renders.md). Full reports: `clean/report.md`, `realistic/report.md`.\n\n"
      << "## Key metrics\n\n| scene | metric | clean | realistic | change |\n|---|---|---|---|---|\n";
   for (const std::string& scene : a.scenes) {

@@ -23,8 +23,7 @@ struct RealismComparisonResult {
 };
 
 // options.camera.realism is ignored: the clean run turns it off, the realistic run uses `realistic`.
-RealismComparisonResult MakeRealismComparison(const PerceptionReportOptions& options,
-                                              const ImageRealism& realistic);
+RealismComparisonResult MakeRealismComparison(const PerceptionReportOptions& options, const ImageRealism& realistic);
 // The above plus a summary on stdout. Returns 0.
 int RunRealismComparison(const PerceptionReportOptions& options, const ImageRealism& realistic);
 

@@ -41,28 +41,28 @@ namespace tb {
 
 struct PerceptionReportOptions {
   std::vector<std::string> scenes = {"plate", "cup", "cup_knife", "box_cup_bottle"};  // names or paths
-  int layouts = 10;                  // randomised layouts per scene
-  uint64_t seed = 1;                 // campaign seed of the layouts
-  double settle_time = 0.3;          // s of physics after randomising
-  double randomise_xy = 0.02;        // m, half-range of the object offsets
+  int layouts = 10;                                                                   // randomised layouts per scene
+  uint64_t seed = 1;                                                                  // campaign seed of the layouts
+  double settle_time = 0.3;                                                           // s of physics after randomising
+  double randomise_xy = 0.02;               // m, half-range of the object offsets
   double randomise_yaw = 3.14159265358979;  // rad, half-range of the object yaw
   bool randomise_colour = true;
   std::string out_dir = "results/perception";
   SimStereoCameraOptions camera;
-  StereoFrontEndParams params;       // params.external.iterations must be 1 (see above)
+  StereoFrontEndParams params;  // params.external.iterations must be 1 (see above)
   ScoringParams scoring;
   std::vector<double> external_thresholds = {-0.6, -0.3, 0.0, 0.3};
-  bool benchmark = true;             // RunVisionBenchmark on layout 0 of the last scene
+  bool benchmark = true;  // RunVisionBenchmark on layout 0 of the last scene
   int benchmark_runs = 10;
-  bool plots = true;                 // run gnuplot
+  bool plots = true;  // run gnuplot
   bool per_primitive_csv = true;
-  bool progress = true;              // one line per pair on stderr
+  bool progress = true;  // one line per pair on stderr
 };
 
 // What the report found, for callers and tests (the files hold the same numbers).
 struct PerceptionReportResult {
   int pairs = 0;
-  std::vector<std::string> files;    // written, in order
+  std::vector<std::string> files;                                               // written, in order
   double auc_combined = 0, auc_orientation = 0, auc_phase = 0, auc_colour = 0;  // all primitives
   double auc_combined_nonh = 0;  // primitives more than horizontal_deg from the epipolar direction
   double median_3d_error_mm = 0, p90_3d_error_mm = 0, fraction_3d_over_1cm = 0, median_3d_error_nonh_mm = 0;

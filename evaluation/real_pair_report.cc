@@ -13,9 +13,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "campaign/campaign_runner.h"
 #include "devices/drivers/stereo_calibration_io.h"
 #include "evaluation/atomic_write.h"
-#include "campaign/campaign_runner.h"
 
 namespace tb {
 namespace {
@@ -50,7 +50,8 @@ std::string Pct(double f) { return std::isfinite(f) ? F(100 * f, 1) + "%" : "n/a
 
 cv::Mat ReadImage(const std::string& path, const char* what) {
   if (path.empty()) throw std::runtime_error(std::string("real pair: ") + what + ": no file given");
-  if (!fs::is_regular_file(path)) throw std::runtime_error(std::string("real pair: ") + what + " " + path + ": no such file");
+  if (!fs::is_regular_file(path))
+    throw std::runtime_error(std::string("real pair: ") + what + " " + path + ": no such file");
   cv::Mat m = cv::imread(path, cv::IMREAD_COLOR);
   if (m.empty()) throw std::runtime_error(std::string("real pair: ") + what + " " + path + ": not a readable image");
   return m;
@@ -79,35 +80,64 @@ void SetFrontEndParam(const std::string& kv, StereoFrontEndParams* p) {
     throw std::runtime_error("--param " + kv + ": " + val + " is not a number");
   }
   StereoMatchParams& m = p->matching;
-  if (key == "patch_radius") m.patch_radius = static_cast<int>(v);
-  else if (key == "patch_weight") m.weights.patch = v;
-  else if (key == "max_patch_distance") m.max_patch_distance = v;
-  else if (key == "patch_sides") m.patch_sides = v != 0;
-  else if (key == "patch_search_above") m.patch_search_above = v;
-  else if (key == "patch_search") m.patch_search = v != 0;
-  else if (key == "uniqueness_ratio") m.uniqueness_ratio = v;
-  else if (key == "uniqueness_gap") m.uniqueness_gap = v;
-  else if (key == "left_right_check") m.left_right_check = v != 0;
-  else if (key == "lr_tolerance") m.lr_tolerance = v;
-  else if (key == "subpixel_refine") m.subpixel_refine = v != 0;
-  else if (key == "epipolar_tolerance") m.epipolar_tolerance = v;
-  else if (key == "w_orientation") m.weights.orientation = v;
-  else if (key == "w_phase") m.weights.phase = v;
-  else if (key == "w_colour") m.weights.colour = v;
-  else if (key == "contour_orientation") p->contour_orientation.enabled = v != 0;
-  else if (key == "contour_hops") p->contour_orientation.hops = static_cast<int>(v);
-  else if (key == "contour_radius") p->contour_orientation.radius_factor = v;
-  else if (key == "contour_quadratic") p->contour_orientation.quadratic_min_points = static_cast<int>(v);
-  else if (key == "contour_snap") p->contour_orientation.snap_position = v != 0;
-  else if (key == "use_external_confidence") p->use_external_confidence = v != 0;
-  else if (key == "external_threshold") p->external.threshold = v;
-  else if (key == "smoothing_iterations") p->smoothing_iterations = static_cast<int>(v);
-  else if (key == "reliable_conditioning") p->reconstruction.reliable_conditioning = v;
-  else if (key == "max_hypotheses") p->hypotheses.max_hypotheses = static_cast<int>(v);
-  else if (key == "hypothesis_margin") p->hypotheses.margin = v;
-  else if (key == "hypothesis_separation") p->hypotheses.min_separation = v;
-  else if (key == "hypothesis_unmatched") p->hypotheses.include_unmatched = v != 0;
-  else throw std::runtime_error("--param " + kv + ": unknown key " + key);
+  if (key == "patch_radius")
+    m.patch_radius = static_cast<int>(v);
+  else if (key == "patch_weight")
+    m.weights.patch = v;
+  else if (key == "max_patch_distance")
+    m.max_patch_distance = v;
+  else if (key == "patch_sides")
+    m.patch_sides = v != 0;
+  else if (key == "patch_search_above")
+    m.patch_search_above = v;
+  else if (key == "patch_search")
+    m.patch_search = v != 0;
+  else if (key == "uniqueness_ratio")
+    m.uniqueness_ratio = v;
+  else if (key == "uniqueness_gap")
+    m.uniqueness_gap = v;
+  else if (key == "left_right_check")
+    m.left_right_check = v != 0;
+  else if (key == "lr_tolerance")
+    m.lr_tolerance = v;
+  else if (key == "subpixel_refine")
+    m.subpixel_refine = v != 0;
+  else if (key == "epipolar_tolerance")
+    m.epipolar_tolerance = v;
+  else if (key == "w_orientation")
+    m.weights.orientation = v;
+  else if (key == "w_phase")
+    m.weights.phase = v;
+  else if (key == "w_colour")
+    m.weights.colour = v;
+  else if (key == "contour_orientation")
+    p->contour_orientation.enabled = v != 0;
+  else if (key == "contour_hops")
+    p->contour_orientation.hops = static_cast<int>(v);
+  else if (key == "contour_radius")
+    p->contour_orientation.radius_factor = v;
+  else if (key == "contour_quadratic")
+    p->contour_orientation.quadratic_min_points = static_cast<int>(v);
+  else if (key == "contour_snap")
+    p->contour_orientation.snap_position = v != 0;
+  else if (key == "use_external_confidence")
+    p->use_external_confidence = v != 0;
+  else if (key == "external_threshold")
+    p->external.threshold = v;
+  else if (key == "smoothing_iterations")
+    p->smoothing_iterations = static_cast<int>(v);
+  else if (key == "reliable_conditioning")
+    p->reconstruction.reliable_conditioning = v;
+  else if (key == "max_hypotheses")
+    p->hypotheses.max_hypotheses = static_cast<int>(v);
+  else if (key == "hypothesis_margin")
+    p->hypotheses.margin = v;
+  else if (key == "hypothesis_separation")
+    p->hypotheses.min_separation = v;
+  else if (key == "hypothesis_unmatched")
+    p->hypotheses.include_unmatched = v != 0;
+  else
+    throw std::runtime_error("--param " + kv + ": unknown key " + key);
   try {
     p->ValidateOrThrow();
   } catch (const std::invalid_argument& e) {
@@ -176,7 +206,8 @@ RealPairResult ScoreRealPair(const RealPairOptions& o) {
   if (gt_raw.empty()) throw std::runtime_error("real pair: ground truth " + o.gt_disparity + ": not a readable image");
   double scale = o.gt_scale;
   {
-    const int ew = static_cast<int>(std::lround(left.cols * scale)), eh = static_cast<int>(std::lround(left.rows * scale));
+    const int ew = static_cast<int>(std::lround(left.cols * scale)),
+              eh = static_cast<int>(std::lround(left.rows * scale));
     if (gt_raw.cols == ew && gt_raw.rows == eh) {
       // as given
     } else if (gt_raw.size() == left.size()) {
@@ -192,8 +223,8 @@ RealPairResult ScoreRealPair(const RealPairOptions& o) {
   gt_raw.convertTo(gt, CV_64F, 1.0 / scale);  // image pixels; 0 = unknown
   double gt_max = 0;
   cv::minMaxLoc(gt, nullptr, &gt_max);
-  const int ndisp = o.num_disparities > 0 ? o.num_disparities
-                                          : std::max(16, static_cast<int>(std::ceil((gt_max + 4) / 16.0)) * 16);
+  const int ndisp =
+      o.num_disparities > 0 ? o.num_disparities : std::max(16, static_cast<int>(std::ceil((gt_max + 4) / 16.0)) * 16);
   auto gt_at = [&](cv::Point2d p) {
     const int x = static_cast<int>(std::lround(scale * p.x + 0.5 * (scale - 1)));
     const int y = static_cast<int>(std::lround(scale * p.y + 0.5 * (scale - 1)));
@@ -246,8 +277,8 @@ RealPairResult ScoreRealPair(const RealPairOptions& o) {
   r.ours_ms = Median(t_ours);
   r.bm_ms = Median(t_bm);
   r.sgbm_ms = Median(t_sg);
-  r.stages = {Median(st[0]), Median(st[1]), Median(st[2]), Median(st[3]), Median(st[4]), Median(st[5]),
-              Median(st[6]), r.ours_ms};
+  r.stages = {Median(st[0]), Median(st[1]), Median(st[2]), Median(st[3]),
+              Median(st[4]), Median(st[5]), Median(st[6]), r.ours_ms};
   r.left = res.left.size();
   r.right = res.right.size();
   r.hypotheses = res.matches.hypotheses.size();
@@ -256,7 +287,8 @@ RealPairResult ScoreRealPair(const RealPairOptions& o) {
   // --- score at the same pixels --------------------------------------------------------------------
   std::vector<int> reliable(res.left.size(), -1);  // -1: no 3D primitive, else depth_reliable
   for (const Primitive3D& p : res.primitives)
-    if (IsBestHypothesis(p) && p.left >= 0 && p.left < static_cast<int>(reliable.size())) reliable[p.left] = p.depth_reliable ? 1 : 0;
+    if (IsBestHypothesis(p) && p.left >= 0 && p.left < static_cast<int>(reliable.size()))
+      reliable[p.left] = p.depth_reliable ? 1 : 0;
   const double sin_h = std::sin(o.horizontal_deg * M_PI / 180.0);
   const char* pops[3] = {"all", "non-horizontal", "depth-reliable"};
   const char* methods[3] = {"ours", "sgbm", "bm"};
@@ -347,15 +379,16 @@ int RunRealPairReport(const RealPairOptions& o) {
         << F(s.over_2px, 4) << "," << F(s.ms, 2) << "\n";
   }
   md << "# Real pair: stereo front end vs cv::StereoSGBM / cv::StereoBM\n\n"
-     << "Code: `" << CodeVersion() << "`. Left `" << o.left_image << "`, right `" << o.right_image
-     << "`, calibration `" << o.calibration_file << "`, ground truth `" << o.gt_disparity << "` (scale "
-     << F(o.gt_scale, 2) << ")" << (o.downscale > 1 ? ", images downscaled by " + std::to_string(o.downscale) : "")
-     << ". " << r.width << "x" << r.height << ", " << r.left << " / " << r.right << " primitives, " << r.hypotheses
-     << " hypotheses, " << r.primitives3d << " 3D primitives. BM / SGBM: " << r.num_disparities
-     << " disparities, blocks " << o.bm_block << " / " << o.sgbm_block << ".\n\n"
+     << "Code: `" << CodeVersion() << "`. Left `" << o.left_image << "`, right `" << o.right_image << "`, calibration `"
+     << o.calibration_file << "`, ground truth `" << o.gt_disparity << "` (scale " << F(o.gt_scale, 2) << ")"
+     << (o.downscale > 1 ? ", images downscaled by " + std::to_string(o.downscale) : "") << ". " << r.width << "x"
+     << r.height << ", " << r.left << " / " << r.right << " primitives, " << r.hypotheses << " hypotheses, "
+     << r.primitives3d << " 3D primitives. BM / SGBM: " << r.num_disparities << " disparities, blocks " << o.bm_block
+     << " / " << o.sgbm_block << ".\n\n"
      << "Pixels compared: the matched left primitives with a ground-truth disparity (nearest ground-truth pixel); "
         "SGBM and BM read at the rounded pixel, invalid values counted apart and left out of their errors.\n\n"
-     << "| population | method | matched / left | scored | invalid | median abs [px] | > 1 px | > 2 px | ms (1 thread) |\n"
+     << "| population | method | matched / left | scored | invalid | median abs [px] | > 1 px | > 2 px | ms (1 thread) "
+        "|\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
   for (const RealMethodScore& s : r.scores) {
     md << "| " << s.population << " | " << s.method << " | " << s.matched << " / " << s.left_primitives << " ("
@@ -383,15 +416,15 @@ int RunRealPairReport(const RealPairOptions& o) {
   const RealMethodScore* a = r.Find("ours", "all");
   const RealMethodScore* b = r.Find("sgbm", "all");
   const RealMethodScore* c = r.Find("bm", "all");
-  std::printf("real pair: ours %d/%d matched, median %.3f px, >1px %.1f%%, >2px %.1f%%, %.1f ms; SGBM median %.3f, "
-              ">1px %.1f%% (%d invalid), %.1f ms; BM median %.3f, >1px %.1f%% (%d invalid), %.1f ms -> %s/report.md\n",
-              a->matched, a->left_primitives, a->median_abs, 100 * a->over_1px, 100 * a->over_2px, a->ms,
-              b->median_abs, 100 * b->over_1px, b->invalid, b->ms, c->median_abs, 100 * c->over_1px, c->invalid, c->ms,
-              o.out_dir.c_str());
+  std::printf(
+      "real pair: ours %d/%d matched, median %.3f px, >1px %.1f%%, >2px %.1f%%, %.1f ms; SGBM median %.3f, "
+      ">1px %.1f%% (%d invalid), %.1f ms; BM median %.3f, >1px %.1f%% (%d invalid), %.1f ms -> %s/report.md\n",
+      a->matched, a->left_primitives, a->median_abs, 100 * a->over_1px, 100 * a->over_2px, a->ms, b->median_abs,
+      100 * b->over_1px, b->invalid, b->ms, c->median_abs, 100 * c->over_1px, c->invalid, c->ms, o.out_dir.c_str());
   if (r.max_hypotheses > 1) {
-    std::printf("real pair, K = %d: within 1 px at rank 0 %.1f%%, among kept %.1f%% (%.2f kept per primitive, %d scored)\n",
-                r.max_hypotheses, 100 * r.rank0_within_1px, 100 * r.kept_within_1px, r.kept_per_primitive,
-                r.kept_scored);
+    std::printf(
+        "real pair, K = %d: within 1 px at rank 0 %.1f%%, among kept %.1f%% (%.2f kept per primitive, %d scored)\n",
+        r.max_hypotheses, 100 * r.rank0_within_1px, 100 * r.kept_within_1px, r.kept_per_primitive, r.kept_scored);
   }
   return 0;
 }

@@ -24,9 +24,9 @@ namespace tb {
 
 struct RealPairOptions {
   std::string left_image, right_image, calibration_file, gt_disparity;
-  double gt_scale = 1.0;         // ground-truth image size / image size
-  int downscale = 1;             // resize the input images by 1/downscale (INTER_AREA) before use
-  int num_disparities = 0;       // BM/SGBM range [0, n); 0 = from the ground truth's maximum, a multiple of 16
+  double gt_scale = 1.0;    // ground-truth image size / image size
+  int downscale = 1;        // resize the input images by 1/downscale (INTER_AREA) before use
+  int num_disparities = 0;  // BM/SGBM range [0, n); 0 = from the ground truth's maximum, a multiple of 16
   int bm_block = 15, sgbm_block = 5;
   int runs = 5;                  // timing runs (after one warm-up)
   double horizontal_deg = 20.0;  // "near-horizontal" primitives: tangent within this of the rows
@@ -35,20 +35,20 @@ struct RealPairOptions {
 };
 
 struct RealMethodScore {
-  std::string method, population;   // "ours" / "sgbm" / "bm"; "all" / "non-horizontal" / "depth-reliable"
-  int left_primitives = 0;          // left primitives in the population
-  int matched = 0;                  // of those, matched by the front end (same for every method)
-  int scored = 0;                   // matched with ground truth: the pixels compared
-  int invalid = 0;                  // of the scored pixels, where this method gave no value
+  std::string method, population;  // "ours" / "sgbm" / "bm"; "all" / "non-horizontal" / "depth-reliable"
+  int left_primitives = 0;         // left primitives in the population
+  int matched = 0;                 // of those, matched by the front end (same for every method)
+  int scored = 0;                  // matched with ground truth: the pixels compared
+  int invalid = 0;                 // of the scored pixels, where this method gave no value
   double median_abs = 0, over_1px = 0, over_2px = 0;  // over the valid scored pixels [px], fractions
-  double ms = 0;                    // one thread, whole method
+  double ms = 0;                                      // one thread, whole method
 };
 
 struct RealPairResult {
   int width = 0, height = 0, num_disparities = 0;
   size_t left = 0, right = 0, hypotheses = 0, primitives3d = 0;
   std::vector<RealMethodScore> scores;
-  StereoFrontEndTiming stages;      // medians of the front end's per-stage wall times (one thread)
+  StereoFrontEndTiming stages;  // medians of the front end's per-stage wall times (one thread)
   double ours_ms = 0, sgbm_ms = 0, bm_ms = 0;
   std::vector<std::string> files;
   // Multiple hypotheses (params.hypotheses): over the matched left primitives with ground truth, the

@@ -20,7 +20,7 @@ struct RocPoint {
 
 struct RocCurve {
   std::string name;
-  std::vector<RocPoint> points;  // increasing fpr/tpr, starting at (0, 0)
+  std::vector<RocPoint> points;      // increasing fpr/tpr, starting at (0, 0)
   int positives = 0, negatives = 0;  // all items, kept or not
   int kept_positives = 0, kept_negatives = 0;
   double auc = 0;

@@ -34,11 +34,11 @@ std::vector<ObjectRandomisation> DefaultRandomisation(const SimWorld& world, dou
                                                       double yaw = 3.14159265358979, bool colour = true);
 
 struct SceneCapture {
-  StereoFrame frame;           // rectified BGR pair (the sim rig is parallel: raw = rectified)
-  StereoTruth truth;           // empty Mats unless asked for
-  double sim_time = 0;         // s, at the capture
+  StereoFrame frame;             // rectified BGR pair (the sim rig is parallel: raw = rectified)
+  StereoTruth truth;             // empty Mats unless asked for
+  double sim_time = 0;           // s, at the capture
   std::optional<uint64_t> seed;  // layout seed, if randomised
-  nlohmann::json layout;       // per randomised body: name, x, y, z [m], yaw [rad], rgb
+  nlohmann::json layout;         // per randomised body: name, x, y, z [m], yaw [rad], rgb
 };
 
 class SceneCapturer {

@@ -105,7 +105,9 @@ PairScore ScorePair(const StereoPerception& s, const StereoTruth& truth, const S
   if (params.refine_boundaries) {
     for (int v = 0; v < 2; ++v) {
       const BoundaryRefiner* r = &refiner[v];
-      in[v].refine = [r](cv::Point2d a, cv::Point2d b, cv::Point2d* q, Eigen::Vector3d* X) { return r->Refine(a, b, q, X); };
+      in[v].refine = [r](cv::Point2d a, cv::Point2d b, cv::Point2d* q, Eigen::Vector3d* X) {
+        return r->Refine(a, b, q, X);
+      };
     }
   }
   const EdgeTruth edges[2] = {EdgeTruth(in[0], params.edges), EdgeTruth(in[1], params.edges)};
@@ -220,9 +222,8 @@ PairScore ScorePair(const StereoPerception& s, const StereoTruth& truth, const S
       sc.match_correct = t.has_truth && p.hypothesis >= 0 &&
                          std::abs(M.hypotheses[p.hypothesis].disparity - t.true_disparity) < params.correct_px;
     }
-    sc.position_error_m =
-        DistanceToRenderedSurface(truth.depth_left, rig.K1, p.left_pos, p.X, params.surface_window,
-                                  params.edges.depth_jump);
+    sc.position_error_m = DistanceToRenderedSurface(truth.depth_left, rig.K1, p.left_pos, p.X, params.surface_window,
+                                                    params.edges.depth_jump);
     const EdgeTruth::Match e = edges[0].Nearest(p.left_pos);
     if (e.found && e.has_direction3d) {
       sc.has_direction = true;

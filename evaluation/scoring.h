@@ -40,16 +40,16 @@ struct ScoringParams {
 };
 
 struct Primitive2DScore {
-  int view = 0;            // 0 left, 1 right
-  int index = -1;          // into the view's primitive list
+  int view = 0;    // 0 left, 1 right
+  int index = -1;  // into the view's primitive list
   cv::Point2d pos;
   double theta = 0;
   bool near_horizontal = false;
-  bool edge_found = false; // a true edge within edges.search_radius
-  double distance_px = 0;  // to the local true boundary line
+  bool edge_found = false;  // a true edge within edges.search_radius
+  double distance_px = 0;   // to the local true boundary line
   bool has_theta = false;
   double theta_error_deg = 0;  // in [0, 90]
-  int kinds = 0;           // EdgeKind bits of that boundary
+  int kinds = 0;               // EdgeKind bits of that boundary
 };
 
 struct HypothesisScore {
@@ -62,12 +62,12 @@ struct HypothesisScore {
 };
 
 struct LeftPrimitiveTruth {
-  bool has_truth = false;      // finite depth near it
-  double true_disparity = 0;   // [px]
-  bool ambiguous = false;      // the disparity varies by more than correct_px within ±reach (a depth edge)
+  bool has_truth = false;     // finite depth near it
+  double true_disparity = 0;  // [px]
+  bool ambiguous = false;     // the disparity varies by more than correct_px within ±reach (a depth edge)
   bool near_horizontal = false;
-  int candidates = 0;          // hypotheses
-  bool any_correct = false;    // at least one hypothesis is correct ("oracle")
+  int candidates = 0;        // hypotheses
+  bool any_correct = false;  // at least one hypothesis is correct ("oracle")
   // Winner-take-all by one distance alone (smallest d of that cue, first in d_m order on ties): correct?
   bool wta_orientation = false, wta_phase = false, wta_colour = false, wta_combined = false;
   bool matched = false, match_correct = false;  // the front end's own choice (after the c_ext filter)
@@ -81,13 +81,13 @@ struct Primitive3DScore {
   int index = -1, left = -1;
   bool near_horizontal = false;
   double conditioning = 0;
-  bool match_correct = false;      // its hypothesis is a correct match
-  double position_error_m = 0;     // NaN if no truth in the window
+  bool match_correct = false;   // its hypothesis is a correct match
+  double position_error_m = 0;  // NaN if no truth in the window
   bool has_direction = false;
   double orientation_error_deg = 0;  // in [0, 90]
-  double depth = 0;                // z in C1 [m]
-  bool depth_reliable = true;      // Primitive3D::depth_reliable
-  int orientation_source = 0;      // Primitive3D::orientation_source (0 two planes, 1 contour line fit)
+  double depth = 0;                  // z in C1 [m]
+  bool depth_reliable = true;        // Primitive3D::depth_reliable
+  int orientation_source = 0;        // Primitive3D::orientation_source (0 two planes, 1 contour line fit)
 };
 
 struct PairScore {
@@ -100,9 +100,8 @@ struct PairScore {
 
 // world: the world in the captured state (for analytic normals and geom colours).
 // Throws std::runtime_error if the rectification is not the identity or images are missing.
-PairScore ScorePair(const StereoPerception& perception, const StereoTruth& truth,
-                    const StereoCalibration& calibration, const mjModel* m, const mjData* d,
-                    const ScoringParams& params = {});
+PairScore ScorePair(const StereoPerception& perception, const StereoTruth& truth, const StereoCalibration& calibration,
+                    const mjModel* m, const mjData* d, const ScoringParams& params = {});
 
 // The true depth [m] of a left primitive at p as defined above (+inf if none); `edges` of the left view.
 double TrueDepth(const EdgeTruth& edges, const cv::Mat& depth, cv::Point2d p, double reach);

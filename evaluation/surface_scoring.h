@@ -16,8 +16,8 @@
 
 #include <vector>
 
-#include <Eigen/Core>
 #include <mujoco/mujoco.h>
+#include <Eigen/Core>
 
 #include "algorithms/surfaces/voting.h"
 #include "devices/stereo_camera.h"
@@ -26,8 +26,8 @@
 namespace tb {
 
 struct MonoTruth {
-  bool valid = false;      // the ray hit a rendered surface
-  int surface_class = -1;  // 8·geom + face (evaluation/surface_truth.h)
+  bool valid = false;                           // the ray hit a rendered surface
+  int surface_class = -1;                       // 8·geom + face (evaluation/surface_truth.h)
   Eigen::Vector3d X = Eigen::Vector3d::Zero();  // camera frame C1, m
   Eigen::Vector3d n = Eigen::Vector3d::Zero();  // unit, camera frame (zero if unknown)
   int body = -1;
@@ -55,13 +55,13 @@ struct SurfaceScore {
 };
 
 struct SurfaceScoring {
-  std::vector<SurfaceScore> surfaces;  // one per predicted surface (accepted or not)
+  std::vector<SurfaceScore> surfaces;     // one per predicted surface (accepted or not)
   int predicted = 0, predicted_true = 0;  // over the accepted ones
   int true_classes = 0, recalled = 0;
-  double precision = 0, recall = 0;      // NaN-free: 0 when the denominator is 0
+  double precision = 0, recall = 0;  // NaN-free: 0 when the denominator is 0
   // Over the monos of accepted surfaces with truth.
   int scored_monos = 0;
-  double depth_median = 0, depth_p90 = 0;          // m
+  double depth_median = 0, depth_p90 = 0;  // m
   double normal_median_deg = 0, normal_p90_deg = 0;
 };
 

@@ -88,8 +88,8 @@ cv::Mat SurfaceNormals(const mjModel* m, const mjData* d, const cv::Mat& depth, 
       }
       if (n.norm() < 1e-12) continue;
       const Eigen::Vector3d n_C = R_CW * (R * n.normalized());
-      out.at<cv::Vec3f>(v, u) = cv::Vec3f(static_cast<float>(n_C.x()), static_cast<float>(n_C.y()),
-                                          static_cast<float>(n_C.z()));
+      out.at<cv::Vec3f>(v, u) =
+          cv::Vec3f(static_cast<float>(n_C.x()), static_cast<float>(n_C.y()), static_cast<float>(n_C.z()));
     }
   }
   return out;
@@ -107,8 +107,7 @@ std::vector<cv::Vec3f> EffectiveGeomColours(const mjModel* m) {
   return out;
 }
 
-BoundaryRefiner::BoundaryRefiner(const mjModel* m, const mjData* d, const cv::Matx33d& K,
-                                 const Eigen::Isometry3d& X_WC)
+BoundaryRefiner::BoundaryRefiner(const mjModel* m, const mjData* d, const cv::Matx33d& K, const Eigen::Isometry3d& X_WC)
     : m_(m), d_(d), Kinv_(K.inv()), X_WC_(X_WC) {
   mjvOption o;
   mjv_defaultOption(&o);  // the renderer's options: geom groups 0–2 shown
@@ -125,8 +124,8 @@ int BoundaryRefiner::Class(cv::Point2d px, Eigen::Vector3d* X_C) const {
   const Eigen::Vector3d P_W = origin + t * dir;
   if (X_C) *X_C = X_WC_.inverse() * P_W;
   const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d_->geom_xmat + 9 * g);
-  const Eigen::Vector3d p = R.transpose() * (P_W - Eigen::Vector3d(d_->geom_xpos[3 * g], d_->geom_xpos[3 * g + 1],
-                                                                   d_->geom_xpos[3 * g + 2]));
+  const Eigen::Vector3d p =
+      R.transpose() * (P_W - Eigen::Vector3d(d_->geom_xpos[3 * g], d_->geom_xpos[3 * g + 1], d_->geom_xpos[3 * g + 2]));
   return 8 * g + FaceOf(m_, g, p);
 }
 

@@ -56,10 +56,18 @@ struct Pool {
       ++probes;
       probe_sim_s += p.duration_s;
       switch (p.outcome) {
-        case surfaces::ProbeOutcome::kContact: ++contacts; break;
-        case surfaces::ProbeOutcome::kNoContact: ++no_contacts; break;
-        case surfaces::ProbeOutcome::kUnreachable: ++unreachable; break;
-        case surfaces::ProbeOutcome::kFault: ++faults; break;
+        case surfaces::ProbeOutcome::kContact:
+          ++contacts;
+          break;
+        case surfaces::ProbeOutcome::kNoContact:
+          ++no_contacts;
+          break;
+        case surfaces::ProbeOutcome::kUnreachable:
+          ++unreachable;
+          break;
+        case surfaces::ProbeOutcome::kFault:
+          ++faults;
+          break;
       }
     }
     for (const auto& v : r.verification.surfaces) surfaces_probed += v.probes.empty() ? 0 : 1;
@@ -86,12 +94,13 @@ std::string PoolRow(const std::string& label, const Pool& p) {
   std::ostringstream o;
   o << "| " << label << " | " << p.runs << " | " << p.predicted << " | " << R(p.predicted_true, p.predicted) << " ("
     << p.predicted_true << ") | " << R(p.after_true, p.after_predicted) << " (" << p.after_true << "/"
-    << p.after_predicted << ") | " << p.vision_true << " | " << R(p.vision_true_kept, p.vision_true) << " | " << p.probes << " (" << p.contacts << "/" << p.no_contacts
-    << "/" << p.unreachable << ") | " << F(Ratio(p.probes, p.surfaces_probed), 1) << " | "
-    << F(Quantile(p.visual_deg, 0.5), 1) << " | " << F(Quantile(p.tactile_deg, 0.5), 1) << " | "
+    << p.after_predicted << ") | " << p.vision_true << " | " << R(p.vision_true_kept, p.vision_true) << " | "
+    << p.probes << " (" << p.contacts << "/" << p.no_contacts << "/" << p.unreachable << ") | "
+    << F(Ratio(p.probes, p.surfaces_probed), 1) << " | " << F(Quantile(p.visual_deg, 0.5), 1) << " | "
+    << F(Quantile(p.tactile_deg, 0.5), 1) << " | "
     << (p.plane_deg.empty() ? "–" : F(Quantile(p.plane_deg, 0.5), 1) + " (" + std::to_string(p.plane_deg.size()) + ")")
-    << " | " << F(p.probes ? p.probe_sim_s / p.probes : 0, 1) << " | " << F(p.probes ? p.probe_wall_ms / p.probes : 0, 0)
-    << " |\n";
+    << " | " << F(p.probes ? p.probe_sim_s / p.probes : 0, 1) << " | "
+    << F(p.probes ? p.probe_wall_ms / p.probes : 0, 0) << " |\n";
   return o.str();
 }
 
@@ -120,17 +129,28 @@ nlohmann::json RunJson(const RunRow& row) {
     std::string verdict = "not probed";
     for (const auto& v : r.verification.surfaces)
       if (v.surface == s.id) verdict = surfaces::ToString(v.verdict);
-    ss.push_back({{"id", s.id}, {"monos", s.monos}, {"precision", s.precision}, {"true", s.is_true},
-                  {"matches", r.SurfaceName(s.id)}, {"median_depth_error_m", s.median_depth_error},
-                  {"median_normal_error_deg", s.median_normal_error_deg}, {"verdict", verdict},
+    ss.push_back({{"id", s.id},
+                  {"monos", s.monos},
+                  {"precision", s.precision},
+                  {"true", s.is_true},
+                  {"matches", r.SurfaceName(s.id)},
+                  {"median_depth_error_m", s.median_depth_error},
+                  {"median_normal_error_deg", s.median_normal_error_deg},
+                  {"verdict", verdict},
                   {"planar", r.prediction.surfaces[static_cast<size_t>(s.id)].quadric.planar}});
   }
   j["surfaces"] = ss;
   nlohmann::json ps = nlohmann::json::array();
   for (const auto& p : r.verification.probes) {
-    nlohmann::json e = {{"surface", p.surface}, {"mono", p.mono}, {"outcome", surfaces::ToString(p.outcome)},
-                        {"reason", p.reason}, {"travelled_m", p.travelled}, {"stop_force_n", p.stop_force_n},
-                        {"duration_s", p.duration_s}, {"offset_m", p.offset}, {"agrees", p.agrees},
+    nlohmann::json e = {{"surface", p.surface},
+                        {"mono", p.mono},
+                        {"outcome", surfaces::ToString(p.outcome)},
+                        {"reason", p.reason},
+                        {"travelled_m", p.travelled},
+                        {"stop_force_n", p.stop_force_n},
+                        {"duration_s", p.duration_s},
+                        {"offset_m", p.offset},
+                        {"agrees", p.agrees},
                         {"p_raw", {p.p_raw.x(), p.p_raw.y()}}};
     if (p.ms.tactile) {
       e["contact"] = {p.ms.tactile->X.x(), p.ms.tactile->X.y(), p.ms.tactile->X.z()};
@@ -141,10 +161,16 @@ nlohmann::json RunJson(const RunRow& row) {
   }
   j["probes"] = ps;
   auto score = [](const SurfaceScoring& s) {
-    return nlohmann::json{{"predicted", s.predicted}, {"predicted_true", s.predicted_true},
-                          {"precision", s.precision}, {"true_classes", s.true_classes}, {"recalled", s.recalled},
-                          {"recall", s.recall}, {"depth_median_m", s.depth_median}, {"depth_p90_m", s.depth_p90},
-                          {"normal_median_deg", s.normal_median_deg}, {"normal_p90_deg", s.normal_p90_deg}};
+    return nlohmann::json{{"predicted", s.predicted},
+                          {"predicted_true", s.predicted_true},
+                          {"precision", s.precision},
+                          {"true_classes", s.true_classes},
+                          {"recalled", s.recalled},
+                          {"recall", s.recall},
+                          {"depth_median_m", s.depth_median},
+                          {"depth_p90_m", s.depth_p90},
+                          {"normal_median_deg", s.normal_median_deg},
+                          {"normal_p90_deg", s.normal_p90_deg}};
   };
   j["before_touch"] = score(r.before);
   j["after_touch"] = score(r.after);
@@ -239,8 +265,8 @@ int RunVerify(const VerifyOptions& options) {
   md << "# Surfaces from vision, verified by touch\n\n"
      << "Generated by `testbed verify` (docs/haptics_surfaces.md explains every column). Fingertip: "
      << options.fingertips << "; layouts per scene: " << options.layouts << " (0 = as modelled), first seed "
-     << options.seed << "; a contact confirms its mono within "
-     << F(1000 * options.run.probe_params.agree_tolerance, 0) << " mm (0 = any contact, the paper's rule).\n\n";
+     << options.seed << "; a contact confirms its mono within " << F(1000 * options.run.probe_params.agree_tolerance, 0)
+     << " mm (0 = any contact, the paper's rule).\n\n";
   for (const RunRow& r : rows)
     if (r.scene == "white_box_mat" && !r.seed) md << WhiteBoxSection(r.run);
   md << "## Summary\n\n" << kPoolHeader;
@@ -257,8 +283,10 @@ int RunVerify(const VerifyOptions& options) {
         "surfaces found by vision that touch validated. Normal errors against the ray-cast truth at the probed "
         "mono; the contact-plane normal is the plane through a surface's contact points (≥ 3).\n\n";
   md << "## Runs\n\n| scene | seed | monos | predicted | true | accepted | accepted true | depth error median / "
-        "p90, mm | normal error median, ° | monos+voting, ms | front end, ms |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
-  nlohmann::json doc = {{"schema", "tb.verify/1"}, {"fingertips", options.fingertips}, {"runs", nlohmann::json::array()}};
+        "p90, mm | normal error median, ° | monos+voting, ms | front end, ms "
+        "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  nlohmann::json doc = {
+      {"schema", "tb.verify/1"}, {"fingertips", options.fingertips}, {"runs", nlohmann::json::array()}};
   for (const RunRow& r : rows) {
     md << "| " << r.scene << (r.held_out ? " (held out)" : "") << " | " << (r.seed ? std::to_string(*r.seed) : "–")
        << " | " << r.run.prediction.monos.size() << " | " << r.run.before.predicted << " | "

@@ -25,7 +25,7 @@ struct VerifyOptions {
   std::string fingertips = "microjoystick";
   std::string out_dir = "results/verify";
   bool overlays = true;
-  SurfaceRunOptions run;              // scene / layout_seed / fingertips are set per run
+  SurfaceRunOptions run;  // scene / layout_seed / fingertips are set per run
 };
 
 int RunVerify(const VerifyOptions& options);

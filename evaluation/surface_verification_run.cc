@@ -21,7 +21,9 @@ namespace tb {
 namespace {
 
 using WallClock = std::chrono::steady_clock;
-double Ms(WallClock::time_point a, WallClock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+double Ms(WallClock::time_point a, WallClock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
 
 // The probe cap of models/gripper/gripper_probe.xml: its tip frame in the TCP frame (the tool geometry
 // the host knows): 65 mm along the approach axis, axes parallel to the TCP's.
@@ -44,8 +46,9 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
   ro.fingertips = options.fingertips;
   SimRig rig(run.scene_path, ro);
   if (options.layout_seed) {
-    std::vector<ObjectRandomisation> spec =
-        options.randomise.empty() ? DefaultRandomisation(rig.world(), 0.03, 3.14159265358979, false) : options.randomise;
+    std::vector<ObjectRandomisation> spec = options.randomise.empty()
+                                                ? DefaultRandomisation(rig.world(), 0.03, 3.14159265358979, false)
+                                                : options.randomise;
     LayoutRandomiser layout(&rig.world(), spec);
     rig.world().Reset();
     layout.Apply(*options.layout_seed);
@@ -68,7 +71,8 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
     free.max_force = 0;
     free.max_touch = 0;
     const MoveResult m = MoveLinear(robot, up, 0.1, free);
-    if (m.stop != MoveStop::kReached) throw std::runtime_error(run.scene_path + ": lifting the tool: " + ToString(m.stop));
+    if (m.stop != MoveStop::kReached)
+      throw std::runtime_error(run.scene_path + ": lifting the tool: " + ToString(m.stop));
   }
   Check(Wait(robot, options.settle_time), run.scene_path + ": settling");
 
@@ -89,7 +93,8 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
   run.edge_positions = surfaces::EdgePositions(per);
   const surfaces::MonoGrid grid = surfaces::ExtractMonos(frame.value.left, run.edge_positions, options.monos);
   const std::vector<surfaces::VotingEdge> edges = surfaces::EdgesFromPerception(per);
-  run.prediction = surfaces::PredictSurfaces(grid, edges, surfaces::LeftCameraProjection(run.calibration), options.voting);
+  run.prediction =
+      surfaces::PredictSurfaces(grid, edges, surfaces::LeftCameraProjection(run.calibration), options.voting);
   const auto t2 = WallClock::now();
   run.front_end_ms = Ms(t0, t1);
   run.surfaces_ms = Ms(t1, t2);
@@ -238,9 +243,9 @@ std::string SurfaceRun::SurfaceName(int id) const {
 
 namespace {
 cv::Scalar SurfaceColour(int id) {
-  static const cv::Scalar kPalette[] = {{255, 80, 80},  {80, 200, 80},  {80, 80, 255},  {0, 200, 255},
-                                        {255, 0, 255},  {255, 255, 0},  {0, 128, 255},  {128, 0, 255},
-                                        {128, 255, 0},  {255, 128, 128}, {0, 255, 128}, {200, 200, 0}};
+  static const cv::Scalar kPalette[] = {{255, 80, 80}, {80, 200, 80},   {80, 80, 255}, {0, 200, 255},
+                                        {255, 0, 255}, {255, 255, 0},   {0, 128, 255}, {128, 0, 255},
+                                        {128, 255, 0}, {255, 128, 128}, {0, 255, 128}, {200, 200, 0}};
   return kPalette[static_cast<size_t>(id) % (sizeof(kPalette) / sizeof(kPalette[0]))];
 }
 

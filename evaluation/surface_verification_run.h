@@ -23,13 +23,13 @@
 namespace tb {
 
 struct SurfaceRunOptions {
-  std::string scene;                          // MJCF path or a name under models/scenes/
-  std::optional<uint64_t> layout_seed;        // randomise the free objects (see `randomise`)
-  std::vector<ObjectRandomisation> randomise; // empty: DefaultRandomisation(xy 0.03, full yaw, no colour)
-  std::string fingertips = "microjoystick";   // the probe's sensor model (SimRigOptions::fingertips)
-  double settle_time = 0.5;                   // s of physics before the capture
-  bool probe = true;                          // run the haptic verification
-  int max_surfaces = 12;                      // probe at most this many surfaces (largest first)
+  std::string scene;                           // MJCF path or a name under models/scenes/
+  std::optional<uint64_t> layout_seed;         // randomise the free objects (see `randomise`)
+  std::vector<ObjectRandomisation> randomise;  // empty: DefaultRandomisation(xy 0.03, full yaw, no colour)
+  std::string fingertips = "microjoystick";    // the probe's sensor model (SimRigOptions::fingertips)
+  double settle_time = 0.5;                    // s of physics before the capture
+  bool probe = true;                           // run the haptic verification
+  int max_surfaces = 12;                       // probe at most this many surfaces (largest first)
   // Zero-direction calibration before probing (3 touches straight down on the bare table top at this
   // world point, the reference surface of known normal); off: p0 = 0.
   bool zero_calibration = true;
@@ -37,7 +37,7 @@ struct SurfaceRunOptions {
   StereoFrontEndParams front_end;
   surfaces::MonoParams monos;
   surfaces::VotingParams voting;
-  surfaces::ProbeParams probe_params;         // X_ET is set from the probe gripper's geometry
+  surfaces::ProbeParams probe_params;  // X_ET is set from the probe gripper's geometry
   SurfaceScoringParams scoring;
   SimStereoCameraOptions camera;
 };
@@ -45,32 +45,32 @@ struct SurfaceRunOptions {
 // Per probe with a contact: normals against the truth at the probed mono (degrees, sign-free).
 struct ProbeNormalScore {
   int probe = -1, surface = -1;
-  double visual_deg = 0;        // visual mono normal
-  double tactile_deg = 0;       // Πt.n (P vector; the pad axis inside the dead zone)
+  double visual_deg = 0;   // visual mono normal
+  double tactile_deg = 0;  // Πt.n (P vector; the pad axis inside the dead zone)
   bool dead_zone = false;
-  double contact_offset_mm = 0; // |X_contact − X_true of the mono's pixel| along the true normal
+  double contact_offset_mm = 0;  // |X_contact − X_true of the mono's pixel| along the true normal
 };
 
 struct SurfaceRun {
   StereoCalibration calibration;
-  cv::Mat left;                                  // rectified left image (BGR)
-  std::vector<cv::Point2d> edge_positions;       // left 2D primitives
+  cv::Mat left;                             // rectified left image (BGR)
+  std::vector<cv::Point2d> edge_positions;  // left 2D primitives
   surfaces::SurfacePrediction prediction;
   std::vector<MonoTruth> truths;
-  std::vector<int> probed_surfaces;              // surface ids in probing order
+  std::vector<int> probed_surfaces;  // surface ids in probing order
   surfaces::VerificationResult verification;
-  std::vector<char> accepted;                    // per surface: validated by touch
+  std::vector<char> accepted;  // per surface: validated by touch
   SurfaceScoring before, after;
   std::vector<ProbeNormalScore> normals;
   // Per validated surface with ≥ 3 contacts: the contact-plane normal vs the truth, and the mean visual
   // normal error of the same surface's monos (degrees).
   std::vector<std::pair<double, double>> plane_vs_visual_deg;
-  double front_end_ms = 0, surfaces_ms = 0;      // wall time of the two stages
-  double probe_wall_ms = 0;                      // wall time of all probes
+  double front_end_ms = 0, surfaces_ms = 0;  // wall time of the two stages
+  double probe_wall_ms = 0;                  // wall time of all probes
   std::string scene_path;
   Eigen::Vector2d p0 = Eigen::Vector2d::Zero();  // zero direction used (calibrated or 0)
   bool p0_calibrated = false;
-  std::map<int, std::string> class_names;        // surface class → "geom/face" (box faces ±x, ±y, ±z)
+  std::map<int, std::string> class_names;  // surface class → "geom/face" (box faces ±x, ±y, ±z)
   // Per predicted surface: the name of the true class it matches, or "false" (not a true surface).
   std::string SurfaceName(int id) const;
 };

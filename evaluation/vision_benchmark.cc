@@ -189,34 +189,33 @@ VisionBenchmarkResult RunVisionBenchmark(const SceneCapture& pair, const StereoC
 
 std::string BenchmarkMarkdown(const VisionBenchmarkResult& r) {
   char b[4096];
-  std::snprintf(
-      b, sizeof b,
-      "| stage | ms |\n|---|---|\n"
-      "| extract left | %.2f |\n| extract right | %.2f |\n| match | %.2f |\n| group (both) | %.2f |\n"
-      "| external confidence | %.2f |\n| match filters | %.2f |\n| reconstruct | %.2f |\n| smooth | %.2f |\n"
-      "| contour orientation | %.2f |\n"
-      "| **front end total (wall)** | **%.2f** |\n| front end total (thread CPU) | %.2f |\n"
-      "| cv::StereoBM (thread CPU) | %.2f |\n| cv::StereoSGBM (thread CPU) | %.2f |\n\n"
-      "%dx%d pair, one core, median of %d runs; %zu / %zu primitives, %zu hypotheses, %zu 3D primitives.\n\n"
-      "| disparity vs truth at the matched left primitives' pixels | n | median abs error [px] | < 1 px |\n"
-      "|---|---|---|---|\n"
-      "| primitives (all matched with truth) | %d | %.3f | %.1f%% |\n"
-      "| primitives, where SGBM has a value | %d | %.3f | %.1f%% |\n"
-      "| SGBM at the same pixels | %d | %.3f | %.1f%% |\n"
-      "| BM at the same pixels (where valid) | %d | %.3f | %.1f%% |\n"
-      "| non-horizontal primitives, where SGBM has a value | %d | %.3f | %.1f%% |\n"
-      "| SGBM at those pixels | %d | %.3f | %.1f%% |\n\n"
-      "Dense, every pixel with truth right of the search range: SGBM valid %.1f%%, of those < 1 px %.1f%%; "
-      "BM valid %.1f%%, < 1 px %.1f%%.\n",
-      r.extract_left, r.extract_right, r.match, r.group, r.external, r.filter, r.reconstruct, r.smooth, r.orientation,
-      r.total_wall,
-      r.total_cpu, r.bm_cpu, r.sgbm_cpu, r.width, r.height, r.runs, r.left_primitives, r.right_primitives,
-      r.hypotheses, r.primitives3d, r.primitives_scored, r.primitive_median_abs, 100 * r.primitive_within_1px,
-      r.sgbm_valid, r.primitive_median_abs_common, 100 * r.primitive_within_1px_common, r.sgbm_valid,
-      r.sgbm_median_abs, 100 * r.sgbm_within_1px, r.bm_valid, r.bm_median_abs, 100 * r.bm_within_1px,
-      r.nonh_common, r.nonh_primitive_median_abs, 100 * r.nonh_primitive_within_1px, r.nonh_common,
-      r.nonh_sgbm_median_abs, 100 * r.nonh_sgbm_within_1px,
-      100 * r.sgbm_dense_valid, 100 * r.sgbm_dense_within_1px, 100 * r.bm_dense_valid, 100 * r.bm_dense_within_1px);
+  std::snprintf(b, sizeof b,
+                "| stage | ms |\n|---|---|\n"
+                "| extract left | %.2f |\n| extract right | %.2f |\n| match | %.2f |\n| group (both) | %.2f |\n"
+                "| external confidence | %.2f |\n| match filters | %.2f |\n| reconstruct | %.2f |\n| smooth | %.2f |\n"
+                "| contour orientation | %.2f |\n"
+                "| **front end total (wall)** | **%.2f** |\n| front end total (thread CPU) | %.2f |\n"
+                "| cv::StereoBM (thread CPU) | %.2f |\n| cv::StereoSGBM (thread CPU) | %.2f |\n\n"
+                "%dx%d pair, one core, median of %d runs; %zu / %zu primitives, %zu hypotheses, %zu 3D primitives.\n\n"
+                "| disparity vs truth at the matched left primitives' pixels | n | median abs error [px] | < 1 px |\n"
+                "|---|---|---|---|\n"
+                "| primitives (all matched with truth) | %d | %.3f | %.1f%% |\n"
+                "| primitives, where SGBM has a value | %d | %.3f | %.1f%% |\n"
+                "| SGBM at the same pixels | %d | %.3f | %.1f%% |\n"
+                "| BM at the same pixels (where valid) | %d | %.3f | %.1f%% |\n"
+                "| non-horizontal primitives, where SGBM has a value | %d | %.3f | %.1f%% |\n"
+                "| SGBM at those pixels | %d | %.3f | %.1f%% |\n\n"
+                "Dense, every pixel with truth right of the search range: SGBM valid %.1f%%, of those < 1 px %.1f%%; "
+                "BM valid %.1f%%, < 1 px %.1f%%.\n",
+                r.extract_left, r.extract_right, r.match, r.group, r.external, r.filter, r.reconstruct, r.smooth,
+                r.orientation, r.total_wall, r.total_cpu, r.bm_cpu, r.sgbm_cpu, r.width, r.height, r.runs,
+                r.left_primitives, r.right_primitives, r.hypotheses, r.primitives3d, r.primitives_scored,
+                r.primitive_median_abs, 100 * r.primitive_within_1px, r.sgbm_valid, r.primitive_median_abs_common,
+                100 * r.primitive_within_1px_common, r.sgbm_valid, r.sgbm_median_abs, 100 * r.sgbm_within_1px,
+                r.bm_valid, r.bm_median_abs, 100 * r.bm_within_1px, r.nonh_common, r.nonh_primitive_median_abs,
+                100 * r.nonh_primitive_within_1px, r.nonh_common, r.nonh_sgbm_median_abs, 100 * r.nonh_sgbm_within_1px,
+                100 * r.sgbm_dense_valid, 100 * r.sgbm_dense_within_1px, 100 * r.bm_dense_valid,
+                100 * r.bm_dense_within_1px);
   return b;
 }
 

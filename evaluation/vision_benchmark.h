@@ -19,7 +19,7 @@ namespace tb {
 struct VisionBenchmarkOptions {
   int runs = 10;
   StereoFrontEndParams params;
-  int num_disparities = 128;   // BM/SGBM search range [0, 128): the kitchen scenes span ≈ 55–120 px
+  int num_disparities = 128;  // BM/SGBM search range [0, 128): the kitchen scenes span ≈ 55–120 px
   int bm_block = 15;
   int sgbm_block = 5;
   ScoringParams scoring;
@@ -33,11 +33,11 @@ struct VisionBenchmarkResult {
          total_wall = 0, total_cpu = 0, bm_cpu = 0, sgbm_cpu = 0;
   double filter = 0, orientation = 0;  // match filters, contour Θ fits (StereoFrontEndTiming)
   // Disparity accuracy at the matched left primitives that have truth.
-  int primitives_scored = 0;        // matched left primitives with a true disparity
-  double primitive_median_abs = 0;  // [px]
-  double primitive_within_1px = 0;  // fraction
-  int sgbm_valid = 0;               // of those pixels, where SGBM gave a disparity
-  double sgbm_median_abs = 0, sgbm_within_1px = 0;        // over sgbm_valid
+  int primitives_scored = 0;                        // matched left primitives with a true disparity
+  double primitive_median_abs = 0;                  // [px]
+  double primitive_within_1px = 0;                  // fraction
+  int sgbm_valid = 0;                               // of those pixels, where SGBM gave a disparity
+  double sgbm_median_abs = 0, sgbm_within_1px = 0;  // over sgbm_valid
   double primitive_median_abs_common = 0, primitive_within_1px_common = 0;  // the primitives at sgbm_valid
   int bm_valid = 0;
   double bm_median_abs = 0, bm_within_1px = 0;

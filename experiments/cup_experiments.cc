@@ -181,36 +181,40 @@ ExperimentReport RunSoftness(const ExperimentSpec& spec, const std::string& out_
 
   CsvWriter csv(OutPath(out_dir, spec.name + ".csv"),
                 {"height_mm", "time_s", "closing_mm", "tactile_force_n", "true_pad_force_n"});
-  for (const Point& p : points) csv.Row(std::vector<double>{1e3 * p.height, p.t, 1e3 * p.closing, p.force_est, p.referee});
+  for (const Point& p : points)
+    csv.Row(std::vector<double>{1e3 * p.height, p.t, 1e3 * p.closing, p.force_est, p.referee});
   rep.files.push_back(csv.path());
-  CsvWriter sum(OutPath(out_dir, spec.name + "_summary.csv"),
-                {"height_mm", "contact_closing_mm", "fit_contact_mm", "slope_n_per_mm", "true_slope_n_per_mm", "max_force_n"});
+  CsvWriter sum(OutPath(out_dir, spec.name + "_summary.csv"), {"height_mm", "contact_closing_mm", "fit_contact_mm",
+                                                               "slope_n_per_mm", "true_slope_n_per_mm", "max_force_n"});
   rep.files.push_back(sum.path());
   MarkdownTable t;
-  t.header = {"grasp height", "first contact (tactile > 0.1 N)", "fitted contact", "force slope (tactile)",
-              "force slope (true pad force)", "max force"};
+  t.header = {"grasp height",          "first contact (tactile > 0.1 N)", "fitted contact",
+              "force slope (tactile)", "force slope (true pad force)",    "max force"};
   for (const Run& r : runs) {
     sum.Row(std::vector<double>{1e3 * r.height, 1e3 * r.contact_closing, 1e3 * r.e.contact_closing_m,
                                 1e-3 * r.e.slope_n_per_m, 1e-3 * r.e_ref.slope_n_per_m, r.max_force});
     t.rows.push_back({Num(1e3 * r.height, 0) + " mm", Num(1e3 * r.contact_closing, 2) + " mm",
                       r.e.valid ? Num(1e3 * r.e.contact_closing_m, 2) + " mm" : "–",
                       r.e.valid ? Num(1e-3 * r.e.slope_n_per_m, 2) + " N/mm" : "–",
-                      r.e_ref.valid ? Num(1e-3 * r.e_ref.slope_n_per_m, 2) + " N/mm" : "–", Num(r.max_force, 2) + " N"});
+                      r.e_ref.valid ? Num(1e-3 * r.e_ref.slope_n_per_m, 2) + " N/mm" : "–",
+                      Num(r.max_force, 2) + " N"});
     rep.metrics["contact_mm_h" + Num(1e3 * r.height, 0)] = 1e3 * r.contact_closing;
     rep.metrics["slope_n_per_mm_h" + Num(1e3 * r.height, 0)] = 1e-3 * r.e.slope_n_per_m;
   }
-  const Run& top = *std::max_element(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.height < b.height; });
-  const Run& bottom = *std::min_element(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.height < b.height; });
+  const Run& top =
+      *std::max_element(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.height < b.height; });
+  const Run& bottom =
+      *std::min_element(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.height < b.height; });
   rep.metrics["contact_mm_top"] = 1e3 * top.contact_closing;
   rep.metrics["contact_mm_bottom"] = 1e3 * bottom.contact_closing;
   rep.metrics["slope_ratio_bottom_over_top"] = bottom.e.slope_n_per_m / top.e.slope_n_per_m;
 
   std::ostringstream md;
   md << Heading(spec, "Softness of a plastic cup ([F] §4.4)");
-  md << "Side grasps of the compliant cup (`models/objects/plastic_cup`) at " << runs.size()
-     << " heights; from a " << Num(1e3 * spec.start_opening, 1) << " mm opening the jaws close at "
-     << Num(1e3 * spec.close_speed, 1) << " mm/s (width rate, half per jaw) and stop at "
-     << Num(spec.grip_force_n, 2) << " N per jaw (the gripper's force limit). Closing = travel of one jaw; "
+  md << "Side grasps of the compliant cup (`models/objects/plastic_cup`) at " << runs.size() << " heights; from a "
+     << Num(1e3 * spec.start_opening, 1) << " mm opening the jaws close at " << Num(1e3 * spec.close_speed, 1)
+     << " mm/s (width rate, half per jaw) and stop at " << Num(spec.grip_force_n, 2)
+     << " N per jaw (the gripper's force limit). Closing = travel of one jaw; "
         "force = the left tip's calibrated estimate at 10 Hz. Slope: haptics::EstimateElasticity (least squares "
         "from 0.3 N to the force maximum).\n\n"
      << t.Render() << "\n";
@@ -236,7 +240,8 @@ ExperimentReport RunSoftness(const ExperimentSpec& spec, const std::string& out_
   std::ostringstream gp;
   gp << "set terminal png size 900,600\nset output '" << spec.name << ".png'\nset datafile separator ','\n"
      << "set grid\nset key left top\nset xlabel 'closing distance of one jaw [mm]'\nset ylabel 'tactile force [N]'\n"
-     << "set title 'Cup softness (" << spec.sensor.preset << "): force vs closing at " << runs.size() << " heights'\nplot ";
+     << "set title 'Cup softness (" << spec.sensor.preset << "): force vs closing at " << runs.size()
+     << " heights'\nplot ";
   for (size_t i = 0; i < runs.size(); ++i) {
     const std::string hh = Num(1e3 * runs[i].height, 0);
     gp << (i ? ", \\\n     " : "") << "'" << spec.name << ".csv' using (abs($1-" << hh
@@ -263,14 +268,14 @@ ExperimentReport RunWeight(const ExperimentSpec& spec, const std::string& out_di
   const double empty_mass = cup_mass - payload0;
   struct Row {
     double payload, total;
-    haptics::WeightEstimate w;  // tared
-    double raw;         // N, indicator before the tare
-    double true_shear = 0, true_normal = 0;  // N, on the left pad (referee)
+    haptics::WeightEstimate w;                    // tared
+    double raw;                                   // N, indicator before the tare
+    double true_shear = 0, true_normal = 0;       // N, on the left pad (referee)
     Eigen::Vector2d u = Eigen::Vector2d::Zero();  // the model's normalised centre of pressure, left pad
-    double lifted;      // m, cup rise (ground truth)
-    double slip;        // m, cup motion relative to the TCP during the hold (ground truth)
-    double slip_lift = 0;  // m, the same from the grasp (before the lift) to the end of the hold
-    double force_left;  // N, tactile force estimate
+    double lifted;                                // m, cup rise (ground truth)
+    double slip;                                  // m, cup motion relative to the TCP during the hold (ground truth)
+    double slip_lift = 0;                         // m, the same from the grasp (before the lift) to the end of the hold
+    double force_left;                            // N, tactile force estimate
   };
   std::vector<Row> rows;
   const Eigen::Vector3d g(0, 0, -9.81);
@@ -340,9 +345,9 @@ ExperimentReport RunWeight(const ExperimentSpec& spec, const std::string& out_di
   for (const Row& r : rows) rep.metrics["max_slip_mm"] = std::max(rep.metrics["max_slip_mm"], 1e3 * r.slip);
 
   CsvWriter csv(OutPath(out_dir, spec.name + ".csv"),
-                {"payload_g", "total_g", "indicator_n", "tangential_estimate_n", "true_weight_n", "tactile_force_left_n",
-                 "lifted_mm", "slip_mm", "indicator_untared_n", "true_shear_left_n", "true_normal_left_n", "u_ns_left",
-                 "u_ew_left", "slip_since_grasp_mm"});
+                {"payload_g", "total_g", "indicator_n", "tangential_estimate_n", "true_weight_n",
+                 "tactile_force_left_n", "lifted_mm", "slip_mm", "indicator_untared_n", "true_shear_left_n",
+                 "true_normal_left_n", "u_ns_left", "u_ew_left", "slip_since_grasp_mm"});
   for (const Row& r : rows) {
     csv.Row(std::vector<double>{1e3 * r.payload, 1e3 * r.total, r.w.indicator_n, r.w.tangential_force_n, 9.81 * r.total,
                                 r.force_left, 1e3 * r.lifted, 1e3 * r.slip, r.raw, r.true_shear, r.true_normal, r.u.x(),
@@ -350,11 +355,13 @@ ExperimentReport RunWeight(const ExperimentSpec& spec, const std::string& out_di
   }
   rep.files.push_back(csv.path());
   MarkdownTable t;
-  t.header = {"cup + payload", "indicator (mean vertical N−S/E−W difference)", "linear fit to 300 g", "shear estimate",
-              "true weight", "slip in the hold"};
+  t.header = {"cup + payload",       "indicator (mean vertical N−S/E−W difference)",
+              "linear fit to 300 g", "shear estimate",
+              "true weight",         "slip in the hold"};
   for (const Row& r : rows) {
-    t.rows.push_back({Num(1e3 * r.total, 0) + " g", Num(r.w.indicator_n, 3) + " N", Num(icpt + slope * r.total, 3) + " N",
-                      Num(r.w.tangential_force_n, 2) + " N", Num(9.81 * r.total, 2) + " N", Num(1e3 * r.slip, 2) + " mm"});
+    t.rows.push_back({Num(1e3 * r.total, 0) + " g", Num(r.w.indicator_n, 3) + " N",
+                      Num(icpt + slope * r.total, 3) + " N", Num(r.w.tangential_force_n, 2) + " N",
+                      Num(9.81 * r.total, 2) + " N", Num(1e3 * r.slip, 2) + " mm"});
   }
   std::ostringstream md;
   md << Heading(spec, "Weight of a filled cup ([F] §4.5)");
@@ -367,11 +374,11 @@ ExperimentReport RunWeight(const ExperimentSpec& spec, const std::string& out_di
      << t.Render() << "\n";
   MarkdownTable h;
   h.header = {"quantity", "paper", "simulation"};
-  h.rows = {{"shape", "linear in mass up to ≈300 g, then levels off",
-             "max deviation from the ≤300 g line " + Num(max_dev_lin, 3) + " N; heaviest (" +
-                 Num(1e3 * heaviest.total, 0) + " g) at " + Num(100 * heaviest.w.indicator_n / extrapolated, 0) +
-                 " % of the line"},
-            {"largest indicator at", "≈300 g and above", Num(1e3 * mass_at_max, 0) + " g"}};
+  h.rows = {
+      {"shape", "linear in mass up to ≈300 g, then levels off",
+       "max deviation from the ≤300 g line " + Num(max_dev_lin, 3) + " N; heaviest (" + Num(1e3 * heaviest.total, 0) +
+           " g) at " + Num(100 * heaviest.w.indicator_n / extrapolated, 0) + " % of the line"},
+      {"largest indicator at", "≈300 g and above", Num(1e3 * mass_at_max, 0) + " g"}};
   md << h.Render() << "\n";
   md << "Why it levels off here: with a fixed grip force F per jaw, each tip carries m·g/2 of shear, so the force "
         "leans by φ = atan(m·g/(2F)) from the pad normal. The MicroNav cap transmits the lean linearly only up to "
@@ -442,8 +449,8 @@ ExperimentReport RunSensitivity(const ExperimentSpec& spec, const std::string& o
   rep.metrics["max_unsaturated_g"] = 1e3 * max_unsat;
   rep.metrics["first_saturated_g"] = std::isnan(first_sat) ? -1 : 1e3 * first_sat;
   CsvWriter csv(OutPath(out_dir, spec.name + ".csv"),
-                {"mass_g", "true_load_n", "counts_n", "counts_s", "counts_e", "counts_w", "counts_sum", "force_estimate_n",
-                 "detected", "saturated"});
+                {"mass_g", "true_load_n", "counts_n", "counts_s", "counts_e", "counts_w", "counts_sum",
+                 "force_estimate_n", "detected", "saturated"});
   for (const Row& r : rows) {
     csv.Row(std::vector<double>{1e3 * r.mass, r.referee, r.r.q[0], r.r.q[1], r.r.q[2], r.r.q[3], r.r.sum(),
                                 r.h.force_estimate_n, r.detected ? 1.0 : 0.0, r.saturated ? 1.0 : 0.0});
@@ -465,11 +472,13 @@ ExperimentReport RunSensitivity(const ExperimentSpec& spec, const std::string& o
      << t.Render() << "\n";
   MarkdownTable h;
   h.header = {"quantity", "paper", "simulation"};
-  h.rows = {{"smallest load detected", nav ? "≈5 g (MicroNav + silicone cap); ≈10 g in the hand" : "≈70–80 g (MicroJoystick break)",
+  h.rows = {{"smallest load detected",
+             nav ? "≈5 g (MicroNav + silicone cap); ≈10 g in the hand" : "≈70–80 g (MicroJoystick break)",
              Num(1e3 * min_detected, 0) + " g"},
             {"range", nav ? "≈1.5 kg (MicroNav); > 1 kg in the hand" : "tested to ≈14 N (≈1.4 kg)",
              "largest unsaturated " + Num(1e3 * max_unsat, 0) + " g" +
-                 (std::isnan(first_sat) ? std::string(", none saturated") : ", first saturated " + Num(1e3 * first_sat, 0) + " g")}};
+                 (std::isnan(first_sat) ? std::string(", none saturated")
+                                        : ", first saturated " + Num(1e3 * first_sat, 0) + " g")}};
   md << h.Render() << "\n";
   md << "Notes: the range is the model's 3.5 N per quadrant plateau (sim/tactile/README.md), set where the "
         "paper's calibration ends (14 N); the paper's ≈1.5 kg for the MicroNav is 14.7 N, so the two agree to a "

@@ -25,7 +25,8 @@ PadFrame PadFrameOf(TactileRig& rig, int tip) {
   f.origin = Eigen::Vector3d(d->site_xpos[3 * site], d->site_xpos[3 * site + 1], d->site_xpos[3 * site + 2]);
   f.R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
   // The pad box's half sizes along the tip axes: project the box axes onto x_T and y_T.
-  const Eigen::Matrix3d R_geom = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * geom);
+  const Eigen::Matrix3d R_geom =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * geom);
   const Eigen::Vector3d half(m->geom_size[3 * geom], m->geom_size[3 * geom + 1], m->geom_size[3 * geom + 2]);
   f.half_ns = (R_geom.transpose() * f.R.col(0)).cwiseAbs().dot(half);
   f.half_ew = (R_geom.transpose() * f.R.col(1)).cwiseAbs().dot(half);
@@ -70,10 +71,10 @@ std::string Heading(const ExperimentSpec& spec, const std::string& what) {
   std::ostringstream os;
   os << "# " << (spec.title.empty() ? what : spec.title) << "\n\n";
   os << "Experiment `" << spec.name << "` (kind `" << ToString(spec.kind) << "`), scenario `"
-     << (spec.file.empty() ? std::string("(built in code)") : fs::path(spec.file).filename().string())
-     << "`, scene `" << fs::path(spec.scene).filename().string() << "`, sensor `" << spec.sensor.preset
-     << "`. Paper numbers: the tactile report [F] (docs/tactile_model.md). Plot: `" << spec.name
-     << ".png`; data: `" << spec.name << ".csv`.\n\n";
+     << (spec.file.empty() ? std::string("(built in code)") : fs::path(spec.file).filename().string()) << "`, scene `"
+     << fs::path(spec.scene).filename().string() << "`, sensor `" << spec.sensor.preset
+     << "`. Paper numbers: the tactile report [F] (docs/tactile_model.md). Plot: `" << spec.name << ".png`; data: `"
+     << spec.name << ".csv`.\n\n";
   return os.str();
 }
 

@@ -52,8 +52,8 @@ void FinishReport(const std::string& out_dir, ExperimentReport* rep);  // plot n
 // Signed paper tilt and roll → the unit lean direction of the surface normal in the tip's (N, E) plane and
 // the unsigned tilt: β = 0 leans towards N, β = π/2 towards W; a negative tilt leans towards β + π.
 struct Lean {
-  double tilt = 0;                               // ≥ 0, rad
-  Eigen::Vector2d dir = Eigen::Vector2d(1, 0);   // (north, east) components
+  double tilt = 0;                              // ≥ 0, rad
+  Eigen::Vector2d dir = Eigen::Vector2d(1, 0);  // (north, east) components
 };
 Lean LeanOf(double signed_tilt, double roll);
 

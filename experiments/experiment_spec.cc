@@ -99,9 +99,7 @@ class Fields {
   static std::string Kind(const YAML::Node& n) {
     return n.IsSequence() ? "list" : n.IsMap() ? "map" : n.IsNull() ? "null" : "scalar";
   }
-  static std::string Found(const YAML::Node& n) {
-    return n.IsScalar() ? "'" + n.Scalar() + "'" : "a " + Kind(n);
-  }
+  static std::string Found(const YAML::Node& n) { return n.IsScalar() ? "'" + n.Scalar() + "'" : "a " + Kind(n); }
 
  private:
   double ToNumber(const std::string& key, const YAML::Node& n, double lo, double hi, const std::string& expected) {
@@ -139,9 +137,12 @@ class Fields {
 
 const std::map<std::string, ExperimentKind>& KindNames() {
   static const std::map<std::string, ExperimentKind> names = {
-      {"linearisation", ExperimentKind::kLinearisation},   {"tilt_sweep", ExperimentKind::kTiltSweep},
-      {"force_invariance", ExperimentKind::kForceInvariance}, {"tilt_roll", ExperimentKind::kTiltRoll},
-      {"softness", ExperimentKind::kSoftness},             {"weight", ExperimentKind::kWeight},
+      {"linearisation", ExperimentKind::kLinearisation},
+      {"tilt_sweep", ExperimentKind::kTiltSweep},
+      {"force_invariance", ExperimentKind::kForceInvariance},
+      {"tilt_roll", ExperimentKind::kTiltRoll},
+      {"softness", ExperimentKind::kSoftness},
+      {"weight", ExperimentKind::kWeight},
       {"sensitivity", ExperimentKind::kSensitivity},
   };
   return names;
@@ -217,16 +218,19 @@ ExperimentSpec LoadExperimentSpec(const std::string& yaml_path) {
   s.touches = f.Integer("touches", s.touches, 1, 1000);
   s.stop_forces_n = f.List("stop_forces_n", {}, 1.0, 0.01, 30, "forces in [0.01, 30] N");
   s.stop_force_n = f.Number("stop_force_n", s.stop_force_n, 0.01, 30, "a force in [0.01, 30] N");
-  s.approach_speed = 1e-3 * f.Number("approach_speed_mm_s", 1e3 * s.approach_speed, 0.1, 50, "a speed in [0.1, 50] mm/s");
+  s.approach_speed =
+      1e-3 * f.Number("approach_speed_mm_s", 1e3 * s.approach_speed, 0.1, 50, "a speed in [0.1, 50] mm/s");
   s.standoff = 1e-3 * f.Number("standoff_mm", 1e3 * s.standoff, 0.2, 20, "a gap in [0.2, 20] mm");
   s.hold_s = f.Number("hold_s", s.hold_s, 0.0, 60, "a time in [0, 60] s");
   s.stop_latency_s = f.Number("stop_latency_s", s.stop_latency_s, 0.0, 2.0, "a time in [0, 2] s");
   const YAML::Node variants = f.Get("variants");
   if (variants.IsDefined() && !variants.IsNull()) {
-    if (!variants.IsSequence()) f.Fail("variants", variants, Fields::Found(variants), "a list of {dead_zone_deg, surface_friction}");
+    if (!variants.IsSequence())
+      f.Fail("variants", variants, Fields::Found(variants), "a list of {dead_zone_deg, surface_friction}");
     for (size_t i = 0; i < variants.size(); ++i) {
       Fields v(yaml_path, variants[i], "variants[" + std::to_string(i) + "].");
-      if (!variants[i].IsMap()) v.Fail("", variants[i], Fields::Found(variants[i]), "a map {dead_zone_deg, surface_friction}");
+      if (!variants[i].IsMap())
+        v.Fail("", variants[i], Fields::Found(variants[i]), "a map {dead_zone_deg, surface_friction}");
       s.variant_dead_zones_rad.push_back(kDeg * v.Number("dead_zone_deg", 0, 0, 89.9, "an angle in [0, 90) deg"));
       s.variant_frictions.push_back(v.Number("surface_friction", 0, 0, 5, "a friction coefficient in [0, 5]"));
       v.RejectUnknown({"dead_zone_deg", "surface_friction"});
@@ -246,10 +250,33 @@ ExperimentSpec LoadExperimentSpec(const std::string& yaml_path) {
   s.lift = 1e-3 * f.Number("lift_mm", 1e3 * s.lift, 0, 300, "a lift in [0, 300] mm");
   s.loads_kg = f.List("loads_g", {}, 1e-3, 0.1, 3000, "masses in [0.1, 3000] g");
 
-  f.RejectUnknown({"experiment", "name", "title", "scene", "sensor", "surface_friction", "tilts_deg", "rolls_deg",
-                   "touches", "stop_forces_n", "stop_force_n", "approach_speed_mm_s", "standoff_mm", "hold_s", "stop_latency_s",
-                   "variants", "max_load_n", "steps_per_branch", "settle_s", "heights_mm", "start_opening_mm",
-                   "close_speed_mm_s", "grip_force_n", "masses_g", "grasp_height_mm", "lift_mm", "loads_g"});
+  f.RejectUnknown({"experiment",
+                   "name",
+                   "title",
+                   "scene",
+                   "sensor",
+                   "surface_friction",
+                   "tilts_deg",
+                   "rolls_deg",
+                   "touches",
+                   "stop_forces_n",
+                   "stop_force_n",
+                   "approach_speed_mm_s",
+                   "standoff_mm",
+                   "hold_s",
+                   "stop_latency_s",
+                   "variants",
+                   "max_load_n",
+                   "steps_per_branch",
+                   "settle_s",
+                   "heights_mm",
+                   "start_opening_mm",
+                   "close_speed_mm_s",
+                   "grip_force_n",
+                   "masses_g",
+                   "grasp_height_mm",
+                   "lift_mm",
+                   "loads_g"});
 
   // What each kind cannot run without.
   auto need = [&](bool ok, const std::string& key, const std::string& what) {

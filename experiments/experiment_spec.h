@@ -48,34 +48,34 @@ struct ExperimentSpec {
   SensorSpec sensor;
 
   // Surface touches (tilt_sweep, force_invariance, tilt_roll).
-  double surface_friction = 0.0;      // friction of the pad-plate pair (0: frictionless, condim 1)
+  double surface_friction = 0.0;  // friction of the pad-plate pair (0: frictionless, condim 1)
   // The paper's convention ([F] §4.1): signed tilt α ∈ [−π/2, π/2] and roll β ∈ [0, π): the surface normal
   // leans by |α| towards β (0 = N, π/2 = W) if α > 0, towards β + π if α < 0 (Exp. 2: α < 0, β = 0 = S).
   std::vector<double> tilts_rad;
   std::vector<double> rolls_rad{0.0};
-  int touches = 10;                   // per (tilt, roll), or per (tilt, stop force)
-  std::vector<double> stop_forces_n;  // force_invariance: the stop thresholds; else stop_force_n
-  double stop_force_n = 1.0;          // N, calibrated force estimate that stops the approach
-  double approach_speed = 0.0015;     // m/s along the sensor axis
-  double standoff = 0.002;            // m, pad-to-surface gap at the start of each touch
-  double hold_s = 1.0;                // s, hold after the stop; the measurement is the last sample
-  double stop_latency_s = 0.0;        // s the motion goes on after the threshold is seen (reaction time)
+  int touches = 10;                            // per (tilt, roll), or per (tilt, stop force)
+  std::vector<double> stop_forces_n;           // force_invariance: the stop thresholds; else stop_force_n
+  double stop_force_n = 1.0;                   // N, calibrated force estimate that stops the approach
+  double approach_speed = 0.0015;              // m/s along the sensor axis
+  double standoff = 0.002;                     // m, pad-to-surface gap at the start of each touch
+  double hold_s = 1.0;                         // s, hold after the stop; the measurement is the last sample
+  double stop_latency_s = 0.0;                 // s the motion goes on after the threshold is seen (reaction time)
   std::vector<double> variant_dead_zones_rad;  // extra runs with these sensor dead zones (tilt_sweep)
   std::vector<double> variant_frictions;       // … and these pair frictions (same length)
 
   // Linearisation.
-  double max_load_n = 14.0;  // N
+  double max_load_n = 14.0;   // N
   int steps_per_branch = 78;  // loading steps (the same number unloading): 156 measurements
   double settle_s = 0.3;      // s per step
 
   // Cup experiments (softness, weight).
-  std::vector<double> heights;          // m, grasp heights above the cup bottom (softness)
-  double start_opening = 0.061;         // m, jaw opening at the start of the close
-  double close_speed = 0.004;           // m/s, width rate (per jaw: half)
-  double grip_force_n = 3.0;            // N per jaw: the stop force (softness) / holding force (weight)
-  std::vector<double> masses_kg;        // payloads (weight)
-  double grasp_height = 0.05;           // m above the cup bottom (weight)
-  double lift = 0.05;                   // m (weight)
+  std::vector<double> heights;    // m, grasp heights above the cup bottom (softness)
+  double start_opening = 0.061;   // m, jaw opening at the start of the close
+  double close_speed = 0.004;     // m/s, width rate (per jaw: half)
+  double grip_force_n = 3.0;      // N per jaw: the stop force (softness) / holding force (weight)
+  std::vector<double> masses_kg;  // payloads (weight)
+  double grasp_height = 0.05;     // m above the cup bottom (weight)
+  double lift = 0.05;             // m (weight)
 
   // Sensitivity: masses put on the pad.
   std::vector<double> loads_kg;

@@ -112,8 +112,8 @@ ExperimentReport RunLinearisation(const ExperimentSpec& spec, const std::string&
   }
   const double hysteresis = hyst_n > 0 ? hyst_sum / hyst_n : NAN;
   // Second order: the measured ΣG at the top load against the fitted line's extrapolation.
-  const LoadSample& top = *std::max_element(samples.begin(), samples.end(),
-                                            [](const LoadSample& a, const LoadSample& b) { return a.load_n < b.load_n; });
+  const LoadSample& top = *std::max_element(
+      samples.begin(), samples.end(), [](const LoadSample& a, const LoadSample& b) { return a.load_n < b.load_n; });
   const double curvature = Sum(top.host.conductance_s) / fit.cal.SumFromForce(top.load_n) - 1.0;
 
   // Outputs.
@@ -125,9 +125,8 @@ ExperimentReport RunLinearisation(const ExperimentSpec& spec, const std::string&
     const auto& g = s.host.conductance_s;
     csv.Row(std::vector<std::string>{std::to_string(i), s.loading ? "loading" : "unloading", Num(s.load_n, 4),
                                      Num(s.counts.q[0], 0), Num(s.counts.q[1], 0), Num(s.counts.q[2], 0),
-                                     Num(s.counts.q[3], 0), Num(1e6 * g[0], 3), Num(1e6 * g[1], 3),
-                                     Num(1e6 * g[2], 3), Num(1e6 * g[3], 3), Num(1e6 * Sum(g), 3),
-                                     Num(s.host.force_estimate_n, 4)});
+                                     Num(s.counts.q[3], 0), Num(1e6 * g[0], 3), Num(1e6 * g[1], 3), Num(1e6 * g[2], 3),
+                                     Num(1e6 * g[3], 3), Num(1e6 * Sum(g), 3), Num(s.host.force_estimate_n, 4)});
   }
   rep.files.push_back(csv.path());
 
@@ -152,7 +151,8 @@ ExperimentReport RunLinearisation(const ExperimentSpec& spec, const std::string&
      << "set title 'Linearisation (" << spec.sensor.preset << "): sum of conductances vs load'\n"
      << "fit_line(x) = " << icpt_us << " + " << slope_us << "*x\n"
      << "paper(x) = " << 1e6 * paper::kCalInterceptS << " + " << 1e6 * paper::kCalSlopeSPerN << "*x\n"
-     << "plot '" << spec.name << ".csv' using ($2 eq 'loading' ? $3 : 1/0):12 skip 1 with points pt 7 ps 0.8 "
+     << "plot '" << spec.name
+     << ".csv' using ($2 eq 'loading' ? $3 : 1/0):12 skip 1 with points pt 7 ps 0.8 "
         "title 'loading', \\\n"
      << "     '' using (strcol(2) eq 'unloading' ? $3 : 1/0):12 skip 1 with points pt 6 ps 0.8 title 'unloading', \\\n"
      << "     [0:8] fit_line(x) lw 2 title 'fit (loading, F <= 8 N)', \\\n"
@@ -166,8 +166,9 @@ ExperimentReport RunLinearisation(const ExperimentSpec& spec, const std::string&
   std::ostringstream md;
   md << Heading(spec, "Linearisation of the FSR chain ([F] §3.3)");
   md << "The left pad pressed normally onto the bench scale (`tactile_scale`, reference load = MuJoCo's normal "
-        "contact force) in " << n << " steps to " << Num(spec.max_load_n, 1) << " N and " << n
-     << " steps back, " << Num(spec.settle_s, 2) << " s per step; the four counts are converted to conductances "
+        "contact force) in "
+     << n << " steps to " << Num(spec.max_load_n, 1) << " N and " << n << " steps back, " << Num(spec.settle_s, 2)
+     << " s per step; the four counts are converted to conductances "
         "by the host readout and the sum fitted on the loading branch up to 8 N (haptics::FitSumCalibration).\n\n";
   MarkdownTable t;
   t.header = {"quantity", "paper", "simulation"};
@@ -198,8 +199,8 @@ ExperimentReport RunLinearisation(const ExperimentSpec& spec, const std::string&
         "hysteresis comes from the model's `hysteresis_frac` (a chosen value, " +
             Num(spec.sensor.hysteresis_frac, 2) +
             "), so its size is an input, not a result.\n"
-        "* The curvature above 8 N is the model's concave branch that saturates at 3.5 N per quadrant "
-        "(14 N total); the paper shows it only in Fig. 10.\n";
+            "* The curvature above 8 N is the model's concave branch that saturates at 3.5 N per quadrant "
+            "(14 N total); the paper shows it only in Fig. 10.\n";
   rep.markdown = md.str();
   FinishReport(out_dir, &rep);
   return rep;

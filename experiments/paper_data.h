@@ -19,7 +19,7 @@ struct PRow {
 // Table 1 (means of Ŝ) and Table 2 (stds), Exp. 2, MicroJoystick, β = 0, tilted towards S.
 struct ShareRow {
   double tilt_rad;
-  double n, e, s, w;          // Table 1
+  double n, e, s, w;                  // Table 1
   double n_std, e_std, s_std, w_std;  // Table 2
 };
 const std::vector<ShareRow>& Exp2Shares();
@@ -35,18 +35,18 @@ const std::vector<PRow>& Exp4P(double roll_rad);
 std::optional<PRow> Find(const std::vector<PRow>& table, double tilt_rad);
 
 // Scalars of E.1/E.2/E.6.
-constexpr double kCalSlopeSPerN = 100.5e-6;        // eq. 4
-constexpr double kCalInterceptS = -3.9336e-6;      // eq. 4
-constexpr double kInverseOffsetN = 0.0391384;      // eq. 5
-constexpr double kInverseGainNPerS = 9949.88;      // eq. 5
-constexpr double kBreakPerQuadrantN = 0.2;         // §3.3
-constexpr double kExp1WithinGroupStd = 0.018;      // E.2, Exp. 1
-constexpr double kExp2MeanShareStd = 0.00886;      // E.2, Exp. 2
-constexpr double kLinearTiltLimitRad = 0.3927;     // ≈22.5°: MicroNav linear / MicroJoystick dead zone
+constexpr double kCalSlopeSPerN = 100.5e-6;     // eq. 4
+constexpr double kCalInterceptS = -3.9336e-6;   // eq. 4
+constexpr double kInverseOffsetN = 0.0391384;   // eq. 5
+constexpr double kInverseGainNPerS = 9949.88;   // eq. 5
+constexpr double kBreakPerQuadrantN = 0.2;      // §3.3
+constexpr double kExp1WithinGroupStd = 0.018;   // E.2, Exp. 1
+constexpr double kExp2MeanShareStd = 0.00886;   // E.2, Exp. 2
+constexpr double kLinearTiltLimitRad = 0.3927;  // ≈22.5°: MicroNav linear / MicroJoystick dead zone
 constexpr double kCupTopDiameterM = 0.059, kCupBottomDiameterM = 0.0575;
 constexpr double kCupTopContactM = 0.001, kCupBottomContactM = 0.002;  // "≈1 mm", "≈2 mm" of closing
 constexpr double kWeightLinearLimitKg = 0.300;
 constexpr double kMicroNavMinForceKg = 0.005, kMicroNavRangeKg = 1.5;
-constexpr double kMicroJoystickBreakKg = 0.070;   // §2.2 (≈80 g under normal load, §3.3)
+constexpr double kMicroJoystickBreakKg = 0.070;  // §2.2 (≈80 g under normal load, §3.3)
 
 }  // namespace tb::experiments::paper

@@ -25,9 +25,9 @@ struct Touch {
   int variant = 0;  // 0 = the scenario's own sensor/friction, k ≥ 1 = variants[k − 1]
   int rep = 0;
   TouchResult r;
-  double true_phi = 0;    // rad, angle of the resultant contact force on the pad from the pad normal
+  double true_phi = 0;  // rad, angle of the resultant contact force on the pad from the pad normal
   int n_contacts = 0;
-  double outer_n = 0;     // force on the finger link (it must stay 0: only the pad touches)
+  double outer_n = 0;  // force on the finger link (it must stay 0: only the pad touches)
   bool ok() const { return r.contact && r.host.valid; }
 };
 
@@ -69,8 +69,8 @@ std::vector<Touch> RunTouches(const ExperimentSpec& spec, const SensorSpec& sens
       t.c = c;
       t.variant = variant;
       t.rep = k;
-      t.r = GuardedTouch(rig.robot(), host, 0, pad.R.col(2), spec.approach_speed, spec.standoff + 0.004,
-                         c.stop_force, spec.hold_s, stop_latency_s);
+      t.r = GuardedTouch(rig.robot(), host, 0, pad.R.col(2), spec.approach_speed, spec.standoff + 0.004, c.stop_force,
+                         spec.hold_s, stop_latency_s);
       Check(t.r.status, spec.name + ": touch");
       Eigen::Vector3d f(0, 0, 0);
       for (const auto& pc : rig.tips().last_contacts(0)) f += Eigen::Vector3d(pc.fx, pc.fy, pc.fz);
@@ -128,17 +128,41 @@ std::vector<Group> GroupTouches(const std::vector<Touch>& touches, bool by_force
 }
 
 void WriteTouchCsv(const std::string& path, const std::vector<Touch>& touches) {
-  CsvWriter csv(path, {"variant", "roll_deg", "tilt_deg", "stop_force_n", "rep", "contact", "travel_mm",
-                       "stop_estimate_n", "hold_force_n", "counts_n", "counts_s", "counts_e", "counts_w", "share_n",
-                       "share_s", "share_e", "share_w", "p_ns", "p_ew", "true_force_angle_deg", "pad_contacts",
-                       "finger_link_force_n"});
+  CsvWriter csv(path, {"variant",      "roll_deg",
+                       "tilt_deg",     "stop_force_n",
+                       "rep",          "contact",
+                       "travel_mm",    "stop_estimate_n",
+                       "hold_force_n", "counts_n",
+                       "counts_s",     "counts_e",
+                       "counts_w",     "share_n",
+                       "share_s",      "share_e",
+                       "share_w",      "p_ns",
+                       "p_ew",         "true_force_angle_deg",
+                       "pad_contacts", "finger_link_force_n"});
   for (const Touch& t : touches) {
     const auto& h = t.r.host;
-    csv.Row(std::vector<double>{static_cast<double>(t.variant), t.c.roll / kDeg, t.c.tilt / kDeg, t.c.stop_force,
-                                static_cast<double>(t.rep), t.ok() ? 1.0 : 0.0, 1e3 * t.r.travel,
-                                t.r.stop_estimate_n, h.force_estimate_n, t.r.reading.q[0], t.r.reading.q[1],
-                                t.r.reading.q[2], t.r.reading.q[3], h.share[0], h.share[1], h.share[2], h.share[3],
-                                h.p.x(), h.p.y(), t.true_phi / kDeg, static_cast<double>(t.n_contacts), t.outer_n});
+    csv.Row(std::vector<double>{static_cast<double>(t.variant),
+                                t.c.roll / kDeg,
+                                t.c.tilt / kDeg,
+                                t.c.stop_force,
+                                static_cast<double>(t.rep),
+                                t.ok() ? 1.0 : 0.0,
+                                1e3 * t.r.travel,
+                                t.r.stop_estimate_n,
+                                h.force_estimate_n,
+                                t.r.reading.q[0],
+                                t.r.reading.q[1],
+                                t.r.reading.q[2],
+                                t.r.reading.q[3],
+                                h.share[0],
+                                h.share[1],
+                                h.share[2],
+                                h.share[3],
+                                h.p.x(),
+                                h.p.y(),
+                                t.true_phi / kDeg,
+                                static_cast<double>(t.n_contacts),
+                                t.outer_n});
   }
 }
 
@@ -182,7 +206,13 @@ ExperimentReport ReportTiltSweep(const ExperimentSpec& spec, const std::string& 
     }
     for (double roll : spec.rolls_rad) {
       MarkdownTable t;
-      t.header = {"tilt", "sim N−S", "paper N−S", "sim E−W", "paper E−W", "sim Ŝ (N, E, S, W)", "paper Ŝ (N, E, S, W)",
+      t.header = {"tilt",
+                  "sim N−S",
+                  "paper N−S",
+                  "sim E−W",
+                  "paper E−W",
+                  "sim Ŝ (N, E, S, W)",
+                  "paper Ŝ (N, E, S, W)",
                   "force angle (sim, true)"};
       for (const Group& g : groups) {
         if (g.variant != v || std::abs(g.c.roll - roll) > 1e-9) continue;
@@ -199,13 +229,14 @@ ExperimentReport ReportTiltSweep(const ExperimentSpec& spec, const std::string& 
         }
         const double ns = Mean(g.ns), ew = Mean(g.ew);
         const std::array<double, 4> sh{Mean(g.share[0]), Mean(g.share[1]), Mean(g.share[2]), Mean(g.share[3])};
-        t.rows.push_back({Deg(g.c.tilt) + "°", Pm(ns, Std(g.ns)), pr ? Pm(pr->ns, pr->ns_std) : "–",
-                          Pm(ew, Std(g.ew)), pr ? Pm(pr->ew, pr->ew_std) : "–",
+        t.rows.push_back({Deg(g.c.tilt) + "°", Pm(ns, Std(g.ns)), pr ? Pm(pr->ns, pr->ns_std) : "–", Pm(ew, Std(g.ew)),
+                          pr ? Pm(pr->ew, pr->ew_std) : "–",
                           Num(sh[0], 3) + ", " + Num(sh[2], 3) + ", " + Num(sh[1], 3) + ", " + Num(sh[3], 3),
                           paper_share.empty() ? "–" : paper_share, Deg(Mean(g.phi), 1) + "°"});
         sum.Row(std::vector<double>{static_cast<double>(v), roll / kDeg, g.c.tilt / kDeg, static_cast<double>(g.n), ns,
                                     Std(g.ns), ew, Std(g.ew), sh[0], sh[2], sh[1], sh[3], pr ? pr->ns : NAN,
-                                    pr ? pr->ew : NAN, pr ? pr->ns_std : NAN, pr ? pr->ew_std : NAN, Mean(g.phi) / kDeg});
+                                    pr ? pr->ew : NAN, pr ? pr->ns_std : NAN, pr ? pr->ew_std : NAN,
+                                    Mean(g.phi) / kDeg});
         if (v == 0) {
           for (int i = 0; i < 4; ++i) share_stds.push_back(Std(g.share[i]));
           p_stds.push_back(Std(g.ns));
@@ -241,7 +272,8 @@ ExperimentReport ReportTiltSweep(const ExperimentSpec& spec, const std::string& 
   if (!spec.variant_frictions.empty()) {
     md << "* Variants: with the sensor's dead zone removed and friction on the plate instead, MuJoCo's soft "
           "Coulomb friction holds the force axial only while it sticks; its regularised friction lets the pad creep, "
-          "so the force angle is not exactly tilt − atan(μ) and the dead zone comes out softer (see the variant tables).\n";
+          "so the force angle is not exactly tilt − atan(μ) and the dead zone comes out softer (see the variant "
+          "tables).\n";
   }
 
   // Plot: N−S vs signed tilt, per roll, sim with error bars and paper points.
@@ -254,13 +286,14 @@ ExperimentReport ReportTiltSweep(const ExperimentSpec& spec, const std::string& 
   for (double roll : spec.rolls_rad) {
     const std::string r = Num(roll / kDeg, 0);
     gp << (first ? "" : ", \\\n     ") << "'" << spec.name << "_summary.csv' using ($1==0 && abs($2-" << r
-       << ")<1e-6 ? $3 : 1/0):5:6 skip 1 with yerrorlines lw 2 title 'sim beta=" << r << "', \\\n     '"
-       << spec.name << "_summary.csv' using ($1==0 && abs($2-" << r << ")<1e-6 ? $3 : 1/0):13 skip 1 with points pt 7 ps 1.5 "
+       << ")<1e-6 ? $3 : 1/0):5:6 skip 1 with yerrorlines lw 2 title 'sim beta=" << r << "', \\\n     '" << spec.name
+       << "_summary.csv' using ($1==0 && abs($2-" << r << ")<1e-6 ? $3 : 1/0):13 skip 1 with points pt 7 ps 1.5 "
        << "title 'paper beta=" << r << "'";
     first = false;
   }
   for (size_t v = 1; v <= spec.variant_frictions.size(); ++v) {
-    gp << ", \\\n     '" << spec.name << "_summary.csv' using ($1==" << v << " ? $3 : 1/0):5 skip 1 with linespoints dt 2 "
+    gp << ", \\\n     '" << spec.name << "_summary.csv' using ($1==" << v
+       << " ? $3 : 1/0):5 skip 1 with linespoints dt 2 "
        << "title 'variant " << v << "'";
   }
   gp << "\n";
@@ -331,21 +364,22 @@ ExperimentReport ReportForceInvariance(const ExperimentSpec& spec, const std::st
      << t.Render() << "\n";
   MarkdownTable h;
   h.header = {"quantity", "paper", "simulation"};
-  h.rows = {{"groups", "28 (7 tilts × 4 quadrants)", Num(static_cast<double>(stds.size()), 0)},
-            {"mean within-group std of Ŝ", Num(paper::kExp1WithinGroupStd, 3) + " (1.8 %, a worst case)",
-             Num(Mean(stds), 4)},
-            {"touches that did not reach the stop force", "–", std::to_string(failed)}};
+  h.rows = {
+      {"groups", "28 (7 tilts × 4 quadrants)", Num(static_cast<double>(stds.size()), 0)},
+      {"mean within-group std of Ŝ", Num(paper::kExp1WithinGroupStd, 3) + " (1.8 %, a worst case)", Num(Mean(stds), 4)},
+      {"touches that did not reach the stop force", "–", std::to_string(failed)}};
   if (!instant_stds.empty()) {
     std::vector<double> reached;
     for (const Group& g : by_tilt) reached.insert(reached.end(), g.force.begin(), g.force.end());
     h.rows.insert(h.rows.begin() + 2,
                   {"… the same with an instant stop (no reaction time)", "–",
-                   Num(Mean(instant_stds), 4) + " (forces reached " + Num(*std::min_element(instant_forces.begin(), instant_forces.end()), 2) +
-                       "–" + Num(*std::max_element(instant_forces.begin(), instant_forces.end()), 2) + " N)"});
-    h.rows.insert(h.rows.begin() + 2, {"stop reaction time / forces reached", "not given / not given",
-                                       Num(spec.stop_latency_s, 2) + " s / " +
-                                           Num(*std::min_element(reached.begin(), reached.end()), 2) + "–" +
-                                           Num(*std::max_element(reached.begin(), reached.end()), 2) + " N"});
+                   Num(Mean(instant_stds), 4) + " (forces reached " +
+                       Num(*std::min_element(instant_forces.begin(), instant_forces.end()), 2) + "–" +
+                       Num(*std::max_element(instant_forces.begin(), instant_forces.end()), 2) + " N)"});
+    h.rows.insert(h.rows.begin() + 2,
+                  {"stop reaction time / forces reached", "not given / not given",
+                   Num(spec.stop_latency_s, 2) + " s / " + Num(*std::min_element(reached.begin(), reached.end()), 2) +
+                       "–" + Num(*std::max_element(reached.begin(), reached.end()), 2) + " N"});
   }
   md << h.Render() << "\n";
   md << "Where the simulation differs, and why:\n"
@@ -358,10 +392,12 @@ ExperimentReport ReportForceInvariance(const ExperimentSpec& spec, const std::st
         "the conducting quadrants) measures fewer quadrants than a stop at 0.8 N. With an instant stop the "
         "within-group std is therefore far larger than the paper's (row above). The paper's stops presumably "
         "landed above the break: the press force \"depends on stop latency, threshold and speed\" ([F] §4.2); "
-        "the scenario's reaction time (" + Num(spec.stop_latency_s, 2) + " s, a choice: 10 Hz sampling, the "
-        "serial link and the robot's stop) reproduces that.\n"
-        "* The 10 Hz sampling at 1.5 mm/s overshoots each threshold by up to one sample of force rise, as on the "
-        "real set-up.\n";
+        "the scenario's reaction time (" +
+            Num(spec.stop_latency_s, 2) +
+            " s, a choice: 10 Hz sampling, the "
+            "serial link and the robot's stop) reproduces that.\n"
+            "* The 10 Hz sampling at 1.5 mm/s overshoots each threshold by up to one sample of force rise, as on the "
+            "real set-up.\n";
   std::ostringstream gp;
   gp << "set terminal png size 900,600\nset output '" << spec.name << ".png'\nset datafile separator ','\n"
      << "set grid\nset key outside right\nset xlabel 'stop force [N]'\nset ylabel 'share S_N (North)'\n"
@@ -390,11 +426,20 @@ ExperimentReport ReportTiltRoll(const ExperimentSpec& spec, const std::string& o
   for (const Group& g : groups) {
     if (std::abs(g.c.tilt) < 1e-9) zero.insert(zero.end(), g.p.begin(), g.p.end());
   }
-  const Eigen::Vector2d p0 = zero.empty() ? Eigen::Vector2d::Zero() : Eigen::Vector2d(
-      Mean([&] { std::vector<double> v; for (auto& p : zero) v.push_back(p.x()); return v; }()),
-      Mean([&] { std::vector<double> v; for (auto& p : zero) v.push_back(p.y()); return v; }()));
-  const haptics::TipResponseModel host_model =
-      spec.sensor.preset == "micronav" ? haptics::TipResponseModel::MicroNav() : haptics::TipResponseModel::MicroJoystick();
+  const Eigen::Vector2d p0 = zero.empty() ? Eigen::Vector2d::Zero()
+                                          : Eigen::Vector2d(Mean([&] {
+                                                              std::vector<double> v;
+                                                              for (auto& p : zero) v.push_back(p.x());
+                                                              return v;
+                                                            }()),
+                                                            Mean([&] {
+                                                              std::vector<double> v;
+                                                              for (auto& p : zero) v.push_back(p.y());
+                                                              return v;
+                                                            }()));
+  const haptics::TipResponseModel host_model = spec.sensor.preset == "micronav"
+                                                   ? haptics::TipResponseModel::MicroNav()
+                                                   : haptics::TipResponseModel::MicroJoystick();
 
   CsvWriter sum(OutPath(out_dir, spec.name + "_summary.csv"),
                 {"roll_deg", "tilt_deg", "n", "dns", "dew", "dns_std", "dew_std", "paper_dns", "paper_dew", "paper_ns",
@@ -412,8 +457,8 @@ ExperimentReport ReportTiltRoll(const ExperimentSpec& spec, const std::string& o
   double peak_tilt_b0 = NAN, peak_val_b0 = -1;
   for (double roll : spec.rolls_rad) {
     MarkdownTable t;
-    t.header = {"tilt", "sim ΔN−S", "paper ΔN−S", "sim ΔE−W", "paper ΔE−W", "paper raw (N−S, E−W)", "roll error sim",
-                "tilt estimate sim"};
+    t.header = {"tilt",           "sim ΔN−S",         "paper ΔN−S", "sim ΔE−W", "paper ΔE−W", "paper raw (N−S, E−W)",
+                "roll error sim", "tilt estimate sim"};
     const auto& table = paper::Exp4P(roll);
     for (const Group& g : groups) {
       if (std::abs(g.c.roll - roll) > 1e-9) continue;
@@ -523,8 +568,7 @@ ExperimentReport RunSurfaceTouches(const ExperimentSpec& spec, const std::string
       for (double tilt : spec.tilts_rad) conditions.push_back({tilt, roll, spec.stop_force_n});
     }
   }
-  std::vector<Touch> touches =
-      RunTouches(spec, spec.sensor, spec.surface_friction, 0, conditions, spec.stop_latency_s);
+  std::vector<Touch> touches = RunTouches(spec, spec.sensor, spec.surface_friction, 0, conditions, spec.stop_latency_s);
   for (size_t v = 0; v < spec.variant_frictions.size(); ++v) {
     SensorSpec s = spec.sensor;
     s.dead_zone_rad = spec.variant_dead_zones_rad[v];

@@ -200,9 +200,8 @@ Status MoveSetpoint(Robot& robot, const Pose& target, double speed) {
   return Status::Ok();
 }
 
-TouchResult GuardedTouch(Robot& robot, const HostTip& host, int tip, const Eigen::Vector3d& direction,
-                         double speed, double max_travel, double stop_force_n, double hold_s,
-                         double stop_latency_s) {
+TouchResult GuardedTouch(Robot& robot, const HostTip& host, int tip, const Eigen::Vector3d& direction, double speed,
+                         double max_travel, double stop_force_n, double hold_s, double stop_latency_s) {
   TouchResult out;
   Result<EndEffectorState> st = robot.arm->read();
   if (!st.ok()) {

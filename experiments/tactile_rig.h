@@ -67,16 +67,16 @@ class TactileRig {
 
 // The host's view of one tip: counts → conductance → quadrant forces, force estimate, Ŝ and P.
 struct HostReading {
-  haptics::Quad conductance_s{};  // S
-  haptics::Quad force_n{};        // per quadrant, N (0 for a silent quadrant)
-  double force_estimate_n = 0.0;  // eq. 5 on the sum of conductances (0 when nothing conducts)
-  haptics::Quad share{};          // Ŝ = f / Σf (L1), zeros when Σf = 0
+  haptics::Quad conductance_s{};                // S
+  haptics::Quad force_n{};                      // per quadrant, N (0 for a silent quadrant)
+  double force_estimate_n = 0.0;                // eq. 5 on the sum of conductances (0 when nothing conducts)
+  haptics::Quad share{};                        // Ŝ = f / Σf (L1), zeros when Σf = 0
   Eigen::Vector2d p = Eigen::Vector2d::Zero();  // P = (n − s, e − w)/Σf
-  bool valid = false;             // the reading was valid and something conducted
+  bool valid = false;                           // the reading was valid and something conducted
 };
 struct HostTip {
-  haptics::ReadoutConfig readout;   // the host's belief about the electronics (defaults = the sim's)
-  haptics::SumCalibration cal;      // eq. 4/5 (the paper's unit)
+  haptics::ReadoutConfig readout;  // the host's belief about the electronics (defaults = the sim's)
+  haptics::SumCalibration cal;     // eq. 4/5 (the paper's unit)
   HostReading Read(const QuadrantReading& r) const;
 };
 
@@ -87,15 +87,14 @@ struct HostTip {
 struct TouchResult {
   Status status;
   bool contact = false;
-  double travel = 0.0;            // m along direction when the stop triggered
-  double stop_estimate_n = 0.0;   // host force estimate at the stop
-  QuadrantReading reading;        // the measurement: last sample of the hold
-  HostReading host;               // its host interpretation
-  double hold_mean_force_n = 0;   // mean host force estimate over the hold samples
+  double travel = 0.0;           // m along direction when the stop triggered
+  double stop_estimate_n = 0.0;  // host force estimate at the stop
+  QuadrantReading reading;       // the measurement: last sample of the hold
+  HostReading host;              // its host interpretation
+  double hold_mean_force_n = 0;  // mean host force estimate over the hold samples
 };
-TouchResult GuardedTouch(Robot& robot, const HostTip& host, int tip, const Eigen::Vector3d& direction,
-                         double speed, double max_travel, double stop_force_n, double hold_s,
-                         double stop_latency_s = 0.0);
+TouchResult GuardedTouch(Robot& robot, const HostTip& host, int tip, const Eigen::Vector3d& direction, double speed,
+                         double max_travel, double stop_force_n, double hold_s, double stop_latency_s = 0.0);
 
 // Straight setpoint motion at `speed` without guards, ignoring whether the compliant arm reaches it.
 Status MoveSetpoint(Robot& robot, const Pose& target, double speed);

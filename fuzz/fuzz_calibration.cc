@@ -37,7 +37,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   if (c.image_size.width <= 0 || c.image_size.height <= 0) FuzzViolation("accepted a non-positive image size");
   for (const cv::Mat* K : {&c.K1, &c.K2}) {
-    if (!(K->at<double>(0, 0) > 0.0 && K->at<double>(1, 1) > 0.0)) FuzzViolation("accepted a non-positive focal length");
+    if (!(K->at<double>(0, 0) > 0.0 && K->at<double>(1, 1) > 0.0))
+      FuzzViolation("accepted a non-positive focal length");
   }
   tb::StereoCalibration back;
   try {
@@ -47,10 +48,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     FuzzViolation(std::string("an accepted calibration does not survive write + read: ") + e.what());
   }
   const bool same = back.image_size == c.image_size && SameMat(back.K1, c.K1) && SameMat(back.D1, c.D1) &&
-                    SameMat(back.K2, c.K2) && SameMat(back.D2, c.D2) && SameMat(back.R, c.R) &&
-                    SameMat(back.T, c.T) && SameMat(back.R1, c.R1) && SameMat(back.R2, c.R2) &&
-                    SameMat(back.P1, c.P1) && SameMat(back.P2, c.P2) && SameMat(back.Q, c.Q) &&
-                    back.X_WC1.matrix() == c.X_WC1.matrix();
+                    SameMat(back.K2, c.K2) && SameMat(back.D2, c.D2) && SameMat(back.R, c.R) && SameMat(back.T, c.T) &&
+                    SameMat(back.R1, c.R1) && SameMat(back.R2, c.R2) && SameMat(back.P1, c.P1) &&
+                    SameMat(back.P2, c.P2) && SameMat(back.Q, c.Q) && back.X_WC1.matrix() == c.X_WC1.matrix();
   if (!same) FuzzViolation("write + read changed an accepted calibration");
   return 0;
 }

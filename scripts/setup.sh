@@ -17,6 +17,7 @@ PACKAGES=(
   slurm-wlm                                     # ctest -L slurm: a single-node cluster for scripts/slurm/
   libmodbus-dev                                 # Modbus RTU gripper driver (devices/drivers/robotiq_gripper.h)
   clang-14 libclang-rt-14-dev                   # scripts/fuzz.sh: libFuzzer targets (ASan + UBSan)
+  clang-format-14                               # ctest architecture.clang_format: the code style
   sqlite3                                       # scripts/fuzz.sh corpus, scripts/slurm/bench.sh: shard files
 )
 

@@ -16,7 +16,7 @@ struct GripperNames {
   std::string jaw_actuator = "gripper_jaws";    // motor on the tendon, force per jaw
   std::string pad_left = "gripper_pad_left";    // pad geom AND its tip-frame site
   std::string pad_right = "gripper_pad_right";
-  std::string finger_left = "gripper_finger_left_col";   // finger link geoms (side/outer contact)
+  std::string finger_left = "gripper_finger_left_col";  // finger link geoms (side/outer contact)
   std::string finger_right = "gripper_finger_right_col";
   std::string finger_left_body = "gripper_finger_left";
   std::string finger_right_body = "gripper_finger_right";

@@ -108,18 +108,17 @@ Result<EndEffectorState> SimEndEffector::do_read() {
   const double* mq = d->mocap_quat + 4 * mocap_;
   s.setpoint.setIdentity();
   s.setpoint.linear() = Quat(mq[0], mq[1], mq[2], mq[3]).normalized().toRotationMatrix();
-  s.setpoint.translation() = Vec3(d->mocap_pos[3 * mocap_], d->mocap_pos[3 * mocap_ + 1],
-                                  d->mocap_pos[3 * mocap_ + 2]);
+  s.setpoint.translation() = Vec3(d->mocap_pos[3 * mocap_], d->mocap_pos[3 * mocap_ + 1], d->mocap_pos[3 * mocap_ + 2]);
 
   // The sensor gives the force/torque the mount exerts on the tool, in the site frame. Quasi-static
   // balance: F_env = -F_mount - m g (tool compensation, as a real F/T driver does with a known load).
   const Eigen::Matrix3d R_WS =
       Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * ft_site_);
   const Vec3 p_site(d->site_xpos[3 * ft_site_], d->site_xpos[3 * ft_site_ + 1], d->site_xpos[3 * ft_site_ + 2]);
-  const Vec3 f_mount = R_WS * Vec3(d->sensordata[ft_force_adr_], d->sensordata[ft_force_adr_ + 1],
-                                   d->sensordata[ft_force_adr_ + 2]);
-  const Vec3 t_mount = R_WS * Vec3(d->sensordata[ft_torque_adr_], d->sensordata[ft_torque_adr_ + 1],
-                                   d->sensordata[ft_torque_adr_ + 2]);
+  const Vec3 f_mount =
+      R_WS * Vec3(d->sensordata[ft_force_adr_], d->sensordata[ft_force_adr_ + 1], d->sensordata[ft_force_adr_ + 2]);
+  const Vec3 t_mount =
+      R_WS * Vec3(d->sensordata[ft_torque_adr_], d->sensordata[ft_torque_adr_ + 1], d->sensordata[ft_torque_adr_ + 2]);
   const Vec3 g(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2]);
   const Vec3 com(d->subtree_com[3 * palm_], d->subtree_com[3 * palm_ + 1], d->subtree_com[3 * palm_ + 2]);
   const Vec3 weight = tool_mass_ * g;
@@ -277,8 +276,7 @@ Result<TactileFrame> SimFingertips::do_read() {
         continue;
       }
       const int s = pad_site_[k];
-      const Eigen::Matrix3d R_WT =
-          Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * s);
+      const Eigen::Matrix3d R_WT = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * s);
       const Vec3 p_T = R_WT.transpose() * (Vec3(c.pos[0], c.pos[1], c.pos[2]) -
                                            Vec3(d->site_xpos[3 * s], d->site_xpos[3 * s + 1], d->site_xpos[3 * s + 2]));
       // Lever rule on each axis pair; a contact beyond the cells loads only the nearer one.

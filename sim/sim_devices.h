@@ -47,7 +47,7 @@ class SimEndEffector : public EndEffector {
   SimWorld* world_;
   GripperNames names_;
   int mocap_ = -1, mount_ = -1, palm_ = -1, ft_force_adr_ = -1, ft_torque_adr_ = -1, ft_site_ = -1;
-  double tool_mass_ = 0.0;   // kg below the F/T sensor (palm, fingers, pads)
+  double tool_mass_ = 0.0;  // kg below the F/T sensor (palm, fingers, pads)
   int controller_id_ = -1;
 };
 
@@ -63,8 +63,7 @@ struct SimGripperGains {
 // clamped to the commanded limit; stall detection as on an industrial gripper.
 class SimGripper : public Gripper {
  public:
-  SimGripper(SimWorld* world, SafetyLimits limits, GripperNames names = {},
-             SimGripperGains gains = {});
+  SimGripper(SimWorld* world, SafetyLimits limits, GripperNames names = {}, SimGripperGains gains = {});
   ~SimGripper() override;
   GripperInfo info() const override { return info_; }
 

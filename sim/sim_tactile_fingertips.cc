@@ -19,8 +19,7 @@ Eigen::Matrix3d SiteRotation(const mjData* d, int site) {
 
 }  // namespace
 
-SimTactileOptions MakeSimTactileOptions(const std::string& preset, std::uint64_t seed,
-                                        const std::string& where) {
+SimTactileOptions MakeSimTactileOptions(const std::string& preset, std::uint64_t seed, const std::string& where) {
   SimTactileOptions o;
   for (int k = 0; k < 2; ++k) {
     o.tip[k] = tactile::MakePresetConfig(preset, where);
@@ -31,10 +30,7 @@ SimTactileOptions MakeSimTactileOptions(const std::string& preset, std::uint64_t
 }
 
 SimTactileFingertips::SimTactileFingertips(SimWorld* world, SimTactileOptions options, GripperNames names)
-    : FingertipSensor("sim_tactile_fingertips"),
-      world_(world),
-      options_(std::move(options)),
-      names_(std::move(names)) {
+    : FingertipSensor("sim_tactile_fingertips"), world_(world), options_(std::move(options)), names_(std::move(names)) {
   if (world_ == nullptr) throw std::runtime_error("SimTactileFingertips: world must not be null");
   // Fail at construction, naming the tip, rather than at the first configure.
   for (int k = 0; k < 2; ++k) tactile::ValidateOrThrow(options_.tip[k], TipWhere(k));
@@ -47,8 +43,8 @@ SimTactileFingertips::~SimTactileFingertips() {
 std::vector<TipInfo> SimTactileFingertips::tips() const {
   std::vector<TipInfo> out;
   for (int k = 0; k < 2; ++k) {
-    const double rate = models_[k] ? models_[k]->config().dynamics.sample_rate_hz
-                                   : options_.tip[k].dynamics.sample_rate_hz;
+    const double rate =
+        models_[k] ? models_[k]->config().dynamics.sample_rate_hz : options_.tip[k].dynamics.sample_rate_hz;
     out.push_back(TipInfo{kTipName[k], "counts", rate});
   }
   return out;

@@ -58,23 +58,21 @@ int SimWorld::AddController(Controller c) {
 }
 
 void SimWorld::RemoveController(int id) {
-  controllers_.erase(std::remove_if(controllers_.begin(), controllers_.end(),
-                                    [id](const auto& p) { return p.first == id; }),
-                     controllers_.end());
+  controllers_.erase(
+      std::remove_if(controllers_.begin(), controllers_.end(), [id](const auto& p) { return p.first == id; }),
+      controllers_.end());
 }
 
 bool SimWorld::CheckDivergence(double t_before) {
   // Warnings that mean the state is no longer trustworthy (MuJoCo may already have reset it).
   // Full contact/constraint buffers silently drop contacts, so they count too; VGEOMFULL is render-only.
-  static constexpr mjtWarning kFatal[] = {mjWARN_BADQACC, mjWARN_BADQVEL,     mjWARN_BADQPOS,
-                                          mjWARN_BADCTRL, mjWARN_INERTIA,
-                                          mjWARN_CONTACTFULL, mjWARN_CNSTRFULL};
+  static constexpr mjtWarning kFatal[] = {mjWARN_BADQACC, mjWARN_BADQVEL,     mjWARN_BADQPOS,  mjWARN_BADCTRL,
+                                          mjWARN_INERTIA, mjWARN_CONTACTFULL, mjWARN_CNSTRFULL};
   for (mjtWarning w : kFatal) {
     if (d_->warning[w].number > 0) {
       // MuJoCo may have reset the state (and its time) already: report the time of the step.
-      divergence_ = "MuJoCo warning " + std::to_string(static_cast<int>(w)) + " at t=" +
-                    std::to_string(t_before) + " s" +
-                    (MujocoWarnings().empty() ? std::string() : ": " + MujocoWarnings().front());
+      divergence_ = "MuJoCo warning " + std::to_string(static_cast<int>(w)) + " at t=" + std::to_string(t_before) +
+                    " s" + (MujocoWarnings().empty() ? std::string() : ": " + MujocoWarnings().front());
       return true;
     }
   }

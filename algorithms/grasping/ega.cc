@@ -47,29 +47,24 @@ void EgaParams::ValidateOrThrow() const {
   Require(std::isfinite(tip_offset) && tip_offset >= 0, "tip_offset", "a finite length >= 0", tip_offset);
   Require(std::isfinite(grasp_depth) && grasp_depth >= 0, "grasp_depth", "a finite length >= 0", grasp_depth);
   Require(std::isfinite(epsilon) && epsilon >= 0, "epsilon", "a finite length >= 0", epsilon);
-  Require(std::isfinite(pinch_opening) && pinch_opening >= 0, "pinch_opening", "a finite width >= 0",
-          pinch_opening);
+  Require(std::isfinite(pinch_opening) && pinch_opening >= 0, "pinch_opening", "a finite width >= 0", pinch_opening);
   Require(std::isfinite(inverted_opening) && inverted_opening >= 0, "inverted_opening", "a finite width >= 0",
           inverted_opening);
-  Require(std::isfinite(below_opening) && below_opening >= 0, "below_opening", "a finite width >= 0",
-          below_opening);
-  Require(std::isfinite(wide_opening) && wide_opening >= 0, "wide_opening", "a finite width >= 0",
-          wide_opening);
+  Require(std::isfinite(below_opening) && below_opening >= 0, "below_opening", "a finite width >= 0", below_opening);
+  Require(std::isfinite(wide_opening) && wide_opening >= 0, "wide_opening", "a finite width >= 0", wide_opening);
   Require(std::isfinite(max_pinch_width) && max_pinch_width > 0, "max_pinch_width", "a finite width > 0",
           max_pinch_width);
   Require(pinch_opening > max_pinch_width, "pinch_opening",
           "wider than max_pinch_width (a pinch must start open wider than it may stop)", pinch_opening);
-  Require(std::isfinite(min_pair_distance) && min_pair_distance > 0, "min_pair_distance",
-          "a finite length > 0", min_pair_distance);
+  Require(std::isfinite(min_pair_distance) && min_pair_distance > 0, "min_pair_distance", "a finite length > 0",
+          min_pair_distance);
   Require(std::isfinite(min_sine) && min_sine > 0 && min_sine < 1, "min_sine", "a sine in (0, 1)", min_sine);
   Require(std::isfinite(min_offset) && min_offset >= 0, "min_offset", "a finite length >= 0", min_offset);
 }
 
 double PairPlane::Conditioning() const { return std::min(sin1, sin2) * std::min(n1.norm(), n2.norm()); }
 
-const char* ToString(NormalSign sign) {
-  return sign == NormalSign::kAsComputed ? "as_computed" : "camera";
-}
+const char* ToString(NormalSign sign) { return sign == NormalSign::kAsComputed ? "as_computed" : "camera"; }
 
 const char* ToString(EgaType type) {
   switch (type) {
@@ -151,8 +146,8 @@ PairStatus PlaneFromPair(const GraspPrimitive& p1, const GraspPrimitive& p2, con
   return PlaneFromUnitPair(p1.X, p1.t / l1, p2.X, p2.t / l2, params, plane);
 }
 
-int MakeEgas(const PairPlane& plane, const Vector3d& X1, const Vector3d& t1, const Vector3d& X2,
-             const Vector3d& t2, const EgaParams& params, GraspHypothesis* out) {
+int MakeEgas(const PairPlane& plane, const Vector3d& X1, const Vector3d& t1, const Vector3d& X2, const Vector3d& t2,
+             const EgaParams& params, GraspHypothesis* out) {
   // The frames in closed form, from n = n_p and d̂ (n ⊥ d̂, both unit), with a_d = d̂ × n:
   //   EGA1(i):        z = −n, x = a_i = perp_n(t̂_i)/|…|, y = z × a_i = a_i × n
   //   EGA2, EGA5:     z = −n, x = z × d̂ = a_d,         y = z × a_d = −d̂
@@ -172,21 +167,18 @@ int MakeEgas(const PairPlane& plane, const Vector3d& X1, const Vector3d& t1, con
     const double la = a.norm();
     if (!(la >= kMinInPlane)) continue;
     a /= la;
-    Set(&out[k++], i == 0 ? X1 : X2, shift, a, a.cross(n), down, params.pinch_opening, EgaType::kPinch, i,
-        true, true);
+    Set(&out[k++], i == 0 ? X1 : X2, shift, a, a.cross(n), down, params.pinch_opening, EgaType::kPinch, i, true, true);
   }
   // EGA2: inside the two edges, closing line along d; starts closed, opens.
-  Set(&out[k++], plane.P_p, shift, a_d, minus_d, down, params.inverted_opening, EgaType::kInverted, 0, false,
-      false);
+  Set(&out[k++], plane.P_p, shift, a_d, minus_d, down, params.inverted_opening, EgaType::kInverted, 0, false, false);
   // EGA3 (1→2, 2→1): approach in the plane towards the other edge, close across the plane.
   Set(&out[k++], X1, shift, a_d, down, dhat, params.pinch_opening, EgaType::kEdgePinch, 0, true, true);
-  Set(&out[k++], X2, shift, minus_a_d, down, minus_d, params.pinch_opening, EgaType::kEdgePinch, 1, true,
-      true);
+  Set(&out[k++], X2, shift, minus_a_d, down, minus_d, params.pinch_opening, EgaType::kEdgePinch, 1, true, true);
   // EGA4 (1→2, 2→1): as EGA3 but ε below the plane; starts closed, opens.
-  Set(&out[k++], X1 - params.epsilon * n, shift, a_d, down, dhat, params.below_opening, EgaType::kBelow, 0,
+  Set(&out[k++], X1 - params.epsilon * n, shift, a_d, down, dhat, params.below_opening, EgaType::kBelow, 0, false,
+      false);
+  Set(&out[k++], X2 - params.epsilon * n, shift, minus_a_d, down, minus_d, params.below_opening, EgaType::kBelow, 1,
       false, false);
-  Set(&out[k++], X2 - params.epsilon * n, shift, minus_a_d, down, minus_d, params.below_opening,
-      EgaType::kBelow, 1, false, false);
   // EGA5: as EGA2, fully open, closing on the two edges.
   Set(&out[k++], plane.P_p, shift, a_d, minus_d, down, params.wide_opening, EgaType::kWide, 0, true, false);
   return k;

@@ -39,8 +39,7 @@ struct GraspPrimitive {
   Eigen::Vector3d X = Eigen::Vector3d::Zero();   // position Λ [m]
   Eigen::Vector3d t = Eigen::Vector3d::UnitX();  // line direction Θ (sign irrelevant, norm > 0)
   // RGB in [0, 1]: [0] left (on the side Γ = `side` points to), [1] middle, [2] right (on −Γ).
-  std::array<Eigen::Vector3d, 3> colour{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                                        Eigen::Vector3d::Zero()};
+  std::array<Eigen::Vector3d, 3> colour{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   // Γ: unit vector ⊥ t towards the side of colour[0]. Zero: derived as normalize(t × (X − viewpoint)),
   // the perception front end's convention (Γ = Θ × V_pov points to the left side seen from the cameras).
   Eigen::Vector3d side = Eigen::Vector3d::Zero();
@@ -121,8 +120,7 @@ struct PairPlane {
 };
 
 // The plane of a pair. Returns the status; *plane is filled only for kOk.
-PairStatus PlaneFromPair(const GraspPrimitive& p1, const GraspPrimitive& p2, const EgaParams& params,
-                         PairPlane* plane);
+PairStatus PlaneFromPair(const GraspPrimitive& p1, const GraspPrimitive& p2, const EgaParams& params, PairPlane* plane);
 // The same on prepared input: t1, t2 must be unit (not checked), X, t finite.
 PairStatus PlaneFromUnitPair(const Eigen::Vector3d& X1, const Eigen::Vector3d& t1, const Eigen::Vector3d& X2,
                              const Eigen::Vector3d& t2, const EgaParams& params, PairPlane* plane);
@@ -149,8 +147,7 @@ struct GraspHypothesis {
 //   EGA5:    p, z, a as EGA2,                          δ = wide_opening,     close
 // and in each case TCP = p + (grasp_depth − tip_offset)·z, y = z × a.
 int MakeEgas(const PairPlane& plane, const Eigen::Vector3d& X1, const Eigen::Vector3d& t1_unit,
-             const Eigen::Vector3d& X2, const Eigen::Vector3d& t2_unit, const EgaParams& params,
-             GraspHypothesis* out);
+             const Eigen::Vector3d& X2, const Eigen::Vector3d& t2_unit, const EgaParams& params, GraspHypothesis* out);
 // Plane + EGAs of one pair; returns the number of hypotheses (0 unless *status == kOk).
 int GenerateEgas(const GraspPrimitive& p1, const GraspPrimitive& p2, const EgaParams& params,
                  std::array<GraspHypothesis, kEgasPerPair>* out, PairStatus* status = nullptr);

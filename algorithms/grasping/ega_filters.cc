@@ -69,16 +69,15 @@ FilterMode ParseFilterMode(const std::string& text) {
     *flag = true;
   }
   if (terms == 0) {
-    throw std::invalid_argument(
-        "filter mode \"\": expected \"none\" or '+'-separated terms from gr, pl, col");
+    throw std::invalid_argument("filter mode \"\": expected \"none\" or '+'-separated terms from gr, pl, col");
   }
   return mode;
 }
 
 const std::array<FilterMode, 5>& PaperFilterModes() {
-  static const std::array<FilterMode, 5> modes{FilterMode{false, false, false},
-                                               FilterMode{true, false, false}, FilterMode{true, true, false},
-                                               FilterMode{true, false, true}, FilterMode{true, true, true}};
+  static const std::array<FilterMode, 5> modes{FilterMode{false, false, false}, FilterMode{true, false, false},
+                                               FilterMode{true, true, false}, FilterMode{true, false, true},
+                                               FilterMode{true, true, true}};
   return modes;
 }
 
@@ -88,8 +87,7 @@ const std::array<FilterMode, 5>& PaperFilterModes() {
 double DefaultCoplanarity(const GraspPrimitive& a, const GraspPrimitive& b) {
   const Vector3d v = a.X - b.X;
   const double la = a.t.norm(), lb = b.t.norm();
-  if (!(la > 1e-12) || !(lb > 1e-12) || !v.allFinite() || !std::isfinite(la) || !std::isfinite(lb))
-    return 1.0;
+  if (!(la > 1e-12) || !(lb > 1e-12) || !v.allFinite() || !std::isfinite(la) || !std::isfinite(lb)) return 1.0;
   const Vector3d ta = a.t / la, tb = b.t / lb;
   const double along = std::abs(ta.cross(v).dot(tb.cross(v)));     // |n_a·n_b|
   const double across = v.norm() * std::abs(ta.cross(tb).dot(v));  // |n_a × n_b| = |v| |det[ta, tb, v]|
@@ -104,8 +102,7 @@ double ColourSimilarity(const Vector3d& ca, const Vector3d& cb) {
   return std::clamp(1.0 - dist / std::sqrt(3.0), 0.0, 1.0);
 }
 
-double DefaultCoColority(const GraspPrimitive& a, const GraspPrimitive& b, const Vector3d& viewpoint,
-                         double min_sine) {
+double DefaultCoColority(const GraspPrimitive& a, const GraspPrimitive& b, const Vector3d& viewpoint, double min_sine) {
   const Vector3d ga = SideVector(a, viewpoint), gb = SideVector(b, viewpoint);
   const Vector3d u = b.X - a.X;
   const double lu = u.norm();
@@ -149,8 +146,7 @@ void MarkLargeGroups(std::vector<GraspPrimitive>* primitives, int min_size) {
 // ---------------------------------------------------------------------------------------------
 // Generator.
 
-HypothesisGenerator::HypothesisGenerator(const EgaParams& ega, const FilterParams& filter,
-                                         Relations relations)
+HypothesisGenerator::HypothesisGenerator(const EgaParams& ega, const FilterParams& filter, Relations relations)
     : ega_(ega), filter_(filter), relations_(std::move(relations)) {
   ega_.ValidateOrThrow();
   filter_.ValidateOrThrow();
@@ -323,8 +319,8 @@ GenerationCounts HypothesisGenerator::Run(const std::vector<GraspPrimitive>& P, 
           const bool better =
               score > best_score + 1e-12 ||
               (std::abs(score - best_score) <= 1e-12 &&
-               (central < best_central - 1e-15 || (std::abs(central - best_central) <= 1e-15 &&
-                                                   std::make_pair(i, j) < std::make_pair(best_i, best_j))));
+               (central < best_central - 1e-15 ||
+                (std::abs(central - best_central) <= 1e-15 && std::make_pair(i, j) < std::make_pair(best_i, best_j))));
           if (best_i < 0 || better) {
             best_i = i;
             best_j = j;
@@ -352,21 +348,19 @@ void HypothesisGenerator::Generate(const std::vector<GraspPrimitive>& primitives
     out->hypotheses.reserve(kEgasPerPair * np);
     out->pairs.reserve(np);
   }
-  out->counts =
-      Run(primitives, mode, small_groups, [out](const PairRecord& r, const GraspHypothesis* h, int k) {
-        out->pairs.push_back(r);
-        out->hypotheses.insert(out->hypotheses.end(), h, h + k);
-      });
+  out->counts = Run(primitives, mode, small_groups, [out](const PairRecord& r, const GraspHypothesis* h, int k) {
+    out->pairs.push_back(r);
+    out->hypotheses.insert(out->hypotheses.end(), h, h + k);
+  });
 }
 
-GenerationCounts HypothesisGenerator::Count(const std::vector<GraspPrimitive>& primitives,
-                                            const FilterMode& mode, const SmallGroups& small_groups) const {
+GenerationCounts HypothesisGenerator::Count(const std::vector<GraspPrimitive>& primitives, const FilterMode& mode,
+                                            const SmallGroups& small_groups) const {
   return Run(primitives, mode, small_groups, [](const PairRecord&, const GraspHypothesis*, int) {});
 }
 
-GenerationCounts HypothesisGenerator::Stream(const std::vector<GraspPrimitive>& primitives,
-                                             const FilterMode& mode, const PairSink& sink,
-                                             const SmallGroups& small_groups) const {
+GenerationCounts HypothesisGenerator::Stream(const std::vector<GraspPrimitive>& primitives, const FilterMode& mode,
+                                             const PairSink& sink, const SmallGroups& small_groups) const {
   return Run(primitives, mode, small_groups,
              [&sink](const PairRecord& r, const GraspHypothesis* h, int k) { sink(r, h, k); });
 }

@@ -1,5 +1,5 @@
-// Which primitive pairs become EGA hypotheses (docs/grasping.md, "Limiting the hypotheses"; Table II): the filter modes, the
-// grouping rules and the relation measures they use.
+// Which primitive pairs become EGA hypotheses (docs/grasping.md, "Limiting the hypotheses"; Table II): the filter
+// modes, the grouping rules and the relation measures they use.
 //
 // Modes (FilterMode): any combination of grouping (gr), co-planarity (pl) and co-colority (col); the
 // paper's Table II has the eight, its Table I the four grouped ones; PaperFilterModes() gives the
@@ -57,8 +57,8 @@ const std::array<FilterMode, 5>& PaperFilterModes();
 
 // ---------------------------------------------------------------------------------------------
 // Default relations.
-// Co-planarity: the printed cop = 1 − |proj_{t_j×v}(t_i×v)| is unnormalised and inverted (docs/grasping.md, "Left open").
-// We use the dihedral angle δ ∈ [0, π/2] between the planes (t_i, v) and (t_j, v), v = X_i − X_j,
+// Co-planarity: the printed cop = 1 − |proj_{t_j×v}(t_i×v)| is unnormalised and inverted (docs/grasping.md, "Left
+// open"). We use the dihedral angle δ ∈ [0, π/2] between the planes (t_i, v) and (t_j, v), v = X_i − X_j,
 //   cop = 1 − (2/π) δ,   δ = atan2(|v| |det[t̂_i, t̂_j, v]|, |(t̂_i × v)·(t̂_j × v)|),
 // 1 for coplanar line elements, 0 for perpendicular planes; independent of |v| and of the signs and
 // norms of t. Pairs without a unique plane give 1 (they are geometrically coplanar; the generator
@@ -137,8 +137,7 @@ using PairSink = std::function<void(const PairRecord&, const GraspHypothesis*, i
 class HypothesisGenerator {
  public:
   // Validates both parameter sets (throws std::invalid_argument).
-  explicit HypothesisGenerator(const EgaParams& ega = {}, const FilterParams& filter = {},
-                               Relations relations = {});
+  explicit HypothesisGenerator(const EgaParams& ega = {}, const FilterParams& filter = {}, Relations relations = {});
 
   // Fills *out (its buffers are reused: clear, keep capacity). Throws std::invalid_argument if
   // small_groups has the wrong size or an index out of range (naming "small_groups[i][k]").
@@ -148,8 +147,8 @@ class HypothesisGenerator {
   GenerationCounts Count(const std::vector<GraspPrimitive>& primitives, const FilterMode& mode,
                          const SmallGroups& small_groups = {}) const;
   // The same, handing each emitted pair to sink instead of storing it.
-  GenerationCounts Stream(const std::vector<GraspPrimitive>& primitives, const FilterMode& mode,
-                          const PairSink& sink, const SmallGroups& small_groups = {}) const;
+  GenerationCounts Stream(const std::vector<GraspPrimitive>& primitives, const FilterMode& mode, const PairSink& sink,
+                          const SmallGroups& small_groups = {}) const;
 
   const EgaParams& ega_params() const { return ega_; }
   const FilterParams& filter_params() const { return filter_; }

@@ -21,15 +21,21 @@ bool MoveFailed(const MoveResult& r, ExecutionLog* log) {
   if (r.stop == MoveStop::kReached) return false;
   log->stop_reason = ToString(r.stop);
   switch (r.stop) {
-    case MoveStop::kFault: log->outcome = Outcome::kHardwareFault; break;
+    case MoveStop::kFault:
+      log->outcome = Outcome::kHardwareFault;
+      break;
     case MoveStop::kSafetyLimit:
       // Exceeding the safety force is a (hard) collision; any other refused limit means the motion
       // cannot be done as asked.
-      log->outcome = r.status.message().find("wrist force") != std::string::npos ? Outcome::kEarlyContact
-                                                                                  : Outcome::kUnreachable;
+      log->outcome =
+          r.status.message().find("wrist force") != std::string::npos ? Outcome::kEarlyContact : Outcome::kUnreachable;
       break;
-    case MoveStop::kTimeout: log->outcome = Outcome::kUnreachable; break;
-    default: log->outcome = Outcome::kEarlyContact; break;
+    case MoveStop::kTimeout:
+      log->outcome = Outcome::kUnreachable;
+      break;
+    default:
+      log->outcome = Outcome::kEarlyContact;
+      break;
   }
   log->detail = r.status.ok() ? std::string("stopped: ") + ToString(r.stop) : r.status.ToString();
   return true;
@@ -45,8 +51,7 @@ double OuterTouch(Robot& robot) {
   return hi;
 }
 
-bool Holding(Robot& robot, const GraspPlan& plan, const ExecutionParams& p, double width_after_close,
-             double* width) {
+bool Holding(Robot& robot, const GraspPlan& plan, const ExecutionParams& p, double width_after_close, double* width) {
   Result<GripperState> g = robot.gripper->read();
   if (!g.ok()) return false;
   *width = g.value.width;
@@ -82,8 +87,7 @@ bool Holding(Robot& robot, const GraspPlan& plan, const ExecutionParams& p, doub
 
 }  // namespace
 
-ExecutionLog ExecuteGrasp(Robot& robot, const GraspPlan& plan, const ExecutionParams& p,
-                          ExecutionObserver* observer) {
+ExecutionLog ExecuteGrasp(Robot& robot, const GraspPlan& plan, const ExecutionParams& p, ExecutionObserver* observer) {
   ExecutionLog log;
   auto phase = [&](Phase ph) {
     if (observer != nullptr) observer->OnPhase(ph);

@@ -48,7 +48,7 @@ struct ExecutionParams {
   double lift_speed = 0.10;         // m/s
   double hold_time = 2.0;           // s
   bool shake = false;
-  double shake_amplitude = 0.03;    // m
+  double shake_amplitude = 0.03;  // m
   int shake_cycles = 2;
   double shake_speed = 0.2;         // m/s
   double empty_width = 0.004;       // m: closed to this or less = nothing held
@@ -72,8 +72,8 @@ class ExecutionObserver {
 
 struct ExecutionLog {
   Outcome outcome = Outcome::kSimError;
-  std::string stop_reason;        // MoveStop of the approach (or of the move that ended the trial)
-  std::string detail;             // human-readable why, for failures
+  std::string stop_reason;  // MoveStop of the approach (or of the move that ended the trial)
+  std::string detail;       // human-readable why, for failures
   double width_after_close = 0.0;
   double width_final = 0.0;
   double approach_travel = 0.0;

@@ -23,7 +23,8 @@ void GraspGroupParams::ValidateOrThrow() const {
     s << "GraspGroupParams." << field << " = " << v << ": expected " << expected;
     throw std::invalid_argument(s.str());
   };
-  if (!(min_collinearity >= 0.0 && min_collinearity <= 1.0)) fail("min_collinearity", min_collinearity, "a value in [0, 1]");
+  if (!(min_collinearity >= 0.0 && min_collinearity <= 1.0))
+    fail("min_collinearity", min_collinearity, "a value in [0, 1]");
   if (!(max_link_distance > 0.0 && std::isfinite(max_link_distance)))
     fail("max_link_distance", max_link_distance, "a positive distance [m]");
   if (!(max_turn_deg >= 0.0 && max_turn_deg <= 90.0)) fail("max_turn_deg", max_turn_deg, "an angle in [0, 90] degrees");
@@ -45,8 +46,7 @@ double Collinearity3D(const Eigen::Vector3d& Xi, const Eigen::Vector3d& ti, cons
 }
 
 GraspGroups GroupGraspPrimitives(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& t,
-                                 const std::vector<std::pair<int, int>>& candidates,
-                                 const GraspGroupParams& params,
+                                 const std::vector<std::pair<int, int>>& candidates, const GraspGroupParams& params,
                                  const std::vector<Eigen::Vector3d>* turn_directions) {
   params.ValidateOrThrow();
   if (X.size() != t.size()) throw std::invalid_argument("GroupGraspPrimitives: X and t differ in size");
@@ -66,8 +66,8 @@ GraspGroups GroupGraspPrimitives(const std::vector<Eigen::Vector3d>& X, const st
     int i = candidates[k].first, j = candidates[k].second;
     if (i < 0 || j < 0 || i >= n || j >= n) {
       throw std::invalid_argument("GroupGraspPrimitives: candidates[" + std::to_string(k) + "] = (" +
-                                  std::to_string(i) + ", " + std::to_string(j) +
-                                  "): expected indices in [0, " + std::to_string(n) + ")");
+                                  std::to_string(i) + ", " + std::to_string(j) + "): expected indices in [0, " +
+                                  std::to_string(n) + ")");
     }
     if (i == j) continue;
     if (i > j) std::swap(i, j);
@@ -109,8 +109,8 @@ GraspGroups GroupGraspPrimitives(const std::vector<Eigen::Vector3d>& X, const st
   if (turn_directions != nullptr) {
     for (int i = 0; i < n; ++i) {
       const double l = (*turn_directions)[static_cast<size_t>(i)].norm();
-      turn[static_cast<size_t>(i)] = l > 1e-12 ? Eigen::Vector3d((*turn_directions)[static_cast<size_t>(i)] / l)
-                                               : Eigen::Vector3d::Zero();
+      turn[static_cast<size_t>(i)] =
+          l > 1e-12 ? Eigen::Vector3d((*turn_directions)[static_cast<size_t>(i)] / l) : Eigen::Vector3d::Zero();
     }
   }
   const double min_link_cos = std::cos(params.max_link_turn_deg * kPi / 180.0);

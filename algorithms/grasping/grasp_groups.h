@@ -35,15 +35,15 @@
 namespace tb {
 
 struct GraspGroupParams {
-  double min_collinearity = 0.7;   // col3 of a link (0.7: mean angle to the joining line ≤ 17.5°); 0: off
+  double min_collinearity = 0.7;    // col3 of a link (0.7: mean angle to the joining line ≤ 17.5°); 0: off
   double max_link_distance = 0.03;  // m; links longer than this are not local
   // Defaults calibrated on paper [A]'s grouped hypothesis counts (docs/grasping.md "Grouping"): no
   // cumulative cut (a plate's rim stays one contour, as in the paper), corners cut at 20° per link.
-  double max_turn_deg = 90.0;       // a large group's lines stay within this of each other (90: no cut)
+  double max_turn_deg = 90.0;  // a large group's lines stay within this of each other (90: no cut)
   // A corner: a link whose two lines (on `turn_directions` if given) differ by more than this joins no
   // groups, wherever it lies (a local curvature break; a smooth arc turns little per link). 90: off.
   double max_link_turn_deg = 20.0;
-  void ValidateOrThrow() const;     // throws std::invalid_argument naming GraspGroupParams.<field>
+  void ValidateOrThrow() const;  // throws std::invalid_argument naming GraspGroupParams.<field>
 };
 
 struct GraspGroups {
@@ -51,8 +51,8 @@ struct GraspGroups {
   std::vector<int> group;               // large-group id per primitive, 0..num_groups−1
   std::vector<int> group_size;
   int num_groups = 0;
-  int links_kept = 0;                   // candidate links that passed the 3D test
-  int unions_refused = 0;               // links whose union max_turn refused
+  int links_kept = 0;      // candidate links that passed the 3D test
+  int unions_refused = 0;  // links whose union max_turn refused
 };
 
 // 3D collinearity of two line elements (X, unit or non-unit t), in [0, 1]; 1 for coincident lines.

@@ -38,10 +38,10 @@ bool ParseEgaChoice(const std::string& text, EgaChoice* out) {
 }
 
 const std::array<FilterMode, 8>& TableTwoModes() {
-  static const std::array<FilterMode, 8> modes{
-      FilterMode{false, false, false}, FilterMode{false, true, false}, FilterMode{false, false, true},
-      FilterMode{false, true, true},   FilterMode{true, false, false}, FilterMode{true, true, false},
-      FilterMode{true, false, true},   FilterMode{true, true, true}};
+  static const std::array<FilterMode, 8> modes{FilterMode{false, false, false}, FilterMode{false, true, false},
+                                               FilterMode{false, false, true},  FilterMode{false, true, true},
+                                               FilterMode{true, false, false},  FilterMode{true, true, false},
+                                               FilterMode{true, false, true},   FilterMode{true, true, true}};
   return modes;
 }
 
@@ -159,14 +159,11 @@ int ReflexPipeline::ChooseEga(const GraspPrimitive& a, const GraspPrimitive& b, 
   // anything else: the table is below it and the cameras saw the space above the edges. A side
   // approach sweeps the fingers along the table and past the neighbours.
   auto from_above = [&](int k) { return k >= 0 && -h[k].X_WE.linear().col(2).z() >= params_.upright_cos; };
-  const int preference[] = {wide ? find(EgaType::kWide, 0) : -1,
-                            find(EgaType::kPinch, higher),
-                            find(EgaType::kPinch, 1 - higher),
-                            find(EgaType::kEdgePinch, higher),
-                            find(EgaType::kEdgePinch, 1 - higher),
-                            sep <= params_.wide_max ? find(EgaType::kInverted, 0) : -1,
-                            find(EgaType::kBelow, higher),
-                            find(EgaType::kBelow, 1 - higher)};
+  const int preference[] = {
+      wide ? find(EgaType::kWide, 0) : -1,   find(EgaType::kPinch, higher),
+      find(EgaType::kPinch, 1 - higher),     find(EgaType::kEdgePinch, higher),
+      find(EgaType::kEdgePinch, 1 - higher), sep <= params_.wide_max ? find(EgaType::kInverted, 0) : -1,
+      find(EgaType::kBelow, higher),         find(EgaType::kBelow, 1 - higher)};
   for (int k : preference) {
     if (from_above(k)) push(k);
   }

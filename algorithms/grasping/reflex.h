@@ -33,9 +33,9 @@ namespace tb {
 
 // What the reflex perceived, world frame.
 struct ReflexInput {
-  std::vector<GraspPrimitive> primitives;        // group / large_group / id are set by the pipeline
-  std::vector<std::pair<int, int>> links;        // candidate links (indices into primitives)
-  std::vector<int> source;                       // primitives[k] came from perception.primitives[source[k]]
+  std::vector<GraspPrimitive> primitives;  // group / large_group / id are set by the pipeline
+  std::vector<std::pair<int, int>> links;  // candidate links (indices into primitives)
+  std::vector<int> source;                 // primitives[k] came from perception.primitives[source[k]]
   // Per primitive, its left-image orientation as (cos θ, sin θ, 0): contour turning is measured on it
   // (GraspGroupParams::max_turn_deg); empty: on the 3D directions.
   std::vector<Eigen::Vector3d> image_direction;
@@ -45,8 +45,7 @@ struct ReflexInput {
 // 3D primitives whose depth stereo cannot fix (Primitive3D::depth_reliable false: contours near the
 // epipolar direction), so no grasp is planned on a guessed depth.
 ReflexInput ReflexInputFromStereo(const StereoPerception& perception, const StereoCalibration& calibration,
-                                  const std::optional<Eigen::AlignedBox3d>& workspace,
-                                  bool reliable_depth_only = true);
+                                  const std::optional<Eigen::AlignedBox3d>& workspace, bool reliable_depth_only = true);
 
 // The gripper's volume for the embodiment check of ChooseEga, TCP frame [m] (models/gripper: fingers
 // 20 mm wide from the palm face 45 mm behind the TCP to 15 mm beyond it, 12 mm thick outside the
@@ -65,14 +64,14 @@ enum class EgaChoice : std::uint8_t {
            // one (reflex.cc ChooseEga)
   kFirst,  // the pair's first hypothesis (EGA1 on Π_1): a rule that ignores the geometry, for comparison
 };
-const char* ToString(EgaChoice c);                 // "fit", "first"
+const char* ToString(EgaChoice c);  // "fit", "first"
 bool ParseEgaChoice(const std::string& text, EgaChoice* out);
 
 struct ReflexParams {
   EgaParams ega;
   FilterParams filter;
   GraspGroupParams groups;
-  int min_group_size = 5;   // MarkLargeGroups: a large group has at least this many primitives
+  int min_group_size = 5;  // MarkLargeGroups: a large group has at least this many primitives
   EgaChoice choice = EgaChoice::kFit;
   // The separations EGA5 is chosen for: the pair must fit between the open jaws with clearance
   // (wide_opening − 2·8 mm, as FilterParams::max_pair_distance) and be wider than a pinch's opening
@@ -95,14 +94,14 @@ const std::array<FilterMode, 8>& TableTwoModes();
 
 struct ModePlan {
   FilterMode mode;
-  HypothesisSet set;          // pairs and their (up to 8) hypotheses
+  HypothesisSet set;              // pairs and their (up to 8) hypotheses
   std::vector<PairPlane> planes;  // per pair: its plane (PlaneFromPair)
-  std::vector<int> chosen;    // per pair: index into set.hypotheses of the EGA that is executed
-  std::vector<bool> feasible; // per pair: the chosen EGA passed the embodiment check
+  std::vector<int> chosen;        // per pair: index into set.hypotheses of the EGA that is executed
+  std::vector<bool> feasible;     // per pair: the chosen EGA passed the embodiment check
 };
 
 struct ReflexPlan {
-  ReflexInput input;                       // with groups set
+  ReflexInput input;  // with groups set
   GraspGroups groups;
   int large_groups = 0;
   std::array<GenerationCounts, 8> counts;  // TableTwoModes() order

@@ -6,8 +6,7 @@
 
 namespace tb::haptics {
 
-CalibrationFit FitSumCalibration(const std::vector<CalibrationSample>& samples,
-                                 const CalibrationFitOptions& options) {
+CalibrationFit FitSumCalibration(const std::vector<CalibrationSample>& samples, const CalibrationFitOptions& options) {
   for (size_t i = 0; i < samples.size(); ++i) {
     const CalibrationSample& s = samples[i];
     const double sum = s.conductance_s[0] + s.conductance_s[1] + s.conductance_s[2] + s.conductance_s[3];

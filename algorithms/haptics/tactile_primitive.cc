@@ -33,8 +33,7 @@ TactilePrimitive MakeTactilePrimitive(const Pose& X_WE, const Pose& X_ET, const 
   return prim;
 }
 
-ElasticityEstimate EstimateElasticity(const std::vector<ForceDistanceSample>& samples,
-                                      double contact_threshold_n) {
+ElasticityEstimate EstimateElasticity(const std::vector<ForceDistanceSample>& samples, double contact_threshold_n) {
   ElasticityEstimate est;
   if (samples.empty()) {
     return est;

@@ -21,10 +21,9 @@ using Pose = Eigen::Isometry3d;
 struct TactilePrimitive {
   Eigen::Vector3d X = Eigen::Vector3d::Zero();  // m, contact point in world
   Eigen::Vector3d n = Eigen::Vector3d::Zero();  // unit, outward normal of the touched surface, world
-  std::optional<double>
-      e;  // N/m, elasticity indicator: slope of force vs closing distance (larger = stiffer)
-  std::optional<double> w;             // N, weight indicator (see WeightIndicator)
-  double tilt_rad = 0.0;               // tilt of the surface relative to the pad, as estimated (diagnostic)
+  std::optional<double> e;  // N/m, elasticity indicator: slope of force vs closing distance (larger = stiffer)
+  std::optional<double> w;  // N, weight indicator (see WeightIndicator)
+  double tilt_rad = 0.0;    // tilt of the surface relative to the pad, as estimated (diagnostic)
   bool normal_from_dead_zone = false;  // n is the pad normal because P was inside the dead zone
 };
 

@@ -40,8 +40,8 @@ Eigen::Vector2d DirectionVector(const Quad& q);
 struct TipForceEstimate {
   Eigen::Vector3d f = Eigen::Vector3d::Zero();  // N, (fx north, fy east, fz compression): force on the pad
   Eigen::Vector2d p = Eigen::Vector2d::Zero();  // P after subtracting the zero offset p0
-  double tilt_rad = 0.0;      // φ, angle of the force from the pad normal (0 inside the dead zone)
-  double roll_rad = 0.0;      // β in (−π, π], lean direction from north towards west
+  double tilt_rad = 0.0;                        // φ, angle of the force from the pad normal (0 inside the dead zone)
+  double roll_rad = 0.0;                        // β in (−π, π], lean direction from north towards west
   bool in_dead_zone = false;  // |P| < dead_zone_p: tilt somewhere in [0, dead_zone], tangential reported 0
   bool saturated = false;     // |P| at or past the largest response (φ ≥ knee possible): tilt clamped
   bool valid = false;         // the sum of the quadrant forces is > 0 and finite

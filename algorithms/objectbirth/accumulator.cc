@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <unordered_map>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 namespace tb::objectbirth {
 namespace {
@@ -25,12 +25,14 @@ class Grid {
     for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
     index_.resize(prims.size());
     std::vector<int> fill(start_.begin(), start_.end() - 1);
-    for (size_t i = 0; i < prims.size(); ++i) index_[static_cast<size_t>(fill[static_cast<size_t>(cell_of[i])]++)] = static_cast<int>(i);
+    for (size_t i = 0; i < prims.size(); ++i)
+      index_[static_cast<size_t>(fill[static_cast<size_t>(cell_of[i])]++)] = static_cast<int>(i);
   }
   // Calls f(i) for every primitive within r px of p whose orientation is within t of theta.
   template <typename F>
   void ForMatches(cv::Point2d p, double theta, double r, double t, F f) const {
-    const int cx = Clamp(static_cast<int>(std::floor(p.x / cell_)), cols_), cy = Clamp(static_cast<int>(std::floor(p.y / cell_)), rows_);
+    const int cx = Clamp(static_cast<int>(std::floor(p.x / cell_)), cols_),
+              cy = Clamp(static_cast<int>(std::floor(p.y / cell_)), rows_);
     for (int y = std::max(0, cy - 1); y <= std::min(rows_ - 1, cy + 1); ++y) {
       for (int x = std::max(0, cx - 1); x <= std::min(cols_ - 1, cx + 1); ++x) {
         const int c = y * cols_ + x;
@@ -84,7 +86,8 @@ std::array<Eigen::AlignedBox3d, 3> GripperBoxes::AtWidth(double width) const {
   const double h = 0.5 * std::max(0.0, width);
   std::array<Eigen::AlignedBox3d, 3> out;
   out[0] = Eigen::AlignedBox3d(body.min() - m, body.max() + m);
-  out[1] = Eigen::AlignedBox3d(finger.min() + Eigen::Vector3d(0, h, 0) - m, finger.max() + Eigen::Vector3d(0, h, 0) + m);
+  out[1] =
+      Eigen::AlignedBox3d(finger.min() + Eigen::Vector3d(0, h, 0) - m, finger.max() + Eigen::Vector3d(0, h, 0) + m);
   // The right finger mirrors the left one in y.
   out[2] = Eigen::AlignedBox3d(Eigen::Vector3d(finger.min().x(), -finger.max().y() - h, finger.min().z()) - m,
                                Eigen::Vector3d(finger.max().x(), -finger.min().y() - h, finger.max().z()) + m);

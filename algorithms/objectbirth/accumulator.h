@@ -48,7 +48,7 @@ struct AccumulatorParams {
   BayesParams bayes;
   ConfirmationParams confirm;
   GripperBoxes gripper;
-  bool prune = true;             // false: nothing is forgotten (the "without Bayes pruning" baseline)
+  bool prune = true;  // false: nothing is forgotten (the "without Bayes pruning" baseline)
   // Beyond the paper (off by default): a confirmed primitive's position becomes the running mean of
   // its own and the positions of the new 3D primitives it explained (other views, so stereo depth
   // errors average out). Measured to help nothing on the box and to hurt on round objects, whose
@@ -68,29 +68,29 @@ struct AccumulatorParams {
 };
 
 struct AccumulatedPrimitive {
-  Primitive3D p;            // C1 frame of the current frame
-  int64_t id = -1;          // unique, in order of birth
-  int born = 0;             // frame of birth
-  int n = 0, m = 0;         // predictions counted / confirmed, first `window` only
-  double confidence = 0.46; // eq. 12 with (n, m)
+  Primitive3D p;             // C1 frame of the current frame
+  int64_t id = -1;           // unique, in order of birth
+  int born = 0;              // frame of birth
+  int n = 0, m = 0;          // predictions counted / confirmed, first `window` only
+  double confidence = 0.46;  // eq. 12 with (n, m)
   bool frozen = false;
-  bool predicted = false;   // this frame: projected into both images (an update took place)
-  bool confirmed = false;   // this frame: confirmed in both images
-  int observations = 1;     // 3D positions averaged into p.X (refine_positions)
+  bool predicted = false;  // this frame: projected into both images (an update took place)
+  bool confirmed = false;  // this frame: confirmed in both images
+  int observations = 1;    // 3D positions averaged into p.X (refine_positions)
 };
 
 struct FrameUpdate {
   int frame = 0;
-  int extracted = 0;        // 3D primitives of this frame
-  int predicted = 0;        // accumulated primitives predicted in view
-  int confirmed = 0;        // of those, confirmed
-  int explained = 0;        // extracted primitives explained by a confirmed prediction (not added)
+  int extracted = 0;  // 3D primitives of this frame
+  int predicted = 0;  // accumulated primitives predicted in view
+  int confirmed = 0;  // of those, confirmed
+  int explained = 0;  // extracted primitives explained by a confirmed prediction (not added)
   int added = 0;
-  int forgotten = 0;        // frozen below keep, deleted
+  int forgotten = 0;  // frozen below keep, deleted
   int gripper_removed = 0;
-  int size = 0;             // accumulated primitives after the update
-  int model = 0;            // of those, frozen with confidence >= keep
-  double ms = 0;            // wall time of Update()
+  int size = 0;   // accumulated primitives after the update
+  int model = 0;  // of those, frozen with confidence >= keep
+  double ms = 0;  // wall time of Update()
 };
 
 class Accumulator {

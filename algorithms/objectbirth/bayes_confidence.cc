@@ -15,7 +15,8 @@ void BayesParams::ValidateOrThrow() const {
   open01("alpha", alpha);
   open01("beta", beta);
   open01("gamma", gamma);
-  if (window < 1) throw std::invalid_argument("BayesParams.window: expected >= 1 frames, got " + std::to_string(window));
+  if (window < 1)
+    throw std::invalid_argument("BayesParams.window: expected >= 1 frames, got " + std::to_string(window));
   if (!(keep >= 0.0 && keep <= 1.0))
     throw std::invalid_argument("BayesParams.keep: expected a value in [0, 1], got " + std::to_string(keep));
 }

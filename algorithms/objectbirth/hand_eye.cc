@@ -67,7 +67,8 @@ Eigen::Isometry3d SolveHandEye(const std::vector<Eigen::Vector3d>& camera, const
     throw std::invalid_argument("SolveHandEye: expected at least 3 matching point pairs, got " +
                                 std::to_string(camera.size()) + " and " + std::to_string(world.size()));
   Eigen::Matrix3Xd src(3, camera.size()), dst(3, world.size());
-  for (size_t i = 0; i < camera.size(); ++i) src.col(static_cast<Eigen::Index>(i)) = camera[i], dst.col(static_cast<Eigen::Index>(i)) = world[i];
+  for (size_t i = 0; i < camera.size(); ++i)
+    src.col(static_cast<Eigen::Index>(i)) = camera[i], dst.col(static_cast<Eigen::Index>(i)) = world[i];
   Eigen::Isometry3d X(Eigen::umeyama(src, dst, false));
   if (rms != nullptr) {
     double s = 0;

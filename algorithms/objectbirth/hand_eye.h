@@ -18,27 +18,27 @@
 namespace tb::objectbirth {
 
 struct HandEyeParams {
-  Eigen::Vector3d centre{0.0, -0.22, 0.22};   // cube centre, world [m] (the fiducial stays in view)
-  double side = 0.10;                         // cube side [m]
+  Eigen::Vector3d centre{0.0, -0.22, 0.22};    // cube centre, world [m] (the fiducial stays in view)
+  double side = 0.10;                          // cube side [m]
   Eigen::Vector3d marker_E{0.0, 0.0, -0.113};  // ball centre in the TCP frame [m] (tool drawing)
-  double speed = 0.10;                        // m/s
-  double settle = 0.4;                        // s still before each capture
-  int min_corners = 6;                        // fewer seen: the calibration fails
+  double speed = 0.10;                         // m/s
+  double settle = 0.4;                         // s still before each capture
+  int min_corners = 6;                         // fewer seen: the calibration fails
   // The ball in HSV (OpenCV 8-bit: H in [0, 180)): hue within ±hue_tol of `hue`, saturation and value
   // at least these; blob area within [min_area, max_area] px.
   double hue = 150, hue_tol = 12, min_saturation = 120, min_value = 40;
   double min_area = 20, max_area = 5000;
-  double max_row_mismatch = 2.0;              // px: rectified rows of the two blobs must agree
-  void ValidateOrThrow() const;               // names "HandEyeParams.<field>"
+  double max_row_mismatch = 2.0;  // px: rectified rows of the two blobs must agree
+  void ValidateOrThrow() const;   // names "HandEyeParams.<field>"
 };
 
 struct HandEyeResult {
   bool ok = false;
-  std::string error;                          // why it failed ("too few corners seen", a refused move)
+  std::string error;  // why it failed ("too few corners seen", a refused move)
   int corners_seen = 0;
   Eigen::Isometry3d X_WC1 = Eigen::Isometry3d::Identity();
-  double rms = 0;                             // m, residual of the fit
-  std::vector<Eigen::Vector3d> world, camera; // the pairs used
+  double rms = 0;                              // m, residual of the fit
+  std::vector<Eigen::Vector3d> world, camera;  // the pairs used
 };
 
 // The ball's centre in one BGR image (centroid of the blob); false if no single blob qualifies.

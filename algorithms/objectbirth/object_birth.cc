@@ -97,14 +97,16 @@ BirthResult RunObjectBirth(Robot& robot, const StereoCalibration& calibration, c
     Result<StereoFrame> frame = robot.camera->capture();
     if (!st.ok() || !gs.ok() || !frame.ok()) {
       out.error = "frame " + std::to_string(f) + ": " +
-                  (!st.ok() ? st.status.ToString() : !gs.ok() ? gs.status.ToString() : frame.status.ToString());
+                  (!st.ok()   ? st.status.ToString()
+                   : !gs.ok() ? gs.status.ToString()
+                              : frame.status.ToString());
       return out;
     }
     const Pose X_WE = st.value.X_WE;
     if (f == 0) X_first = X_WE;
     // The object moves with the TCP: its world motion since the last frame, seen from C1.
-    const Eigen::Isometry3d motion_C = f == 0 ? Eigen::Isometry3d::Identity()
-                                              : Eigen::Isometry3d(X_C1W * X_WE * X_prev.inverse() * X_WC1);
+    const Eigen::Isometry3d motion_C =
+        f == 0 ? Eigen::Isometry3d::Identity() : Eigen::Isometry3d(X_C1W * X_WE * X_prev.inverse() * X_WC1);
     const Eigen::Isometry3d X_C1E = X_C1W * X_WE;
     const auto t0 = WallClock::now();
     // No optic flow: the confirmation test uses position and orientation only.

@@ -19,14 +19,14 @@
 namespace tb::objectbirth {
 
 struct BirthParams {
-  int frames = 32;                              // rotation steps; frames 0..frames are captured
-  double step_deg = 5.0;                        // rotation per frame
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // world frame, through the TCP; normalised on use
-  bool present = true;                          // move to present_position first
+  int frames = 32;                                     // rotation steps; frames 0..frames are captured
+  double step_deg = 5.0;                               // rotation per frame
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();     // world frame, through the TCP; normalised on use
+  bool present = true;                                 // move to present_position first
   Eigen::Vector3d present_position{0.0, -0.32, 0.36};  // world [m]: ≈ 0.38 m in front of the rig
-  double move_speed = 0.10;                     // m/s for the presentation move
-  double settle = 0.3;                          // s of stillness before each capture (the object swings)
-  double min_held_width = 0.004;                // m: jaws closed to this or less hold nothing
+  double move_speed = 0.10;                            // m/s for the presentation move
+  double settle = 0.3;                                 // s of stillness before each capture (the object swings)
+  double min_held_width = 0.004;                       // m: jaws closed to this or less hold nothing
   AccumulatorParams accumulator;
   // Throws std::invalid_argument naming "BirthParams.<field>" (a zero-length axis among them).
   void ValidateOrThrow() const;
@@ -42,12 +42,12 @@ class BirthObserver {
 
 struct BirthResult {
   bool ok = false;
-  std::string error;                // why it stopped early (a device refusal, nothing held)
-  int frames = 0;                   // rotation steps done (frames accumulated − 1)
+  std::string error;  // why it stopped early (a device refusal, nothing held)
+  int frames = 0;     // rotation steps done (frames accumulated − 1)
   std::vector<FrameUpdate> updates;
-  double front_end_ms = 0;          // sum over frames, wall time of StereoFrontEnd::Process
-  double accumulate_ms = 0;         // sum over frames, wall time of Accumulator::Update (both accumulators)
-  double turned_deg = 0;            // measured rotation of the TCP between the first and last frame
+  double front_end_ms = 0;   // sum over frames, wall time of StereoFrontEnd::Process
+  double accumulate_ms = 0;  // sum over frames, wall time of Accumulator::Update (both accumulators)
+  double turned_deg = 0;     // measured rotation of the TCP between the first and last frame
 };
 
 // Runs the whole sequence. `calibration` is the rig's calibration with the X_WC1 the robot believes;

@@ -290,7 +290,8 @@ void ContourOrientationParams::ValidateOrThrow() const {
   if (min_points < 2) Bad(o, "min_points", ">= 2", min_points);
   if (!(min_extent_px >= 0)) Bad(o, "min_extent_px", ">= 0 px", min_extent_px);
   if (!(outlier_factor >= 1)) Bad(o, "outlier_factor", ">= 1", outlier_factor);
-  if (quadratic_min_points != 0 && quadratic_min_points < 4) Bad(o, "quadratic_min_points", "0 (off) or >= 4", quadratic_min_points);
+  if (quadratic_min_points != 0 && quadratic_min_points < 4)
+    Bad(o, "quadratic_min_points", "0 (off) or >= 4", quadratic_min_points);
 }
 
 void FitContourOrientation(const std::vector<Primitive2D>& left, const Grouping& lg, const RectifiedGeometry& g,

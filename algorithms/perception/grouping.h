@@ -51,7 +51,7 @@ struct Grouping {
   std::vector<int> group;                     // large-group id per primitive, 0..num_groups−1
   std::vector<int> group_size;                // members per group id
   int num_groups = 0;
-  bool Linked(int i, int j) const;            // j ∈ N(i)
+  bool Linked(int i, int j) const;  // j ∈ N(i)
 };
 Grouping GroupPrimitives(const std::vector<Primitive2D>& primitives, const GroupingParams& params);
 
@@ -85,11 +85,11 @@ void SmoothAlongGroups(const std::vector<Primitive2D>& left, const Grouping& lef
 struct ContourOrientationParams {
   bool enabled = true;
   int hops = 5;
-  double radius_factor = 4.0;    // × ρ of the primitive [px]
-  double max_angle_deg = 25.0;   // 2D tangent of a supporting primitive vs the primitive's
-  double max_offset_px = 2.5;    // its 2D distance from the primitive's tangent line
+  double radius_factor = 4.0;   // × ρ of the primitive [px]
+  double max_angle_deg = 25.0;  // 2D tangent of a supporting primitive vs the primitive's
+  double max_offset_px = 2.5;   // its 2D distance from the primitive's tangent line
   int min_points = 3;
-  double min_extent_px = 6.0;    // along the tangent
+  double min_extent_px = 6.0;  // along the tangent
   double outlier_factor = 3.0;
   // With at least this many inliers the disparity profile is quadratic and Θ uses its slope at the
   // primitive (0 = always linear).

@@ -53,7 +53,6 @@ LocalSignal ComputeLocalSignal(const cv::Mat& intensity, double sigma, double ev
 // Same, writing into *out and reusing its buffers when the size matches (no allocation per frame;
 // page faults on fresh buffers cost more than the filtering on the project's VMs).
 // *scratch is a work buffer of the same kind.
-void ComputeLocalSignal(const cv::Mat& intensity, double sigma, double even_weight, LocalSignal* out,
-                        cv::Mat* scratch);
+void ComputeLocalSignal(const cv::Mat& intensity, double sigma, double even_weight, LocalSignal* out, cv::Mat* scratch);
 
 }  // namespace tb

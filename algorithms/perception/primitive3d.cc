@@ -198,7 +198,8 @@ std::vector<Primitive3D> ReconstructHypotheses(const std::vector<Primitive2D>& l
 
 std::vector<Primitive3D> ReconstructPrimitives(const std::vector<Primitive2D>& left,
                                                const std::vector<Primitive2D>& right, const StereoMatches& m,
-                                               const StereoCalibration& calibration, const ReconstructionParams& params) {
+                                               const StereoCalibration& calibration,
+                                               const ReconstructionParams& params) {
   std::vector<int> which;
   if (params.best_only) {
     for (int h : m.best)

@@ -32,18 +32,18 @@
 namespace tb {
 
 struct Primitive3D {
-  Eigen::Vector3d X = Eigen::Vector3d::Zero();      // position, C1 frame [m]
-  Eigen::Vector3d t = Eigen::Vector3d::UnitX();     // unit orientation Θ
-  Eigen::Vector3d gamma = Eigen::Vector3d::UnitY(); // unit side vector Γ (towards c_left)
-  double phase = 0;                                 // [rad], [−π, π)
+  Eigen::Vector3d X = Eigen::Vector3d::Zero();       // position, C1 frame [m]
+  Eigen::Vector3d t = Eigen::Vector3d::UnitX();      // unit orientation Θ
+  Eigen::Vector3d gamma = Eigen::Vector3d::UnitY();  // unit side vector Γ (towards c_left)
+  double phase = 0;                                  // [rad], [−π, π)
   bool is_line = false;
-  cv::Vec3d c_left, c_middle, c_right;              // RGB [0, 1], sides as in the left image
-  int left = -1, right = -1;                        // 2D primitive indices
-  int hypothesis = -1;                              // index into StereoMatches::hypotheses
-  cv::Point2d left_pos, right_pos;                  // left position and right correspondence point [px]
-  double confidence = 0;                            // internal confidence 1 − d_m
-  double external_confidence = 0;                   // c_ext from grouping (0 if not computed)
-  double conditioning = 0;                          // sin(angle between back-projected planes) ∈ [0, 1]
+  cv::Vec3d c_left, c_middle, c_right;  // RGB [0, 1], sides as in the left image
+  int left = -1, right = -1;            // 2D primitive indices
+  int hypothesis = -1;                  // index into StereoMatches::hypotheses
+  cv::Point2d left_pos, right_pos;      // left position and right correspondence point [px]
+  double confidence = 0;                // internal confidence 1 − d_m
+  double external_confidence = 0;       // c_ext from grouping (0 if not computed)
+  double conditioning = 0;              // sin(angle between back-projected planes) ∈ [0, 1]
   // sin(angle between the two back-projected planes of the LEFT image line, through the left point
   // and the right correspondence point) / sin(vergence angle at X): 1 for a contour perpendicular to
   // the epipolar plane, 0 for one in it; scale-free (≈ |sin| of the image angle to the rows for a
@@ -58,7 +58,7 @@ struct Primitive3D {
   // How Θ was estimated: 0 two back-projected planes of this primitive alone; 1 a 3D line fitted to the
   // positions of this primitive and its collinear left-image neighbours (ReconstructionParams.line_fit).
   int orientation_source = 0;
-  int group = -1;                                   // left-image group id (grouping.h), −1 if none
+  int group = -1;  // left-image group id (grouping.h), −1 if none
   // Multiple hypotheses (MultiHypothesisParams): 0 = the left primitive's best hypothesis, the one
   // single-hypothesis consumers read (IsBestHypothesis); k >= 1 = its k-th alternative. The
   // alternatives of one left primitive share `left` (the hypothesis group) with its rank-0 primitive.
@@ -70,18 +70,18 @@ inline bool IsBestHypothesis(const Primitive3D& p) { return p.hypothesis_rank ==
 
 // The projective geometry of a rectified rig, read from a StereoCalibration.
 struct RectifiedGeometry {
-  Eigen::Matrix<double, 3, 4> P1, P2;  // rectified projections (rectified left frame → pixels)
+  Eigen::Matrix<double, 3, 4> P1, P2;                // rectified projections (rectified left frame → pixels)
   Eigen::Matrix3d R1 = Eigen::Matrix3d::Identity();  // x_rect = R1 · x_C1
-  Eigen::Vector3d C1, C2;              // camera centres in the rectified left frame
+  Eigen::Vector3d C1, C2;                            // camera centres in the rectified left frame
   // Throws std::invalid_argument naming "StereoCalibration.<field>" if P1/P2 are not 3x4 (the
   // calibration is not rectified) or R1 is neither empty nor 3x3.
   static RectifiedGeometry FromCalibration(const StereoCalibration& calibration);
 };
 
 struct ReconstructionParams {
-  bool best_only = true;      // reconstruct only each left primitive's best hypothesis (else all kept)
-  double min_depth = 1e-6;    // discard points with z (rectified frame) at or below this [m]
-  double max_depth = 1e9;     // and beyond this [m]
+  bool best_only = true;    // reconstruct only each left primitive's best hypothesis (else all kept)
+  double min_depth = 1e-6;  // discard points with z (rectified frame) at or below this [m]
+  double max_depth = 1e9;   // and beyond this [m]
   // Discard primitives whose back-projected planes meet at less than asin(min_conditioning):
   // contours near the epipolar direction (docs/primitives_stereo.md §Reconstruction). 0 keeps all; e.g. 0.05
   // drops the worst.

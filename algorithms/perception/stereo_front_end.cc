@@ -164,20 +164,20 @@ StereoPerception StereoFrontEnd::ProcessScale(ScaleExtractors& ex, const cv::Mat
   const auto t6 = Clock::now();
   SmoothAlongGroups(out.left, out.left_groups, params_.smoothing_iterations, &out.primitives);
   const auto t7 = Clock::now();
-  FitContourOrientation(out.left, out.left_groups, geometry_, params_.contour_orientation,
-                        &out.primitives);
+  FitContourOrientation(out.left, out.left_groups, geometry_, params_.contour_orientation, &out.primitives);
   const auto t7b = Clock::now();
   if (params_.hypotheses.max_hypotheses > 1) {
     // Alternatives after the rank-0 chain, so smoothing and contour fits never see them.
-    const std::vector<std::vector<int>> alts = SelectAlternatives(out.matches, params_.matching, params_.hypotheses, &before_filter);
+    const std::vector<std::vector<int>> alts =
+        SelectAlternatives(out.matches, params_.matching, params_.hypotheses, &before_filter);
     std::vector<int> which;
     for (const std::vector<int>& a : alts) which.insert(which.end(), a.begin(), a.end());
     // Refined on a copy: `matches` keeps the alternatives as matched (the hypotheses' ROC is that of
     // K = 1); an alternative's refined disparity is its left_pos.x − right_pos.x.
     StereoMatches refined = out.matches;
     if (params_.matching.subpixel_refine) RefineSubpixel(out.left, params_.matching, images, which, &refined);
-    for (Primitive3D& q : ReconstructHypotheses(out.left, out.right, refined, calibration_,
-                                                params_.reconstruction, which)) {
+    for (Primitive3D& q :
+         ReconstructHypotheses(out.left, out.right, refined, calibration_, params_.reconstruction, which)) {
       const std::vector<int>& a = alts[static_cast<size_t>(q.left)];
       q.hypothesis_rank = static_cast<int>(std::find(a.begin(), a.end(), q.hypothesis) - a.begin()) + 1;
       q.group = out.left_groups.group[static_cast<size_t>(q.left)];
@@ -185,8 +185,8 @@ StereoPerception StereoFrontEnd::ProcessScale(ScaleExtractors& ex, const cv::Mat
     }
   }
   const auto t8 = Clock::now();
-  out.timing = {Ms(t0, t1),  Ms(t1, t2),  Ms(t2, t3),  Ms(t3, t4),
-                Ms(t4, t5),  Ms(t5b, t6) + Ms(t7b, t8), Ms(t6, t7), Ms(t0, t8)};
+  out.timing = {Ms(t0, t1), Ms(t1, t2), Ms(t2, t3), Ms(t3, t4), Ms(t4, t5), Ms(t5b, t6) + Ms(t7b, t8),
+                Ms(t6, t7), Ms(t0, t8)};
   out.timing.filter = Ms(t5, t5b);
   out.timing.orientation = Ms(t7, t7b);
   return out;

@@ -24,9 +24,9 @@ struct StereoFrontEndParams {
   PrimitiveParams primitives;
   StereoMatchParams matching;
   GroupingParams grouping;
-  ExternalConfidenceParams external;       // threshold −0.3 ([G]: best overall)
+  ExternalConfidenceParams external;  // threshold −0.3 ([G]: best overall)
   bool use_external_confidence = true;
-  int smoothing_iterations = 3;            // [G] Fig. 7c
+  int smoothing_iterations = 3;  // [G] Fig. 7c
   ReconstructionParams reconstruction;
   ContourOrientationParams contour_orientation;  // Θ from a 3D line through collinear neighbours
   // Empty: one scale with `primitives`. Else the scales to run (each 1..3, no repeats), each with
@@ -39,7 +39,7 @@ struct StereoFrontEndParams {
   // along groups nor given a contour-fitted Θ (both use rank 0 only), so a wrong alternative is not
   // pulled towards its neighbours' depth.
   MultiHypothesisParams hypotheses;
-  void ValidateOrThrow() const;            // validates every member; messages name the field
+  void ValidateOrThrow() const;  // validates every member; messages name the field
 };
 
 struct StereoFrontEndTiming {  // wall-clock milliseconds per stage
@@ -50,8 +50,8 @@ struct StereoFrontEndTiming {  // wall-clock milliseconds per stage
 };
 
 struct StereoPerception {
-  std::vector<Primitive2D> left, right;   // 2D primitives of each rectified image
-  StereoMatches matches;                  // all hypotheses, with c_ext and the final best per left primitive
+  std::vector<Primitive2D> left, right;  // 2D primitives of each rectified image
+  StereoMatches matches;                 // all hypotheses, with c_ext and the final best per left primitive
   Grouping left_groups, right_groups;
   // Left camera frame C1 [m]; primitives[k].left indexes `left`. Rank-0 primitives (one per left
   // primitive at most) first, then any alternatives (hypothesis_rank >= 1): a consumer that wants one

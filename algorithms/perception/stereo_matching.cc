@@ -37,8 +37,8 @@ class PatchCue {
     if (y0 < 0 || y0 + n_ > r32_.rows || x0 < 0 || x0 + n_ > r32_.cols) return false;
     const double s = rsum_.at<double>(y0 + n_, x0 + n_) - rsum_.at<double>(y0, x0 + n_) -
                      rsum_.at<double>(y0 + n_, x0) + rsum_.at<double>(y0, x0);
-    const double q = rsq_.at<double>(y0 + n_, x0 + n_) - rsq_.at<double>(y0, x0 + n_) -
-                     rsq_.at<double>(y0 + n_, x0) + rsq_.at<double>(y0, x0);
+    const double q = rsq_.at<double>(y0 + n_, x0 + n_) - rsq_.at<double>(y0, x0 + n_) - rsq_.at<double>(y0 + n_, x0) +
+                     rsq_.at<double>(y0, x0);
     const double rss = q - s * s / (n_ * n_);
     if (rss < flat_ * n_ * n_) return false;
     double dot = 0;  // the left window has zero mean, so Σ l·(r − r̄) = Σ l·r
@@ -135,8 +135,11 @@ class PatchCue {
   cv::Mat l_, r32_, rsum_, rsq_;
   std::vector<float> tmp_;
   static constexpr double flat_ = 1.0;
+
  public:
-  bool LeftFlat(double lss, size_t n) const { return lss < flat_ * n; }  // variance per pixel below 1 grey level²: a flat window
+  bool LeftFlat(double lss, size_t n) const {
+    return lss < flat_ * n;
+  }  // variance per pixel below 1 grey level²: a flat window
 };
 
 }  // namespace
@@ -145,7 +148,8 @@ void StereoMatchParams::ValidateOrThrow() const {
   if (!std::isfinite(min_disparity)) Bad("min_disparity", "a finite value", min_disparity);
   if (!(max_disparity >= min_disparity) || !std::isfinite(max_disparity))
     Bad("max_disparity", ">= min_disparity", max_disparity);
-  if (!(epipolar_tolerance >= 0) || epipolar_tolerance > 100) Bad("epipolar_tolerance", "[0, 100] px", epipolar_tolerance);
+  if (!(epipolar_tolerance >= 0) || epipolar_tolerance > 100)
+    Bad("epipolar_tolerance", "[0, 100] px", epipolar_tolerance);
   if (!(min_crossing_angle >= 0 && min_crossing_angle < M_PI / 2))
     Bad("min_crossing_angle", "[0, pi/2) rad", min_crossing_angle);
   if (!(segment_fraction > 0 && segment_fraction <= 1)) Bad("segment_fraction", "(0, 1]", segment_fraction);
@@ -184,8 +188,8 @@ StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vecto
 StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vector<Primitive2D>& right,
                           const StereoMatchParams& p, const StereoImages& images) {
   p.ValidateOrThrow();
-  if (!images.left.empty() && (images.left.type() != CV_8UC1 || images.right.type() != CV_8UC1 ||
-                               images.left.size() != images.right.size())) {
+  if (!images.left.empty() &&
+      (images.left.type() != CV_8UC1 || images.right.type() != CV_8UC1 || images.left.size() != images.right.size())) {
     throw std::invalid_argument("MatchStereo: images must be two CV_8UC1 grey images of one size");
   }
   PatchCue patch(images, p.patch_radius);
@@ -354,11 +358,13 @@ void MultiHypothesisParams::ValidateOrThrow() const {
   };
   if (max_hypotheses < 1 || max_hypotheses > 16) bad("max_hypotheses", "1..16", max_hypotheses);
   if (!(margin >= 0 && margin <= 1)) bad("margin", "a distance in [0, 1]", margin);
-  if (!(min_separation >= 0 && std::isfinite(min_separation))) bad("min_separation", "a finite disparity >= 0 px", min_separation);
+  if (!(min_separation >= 0 && std::isfinite(min_separation)))
+    bad("min_separation", "a finite disparity >= 0 px", min_separation);
 }
 
 std::vector<std::vector<int>> SelectAlternatives(const StereoMatches& m, const StereoMatchParams& match,
-                                                 const MultiHypothesisParams& p, const std::vector<int>* before_filter) {
+                                                 const MultiHypothesisParams& p,
+                                                 const std::vector<int>* before_filter) {
   p.ValidateOrThrow();
   const int nl = static_cast<int>(m.best.size());
   if (before_filter != nullptr && static_cast<int>(before_filter->size()) != nl) {

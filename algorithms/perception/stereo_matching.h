@@ -23,13 +23,13 @@
 namespace tb {
 
 struct StereoMatchParams {
-  double min_disparity = 0.0;         // [px]
-  double max_disparity = 200.0;       // [px], [G]; docs/primitives_stereo.md §Matching
-  double epipolar_tolerance = 1.5;    // [px] (not in the papers; docs/primitives_stereo.md §Matching)
-  double min_crossing_angle = 0.2618; // [rad] (15°): flatter lines use their centre x
-  double segment_fraction = 0.5;      // half-length of a right primitive's segment, in units of its ρ
-  double max_distance = 1.0;          // hypotheses with d_m above this are not kept (1: keep all)
-  double flow_epsilon = 1.0;          // [px/frame] ε of the flow distance
+  double min_disparity = 0.0;          // [px]
+  double max_disparity = 200.0;        // [px], [G]; docs/primitives_stereo.md §Matching
+  double epipolar_tolerance = 1.5;     // [px] (not in the papers; docs/primitives_stereo.md §Matching)
+  double min_crossing_angle = 0.2618;  // [rad] (15°): flatter lines use their centre x
+  double segment_fraction = 0.5;       // half-length of a right primitive's segment, in units of its ρ
+  double max_distance = 1.0;           // hypotheses with d_m above this are not kept (1: keep all)
+  double flow_epsilon = 1.0;           // [px/frame] ε of the flow distance
   // docs/primitives_stereo.md §Distances: θ 0.25, ϕ 0.25, colour 0.35, flow 0.15; plus the patch cue (images
   // only).
   ModalityWeights weights{0.25, 0.25, 0.35, 0.15, 1.0};
@@ -64,7 +64,7 @@ struct StereoMatchParams {
   // kept only where the parabola's minimum lies within ±subpixel_max px. Applied by FilterMatches.
   bool subpixel_refine = true;
   double subpixel_max = 0.75;
-  void ValidateOrThrow() const;       // throws std::invalid_argument naming StereoMatchParams.<field>
+  void ValidateOrThrow() const;  // throws std::invalid_argument naming StereoMatchParams.<field>
 };
 
 // Several hypotheses per left primitive ([G]: "multiple hypotheses are kept"; docs/primitives_stereo.md
@@ -84,7 +84,7 @@ struct MultiHypothesisParams {
   double margin = 0.15;         // on the combined distance d_m ∈ [0, 1]
   double min_separation = 1.5;  // [px]
   bool include_unmatched = true;
-  void ValidateOrThrow() const; // throws std::invalid_argument naming MultiHypothesisParams.<field>
+  void ValidateOrThrow() const;  // throws std::invalid_argument naming MultiHypothesisParams.<field>
 };
 
 // The rectified grey images a matcher may read (CV_8UC1, same size); both empty = no image cues.
@@ -93,22 +93,22 @@ struct StereoImages {
 };
 
 struct StereoHypothesis {
-  int left = -1, right = -1;   // indices into the left / right primitive lists
-  double disparity = 0;        // x_left − x*_right [px]
-  cv::Point2d right_point;     // (x*_right, y_left): the right correspondence point on the row
-  double row_offset = 0;       // y_left − y_right of the two primitive centres [px]
-  ModalityDistances d;         // per-modality distances in [0, 1]
-  double distance = 1;         // combined multi-modal distance d_m ∈ [0, 1]
+  int left = -1, right = -1;       // indices into the left / right primitive lists
+  double disparity = 0;            // x_left − x*_right [px]
+  cv::Point2d right_point;         // (x*_right, y_left): the right correspondence point on the row
+  double row_offset = 0;           // y_left − y_right of the two primitive centres [px]
+  ModalityDistances d;             // per-modality distances in [0, 1]
+  double distance = 1;             // combined multi-modal distance d_m ∈ [0, 1]
   double internal_confidence = 0;  // 1 − d_m
   double external_confidence = 0;  // c_ext ∈ [−1, 1] from grouping (grouping.h); 0 until computed
-  bool rejected = false;       // removed by the external-confidence filter
+  bool rejected = false;           // removed by the external-confidence filter
   bool from_patch_search = false;  // added by the patch search (StereoMatchParams.patch_search)
 };
 
 struct StereoMatches {
   std::vector<StereoHypothesis> hypotheses;  // sorted by left index, then ascending d_m
-  std::vector<int> first;  // per left primitive: its hypotheses are [first[i], first[i+1]); size L+1
-  std::vector<int> best;   // per left primitive: index into hypotheses, or −1 (no candidate)
+  std::vector<int> first;                    // per left primitive: its hypotheses are [first[i], first[i+1]); size L+1
+  std::vector<int> best;                     // per left primitive: index into hypotheses, or −1 (no candidate)
   int CandidateCount(int left) const { return first[left + 1] - first[left]; }
 };
 
@@ -138,7 +138,7 @@ std::vector<std::vector<int>> SelectAlternatives(const StereoMatches& matches, c
 
 // The sub-pixel refinement of FilterMatches (StereoMatchParams.subpixel_*, patch_radius) applied to the
 // hypotheses `which` (each at most once); nothing without images.
-void RefineSubpixel(const std::vector<Primitive2D>& left, const StereoMatchParams& params,
-                    const StereoImages& images, const std::vector<int>& which, StereoMatches* matches);
+void RefineSubpixel(const std::vector<Primitive2D>& left, const StereoMatchParams& params, const StereoImages& images,
+                    const std::vector<int>& which, StereoMatches* matches);
 
 }  // namespace tb

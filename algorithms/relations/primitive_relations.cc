@@ -184,8 +184,8 @@ double CoplanarFraction(const std::vector<LinePrimitive3D>& a, const std::vector
 
 }  // namespace
 
-bool ContoursParallel(const std::vector<LinePrimitive3D>& a, const std::vector<LinePrimitive3D>& b,
-                      double tau_par, double tau_e) {
+bool ContoursParallel(const std::vector<LinePrimitive3D>& a, const std::vector<LinePrimitive3D>& b, double tau_par,
+                      double tau_e) {
   if (a.empty() || b.empty()) return false;
   const double d_ab = MinDistance(a, b);
   return ParallelOneWay(a, b, tau_par, tau_e, d_ab) && ParallelOneWay(b, a, tau_par, tau_e, d_ab);

@@ -78,8 +78,8 @@ bool LinearlyDependent2D(cv::Point2d mi, double theta_i, cv::Point2d mj, double 
 double CoColority(const cv::Vec3d& ci, const cv::Vec3d& cj);
 
 struct ColouredEdge2D {
-  cv::Point2d pos;  // px
-  double theta = 0; // tangent orientation [rad]
+  cv::Point2d pos;        // px
+  double theta = 0;       // tangent orientation [rad]
   cv::Vec3d left, right;  // RGB [0, 1] on the −n and +n sides
 };
 // Which side of edge a faces edge b: +1 right (+n), −1 left (−n), 0 undecided (b lies within
@@ -114,8 +114,8 @@ ContourShape DescribeContour(const std::vector<LinePrimitive3D>& members);
 // IsParallel(a, b, tau_par) and the global test |d(a, b) − d(A, B)| < tau_e must hold, d(A, B) the
 // minimum distance between the contours. Checked from A to B and from B to A ([R] does not say; symmetric
 // here). Empty contours are not parallel.
-bool ContoursParallel(const std::vector<LinePrimitive3D>& a, const std::vector<LinePrimitive3D>& b,
-                      double tau_par, double tau_e);
+bool ContoursParallel(const std::vector<LinePrimitive3D>& a, const std::vector<LinePrimitive3D>& b, double tau_par,
+                      double tau_e);
 // Contour coplanarity ([R] §4.3, with "≥ r" as the text intends): the fraction of members of A
 // coplanar (Coplanarity ≥ cop_min) with at least ratio r of B is ≥ r, the same from B to A, and the
 // contours come closer than tau_e. Empty contours are not coplanar.

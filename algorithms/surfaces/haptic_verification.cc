@@ -35,19 +35,26 @@ void ProbeParams::ValidateOrThrow() const {
 
 const char* ToString(ProbeOutcome o) {
   switch (o) {
-    case ProbeOutcome::kContact: return "contact";
-    case ProbeOutcome::kNoContact: return "no_contact";
-    case ProbeOutcome::kUnreachable: return "unreachable";
-    case ProbeOutcome::kFault: return "fault";
+    case ProbeOutcome::kContact:
+      return "contact";
+    case ProbeOutcome::kNoContact:
+      return "no_contact";
+    case ProbeOutcome::kUnreachable:
+      return "unreachable";
+    case ProbeOutcome::kFault:
+      return "fault";
   }
   return "?";
 }
 
 const char* ToString(SurfaceVerdict v) {
   switch (v) {
-    case SurfaceVerdict::kValidated: return "validated";
-    case SurfaceVerdict::kRejected: return "rejected";
-    case SurfaceVerdict::kUnverified: return "unverified";
+    case SurfaceVerdict::kValidated:
+      return "validated";
+    case SurfaceVerdict::kRejected:
+      return "rejected";
+    case SurfaceVerdict::kUnverified:
+      return "unverified";
   }
   return "?";
 }
@@ -73,9 +80,7 @@ Eigen::Isometry3d ProbePose(const Eigen::Vector3d& tip_point, const Eigen::Vecto
 
 namespace {
 
-bool InWorkspace(const Robot& robot, const Eigen::Vector3d& p) {
-  return robot.arm->limits().workspace.contains(p);
-}
+bool InWorkspace(const Robot& robot, const Eigen::Vector3d& p) { return robot.arm->limits().workspace.contains(p); }
 
 Guard TransferGuard(const ProbeParams& params, const TouchReadout& readout) {
   Guard g;
@@ -181,7 +186,8 @@ ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip&
   Result<EndEffectorState> st = robot.arm->read();
   if (!f.ok() || !st.ok()) return finish(ProbeOutcome::kFault, "read failed during the hold");
   const QuadrantReading& raw = f.value.tips[static_cast<size_t>(params.tip)];
-  const haptics::Quad forces = haptics::QuadrantForces(tip.calibration, haptics::CountsToConductance(tip.readout, raw.q));
+  const haptics::Quad forces =
+      haptics::QuadrantForces(tip.calibration, haptics::CountsToConductance(tip.readout, raw.q));
   const haptics::TipForceEstimate est = haptics::EstimateTipForce(tip.model, forces, tip.p0);
   rec.p_raw = haptics::DirectionVector(forces);
   haptics::TactilePrimitive tp;
@@ -244,8 +250,9 @@ std::vector<int> ProbeOrder(const std::vector<Eigen::Vector3d>& points, const st
   return out;
 }
 
-bool CalibrateZeroDirection(Robot& robot, const TouchReadout& readout, const ProbeTip& tip, const Eigen::Vector3d& point,
-                            const Eigen::Vector3d& normal, const ProbeParams& params, int touches, Eigen::Vector2d* p0) {
+bool CalibrateZeroDirection(Robot& robot, const TouchReadout& readout, const ProbeTip& tip,
+                            const Eigen::Vector3d& point, const Eigen::Vector3d& normal, const ProbeParams& params,
+                            int touches, Eigen::Vector2d* p0) {
   std::vector<Eigen::Vector2d> ps;
   haptics::VisualMono ref;
   ref.M = point;

@@ -25,26 +25,26 @@
 namespace tb::surfaces {
 
 struct ProbeParams {
-  double start_offset = 0.03;      // m, tip start point off M along n
-  double overshoot = 0.015;        // m, how far past M the move goes before "no contact"
-  double approach_speed = 0.005;   // m/s, guarded straight move along −n
-  double transfer_speed = 0.10;    // m/s, free moves between probes
-  double clearance = 0.08;         // m, via point this far beyond the start point along n
-  double touch_threshold_n = 1.2;  // N, probe tip force that counts as contact (through the readout)
-  double max_wrist_force_n = 8.0;  // N, wrist guard during the approach (a collision of the tool body)
+  double start_offset = 0.03;         // m, tip start point off M along n
+  double overshoot = 0.015;           // m, how far past M the move goes before "no contact"
+  double approach_speed = 0.005;      // m/s, guarded straight move along −n
+  double transfer_speed = 0.10;       // m/s, free moves between probes
+  double clearance = 0.08;            // m, via point this far beyond the start point along n
+  double touch_threshold_n = 1.2;     // N, probe tip force that counts as contact (through the readout)
+  double max_wrist_force_n = 8.0;     // N, wrist guard during the approach (a collision of the tool body)
   double max_transfer_force_n = 2.0;  // N, wrist guard of the free moves (≈ 2× the inertial reading at 0.1 m/s)
-  double safe_height = 0.35;       // m, TCP height of the transfer moves (the pointing-down probe tip then clears 28 cm)
-  double hold_s = 0.3;             // s, hold after the stop before the tactile sample is taken
-  int tip = 0;                     // index of the probe tip in FingertipSensor::tips()
+  double safe_height = 0.35;  // m, TCP height of the transfer moves (the pointing-down probe tip then clears 28 cm)
+  double hold_s = 0.3;        // s, hold after the stop before the tactile sample is taken
+  int tip = 0;                // index of the probe tip in FingertipSensor::tips()
   Eigen::Isometry3d X_ET = Eigen::Isometry3d::Identity();  // probe tip frame in the TCP frame
-  int probes_per_surface = 3;      // contacts wanted on a validated surface
-  int max_candidates = 8;          // monos tried per surface (unreachable ones are skipped)
-  double min_probe_spacing = 0.02; // m, between the probe points of one surface
+  int probes_per_surface = 3;                              // contacts wanted on a validated surface
+  int max_candidates = 8;                                  // monos tried per surface (unreachable ones are skipped)
+  double min_probe_spacing = 0.02;                         // m, between the probe points of one surface
   // m: a contact confirms the mono only if it lies within this distance of M along the line (beyond the
   // paper, which validates on any contact); a contact farther away found *a* surface, not the predicted
   // one, and counts against it. 0 disables (any contact confirms, as in the paper).
   double agree_tolerance = 0.01;
-  void ValidateOrThrow() const;    // throws std::invalid_argument naming "ProbeParams.<field>"
+  void ValidateOrThrow() const;  // throws std::invalid_argument naming "ProbeParams.<field>"
 };
 
 // What the host believes about the probe tip: electronics, per-tip sum calibration, mechanics.
@@ -61,16 +61,16 @@ const char* ToString(ProbeOutcome o);
 struct ProbeRecord {
   int surface = -1, mono = -1;
   ProbeOutcome outcome = ProbeOutcome::kFault;
-  std::string reason;               // why unreachable / fault
-  haptics::VisualMono visual;       // the probed mono (world)
+  std::string reason;                                                              // why unreachable / fault
+  haptics::VisualMono visual;                                                      // the probed mono (world)
   Eigen::Vector3d start = Eigen::Vector3d::Zero(), end = Eigen::Vector3d::Zero();  // tip line, world
-  haptics::MultiSensorialPrimitive ms;   // tactile set on contact
-  double travelled = 0;             // m along the approach
-  double offset = 0;                // m, contact point beyond M along −n (travelled − start_offset)
-  bool agrees = false;              // contact within agree_tolerance of M
-  double stop_force_n = 0;          // N, tip force at the stop (readout)
+  haptics::MultiSensorialPrimitive ms;                                             // tactile set on contact
+  double travelled = 0;                                                            // m along the approach
+  double offset = 0;                                // m, contact point beyond M along −n (travelled − start_offset)
+  bool agrees = false;                              // contact within agree_tolerance of M
+  double stop_force_n = 0;                          // N, tip force at the stop (readout)
   Eigen::Vector2d p_raw = Eigen::Vector2d::Zero();  // direction vector of the hold sample, before p0
-  double duration_s = 0;            // device time of the whole probe (transfer, approach, hold, retreat)
+  double duration_s = 0;  // device time of the whole probe (transfer, approach, hold, retreat)
 };
 
 enum class SurfaceVerdict { kValidated, kRejected, kUnverified };
@@ -78,8 +78,8 @@ const char* ToString(SurfaceVerdict v);
 
 struct SurfaceToProbe {
   int id = -1;
-  std::vector<int> mono_ids;                 // candidate order (caller's ids, reported back)
-  std::vector<haptics::VisualMono> monos;    // world frame, same order
+  std::vector<int> mono_ids;               // candidate order (caller's ids, reported back)
+  std::vector<haptics::VisualMono> monos;  // world frame, same order
 };
 
 struct SurfaceVerification {
@@ -103,8 +103,9 @@ ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip&
 // surface whose normal is known to be `normal` at `point` (e.g. the bare table top, straight down); the
 // mean raw direction vector of the contacts is the P of a touch normal to the pad. Returns false (and
 // leaves *p0) if fewer than 1 touch made contact.
-bool CalibrateZeroDirection(Robot& robot, const TouchReadout& readout, const ProbeTip& tip, const Eigen::Vector3d& point,
-                            const Eigen::Vector3d& normal, const ProbeParams& params, int touches, Eigen::Vector2d* p0);
+bool CalibrateZeroDirection(Robot& robot, const TouchReadout& readout, const ProbeTip& tip,
+                            const Eigen::Vector3d& point, const Eigen::Vector3d& normal, const ProbeParams& params,
+                            int touches, Eigen::Vector2d* p0);
 
 // The verification loop over surfaces, in order: per surface, candidates in order, skipping those closer
 // than min_probe_spacing to an earlier probe point; stops at the first no-contact (the whole group is

@@ -63,10 +63,10 @@ MonoGrid ExtractMonos(const cv::Mat& bgr, const std::vector<cv::Point2d>& edges,
       const int x = margin + static_cast<int>(std::lround(col * params.spacing));
       const int y = margin + static_cast<int>(std::lround(row * params.spacing));
       const int x0 = x - r, y0 = y - r, x1 = x + r + 1, y1 = y + r + 1;
-      const cv::Vec3d s = sum.at<cv::Vec3d>(y1, x1) - sum.at<cv::Vec3d>(y0, x1) - sum.at<cv::Vec3d>(y1, x0) +
-                          sum.at<cv::Vec3d>(y0, x0);
-      const cv::Vec3d q = sqsum.at<cv::Vec3d>(y1, x1) - sqsum.at<cv::Vec3d>(y0, x1) -
-                          sqsum.at<cv::Vec3d>(y1, x0) + sqsum.at<cv::Vec3d>(y0, x0);
+      const cv::Vec3d s =
+          sum.at<cv::Vec3d>(y1, x1) - sum.at<cv::Vec3d>(y0, x1) - sum.at<cv::Vec3d>(y1, x0) + sum.at<cv::Vec3d>(y0, x0);
+      const cv::Vec3d q = sqsum.at<cv::Vec3d>(y1, x1) - sqsum.at<cv::Vec3d>(y0, x1) - sqsum.at<cv::Vec3d>(y1, x0) +
+                          sqsum.at<cv::Vec3d>(y0, x0);
       bool homogeneous = true;
       cv::Vec3d mean_bgr;
       for (int k = 0; k < 3; ++k) {

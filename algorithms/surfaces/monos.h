@@ -16,17 +16,17 @@
 namespace tb::surfaces {
 
 struct Mono2D {
-  cv::Point2d x;     // px, patch centre (integer pixel)
-  cv::Vec3d c;       // RGB in [0, 1], patch mean
+  cv::Point2d x;         // px, patch centre (integer pixel)
+  cv::Vec3d c;           // RGB in [0, 1], patch mean
   int row = 0, col = 0;  // grid indices
 };
 
 struct MonoParams {
-  double spacing = 10.0;          // px, grid step (the statistics paper samples every 10 px)
-  int patch_radius = 4;           // px, patch = (2r+1)²
-  double max_channel_std = 0.03;  // homogeneity threshold on every channel's std (RGB [0, 1])
-  double min_edge_distance = 6.0; // px, no edge primitive closer than this
-  int border = 8;                 // px, no grid point closer than this to the image border
+  double spacing = 10.0;           // px, grid step (the statistics paper samples every 10 px)
+  int patch_radius = 4;            // px, patch = (2r+1)²
+  double max_channel_std = 0.03;   // homogeneity threshold on every channel's std (RGB [0, 1])
+  double min_edge_distance = 6.0;  // px, no edge primitive closer than this
+  int border = 8;                  // px, no grid point closer than this to the image border
   // Throws std::invalid_argument naming "MonoParams.<field>" and the expected range.
   void ValidateOrThrow() const;
 };

@@ -110,7 +110,8 @@ int EdgeIndex::Nearest(cv::Point2d p, double radius) const {
     if (u < 0 || v < 0 || u >= near_.cols || v >= near_.rows || near_.at<uchar>(v, u) == 0) return -1;
   }
   const int reach = static_cast<int>(std::ceil(radius / cell_));
-  const int bx = static_cast<int>(std::floor((p.x - x0_) / cell_)), by = static_cast<int>(std::floor((p.y - y0_) / cell_));
+  const int bx = static_cast<int>(std::floor((p.x - x0_) / cell_)),
+            by = static_cast<int>(std::floor((p.y - y0_) / cell_));
   int best = -1;
   double best_d = radius;
   for (int j = std::max(0, by - reach); j <= std::min(h_ - 1, by + reach); ++j)
@@ -226,8 +227,8 @@ std::vector<Vote> CastVotes(const Mono2D& mono, const Ray& ray, const std::vecto
       v.depth = depth;
       v.X = ray.origin + depth * ray.dir;
       v.n = TowardsCamera(p.n, ray);
-      const double dbar = 0.5 * (std::hypot(a.x.x - mono.x.x, a.x.y - mono.x.y) +
-                                 std::hypot(b.x.x - mono.x.x, b.x.y - mono.x.y));
+      const double dbar =
+          0.5 * (std::hypot(a.x.x - mono.x.x, a.x.y - mono.x.y) + std::hypot(b.x.x - mono.x.x, b.x.y - mono.x.y));
       v.reliability = std::exp(-dbar / params.reliability_sigma) * 0.5 * (a.confidence + b.confidence);
       v.edge_a = cand[ia].index;
       v.edge_b = cand[ib].index;
@@ -298,8 +299,8 @@ Combined CombineWeightedMean(const std::vector<Vote>& votes, const Ray& ray) {
 
 double Quadric::Value(const Eigen::Vector3d& X) const {
   const double x = X.x(), y = X.y(), z = X.z();
-  return k[0] * x * x + k[1] * y * y + k[2] * z * z + k[3] * x * y + k[4] * y * z + k[5] * x * z + k[6] * x +
-         k[7] * y + k[8] * z - 1.0;
+  return k[0] * x * x + k[1] * y * y + k[2] * z * z + k[3] * x * y + k[4] * y * z + k[5] * x * z + k[6] * x + k[7] * y +
+         k[8] * z - 1.0;
 }
 
 Eigen::Vector3d Quadric::Gradient(const Eigen::Vector3d& X) const {
@@ -458,7 +459,8 @@ SurfacePrediction PredictSurfaces(const MonoGrid& grid, const std::vector<Voting
       stack.pop_back();
       neighbours(m, [&](int j) {
         const Mono3D& b = out.monos[static_cast<size_t>(j)];
-        if (comp[static_cast<size_t>(j)] >= 0 || !b.predicted || b.area != out.monos[static_cast<size_t>(m)].area) return;
+        if (comp[static_cast<size_t>(j)] >= 0 || !b.predicted || b.area != out.monos[static_cast<size_t>(m)].area)
+          return;
         if (!coplanar(out.monos[static_cast<size_t>(m)], b)) return;
         comp[static_cast<size_t>(j)] = n_comp;
         stack.push_back(j);

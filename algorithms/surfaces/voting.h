@@ -32,13 +32,13 @@ namespace tb::surfaces {
 // line element. Sides as in algorithms/perception/primitive2d.h: c_left on −n, c_right on +n,
 // n = (−sin θ, cos θ).
 struct VotingEdge {
-  cv::Point2d x;                 // px
-  double theta = 0;              // rad, tangent orientation
-  cv::Vec3d c_left, c_right;     // RGB [0, 1]
+  cv::Point2d x;                                 // px
+  double theta = 0;                              // rad, tangent orientation
+  cv::Vec3d c_left, c_right;                     // RGB [0, 1]
   Eigen::Vector3d X = Eigen::Vector3d::Zero();   // m, camera frame
   Eigen::Vector3d t = Eigen::Vector3d::UnitX();  // line direction (any sign)
-  int group = -1;                // contour group, −1 none
-  double confidence = 1.0;       // [0, 1]
+  int group = -1;                                // contour group, −1 none
+  double confidence = 1.0;                       // [0, 1]
   // False for a 2D edge without a trusted 3D reconstruction: it still bounds monos (stops the search,
   // splits areas) but casts no vote.
   bool has_3d = true;
@@ -47,28 +47,28 @@ struct VotingEdge {
 struct VotingParams {
   // Bounding-edge search.
   int n_directions = 16;
-  double r_min = 3.0;           // px
-  double r_max = 100.0;         // px (the statistics paper's 100 px pair neighbourhood)
-  int n_steps = 49;             // → 2 px steps from 3 to 99 px
-  double omega = 2.5;           // px, neighbourhood of a step
-  bool add_group = false;       // add the hit edge's whole group
+  double r_min = 3.0;      // px
+  double r_max = 100.0;    // px (the statistics paper's 100 px pair neighbourhood)
+  int n_steps = 49;        // → 2 px steps from 3 to 99 px
+  double omega = 2.5;      // px, neighbourhood of a step
+  bool add_group = false;  // add the hit edge's whole group
   // Pairs.
-  double min_cocolority = 0.9;                      // coc = 1 − |Δrgb|/√3
+  double min_cocolority = 0.9;                        // coc = 1 − |Δrgb|/√3
   double max_coplanarity_angle = 0.3490658503988659;  // rad, 20° (the statistics paper's Tp)
   double linear_dependence = 0.9396926207859084;      // t_h = cos 20°
-  double min_pair_distance = 0.005;                 // m, 3D centres closer than this span no plane
-  double max_ray_plane_sine = 0.05;                 // reject planes the ray meets at < ~3°
+  double min_pair_distance = 0.005;                   // m, 3D centres closer than this span no plane
+  double max_ray_plane_sine = 0.05;                   // reject planes the ray meets at < ~3°
   // Votes.
   double reliability_sigma = 50.0;  // px
   int histogram_bins = 20;
-  double min_bin_width = 0.005;     // m
-  double max_depth = 10.0;          // m, votes beyond (or behind the camera) are dropped
+  double min_bin_width = 0.005;  // m
+  double max_depth = 10.0;       // m, votes beyond (or behind the camera) are dropped
   // Areas and the quadric correction.
   double max_normal_angle = 0.3490658503988659;  // rad, Tp = 20°: neighbours' predictions coplanar
   double max_distance_ratio = 0.5;               // Td: d(plane_a, X_b)/|X_a − X_b| below this
   int min_support = 9;                           // predictions per surface (9 quadric coefficients)
   double plane_tolerance = 0.002;                // m, RMS: a plane explains the surface, quadric terms 0
-  void ValidateOrThrow() const;  // throws std::invalid_argument naming "VotingParams.<field>"
+  void ValidateOrThrow() const;                  // throws std::invalid_argument naming "VotingParams.<field>"
 };
 
 struct Ray {
@@ -142,9 +142,9 @@ Combined CombineWeightedMean(const std::vector<Vote>& votes, const Ray& ray);
 
 // S(X) = XᵀAX + bᵀX − 1 with coefficients (a, b, c, d, e, f, g, h, i) of the printed form.
 struct Quadric {
-  std::array<double, 9> k{};  // a b c d e f g h i
-  bool planar = false;        // a..f are 0 (the plane model was selected)
-  double rms = 0;             // m, RMS point-to-surface distance (first order) of the fit
+  std::array<double, 9> k{};                     // a b c d e f g h i
+  bool planar = false;                           // a..f are 0 (the plane model was selected)
+  double rms = 0;                                // m, RMS point-to-surface distance (first order) of the fit
   double Value(const Eigen::Vector3d& X) const;  // S(X) (0 on the surface)
   Eigen::Vector3d Gradient(const Eigen::Vector3d& X) const;
   // Ray ∩ S: the positive root nearest `hint` (depth along the ray); false if none.
@@ -157,14 +157,14 @@ Quadric FitQuadric(const std::vector<Eigen::Vector3d>& points, double plane_tole
 
 struct Mono3D {
   Mono2D mono;
-  bool predicted = false;        // at least one vote
-  Eigen::Vector3d X = Eigen::Vector3d::Zero(), n = Eigen::Vector3d::UnitZ();  // final (corrected if so)
+  bool predicted = false;                                                               // at least one vote
+  Eigen::Vector3d X = Eigen::Vector3d::Zero(), n = Eigen::Vector3d::UnitZ();            // final (corrected if so)
   Eigen::Vector3d X_vote = Eigen::Vector3d::Zero(), n_vote = Eigen::Vector3d::UnitZ();  // histogram
   int n_votes = 0;
   double reliability = 0;
-  int area = -1;                 // colour area
-  int surface = -1;              // predicted surface id (index into SurfacePrediction::surfaces), −1 none
-  bool corrected = false;        // X, n from the surface's quadric
+  int area = -1;           // colour area
+  int surface = -1;        // predicted surface id (index into SurfacePrediction::surfaces), −1 none
+  bool corrected = false;  // X, n from the surface's quadric
 };
 
 struct PredictedSurface {
@@ -172,13 +172,15 @@ struct PredictedSurface {
   std::vector<int> members;  // indices into SurfacePrediction::monos
   Quadric quadric;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  cv::Vec3d colour;          // mean mono colour
+  cv::Vec3d colour;  // mean mono colour
 };
 
-struct SurfaceTiming { double monos_ms = 0, votes_ms = 0, areas_ms = 0, fit_ms = 0, total_ms = 0; };
+struct SurfaceTiming {
+  double monos_ms = 0, votes_ms = 0, areas_ms = 0, fit_ms = 0, total_ms = 0;
+};
 
 struct SurfacePrediction {
-  std::vector<Mono3D> monos;            // one per 2D mono of the grid, same order
+  std::vector<Mono3D> monos;  // one per 2D mono of the grid, same order
   std::vector<PredictedSurface> surfaces;
   MonoGrid grid;
   SurfaceTiming timing;

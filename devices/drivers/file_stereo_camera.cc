@@ -60,7 +60,8 @@ Result<StereoFrame> FileStereoCamera::do_capture() {
       return {{StatusCode::kFault, *paths[k] + ": image is " + std::to_string(raw[k].cols) + "x" +
                                        std::to_string(raw[k].rows) + ", the calibration expects " +
                                        std::to_string(calibration_.image_size.width) + "x" +
-                                       std::to_string(calibration_.image_size.height)}, {}};
+                                       std::to_string(calibration_.image_size.height)},
+              {}};
     }
   }
   rectifier_.Apply(raw[0], raw[1], f.left, f.right);
@@ -89,8 +90,8 @@ std::vector<std::pair<std::string, std::string>> PairImageFiles(const std::strin
   if (l.empty()) throw std::runtime_error(left_pattern + ": no left images match");
   if (r.empty()) throw std::runtime_error(right_pattern + ": no right images match");
   if (l.size() != r.size()) {
-    throw std::runtime_error(left_pattern + " and " + right_pattern + ": " + std::to_string(l.size()) +
-                             " left but " + std::to_string(r.size()) + " right images");
+    throw std::runtime_error(left_pattern + " and " + right_pattern + ": " + std::to_string(l.size()) + " left but " +
+                             std::to_string(r.size()) + " right images");
   }
   std::vector<std::pair<std::string, std::string>> out;
   for (size_t i = 0; i < l.size(); ++i) out.emplace_back(l[i], r[i]);

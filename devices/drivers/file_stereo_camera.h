@@ -29,7 +29,7 @@ struct FileStereoCameraConfig {
   std::vector<std::pair<std::string, std::string>> pairs;  // (left, right) image paths, in order
   bool already_rectified = false;  // images on disk are rectified already (e.g. written by the simulator)
   bool loop = false;
-  double frame_period = 0.1;       // s between consecutive pairs
+  double frame_period = 0.1;  // s between consecutive pairs
 };
 
 class FileStereoCamera : public StereoCamera {

@@ -26,8 +26,8 @@ cv::Mat ReadImageFile(const std::string& path, int flags) {
     };
     const double w = be32(16), hgt = be32(20);
     if (w * hgt > kMaxImagePixels) {
-      throw std::runtime_error(path + ": PNG header claims " + std::to_string(static_cast<long long>(w)) +
-                               "x" + std::to_string(static_cast<long long>(hgt)) + " pixels, more than the " +
+      throw std::runtime_error(path + ": PNG header claims " + std::to_string(static_cast<long long>(w)) + "x" +
+                               std::to_string(static_cast<long long>(hgt)) + " pixels, more than the " +
                                std::to_string(static_cast<long long>(kMaxImagePixels)) +
                                " an image may have (truncated or hostile file?)");
     }
@@ -39,8 +39,7 @@ cv::Mat ReadImageFile(const std::string& path, int flags) {
     throw std::runtime_error(path + ": cannot decode the image: " + e.what());
   }
   if (img.empty())
-    throw std::runtime_error(path +
-                             ": cannot decode the image (corrupt or not an image format OpenCV reads)");
+    throw std::runtime_error(path + ": cannot decode the image (corrupt or not an image format OpenCV reads)");
   return img;
 }
 

@@ -80,7 +80,8 @@ class RecClock : public Clock {
 
 class RecArm : public EndEffector {
  public:
-  RecArm(EndEffector* inner, StreamRecorder* rec) : EndEffector(inner->name(), inner->limits()), inner_(inner), rec_(rec) {}
+  RecArm(EndEffector* inner, StreamRecorder* rec)
+      : EndEffector(inner->name(), inner->limits()), inner_(inner), rec_(rec) {}
   double period() const override { return inner_->period(); }
 
  protected:
@@ -223,9 +224,11 @@ Status RecordingRobot::Begin(const std::string& dir) {
   dev["format"] = "graspbed-trial-recording";
   dev["version"] = 1;
   dev["clock"] = {{"period", inner_.clock->period()}, {"start", stream::Num(inner_.clock->now())}};
-  dev["arm"] = {{"name", inner_.arm->name()}, {"period", inner_.arm->period()},
+  dev["arm"] = {{"name", inner_.arm->name()},
+                {"period", inner_.arm->period()},
                 {"limits", stream::SafetyLimitsJson(inner_.arm->limits())}};
-  dev["gripper"] = {{"name", inner_.gripper->name()}, {"info", stream::GripperInfoJson(inner_.gripper->info())},
+  dev["gripper"] = {{"name", inner_.gripper->name()},
+                    {"info", stream::GripperInfoJson(inner_.gripper->info())},
                     {"limits", stream::SafetyLimitsJson(inner_.gripper->limits())}};
   if (inner_.tactile != nullptr) {
     Json tips = Json::array();

@@ -76,7 +76,8 @@ class ReplayArm : public EndEffector {
  public:
   ReplayArm(ReplaySession* s, const Json& j)
       : EndEffector(stream::At(j, "name").get<std::string>(), stream::SafetyLimitsFrom(stream::At(j, "limits"))),
-        s_(s), period_(stream::At(j, "period").get<double>()) {}
+        s_(s),
+        period_(stream::At(j, "period").get<double>()) {}
   double period() const override { return period_; }
 
  protected:
@@ -107,7 +108,8 @@ class ReplayGripper : public Gripper {
  public:
   ReplayGripper(ReplaySession* s, const Json& j)
       : Gripper(stream::At(j, "name").get<std::string>(), stream::SafetyLimitsFrom(stream::At(j, "limits"))),
-        s_(s), info_(stream::GripperInfoFrom(stream::At(j, "info"))) {}
+        s_(s),
+        info_(stream::GripperInfoFrom(stream::At(j, "info"))) {}
   GripperInfo info() const override { return info_; }
 
  protected:
@@ -173,7 +175,8 @@ class ReplayCamera : public StereoCamera {
     if (r.ok()) {
       try {
         r.value.left = ReadImageFile((fs::path(s_->dir) / e->at("left").get<std::string>()).string(), cv::IMREAD_COLOR);
-        r.value.right = ReadImageFile((fs::path(s_->dir) / e->at("right").get<std::string>()).string(), cv::IMREAD_COLOR);
+        r.value.right =
+            ReadImageFile((fs::path(s_->dir) / e->at("right").get<std::string>()).string(), cv::IMREAD_COLOR);
       } catch (const std::exception& err) {
         return {fault(err.what()), {}};
       }
@@ -204,7 +207,8 @@ ReplayRobot::ReplayRobot(const std::string& dir) : dir_(dir), session_(std::make
                                            stream::NumFrom(stream::At(c, "start"), "clock.start"));
     arm_ = std::make_unique<ReplayArm>(session_.get(), stream::At(dev, "arm"));
     gripper_ = std::make_unique<ReplayGripper>(session_.get(), stream::At(dev, "gripper"));
-    if (!stream::At(dev, "tactile").is_null()) tactile_ = std::make_unique<ReplayTactile>(session_.get(), dev.at("tactile"));
+    if (!stream::At(dev, "tactile").is_null())
+      tactile_ = std::make_unique<ReplayTactile>(session_.get(), dev.at("tactile"));
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(devices_path.string() + ": " + e.what());
   } catch (const nlohmann::json::exception& e) {
@@ -223,7 +227,8 @@ ReplayRobot::ReplayRobot(const std::string& dir) : dir_(dir), session_(std::make
     ++n;
     try {
       Json e = Json::parse(line);
-      if (stream::At(e, "seq").get<long>() != n - 1) throw std::runtime_error("field 'seq': expected " + std::to_string(n - 1));
+      if (stream::At(e, "seq").get<long>() != n - 1)
+        throw std::runtime_error("field 'seq': expected " + std::to_string(n - 1));
       stream::At(e, "dev").get<std::string>();
       stream::At(e, "op").get<std::string>();
       stream::StatusFrom(stream::At(e, "status"));
@@ -253,8 +258,7 @@ Status ReplayRobot::Start() {
 bool ReplayRobot::TakeMarker(const std::string& name, bool skip) {
   ReplaySession& s = *session_;
   if (skip) {
-    while (s.next < s.events.size() &&
-           !(s.events[s.next].at("dev") == "marker" && s.events[s.next].at("op") == name)) {
+    while (s.next < s.events.size() && !(s.events[s.next].at("dev") == "marker" && s.events[s.next].at("op") == name)) {
       ++s.next;
     }
   }

@@ -137,9 +137,9 @@ Status RobotiqGripper::on_activate() {
   };
   if (Status s = retry([&] { return Write(0x00, 0, 0, 0); }); !s.ok()) return s;
   if (Status s = retry([&] { return Write(0x01, 0, 0, 0); }); !s.ok()) return s;
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(config_.activation_timeout));
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(config_.activation_timeout));
   while (std::chrono::steady_clock::now() < deadline) {
     Result<robotiq::Status> st = ReadStatus();
     if (st.status.code() == StatusCode::kFault) return st.status;
@@ -153,7 +153,8 @@ Status RobotiqGripper::on_activate() {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  return {StatusCode::kTimeout, name() + ": activation not complete within " + std::to_string(config_.activation_timeout) + " s"};
+  return {StatusCode::kTimeout,
+          name() + ": activation not complete within " + std::to_string(config_.activation_timeout) + " s"};
 }
 
 Status RobotiqGripper::on_deactivate() { return Status::Ok(); }
@@ -180,7 +181,8 @@ Result<GripperState> RobotiqGripper::do_read() {
   out.target_width = Width(s.gPR);
   out.moving = s.gGTO && s.gOBJ == 0;
   out.stalled = s.gOBJ == 1 || s.gOBJ == 2;
-  out.width_rate = last_stamp_ >= 0.0 && out.stamp > last_stamp_ ? (out.width - last_width_) / (out.stamp - last_stamp_) : 0.0;
+  out.width_rate =
+      last_stamp_ >= 0.0 && out.stamp > last_stamp_ ? (out.width - last_width_) / (out.stamp - last_stamp_) : 0.0;
   last_width_ = out.width;
   last_stamp_ = out.stamp;
   return {Status::Ok(), out};

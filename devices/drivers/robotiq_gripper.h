@@ -32,15 +32,15 @@ typedef struct _modbus modbus_t;
 namespace tb {
 
 struct RobotiqConfig {
-  std::string port;          // e.g. /dev/ttyUSB0
+  std::string port;  // e.g. /dev/ttyUSB0
   int baud = 115200;
-  int slave_id = 9;          // the gripper's default Modbus address
-  double min_width = 0.0, max_width = 0.085;  // m at rPR 255 / 0
+  int slave_id = 9;                             // the gripper's default Modbus address
+  double min_width = 0.0, max_width = 0.085;    // m at rPR 255 / 0
   double min_speed = 0.020, max_speed = 0.150;  // m/s at rSP 0 / 255
   double min_force = 20.0, max_force = 235.0;   // N at rFR 0 / 255
-  double response_timeout = 0.1;   // s per Modbus transaction
-  int max_failures = 3;            // consecutive failed transactions before the device faults
-  double activation_timeout = 5.0; // s
+  double response_timeout = 0.1;                // s per Modbus transaction
+  int max_failures = 3;                         // consecutive failed transactions before the device faults
+  double activation_timeout = 5.0;              // s
 };
 
 // The register codec, shared with the tests' emulator.

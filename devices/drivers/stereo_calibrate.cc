@@ -65,8 +65,7 @@ StereoCalibrationResult CalibrateStereo(const std::vector<std::pair<std::string,
     for (size_t i = 0; i < out.rejected.size() && i < 5; ++i) why += "\n  skipped " + out.rejected[i];
     if (out.rejected.size() > 5) why += "\n  ... and " + std::to_string(out.rejected.size() - 5) + " more";
     throw std::runtime_error("stereo calibration: only " + std::to_string(out.pairs_used) +
-                             " pair(s) with the chessboard found in both images; at least 3 are needed" +
-                             why);
+                             " pair(s) with the chessboard found in both images; at least 3 are needed" + why);
   }
   StereoCalibration& c = out.calibration;
   c.image_size = size;
@@ -79,8 +78,7 @@ StereoCalibrationResult CalibrateStereo(const std::vector<std::pair<std::string,
   out.rms = cv::stereoCalibrate(objects, left_pts, right_pts, c.K1, c.D1, c.K2, c.D2, size, c.R, c.T, E, F,
                                 cv::CALIB_USE_INTRINSIC_GUESS | cv::CALIB_FIX_K3,
                                 cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-6));
-  cv::stereoRectify(c.K1, c.D1, c.K2, c.D2, size, c.R, c.T, c.R1, c.R2, c.P1, c.P2, c.Q,
-                    cv::CALIB_ZERO_DISPARITY, 0.0);
+  cv::stereoRectify(c.K1, c.D1, c.K2, c.D2, size, c.R, c.T, c.R1, c.R2, c.P1, c.P2, c.Q, cv::CALIB_ZERO_DISPARITY, 0.0);
   return out;
 }
 

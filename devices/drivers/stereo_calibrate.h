@@ -20,7 +20,7 @@ struct ChessboardSpec {
 
 struct StereoCalibrationResult {
   StereoCalibration calibration;
-  double rms = 0.0;                   // px, stereo reprojection error
+  double rms = 0.0;  // px, stereo reprojection error
   int pairs_used = 0;
   std::vector<std::string> rejected;  // "left|right: why"
 };

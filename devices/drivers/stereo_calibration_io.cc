@@ -1,11 +1,11 @@
 #include "devices/drivers/stereo_calibration_io.h"
 
+#include <yaml-cpp/yaml.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <opencv2/core/persistence.hpp>
-#include <yaml-cpp/yaml.h>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -36,8 +36,9 @@ void CheckDeclaredHeader(const cv::FileNode& node, const std::string& path, cons
   const int r = static_cast<int>(rows), c = static_cast<int>(cols);
   constexpr int kMaxSide = 16;
   if (r < 1 || c < 1 || r > kMaxSide || c > kMaxSide) {
-    Fail(path, key, "declares a " + std::to_string(r) + "x" + std::to_string(c) +
-                        " matrix (a calibration matrix has 1 to " + std::to_string(kMaxSide) + " rows and columns)");
+    Fail(path, key,
+         "declares a " + std::to_string(r) + "x" + std::to_string(c) + " matrix (a calibration matrix has 1 to " +
+             std::to_string(kMaxSide) + " rows and columns)");
   }
   if (!dt.isString()) Fail(path, key, "matrix 'dt' must be a type string such as d");
   const std::string type = static_cast<std::string>(dt);
@@ -47,8 +48,9 @@ void CheckDeclaredHeader(const cv::FileNode& node, const std::string& path, cons
   if (i == 0) channels = 1;
   if (channels != 1) Fail(path, key, "matrix 'dt' must have one channel, got '" + type + "'");
   if (!data.isSeq() || static_cast<long>(data.size()) != static_cast<long>(r) * c) {
-    Fail(path, key, "declares a " + std::to_string(r) + "x" + std::to_string(c) + " matrix but 'data' holds " +
-                        (data.isSeq() ? std::to_string(data.size()) : std::string("no list of")) + " values");
+    Fail(path, key,
+         "declares a " + std::to_string(r) + "x" + std::to_string(c) + " matrix but 'data' holds " +
+             (data.isSeq() ? std::to_string(data.size()) : std::string("no list of")) + " values");
   }
 }
 
@@ -67,8 +69,7 @@ cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& path, const cha
   if (m.empty()) Fail(path, key, "not an opencv-matrix (expected rows, cols, dt, data)");
   if (m.channels() != 1) Fail(path, key, "has " + std::to_string(m.channels()) + " channels (expected 1)");
   if (m.rows != rows || m.cols != cols) {
-    Fail(path, key,
-         "expected a " + std::to_string(rows) + "x" + std::to_string(cols) + " matrix, got " + ShapeOf(m));
+    Fail(path, key, "expected a " + std::to_string(rows) + "x" + std::to_string(cols) + " matrix, got " + ShapeOf(m));
   }
   cv::Mat out;
   m.convertTo(out, CV_64F);
@@ -126,8 +127,7 @@ int ReadPositiveInt(const cv::FileStorage& fs, const std::string& path, const ch
 }
 
 void CheckCameraMatrix(const std::string& path, const char* key, const cv::Mat& K) {
-  if (!(K.at<double>(0, 0) > 0.0 && K.at<double>(1, 1) > 0.0))
-    Fail(path, key, "focal lengths must be positive");
+  if (!(K.at<double>(0, 0) > 0.0 && K.at<double>(1, 1) > 0.0)) Fail(path, key, "focal lengths must be positive");
   if (K.at<double>(1, 0) != 0.0 || K.at<double>(2, 0) != 0.0 || K.at<double>(2, 1) != 0.0 ||
       std::abs(K.at<double>(2, 2) - 1.0) > 1e-12) {
     Fail(path, key, "not a camera matrix (expected [fx s cx; 0 fy cy; 0 0 1])");
@@ -171,32 +171,27 @@ void WriteStereoCalibration(const std::string& path, const StereoCalibration& c)
      << mat64(c.D2).reshape(1, 1);
   fs << "R" << mat64(c.R) << "T" << mat64(c.T).reshape(1, 3);
   if (all_rect) {
-    fs << "R1" << mat64(c.R1) << "R2" << mat64(c.R2) << "P1" << mat64(c.P1) << "P2" << mat64(c.P2) << "Q"
-       << mat64(c.Q);
+    fs << "R1" << mat64(c.R1) << "R2" << mat64(c.R2) << "P1" << mat64(c.P1) << "P2" << mat64(c.P2) << "Q" << mat64(c.Q);
   }
   cv::Mat X(4, 4, CV_64F);
   for (int r = 0; r < 4; ++r)
     for (int col = 0; col < 4; ++col) X.at<double>(r, col) = c.X_WC1.matrix()(r, col);
   fs << "X_WC1" << X;
   fs.release();
-  if (!std::filesystem::exists(path))
-    throw std::runtime_error(path + ": writing the stereo calibration failed");
+  if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": writing the stereo calibration failed");
 }
 
 // The fields, once the file is known to be a non-empty regular file.
 static StereoCalibration ReadStereoCalibrationChecked(const std::string& path);
 
 StereoCalibration ReadStereoCalibration(const std::string& path) {
-  if (!std::filesystem::exists(path))
-    throw std::runtime_error(path + ": stereo calibration file does not exist");
+  if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": stereo calibration file does not exist");
   // OpenCV answers these with a bare assertion that names no file.
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
-    throw std::runtime_error(path +
-                             ": expected a stereo calibration file (.yaml, .xml or .json), got a directory");
+    throw std::runtime_error(path + ": expected a stereo calibration file (.yaml, .xml or .json), got a directory");
   if (!std::filesystem::is_regular_file(path, ec))
-    throw std::runtime_error(
-        path + ": expected a stereo calibration file (.yaml, .xml or .json), got a special file");
+    throw std::runtime_error(path + ": expected a stereo calibration file (.yaml, .xml or .json), got a special file");
   if (std::filesystem::file_size(path, ec) == 0 && !ec)
     throw std::runtime_error(path +
                              ": the stereo calibration file is empty (expected image_width, image_height, "
@@ -251,8 +246,9 @@ static void CheckYamlStructure(const std::string& path) {
     }
   }
   if (!any_key)
-    throw std::runtime_error(path + ": cannot parse the stereo calibration: expected one YAML map of the keys "
-                                    "image_width, image_height, K1, D1, K2, D2, R, T at its top level");
+    throw std::runtime_error(path +
+                             ": cannot parse the stereo calibration: expected one YAML map of the keys "
+                             "image_width, image_height, K1, D1, K2, D2, R, T at its top level");
 }
 
 static StereoCalibration ReadStereoCalibrationChecked(const std::string& path) {
@@ -284,8 +280,7 @@ static StereoCalibration ReadStereoCalibrationChecked(const std::string& path) {
     for (const char* k : kRectKeys) {
       if (!Present(fs, k)) missing += std::string(missing.empty() ? "" : ", ") + k;
     }
-    Fail(path, missing,
-         "missing: the rectification keys R1, R2, P1, P2, Q must be all present or all absent");
+    Fail(path, missing, "missing: the rectification keys R1, R2, P1, P2, Q must be all present or all absent");
   }
   if (rect_present == 5) {
     c.R1 = ReadMatrix(fs, path, "R1", 3, 3);

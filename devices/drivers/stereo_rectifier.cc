@@ -23,8 +23,7 @@ bool RectificationIsIdentity(const StereoCalibration& c) {
     K.convertTo(k, p3.type());
     return cv::norm(p3, k, cv::NORM_INF) < 1e-6;
   };
-  return zero(c.D1) && zero(c.D2) && identity(c.R1) && identity(c.R2) && same_k(c.P1, c.K1) &&
-         same_k(c.P2, c.K2);
+  return zero(c.D1) && zero(c.D2) && identity(c.R1) && identity(c.R2) && same_k(c.P1, c.K1) && same_k(c.P2, c.K2);
 }
 
 StereoRectifier::StereoRectifier(const StereoCalibration& c) {
@@ -33,8 +32,7 @@ StereoRectifier::StereoRectifier(const StereoCalibration& c) {
   cv::initUndistortRectifyMap(c.K2, c.D2, c.R2, c.P2, c.image_size, CV_32FC1, map_rx_, map_ry_);
 }
 
-void StereoRectifier::Apply(const cv::Mat& left, const cv::Mat& right, cv::Mat& out_left,
-                            cv::Mat& out_right) const {
+void StereoRectifier::Apply(const cv::Mat& left, const cv::Mat& right, cv::Mat& out_left, cv::Mat& out_right) const {
   if (identity()) {
     out_left = left;
     out_right = right;

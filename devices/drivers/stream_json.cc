@@ -67,9 +67,9 @@ Vec3 Vec3From(const Json& j, const char* field) {
 }
 
 StatusCode StatusCodeFrom(const std::string& name) {
-  for (StatusCode c : {StatusCode::kOk, StatusCode::kNotActive, StatusCode::kInvalidArgument,
-                       StatusCode::kLimitExceeded, StatusCode::kFault, StatusCode::kTimeout,
-                       StatusCode::kUnavailable}) {
+  for (StatusCode c :
+       {StatusCode::kOk, StatusCode::kNotActive, StatusCode::kInvalidArgument, StatusCode::kLimitExceeded,
+        StatusCode::kFault, StatusCode::kTimeout, StatusCode::kUnavailable}) {
     if (name == ToString(c)) return c;
   }
   throw std::runtime_error("field 'status.code': unknown status code '" + name + "'");
@@ -106,8 +106,12 @@ EndEffectorState EndEffectorStateFrom(const Json& j) {
 }
 
 Json GripperStateJson(const GripperState& s) {
-  return {{"stamp", Num(s.stamp)},   {"width", Num(s.width)},   {"width_rate", Num(s.width_rate)},
-          {"target_width", Num(s.target_width)}, {"moving", s.moving}, {"stalled", s.stalled}};
+  return {{"stamp", Num(s.stamp)},
+          {"width", Num(s.width)},
+          {"width_rate", Num(s.width_rate)},
+          {"target_width", Num(s.target_width)},
+          {"moving", s.moving},
+          {"stalled", s.stalled}};
 }
 
 GripperState GripperStateFrom(const Json& j) {
@@ -158,9 +162,9 @@ TactileFrame TactileFrameFrom(const Json& j) {
 }
 
 Json SafetyLimitsJson(const SafetyLimits& l) {
-  return {{"max_linear_speed", l.max_linear_speed}, {"max_angular_speed", l.max_angular_speed},
-          {"max_wrist_force", l.max_wrist_force},   {"max_grip_force", l.max_grip_force},
-          {"max_finger_speed", l.max_finger_speed}, {"workspace_min", Vec3Json(l.workspace.min())},
+  return {{"max_linear_speed", l.max_linear_speed},      {"max_angular_speed", l.max_angular_speed},
+          {"max_wrist_force", l.max_wrist_force},        {"max_grip_force", l.max_grip_force},
+          {"max_finger_speed", l.max_finger_speed},      {"workspace_min", Vec3Json(l.workspace.min())},
           {"workspace_max", Vec3Json(l.workspace.max())}};
 }
 
@@ -178,8 +182,8 @@ SafetyLimits SafetyLimitsFrom(const Json& j) {
 }
 
 Json GripperInfoJson(const GripperInfo& i) {
-  return {{"min_width", i.min_width}, {"max_width", i.max_width}, {"max_force", i.max_force},
-          {"max_speed", i.max_speed}};
+  return {
+      {"min_width", i.min_width}, {"max_width", i.max_width}, {"max_force", i.max_force}, {"max_speed", i.max_speed}};
 }
 
 GripperInfo GripperInfoFrom(const Json& j) {
@@ -191,9 +195,7 @@ GripperInfo GripperInfoFrom(const Json& j) {
   return i;
 }
 
-Json TipInfoJson(const TipInfo& t) {
-  return {{"name", t.name}, {"unit", t.unit}, {"sample_rate", t.sample_rate}};
-}
+Json TipInfoJson(const TipInfo& t) { return {{"name", t.name}, {"unit", t.unit}, {"sample_rate", t.sample_rate}}; }
 
 TipInfo TipInfoFrom(const Json& j) {
   TipInfo t;

@@ -18,15 +18,15 @@ namespace tb::stream {
 
 using Json = nlohmann::json;
 
-Json Num(double v);                  // null for NaN/inf
+Json Num(double v);                                // null for NaN/inf
 double NumFrom(const Json& j, const char* field);  // null -> NaN
 
-Json PoseJson(const Pose& X);        // [R00 R01 R02 R10 .. R22 tx ty tz]: 12 numbers, exact
+Json PoseJson(const Pose& X);  // [R00 R01 R02 R10 .. R22 tx ty tz]: 12 numbers, exact
 Pose PoseFrom(const Json& j, const char* field);
 Json Vec3Json(const Vec3& v);
 Vec3 Vec3From(const Json& j, const char* field);
 
-Json StatusJson(const Status& s);    // {"code": "ok"} or {"code": "fault", "message": "..."}
+Json StatusJson(const Status& s);  // {"code": "ok"} or {"code": "fault", "message": "..."}
 Status StatusFrom(const Json& j);
 StatusCode StatusCodeFrom(const std::string& name);  // throws for an unknown name
 

@@ -59,8 +59,8 @@ Status SerialTactileBoard::on_activate() {
   tcflush(port_.fd(), TCIFLUSH);  // old bytes would be stale readings
   stop_ = false;
   reader_ = std::thread(&SerialTactileBoard::ReaderLoop, this);
-  const Steady::time_point deadline =
-      Steady::now() + std::chrono::duration_cast<Steady::duration>(std::chrono::duration<double>(config_.first_frame_timeout));
+  const Steady::time_point deadline = Steady::now() + std::chrono::duration_cast<Steady::duration>(
+                                                          std::chrono::duration<double>(config_.first_frame_timeout));
   while (Steady::now() < deadline) {
     {
       std::lock_guard<std::mutex> lock(mu_);

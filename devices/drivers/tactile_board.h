@@ -31,19 +31,19 @@
 namespace tb {
 
 struct TactileBoardConfig {
-  std::string port;                       // e.g. /dev/ttyACM0 or /dev/serial/by-id/...
+  std::string port;  // e.g. /dev/ttyACM0 or /dev/serial/by-id/...
   int baud = 115200;
   std::vector<std::string> tips = {"left", "right"};  // in the board's order
-  double sample_rate = 10.0;              // Hz, the board's frame rate (TipInfo::sample_rate)
-  int adc_max = 1023;                     // largest plausible count (10-bit ADC)
-  double outer_newtons_per_count = 0.0;   // outer channels → N (0: the board has none)
-  double watchdog = 0.35;                 // s without a valid frame → fault (3.5 periods at 10 Hz)
-  double first_frame_timeout = 1.0;       // s, in activate()
+  double sample_rate = 10.0;                          // Hz, the board's frame rate (TipInfo::sample_rate)
+  int adc_max = 1023;                                 // largest plausible count (10-bit ADC)
+  double outer_newtons_per_count = 0.0;               // outer channels → N (0: the board has none)
+  double watchdog = 0.35;                             // s without a valid frame → fault (3.5 periods at 10 Hz)
+  double first_frame_timeout = 1.0;                   // s, in activate()
 };
 
 struct TactileBoardStats {
   tactile_board::ParserStats parser;
-  uint64_t seq_gaps = 0;       // frames missing between consecutive sequence numbers
+  uint64_t seq_gaps = 0;  // frames missing between consecutive sequence numbers
 };
 
 class SerialTactileBoard : public FingertipSensor {
@@ -76,10 +76,10 @@ class SerialTactileBoard : public FingertipSensor {
   tactile_board::Parser parser_;
   bool have_frame_ = false;
   tactile_board::BoardFrame latest_;
-  double latest_time_ = 0.0;     // s since the first frame after activation
+  double latest_time_ = 0.0;  // s since the first frame after activation
   Steady::time_point last_valid_;
   bool line_lost_ = false;
-  std::string bad_frame_;        // why the last frame was unusable ("" = fine)
+  std::string bad_frame_;  // why the last frame was unusable ("" = fine)
   uint16_t last_seq_ = 0;
   uint32_t last_us_ = 0;
   double board_time_ = 0.0;

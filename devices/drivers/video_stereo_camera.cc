@@ -97,8 +97,8 @@ Status VideoStereoCamera::CheckSize(const cv::Mat& m, const std::string& what) c
   if (m.size() == calibration_.image_size && m.type() == CV_8UC3) return Status::Ok();
   return {StatusCode::kFault, name() + ": " + what + ": frame is " + std::to_string(m.cols) + "x" +
                                   std::to_string(m.rows) + " (type " + std::to_string(m.type()) +
-                                  "), the calibration expects " + std::to_string(calibration_.image_size.width) +
-                                  "x" + std::to_string(calibration_.image_size.height) + " BGR"};
+                                  "), the calibration expects " + std::to_string(calibration_.image_size.width) + "x" +
+                                  std::to_string(calibration_.image_size.height) + " BGR"};
 }
 
 Result<StereoFrame> VideoStereoCamera::do_capture() {
@@ -107,7 +107,8 @@ Result<StereoFrame> VideoStereoCamera::do_capture() {
   if (sbs_) {
     cv::Mat both;
     double t = 0.0;
-    if (!Next(left_, &both, &t)) return {{StatusCode::kUnavailable, name() + ": " + left_.name + ": no more frames"}, {}};
+    if (!Next(left_, &both, &t))
+      return {{StatusCode::kUnavailable, name() + ": " + left_.name + ": no more frames"}, {}};
     if (both.cols % 2 != 0) return {{StatusCode::kFault, name() + ": side-by-side frame of odd width"}, {}};
     l = both.colRange(0, both.cols / 2).clone();
     r = both.colRange(both.cols / 2, both.cols).clone();
@@ -115,13 +116,15 @@ Result<StereoFrame> VideoStereoCamera::do_capture() {
   } else {
     double tl = 0.0, tr = 0.0;
     if (!Next(left_, &l, &tl)) return {{StatusCode::kUnavailable, name() + ": " + left_.name + ": no more frames"}, {}};
-    if (!Next(right_, &r, &tr)) return {{StatusCode::kUnavailable, name() + ": " + right_.name + ": no more frames"}, {}};
+    if (!Next(right_, &r, &tr))
+      return {{StatusCode::kUnavailable, name() + ": " + right_.name + ": no more frames"}, {}};
     int skips = 0;
     while (std::abs(tl - tr) > config_.pair_tolerance) {
       if (++skips > config_.max_skips) {
         return {{StatusCode::kFault, name() + ": no frame pair within " + std::to_string(config_.pair_tolerance) +
                                          " s after " + std::to_string(config_.max_skips) + " frames (left " +
-                                         std::to_string(tl) + " s, right " + std::to_string(tr) + " s)"}, {}};
+                                         std::to_string(tl) + " s, right " + std::to_string(tr) + " s)"},
+                {}};
       }
       Source& older = tl < tr ? left_ : right_;
       cv::Mat& frame = tl < tr ? l : r;

@@ -26,13 +26,13 @@ namespace tb {
 
 struct VideoStereoCameraConfig {
   std::string calibration_file;
-  std::string left, right;        // two sources: file paths or device paths
-  std::string side_by_side;       // or one source holding both views side by side
-  bool already_rectified = false; // the frames are rectified already
+  std::string left, right;         // two sources: file paths or device paths
+  std::string side_by_side;        // or one source holding both views side by side
+  bool already_rectified = false;  // the frames are rectified already
   // s; a pair's two timestamps may differ by at most this. Default: a third of a 30 fps period, well
   // under half of any common frame period, so a pair never straddles two frames of the other side.
   double pair_tolerance = 0.011;
-  int max_skips = 10;             // frames one side may be read ahead to find its partner
+  int max_skips = 10;  // frames one side may be read ahead to find its partner
 };
 
 class VideoStereoCamera : public StereoCamera {

@@ -18,8 +18,9 @@ namespace {
 // The scenario without this stage's own keys (the ega source refuses unknown ones); *filter gets them.
 Scenario SplitParams(Scenario s, TableFilterParams* filter) {
   std::map<std::string, std::string>& params = s.generator->params;
-  for (const auto& [key, field] : {std::pair{"table_min_height", &filter->min_height},
-                                   std::pair{"table_max_height", &filter->max_height}, std::pair{"floor_z", &filter->table_z}}) {
+  for (const auto& [key, field] :
+       {std::pair{"table_min_height", &filter->min_height}, std::pair{"table_max_height", &filter->max_height},
+        std::pair{"floor_z", &filter->table_z}}) {
     auto it = params.find(key);
     if (it == params.end()) continue;
     char* end = nullptr;

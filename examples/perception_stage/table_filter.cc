@@ -9,8 +9,9 @@ namespace tb::examples {
 void TableFilterParams::ValidateOrThrow() const {
   if (!std::isfinite(table_z)) throw std::invalid_argument("TableFilterParams.table_z: expected a finite height");
   if (!std::isfinite(min_height) || !std::isfinite(max_height) || min_height > max_height)
-    throw std::invalid_argument("TableFilterParams.min_height/max_height: expected finite values with min <= max, got " +
-                                std::to_string(min_height) + " > " + std::to_string(max_height));
+    throw std::invalid_argument(
+        "TableFilterParams.min_height/max_height: expected finite values with min <= max, got " +
+        std::to_string(min_height) + " > " + std::to_string(max_height));
 }
 
 int FilterByTableHeight(const TableFilterParams& params, ReflexInput* input) {

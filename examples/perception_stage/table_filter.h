@@ -15,9 +15,9 @@
 namespace tb::examples {
 
 struct TableFilterParams {
-  double table_z = 0.0;      // world height of the support plane [m]
-  double min_height = 0.003; // keep X.z >= table_z + min_height (edges on the table plane itself go)
-  double max_height = 0.40;  // and X.z <= table_z + max_height [m]
+  double table_z = 0.0;          // world height of the support plane [m]
+  double min_height = 0.003;     // keep X.z >= table_z + min_height (edges on the table plane itself go)
+  double max_height = 0.40;      // and X.z <= table_z + max_height [m]
   void ValidateOrThrow() const;  // std::invalid_argument naming TableFilterParams.<field>
 };
 

@@ -11,9 +11,10 @@ TopEdgePinchParams TopEdgePinchParams::FromParams(const std::map<std::string, st
                                                   const std::string& where) {
   TopEdgePinchParams p;
   const std::map<std::string, double*> lengths{
-      {"grasp_depth", &p.grasp_depth}, {"tip_offset", &p.tip_offset},       {"opening", &p.opening},
-      {"max_pinch_width", &p.max_pinch_width}, {"max_tilt_deg", &p.max_tilt_deg},
-      {"min_separation", &p.min_separation},   {"floor_z", &p.floor_z},     {"floor_clearance", &p.floor_clearance}};
+      {"grasp_depth", &p.grasp_depth},   {"tip_offset", &p.tip_offset},
+      {"opening", &p.opening},           {"max_pinch_width", &p.max_pinch_width},
+      {"max_tilt_deg", &p.max_tilt_deg}, {"min_separation", &p.min_separation},
+      {"floor_z", &p.floor_z},           {"floor_clearance", &p.floor_clearance}};
   for (const auto& [key, value] : params) {
     const std::string field = where + ": generator.params." + key + ": ";
     char* end = nullptr;
@@ -47,7 +48,8 @@ std::vector<EdgePinch> PlanTopEdgePinches(const std::vector<GraspPrimitive>& edg
     for (size_t k = 0; k < edges.size(); ++k) {
       const GraspPrimitive& e = edges[k];
       const double norm = e.t.norm(), horizontal = e.t.head<2>().norm();
-      if (used[k] || !e.X.allFinite() || !(norm > 0) || horizontal < std::max(min_horizontal * norm - 1e-12, 1e-9)) continue;
+      if (used[k] || !e.X.allFinite() || !(norm > 0) || horizontal < std::max(min_horizontal * norm - 1e-12, 1e-9))
+        continue;
       bool apart = true;
       for (const EdgePinch& q : out)
         apart = apart && (e.X - edges[static_cast<size_t>(q.primitive)].X).head<2>().norm() >= p.min_separation;
@@ -60,8 +62,7 @@ std::vector<EdgePinch> PlanTopEdgePinches(const std::vector<GraspPrimitive>& edg
     const double tips_z = std::max(e.X.z() - p.grasp_depth, p.floor_z + p.floor_clearance);
     EdgePinch pinch;
     pinch.primitive = best;
-    MakeToolPose(Vec3(e.X.x(), e.X.y(), tips_z + p.tip_offset), -Vec3::UnitZ(), Vec3::UnitZ().cross(t_h),
-                 &pinch.X_WE);
+    MakeToolPose(Vec3(e.X.x(), e.X.y(), tips_z + p.tip_offset), -Vec3::UnitZ(), Vec3::UnitZ().cross(t_h), &pinch.X_WE);
     out.push_back(pinch);
   }
   return out;

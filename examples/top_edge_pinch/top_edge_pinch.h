@@ -22,13 +22,13 @@
 namespace tb::examples {
 
 struct TopEdgePinchParams {
-  int pinches = 1;               // grasp slots per layout
-  double grasp_depth = 0.008;    // fingertips pass the edge by this, downwards [m]
-  double tip_offset = 0.015;     // fingertips beyond the TCP (models/gripper) [m]
-  double opening = 0.04;         // initial jaw width [m]
-  double max_pinch_width = 0.02; // a pinch stopping wider is "too wide" [m]
-  double max_tilt_deg = 30.0;    // edge at most this far from horizontal
-  double min_separation = 0.03;  // between pinched edges, horizontally [m]
+  int pinches = 1;                                // grasp slots per layout
+  double grasp_depth = 0.008;                     // fingertips pass the edge by this, downwards [m]
+  double tip_offset = 0.015;                      // fingertips beyond the TCP (models/gripper) [m]
+  double opening = 0.04;                          // initial jaw width [m]
+  double max_pinch_width = 0.02;                  // a pinch stopping wider is "too wide" [m]
+  double max_tilt_deg = 30.0;                     // edge at most this far from horizontal
+  double min_separation = 0.03;                   // between pinched edges, horizontally [m]
   double floor_z = 0.0, floor_clearance = 0.003;  // the table the robot works on [m]
   // From a scenario's generator.params (keys as the member names); throws std::runtime_error
   // "<where>: generator.params.<key>: expected ..., got ..." on unknown keys and bad values.

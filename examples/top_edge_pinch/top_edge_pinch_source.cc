@@ -61,9 +61,12 @@ class TopEdgePinchSource : public RobotGraspSource {
       g.prim_i = pinches[k].primitive;
       g.prim_i_pos = edges.primitives[static_cast<size_t>(pinches[k].primitive)].X;
     }
-    info_ = nlohmann::json{{"generator", "top_edge_pinch"}, {"primitives_3d", seen.primitives.size()},
-                           {"edges", edges.primitives.size()}, {"dropped_by_table_filter", dropped},
-                           {"pinches", pinches.size()}}.dump();
+    info_ = nlohmann::json{{"generator", "top_edge_pinch"},
+                           {"primitives_3d", seen.primitives.size()},
+                           {"edges", edges.primitives.size()},
+                           {"dropped_by_table_filter", dropped},
+                           {"pinches", pinches.size()}}
+                .dump();
     return out;
   }
 

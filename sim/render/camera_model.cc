@@ -69,14 +69,13 @@ StereoCalibration StereoCalibrationFromModel(const mjModel* m, const mjData* d, 
   const Pose X_WC2 = CameraOpticalPose(m, d, right_cam);
   const Pose X_C2C1 = X_WC2.inverse() * X_WC1;  // x2 = R x1 + T
   c.R = ToCv(X_C2C1.linear());
-  c.T = (cv::Mat_<double>(3, 1) << X_C2C1.translation().x(), X_C2C1.translation().y(),
-         X_C2C1.translation().z());
+  c.T = (cv::Mat_<double>(3, 1) << X_C2C1.translation().x(), X_C2C1.translation().y(), X_C2C1.translation().z());
   if (cv::norm(c.T) < 1e-6) {
     throw std::runtime_error(model_path + ": the two stereo cameras are at the same position (no baseline)");
   }
   // alpha = -1: no zoom, so for an already rectified pair P1 = [K1 | 0] and R1 = R2 = I.
-  cv::stereoRectify(c.K1, c.D1, c.K2, c.D2, size, c.R, c.T, c.R1, c.R2, c.P1, c.P2, c.Q,
-                    cv::CALIB_ZERO_DISPARITY, -1, size);
+  cv::stereoRectify(c.K1, c.D1, c.K2, c.D2, size, c.R, c.T, c.R1, c.R2, c.P1, c.P2, c.Q, cv::CALIB_ZERO_DISPARITY, -1,
+                    size);
   c.X_WC1 = X_WC1;
   return c;
 }

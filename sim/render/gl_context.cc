@@ -101,11 +101,10 @@ const TbGlBackendApi* LoadPluginLocked(const std::string& name) {
   }
   auto entry = reinterpret_cast<TbGlBackendEntryFn>(dlsym(handle, TB_GL_BACKEND_ENTRY));
   const TbGlBackendApi* api = entry != nullptr ? entry() : nullptr;
-  if (api == nullptr || api->abi_version != TB_GL_BACKEND_ABI_VERSION || api->name == nullptr ||
-      name != api->name) {
-    throw std::runtime_error(
-        "GL back-end plug-in " + path + ": missing " TB_GL_BACKEND_ENTRY "(), wrong ABI version (expected " +
-        std::to_string(TB_GL_BACKEND_ABI_VERSION) + ") or wrong name (expected '" + name + "')");
+  if (api == nullptr || api->abi_version != TB_GL_BACKEND_ABI_VERSION || api->name == nullptr || name != api->name) {
+    throw std::runtime_error("GL back-end plug-in " + path +
+                             ": missing " TB_GL_BACKEND_ENTRY "(), wrong ABI version (expected " +
+                             std::to_string(TB_GL_BACKEND_ABI_VERSION) + ") or wrong name (expected '" + name + "')");
   }
   if (dlsym(RTLD_DEFAULT, api->proc_address_symbol) == nullptr) {
     throw std::runtime_error("GL back-end plug-in " + path + ": " + api->proc_address_symbol +
@@ -133,8 +132,7 @@ std::string ResolveGlBackendName(const std::string& requested) {
     }
   }
   if (name != "osmesa" && name != "egl") {
-    throw std::runtime_error("unknown GL back-end '" + name + "' (from " + source +
-                             "); expected 'osmesa' or 'egl'");
+    throw std::runtime_error("unknown GL back-end '" + name + "' (from " + source + "); expected 'osmesa' or 'egl'");
   }
   return name;
 }

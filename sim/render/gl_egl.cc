@@ -150,8 +150,7 @@ void* Create(char* err, size_t err_size) {
   const char* env = std::getenv("TB_EGL_PLATFORM");
   const std::string platform = env != nullptr ? env : "";
   if (!platform.empty() && platform != "device" && platform != "surfaceless") {
-    SetError(err, err_size,
-             "EGL: TB_EGL_PLATFORM='" + platform + "' is not one of 'device', 'surfaceless' (or unset)");
+    SetError(err, err_size, "EGL: TB_EGL_PLATFORM='" + platform + "' is not one of 'device', 'surfaceless' (or unset)");
     return nullptr;
   }
   auto* c = new EglContext;

@@ -48,8 +48,7 @@ void* Create(char* err, size_t err_size) {
                          0};
   OSMesaContext ctx = OSMesaCreateContextAttribs(attribs, nullptr);
   if (ctx == nullptr) {
-    SetError(err, err_size,
-             "OSMesa: OSMesaCreateContextAttribs (compatibility profile, RGBA, 24-bit depth) failed");
+    SetError(err, err_size, "OSMesa: OSMesaCreateContextAttribs (compatibility profile, RGBA, 24-bit depth) failed");
     return nullptr;
   }
   auto* c = new OsmesaContext;

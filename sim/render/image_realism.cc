@@ -44,20 +44,17 @@ double RealismNoiseVariance(const ImageRealism& p, double signal_dn) {
   return shot + p.read_noise_dn * p.read_noise_dn;
 }
 
-cv::Mat ApplyImageRealism(const cv::Mat& image, const ImageRealism& p, const ExposureDraw& e,
-                          uint64_t noise_seed) {
+cv::Mat ApplyImageRealism(const cv::Mat& image, const ImageRealism& p, const ExposureDraw& e, uint64_t noise_seed) {
   if (!p.enabled) return image;
   if (image.depth() != CV_8U) throw std::invalid_argument("ApplyImageRealism: expected an 8-bit image");
   ValidateImageRealism(p);
   // Tone: one 256-entry table from the 8-bit render to the signal in DN, unclipped (the sensor
   // saturates at the output step).
   cv::Mat lut(1, 256, CV_32F);
-  for (int v = 0; v < 256; ++v)
-    lut.at<float>(v) = static_cast<float>(255.0 * e.gain * std::pow(v / 255.0, e.gamma));
+  for (int v = 0; v < 256; ++v) lut.at<float>(v) = static_cast<float>(255.0 * e.gain * std::pow(v / 255.0, e.gamma));
   cv::Mat s;
   cv::LUT(image, lut, s);
-  if (p.psf_sigma_px > 0)
-    cv::GaussianBlur(s, s, cv::Size(0, 0), p.psf_sigma_px, p.psf_sigma_px, cv::BORDER_REFLECT);
+  if (p.psf_sigma_px > 0) cv::GaussianBlur(s, s, cv::Size(0, 0), p.psf_sigma_px, p.psf_sigma_px, cv::BORDER_REFLECT);
   if (p.full_well_e > 0 || p.read_noise_dn > 0) {
     // Gaussian approximation of the Poisson shot noise (exact enough above a few electrons; below,
     // the read noise dominates), plus the signal-independent read noise.

@@ -110,12 +110,9 @@ inline void ValidateImageRealism(const ImageRealism& r) {
     std::snprintf(b, sizeof b, "%.17g", got);
     throw std::invalid_argument("realism." + field + ": expected " + expected + ", got " + b);
   };
-  if (r.msaa_samples < 0 || r.msaa_samples > 16)
-    fail("msaa_samples", "an integer in [0, 16]", r.msaa_samples);
-  if (!(r.gain_jitter >= 0.0 && r.gain_jitter < 1.0))
-    fail("gain_jitter", "a number in [0, 1)", r.gain_jitter);
-  if (!(r.gamma_jitter >= 0.0 && r.gamma_jitter < 1.0))
-    fail("gamma_jitter", "a number in [0, 1)", r.gamma_jitter);
+  if (r.msaa_samples < 0 || r.msaa_samples > 16) fail("msaa_samples", "an integer in [0, 16]", r.msaa_samples);
+  if (!(r.gain_jitter >= 0.0 && r.gain_jitter < 1.0)) fail("gain_jitter", "a number in [0, 1)", r.gain_jitter);
+  if (!(r.gamma_jitter >= 0.0 && r.gamma_jitter < 1.0)) fail("gamma_jitter", "a number in [0, 1)", r.gamma_jitter);
   if (!(r.psf_sigma_px >= 0.0 && r.psf_sigma_px <= 10.0))
     fail("psf_sigma_px", "a number of pixels in [0, 10]", r.psf_sigma_px);
   if (!(r.full_well_e == 0.0 || (r.full_well_e >= 10.0 && std::isfinite(r.full_well_e))))

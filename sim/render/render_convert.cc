@@ -34,9 +34,8 @@ cv::Mat GlDepthToMetric(const float* depth, int width, int height, double near_m
   return out;
 }
 
-void DecodeSegmentation(const unsigned char* rgb, int width, int height,
-                        const std::vector<int>& segid_to_geom, const int* geom_bodyid, int ngeom,
-                        cv::Mat* geom_id, cv::Mat* body_id) {
+void DecodeSegmentation(const unsigned char* rgb, int width, int height, const std::vector<int>& segid_to_geom,
+                        const int* geom_bodyid, int ngeom, cv::Mat* geom_id, cv::Mat* body_id) {
   geom_id->create(height, width, CV_32SC1);
   body_id->create(height, width, CV_32SC1);
   const int nseg = static_cast<int>(segid_to_geom.size());

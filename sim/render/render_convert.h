@@ -24,8 +24,7 @@ cv::Mat GlDepthToMetric(const float* depth, int width, int height, double near_m
 // s (-1 for decorations, sites, skins); `geom_bodyid` maps geom id -> body id (mjModel::geom_bodyid,
 // `ngeom` entries). Outputs (top-first, CV_32SC1): geom ids and body ids, -1 where there is no model
 // geom (background or non-geom). An out-of-range colour also gives -1.
-void DecodeSegmentation(const unsigned char* rgb, int width, int height,
-                        const std::vector<int>& segid_to_geom, const int* geom_bodyid, int ngeom,
-                        cv::Mat* geom_id, cv::Mat* body_id);
+void DecodeSegmentation(const unsigned char* rgb, int width, int height, const std::vector<int>& segid_to_geom,
+                        const int* geom_bodyid, int ngeom, cv::Mat* geom_id, cv::Mat* body_id);
 
 }  // namespace tb

@@ -132,8 +132,8 @@ int main(int argc, char** argv) {
     std::cout << world->path() << " at t = " << world->time() << " s, " << options.render.width << "x"
               << options.render.height << ", GL back-end " << tb::LoadedGlBackend() << " ("
               << camera.renderer()->gl().renderer() << ", " << camera.renderer()->gl().version() << ")\n"
-              << "context " << ms(t0, t1) << " ms, stereo capture " << ms(t1, t2) << " ms, truth "
-              << ms(t2, t3) << " ms\n";
+              << "context " << ms(t0, t1) << " ms, stereo capture " << ms(t1, t2) << " ms, truth " << ms(t2, t3)
+              << " ms\n";
 
     Write(prefix + "_left.png", frame.value.left);
     Write(prefix + "_right.png", frame.value.right);

@@ -14,16 +14,15 @@ constexpr int kMaxSceneGeoms = 4000;
 
 void CheckRenderOptions(const mjModel* m, const std::string& path, const RenderOptions& o) {
   if (o.width <= 0 || o.height <= 0) {
-    throw std::runtime_error(path + ": render size " + std::to_string(o.width) + "x" +
-                             std::to_string(o.height) + " is not positive");
+    throw std::runtime_error(path + ": render size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+                             " is not positive");
   }
   if (o.width > m->vis.global.offwidth || o.height > m->vis.global.offheight) {
-    throw std::runtime_error(
-        path + ": render size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
-        " exceeds the model's off-screen buffer " + std::to_string(m->vis.global.offwidth) + "x" +
-        std::to_string(m->vis.global.offheight) +
-        " (<visual><global offwidth=... offheight=...>); render smaller or enlarge the buffer "
-        "in the model");
+    throw std::runtime_error(path + ": render size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+                             " exceeds the model's off-screen buffer " + std::to_string(m->vis.global.offwidth) + "x" +
+                             std::to_string(m->vis.global.offheight) +
+                             " (<visual><global offwidth=... offheight=...>); render smaller or enlarge the buffer "
+                             "in the model");
   }
   if (o.msaa_samples < 0 || o.msaa_samples > 16) {
     throw std::runtime_error(path + ": msaa_samples = " + std::to_string(o.msaa_samples) +
@@ -68,8 +67,8 @@ MujocoRenderer::MujocoRenderer(const mjModel* m, std::string model_path, RenderO
   } catch (const std::exception& e) {
     mjr_freeContext(&color_con_);
     mjv_freeScene(&scene_);
-    throw std::runtime_error(path_ + ": cannot make the MuJoCo render context (GL back-end '" +
-                             gl_->backend() + "', " + gl_->renderer() + "): " + e.what());
+    throw std::runtime_error(path_ + ": cannot make the MuJoCo render context (GL back-end '" + gl_->backend() + "', " +
+                             gl_->renderer() + "): " + e.what());
   }
   viewport_ = {0, 0, options_.width, options_.height};
   near_m_ = m_->vis.map.znear * m_->stat.extent;
@@ -114,8 +113,7 @@ void MujocoRenderer::Draw(const mjData* d, int camera_id, mjrContext* con, bool 
     segid_to_geom_.assign(static_cast<size_t>(scene_.ngeom), -1);
     for (int i = 0; i < scene_.ngeom; ++i) {
       const mjvGeom& g = scene_.geoms[i];
-      if (g.segid >= 0 && g.segid < scene_.ngeom && g.objtype == mjOBJ_GEOM)
-        segid_to_geom_[g.segid] = g.objid;
+      if (g.segid >= 0 && g.segid < scene_.ngeom && g.objtype == mjOBJ_GEOM) segid_to_geom_[g.segid] = g.objid;
     }
   }
   mjr_setBuffer(mjFB_OFFSCREEN, con);
@@ -124,8 +122,8 @@ void MujocoRenderer::Draw(const mjData* d, int camera_id, mjrContext* con, bool 
 
 RenderedView MujocoRenderer::Render(const mjData* d, int camera_id, unsigned outputs) {
   if (camera_id < 0 || camera_id >= m_->ncam) {
-    throw std::runtime_error(path_ + ": camera id " + std::to_string(camera_id) +
-                             " out of range (model has " + std::to_string(m_->ncam) + " cameras)");
+    throw std::runtime_error(path_ + ": camera id " + std::to_string(camera_id) + " out of range (model has " +
+                             std::to_string(m_->ncam) + " cameras)");
   }
   gl_->MakeCurrent();
   RenderedView out;
@@ -146,12 +144,11 @@ RenderedView MujocoRenderer::Render(const mjData* d, int camera_id, unsigned out
     Draw(d, camera_id, con, true);
     mjr_readPixels(rgb_.data(), want_depth ? depth_.data() : nullptr, viewport_, con);
     if (want_seg) {
-      DecodeSegmentation(rgb_.data(), options_.width, options_.height, segid_to_geom_, m_->geom_bodyid,
-                         m_->ngeom, &out.geom_id, &out.body_id);
+      DecodeSegmentation(rgb_.data(), options_.width, options_.height, segid_to_geom_, m_->geom_bodyid, m_->ngeom,
+                         &out.geom_id, &out.body_id);
     }
   }
-  if (want_depth)
-    out.depth = GlDepthToMetric(depth_.data(), options_.width, options_.height, near_m_, far_m_);
+  if (want_depth) out.depth = GlDepthToMetric(depth_.data(), options_.width, options_.height, near_m_, far_m_);
   return out;
 }
 

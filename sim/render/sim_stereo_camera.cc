@@ -28,9 +28,8 @@ SimStereoCamera::SimStereoCamera(const SimWorld& world, SimStereoCameraOptions o
   left_id_ = world_.RequireId(mjOBJ_CAMERA, options_.left_camera);
   right_id_ = world_.RequireId(mjOBJ_CAMERA, options_.right_camera);
   CheckRenderOptions(world_.model(), world_.path(), options_.render);
-  calibration_ =
-      StereoCalibrationFromModel(world_.model(), world_.data(), left_id_, right_id_,
-                                 cv::Size(options_.render.width, options_.render.height), world_.path());
+  calibration_ = StereoCalibrationFromModel(world_.model(), world_.data(), left_id_, right_id_,
+                                            cv::Size(options_.render.width, options_.render.height), world_.path());
 }
 
 SimStereoCamera::~SimStereoCamera() = default;
@@ -62,10 +61,10 @@ Result<StereoFrame> SimStereoCamera::do_capture() {
     frame.right = renderer_->Render(world_.data(), right_id_, kRenderColor).bgr;
     if (options_.realism.enabled) {
       const ImageRealism& p = options_.realism;
-      frame.left = ApplyImageRealism(frame.left, p, exposure_,
-                                     RealismNoiseSeed(p.seed, realism_trial_, realism_frame_, 0));
-      frame.right = ApplyImageRealism(frame.right, p, exposure_,
-                                      RealismNoiseSeed(p.seed, realism_trial_, realism_frame_, 1));
+      frame.left =
+          ApplyImageRealism(frame.left, p, exposure_, RealismNoiseSeed(p.seed, realism_trial_, realism_frame_, 0));
+      frame.right =
+          ApplyImageRealism(frame.right, p, exposure_, RealismNoiseSeed(p.seed, realism_trial_, realism_frame_, 1));
       ++realism_frame_;
     }
   } catch (const std::exception& e) {
@@ -83,8 +82,7 @@ void SimStereoCamera::ReseedRealism(uint64_t trial_seed, uint64_t first_frame) {
 
 Result<StereoTruth> SimStereoCamera::RenderTruth() {
   if (!renderer_) {
-    return {{StatusCode::kNotActive, name() + ": ground truth needs a configured camera (call configure())"},
-            {}};
+    return {{StatusCode::kNotActive, name() + ": ground truth needs a configured camera (call configure())"}, {}};
   }
   StereoTruth t;
   try {

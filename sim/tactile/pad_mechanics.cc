@@ -26,8 +26,7 @@ PadContact ContactFromForceOnPad(const Eigen::Vector3d& p_T, const Eigen::Vector
 
 PadMechanics::PadMechanics(const PadMechanicsConfig& config) : config_(config) {
   tan_dead_ = std::tan(config_.dead_zone_rad);
-  tan_knee_ =
-      config_.knee_rad >= kHalfPi ? std::numeric_limits<double>::infinity() : std::tan(config_.knee_rad);
+  tan_knee_ = config_.knee_rad >= kHalfPi ? std::numeric_limits<double>::infinity() : std::tan(config_.knee_rad);
 }
 
 double PadMechanics::TransferredRatio(double ratio) const {

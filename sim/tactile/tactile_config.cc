@@ -19,16 +19,15 @@ std::string Lower(const std::string& s) {
   return out;
 }
 
-[[noreturn]] void Fail(const std::string& where, const std::string& field, double value,
-                       const std::string& expected) {
+[[noreturn]] void Fail(const std::string& where, const std::string& field, double value, const std::string& expected) {
   std::ostringstream os;
   os << where << ": " << field << " = " << value << ": expected " << expected;
   throw std::runtime_error(os.str());
 }
 
 // Checks lo <op> value <op> hi with inclusive/exclusive ends; NaN always fails.
-void CheckRange(const std::string& where, const std::string& field, double value, double lo, bool lo_incl,
-                double hi, bool hi_incl, const std::string& expected) {
+void CheckRange(const std::string& where, const std::string& field, double value, double lo, bool lo_incl, double hi,
+                bool hi_incl, const std::string& expected) {
   const bool lo_ok = lo_incl ? value >= lo : value > lo;
   const bool hi_ok = hi_incl ? value <= hi : value < hi;
   if (!std::isfinite(value) || !lo_ok || !hi_ok) {
@@ -58,8 +57,7 @@ TactilePreset ParsePreset(const std::string& name, const std::string& where) {
   if (key == "micronav") {
     return TactilePreset::kMicroNav;
   }
-  throw std::runtime_error(where + ": unknown tactile preset '" + name +
-                           "': expected one of microjoystick, micronav");
+  throw std::runtime_error(where + ": unknown tactile preset '" + name + "': expected one of microjoystick, micronav");
 }
 
 TactileModelConfig MakePresetConfig(TactilePreset preset) {
@@ -115,14 +113,12 @@ void ValidateOrThrow(const TactileModelConfig& config, const std::string& where)
     Fail(where, "mechanics.sign_sense", m.sign_sense, "+1 (cap) or -1 (stick lever)");
   }
   CheckRange(where, "mechanics.position_gain", m.position_gain, 0.0, true, 1.0, true, "a weight in [0, 1]");
-  CheckRange(where, "mechanics.support_radius_m", m.support_radius_m, 0.0, false, 0.1, true,
-             "a radius in (0, 0.1] m");
+  CheckRange(where, "mechanics.support_radius_m", m.support_radius_m, 0.0, false, 0.1, true, "a radius in (0, 0.1] m");
   CheckRange(where, "mechanics.dead_zone_rad", m.dead_zone_rad, 0.0, true, kPi / 2.0, false,
              "an angle in [0, pi/2) rad");
   CheckRange(where, "mechanics.knee_rad", m.knee_rad, m.dead_zone_rad, false, kPi / 2.0, true,
              "an angle in (dead_zone_rad, pi/2] rad");
-  CheckRange(where, "mechanics.post_knee_slope", m.post_knee_slope, 0.0, true, kInf, false,
-             "a finite slope >= 0");
+  CheckRange(where, "mechanics.post_knee_slope", m.post_knee_slope, 0.0, true, kInf, false, "a finite slope >= 0");
   CheckRange(where, "mechanics.max_contact_offset_m", m.max_contact_offset_m, 0.0, false, kInf, false,
              "a finite distance > 0 m");
   CheckRange(where, "mechanics.max_force_n", m.max_force_n, 0.0, false, kInf, false, "a finite force > 0 N");
@@ -146,15 +142,12 @@ void ValidateOrThrow(const TactileModelConfig& config, const std::string& where)
   }
 
   const DynamicsConfig& d = config.dynamics;
-  CheckRange(where, "dynamics.sample_rate_hz", d.sample_rate_hz, 0.0, false, 1e6, true,
-             "a rate in (0, 1e6] Hz");
+  CheckRange(where, "dynamics.sample_rate_hz", d.sample_rate_hz, 0.0, false, 1e6, true, "a rate in (0, 1e6] Hz");
   CheckRange(where, "dynamics.lag_tau_s", d.lag_tau_s, 0.0, true, kInf, false, "a finite time >= 0 s");
   CheckRange(where, "dynamics.creep_frac", d.creep_frac, 0.0, true, 10.0, true, "a fraction in [0, 10]");
   CheckRange(where, "dynamics.creep_tau_s", d.creep_tau_s, 0.0, false, kInf, false, "a finite time > 0 s");
-  CheckRange(where, "dynamics.creep_ref_force_n", d.creep_ref_force_n, 0.0, false, kInf, false,
-             "a finite force > 0 N");
-  CheckRange(where, "dynamics.hysteresis_frac", d.hysteresis_frac, 0.0, true, 10.0, true,
-             "a fraction in [0, 10]");
+  CheckRange(where, "dynamics.creep_ref_force_n", d.creep_ref_force_n, 0.0, false, kInf, false, "a finite force > 0 N");
+  CheckRange(where, "dynamics.hysteresis_frac", d.hysteresis_frac, 0.0, true, 10.0, true, "a fraction in [0, 10]");
 
   const NoiseConfig& n = config.noise;
   CheckRange(where, "noise.share_noise_std", n.share_noise_std, 0.0, true, 0.2, true,

@@ -97,8 +97,7 @@ struct TactileModelConfig {
 
 // The preset's full configuration (mechanics chosen per device; electronics, noise and variation shared).
 TactileModelConfig MakePresetConfig(TactilePreset preset);
-TactileModelConfig MakePresetConfig(const std::string& preset_name,
-                                    const std::string& where = "tactile.preset");
+TactileModelConfig MakePresetConfig(const std::string& preset_name, const std::string& where = "tactile.preset");
 
 // Throws std::runtime_error "<where>: <field> = <value>: expected <what>" on the first bad field.
 void ValidateOrThrow(const TactileModelConfig& config, const std::string& where = "TactileModelConfig");

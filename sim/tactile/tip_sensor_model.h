@@ -40,9 +40,9 @@ class TipSensorModel {
   void Reset(double t0 = 0.0);
 
   // Diagnostics and ground truth (for scoring and tests, not for algorithms).
-  double time() const { return t_; }                      // s, time of the last Update
-  double last_sample_time() const { return held_time_; }  // s, grid instant of the held sample
-  const PadLoad& last_load() const { return load_; }      // mechanical loads of the last valid input
+  double time() const { return t_; }                                     // s, time of the last Update
+  double last_sample_time() const { return held_time_; }                 // s, grid instant of the held sample
+  const PadLoad& last_load() const { return load_; }                     // mechanical loads of the last valid input
   const std::array<double, 4>& lagged_force() const { return lagged_; }  // N, after the lag
   // Noise-free conductance (S) of each quadrant at the current state (drawn part, creep, hysteresis).
   std::array<double, 4> NoiseFreeConductance() const;

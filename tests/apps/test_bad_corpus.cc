@@ -151,8 +151,8 @@ TEST_CASE("bad scenarios and scenes: refused by validate and run, the database u
     DYNAMIC_SECTION(name) {
       const fs::path file = kBad / name;
       RequireError(RunTestbed({"validate", file.string()}, dir), file, needles);
-      RequireError(RunTestbed({"run", file.string(), "--db", db.string(), "--report", report.string()}, dir),
-                   file, needles);
+      RequireError(RunTestbed({"run", file.string(), "--db", db.string(), "--report", report.string()}, dir), file,
+                   needles);
       CHECK(ReadBytes(db) == before);
       CHECK_FALSE(fs::exists(report));
     }
@@ -163,13 +163,12 @@ TEST_CASE("bad calibration files and images: perceive refuses, naming the file, 
           "[apps][cli][errors][corpus]") {
   const fs::path dir = FreshDir("perceive");
   const fs::path out = dir / "out" / "p.json";
-  const std::string good_png = (kData / "grey_8x8.png").string(),
-                    good_calib = (kData / "calib_8x8.yaml").string();
+  const std::string good_png = (kData / "grey_8x8.png").string(), good_calib = (kData / "calib_8x8.yaml").string();
   for (const auto& [name, needles] : kCalibrationCases) {
     DYNAMIC_SECTION(name) {
       const fs::path file = kBad / name;
-      RequireError(RunTestbed({"perceive", "--left", good_png, "--right", good_png, "--calib", file.string(),
-                               "--out", out.string()},
+      RequireError(RunTestbed({"perceive", "--left", good_png, "--right", good_png, "--calib", file.string(), "--out",
+                               out.string()},
                               dir),
                    file, needles);
       CHECK_FALSE(fs::exists(out));
@@ -178,9 +177,9 @@ TEST_CASE("bad calibration files and images: perceive refuses, naming the file, 
   for (const auto& [name, needles] : kImageCases) {
     DYNAMIC_SECTION(name) {
       const fs::path file = kBad / name;
-      const CliResult r = RunTestbed({"perceive", "--left", file.string(), "--right", good_png, "--calib",
-                                      good_calib, "--out", out.string()},
-                                     dir);
+      const CliResult r = RunTestbed(
+          {"perceive", "--left", file.string(), "--right", good_png, "--calib", good_calib, "--out", out.string()},
+          dir);
       RequireError(r, file, needles);
       CHECK(r.err.find("Assertion") == std::string::npos);
       CHECK_FALSE(fs::exists(out));
@@ -215,15 +214,12 @@ TEST_CASE("bad databases: run, campaigns and report refuse them, unchanged", "[a
          WriteBytes(f, b);
        },
        "corrupt"},
-      {"truncated.sqlite", [&](const fs::path& f) { WriteBytes(f, good_bytes.substr(0, 4096 + 1000)); },
-       "corrupt"},
+      {"truncated.sqlite", [&](const fs::path& f) { WriteBytes(f, good_bytes.substr(0, 4096 + 1000)); }, "corrupt"},
       {"no_trials_table.sqlite", [](const fs::path& f) { RawExec(f, "DROP TABLE trials"); },
        "table 'trials' is missing"},
-      {"no_outcome_column.sqlite",
-       [](const fs::path& f) { RawExec(f, "ALTER TABLE trials DROP COLUMN outcome"); },
+      {"no_outcome_column.sqlite", [](const fs::path& f) { RawExec(f, "ALTER TABLE trials DROP COLUMN outcome"); },
        "table 'trials' has no column 'outcome'"},
-      {"newer_schema.sqlite", [](const fs::path& f) { RawExec(f, "PRAGMA user_version=99"); },
-       "schema version 99"},
+      {"newer_schema.sqlite", [](const fs::path& f) { RawExec(f, "PRAGMA user_version=99"); }, "schema version 99"},
   };
   const std::string scenario = (kData / "cup_small.yaml").string();
   const fs::path report = dir / "report";

@@ -15,7 +15,6 @@
 
 #include <catch2/catch.hpp>
 
-#include "tests/test_scratch.h"
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -25,6 +24,7 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include "tests/test_scratch.h"
 
 #include "campaign/campaign_runner.h"
 #include "campaign/results_store.h"
@@ -81,8 +81,8 @@ pid_t Spawn(const std::vector<std::string>& args, const fs::path& out, const fs:
 // How a child ended: exit code, or the signal that killed it.
 struct Ended {
   bool exited = false;
-  int code = -1;    // if exited
-  int signal = 0;   // if killed by a signal
+  int code = -1;   // if exited
+  int signal = 0;  // if killed by a signal
 };
 
 Ended Wait(pid_t pid) {
@@ -212,8 +212,9 @@ std::vector<std::map<std::string, std::string>> ReadCsv(const fs::path& p) {
   return rows;
 }
 
-const char* const kReportFiles[] = {"report.md",           "success_by_scene.csv", "success_by_type.csv",
-                                    "success_by_scene_type.csv", "outcomes_by_type.csv", "confusion.csv"};
+const char* const kReportFiles[] = {
+    "report.md",    "success_by_scene.csv", "success_by_type.csv", "success_by_scene_type.csv", "outcomes_by_type.csv",
+    "confusion.csv"};
 
 }  // namespace
 
@@ -241,9 +242,9 @@ TEST_CASE("--help lists the subcommands and each subcommand's options", "[apps][
   CHECK(version.code == 0);
   CHECK_THAT(version.out, Contains(tb::CodeVersion()));
 
-  CHECK(Testbed({}, dir).code != 0);                 // a subcommand is required
-  CHECK(Testbed({"frobnicate"}, dir).code != 0);     // unknown subcommand
-  CHECK(Testbed({"run", "--db"}, dir).code != 0);    // option without its value
+  CHECK(Testbed({}, dir).code != 0);               // a subcommand is required
+  CHECK(Testbed({"frobnicate"}, dir).code != 0);   // unknown subcommand
+  CHECK(Testbed({"run", "--db"}, dir).code != 0);  // option without its value
 }
 
 TEST_CASE("validate prints the resolved scenario of a good file", "[apps][cli][validate]") {
@@ -260,8 +261,7 @@ TEST_CASE("validate prints the resolved scenario of a good file", "[apps][cli][v
   CHECK(tb::ResolvedScenarioYaml(tb::ParseScenario(yaml, file, "")) == tb::ResolvedScenarioYaml(s));
 }
 
-TEST_CASE("bad input: non-zero exit, message naming file and field on stderr, no database",
-          "[apps][cli][errors]") {
+TEST_CASE("bad input: non-zero exit, message naming file and field on stderr, no database", "[apps][cli][errors]") {
   const fs::path dir = FreshDir("bad_input");
   const fs::path bad = kData / "bad";
   // file -> what the message must contain besides the file name.
@@ -274,7 +274,8 @@ TEST_CASE("bad input: non-zero exit, message naming file and field on stderr, no
       {bad / "unknown_frame.yaml", {"on_bottle", "frame", "'bottle'"}},
       {bad / "parallel.yaml", {":8:", "grasps[0].closing", "parallel"}},
   };
-  WriteFile(dir / "broken.xml", "<mujoco>\n  <worldbody>\n    <geom type=\"sphere\" size=\"0.1\"\n  </worldbody>\n</mujoco>\n");
+  WriteFile(dir / "broken.xml",
+            "<mujoco>\n  <worldbody>\n    <geom type=\"sphere\" size=\"0.1\"\n  </worldbody>\n</mujoco>\n");
   WriteFile(dir / "broken.yaml", "scene: broken.xml\ngrasps:\n  - {name: g, position: [0, 0, 0.1]}\n");
   cases.push_back({dir / "broken.yaml", {"scene", (dir / "broken.xml").string(), "XML"}});
 
@@ -333,7 +334,8 @@ TEST_CASE("run shows progress, --stop-after interrupts, a rerun resumes, report 
   const fs::path report = dir / "report";
 
   // Interrupted after 2 trials: exit status 130, no report, two trials stored.
-  const Result first = Testbed({"run", file, "--db", db.string(), "--report", report.string(), "--stop-after", "2"}, dir);
+  const Result first =
+      Testbed({"run", file, "--db", db.string(), "--report", report.string(), "--stop-after", "2"}, dir);
   INFO("first stderr: " << first.err);
   CHECK(first.code == 130);
   CHECK(first.out.empty());
@@ -408,9 +410,8 @@ constexpr int kResumeTotal = 10;  // cup_resume.yaml: 5 layouts x 2 grasps
 // Runs cup_resume.yaml uninterrupted into `db` and returns its trials.
 Stored Reference(const fs::path& dir) {
   const fs::path db = dir / "reference.sqlite";
-  const Result r = Testbed({"run", (kData / "cup_resume.yaml").string(), "--db", db.string(), "--no-report", "-q",
-                            "-j", "1"},
-                           dir);
+  const Result r =
+      Testbed({"run", (kData / "cup_resume.yaml").string(), "--db", db.string(), "--no-report", "-q", "-j", "1"}, dir);
   INFO("reference stderr: " << r.err);
   REQUIRE(r.code == 0);
   Stored s = OnlyCampaign(db);
@@ -443,8 +444,8 @@ TEST_CASE("a run killed with SIGKILL resumes to exactly the uninterrupted result
   const fs::path dir = FreshDir("sigkill");
   const Stored ref = Reference(dir);
   const fs::path db = dir / "killed.sqlite";
-  const std::vector<std::string> cmd{kExe, "run", (kData / "cup_resume.yaml").string(), "--db", db.string(),
-                                     "--no-report", "-q", "-j", "2"};
+  const std::vector<std::string> cmd{
+      kExe, "run", (kData / "cup_resume.yaml").string(), "--db", db.string(), "--no-report", "-q", "-j", "2"};
 
   const pid_t pid = Spawn(cmd, dir / "killed_out.txt", dir / "killed_err.txt");
   WaitForTrials(pid, db, 3);
@@ -472,8 +473,8 @@ TEST_CASE("a run stopped with SIGINT exits 130, keeps its trials and resumes", "
   const fs::path dir = FreshDir("sigint");
   const Stored ref = Reference(dir);
   const fs::path db = dir / "interrupted.sqlite";
-  const std::vector<std::string> cmd{kExe, "run", (kData / "cup_resume.yaml").string(), "--db", db.string(),
-                                     "--no-report", "-j", "2"};
+  const std::vector<std::string> cmd{
+      kExe, "run", (kData / "cup_resume.yaml").string(), "--db", db.string(), "--no-report", "-j", "2"};
 
   const pid_t pid = Spawn(cmd, dir / "int_out.txt", dir / "int_err.txt");
   WaitForTrials(pid, db, 2);

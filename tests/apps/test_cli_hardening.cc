@@ -25,9 +25,9 @@
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 using tb_test::CliResult;
+using tb_test::CupSmallScenario;
 using tb_test::ReadBytes;
 using tb_test::RunTestbed;
-using tb_test::CupSmallScenario;
 using tb_test::WriteBytes;
 
 namespace {
@@ -40,7 +40,6 @@ fs::path FreshDir(const std::string& name) {
   fs::create_directories(dir);
   return dir;
 }
-
 
 std::optional<std::string> Query(const fs::path& db, const char* sql) {
   sqlite3* h = nullptr;
@@ -107,12 +106,10 @@ TEST_CASE("trial counts past 32 bits are refused, never wrapped", "[apps][cli][e
   RequireRefused(dir, CupSmallScenario(dir, "billion.yaml", "layouts: 1000000000\n"), {"= 3000000000 trials"});
 }
 
-TEST_CASE("time and step budgets are refused up front, naming file and field",
-          "[apps][cli][errors][issue12]") {
+TEST_CASE("time and step budgets are refused up front, naming file and field", "[apps][cli][errors][issue12]") {
   const fs::path dir = FreshDir("budgets");
   RequireRefused(dir, CupSmallScenario(dir, "tiny_step.yaml", "timestep: 1e-300\n"), {"timestep: expected at least"});
-  RequireRefused(dir, CupSmallScenario(dir, "settle.yaml", "settle_time: 1e12\n"),
-                 {"settle_time:", "steps per trial"});
+  RequireRefused(dir, CupSmallScenario(dir, "settle.yaml", "settle_time: 1e12\n"), {"settle_time:", "steps per trial"});
   RequireRefused(dir, CupSmallScenario(dir, "hold.yaml", "", "{hold_time: 1e9}"),
                  {"execution.hold_time:", "steps per trial"});
   RequireRefused(dir,
@@ -129,8 +126,8 @@ TEST_CASE("SIGTERM and SIGINT end a long trial at once, store nothing of it, exi
     INFO("signal " << sig);
     const fs::path db = dir / ("s" + std::to_string(sig) + ".sqlite");
     const fs::path err = dir / "err.txt";
-    const pid_t pid = tb_test::SpawnTestbed({"run", file.string(), "--db", db.string(), "--no-report"},
-                                            dir / "out.txt", err);
+    const pid_t pid =
+        tb_test::SpawnTestbed({"run", file.string(), "--db", db.string(), "--no-report"}, dir / "out.txt", err);
     // The progress header is printed after the handlers are installed, just before trial 0 starts.
     while (ReadBytes(err).find("starting campaign") == std::string::npos) {
       int status = 0;
@@ -148,8 +145,7 @@ TEST_CASE("SIGTERM and SIGINT end a long trial at once, store nothing of it, exi
   }
 }
 
-TEST_CASE("killed after the last trial was stored, the same command resumes and reports",
-          "[apps][cli][issue12]") {
+TEST_CASE("killed after the last trial was stored, the same command resumes and reports", "[apps][cli][issue12]") {
   const fs::path dir = FreshDir("resume_report");
   const fs::path file = CupSmallScenario(dir, "s.yaml");
   const fs::path db = dir / "r.sqlite";
@@ -227,15 +223,14 @@ TEST_CASE("a corrupt or damaged database is refused by every command, unchanged"
   fs::copy_file(good, damaged);
   RawExec(damaged, "DROP TABLE trials");
 
-  for (const auto& [db, needle] : std::vector<std::pair<fs::path, std::string>>{
-           {corrupt, "corrupt"}, {damaged, "table 'trials' is missing"}}) {
+  for (const auto& [db, needle] :
+       std::vector<std::pair<fs::path, std::string>>{{corrupt, "corrupt"}, {damaged, "table 'trials' is missing"}}) {
     INFO(db);
     const std::string before = ReadBytes(db);
     for (const std::vector<std::string>& args :
          {std::vector<std::string>{"campaigns", "--db", db.string()},
           std::vector<std::string>{"report", "--db", db.string(), "--out", (dir / "rep").string()},
-          std::vector<std::string>{"run", scenario, "--db", db.string(), "--report",
-                                   (dir / "rep").string()}}) {
+          std::vector<std::string>{"run", scenario, "--db", db.string(), "--report", (dir / "rep").string()}}) {
       INFO(args[0]);
       const CliResult r = RunTestbed(args, dir);
       INFO("stderr: " << r.err);
@@ -248,13 +243,11 @@ TEST_CASE("a corrupt or damaged database is refused by every command, unchanged"
   }
 }
 
-TEST_CASE("messages name the file: deep YAML, calibration files, oversized PNG",
-          "[apps][cli][errors][issue12]") {
+TEST_CASE("messages name the file: deep YAML, calibration files, oversized PNG", "[apps][cli][errors][issue12]") {
   const fs::path dir = FreshDir("messages");
   {  // 3000 nested lists: past yaml-cpp's depth limit, which it reports as "bad file"
     const fs::path f = dir / "deep.yaml";
-    WriteBytes(
-        f, "name: deep\nscene: x.xml\nrandomise: " + std::string(3000, '[') + std::string(3000, ']') + "\n");
+    WriteBytes(f, "name: deep\nscene: x.xml\nrandomise: " + std::string(3000, '[') + std::string(3000, ']') + "\n");
     const CliResult r = RunTestbed({"validate", f.string()}, dir);
     CHECK(r.code == 1);
     CHECK_THAT(r.err, Contains(f.string()) && Contains("YAML nesting too deep"));
@@ -264,15 +257,15 @@ TEST_CASE("messages name the file: deep YAML, calibration files, oversized PNG",
   const fs::path png = dir / "ok.png";
   {
     // 1x1 grey PNG.
-    const unsigned char kPng[] = {
-        0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52, 0x00,
-        0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x08, 0x00, 0x00, 0x00, 0x00, 0x3a, 0x7e, 0x9b, 0x55, 0x00,
-        0x00, 0x00, 0x0a, 0x49, 0x44, 0x41, 0x54, 0x08, 0xd7, 0x63, 0x68, 0x00, 0x00, 0x00, 0x82, 0x00, 0x81,
-        0xdd, 0x43, 0x6a, 0xf4, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82};
+    const unsigned char kPng[] = {0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48,
+                                  0x44, 0x52, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x08, 0x00, 0x00, 0x00,
+                                  0x00, 0x3a, 0x7e, 0x9b, 0x55, 0x00, 0x00, 0x00, 0x0a, 0x49, 0x44, 0x41, 0x54, 0x08,
+                                  0xd7, 0x63, 0x68, 0x00, 0x00, 0x00, 0x82, 0x00, 0x81, 0xdd, 0x43, 0x6a, 0xf4, 0x00,
+                                  0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82};
     WriteBytes(png, std::string(reinterpret_cast<const char*>(kPng), sizeof(kPng)));
   }
-  for (const auto& [calib, needle] : std::vector<std::pair<fs::path, std::string>>{
-           {dir / "empty_calib.yaml", "empty"}, {dir / "calib_dir", "directory"}}) {
+  for (const auto& [calib, needle] : std::vector<std::pair<fs::path, std::string>>{{dir / "empty_calib.yaml", "empty"},
+                                                                                   {dir / "calib_dir", "directory"}}) {
     INFO(calib);
     if (calib.extension() == ".yaml")
       WriteBytes(calib, "");
@@ -294,8 +287,8 @@ TEST_CASE("messages name the file: deep YAML, calibration files, oversized PNG",
     fs::create_directories(dir / "R");
     WriteBytes(dir / "L" / "huge.png", big);
     WriteBytes(dir / "R" / "huge.png", big);
-    const CliResult r = RunTestbed({"calibrate", "--left", (dir / "L").string(), "--right",
-                                    (dir / "R").string(), "--out", (dir / "c.yaml").string()},
+    const CliResult r = RunTestbed({"calibrate", "--left", (dir / "L").string(), "--right", (dir / "R").string(),
+                                    "--out", (dir / "c.yaml").string()},
                                    dir);
     INFO("stderr: " << r.err);
     CHECK(r.code != 0);
@@ -312,8 +305,8 @@ TEST_CASE("a 10 MB name reaches the console shortened", "[apps][cli][issue12]") 
   text.replace(text.find("name: cup_small"), 15, "name: " + huge);
   text.replace(text.find("name: top_across_rim"), 20, "name: g" + huge);
   WriteBytes(f, text);
-  const CliResult r = RunTestbed(
-      {"run", f.string(), "--db", (dir / "h.sqlite").string(), "--no-report", "--stop-after", "1"}, dir);
+  const CliResult r =
+      RunTestbed({"run", f.string(), "--db", (dir / "h.sqlite").string(), "--no-report", "--stop-after", "1"}, dir);
   INFO("stderr starts: " << r.err.substr(0, 400));
   CHECK(r.code == 130);
   CHECK_THAT(r.err, Contains("starting campaign 1 'nnnn") && Contains("...(10485760 bytes)'"));
@@ -346,8 +339,7 @@ TEST_CASE("shards merge into exactly the campaign one machine runs", "[apps][cli
     REQUIRE(r.code == 0);
     return r;
   };
-  run({"run", file, "--db", (dir / "single.sqlite").string(), "--report", (dir / "single_report").string(),
-       "-q"});
+  run({"run", file, "--db", (dir / "single.sqlite").string(), "--report", (dir / "single_report").string(), "-q"});
   const std::string single_md = ReadBytes(dir / "single_report" / "report.md");
   REQUIRE_FALSE(single_md.empty());
 
@@ -356,8 +348,8 @@ TEST_CASE("shards merge into exactly the campaign one machine runs", "[apps][cli
     std::vector<std::string> merge_args{"merge"};
     for (int i = 0; i < n; ++i) {
       const fs::path db = dir / ("s" + std::to_string(n) + "_" + std::to_string(i) + ".sqlite");
-      const CliResult r = run({"run", file, "--db", db.string(), "--no-report", "--shard",
-                               std::to_string(i) + "/" + std::to_string(n)});
+      const CliResult r = run(
+          {"run", file, "--db", db.string(), "--no-report", "--shard", std::to_string(i) + "/" + std::to_string(n)});
       CHECK_THAT(r.err, Contains("shard " + std::to_string(i) + "/" + std::to_string(n)));
       merge_args.push_back(db.string());
     }
@@ -392,8 +384,7 @@ TEST_CASE("shards merge into exactly the campaign one machine runs", "[apps][cli
   // Bad sets are refused before the output is created.
   const std::string s0 = (dir / "s2_0.sqlite").string(), s1 = (dir / "s2_1.sqlite").string();
   const fs::path other = dir / "other.sqlite";
-  run({"run", (kData / "cup_small.yaml").string(), "--db", other.string(), "--no-report", "-q", "--shard",
-       "1/2"});
+  run({"run", (kData / "cup_small.yaml").string(), "--db", other.string(), "--no-report", "-q", "--shard", "1/2"});
   const fs::path old_code = dir / "old_code.sqlite";
   fs::copy_file(s1, old_code);
   RawExec(old_code, "UPDATE campaigns SET code_version = 'v0.0.1-other'");
@@ -414,8 +405,7 @@ TEST_CASE("shards merge into exactly the campaign one machine runs", "[apps][cli
     CHECK_THAT(r.err, Contains(needle));
     CHECK_FALSE(fs::exists(dir / "bad.sqlite"));
   }
-  const CliResult bad_shard =
-      RunTestbed({"run", file, "--db", (dir / "x.sqlite").string(), "--shard", "2/2"}, dir);
+  const CliResult bad_shard = RunTestbed({"run", file, "--db", (dir / "x.sqlite").string(), "--shard", "2/2"}, dir);
   CHECK(bad_shard.code == 1);
   CHECK_THAT(bad_shard.err, Contains("--shard: expected I/N"));
   CHECK_FALSE(fs::exists(dir / "x.sqlite"));

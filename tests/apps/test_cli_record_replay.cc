@@ -26,7 +26,8 @@ TEST_CASE("testbed run --record and testbed replay", "[apps][cli][replay]") {
   const fs::path rec = dir / "rec";
 
   tb_test::CliResult r = tb_test::RunTestbed({"run", (dir / "cup.yaml").string(), "--db", (dir / "r.sqlite").string(),
-                                              "--record", rec.string(), "--no-report", "-q"}, dir);
+                                              "--record", rec.string(), "--no-report", "-q"},
+                                             dir);
   INFO(r.err);
   REQUIRE(r.code == 0);
   for (int k = 0; k < 3; ++k) CHECK(fs::exists(rec / ("trial_00000" + std::to_string(k)) / "streams.jsonl"));

@@ -41,8 +41,8 @@ int StoredTrials(const fs::path& db) {
   return n;
 }
 
-const char* kTables[] = {"confusion.csv", "outcomes_by_type.csv", "success_by_scene.csv",
-                         "success_by_scene_type.csv", "success_by_type.csv"};
+const char* kTables[] = {"confusion.csv", "outcomes_by_type.csv", "success_by_scene.csv", "success_by_scene_type.csv",
+                         "success_by_type.csv"};
 
 }  // namespace
 
@@ -55,8 +55,9 @@ TEST_CASE("SIGKILL at 12 random moments, report window included: the same trials
   // The reference: one uninterrupted run, timed.
   const fs::path ref_db = dir / "ref.sqlite", ref_report = dir / "ref_report";
   const auto t0 = std::chrono::steady_clock::now();
-  REQUIRE(RunTestbed({"run", file.string(), "--db", ref_db.string(), "--report", ref_report.string(), "-q"}, dir).code ==
-          0);
+  REQUIRE(
+      RunTestbed({"run", file.string(), "--db", ref_db.string(), "--report", ref_report.string(), "-q"}, dir).code ==
+      0);
   const double clean_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const fs::path db = dir / "soak.sqlite", report = dir / "report";
@@ -68,7 +69,8 @@ TEST_CASE("SIGKILL at 12 random moments, report window included: the same trials
     const pid_t pid = SpawnTestbed(cmd, dir / "out.txt", dir / "err.txt");
     if (kills >= 10) {
       // Into the report window: wait until every trial is stored, then kill at once.
-      for (int i = 0; i < 20000 && StoredTrials(db) < 36; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      for (int i = 0; i < 20000 && StoredTrials(db) < 36; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
       kill(pid, SIGKILL);
     } else {
       std::uniform_real_distribution<double> at(0.0, 1.1 * clean_s);

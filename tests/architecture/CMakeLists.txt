@@ -12,3 +12,8 @@ set_tests_properties(architecture.self_contained_citations PROPERTIES LABELS arc
 add_test(NAME architecture.test_file_names
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(architecture.test_file_names PROPERTIES LABELS architecture)
+
+# One code style, the one .clang-format states (clang-format 14): a change that is not formatted fails.
+add_test(NAME architecture.clang_format
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(architecture.clang_format PROPERTIES LABELS architecture)

@@ -266,8 +266,7 @@ void RequireStoreUnchanged(const fs::path& db) {
 // Loads `scenario_file` and runs it into a missing and into an existing store; both must throw a
 // message containing every one of `needles`, the first must not create the file, the second must not
 // change it.
-void RequireRejected(const fs::path& scenario_file, const std::vector<std::string>& needles,
-                     const fs::path& dir) {
+void RequireRejected(const fs::path& scenario_file, const std::vector<std::string>& needles, const fs::path& dir) {
   const fs::path missing_db = dir / (scenario_file.stem().string() + "_new.sqlite");
   const fs::path existing_db = dir / (scenario_file.stem().string() + "_old.sqlite");
   MakeExistingStore(existing_db);
@@ -300,8 +299,7 @@ TEST_CASE("bad scenario files are rejected, naming file and field, before anythi
   }
   SECTION("misspelt key") {
     RequireRejected(bad / "typo.yaml",
-                    {(bad / "typo.yaml").string() + ":5:", "execution.grip_forse", "unknown key", "grip_force"},
-                    dir);
+                    {(bad / "typo.yaml").string() + ":5:", "execution.grip_forse", "unknown key", "grip_force"}, dir);
   }
   SECTION("wrong type") {
     RequireRejected(bad / "wrong_type.yaml",
@@ -309,8 +307,7 @@ TEST_CASE("bad scenario files are rejected, naming file and field, before anythi
   }
   SECTION("missing scene file") {
     RequireRejected(bad / "missing_scene.yaml",
-                    {(bad / "missing_scene.yaml").string(), "scene", "no_such_scene.xml", "expected an existing"},
-                    dir);
+                    {(bad / "missing_scene.yaml").string(), "scene", "no_such_scene.xml", "expected an existing"}, dir);
   }
   SECTION("unknown body in randomise") {
     RequireRejected(bad / "unknown_body.yaml",
@@ -330,20 +327,23 @@ TEST_CASE("a broken scene file is rejected, naming scenario, field and MJCF", "[
   const fs::path dir = FreshDir("bad_scene");
   const std::string grasps = "grasps:\n  - {name: g, position: [0, 0, 0.1]}\n";
   SECTION("XML syntax error") {
-    WriteFile(dir / "broken.xml", "<mujoco>\n  <worldbody>\n    <geom type=\"sphere\" size=\"0.1\"\n  </worldbody>\n</mujoco>\n");
+    WriteFile(dir / "broken.xml",
+              "<mujoco>\n  <worldbody>\n    <geom type=\"sphere\" size=\"0.1\"\n  </worldbody>\n</mujoco>\n");
     WriteFile(dir / "broken.yaml", "scene: broken.xml\n" + grasps);
     RequireRejected(dir / "broken.yaml",
                     {(dir / "broken.yaml").string() + ": scene: ", (dir / "broken.xml").string(), "XML"}, dir);
   }
   SECTION("unknown MJCF attribute") {
-    WriteFile(dir / "badattr.xml", "<mujoco>\n  <worldbody>\n    <geom type=\"sphere\" size=\"0.1\" frobnicate=\"2\"/>\n  </worldbody>\n</mujoco>\n");
+    WriteFile(dir / "badattr.xml",
+              "<mujoco>\n  <worldbody>\n    <geom type=\"sphere\" size=\"0.1\" frobnicate=\"2\"/>\n  "
+              "</worldbody>\n</mujoco>\n");
     WriteFile(dir / "badattr.yaml", "scene: badattr.xml\n" + grasps);
     RequireRejected(dir / "badattr.yaml",
-                    {(dir / "badattr.yaml").string() + ": scene: ", (dir / "badattr.xml").string(), "frobnicate"},
-                    dir);
+                    {(dir / "badattr.yaml").string() + ": scene: ", (dir / "badattr.xml").string(), "frobnicate"}, dir);
   }
   SECTION("valid MJCF without the gripper") {
-    WriteFile(dir / "nogripper.xml", "<mujoco>\n  <worldbody>\n    <geom type=\"plane\" size=\"1 1 0.1\"/>\n  </worldbody>\n</mujoco>\n");
+    WriteFile(dir / "nogripper.xml",
+              "<mujoco>\n  <worldbody>\n    <geom type=\"plane\" size=\"1 1 0.1\"/>\n  </worldbody>\n</mujoco>\n");
     WriteFile(dir / "nogripper.yaml", "scene: nogripper.xml\n" + grasps);
     RequireRejected(dir / "nogripper.yaml",
                     {(dir / "nogripper.yaml").string() + ": scene: ", (dir / "nogripper.xml").string(), "gripper"},
@@ -363,7 +363,7 @@ TEST_CASE("zero workers is rejected before the store is opened", "[campaign][run
 namespace {
 
 // Geometry of tests/data/cup_trap.xml (see the comments there).
-constexpr double kCupX = 0.02, kCupY = 0.03;        // nominal cup position
+constexpr double kCupX = 0.02, kCupY = 0.03;  // nominal cup position
 constexpr double kSettleTrapX = -0.05, kSettleTrapY = 0.03;
 constexpr double kCupOuterRadius = 0.040, kTrapRadius = 0.01;
 // The "beside" grasp sits at cup + (0, -0.10); the palm (half-width 0.03 along x) reaches
@@ -405,8 +405,7 @@ tb::Scenario PlainScenario(const tb::Scenario& s, const fs::path& dir) {
   // MuJoCo 2.2.2 prefixes every include with the main file's directory, absolute paths too.
   const fs::path out_dir = dir / "plain";
   fs::create_directories(out_dir);
-  const std::string models =
-      fs::relative(fs::path(TB_SOURCE_DIR) / "models", fs::canonical(out_dir)).string();
+  const std::string models = fs::relative(fs::path(TB_SOURCE_DIR) / "models", fs::canonical(out_dir)).string();
   for (size_t at = xml.find("\"../../models"); at != std::string::npos; at = xml.find("\"../../models", at + 1))
     xml.replace(at + 1, 12, models);
   REQUIRE(xml.find("trap_") != std::string::npos);  // only the comments still mention them
@@ -456,8 +455,8 @@ TEST_CASE("a diverging trial is stored as sim_error and the campaign goes on", "
   const int settle_steps = static_cast<int>(std::lround(s.settle_time / dt));
   for (const tb::TrialRecord& r : st.trials) {
     const Expect e = expect[r.layout_index];
-    INFO("trial " << r.trial_index << " (layout " << r.layout_index << ", grasp " << r.grasp_index
-                  << "): outcome " << tb::ToString(r.outcome) << ", error '" << r.error << "'");
+    INFO("trial " << r.trial_index << " (layout " << r.layout_index << ", grasp " << r.grasp_index << "): outcome "
+                  << tb::ToString(r.outcome) << ", error '" << r.error << "'");
     const bool diverges = e == Expect::kSettleDiverges || (e == Expect::kReachDiverges && r.grasp_index == 1);
     if (diverges) {
       CHECK(r.outcome == tb::Outcome::kSimError);
@@ -524,8 +523,7 @@ TEST_CASE("trial counts are 64-bit and bounded: no wrap-around", "[campaign][run
   const tb::Scenario s = Variant("", "{hold_time: 0.3}");
   tb::Scenario big = s;
   big.layouts = 1073741825;
-  CHECK_THROWS_WITH(tb::TrialRunner(big), Contains("variant.yaml") &&
-                                              Contains("layouts: 1073741825 x 3") &&
+  CHECK_THROWS_WITH(tb::TrialRunner(big), Contains("variant.yaml") && Contains("layouts: 1073741825 x 3") &&
                                               Contains("3221225475 trials") && Contains("at most 10000000"));
   big.layouts = 1000000000;
   CHECK_THROWS_WITH(tb::TrialRunner(big), Contains("3000000000 trials"));
@@ -608,8 +606,7 @@ TEST_CASE("a stop request ends the running trial within a step, and it is not st
   CHECK(store.CompletedTrials(store.Campaigns()[0].id).empty());
 }
 
-TEST_CASE("a finished campaign is resumed with nothing to run, --fresh starts a new one",
-          "[campaign][runner]") {
+TEST_CASE("a finished campaign is resumed with nothing to run, --fresh starts a new one", "[campaign][runner]") {
   const fs::path dir = FreshDir("finished_resume");
   const fs::path db = dir / "r.sqlite";
   const tb::Scenario s = tb::LoadScenario((kData / "cup_small.yaml").string());

@@ -43,14 +43,18 @@ fs::path FreshDir(const std::string& name) {
 
 std::string PlateScenario(const std::string& params) {
   return "name: ega_plate_e2e\n"
-         "scene: " + std::string(TB_SOURCE_DIR) + "/models/scenes/plate.xml\n"
+         "scene: " +
+         std::string(TB_SOURCE_DIR) +
+         "/models/scenes/plate.xml\n"
          "seed: 8\n"
          "layouts: 1\n"
          "randomise:\n"
          "  plate: {xy: [0.05, 0.05], yaw_deg: 180, colour: true}\n"
          "generator:\n"
          "  name: ega\n"
-         "  params: {" + params + "}\n"
+         "  params: {" +
+         params +
+         "}\n"
          "execution: {transfer_speed: 0.25, lift_speed: 0.15, hold_time: 1.0, lift_height: 0.3}\n"
          "verdict: {empty_width: 0.0015}\n";
 }
@@ -74,9 +78,8 @@ Eigen::Matrix3d Rotation(const Eigen::Vector4d& wxyz) {
 
 TEST_CASE("an ega campaign on the plate succeeds and records every hypothesis field", "[campaign][ega]") {
   const fs::path dir = FreshDir("plate");
-  const tb::Scenario s =
-      tb::ParseScenario(PlateScenario("modes: gr, max_pairs: 200, all_eight_pairs: 1, grasp_depth: 0.005"),
-                        "plate_e2e.yaml", "");
+  const tb::Scenario s = tb::ParseScenario(
+      PlateScenario("modes: gr, max_pairs: 200, all_eight_pairs: 1, grasp_depth: 0.005"), "plate_e2e.yaml", "");
   const std::vector<tb::TrialRecord> all = Run(s, dir / "one.sqlite", 1);
   REQUIRE(all.size() == 208);  // 1 layout × 1 mode × (200 chosen slots + 8 EGAs of one pair)
   // Every emitted pair is tested once with its chosen EGA (slots 0 … n−1, the rest empty), and the
@@ -90,7 +93,8 @@ TEST_CASE("an ega campaign on the plate succeeds and records every hypothesis fi
     INFO("slot " << k << ": " << r.grasp_name);
     CHECK(r.filter_mode == (k < population ? "gr" : ""));
     if (k < population) CHECK(r.pair_index == k);
-    if (k < population) CHECK(r.grasp_name == "gr:p" + std::to_string(k) + ":" + r.grasp_type + ":v" + std::to_string(r.ega_variant));
+    if (k < population)
+      CHECK(r.grasp_name == "gr:p" + std::to_string(k) + ":" + r.grasp_type + ":v" + std::to_string(r.ega_variant));
     both += r.outcome == tb::Outcome::kSuccess && r.gt_success;
   }
   CHECK(both >= 1);
@@ -99,8 +103,8 @@ TEST_CASE("an ega campaign on the plate succeeds and records every hypothesis fi
   const tb::TrialRecord& chosen = all[static_cast<size_t>(trials[0].pair_index)];
   bool repeated = false;
   for (const tb::TrialRecord& r : trials)
-    repeated |= r.grasp_type == chosen.grasp_type && r.ega_variant == chosen.ega_variant && r.outcome == chosen.outcome &&
-                r.steps == chosen.steps;
+    repeated |= r.grasp_type == chosen.grasp_type && r.ega_variant == chosen.ega_variant &&
+                r.outcome == chosen.outcome && r.steps == chosen.steps;
   CHECK(repeated);
 
   // The pair's EGAs in ega.h order, from one pair of the gr mode.
@@ -116,8 +120,8 @@ TEST_CASE("an ega campaign on the plate succeeds and records every hypothesis fi
     CHECK(r.ega_variant == variants[k]);
     CHECK(r.filter_mode == "gr");
     CHECK(r.pair_rank == 0);  // the first (only) pair of the all-8 draw
-    CHECK(r.grasp_name == "gr:a" + std::to_string(first.pair_index) + ":" + std::string(types[k]) + ":v" +
-                           std::to_string(variants[k]));
+    CHECK(r.grasp_name ==
+          "gr:a" + std::to_string(first.pair_index) + ":" + std::string(types[k]) + ":v" + std::to_string(variants[k]));
     CHECK(r.pair_index == first.pair_index);
     CHECK(r.prim_i == first.prim_i);
     CHECK(r.prim_j == first.prim_j);
@@ -205,8 +209,8 @@ TEST_CASE("bad ega generator params name the file and the field", "[campaign][eg
   const auto fails = [](const std::string& params, const std::string& field, const std::string& what) {
     INFO(params);
     const tb::Scenario s = tb::ParseScenario(PlateScenario(params), "bad_ega.yaml", "");
-    CHECK_THROWS_WITH(tb::TrialRunner(s), Contains("bad_ega.yaml") && Contains("generator.params." + field) &&
-                                              Contains(what));
+    CHECK_THROWS_WITH(tb::TrialRunner(s),
+                      Contains("bad_ega.yaml") && Contains("generator.params." + field) && Contains(what));
   };
   fails("modes: \"gr,sideways\"", "modes", "filter modes");
   fails("modes: \"gr,gr\"", "modes", "each filter mode once");

@@ -22,8 +22,8 @@ namespace {
 // The EGA type of each of a pair's 8 slots (ega.h order).
 const char* kTypes[8] = {"EGA1", "EGA1", "EGA2", "EGA3", "EGA3", "EGA4", "EGA4", "EGA5"};
 
-std::string Plan(int primitives, const std::vector<std::pair<std::string, int>>& hyp, double capture,
-                 double perception, double generation) {
+std::string Plan(int primitives, const std::vector<std::pair<std::string, int>>& hyp, double capture, double perception,
+                 double generation) {
   std::ostringstream o;
   o << "{\"primitives\":" << primitives << ",\"counts\":{";
   for (size_t k = 0; k < hyp.size(); ++k) {
@@ -66,11 +66,25 @@ tb::TrialRecord Slot(int64_t campaign, const std::string& scene, int layout, con
 // Campaign 2, scene "shelf" (no paper numbers), layout 0: N 5, gr+col 8 hypotheses;
 //   gr+col pair 0: slot 0 success + GT, slot 1 closed_empty.
 std::vector<tb::TrialRecord> Records() {
-  const std::string p0 = Plan(20, {{"none", 800}, {"pl", 80}, {"col", 160}, {"pl+col", 40}, {"gr", 16},
-                                   {"gr+pl", 8}, {"gr+col", 16}, {"gr+pl+col", 0}},
+  const std::string p0 = Plan(20,
+                              {{"none", 800},
+                               {"pl", 80},
+                               {"col", 160},
+                               {"pl+col", 40},
+                               {"gr", 16},
+                               {"gr+pl", 8},
+                               {"gr+col", 16},
+                               {"gr+pl+col", 0}},
                               10, 20, 30);
-  const std::string p1 = Plan(30, {{"none", 1200}, {"pl", 120}, {"col", 240}, {"pl+col", 80}, {"gr", 8},
-                                   {"gr+pl", 8}, {"gr+col", 0}, {"gr+pl+col", 0}},
+  const std::string p1 = Plan(30,
+                              {{"none", 1200},
+                               {"pl", 120},
+                               {"col", 240},
+                               {"pl+col", 80},
+                               {"gr", 8},
+                               {"gr+pl", 8},
+                               {"gr+col", 0},
+                               {"gr+pl+col", 0}},
                               30, 40, 50);
   const std::string s0 = Plan(5, {{"gr+col", 8}}, 1, 2, 3);
   std::vector<tb::TrialRecord> v;
@@ -105,8 +119,9 @@ std::vector<tb::TrialRecord> Records() {
   std::string c0 = Plan(40, {{"gr", 16}, {"gr+pl", 8}}, 1, 1, 1);
   c0.insert(c0.size() - 1, slots);
   std::string c1 = c0;
-  c1.insert(c1.size() - 1, ",\"variant\":\"oracle\",\"oracle\":{\"position_shift_mm_median\":4.0,"
-                           "\"direction_change_deg_median\":30.0}");
+  c1.insert(c1.size() - 1,
+            ",\"variant\":\"oracle\",\"oracle\":{\"position_shift_mm_median\":4.0,"
+            "\"direction_change_deg_median\":30.0}");
   auto cup = [&](int64_t campaign, const std::string& plan, const std::string& mode, int pair, int slot,
                  const char* type, Outcome o, bool gt) {
     tb::TrialRecord r = Slot(campaign, "cup", 0, plan, mode, pair, 0, o, gt);
@@ -173,7 +188,8 @@ TEST_CASE("the paper's numbers are its published tables", "[campaign][paper]") {
   // 8·C(N, 2).
   for (const tb::PaperScene& s : p) {
     INFO(s.stem);
-    for (int m = 0; m < 4; ++m) CHECK(s.table2[static_cast<size_t>(4 + m)] == 8 * s.table1_tested[static_cast<size_t>(m)]);
+    for (int m = 0; m < 4; ++m)
+      CHECK(s.table2[static_cast<size_t>(4 + m)] == 8 * s.table1_tested[static_cast<size_t>(m)]);
     CHECK(s.table2[0] == 8 * s.primitives * (s.primitives - 1) / 2);
   }
   CHECK(p[3].table1_successes[0] == 33);
@@ -196,7 +212,7 @@ TEST_CASE("Table I: one chosen EGA per pair by the robot's verdict, all-8 readin
   CHECK(cup.layouts == 1);
   CheckRate(cup.chosen_robot, 1, 2);  // pair 0 (EGA5) succeeded, pair 1 (EGA1) did not
   CheckRate(cup.chosen_gt, 1, 2);
-  CheckRate(cup.any8_gt, 1, 1);       // pair 1's EGA3 worked
+  CheckRate(cup.any8_gt, 1, 1);  // pair 1's EGA3 worked
   CheckRate(cup.egas_robot, 1, 8);
   CHECK(cup.population == Approx(2.0));
   CHECK(cup.infeasible == 1);
@@ -352,8 +368,8 @@ TEST_CASE("scripted trials give no paper section, bad plan info names the trial"
   tb::TrialRecord bad = Records().front();
   bad.trial_index = 42;
   bad.plan_info = "{not json";
-  CHECK_THROWS_WITH(tb::BuildPaperTables({bad}), Catch::Matchers::Contains("trial 42") &&
-                                                     Catch::Matchers::Contains("plan_info"));
+  CHECK_THROWS_WITH(tb::BuildPaperTables({bad}),
+                    Catch::Matchers::Contains("trial 42") && Catch::Matchers::Contains("plan_info"));
 }
 
 TEST_CASE("the paper section's files and Markdown", "[campaign][paper]") {
@@ -399,7 +415,7 @@ TEST_CASE("the paper section's files and Markdown", "[campaign][paper]") {
 TEST_CASE("the generic report leaves empty slots out of every table", "[campaign][paper]") {
   const tb::ReportTables t = tb::BuildReport(Records());
   CHECK(t.empty_slots == 3);
-  CHECK(t.overall.trials == 55);  // 32 plate + 2 shelf + 21 cup trials with a grasp
+  CHECK(t.overall.trials == 55);      // 32 plate + 2 shelf + 21 cup trials with a grasp
   CHECK(t.overall.sim_errors == 15);  // 7 (gr, layout 1) + 8 (gr+pl)
   CHECK(t.overall.tested == 40);
   CHECK(t.overall.gt_successes == 8);     // plate 2, shelf 1, cup 3, oracle 2

@@ -67,7 +67,8 @@ void WriteEvents(const fs::path& trial_dir, const std::vector<Json>& events) {
 
 const char* kPlate =
     "name: plate_record\n"
-    "scene: " TB_SOURCE_DIR "/models/scenes/plate.xml\n"
+    "scene: " TB_SOURCE_DIR
+    "/models/scenes/plate.xml\n"
     "seed: 8\n"
     "layouts: 2\n"
     "randomise:\n"
@@ -207,8 +208,7 @@ TEST_CASE("a recorded ega campaign replays bit for bit, and tampering is caught"
     std::vector<Json> ev = Events(t);
     ev[3].erase("status");
     WriteEvents(t, ev);
-    CHECK_THROWS_WITH(tb::ReplayTrial(t.string(), s),
-                      Contains("streams.jsonl:4") && Contains("status"));
+    CHECK_THROWS_WITH(tb::ReplayTrial(t.string(), s), Contains("streams.jsonl:4") && Contains("status"));
   }
 }
 
@@ -231,7 +231,8 @@ TEST_CASE("a scripted campaign with FSR fingertips replays its executions", "[ca
     CHECK(t.outcome == tb::ToString(trials[static_cast<size_t>(t.trial_index)].outcome));
   }
   // The tips report raw counts: integers in the ADC range, and some touch.
-  const Json dev = Json::parse(std::ifstream(fs::path(tb::TrialRecordingDir((dir / "rec").string(), 0)) / "devices.json"));
+  const Json dev =
+      Json::parse(std::ifstream(fs::path(tb::TrialRecordingDir((dir / "rec").string(), 0)) / "devices.json"));
   CHECK(dev["tactile"]["tips"][0]["unit"] == "counts");
   double peak = 0.0;
   for (const Json& e : Events(tb::TrialRecordingDir((dir / "rec").string(), 0))) {

@@ -39,14 +39,13 @@ tb::TrialRecord R(const std::string& scene, const std::string& type, Outcome o, 
 //   shelf/pinch: early_contact/0 tn, sim_error/1 (excluded, even though GT says success)
 //   shelf/wide:  success/1 tp, unreachable/0 tn, no_side_contact/1 fn, opened_no_contact/0 tn
 std::vector<tb::TrialRecord> Records() {
-  return {
-      R("table", "pinch", Outcome::kSuccess, true),      R("table", "pinch", Outcome::kSuccess, true),
-      R("table", "pinch", Outcome::kSuccess, false),     R("table", "pinch", Outcome::kClosedEmpty, false),
-      R("table", "pinch", Outcome::kSimError, false),    R("table", "wide", Outcome::kLost, true),
-      R("table", "wide", Outcome::kTooWide, false),      R("table", "wide", Outcome::kSuccess, true),
-      R(kShelf, "pinch", Outcome::kEarlyContact, false), R(kShelf, "pinch", Outcome::kSimError, true),
-      R(kShelf, "wide", Outcome::kSuccess, true),        R(kShelf, "wide", Outcome::kUnreachable, false),
-      R(kShelf, "wide", Outcome::kNoSideContact, true),  R(kShelf, "wide", Outcome::kOpenedNoContact, false)};
+  return {R("table", "pinch", Outcome::kSuccess, true),      R("table", "pinch", Outcome::kSuccess, true),
+          R("table", "pinch", Outcome::kSuccess, false),     R("table", "pinch", Outcome::kClosedEmpty, false),
+          R("table", "pinch", Outcome::kSimError, false),    R("table", "wide", Outcome::kLost, true),
+          R("table", "wide", Outcome::kTooWide, false),      R("table", "wide", Outcome::kSuccess, true),
+          R(kShelf, "pinch", Outcome::kEarlyContact, false), R(kShelf, "pinch", Outcome::kSimError, true),
+          R(kShelf, "wide", Outcome::kSuccess, true),        R(kShelf, "wide", Outcome::kUnreachable, false),
+          R(kShelf, "wide", Outcome::kNoSideContact, true),  R(kShelf, "wide", Outcome::kOpenedNoContact, false)};
 }
 
 void CheckRow(const tb::SuccessRow& r, int trials, int sim, int tested, int gt, int robot) {
@@ -177,8 +176,8 @@ TEST_CASE("report tables match hand counts", "[campaign][report]") {
   CHECK(pinch.counts[tb::OutcomeIndex(Outcome::kSimError)] == 2);
   const auto& wide = t.outcomes_by_type[1];
   CHECK(wide.trials == 7);
-  for (const Outcome o : {Outcome::kLost, Outcome::kTooWide, Outcome::kUnreachable, Outcome::kNoSideContact,
-                          Outcome::kOpenedNoContact})
+  for (const Outcome o :
+       {Outcome::kLost, Outcome::kTooWide, Outcome::kUnreachable, Outcome::kNoSideContact, Outcome::kOpenedNoContact})
     CHECK(wide.counts[tb::OutcomeIndex(o)] == 1);
   CHECK(wide.counts[tb::OutcomeIndex(Outcome::kSuccess)] == 2);
   CHECK(wide.counts[tb::OutcomeIndex(Outcome::kSimError)] == 0);

@@ -398,8 +398,7 @@ fs::path GoodDb(const fs::path& dir, int n) {
 
 }  // namespace
 
-TEST_CASE("OpenReadOnly refuses foreign, empty and damaged files and changes none of them",
-          "[campaign][store]") {
+TEST_CASE("OpenReadOnly refuses foreign, empty and damaged files and changes none of them", "[campaign][store]") {
   const fs::path dir = FreshDir("read_only");
   SECTION("a foreign SQLite file keeps its journal mode and bytes") {
     const fs::path f = dir / "foreign.sqlite";
@@ -417,8 +416,7 @@ TEST_CASE("OpenReadOnly refuses foreign, empty and damaged files and changes non
     CHECK(fs::file_size(f) == 0);
   }
   SECTION("a missing file is not created") {
-    CHECK_THROWS_WITH(tb::ResultsStore::OpenReadOnly((dir / "none.sqlite").string()),
-                      Contains("none.sqlite"));
+    CHECK_THROWS_WITH(tb::ResultsStore::OpenReadOnly((dir / "none.sqlite").string()), Contains("none.sqlite"));
     CHECK_FALSE(fs::exists(dir / "none.sqlite"));
   }
   SECTION("a version 1 file is not migrated by a reader") {
@@ -440,8 +438,7 @@ TEST_CASE("OpenReadOnly refuses foreign, empty and damaged files and changes non
   }
 }
 
-TEST_CASE("a corrupt database is refused on open, read-only or not, and left unchanged",
-          "[campaign][store]") {
+TEST_CASE("a corrupt database is refused on open, read-only or not, and left unchanged", "[campaign][store]") {
   const fs::path dir = FreshDir("corrupt");
   const fs::path db = GoodDb(dir, 40);  // several pages of trials
   std::string bytes = Bytes(db);
@@ -450,8 +447,7 @@ TEST_CASE("a corrupt database is refused on open, read-only or not, and left unc
   // Garbage over every page but the first (which holds the schema), as a torn disk would leave.
   for (size_t i = page; i < bytes.size(); ++i) bytes[i] = static_cast<char>(0xA5 ^ (i * 31));
   { std::ofstream(db, std::ios::binary | std::ios::trunc) << bytes; }
-  CHECK_THROWS_WITH(tb::ResultsStore::OpenReadOnly(db.string()),
-                    Contains(db.string()) && Contains("corrupt"));
+  CHECK_THROWS_WITH(tb::ResultsStore::OpenReadOnly(db.string()), Contains(db.string()) && Contains("corrupt"));
   CHECK_THROWS_WITH(tb::ResultsStore::Open(db.string()), Contains(db.string()) && Contains("corrupt"));
   CHECK(Bytes(db) == bytes);
 }
@@ -470,14 +466,12 @@ TEST_CASE("a damaged schema is refused on open before anything is written", "[ca
   SECTION("a column missing") {
     RawExec(db, "DROP INDEX campaigns_by_hash; ALTER TABLE campaigns DROP COLUMN finished");
     const std::string before = Bytes(db);
-    CHECK_THROWS_WITH(tb::ResultsStore::Open(db.string()),
-                      Contains("table 'campaigns' has no column 'finished'"));
+    CHECK_THROWS_WITH(tb::ResultsStore::Open(db.string()), Contains("table 'campaigns' has no column 'finished'"));
     CHECK(Bytes(db) == before);
   }
 }
 
-TEST_CASE("a version 2 file is read as is by readers and migrated to shards by writers",
-          "[campaign][store]") {
+TEST_CASE("a version 2 file is read as is by readers and migrated to shards by writers", "[campaign][store]") {
   const fs::path dir = FreshDir("v2");
   const fs::path db = GoodDb(dir, 2);
   RawExec(db,

@@ -188,9 +188,8 @@ std::string ErrorOf(const std::string& yaml, const std::string& base) {
 
 TEST_CASE("minimal scenario gets every default", "[campaign][scenario]") {
   const Scratch s;
-  const tb::Scenario sc =
-      tb::ParseScenario("scene: models/table.xml\ngrasps:\n  - {name: g, position: [0.4, 0, 0.1]}\n",
-                        "dir/minimal.yaml", s.dir.string());
+  const tb::Scenario sc = tb::ParseScenario(
+      "scene: models/table.xml\ngrasps:\n  - {name: g, position: [0.4, 0, 0.1]}\n", "dir/minimal.yaml", s.dir.string());
   const tb::Scenario def;
   CHECK(sc.name == "minimal");  // file stem
   CHECK(sc.source_path == "dir/minimal.yaml");
@@ -217,7 +216,7 @@ TEST_CASE("minimal scenario gets every default", "[campaign][scenario]") {
   CHECK(sc.verdict.empty_width == tb::VerdictSettings{}.empty_width);
   CHECK(sc.camera.width == 640);
   CHECK(sc.camera.height == 480);
-  CHECK_FALSE(sc.camera.realism.enabled);  // off unless asked for
+  CHECK_FALSE(sc.camera.realism.enabled);                                    // off unless asked for
   CHECK(tb::ResolvedScenarioYaml(sc).find("realism") == std::string::npos);  // old hashes are kept
   CHECK(sc.total_trials() == def.layouts);
 }
@@ -341,17 +340,16 @@ TEST_CASE("LoadScenario resolves the scene against the file's directory", "[camp
   CHECK(sc.scene == s.scene());
   CHECK(sc.name == "pick");
 
-  CHECK_THROWS_WITH(tb::LoadScenario((s.dir / "nope.yaml").string()),
-                    Contains("nope.yaml") && Contains("cannot open"));
+  CHECK_THROWS_WITH(tb::LoadScenario((s.dir / "nope.yaml").string()), Contains("nope.yaml") && Contains("cannot open"));
 }
 
 TEST_CASE("TB_MODELS_ROOT is the fallback for relative scene paths", "[campaign][scenario]") {
   const Scratch s;
   const std::string yaml = "scene: table.xml\ngrasps:\n  - {name: g, position: [0, 0, 0]}\n";
   ::unsetenv("TB_MODELS_ROOT");
-  CHECK_THROWS_WITH(tb::ParseScenario(yaml, "x.yaml", s.dir.string()),
-                    Contains("x.yaml:1: scene: expected an existing MJCF file, got 'table.xml'") &&
-                        Contains("TB_MODELS_ROOT"));
+  CHECK_THROWS_WITH(
+      tb::ParseScenario(yaml, "x.yaml", s.dir.string()),
+      Contains("x.yaml:1: scene: expected an existing MJCF file, got 'table.xml'") && Contains("TB_MODELS_ROOT"));
   ::setenv("TB_MODELS_ROOT", (s.dir / "models").c_str(), 1);
   const tb::Scenario sc = tb::ParseScenario(yaml, "x.yaml", s.dir.string());
   ::unsetenv("TB_MODELS_ROOT");
@@ -399,9 +397,7 @@ TEST_CASE("bad scenarios give file, line, path and what was expected", "[campaig
   }
   SECTION("unknown nested key") {
     const std::string e = ErrorOf(head + one_grasp + "execution:\n  grip_forse: 3\n", base);
-    CHECK_THAT(
-        e,
-        Contains("my.yaml:5: execution.grip_forse: unknown key 'grip_forse' (did you mean 'grip_force'?)"));
+    CHECK_THAT(e, Contains("my.yaml:5: execution.grip_forse: unknown key 'grip_forse' (did you mean 'grip_force'?)"));
     CHECK_THAT(e, Contains("pregrasp_distance"));
   }
   SECTION("unknown key inside a grasp") {
@@ -410,8 +406,7 @@ TEST_CASE("bad scenarios give file, line, path and what was expected", "[campaig
     CHECK_THAT(e, Contains("my.yaml:5: grasps[0].aproach: unknown key 'aproach' (did you mean 'approach'?)"));
   }
   SECTION("duplicate key") {
-    CHECK_THAT(ErrorOf(head + one_grasp + "seed: 1\nseed: 2\n", base),
-               Contains("my.yaml:5: seed: duplicate key"));
+    CHECK_THAT(ErrorOf(head + one_grasp + "seed: 1\nseed: 2\n", base), Contains("my.yaml:5: seed: duplicate key"));
   }
   SECTION("wrong scalar type") {
     CHECK_THAT(ErrorOf(head + one_grasp + "settle_time: soon\n", base),
@@ -428,9 +423,8 @@ TEST_CASE("bad scenarios give file, line, path and what was expected", "[campaig
                Contains("my.yaml:4: execution: expected a map, got '3'"));
   }
   SECTION("vector of the wrong length") {
-    CHECK_THAT(
-        ErrorOf(head + "grasps:\n  - {name: g, position: [0, 0]}\n", base),
-        Contains("my.yaml:3: grasps[0].position: expected a list of 3 numbers, got a list of 2 items"));
+    CHECK_THAT(ErrorOf(head + "grasps:\n  - {name: g, position: [0, 0]}\n", base),
+               Contains("my.yaml:3: grasps[0].position: expected a list of 3 numbers, got a list of 2 items"));
     CHECK_THAT(ErrorOf(head + one_grasp + "randomise:\n  cup: {xy: 0.1}\n", base),
                Contains("randomise.cup.xy: expected a list of 2 numbers, got '0.1'"));
     CHECK_THAT(ErrorOf(head + "grasps:\n  - {name: g, position: [0, x, 0]}\n", base),
@@ -471,13 +465,11 @@ TEST_CASE("bad scenarios give file, line, path and what was expected", "[campaig
   }
   SECTION("duplicate grasp names") {
     CHECK_THAT(
-        ErrorOf(head + "grasps:\n  - {name: g, position: [0, 0, 0]}\n  - {name: g, position: [1, 0, 0]}\n",
-                base),
+        ErrorOf(head + "grasps:\n  - {name: g, position: [0, 0, 0]}\n  - {name: g, position: [1, 0, 0]}\n", base),
         Contains("my.yaml:4: grasps[1].name: expected a unique grasp name, got 'g' a second time"));
   }
   SECTION("nothing to grasp") {
-    CHECK_THAT(ErrorOf(head, base),
-               Contains("grasps: expected at least one grasp (or a `generator`), got none"));
+    CHECK_THAT(ErrorOf(head, base), Contains("grasps: expected at least one grasp (or a `generator`), got none"));
     CHECK_THAT(ErrorOf(head + "grasps: []\n", base), Contains("expected at least one grasp"));
     // A typo elsewhere is reported first: it may be the reason there is nothing to grasp.
     CHECK_THAT(ErrorOf(head + "verdict: {empty_widht: 1}\n", base), Contains("unknown key 'empty_widht'"));
@@ -491,7 +483,8 @@ TEST_CASE("bad scenarios give file, line, path and what was expected", "[campaig
   }
 }
 
-TEST_CASE("camera_calibration: model by default, estimated round-trips, anything else is named", "[campaign][scenario]") {
+TEST_CASE("camera_calibration: model by default, estimated round-trips, anything else is named",
+          "[campaign][scenario]") {
   const Scratch s;
   const std::string base = s.dir.string();
   const std::string head = "scene: models/table.xml\ngrasps:\n  - {name: g, position: [0.4, 0, 0.1]}\n";

@@ -33,11 +33,11 @@ class MockArm : public EndEffector {
  public:
   explicit MockArm(SafetyLimits lim = {}) : EndEffector("mock_arm", lim) { X_.setIdentity(); }
   double period() const override { return 0.002; }
-  double wall_z = -1e9;    // contact plane, m
-  double stiffness = 5000; // N/m
+  double wall_z = -1e9;     // contact plane, m
+  double stiffness = 5000;  // N/m
   Pose X_;
   int setpoints = 0;
-  double max_step = 0.0;   // largest setpoint step seen, m
+  double max_step = 0.0;         // largest setpoint step seen, m
   const Clock* clock = nullptr;  // device time for the readings (0 without)
 
  protected:

@@ -95,12 +95,12 @@ TEST_CASE("above the force limit only setpoints that back away are accepted", "[
   tb::testing::MockArm arm(lim);
   arm.clock = &clock;
   arm.X_.translation() = tb::Vec3(0, 0, 0.3);
-  arm.wall_z = 0.31;        // the arm is 1 cm into a wall below it...
-  arm.stiffness = 5000;     // ...so the wall pushes up with 50 N (> 40 N)
+  arm.wall_z = 0.31;     // the arm is 1 cm into a wall below it...
+  arm.stiffness = 5000;  // ...so the wall pushes up with 50 N (> 40 N)
   REQUIRE(arm.configure().ok());
   REQUIRE(arm.activate().ok());
   REQUIRE(clock.sleep_for(0.002).ok());
-  CHECK(arm.write_setpoint(At(0, 0, 0.2999)).code() == StatusCode::kLimitExceeded);  // pushing further in
-  CHECK(arm.write_setpoint(At(0.0001, 0, 0.3)).code() == StatusCode::kLimitExceeded); // sideways
-  CHECK(arm.write_setpoint(At(0, 0, 0.3001)).ok());                                   // backing out
+  CHECK(arm.write_setpoint(At(0, 0, 0.2999)).code() == StatusCode::kLimitExceeded);    // pushing further in
+  CHECK(arm.write_setpoint(At(0.0001, 0, 0.3)).code() == StatusCode::kLimitExceeded);  // sideways
+  CHECK(arm.write_setpoint(At(0, 0, 0.3001)).ok());                                    // backing out
 }

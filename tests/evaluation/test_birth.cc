@@ -141,14 +141,16 @@ TEST_CASE("a calibration that sees too few corners is a named error and writes n
   CHECK_FALSE(fs::exists(out));
 }
 
-TEST_CASE("camera_calibration: estimated in the scenario: the trial runner calibrates, perception uses it", "[birth][gl]") {
+TEST_CASE("camera_calibration: estimated in the scenario: the trial runner calibrates, perception uses it",
+          "[birth][gl]") {
   const fs::path dir = fs::temp_directory_path() / ("tb_birth_key_" + std::to_string(getpid()));
   fs::create_directories(dir);
   const fs::path yaml = dir / "cup_estimated.yaml";
-  std::ofstream(yaml) << "name: cup_estimated\nscene: " << TB_SOURCE_DIR << "/models/scenes/cup.xml\nseed: 11\n"
-                      << "layouts: 1\ncamera_calibration: estimated\nverdict: {empty_width: 0.002}\n"
-                      << "grasps:\n  - {name: top, type: top, frame: cup, position: [0, 0, 0.075], approach: [0, 0, -1],"
-                      << " closing: [0, 1, 0], opening: 0.095}\n";
+  std::ofstream(yaml)
+      << "name: cup_estimated\nscene: " << TB_SOURCE_DIR << "/models/scenes/cup.xml\nseed: 11\n"
+      << "layouts: 1\ncamera_calibration: estimated\nverdict: {empty_width: 0.002}\n"
+      << "grasps:\n  - {name: top, type: top, frame: cup, position: [0, 0, 0.075], approach: [0, 0, -1],"
+      << " closing: [0, 1, 0], opening: 0.095}\n";
   tb::BirthOptions o;
   o.scenario = yaml.string();
   o.out_dir = (dir / "out").string();

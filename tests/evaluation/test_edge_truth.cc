@@ -77,10 +77,14 @@ TEST_CASE("edge truth: depth steps, creases and colour changes are edges of thei
   const tb::EdgeTruth truth(in);
   int depth = 0, crease = 0, colour = 0, other = 0;
   for (const auto& c : truth.cracks()) {
-    if (c.p.x == 4.5f && c.kind == tb::kEdgeDepth) ++depth;
-    else if (c.p.x == 11.5f && c.kind == tb::kEdgeCrease) ++crease;
-    else if (c.p.x == 23.5f && c.kind == tb::kEdgeColour) ++colour;
-    else ++other;
+    if (c.p.x == 4.5f && c.kind == tb::kEdgeDepth)
+      ++depth;
+    else if (c.p.x == 11.5f && c.kind == tb::kEdgeCrease)
+      ++crease;
+    else if (c.p.x == 23.5f && c.kind == tb::kEdgeColour)
+      ++colour;
+    else
+      ++other;
   }
   CHECK(depth == 20);
   CHECK(crease == 20);

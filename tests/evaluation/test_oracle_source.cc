@@ -15,13 +15,17 @@ namespace {
 
 std::string PlateScenario(const std::string& generator) {
   return "name: oracle_plate\n"
-         "scene: " + std::string(TB_SOURCE_DIR) + "/models/scenes/plate.xml\n"
+         "scene: " +
+         std::string(TB_SOURCE_DIR) +
+         "/models/scenes/plate.xml\n"
          "seed: 8\n"
          "layouts: 1\n"
          "randomise:\n"
          "  plate: {xy: [0.05, 0.05], yaw_deg: 180, colour: true}\n"
          "generator:\n"
-         "  name: " + generator + "\n"
+         "  name: " +
+         generator +
+         "\n"
          "  params: {modes: gr, max_pairs: 1, all_eight_pairs: 0, grasp_depth: 0.005}\n";
 }
 

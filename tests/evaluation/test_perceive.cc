@@ -30,7 +30,9 @@ class TempDir {
   }
   ~TempDir() { fs::remove_all(path_); }
   std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-  size_t Count() const { return static_cast<size_t>(std::distance(fs::directory_iterator(path_), fs::directory_iterator())); }
+  size_t Count() const {
+    return static_cast<size_t>(std::distance(fs::directory_iterator(path_), fs::directory_iterator()));
+  }
 
  private:
   fs::path path_;
@@ -68,7 +70,8 @@ void WriteSyntheticInputs(const TempDir& dir, cv::Size size) {
   cv::Mat l(size, CV_8UC3, cv::Scalar(90, 110, 130)), r = l.clone();
   std::mt19937 rng(5);
   for (int k = 0; k < 6; ++k) {
-    const int x = 10 + static_cast<int>(rng() % (size.width - 40)), y = 5 + static_cast<int>(rng() % (size.height - 25));
+    const int x = 10 + static_cast<int>(rng() % (size.width - 40)),
+              y = 5 + static_cast<int>(rng() % (size.height - 25));
     const int d = 3 + static_cast<int>(rng() % 6);
     const cv::Scalar col(rng() % 255, rng() % 255, rng() % 255);
     cv::rectangle(l, cv::Rect(x, y, 18, 14), col, cv::FILLED);
@@ -186,18 +189,18 @@ TEST_CASE("perceive: the JSON parses and has the documented fields, and the over
   CHECK(counts.at("matched_left") == doc.at("matches").size());
   REQUIRE(doc.at("left").size() == r.perception.left.size());
   REQUIRE_FALSE(doc.at("left").empty());
-  for (const char* k : {"index", "pos", "theta", "phase", "amplitude", "i1d_confidence", "origin_variance",
-                        "line_variance", "is_line", "c_left", "c_middle", "c_right", "flow", "rho", "group",
-                        "best_hypothesis"}) {
+  for (const char* k :
+       {"index", "pos", "theta", "phase", "amplitude", "i1d_confidence", "origin_variance", "line_variance", "is_line",
+        "c_left", "c_middle", "c_right", "flow", "rho", "group", "best_hypothesis"}) {
     INFO(k);
     CHECK(doc.at("left")[0].contains(k));
   }
   CHECK(doc.at("left")[0].at("pos")[0].get<double>() == r.perception.left[0].pos.x);
   REQUIRE_FALSE(doc.at("matches").empty());
   const json& m = doc.at("matches")[0];
-  for (const char* k : {"index", "left", "right", "disparity", "right_point", "row_offset", "d_orientation", "d_phase",
-                        "d_colour", "d_flow", "distance", "internal_confidence", "external_confidence", "rejected",
-                        "candidates"}) {
+  for (const char* k :
+       {"index", "left", "right", "disparity", "right_point", "row_offset", "d_orientation", "d_phase", "d_colour",
+        "d_flow", "distance", "internal_confidence", "external_confidence", "rejected", "candidates"}) {
     INFO(k);
     CHECK(m.contains(k));
   }
@@ -216,10 +219,29 @@ TEST_CASE("perceive: the JSON parses and has the documented fields, and the over
     }
     CHECK(Eigen::Vector3d(p.at("t_C1")[0], p.at("t_C1")[1], p.at("t_C1")[2]).norm() == Approx(1.0));
   }
-  for (const char* k : {"X_C1", "t_C1", "gamma_C1", "X_W", "t_W", "gamma_W", "phase", "is_line", "c_left", "c_middle",
-                        "c_right", "left", "right", "hypothesis", "left_pos", "right_pos", "confidence",
-                        "external_confidence", "conditioning", "relative_conditioning", "depth_reliable",
-                        "orientation_source", "group"}) {
+  for (const char* k : {"X_C1",
+                        "t_C1",
+                        "gamma_C1",
+                        "X_W",
+                        "t_W",
+                        "gamma_W",
+                        "phase",
+                        "is_line",
+                        "c_left",
+                        "c_middle",
+                        "c_right",
+                        "left",
+                        "right",
+                        "hypothesis",
+                        "left_pos",
+                        "right_pos",
+                        "confidence",
+                        "external_confidence",
+                        "conditioning",
+                        "relative_conditioning",
+                        "depth_reliable",
+                        "orientation_source",
+                        "group"}) {
     INFO(k);
     CHECK(doc.at("primitives3d")[0].contains(k));
   }

@@ -36,16 +36,14 @@ tb::PerceptionReportOptions Small(const fs::path& dir) {
 
 }  // namespace
 
-TEST_CASE("realism comparison: the clean column is the plain report, the realistic one differs",
-          "[evaluation][gl]") {
+TEST_CASE("realism comparison: the clean column is the plain report, the realistic one differs", "[evaluation][gl]") {
   const fs::path dir = fs::temp_directory_path() / ("tb_eval_realism_" + std::to_string(getpid()));
   fs::remove_all(dir);
-  const tb::RealismComparisonResult r =
-      tb::MakeRealismComparison(Small(dir), tb::ImageRealismPreset("realistic"));
+  const tb::RealismComparisonResult r = tb::MakeRealismComparison(Small(dir), tb::ImageRealismPreset("realistic"));
   CHECK(r.clean.pairs == 1);
   CHECK(r.realistic.pairs == 1);
-  for (const char* f : {"realism.md", "realism.csv", "clean/summary.csv", "realistic/summary.csv",
-                        "clean/report.md", "realistic/report.md"}) {
+  for (const char* f : {"realism.md", "realism.csv", "clean/summary.csv", "realistic/summary.csv", "clean/report.md",
+                        "realistic/report.md"}) {
     INFO(f);
     CHECK(fs::is_regular_file(dir / f));
   }
@@ -84,8 +82,7 @@ TEST_CASE("realism comparison: the clean column is the plain report, the realist
   fs::remove_all(dir);
 }
 
-TEST_CASE("realism comparison: invalid realism values are refused before anything is written",
-          "[evaluation]") {
+TEST_CASE("realism comparison: invalid realism values are refused before anything is written", "[evaluation]") {
   const fs::path dir = fs::temp_directory_path() / ("tb_eval_realism_bad_" + std::to_string(getpid()));
   fs::remove_all(dir);
   tb::ImageRealism bad = tb::ImageRealismPreset("realistic");

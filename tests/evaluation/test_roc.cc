@@ -12,8 +12,8 @@ TEST_CASE("ROC: AUC is the probability that a positive outscores a negative", "[
   REQUIRE(c.points.size() == 5u);
   CHECK(c.points.front().fpr == 0.0);
   CHECK(c.points.front().tpr == 0.0);
-  CHECK(c.points[1].tpr == Approx(0.5));   // 0.9 accepted
-  CHECK(c.points[2].fpr == Approx(0.5));   // then 0.8
+  CHECK(c.points[1].tpr == Approx(0.5));  // 0.9 accepted
+  CHECK(c.points[2].fpr == Approx(0.5));  // then 0.8
   CHECK(c.points.back().fpr == Approx(1.0));
   CHECK(c.points.back().tpr == Approx(1.0));
   CHECK(c.TprAt(0.25) == Approx(0.5));

@@ -12,10 +12,10 @@
 
 TEST_CASE("point-triangle distance: face, edge and vertex regions", "[evaluation]") {
   const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
-  CHECK(tb::PointTriangleDistance({0.2, 0.2, 0.5}, a, b, c) == Approx(0.5));           // above the face
-  CHECK(tb::PointTriangleDistance({0.5, -0.3, 0.4}, a, b, c) == Approx(0.5));          // beyond edge ab: √(0.3²+0.4²)
-  CHECK(tb::PointTriangleDistance({-1, -1, 0}, a, b, c) == Approx(std::sqrt(2.0)));    // nearest vertex a
-  CHECK(tb::PointTriangleDistance({1, 1, 0}, a, b, c) == Approx(std::sqrt(0.5)));      // beyond the hypotenuse
+  CHECK(tb::PointTriangleDistance({0.2, 0.2, 0.5}, a, b, c) == Approx(0.5));         // above the face
+  CHECK(tb::PointTriangleDistance({0.5, -0.3, 0.4}, a, b, c) == Approx(0.5));        // beyond edge ab: √(0.3²+0.4²)
+  CHECK(tb::PointTriangleDistance({-1, -1, 0}, a, b, c) == Approx(std::sqrt(2.0)));  // nearest vertex a
+  CHECK(tb::PointTriangleDistance({1, 1, 0}, a, b, c) == Approx(std::sqrt(0.5)));    // beyond the hypotenuse
 }
 
 TEST_CASE("distance to the rendered surface: a fronto-parallel plane", "[evaluation]") {
@@ -175,7 +175,9 @@ TEST_CASE("boundary refinement: refined cracks lie on the analytic silhouettes a
   in.body = view.body;
   in.K = view.K;
   in.normal = tb::SurfaceNormals(m, d, view.depth, view.geom, view.K, view.X_WC, &in.surface);
-  in.refine = [&](cv::Point2d a, cv::Point2d b, cv::Point2d* q, Eigen::Vector3d* X) { return refiner.Refine(a, b, q, X); };
+  in.refine = [&](cv::Point2d a, cv::Point2d b, cv::Point2d* q, Eigen::Vector3d* X) {
+    return refiner.Refine(a, b, q, X);
+  };
   const tb::EdgeTruth truth(in);
   // The labels are the ray caster's own, so every crack refines.
   CHECK(truth.refined_fraction() == Approx(1.0));

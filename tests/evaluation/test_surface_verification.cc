@@ -84,7 +84,8 @@ TEST_CASE("ProbeOrder and ProbePose", "[surfaces]") {
   REQUIRE(order[0] == 2);
   REQUIRE(((order[1] == 1 && order[2] == 3) || (order[1] == 3 && order[2] == 1)));
   const Eigen::Isometry3d X_ET = Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.065));
-  for (const Eigen::Vector3d& n : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0.3, -0.5, 0.8)}) {
+  for (const Eigen::Vector3d& n :
+       {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0.3, -0.5, 0.8)}) {
     const Eigen::Isometry3d X_WE = tb::surfaces::ProbePose({0.1, 0.2, 0.3}, n, X_ET);
     const Eigen::Isometry3d X_WT = X_WE * X_ET;
     REQUIRE((X_WT.translation() - Eigen::Vector3d(0.1, 0.2, 0.3)).norm() < 1e-12);

@@ -22,9 +22,9 @@ GraspPrimitive Edge(const Vec3& X, const Vec3& t) {
 
 TEST_CASE("top_edge_pinch pinches the highest horizontal edge from above, across it", "[examples]") {
   const std::vector<GraspPrimitive> edges{
-      Edge({0.00, 0.00, 0.020}, {1, 0, 0}),   // low
-      Edge({0.10, 0.05, 0.060}, {1, 1, 0}),   // highest horizontal: the pick
-      Edge({-0.10, 0.0, 0.080}, {0, 0, 1}),   // higher but vertical: not pinchable from above
+      Edge({0.00, 0.00, 0.020}, {1, 0, 0}),  // low
+      Edge({0.10, 0.05, 0.060}, {1, 1, 0}),  // highest horizontal: the pick
+      Edge({-0.10, 0.0, 0.080}, {0, 0, 1}),  // higher but vertical: not pinchable from above
       Edge({0.05, -0.05, 0.040}, {0, 1, 0}),
   };
   TopEdgePinchParams p;  // grasp_depth 8 mm, tip_offset 15 mm, max_tilt 30°
@@ -46,9 +46,9 @@ TEST_CASE("top_edge_pinch pinches the highest horizontal edge from above, across
 TEST_CASE("top_edge_pinch: several pinches are the next highest edges far enough apart", "[examples]") {
   const std::vector<GraspPrimitive> edges{
       Edge({0.00, 0.00, 0.050}, {1, 0, 0}),
-      Edge({0.01, 0.00, 0.049}, {1, 0, 0}),   // 10 mm from the first: skipped (min_separation 30 mm)
-      Edge({0.00, 0.10, 0.030}, {1, 0, 0.5}), // tilted atan(0.5) = 26.6° < 30°: kept
-      Edge({0.00, -0.10, 0.045}, {1, 0, 1}),  // tilted 45°: skipped
+      Edge({0.01, 0.00, 0.049}, {1, 0, 0}),    // 10 mm from the first: skipped (min_separation 30 mm)
+      Edge({0.00, 0.10, 0.030}, {1, 0, 0.5}),  // tilted atan(0.5) = 26.6° < 30°: kept
+      Edge({0.00, -0.10, 0.045}, {1, 0, 1}),   // tilted 45°: skipped
   };
   TopEdgePinchParams p;
   p.pinches = 3;

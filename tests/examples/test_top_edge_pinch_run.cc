@@ -97,8 +97,8 @@ TEST_CASE("an unknown generator is refused, naming the registered ones", "[examp
   text.replace(text.find(scene), scene.size(), (fs::path(TB_SOURCE_DIR) / "models/scenes/plate.xml").string());
   tb_test::WriteBytes(dir / "typo.yaml", text);
   const fs::path db = dir / "results.sqlite";
-  const tb_test::CliResult r = tb_test::RunTestbed({"run", (dir / "typo.yaml").string(), "--db", db.string(),
-                                                    "--report", (dir / "report").string(), "-q"}, dir);
+  const tb_test::CliResult r = tb_test::RunTestbed(
+      {"run", (dir / "typo.yaml").string(), "--db", db.string(), "--report", (dir / "report").string(), "-q"}, dir);
   CHECK(r.code != 0);
   CHECK_THAT(r.err, Catch::Contains("unknown grasp generator 'top_edge_pinch_typo'") &&
                         Catch::Contains("top_edge_pinch") && Catch::Contains("ega") && Catch::Contains("scripted"));

@@ -49,8 +49,7 @@ TEST_CASE("cup softness: contact after ≈1 mm at the soft 59 mm top, ≈2 mm at
   CHECK(Metric(r, "slope_ratio_bottom_over_top") > 3.0);
 }
 
-TEST_CASE("weight: the indicator is linear in the cup's mass up to ≈300 g and then levels off",
-          "[experiments][slow]") {
+TEST_CASE("weight: the indicator is linear in the cup's mass up to ≈300 g and then levels off", "[experiments][slow]") {
   ExperimentSpec spec = Shipped("weight");
   spec.masses_kg = {0.0, 0.1, 0.2, 0.6};  // cup alone 25 g, then 125, 225 and 625 g in total
   const std::string dir = OutDir("weight");

@@ -66,8 +66,8 @@ TEST_CASE("scenario units: degrees, millimetres and grams become radians, metres
 TEST_CASE("bad tactile scenarios name the file, the field and what was expected", "[experiments]") {
   {
     TempScenario s("experiment: tilt_sweep\ntilts_deg: [0]\ntouchs: 3\n");
-    CHECK_THROWS_WITH(LoadExperimentSpec(s.path()), Catch::Contains(s.path() + ":4") && Catch::Contains("touchs") &&
-                                                        Catch::Contains("'touches'"));
+    CHECK_THROWS_WITH(LoadExperimentSpec(s.path()),
+                      Catch::Contains(s.path() + ":4") && Catch::Contains("touchs") && Catch::Contains("'touches'"));
   }
   {
     TempScenario s("experiment: tilt_sweep\ntilts_deg: [0, 75]\n");
@@ -92,8 +92,8 @@ TEST_CASE("bad tactile scenarios name the file, the field and what was expected"
     TempScenario s("experiment: weight\nmasses_g: [100]\ngrip_force_n: lots\n");
     CHECK_THROWS_WITH(LoadExperimentSpec(s.path()), Catch::Contains("grip_force_n") && Catch::Contains("'lots'"));
   }
-  CHECK_THROWS_WITH(LoadExperimentSpec("/nonexistent/x.yaml"), Catch::Contains("/nonexistent/x.yaml") &&
-                                                                   Catch::Contains("does not exist"));
+  CHECK_THROWS_WITH(LoadExperimentSpec("/nonexistent/x.yaml"),
+                    Catch::Contains("/nonexistent/x.yaml") && Catch::Contains("does not exist"));
   {
     const std::string path = (fs::path(TB_BINARY_DIR) / "tactile_spec_noscene.yaml").string();
     std::ofstream(path) << "experiment: linearisation\nscene: nowhere.xml\n";

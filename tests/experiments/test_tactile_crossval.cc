@@ -1,8 +1,8 @@
 // Cross-validated tactile response: the response law is fitted on ONE of the paper's tables and must
 // predict ANOTHER table it never saw (the simulated sensors were tuned on all of them, so comparing the
 // simulation with the same tables would only restate its inputs). Pure arithmetic on the published
-// numbers (experiments/paper_data.h); the laws are those of sim/tactile/README.md: MicroJoystick P = 2α·tan(φ − 22°) past its
-// dead zone, MicroNav P = P0 + k·tan φ·(cos β, −sin β) up to 22.5°.
+// numbers (experiments/paper_data.h); the laws are those of sim/tactile/README.md: MicroJoystick P = 2α·tan(φ − 22°)
+// past its dead zone, MicroNav P = P0 + k·tan φ·(cos β, −sin β) up to 22.5°.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -54,9 +54,10 @@ TEST_CASE("MicroJoystick: the law fitted on Table 3 predicts Table 4, and the re
   const double k4 = FitMicroJoystick(paper::Exp3P(0.0));
   const Errors on4 = PredictMicroJoystick(paper::Exp3P(0.0), k3);
   const Errors on3 = PredictMicroJoystick(paper::Exp2P(), k4);
-  std::printf("MicroJoystick: 2a from Table 3 = %.3f -> Table 4 rms %.3f max %.3f; 2a from Table 4 = %.3f -> "
-              "Table 3 rms %.3f max %.3f\n",
-              k3, on4.rms, on4.max, k4, on3.rms, on3.max);
+  std::printf(
+      "MicroJoystick: 2a from Table 3 = %.3f -> Table 4 rms %.3f max %.3f; 2a from Table 4 = %.3f -> "
+      "Table 3 rms %.3f max %.3f\n",
+      k3, on4.rms, on4.max, k4, on3.rms, on3.max);
   // The two independent fits agree within 10 %, and each predicts the other table's N − S to within
   // 0.06 RMS (the rows' own stds reach 0.03) and 0.1 at worst (the knee at 28° is the worst row).
   REQUIRE(std::abs(k3 - k4) / k4 < 0.10);

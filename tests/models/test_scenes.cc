@@ -27,9 +27,8 @@ constexpr double kDeg = kPi / 180.0;
 // Masses in kg, as listed in models/README.md (the object table).
 const std::map<std::string, double>& ReadmeMasses() {
   static const std::map<std::string, double> masses = {
-      {"plate", 0.350}, {"cup", 0.150},    {"knife", 0.060},
-      {"box", 0.100},   {"bottle", 0.350}, {"white_box", 0.200},
-      {"bowl", 0.300},  {"pan", 0.400},    {"mug", 0.280},
+      {"plate", 0.350},     {"cup", 0.150},  {"knife", 0.060}, {"box", 0.100}, {"bottle", 0.350},
+      {"white_box", 0.200}, {"bowl", 0.300}, {"pan", 0.400},   {"mug", 0.280},
   };
   return masses;
 }
@@ -94,9 +93,7 @@ std::vector<fs::path> SceneFiles() {
 
 // Element i of an mjModel/mjData array with `stride` numbers per element (3 for positions, 9 for
 // rotation matrices).
-const mjtNum* At(const mjtNum* array, int i, int stride) {
-  return array + static_cast<std::ptrdiff_t>(stride) * i;
-}
+const mjtNum* At(const mjtNum* array, int i, int stride) { return array + static_cast<std::ptrdiff_t>(stride) * i; }
 
 // Column j of a row-major 3x3 rotation = local axis j expressed in the world.
 std::array<double, 3> Axis(const mjtNum* xmat, int j) { return {xmat[j], xmat[3 + j], xmat[6 + j]}; }

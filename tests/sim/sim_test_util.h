@@ -9,16 +9,15 @@
 
 namespace tb::testing {
 
-inline std::string ScenePath(const std::string& name) {
-  return std::string(TB_SOURCE_DIR) + "/models/scenes/" + name;
-}
+inline std::string ScenePath(const std::string& name) { return std::string(TB_SOURCE_DIR) + "/models/scenes/" + name; }
 
 // Writes `xml` to a fresh file under /tmp and removes it on destruction.
 class TempMjcf {
  public:
   explicit TempMjcf(const std::string& xml, const std::string& dir = "") {
     static int counter = 0;
-    const std::filesystem::path base = dir.empty() ? std::filesystem::temp_directory_path() : std::filesystem::path(dir);
+    const std::filesystem::path base =
+        dir.empty() ? std::filesystem::temp_directory_path() : std::filesystem::path(dir);
     path_ = (base / ("tb_test_" + std::to_string(getpid()) + "_" + std::to_string(counter++) + ".xml")).string();
     std::ofstream(path_) << xml;
   }

@@ -185,8 +185,8 @@ TEST_CASE("fingertip quadrants sum to the pad's contact force and centre on a ce
   const mjModel* m = rig.world().model();
   for (int k = 0; k < 2; ++k) {
     const int pad = rig.world().RequireId(mjOBJ_GEOM, k == 0 ? "gripper_pad_left" : "gripper_pad_right");
-    const double truth = ContactNormalForce(rig.world(), [&](int g) { return g == pad; },
-                                            [&](int g) { return m->geom_bodyid[g] != m->geom_bodyid[pad]; });
+    const double truth = ContactNormalForce(
+        rig.world(), [&](int g) { return g == pad; }, [&](int g) { return m->geom_bodyid[g] != m->geom_bodyid[pad]; });
     const tb::QuadrantReading& q = t.value.tips[k];
     CHECK_THAT(q.sum(), WithinAbs(truth, 1e-6));
     // Grip force 15 N per jaw.

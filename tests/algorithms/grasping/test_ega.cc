@@ -110,31 +110,26 @@ TEST_CASE("plane normal faces the cameras, whatever the pair order", "[ega]") {
   const EgaParams params;
   PairPlane a, b;
   // Reversed order: d = −0.06 y, n1 = x × d = −0.06 z, raw n = −z, flipped to +z (orientation −1).
-  REQUIRE(PlaneFromPair(Prim(kX2, Vector3d::UnitX()), Prim(kX1, Vector3d::UnitX()), params, &a) ==
-          PairStatus::kOk);
+  REQUIRE(PlaneFromPair(Prim(kX2, Vector3d::UnitX()), Prim(kX1, Vector3d::UnitX()), params, &a) == PairStatus::kOk);
   CheckVec(a.n_p, Vector3d::UnitZ());
   CHECK(a.orientation == -1.0);
 
   SECTION("a vertical face towards the cameras gets n_p = −y (cameras at y = −0.6)") {
     // Both edges along x on the plane y = 0.1, 50 mm apart in z: n1 = x × (0.05 z) = −0.05 y.
     const Vector3d P1(0, 0.1, 0.05), P2(0, 0.1, 0.1);
-    REQUIRE(PlaneFromPair(Prim(P1, Vector3d::UnitX()), Prim(P2, Vector3d::UnitX()), params, &b) ==
-            PairStatus::kOk);
+    REQUIRE(PlaneFromPair(Prim(P1, Vector3d::UnitX()), Prim(P2, Vector3d::UnitX()), params, &b) == PairStatus::kOk);
     CheckVec(b.n_p, -Vector3d::UnitY());
     CHECK(b.orientation == 1.0);
-    REQUIRE(PlaneFromPair(Prim(P2, Vector3d::UnitX()), Prim(P1, Vector3d::UnitX()), params, &b) ==
-            PairStatus::kOk);
+    REQUIRE(PlaneFromPair(Prim(P2, Vector3d::UnitX()), Prim(P1, Vector3d::UnitX()), params, &b) == PairStatus::kOk);
     CheckVec(b.n_p, -Vector3d::UnitY());
     CHECK(b.orientation == -1.0);
   }
   SECTION("a plane seen exactly edge-on (it contains the viewpoint) falls back to up, then +x") {
     // The plane x = 0 contains the viewpoint (0, −0.6, 0.6): n_p·(viewpoint − P_p) = 0 exactly.
     const Vector3d P1(0, 0, 0), P2(0, 0, 0.05);
-    REQUIRE(PlaneFromPair(Prim(P1, Vector3d::UnitY()), Prim(P2, Vector3d::UnitY()), params, &b) ==
-            PairStatus::kOk);
+    REQUIRE(PlaneFromPair(Prim(P1, Vector3d::UnitY()), Prim(P2, Vector3d::UnitY()), params, &b) == PairStatus::kOk);
     CheckVec(b.n_p, Vector3d::UnitX());  // raw y × 0.05 z = +0.05 x: n_z = 0, x > 0 kept
-    REQUIRE(PlaneFromPair(Prim(P2, Vector3d::UnitY()), Prim(P1, Vector3d::UnitY()), params, &b) ==
-            PairStatus::kOk);
+    REQUIRE(PlaneFromPair(Prim(P2, Vector3d::UnitY()), Prim(P1, Vector3d::UnitY()), params, &b) == PairStatus::kOk);
     CheckVec(b.n_p, Vector3d::UnitX());  // raw −x, flipped
     CHECK(b.orientation == -1.0);
   }
@@ -157,8 +152,8 @@ TEST_CASE("degenerate pairs give no hypothesis and no NaN", "[ega]") {
        PairStatus::kCoincident},
       {"collinear, same direction", Prim(kX1, x), Prim(kX1 + 0.05 * x, x), PairStatus::kCollinear},
       {"collinear, opposite directions", Prim(kX1, x), Prim(kX1 + 0.05 * x, -x), PairStatus::kCollinear},
-      {"both within 5° of the joining line", Prim(kX1, Vector3d(c5, s5, 0)),
-       Prim(kX1 + 0.05 * x, Vector3d(c5, 0, -s5)), PairStatus::kCollinear},
+      {"both within 5° of the joining line", Prim(kX1, Vector3d(c5, s5, 0)), Prim(kX1 + 0.05 * x, Vector3d(c5, 0, -s5)),
+       PairStatus::kCollinear},
       {"10 mm apart, both 11.5° off the line (sine 0.2 >= min_sine) but only 2 mm across (< min_offset)",
        Prim(kX1, Vector3d(std::sqrt(0.96), 0.2, 0)), Prim(kX1 + 0.01 * x, Vector3d(std::sqrt(0.96), -0.2, 0)),
        PairStatus::kCollinear},
@@ -182,8 +177,7 @@ TEST_CASE("degenerate pairs give no hypothesis and no NaN", "[ega]") {
     EgaParams loose = params;
     loose.min_offset = 0.001;
     CHECK(PlaneFromPair(Prim(kX1, Vector3d(std::sqrt(0.96), 0.2, 0)),
-                        Prim(kX1 + 0.01 * x, Vector3d(std::sqrt(0.96), -0.2, 0)), loose,
-                        &plane) == PairStatus::kOk);
+                        Prim(kX1 + 0.01 * x, Vector3d(std::sqrt(0.96), -0.2, 0)), loose, &plane) == PairStatus::kOk);
     CHECK(PlaneFromPair(Prim(kX1, x), Prim(kX2, x), params, &plane) == PairStatus::kOk);
     // t1 ∥ d: n1 = 0 and the plane is the one of d and t2: n2 = z × (0.06 y) = −0.06 x. It contains
     // the viewpoint ((−x)·(viewpoint − P_p) = (−x)·(0, −0.63, 0.5) = 0) and is vertical, so the
@@ -271,8 +265,8 @@ TEST_CASE("EGAs are rigid-motion equivariant (primitives and cameras moved toget
   T.translation() = Vector3d(0.1, -0.05, 0.02);
   EgaParams moved_params = params;
   moved_params.viewpoint = T * params.viewpoint;
-  REQUIRE(GenerateEgas(Prim(T * kX1, T.linear() * Vector3d::UnitX()),
-                       Prim(T * kX2, -(T.linear() * Vector3d::UnitX())), moved_params, &moved) == 8);
+  REQUIRE(GenerateEgas(Prim(T * kX1, T.linear() * Vector3d::UnitX()), Prim(T * kX2, -(T.linear() * Vector3d::UnitX())),
+                       moved_params, &moved) == 8);
   for (int k = 0; k < 8; ++k) {
     INFO("hypothesis " << k);
     CHECK(((T * ref[k].X_WE).matrix() - moved[k].X_WE.matrix()).norm() < 1e-12);

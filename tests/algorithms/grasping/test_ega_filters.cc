@@ -46,16 +46,14 @@ TEST_CASE("colour similarity: 1 − |Δc|/√3, clamped", "[ega_filters]") {
   CHECK_THAT(ColourSimilarity(Vector3d::Zero(), Vector3d::Ones()), WithinAbs(0.0, 1e-15));
   CHECK_THAT(ColourSimilarity(Vector3d(0.5, 0.5, 0.5), Vector3d(0.6, 0.5, 0.5)),
              WithinAbs(1.0 - 0.1 / std::sqrt(3.0), 1e-12));
-  CHECK_THAT(ColourSimilarity(Vector3d(-1, 0, 0), Vector3d(2, 0, 0)),
-             WithinAbs(1.0 - 1.0 / std::sqrt(3.0), 1e-12));
+  CHECK_THAT(ColourSimilarity(Vector3d(-1, 0, 0), Vector3d(2, 0, 0)), WithinAbs(1.0 - 1.0 / std::sqrt(3.0), 1e-12));
 }
 
 TEST_CASE("default co-colority compares the sides that face each other", "[ega_filters]") {
   const Vector3d blue(0.1, 0.2, 0.9), wood(0.6, 0.45, 0.3);
   // Two parallel edges along x, 50 mm apart in y, Γ = +y for both: a's left (+y) side faces b, b's
   // right (−y) side faces a. The strip between them is blue.
-  GraspPrimitive a = Prim(Vector3d(0, 0, 0), Vector3d::UnitX()),
-                 b = Prim(Vector3d(0, 0.05, 0), Vector3d::UnitX());
+  GraspPrimitive a = Prim(Vector3d(0, 0, 0), Vector3d::UnitX()), b = Prim(Vector3d(0, 0.05, 0), Vector3d::UnitX());
   a.side = b.side = Vector3d::UnitY();
   a.colour = {blue, blue, wood};
   b.colour = {wood, wood, blue};
@@ -142,8 +140,7 @@ struct TaggedSet {
                              {0.10, 0.05, 1, 1}, {0.12, 0.00, 0, 1},   {0.20, 0.20, 1, -1}};
     const int group[9] = {0, 0, 0, 1, 1, 1, 2, 2, 3};
     for (int i = 0; i < 9; ++i) {
-      primitives.push_back(
-          Prim(Vector3d(xy[i][0], xy[i][1], 0), Vector3d(xy[i][2], xy[i][3], 0), group[i], 100 + i));
+      primitives.push_back(Prim(Vector3d(xy[i][0], xy[i][1], 0), Vector3d(xy[i][2], xy[i][3], 0), group[i], 100 + i));
     }
     MarkLargeGroups(&primitives, 2);
   }

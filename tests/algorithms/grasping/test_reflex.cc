@@ -205,7 +205,7 @@ TEST_CASE("reflex input takes rank-0 hypotheses only", "[grasping][reflex][hypot
     return p;
   };
   per.primitives = {prim(0, 0, 0, 0.8), prim(1, 1, 0, 0.9), prim(0, 2, 1, 0.5)};  // the last: an alternative of left 0
-  StereoCalibration calib;  // X_WC1 = identity
+  StereoCalibration calib;                                                        // X_WC1 = identity
   const ReflexInput in = ReflexInputFromStereo(per, calib, std::nullopt, false);
   REQUIRE(in.primitives.size() == 2);
   CHECK(in.source == std::vector<int>{0, 1});

@@ -153,7 +153,7 @@ TEST_CASE("a gripper line lost while closing stops the grasp: hardware_fault, no
   CHECK(log.outcome == tb::Outcome::kHardwareFault);
   CHECK_THAT(log.detail, Contains("line lost"));
   CHECK(r.gripper.state() == tb::LifecycleState::kError);
-  CHECK(r.gripper.commands == r.gripper.commands_at_fault);  // no command after the fault
+  CHECK(r.gripper.commands == r.gripper.commands_at_fault);       // no command after the fault
   CHECK(r.arm.X_.translation().z() == Approx(0.2).margin(1e-3));  // still at the grasp pose: no lift
 }
 

@@ -30,13 +30,12 @@ inline SumCalibration NominalCalibrationOf(const tactile::TactileModelConfig& c)
 // direction roll (0 north, π/2 west): the force a frictionless surface with that tilt exerts on the pad.
 inline tactile::PadContact TiltedPress(double force_n, double tilt_rad, double roll_rad) {
   return tactile::PadContact{0.0, 0.0, force_n * std::sin(tilt_rad) * std::cos(roll_rad),
-                             -force_n * std::sin(tilt_rad) * std::sin(roll_rad),
-                             force_n * std::cos(tilt_rad)};
+                             -force_n * std::sin(tilt_rad) * std::sin(roll_rad), force_n * std::cos(tilt_rad)};
 }
 
 // Holds the contacts for hold_s at 2 ms steps (a simulation's rate) and returns the last reading.
-inline QuadrantReading PressAndHold(tactile::TipSensorModel* model,
-                                    const std::vector<tactile::PadContact>& cs, double hold_s = 1.0) {
+inline QuadrantReading PressAndHold(tactile::TipSensorModel* model, const std::vector<tactile::PadContact>& cs,
+                                    double hold_s = 1.0) {
   const double t0 = model->time();
   const int steps = static_cast<int>(std::lround(hold_s / 0.002));
   for (int i = 1; i <= steps; ++i) {

@@ -80,8 +80,7 @@ TEST_CASE("a drawn part calibrates to its own mean gain", "[haptics][calibration
   CHECK(std::abs(mean_gain - 1.0) > 0.005);  // the check above is not just the nominal value
 }
 
-TEST_CASE("hysteresis: unloading reads above loading, the loading-only fit ignores it",
-          "[haptics][calibration]") {
+TEST_CASE("hysteresis: unloading reads above loading, the loading-only fit ignores it", "[haptics][calibration]") {
   TactileModelConfig cfg = QuietConfig(TactilePreset::kMicroNav);
   cfg.dynamics.hysteresis_frac = 0.2;
   const std::vector<CalibrationSample> samples = RunProtocol(cfg);
@@ -111,6 +110,5 @@ TEST_CASE("calibration input errors are explicit", "[haptics][calibration]") {
   std::vector<CalibrationSample> bad = {{1.0, {1e-5, 1e-5, 1e-5, 1e-5}}, {std::nan(""), {0, 0, 0, 0}}};
   CHECK_THROWS_WITH(FitSumCalibration(bad), Contains("sample 1 is not finite"));
   CHECK_THROWS_WITH(ZeroDirection({}), Contains("at least one normal touch"));
-  CHECK(ZeroDirection({Eigen::Vector2d(0.1, -0.2), Eigen::Vector2d(0.3, 0.0)})
-            .isApprox(Eigen::Vector2d(0.2, -0.1)));
+  CHECK(ZeroDirection({Eigen::Vector2d(0.1, -0.2), Eigen::Vector2d(0.3, 0.0)}).isApprox(Eigen::Vector2d(0.2, -0.1)));
 }

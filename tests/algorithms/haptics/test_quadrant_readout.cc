@@ -41,8 +41,7 @@ TEST_CASE("the sum-law inverse matches the paper's printed eq. 5", "[haptics][re
   CHECK_THAT(cal.SumFromForce(cal.ForceFromSum(3.3e-4)), WithinRel(3.3e-4, 1e-12));
 }
 
-TEST_CASE("simulated counts read back to the simulated conductance within quantisation",
-          "[haptics][readout]") {
+TEST_CASE("simulated counts read back to the simulated conductance within quantisation", "[haptics][readout]") {
   const tb::tactile::FsrConfig fsr = tb::tactile::MakePresetConfig(tb::tactile::TactilePreset::kMicroNav).fsr;
   const ReadoutConfig rc{fsr.vcc_v, fsr.r_ref_ohm, fsr.adc_bits};
   const SumCalibration cal{fsr.c0_sum_s, fsr.c1_s_per_n};
@@ -52,8 +51,7 @@ TEST_CASE("simulated counts read back to the simulated conductance within quanti
     const double g = CountsToConductance(rc, counts);
     // Half a count of voltage, through dG/dV = Vcc / (R·(Vcc − V)²).
     const double v = tb::tactile::DividerVoltage(fsr, g_true);
-    const double bound =
-        0.5 * (fsr.vcc_v / 1023.0) * fsr.vcc_v / (fsr.r_ref_ohm * std::pow(fsr.vcc_v - v, 2));
+    const double bound = 0.5 * (fsr.vcc_v / 1023.0) * fsr.vcc_v / (fsr.r_ref_ohm * std::pow(fsr.vcc_v - v, 2));
     CHECK_THAT(g, WithinAbs(g_true, 1.01 * bound));
     const Quad forces = QuadrantForces(cal, {g, g, g, g});
     CHECK_THAT(forces[0], WithinAbs(f, 1.01 * bound / fsr.c1_s_per_n));

@@ -52,8 +52,7 @@ TEST_CASE("contact position composes the end-effector pose and the tip offset", 
   // Tip origin in E is (0, 0.02, 0.005); E's y is world x, E's z is world −z → world (0.52, 0.1, 0.295).
   CHECK(ContactPosition(X_WE, X_ET).isApprox(Eigen::Vector3d(0.52, 0.1, 0.295), 1e-12));
   // 1 mm north on the pad = 1 mm further along the approach = 1 mm lower.
-  CHECK(
-      ContactPosition(X_WE, X_ET, Eigen::Vector3d(0.001, 0, 0)).isApprox(Eigen::Vector3d(0.52, 0.1, 0.294)));
+  CHECK(ContactPosition(X_WE, X_ET, Eigen::Vector3d(0.001, 0, 0)).isApprox(Eigen::Vector3d(0.52, 0.1, 0.294)));
 }
 
 TEST_CASE("surface normal from the tip readings matches the plate's normal", "[haptics][primitive]") {
@@ -71,8 +70,7 @@ TEST_CASE("surface normal from the tip readings matches the plate's normal", "[h
 
   // Exact through the mechanics alone.
   const Quad q = tb::tactile::PadMechanics(cfg.mechanics).Distribute({c}).q;
-  const TactilePrimitive exact =
-      MakeTactilePrimitive(X_WE, X_ET, EstimateTipForce(TipResponseModel::MicroNav(), q));
+  const TactilePrimitive exact = MakeTactilePrimitive(X_WE, X_ET, EstimateTipForce(TipResponseModel::MicroNav(), q));
   CHECK(exact.n.isApprox(n_W, 1e-12));
   CHECK_FALSE(exact.normal_from_dead_zone);
   CHECK(exact.X.isApprox(ContactPosition(X_WE, X_ET)));
@@ -80,8 +78,7 @@ TEST_CASE("surface normal from the tip readings matches the plate's normal", "[h
   // Through the full chain (counts): within a degree.
   tb::tactile::TipSensorModel m(cfg);
   const Quad qf = CountsToForces(ReadoutOf(cfg), NominalCalibrationOf(cfg), PressAndHold(&m, {c}));
-  const TactilePrimitive prim =
-      MakeTactilePrimitive(X_WE, X_ET, EstimateTipForce(TipResponseModel::MicroNav(), qf));
+  const TactilePrimitive prim = MakeTactilePrimitive(X_WE, X_ET, EstimateTipForce(TipResponseModel::MicroNav(), qf));
   CHECK(std::acos(std::min(1.0, prim.n.dot(n_W))) < 1.0 * kDeg);
 }
 
@@ -152,8 +149,7 @@ TEST_CASE("weight indicator: two tips' vertical shear gives m g", "[haptics][pri
   for (TipObservation& tip : empty) {
     tip.quadrant_force_n = {1.25, 1.25, 1.25, 1.25};
   }
-  CHECK_THAT(WeightIndicator(TipResponseModel::MicroNav(), empty, gravity).indicator_n,
-             WithinAbs(0.0, 1e-15));
+  CHECK_THAT(WeightIndicator(TipResponseModel::MicroNav(), empty, gravity).indicator_n, WithinAbs(0.0, 1e-15));
   CHECK_FALSE(WeightIndicator(TipResponseModel::MicroNav(), {}, gravity).valid);
 }
 

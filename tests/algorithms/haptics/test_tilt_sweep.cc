@@ -72,8 +72,7 @@ TEST_CASE("MicroJoystick tilt sweep: dead zone then rise, as in Table 3", "[hapt
 
 TEST_CASE("MicroNav: linear response to 22.5 deg then falling, as in Table 7", "[haptics][tiltsweep]") {
   // Exp. 4, β = 0, tilt towards N in π/32 steps; paper N − S minus P0 = 0.106 (Table 7).
-  const double paper[6] = {0.2 - 0.106,   0.35 - 0.106,  0.439 - 0.106,
-                           0.495 - 0.106, 0.478 - 0.106, 0.417 - 0.106};
+  const double paper[6] = {0.2 - 0.106, 0.35 - 0.106, 0.439 - 0.106, 0.495 - 0.106, 0.478 - 0.106, 0.417 - 0.106};
   // Tolerance: the paper's per-touch std reaches 0.044 here, and the four rolls' |ΔP| at one tilt spread by
   // up to 0.05 (11.25°: 0.227–0.269; 22.5°: 0.314–0.389) while the model has a single k: 0.07.
   const TactileModelConfig cfg = NoisyNominal(TactilePreset::kMicroNav);

@@ -21,8 +21,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
 Quad ForwardLoads(TactilePreset preset, const PadContact& c) {
-  const tb::tactile::PadLoad l =
-      PadMechanics(tb::tactile::MakePresetConfig(preset).mechanics).Distribute({c});
+  const tb::tactile::PadLoad l = PadMechanics(tb::tactile::MakePresetConfig(preset).mechanics).Distribute({c});
   return l.q;
 }
 
@@ -82,8 +81,7 @@ TEST_CASE("forward model then inverse returns the applied force (MicroJoystick)"
   CHECK(dz.tilt_rad == 0.0);
 }
 
-TEST_CASE("offset and tilted presses move P the documented way through the full chain",
-          "[haptics][response]") {
+TEST_CASE("offset and tilted presses move P the documented way through the full chain", "[haptics][response]") {
   // Returns P of a 3 N press read through counts, readout and calibration.
   auto p_of = [](TactilePreset preset, const PadContact& c) {
     const auto cfg = QuietConfig(preset);
@@ -94,11 +92,10 @@ TEST_CASE("offset and tilted presses move P the documented way through the full 
   };
   const double r_sup = tb::tactile::MakePresetConfig(TactilePreset::kMicroNav).mechanics.support_radius_m;
   // MicroNav (cap sense): the quadrant the surface leans towards rises ([F] §4.3.5).
-  CHECK(p_of(TactilePreset::kMicroNav, TiltedPress(3, 15 * kDeg, 0.0)).x() > 0.1);       // towards N
-  CHECK(p_of(TactilePreset::kMicroNav, TiltedPress(3, 15 * kDeg, kPi / 2)).y() < -0.1);  // towards W
-  CHECK(p_of(TactilePreset::kMicroNav, PadContact{0, 0.5 * r_sup, 0, 0, 3}).y() > 0.1);  // press E of centre
-  CHECK(p_of(TactilePreset::kMicroNav, PadContact{-0.5 * r_sup, 0, 0, 0, 3}).x() <
-        -0.1);  // press S of centre
+  CHECK(p_of(TactilePreset::kMicroNav, TiltedPress(3, 15 * kDeg, 0.0)).x() > 0.1);         // towards N
+  CHECK(p_of(TactilePreset::kMicroNav, TiltedPress(3, 15 * kDeg, kPi / 2)).y() < -0.1);    // towards W
+  CHECK(p_of(TactilePreset::kMicroNav, PadContact{0, 0.5 * r_sup, 0, 0, 3}).y() > 0.1);    // press E of centre
+  CHECK(p_of(TactilePreset::kMicroNav, PadContact{-0.5 * r_sup, 0, 0, 0, 3}).x() < -0.1);  // press S of centre
   // MicroJoystick (lever sense): a surface tilted towards S raises N ([F] §4.3.3, Table 3).
   CHECK(p_of(TactilePreset::kMicroJoystick, TiltedPress(3, 40 * kDeg, kPi)).x() > 0.3);
   CHECK(p_of(TactilePreset::kMicroJoystick, TiltedPress(3, 40 * kDeg, -kPi / 2)).y() < -0.3);  // towards E
@@ -110,8 +107,8 @@ TEST_CASE("tilt and roll survive the full chain (MicroNav, noise-free)", "[hapti
     for (double roll_deg : {0.0, 30.0, 60.0, 90.0, 150.0, -120.0}) {
       tb::tactile::TipSensorModel m(cfg);
       const tb::QuadrantReading r = PressAndHold(&m, {TiltedPress(3.0, tilt_deg * kDeg, roll_deg * kDeg)});
-      const TipForceEstimate est = EstimateTipForce(
-          TipResponseModel::MicroNav(), CountsToForces(ReadoutOf(cfg), NominalCalibrationOf(cfg), r));
+      const TipForceEstimate est =
+          EstimateTipForce(TipResponseModel::MicroNav(), CountsToForces(ReadoutOf(cfg), NominalCalibrationOf(cfg), r));
       REQUIRE(est.valid);
       // Quantisation (1 count ≈ 0.3 % of a quadrant) bounds P to ≈ 0.003, i.e. ≈ 0.2° of tilt.
       CHECK_THAT(est.tilt_rad, WithinAbs(tilt_deg * kDeg, 0.5 * kDeg));

@@ -53,7 +53,8 @@ std::vector<Feature> Scene(const Eigen::Vector3d& c, std::mt19937* rng) {
   std::uniform_real_distribution<double> ux(-0.25, 0.25), uy(-0.18, 0.18), ang(0, M_PI);
   for (int i = 0; i < 300; ++i) {
     const double a = ang(*rng);
-    f.push_back({Eigen::Vector3d(ux(*rng), uy(*rng), c.z() + 0.35), Eigen::Vector3d(std::cos(a), std::sin(a), 0), false});
+    f.push_back(
+        {Eigen::Vector3d(ux(*rng), uy(*rng), c.z() + 0.35), Eigen::Vector3d(std::cos(a), std::sin(a), 0), false});
   }
   return f;
 }
@@ -128,8 +129,8 @@ Run Simulate(int frames, bool wrong_motion, const AccumulatorParams& params, con
   const Eigen::Vector3d c(0, 0, 0.5);
   std::vector<Feature> feats = Scene(c, &rng);
   // Turn about the vertical (camera −y) axis through the cube centre.
-  Eigen::Isometry3d step = Eigen::Translation3d(c) * Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitY()) *
-                           Eigen::Translation3d(-c);
+  Eigen::Isometry3d step =
+      Eigen::Translation3d(c) * Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitY()) * Eigen::Translation3d(-c);
   std::vector<bool> is_object;
   for (int f = 0; f < frames; ++f) {
     if (f > 0) {

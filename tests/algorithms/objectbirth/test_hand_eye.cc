@@ -19,7 +19,8 @@ TEST_CASE("SolveHandEye recovers a known camera pose from 8 corners", "[objectbi
   std::mt19937 rng(3);
   std::normal_distribution<double> noise(0, 0.0003);
   for (int c = 0; c < 8; ++c) {
-    const Eigen::Vector3d w(0.05 * ((c & 1) ? 1 : -1), -0.15 + 0.05 * ((c & 2) ? 1 : -1), 0.3 + 0.05 * ((c & 4) ? 1 : -1));
+    const Eigen::Vector3d w(0.05 * ((c & 1) ? 1 : -1), -0.15 + 0.05 * ((c & 2) ? 1 : -1),
+                            0.3 + 0.05 * ((c & 4) ? 1 : -1));
     world.push_back(w);
     cam.push_back(truth.inverse() * w);
     noisy.push_back(cam.back() + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));

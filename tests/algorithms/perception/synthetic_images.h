@@ -104,7 +104,8 @@ struct PolygonScene {
   }
 
   cv::Mat Render(cv::Size size, double shift, int supersample = 4) const {
-    return tb::test::Render(size, [&](double x, double y) { return At(x - shift, y); }, supersample);
+    return tb::test::Render(
+        size, [&](double x, double y) { return At(x - shift, y); }, supersample);
   }
 };
 

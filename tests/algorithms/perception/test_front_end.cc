@@ -44,13 +44,13 @@ TEST_CASE("Modality distances respect the half-torus topology", "[perception][di
   CHECK(ComputeModalityDistances(bright1, dark).phase == Approx(1.0));
   // Weighted combination renormalises without flow.
   ModalityWeights w;
-  const double expect = (w.orientation * e.orientation + w.phase * e.phase + w.colour * e.colour) /
-                        (w.orientation + w.phase + w.colour);
+  const double expect =
+      (w.orientation * e.orientation + w.phase * e.phase + w.colour * e.colour) / (w.orientation + w.phase + w.colour);
   CHECK(CombinedDistance(e, w) == Approx(expect));
   // Normal flow: equal normal components → 0 whatever the tangential part.
   Primitive2D f1 = a, f2 = a;
   f1.has_flow = f2.has_flow = true;
-  f1.flow = {3.0, 1.0};   // n = (−sin θ, cos θ) ≈ (0, 1): normal flow ≈ 1
+  f1.flow = {3.0, 1.0};  // n = (−sin θ, cos θ) ≈ (0, 1): normal flow ≈ 1
   f2.flow = {-2.0, 1.0};
   const ModalityDistances df = ComputeModalityDistances(f1, f2);
   CHECK(df.has_flow);

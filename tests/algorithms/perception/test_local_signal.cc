@@ -27,7 +27,8 @@ TEST_CASE("The odd filter's measured response peaks at f_p", "[perception][local
   for (double f = 0.3 * fp; f <= 2.5 * fp; f += 0.01 * fp) {
     cv::Mat img(64, 256, CV_32F);
     for (int y = 0; y < img.rows; ++y)
-      for (int x = 0; x < img.cols; ++x) img.at<float>(y, x) = static_cast<float>(0.5 + 0.4 * std::sin(2 * M_PI * f * x));
+      for (int x = 0; x < img.cols; ++x)
+        img.at<float>(y, x) = static_cast<float>(0.5 + 0.4 * std::sin(2 * M_PI * f * x));
     const LocalSignal s = ComputeLocalSignal(img, sigma);
     double a = 0;  // peak |o| over one period in the middle row
     for (int x = 100; x < 156; ++x) a = std::max(a, std::abs(static_cast<double>(s.odd_x.at<float>(32, x))));

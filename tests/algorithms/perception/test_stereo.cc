@@ -57,8 +57,9 @@ Primitive2D ImagePrimitive(const Eigen::Matrix<double, 3, 4>& P, const Eigen::Ve
 // projected 3D segment (exact up to rounding).
 TEST_CASE("3D position and orientation of an analytically projected segment", "[perception][stereo]") {
   const bool rotated = GENERATE(false, true);
-  const Eigen::Matrix3d R1 = rotated ? Eigen::Matrix3d(Eigen::AngleAxisd(0.2, Eigen::Vector3d(0.3, -1, 0.5).normalized()))
-                                     : Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d R1 = rotated
+                                 ? Eigen::Matrix3d(Eigen::AngleAxisd(0.2, Eigen::Vector3d(0.3, -1, 0.5).normalized()))
+                                 : Eigen::Matrix3d::Identity();
   const StereoCalibration calib = MakeCalibration({640, 480}, R1);
   const RectifiedGeometry g = RectifiedGeometry::FromCalibration(calib);
   std::mt19937 rng(5);
@@ -244,8 +245,8 @@ TEST_CASE("relative conditioning and depth_reliable follow the contour's angle t
     const Primitive2D l = ImagePrimitive(g.P1, X, D), r = ImagePrimitive(g.P2, X, D);
     Primitive3D p;
     REQUIRE(ReconstructPair(l, r, r.pos, g, &p));
-    const double expect = std::abs(std::sin(a)) * std::sqrt(Z * Z + kB * kB) /
-                          std::sqrt(Z * Z + kB * kB * std::sin(a) * std::sin(a));
+    const double expect =
+        std::abs(std::sin(a)) * std::sqrt(Z * Z + kB * kB) / std::sqrt(Z * Z + kB * kB * std::sin(a) * std::sin(a));
     INFO(deg << " deg");
     CHECK(p.relative_conditioning == Approx(expect).margin(1e-3));
     // A wrong right orientation must not make the contour look well conditioned.

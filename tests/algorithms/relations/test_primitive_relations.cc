@@ -39,7 +39,7 @@ TEST_CASE("Co-planarity: two line elements in one plane give 1 in any pose", "[r
 TEST_CASE("Co-planarity: normalised, monotone in the dihedral angle", "[relations][coplanarity]") {
   const double beta_deg = GENERATE(0.0, 10.0, 30.0, 45.0, 60.0, 89.0, 90.0);
   const double beta = beta_deg * kDeg;
-  const Vector3d Mi(0, 0, 0), Mj(0, -2.5, 0);  // v = Mi − Mj = (0, 2.5, 0)
+  const Vector3d Mi(0, 0, 0), Mj(0, -2.5, 0);                           // v = Mi − Mj = (0, 2.5, 0)
   const Vector3d ti(1, 0, 0), tj(std::cos(beta), 0.7, std::sin(beta));  // the y part lies in v
   CHECK(CoplanarityAngle(Mi, ti, Mj, tj) == Approx(beta).margin(1e-9));
   CHECK(Coplanarity(Mi, ti, Mj, tj) == Approx(1.0 - 2.0 * beta / M_PI).margin(1e-9));

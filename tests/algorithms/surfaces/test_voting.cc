@@ -43,9 +43,8 @@ cv::Point2d Project(const Eigen::Matrix<double, 3, 4>& P, const Eigen::Vector3d&
 
 // Edge primitives every `step` px along the image segment a→b, lifted onto the plane; inside (the
 // region to the right of a→b... chosen by `inside_point`) coloured `in`, outside `out`.
-void AddSide(std::vector<VotingEdge>* edges, const Eigen::Matrix<double, 3, 4>& P, const TruePlane& pl,
-             cv::Point2d a, cv::Point2d b, cv::Point2d inside_point, cv::Vec3d in, cv::Vec3d out, int group,
-             double step = 4.0) {
+void AddSide(std::vector<VotingEdge>* edges, const Eigen::Matrix<double, 3, 4>& P, const TruePlane& pl, cv::Point2d a,
+             cv::Point2d b, cv::Point2d inside_point, cv::Vec3d in, cv::Vec3d out, int group, double step = 4.0) {
   const double len = std::hypot(b.x - a.x, b.y - a.y);
   const int n = static_cast<int>(len / step);
   for (int k = 1; k < n; ++k) {
@@ -69,8 +68,7 @@ void AddSide(std::vector<VotingEdge>* edges, const Eigen::Matrix<double, 3, 4>& 
 
 // A square [x0, x1] × [y0, y1] on the plane, white inside, black outside.
 std::vector<VotingEdge> Square(const Eigen::Matrix<double, 3, 4>& P, const TruePlane& pl, double x0, double y0,
-                               double x1, double y1, cv::Vec3d in = {0.9, 0.9, 0.9},
-                               cv::Vec3d out = {0.1, 0.1, 0.1}) {
+                               double x1, double y1, cv::Vec3d in = {0.9, 0.9, 0.9}, cv::Vec3d out = {0.1, 0.1, 0.1}) {
   std::vector<VotingEdge> e;
   const cv::Point2d c((x0 + x1) / 2, (y0 + y1) / 2);
   AddSide(&e, P, pl, {x0, y0}, {x1, y0}, c, in, out, 0);
@@ -210,7 +208,8 @@ TEST_CASE("CastVotes: a pair votes iff its dihedral angle is below 20 degrees", 
     REQUIRE(v.size() == (deg < 20 ? 1u : 0u));
     if (!v.empty()) {
       // The vote's plane contains both centres and its normal bisects the two plane normals.
-      const Eigen::Vector3d n_expect = (Eigen::Vector3d(0, 0, 1) + Eigen::Vector3d(0, -std::sin(d), std::cos(d))).normalized();
+      const Eigen::Vector3d n_expect =
+          (Eigen::Vector3d(0, 0, 1) + Eigen::Vector3d(0, -std::sin(d), std::cos(d))).normalized();
       REQUIRE(std::abs(std::abs(v[0].n.dot(n_expect)) - 1) < 1e-9);
       REQUIRE(std::abs(v[0].n.dot(v[0].X - Eigen::Vector3d(0, 0, 1))) < 1e-9);
     }
@@ -293,8 +292,7 @@ TEST_CASE("FitQuadric: noisy planar points select the plane model", "[surfaces]"
   REQUIRE_THROWS_AS(FitQuadric({Eigen::Vector3d::UnitZ()}, 0.002), std::invalid_argument);
 }
 
-TEST_CASE("PredictSurfaces: two squares of two colours on two planes give two surfaces on their planes",
-          "[surfaces]") {
+TEST_CASE("PredictSurfaces: two squares of two colours on two planes give two surfaces on their planes", "[surfaces]") {
   const auto P = Camera();
   const TruePlane a = Tilted();
   TruePlane b;

@@ -36,7 +36,8 @@ class RobotiqEmulator {
 
   void Start() {
     master_ = ::posix_openpt(O_RDWR | O_NOCTTY);
-    if (master_ < 0 || ::grantpt(master_) != 0 || ::unlockpt(master_) != 0) throw std::runtime_error("pty: openpt failed");
+    if (master_ < 0 || ::grantpt(master_) != 0 || ::unlockpt(master_) != 0)
+      throw std::runtime_error("pty: openpt failed");
     char name[128];
     if (::ptsname_r(master_, name, sizeof name) != 0) throw std::runtime_error("pty: ptsname failed");
     slave_ = ::open(name, O_RDWR | O_NOCTTY);  // held open in raw mode until the driver takes over
@@ -79,7 +80,7 @@ class RobotiqEmulator {
   std::atomic<double> object_width{-1.0};  // m; < 0: nothing between the jaws
   std::atomic<int> fault_code{0};
   std::atomic<bool> silent{false};
-  std::atomic<int> writes{0};               // request-register writes received
+  std::atomic<int> writes{0};  // request-register writes received
   const std::string& link() const { return link_; }
 
  private:

@@ -73,7 +73,7 @@ class TactileBoardEmulator {
     Start();
   }
 
-  std::atomic<int> drop_bytes{0};      // the next frame loses this many bytes from its middle
+  std::atomic<int> drop_bytes{0};  // the next frame loses this many bytes from its middle
   std::atomic<bool> corrupt_crc{false};
   std::atomic<int> skip_frames{0};     // this many frames are never sent (a sequence gap)
   std::atomic<bool> stalled{false};    // nothing is sent while set (the model runs on)
@@ -89,7 +89,8 @@ class TactileBoardEmulator {
  private:
   void OpenPty() {
     master_ = ::posix_openpt(O_RDWR | O_NOCTTY);
-    if (master_ < 0 || ::grantpt(master_) != 0 || ::unlockpt(master_) != 0) throw std::runtime_error("pty: openpt failed");
+    if (master_ < 0 || ::grantpt(master_) != 0 || ::unlockpt(master_) != 0)
+      throw std::runtime_error("pty: openpt failed");
     char name[128];
     if (::ptsname_r(master_, name, sizeof name) != 0) throw std::runtime_error("pty: ptsname failed");
     // Hold the slave open in raw mode: no line discipline mangles the bytes before the driver opens it.

@@ -60,8 +60,8 @@ TEST_CASE("the Robotiq register codec and request bytes", "[drivers][robotiq]") 
   CHECK(d.gCU == 42);
 
   tb::RobotiqGripper g(Config("/nonexistent"), tb::SafetyLimits{});
-  CHECK(g.PositionRequest(0.085) == 0);    // open
-  CHECK(g.PositionRequest(0.0) == 255);    // closed
+  CHECK(g.PositionRequest(0.085) == 0);          // open
+  CHECK(g.PositionRequest(0.0) == 255);          // closed
   CHECK(g.PositionRequest(0.040) == 255 - 120);  // 40/85 of the stroke open: round(120.0)
   CHECK(g.SpeedRequest(0.020) == 0);
   CHECK(g.SpeedRequest(0.150) == 255);
@@ -88,7 +88,7 @@ TEST_CASE("the Modbus gripper driver against a pty gripper", "[drivers][robotiq]
     CHECK(r.state.stalled);
     CHECK_FALSE(r.state.moving);
     CHECK(r.state.width == Approx(0.040).margin(0.0005));  // one position step is 0.33 mm
-    CHECK(r.duration > 0.3);  // 45 mm at 0.1 m/s
+    CHECK(r.duration > 0.3);                               // 45 mm at 0.1 m/s
     emu.object_width = -1.0;
     r = tb::GripperMoveAndWait(robot, {0.085, 0.15, 40.0}, 3.0);
     REQUIRE(r.status.ok());
@@ -100,7 +100,7 @@ TEST_CASE("the Modbus gripper driver against a pty gripper", "[drivers][robotiq]
     const int before = emu.writes;
     CHECK(g.command({0.02, 0.05, 100.0}).code() == tb::StatusCode::kLimitExceeded);  // > 60 N
     CHECK(g.command({0.02, 0.5, 20.0}).code() == tb::StatusCode::kLimitExceeded);    // > 0.15 m/s
-    CHECK(g.command({0.2, 0.05, 20.0}).code() == tb::StatusCode::kInvalidArgument);   // beyond the stroke
+    CHECK(g.command({0.2, 0.05, 20.0}).code() == tb::StatusCode::kInvalidArgument);  // beyond the stroke
     CHECK(emu.writes == before);
     CHECK(g.command({0.02, 0.05, 20.0}).ok());
     CHECK(emu.writes == before + 1);

@@ -190,8 +190,7 @@ TEST_CASE("the file driver rejects missing, unreadable and mismatched inputs wit
 // zero a matrix of the declared size before noticing the data was short; the run took > 10 s and
 // gigabytes. The header is now checked first, and the error names the file and the key. (That file,
 // `cols: %`, is not valid YAML either, and the YAML pre-check refuses it first, naming its line.)
-TEST_CASE("a calibration matrix whose header declares a huge or inconsistent size is refused up front",
-          "[drivers]") {
+TEST_CASE("a calibration matrix whose header declares a huge or inconsistent size is refused up front", "[drivers]") {
   const std::string found = std::string(TB_SOURCE_DIR) + "/fuzz/regressions/calibration/huge_matrix_header.yaml";
   REQUIRE(fs::exists(found));
   CHECK_THROWS_WITH(tb::ReadStereoCalibration(found),
@@ -200,9 +199,11 @@ TEST_CASE("a calibration matrix whose header declares a huge or inconsistent siz
   const fs::path dir = Scratch("header");
   const auto with_d1 = [&](const std::string& name, const std::string& d1) {
     const std::string f = (dir / name).string();
-    std::ofstream(f) << "%YAML:1.0\n---\nimage_width: 8\nimage_height: 8\n"
-                     << "K1: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 8, 0, 4, 0, 8, 4, 0, 0, 1 ]\n"
-                     << "D1: !!opencv-matrix\n" << d1;
+    std::ofstream(f)
+        << "%YAML:1.0\n---\nimage_width: 8\nimage_height: 8\n"
+        << "K1: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 8, 0, 4, 0, 8, 4, 0, 0, 1 ]\n"
+        << "D1: !!opencv-matrix\n"
+        << d1;
     return f;
   };
   const std::string huge = with_d1("huge.yaml", "   rows: 100000\n   cols: 100000\n   dt: d\n   data: [ 0 ]\n");
@@ -211,7 +212,8 @@ TEST_CASE("a calibration matrix whose header declares a huge or inconsistent siz
   const std::string shortdata = with_d1("short.yaml", "   rows: 1\n   cols: 5\n   dt: d\n   data: [ 0, 0, 0, 0 ]\n");
   CHECK_THROWS_WITH(tb::ReadStereoCalibration(shortdata),
                     Catch::Contains("short.yaml") && Catch::Contains("'data' holds 4 values"));
-  const std::string textcols = with_d1("text.yaml", "   rows: 1\n   cols: five\n   dt: d\n   data: [ 0, 0, 0, 0, 0 ]\n");
+  const std::string textcols =
+      with_d1("text.yaml", "   rows: 1\n   cols: five\n   dt: d\n   data: [ 0, 0, 0, 0, 0 ]\n");
   CHECK_THROWS_WITH(tb::ReadStereoCalibration(textcols),
                     Catch::Contains("text.yaml") && Catch::Contains("must be integers"));
 }

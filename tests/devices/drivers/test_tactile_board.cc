@@ -18,12 +18,12 @@
 #include <filesystem>
 #include <thread>
 
+#include "devices/drivers/steady_clock.h"
 #include "devices/drivers/tactile_board.h"
 #include "devices/drivers/tactile_board_protocol.h"
-#include "devices/drivers/steady_clock.h"
 #include "devices/motion.h"
-#include "tests/devices/mock_devices.h"
 #include "tests/devices/drivers/tactile_board_emulator.h"
+#include "tests/devices/mock_devices.h"
 #include "tests/test_scratch.h"
 
 using Catch::Matchers::Contains;
@@ -70,9 +70,9 @@ TEST_CASE("the tactile board protocol: CRC, round trip and resynchronisation", "
   ex.seq = 1;
   ex.time_us = 100000;
   ex.tips = {{{10, 20, 30, 40}}, {{0, 0, 0, 1023}}};
-  const std::vector<uint8_t> ex_bytes = {0xA5, 0x5A, 0x18, 0x01, 0x00, 0xA0, 0x86, 0x01, 0x00, 0x02, 0x00,
-                                         0x0A, 0x00, 0x14, 0x00, 0x1E, 0x00, 0x28, 0x00, 0x00, 0x00, 0x00,
-                                         0x00, 0x00, 0x00, 0xFF, 0x03, 0x14, 0x55};
+  const std::vector<uint8_t> ex_bytes = {0xA5, 0x5A, 0x18, 0x01, 0x00, 0xA0, 0x86, 0x01, 0x00, 0x02,
+                                         0x00, 0x0A, 0x00, 0x14, 0x00, 0x1E, 0x00, 0x28, 0x00, 0x00,
+                                         0x00, 0x00, 0x00, 0x00, 0x00, 0xFF, 0x03, 0x14, 0x55};
   CHECK(tbp::Encode(ex) == ex_bytes);
 
   std::vector<uint8_t> stream;

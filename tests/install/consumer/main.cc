@@ -36,7 +36,8 @@ int main() {
                   (approach - Eigen::Vector3d(0, 0, -1)).norm() < 1e-12 && std::abs(egas[7].opening - 0.1) < 1e-15 &&
                   std::abs(tb::Coplanarity(edge[0].X, edge[0].t, edge[1].X, edge[1].t) - 1.0) < 1e-12 &&
                   std::abs(tb::Parallelism(edge[0].t, edge[1].t) - 1.0) < 1e-6 && back.isApprox(egas[0].X_WE, 0.0);
-  std::printf("consumer: %s (pair %s), %d EGAs, EGA1 TCP (%.4f, %.4f, %.4f), approach (%.1f, %.1f, %.1f)\n", ok ? "ok" : "FAILED",
-              tb::ToString(status), n, tcp.x(), tcp.y(), tcp.z(), approach.x(), approach.y(), approach.z());
+  std::printf("consumer: %s (pair %s), %d EGAs, EGA1 TCP (%.4f, %.4f, %.4f), approach (%.1f, %.1f, %.1f)\n",
+              ok ? "ok" : "FAILED", tb::ToString(status), n, tcp.x(), tcp.y(), tcp.z(), approach.x(), approach.y(),
+              approach.z());
   return ok ? 0 : 1;
 }

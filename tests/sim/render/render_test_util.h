@@ -56,9 +56,9 @@ inline std::string BallSceneXml(double right_yaw_rad = 0.0, double left_fovy = 4
     </body>
 )";
   for (const Ball& b : TestBalls()) {
-    xml += "    <geom name=\"" + b.name + "\" type=\"sphere\" size=\"" + std::to_string(b.radius) +
-           "\" pos=\"" + std::to_string(b.pos.x()) + " " + std::to_string(b.pos.y()) + " " +
-           std::to_string(b.pos.z()) + "\" rgba=\"0.9 0.2 0.2 1\" contype=\"0\" conaffinity=\"0\"/>\n";
+    xml += "    <geom name=\"" + b.name + "\" type=\"sphere\" size=\"" + std::to_string(b.radius) + "\" pos=\"" +
+           std::to_string(b.pos.x()) + " " + std::to_string(b.pos.y()) + " " + std::to_string(b.pos.z()) +
+           "\" rgba=\"0.9 0.2 0.2 1\" contype=\"0\" conaffinity=\"0\"/>\n";
   }
   xml += "  </worldbody>\n  <option gravity=\"0 0 0\"/>\n</mujoco>\n";
   return xml;

@@ -7,8 +7,8 @@
 #include <opencv2/core.hpp>
 
 #include "../sim_test_util.h"
-#include "render_test_util.h"
 #include "devices/drivers/stereo_calibration_io.h"
+#include "render_test_util.h"
 #include "sim/render/camera_model.h"
 #include "sim/render/sim_stereo_camera.h"
 #include "sim/world.h"
@@ -24,8 +24,7 @@ constexpr double kF480 = 579.4112549695428;
 double MaxAbsDiff(const cv::Mat& a, const cv::Mat& b) { return cv::norm(a, b, cv::NORM_INF); }
 
 std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("tb_render_" + std::to_string(getpid()) + "_" + name))
-      .string();
+  return (std::filesystem::temp_directory_path() / ("tb_render_" + std::to_string(getpid()) + "_" + name)).string();
 }
 
 struct TempFile {
@@ -38,8 +37,7 @@ struct TempFile {
 
 tb::StereoCalibration CupCalibration(cv::Size size = {640, 480}) {
   auto world = tb::SimWorld::Load(ScenePath("cup.xml"));
-  return tb::StereoCalibrationFromModel(world->model(), world->data(),
-                                        world->RequireId(mjOBJ_CAMERA, "stereo_left"),
+  return tb::StereoCalibrationFromModel(world->model(), world->data(), world->RequireId(mjOBJ_CAMERA, "stereo_left"),
                                         world->RequireId(mjOBJ_CAMERA, "stereo_right"), size, world->path());
 }
 
@@ -56,8 +54,7 @@ std::string CalibYaml(const std::string& replace_key = "", const std::string& re
        "!!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 500., 0., 319.5, 0., 500., 239.5, 0., "
        "0., 1. ]"},
       {"D2", "!!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ 0., 0., 0., 0., 0. ]"},
-      {"R",
-       "!!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 1., 0., 0., 0., 1., 0., 0., 0., 1. ]"},
+      {"R", "!!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 1., 0., 0., 0., 1., 0., 0., 0., 1. ]"},
       {"T", "!!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ -0.12, 0., 0. ]"},
   };
   std::string yaml = "%YAML:1.0\n---\n";
@@ -134,9 +131,9 @@ TEST_CASE("Calibration from the model: a toed-in pair gives R from the camera po
   const double yaw = 0.05;  // right camera turned 0.05 rad about its vertical axis
   TempMjcf mjcf(tb::testing::BallSceneXml(yaw));
   auto world = tb::SimWorld::Load(mjcf.path());
-  const tb::StereoCalibration c = tb::StereoCalibrationFromModel(
-      world->model(), world->data(), world->RequireId(mjOBJ_CAMERA, "stereo_left"),
-      world->RequireId(mjOBJ_CAMERA, "stereo_right"), {640, 480}, world->path());
+  const tb::StereoCalibration c =
+      tb::StereoCalibrationFromModel(world->model(), world->data(), world->RequireId(mjOBJ_CAMERA, "stereo_left"),
+                                     world->RequireId(mjOBJ_CAMERA, "stereo_right"), {640, 480}, world->path());
   // The rotation angle of R is the toe-in angle; its axis is the common vertical (the cameras' y).
   cv::Mat rvec;
   cv::Rodrigues(c.R, rvec);
@@ -169,9 +166,8 @@ TEST_CASE("A render size above the off-screen buffer is refused with a clear err
   tb::SimStereoCameraOptions o;
   o.render.width = 1920;
   o.render.height = 1080;
-  REQUIRE_THROWS_WITH(tb::SimStereoCamera(*world, o),
-                      Catch::Contains(world->path()) && Catch::Contains("1920x1080") &&
-                          Catch::Contains("1280x960") && Catch::Contains("offwidth"));
+  REQUIRE_THROWS_WITH(tb::SimStereoCamera(*world, o), Catch::Contains(world->path()) && Catch::Contains("1920x1080") &&
+                                                          Catch::Contains("1280x960") && Catch::Contains("offwidth"));
   o.render.width = 1280;
   o.render.height = 961;  // one row too many
   REQUIRE_THROWS_WITH(tb::SimStereoCamera(*world, o), Catch::Contains("1280x961"));
@@ -210,8 +206,8 @@ TEST_CASE("Stereo calibration round-trips through cv::FileStorage", "[render]") 
   tb::WriteStereoCalibration(file.path, c);
   cv::FileStorage fs(file.path, cv::FileStorage::READ);
   std::vector<std::string> keys = fs.root().keys();
-  CHECK(keys == std::vector<std::string>{"image_width", "image_height", "K1", "D1", "K2", "D2", "R", "T",
-                                         "R1", "R2", "P1", "P2", "Q", "X_WC1"});
+  CHECK(keys == std::vector<std::string>{"image_width", "image_height", "K1", "D1", "K2", "D2", "R", "T", "R1", "R2",
+                                         "P1", "P2", "Q", "X_WC1"});
 }
 
 TEST_CASE("A hand-written rig file without rectification reads", "[render]") {
@@ -237,30 +233,24 @@ TEST_CASE("Reading a calibration names the file and the bad key", "[render]") {
   SECTION("ill-shaped matrix") {
     TempFile file(
         "shape.yaml",
-        CalibYaml("K1",
-                  "!!opencv-matrix\n   rows: 2\n   cols: 3\n   dt: d\n   data: [ 1., 0., 0., 0., 1., 0. ]"));
-    REQUIRE_THROWS_WITH(tb::ReadStereoCalibration(file.path),
-                        Catch::Contains(file.path) && Catch::Contains("'K1'") && Catch::Contains("3x3") &&
-                            Catch::Contains("2x3"));
+        CalibYaml("K1", "!!opencv-matrix\n   rows: 2\n   cols: 3\n   dt: d\n   data: [ 1., 0., 0., 0., 1., 0. ]"));
+    REQUIRE_THROWS_WITH(tb::ReadStereoCalibration(file.path), Catch::Contains(file.path) && Catch::Contains("'K1'") &&
+                                                                  Catch::Contains("3x3") && Catch::Contains("2x3"));
   }
   SECTION("scalar where a matrix belongs") {
     TempFile file("scalar.yaml", CalibYaml("R", "1.0"));
-    REQUIRE_THROWS_WITH(tb::ReadStereoCalibration(file.path),
-                        Catch::Contains(file.path) && Catch::Contains("'R'"));
+    REQUIRE_THROWS_WITH(tb::ReadStereoCalibration(file.path), Catch::Contains(file.path) && Catch::Contains("'R'"));
   }
   SECTION("translation of the wrong length") {
-    TempFile file(
-        "t.yaml",
-        CalibYaml("T", "!!opencv-matrix\n   rows: 2\n   cols: 1\n   dt: d\n   data: [ -0.12, 0. ]"));
-    REQUIRE_THROWS_WITH(tb::ReadStereoCalibration(file.path),
-                        Catch::Contains("'T'") && Catch::Contains("3x1"));
+    TempFile file("t.yaml",
+                  CalibYaml("T", "!!opencv-matrix\n   rows: 2\n   cols: 1\n   dt: d\n   data: [ -0.12, 0. ]"));
+    REQUIRE_THROWS_WITH(tb::ReadStereoCalibration(file.path), Catch::Contains("'T'") && Catch::Contains("3x1"));
   }
   SECTION("not a rotation") {
     TempFile file("rot.yaml", CalibYaml("R",
                                         "!!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 2., "
                                         "0., 0., 0., 1., 0., 0., 0., 1. ]"));
-    REQUIRE_THROWS_WITH(tb::ReadStereoCalibration(file.path),
-                        Catch::Contains("'R'") && Catch::Contains("rotation"));
+    REQUIRE_THROWS_WITH(tb::ReadStereoCalibration(file.path), Catch::Contains("'R'") && Catch::Contains("rotation"));
   }
   SECTION("negative image size") {
     TempFile file("size.yaml", CalibYaml("image_width", "-640"));
@@ -271,9 +261,8 @@ TEST_CASE("Reading a calibration names the file and the bad key", "[render]") {
     TempFile file("rect.yaml", CalibYaml("",
                                          "R1: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ "
                                          "1., 0., 0., 0., 1., 0., 0., 0., 1. ]"));
-    REQUIRE_THROWS_WITH(
-        tb::ReadStereoCalibration(file.path),
-        Catch::Contains(file.path) && Catch::Contains("R2") && Catch::Contains("all present or all absent"));
+    REQUIRE_THROWS_WITH(tb::ReadStereoCalibration(file.path), Catch::Contains(file.path) && Catch::Contains("R2") &&
+                                                                  Catch::Contains("all present or all absent"));
   }
   SECTION("unparsable file") {
     TempFile file("garbage.yaml", "%YAML:1.0\n---\nK1: [ unclosed\n");

@@ -52,18 +52,16 @@ TEST_CASE("Realism noise on a flat image: mean and variance follow the shot + re
     const cv::Mat out = tb::ApplyImageRealism(Flat(c.level), p, {}, 12345);
     double mean = 0, var = 0;
     MeanVar(out, &mean, &var);
-    const double expect_var =
-        (c.full_well > 0 ? c.level * 255.0 / c.full_well : 0.0) + c.read * c.read + 1.0 / 12.0;
-    INFO("level " << c.level << ", full well " << c.full_well << " e-, read " << c.read << " DN: mean "
-                  << mean << ", variance " << var << " (expected " << expect_var << ")");
+    const double expect_var = (c.full_well > 0 ? c.level * 255.0 / c.full_well : 0.0) + c.read * c.read + 1.0 / 12.0;
+    INFO("level " << c.level << ", full well " << c.full_well << " e-, read " << c.read << " DN: mean " << mean
+                  << ", variance " << var << " (expected " << expect_var << ")");
     CHECK(tb::RealismNoiseVariance(p, c.level) + 1.0 / 12.0 == Approx(expect_var));
     CHECK(std::abs(mean - c.level) < 0.03);
     CHECK(var == Approx(expect_var).epsilon(0.015));
   }
 }
 
-TEST_CASE("Realism noise is reproducible for a seed and differs between seeds, frames and views",
-          "[render][realism]") {
+TEST_CASE("Realism noise is reproducible for a seed and differs between seeds, frames and views", "[render][realism]") {
   const tb::ImageRealism p = tb::ImageRealismPreset("realistic");
   cv::Mat texture(120, 160, CV_8UC3);
   cv::RNG(7).fill(texture, cv::RNG::UNIFORM, 20, 230);
@@ -73,8 +71,7 @@ TEST_CASE("Realism noise is reproducible for a seed and differs between seeds, f
   const cv::Mat b = tb::ApplyImageRealism(texture, p, e, s);
   CHECK(cv::norm(a, b, cv::NORM_INF) == 0.0);
   const uint64_t others[] = {tb::RealismNoiseSeed(p.seed, 98, 0, 0), tb::RealismNoiseSeed(p.seed, 99, 1, 0),
-                             tb::RealismNoiseSeed(p.seed, 99, 0, 1),
-                             tb::RealismNoiseSeed(p.seed + 1, 99, 0, 0)};
+                             tb::RealismNoiseSeed(p.seed, 99, 0, 1), tb::RealismNoiseSeed(p.seed + 1, 99, 0, 0)};
   for (uint64_t o : others) {
     CHECK(o != s);
     const cv::Mat c = tb::ApplyImageRealism(texture, p, e, o);
@@ -136,8 +133,7 @@ TEST_CASE("Realism exposure: gain and gamma scale as stated, drawn per trial wit
     cmin = std::min(cmin, e.gamma), cmax = std::max(cmax, e.gamma);
     sum += e.gain;
   }
-  INFO("gain in [" << gmin << ", " << gmax << "], gamma in [" << cmin << ", " << cmax << "], mean gain "
-                   << sum / n);
+  INFO("gain in [" << gmin << ", " << gmax << "], gamma in [" << cmin << ", " << cmax << "], mean gain " << sum / n);
   CHECK(gmin >= 0.8);
   CHECK(gmax <= 1.2);
   CHECK(gmin < 0.82);  // uniform over the range: 400 draws reach both ends
@@ -162,8 +158,7 @@ TEST_CASE("Realism parameters out of range are refused, naming the field", "[ren
   p = tb::ImageRealismPreset("realistic");
   p.full_well_e = 3;
   CHECK_THROWS_WITH(tb::ValidateImageRealism(p), Contains("realism.full_well_e"));
-  CHECK_THROWS_WITH(tb::ImageRealismPreset("photoreal"),
-                    Contains("clean or realistic") && Contains("photoreal"));
+  CHECK_THROWS_WITH(tb::ImageRealismPreset("photoreal"), Contains("clean or realistic") && Contains("photoreal"));
   CHECK_FALSE(tb::ImageRealismPreset("clean").enabled);
   // Command-line form: KEY=VALUE over a preset.
   tb::ImageRealism q = tb::ImageRealismPreset("realistic");
@@ -179,13 +174,11 @@ TEST_CASE("Realism parameters out of range are refused, naming the field", "[ren
                     Contains("realism.psf_sigma_px: expected a number, got '0.7px'"));
   CHECK_THROWS_WITH(tb::SetImageRealismField(&q, "shadows", "yes"),
                     Contains("realism.shadows: expected true or false"));
-  CHECK_THROWS_AS(
-      tb::ApplyImageRealism(cv::Mat(4, 4, CV_32FC1, 0.5f), tb::ImageRealismPreset("realistic"), {}, 1),
-      std::invalid_argument);
+  CHECK_THROWS_AS(tb::ApplyImageRealism(cv::Mat(4, 4, CV_32FC1, 0.5f), tb::ImageRealismPreset("realistic"), {}, 1),
+                  std::invalid_argument);
 }
 
-TEST_CASE("SimStereoCamera: realism off keeps the render, on adds the stated noise reproducibly",
-          "[render][gl]") {
+TEST_CASE("SimStereoCamera: realism off keeps the render, on adds the stated noise reproducibly", "[render][gl]") {
   auto world = tb::SimWorld::Load(tb::testing::ScenePath("cup.xml"));
   tb::SimStereoCamera clean(*world);
   REQUIRE(clean.configure().ok());
@@ -201,8 +194,7 @@ TEST_CASE("SimStereoCamera: realism off keeps the render, on adds the stated noi
   // Off (the default): exactly the renderer's image.
   const tb::Result<tb::StereoFrame> c = clean.capture();
   REQUIRE(c.ok());
-  const tb::RenderedView v =
-      clean.renderer()->Render(world->data(), clean.left_camera_id(), tb::kRenderColor);
+  const tb::RenderedView v = clean.renderer()->Render(world->data(), clean.left_camera_id(), tb::kRenderColor);
   CHECK(cv::norm(c.value.left, v.bgr, cv::NORM_INF) == 0.0);
 
   noisy.ReseedRealism(7);
@@ -257,6 +249,5 @@ TEST_CASE("SimStereoCamera: realism off keeps the render, on adds the stated noi
   tb::SimStereoCameraOptions bad;
   bad.realism = tb::ImageRealismPreset("realistic");
   bad.realism.psf_sigma_px = -0.5;
-  CHECK_THROWS_WITH(tb::SimStereoCamera(*world, bad),
-                    Contains("cup.xml") && Contains("realism.psf_sigma_px"));
+  CHECK_THROWS_WITH(tb::SimStereoCamera(*world, bad), Contains("cup.xml") && Contains("realism.psf_sigma_px"));
 }

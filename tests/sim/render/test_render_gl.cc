@@ -25,8 +25,7 @@ std::string ThisBackend() { return tb::ResolveGlBackendName(""); }
 std::string OtherBackend() { return ThisBackend() == "osmesa" ? "egl" : "osmesa"; }
 
 // An active camera on `world` (default options unless given).
-std::unique_ptr<tb::SimStereoCamera> ActiveCamera(const tb::SimWorld& world,
-                                                  tb::SimStereoCameraOptions o = {}) {
+std::unique_ptr<tb::SimStereoCamera> ActiveCamera(const tb::SimWorld& world, tb::SimStereoCameraOptions o = {}) {
   auto cam = std::make_unique<tb::SimStereoCamera>(world, o);
   const tb::Status configured = cam->configure();
   INFO(configured.ToString());
@@ -122,8 +121,7 @@ TEST_CASE("Both back-ends give byte-identical images (the other one in a child p
   CHECK(stddev[0] > 5.0);
 }
 
-TEST_CASE("Depth is metric: the table plane at pixel centres matches ray casting within 1 mm",
-          "[render][gl]") {
+TEST_CASE("Depth is metric: the table plane at pixel centres matches ray casting within 1 mm", "[render][gl]") {
   auto world = tb::SimWorld::Load(ScenePath("cup.xml"));
   auto cam = ActiveCamera(*world);
   const tb::StereoCalibration& c = cam->calibration();
@@ -160,8 +158,7 @@ TEST_CASE("Depth is metric: the table plane at pixel centres matches ray casting
   int inconsistent = 0;
   for (int r = 0; r < 480; ++r)
     for (int u = 0; u < 640; ++u)
-      inconsistent +=
-          (truth.value.geom_left.at<int>(r, u) < 0) != std::isinf(truth.value.depth_left.at<float>(r, u));
+      inconsistent += (truth.value.geom_left.at<int>(r, u) < 0) != std::isinf(truth.value.depth_left.at<float>(r, u));
   CHECK(inconsistent == 0);
 }
 
@@ -213,8 +210,7 @@ TEST_CASE("Segmentation labels the cup's pixels with the cup body", "[render][gl
   }
 }
 
-TEST_CASE("Projection with K1/X_WC1 and K2/R/T matches rendered sphere centroids to < 0.5 px",
-          "[render][gl]") {
+TEST_CASE("Projection with K1/X_WC1 and K2/R/T matches rendered sphere centroids to < 0.5 px", "[render][gl]") {
   // A parallel rig, and a toed-in one whose R is not the identity.
   for (double yaw : {0.0, 0.05}) {
     TempMjcf mjcf(tb::testing::BallSceneXml(yaw));
@@ -236,14 +232,13 @@ TEST_CASE("Projection with K1/X_WC1 and K2/R/T matches rendered sphere centroids
         const cv::Mat& K = side == 0 ? c.K1 : c.K2;
         const tb::Vec3 p1 = ToCamera(c.X_WC1, b.pos);
         const tb::Vec3 p_C = side == 0 ? p1 : tb::Vec3(X_C2C1 * p1);
-        const cv::Point2d expected = tb::testing::SphereImageCentroid(
-            p_C, b.radius, K.at<double>(0, 0), {K.at<double>(0, 2), K.at<double>(1, 2)});
+        const cv::Point2d expected = tb::testing::SphereImageCentroid(p_C, b.radius, K.at<double>(0, 0),
+                                                                      {K.at<double>(0, 2), K.at<double>(1, 2)});
         int n = 0;
         const cv::Point2d got =
             tb::testing::LabelCentroid(side == 0 ? truth.value.geom_left : truth.value.geom_right, id, &n);
-        INFO("yaw " << yaw << ", " << b.name << (side == 0 ? " left" : " right") << ": expected ("
-                    << expected.x << ", " << expected.y << "), rendered (" << got.x << ", " << got.y
-                    << ") from " << n << " px");
+        INFO("yaw " << yaw << ", " << b.name << (side == 0 ? " left" : " right") << ": expected (" << expected.x << ", "
+                    << expected.y << "), rendered (" << got.x << ", " << got.y << ") from " << n << " px");
         REQUIRE(n > 150);  // fully in view, radius >= 7 px
         CHECK(std::abs(got.x - expected.x) < 0.5);
         CHECK(std::abs(got.y - expected.y) < 0.5);
@@ -291,8 +286,7 @@ TEST_CASE("capture() renders the current state without stepping, stamped with si
   const mjData* d = world->data();
   cv::Point2d uv;
   REQUIRE(tb::ProjectWorldPoint(cam.calibration().K1, cam.calibration().X_WC1,
-                                tb::Vec3(d->xpos[3 * cup], d->xpos[3 * cup + 1], d->xpos[3 * cup + 2] + 0.02),
-                                &uv));
+                                tb::Vec3(d->xpos[3 * cup], d->xpos[3 * cup + 1], d->xpos[3 * cup + 2] + 0.02), &uv));
   const cv::Vec3b px =
       a.value.left.at<cv::Vec3b>(static_cast<int>(std::lround(uv.y)), static_cast<int>(std::lround(uv.x)));
   INFO("cup pixel BGR = " << int(px[0]) << " " << int(px[1]) << " " << int(px[2]));
@@ -335,8 +329,7 @@ TEST_CASE("Ground truth stays single-sample with MSAA and shadows on", "[render]
   // neighbourhood is one geom), to 0.1 mm.
   tb::MujocoRenderer* r = fancy->renderer();
   REQUIRE(r != nullptr);
-  const tb::RenderedView v =
-      r->Render(world->data(), fancy->left_camera_id(), tb::kRenderColor | tb::kRenderDepth);
+  const tb::RenderedView v = r->Render(world->data(), fancy->left_camera_id(), tb::kRenderColor | tb::kRenderDepth);
   REQUIRE(v.depth.type() == CV_32FC1);
   const cv::Mat& ids = a.value.geom_left;
   int compared = 0, off = 0;

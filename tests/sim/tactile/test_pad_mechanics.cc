@@ -56,8 +56,7 @@ TEST_CASE("cap sense: tangential force follows eq. 7 (each quadrant +-alpha T)",
   CHECK_THAT(le.q[E] - le.q[W], WithinRel(2 * cfg.alpha * T, 1e-12));
 }
 
-TEST_CASE("lever sense with dead zone: nothing below 22 deg, then -2 alpha tan(phi - 22 deg)",
-          "[tactile][mechanics]") {
+TEST_CASE("lever sense with dead zone: nothing below 22 deg, then -2 alpha tan(phi - 22 deg)", "[tactile][mechanics]") {
   const PadMechanicsConfig cfg = Joy();
   const PadMechanics m(cfg);
   const double F = 3.0;

@@ -97,7 +97,6 @@ TEST_CASE("invalid fields are rejected with the field name and the expectation",
   }
   SECTION("the model constructor validates too") {
     c.dynamics.sample_rate_hz = 0.0;
-    CHECK_THROWS_WITH(TipSensorModel(c),
-                      Contains("TipSensorModel config") && Contains("dynamics.sample_rate_hz"));
+    CHECK_THROWS_WITH(TipSensorModel(c), Contains("TipSensorModel config") && Contains("dynamics.sample_rate_hz"));
   }
 }

@@ -414,7 +414,8 @@ TEST_CASE("a long hold gives a new noisy sample every 100 ms; the sensor's clock
   CHECK(distinct >= static_cast<long>(seen.size()) - 2);
 }
 
-TEST_CASE("a push on the pad's end face (not its sensing face) is not sensed and is no fault", "[sim][tactile_driver]") {
+TEST_CASE("a push on the pad's end face (not its sensing face) is not sensed and is no fault",
+          "[sim][tactile_driver]") {
   Bench b(Quiet("micronav"));
   // The rod lies across the north end of the pad box at mid-thickness (the pad is 6 mm thick above its face
   // at kPadZ + 1 mm), 0.5 mm beyond its end face at x = +15 mm; the gripper then moves 2 mm north.
@@ -431,7 +432,8 @@ TEST_CASE("a push on the pad's end face (not its sensing face) is not sensed and
   CHECK(b.tips.last_contacts(0).empty());
 }
 
-TEST_CASE("MoveLinear's touch guard compares newtons through the FSR tips' calibrated inverse", "[sim][tactile_driver]") {
+TEST_CASE("MoveLinear's touch guard compares newtons through the FSR tips' calibrated inverse",
+          "[sim][tactile_driver]") {
   // Pressing the left pad down onto the scale at 5 mm/s with a 3 N touch guard: through the readout
   // the guard trips once the pad carries about 3 N (the referee's contact force), whereas comparing
   // raw counts as if they were newtons trips on the first sample that conducts (the FSRs' break
