@@ -17,7 +17,7 @@
 
 extern char** environ;
 
-namespace tb_test {
+namespace tb::testing {
 
 inline std::string ReadBytes(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -98,4 +98,4 @@ inline std::filesystem::path CupSmallScenario(const std::filesystem::path& dir, 
   return f;
 }
 
-}  // namespace tb_test
+}  // namespace tb::testing

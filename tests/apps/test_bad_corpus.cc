@@ -18,10 +18,10 @@
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
-using tb_test::CliResult;
-using tb_test::ReadBytes;
-using tb_test::RunTestbed;
-using tb_test::WriteBytes;
+using tb::testing::CliResult;
+using tb::testing::ReadBytes;
+using tb::testing::RunTestbed;
+using tb::testing::WriteBytes;
 
 namespace {
 

@@ -463,8 +463,8 @@ TEST_CASE("a run killed with SIGKILL resumes to exactly the uninterrupted result
   const Stored st = OnlyCampaign(db);
   RequireCompleteOnce(st.trials, kResumeTotal);
   CHECK(st.info.finished);
-  CHECK(tb_test::DiffCampaigns(ref.info, st.info) == "");
-  CHECK(tb_test::DiffTrialLists(ref.trials, st.trials) == "");
+  CHECK(tb::testing::DiffCampaigns(ref.info, st.info) == "");
+  CHECK(tb::testing::DiffTrialLists(ref.trials, st.trials) == "");
   INFO("killed after " << k << " trials");
   SUCCEED();
 }
@@ -495,7 +495,7 @@ TEST_CASE("a run stopped with SIGINT exits 130, keeps its trials and resumes", "
   const Stored st = OnlyCampaign(db);
   RequireCompleteOnce(st.trials, kResumeTotal);
   CHECK(st.info.finished);
-  CHECK(tb_test::DiffTrialLists(ref.trials, st.trials) == "");
+  CHECK(tb::testing::DiffTrialLists(ref.trials, st.trials) == "");
 }
 
 TEST_CASE("perception-report --real: bad input exits non-zero naming the file, writes nothing", "[apps][cli][errors]") {

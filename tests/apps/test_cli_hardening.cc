@@ -24,11 +24,11 @@
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
-using tb_test::CliResult;
-using tb_test::CupSmallScenario;
-using tb_test::ReadBytes;
-using tb_test::RunTestbed;
-using tb_test::WriteBytes;
+using tb::testing::CliResult;
+using tb::testing::CupSmallScenario;
+using tb::testing::ReadBytes;
+using tb::testing::RunTestbed;
+using tb::testing::WriteBytes;
 
 namespace {
 
@@ -127,7 +127,7 @@ TEST_CASE("SIGTERM and SIGINT end a long trial at once, store nothing of it, exi
     const fs::path db = dir / ("s" + std::to_string(sig) + ".sqlite");
     const fs::path err = dir / "err.txt";
     const pid_t pid =
-        tb_test::SpawnTestbed({"run", file.string(), "--db", db.string(), "--no-report"}, dir / "out.txt", err);
+        tb::testing::SpawnTestbed({"run", file.string(), "--db", db.string(), "--no-report"}, dir / "out.txt", err);
     // The progress header is printed after the handlers are installed, just before trial 0 starts.
     while (ReadBytes(err).find("starting campaign") == std::string::npos) {
       int status = 0;
@@ -135,7 +135,7 @@ TEST_CASE("SIGTERM and SIGINT end a long trial at once, store nothing of it, exi
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     REQUIRE(kill(pid, sig) == 0);
-    const int code = tb_test::WaitExit(pid);
+    const int code = tb::testing::WaitExit(pid);
     INFO("stderr: " << ReadBytes(err));
     CHECK(code == 128 + sig);
     CHECK_THAT(ReadBytes(err), Contains("interrupted"));
@@ -364,8 +364,8 @@ TEST_CASE("shards merge into exactly the campaign one machine runs", "[apps][cli
       tb::ResultsStore a = tb::ResultsStore::OpenReadOnly((dir / "single.sqlite").string());
       tb::ResultsStore b = tb::ResultsStore::OpenReadOnly(merged.string());
       REQUIRE(b.Campaigns().size() == 1);
-      CHECK(tb_test::DiffCampaigns(a.Campaigns()[0], b.Campaigns()[0]) == "");
-      CHECK(tb_test::DiffTrialLists(a.Trials(a.Campaigns()[0].id), b.Trials(b.Campaigns()[0].id)) == "");
+      CHECK(tb::testing::DiffCampaigns(a.Campaigns()[0], b.Campaigns()[0]) == "");
+      CHECK(tb::testing::DiffTrialLists(a.Trials(a.Campaigns()[0].id), b.Trials(b.Campaigns()[0].id)) == "");
     }
     const fs::path rep = dir / ("merged_report" + std::to_string(n));
     run({"report", "--db", merged.string(), "--out", rep.string()});

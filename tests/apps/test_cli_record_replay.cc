@@ -19,20 +19,21 @@ TEST_CASE("testbed run --record and testbed replay", "[apps][cli][replay]") {
   const fs::path dir = tb::testing::ScratchRoot() / "cli_record_replay";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  std::string yaml = tb_test::ReadBytes(std::string(TB_SOURCE_DIR) + "/tests/data/cup_small.yaml");
+  std::string yaml = tb::testing::ReadBytes(std::string(TB_SOURCE_DIR) + "/tests/data/cup_small.yaml");
   yaml.replace(yaml.find("layouts: 2"), 10, "layouts: 1");
   yaml.replace(yaml.find("../../models"), 12, std::string(TB_SOURCE_DIR) + "/models");
-  tb_test::WriteBytes(dir / "cup.yaml", yaml);
+  tb::testing::WriteBytes(dir / "cup.yaml", yaml);
   const fs::path rec = dir / "rec";
 
-  tb_test::CliResult r = tb_test::RunTestbed({"run", (dir / "cup.yaml").string(), "--db", (dir / "r.sqlite").string(),
-                                              "--record", rec.string(), "--no-report", "-q"},
-                                             dir);
+  tb::testing::CliResult r =
+      tb::testing::RunTestbed({"run", (dir / "cup.yaml").string(), "--db", (dir / "r.sqlite").string(), "--record",
+                               rec.string(), "--no-report", "-q"},
+                              dir);
   INFO(r.err);
   REQUIRE(r.code == 0);
   for (int k = 0; k < 3; ++k) CHECK(fs::exists(rec / ("trial_00000" + std::to_string(k)) / "streams.jsonl"));
 
-  r = tb_test::RunTestbed({"replay", rec.string()}, dir);
+  r = tb::testing::RunTestbed({"replay", rec.string()}, dir);
   INFO(r.out << r.err);
   CHECK(r.code == 0);
   CHECK_THAT(r.out, Contains("trial 0: plan not replayable (ground-truth source), execution identical"));
@@ -52,16 +53,16 @@ TEST_CASE("testbed run --record and testbed replay", "[apps][cli][replay]") {
       text += e.dump() + "\n";
     }
     in.close();
-    tb_test::WriteBytes(s, text);
+    tb::testing::WriteBytes(s, text);
   }
-  r = tb_test::RunTestbed({"replay", rec.string()}, dir);
+  r = tb::testing::RunTestbed({"replay", rec.string()}, dir);
   INFO(r.out << r.err);
   CHECK(r.code == 2);
   CHECK_THAT(r.out, Contains("trial 0: plan not replayable (ground-truth source), execution DIFFERS"));
   CHECK_THAT(r.err, Contains("1 differ from the recording"));
 
   fs::remove(rec / "trial_000001" / "devices.json");
-  r = tb_test::RunTestbed({"replay", rec.string()}, dir);
+  r = tb::testing::RunTestbed({"replay", rec.string()}, dir);
   CHECK(r.code == 1);
   CHECK_THAT(r.err, Contains("trial_000001/devices.json"));
 }

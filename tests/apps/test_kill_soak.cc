@@ -18,10 +18,10 @@
 #include "tests/test_scratch.h"
 
 namespace fs = std::filesystem;
-using tb_test::ReadBytes;
-using tb_test::RunTestbed;
-using tb_test::SpawnTestbed;
-using tb_test::WaitExit;
+using tb::testing::ReadBytes;
+using tb::testing::RunTestbed;
+using tb::testing::SpawnTestbed;
+using tb::testing::WaitExit;
 
 namespace {
 
@@ -50,7 +50,7 @@ TEST_CASE("SIGKILL at 12 random moments, report window included: the same trials
   const fs::path dir = tb::testing::ScratchRoot() / "kill_soak";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const fs::path file = tb_test::CupSmallScenario(dir, "soak.yaml", "layouts: 12\n");  // 36 trials, no GL
+  const fs::path file = tb::testing::CupSmallScenario(dir, "soak.yaml", "layouts: 12\n");  // 36 trials, no GL
 
   // The reference: one uninterrupted run, timed.
   const fs::path ref_db = dir / "ref.sqlite", ref_report = dir / "ref_report";
@@ -92,13 +92,13 @@ TEST_CASE("SIGKILL at 12 random moments, report window included: the same trials
   CHECK(window_kills >= 1);
 
   // Resume to the end; then the stored trials and every table equal the reference.
-  const tb_test::CliResult last = RunTestbed(cmd, dir);
+  const tb::testing::CliResult last = RunTestbed(cmd, dir);
   INFO("stderr: " << last.err);
   REQUIRE(last.code == 0);
   tb::ResultsStore a = tb::ResultsStore::OpenReadOnly(ref_db.string());
   tb::ResultsStore b = tb::ResultsStore::OpenReadOnly(db.string());
   REQUIRE(b.Campaigns().size() == 1);  // resumed every time, never restarted
-  CHECK(tb_test::DiffTrialLists(a.Trials(a.Campaigns()[0].id), b.Trials(b.Campaigns()[0].id)) == "");
+  CHECK(tb::testing::DiffTrialLists(a.Trials(a.Campaigns()[0].id), b.Trials(b.Campaigns()[0].id)) == "");
   for (const char* t : kTables) {
     INFO(t);
     CHECK(ReadBytes(report / t) == ReadBytes(ref_report / t));

@@ -17,7 +17,7 @@
 #include "campaign/results_store.h"
 #include "campaign/trial_record.h"
 
-namespace tb_test {
+namespace tb::testing {
 
 // Tripwire (as in campaign/results_store.cc): a field added to TrialRecord must be compared below.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
@@ -124,4 +124,4 @@ inline std::string DiffCampaigns(const tb::CampaignInfo& a, const tb::CampaignIn
   return "";
 }
 
-}  // namespace tb_test
+}  // namespace tb::testing

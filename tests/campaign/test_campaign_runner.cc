@@ -104,9 +104,9 @@ TEST_CASE("1 worker and 2 workers store identical trials and reports", "[campaig
   Stored b = ReadOnlyCampaign(dir / "two.sqlite");
   RequireCompleteOnce(a.trials, 6);
   RequireCompleteOnce(b.trials, 6);
-  CHECK(tb_test::DiffCampaigns(a.info, b.info).empty());
+  CHECK(tb::testing::DiffCampaigns(a.info, b.info).empty());
   CHECK(a.info.finished);
-  CHECK(tb_test::DiffTrialLists(a.trials, b.trials) == "");
+  CHECK(tb::testing::DiffTrialLists(a.trials, b.trials) == "");
 
   // The comparison must have something to compare: several outcomes, real layouts, and every slot
   // of a layout starting from the same settled state (what the plan cache relies on).
@@ -155,7 +155,7 @@ TEST_CASE("a trial's result does not depend on the order trials are run in", "[c
   for (int i = 0; i < 6; ++i) f.push_back(forward.Run(i));
   // Backwards and interleaved across layouts: every trial starts from a different previous state.
   for (int i : {5, 1, 3, 0, 4, 2}) b[i] = backward.Run(i);
-  CHECK(tb_test::DiffTrialLists(f, b) == "");
+  CHECK(tb::testing::DiffTrialLists(f, b) == "");
 }
 
 TEST_CASE("stop_after then resume stores every trial once, as an uninterrupted run", "[campaign][runner]") {
@@ -195,8 +195,8 @@ TEST_CASE("stop_after then resume stores every trial once, as an uninterrupted r
   const fs::path ref_db = dir / ("reference" + std::to_string(workers) + ".sqlite");
   tb::RunCampaign(s, Options(ref_db, 1));
   const Stored ref = ReadOnlyCampaign(ref_db);
-  CHECK(tb_test::DiffCampaigns(ref.info, resumed.info) == "");
-  CHECK(tb_test::DiffTrialLists(ref.trials, resumed.trials) == "");
+  CHECK(tb::testing::DiffCampaigns(ref.info, resumed.info) == "");
+  CHECK(tb::testing::DiffTrialLists(ref.trials, resumed.trials) == "");
 }
 
 TEST_CASE("an unfinished campaign from other code is not resumed silently", "[campaign][runner]") {
@@ -491,7 +491,7 @@ TEST_CASE("a diverging trial is stored as sim_error and the campaign goes on", "
   tb::TrialRunner plain(plain_s);
   std::set<std::string> outcomes;
   for (const tb::TrialRecord& r : clean) {
-    CHECK(tb_test::DiffTrials(r, plain.Run(r.trial_index)) == "");
+    CHECK(tb::testing::DiffTrials(r, plain.Run(r.trial_index)) == "");
     outcomes.insert(tb::ToString(r.outcome));
   }
   CHECK(outcomes.size() >= 2);  // the top grasp and the one beside the cup do not end alike

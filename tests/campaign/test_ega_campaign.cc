@@ -178,7 +178,7 @@ TEST_CASE("an ega campaign on the plate succeeds and records every hypothesis fi
 
   // Two workers: the same trials (each worker renders and perceives in its own GL context).
   const std::vector<tb::TrialRecord> two = Run(s, dir / "two.sqlite", 2);
-  CHECK(tb_test::DiffTrialLists(all, two) == "");
+  CHECK(tb::testing::DiffTrialLists(all, two) == "");
 }
 
 TEST_CASE("an ega layout with fewer pairs than slots leaves the last slots empty", "[campaign][ega]") {

@@ -49,19 +49,19 @@ TEST_CASE("examples/top_edge_pinch/plate.yaml runs through testbed and is scored
   const fs::path dir = FreshDir("top_edge_pinch_run");
   const fs::path scenario = fs::path(TB_SOURCE_DIR) / "examples" / "top_edge_pinch" / "plate.yaml";
   const fs::path db = dir / "results.sqlite", report = dir / "report";
-  const tb_test::CliResult r = tb_test::RunTestbed(
+  const tb::testing::CliResult r = tb::testing::RunTestbed(
       {"run", scenario.string(), "--db", db.string(), "--report", report.string(), "--workers", "2", "-q"}, dir);
   INFO(r.err);
   REQUIRE(r.code == 0);
 
   // The report: the resolved scenario names the generator; the success-by-type table has its row.
-  const std::string resolved = tb_test::ReadBytes(report / "scenario.yaml");
+  const std::string resolved = tb::testing::ReadBytes(report / "scenario.yaml");
   CHECK(resolved.find("top_edge_pinch") != std::string::npos);
-  const std::string by_type = tb_test::ReadBytes(report / "success_by_type.csv");
+  const std::string by_type = tb::testing::ReadBytes(report / "success_by_type.csv");
   const std::string tested = CsvCell(by_type, "top_edge_pinch", "tested");
   REQUIRE(!tested.empty());
   CHECK(std::stoi(tested) > 0);
-  CHECK(tb_test::ReadBytes(report / "report.md").find("top_edge_pinch") != std::string::npos);
+  CHECK(tb::testing::ReadBytes(report / "report.md").find("top_edge_pinch") != std::string::npos);
 
   // The store: every executed grasp is a top_edge_pinch on the plate, by ground truth.
   tb::ResultsStore store = tb::ResultsStore::OpenReadOnly(db.string());
@@ -90,14 +90,14 @@ TEST_CASE("examples/top_edge_pinch/plate.yaml runs through testbed and is scored
 
 TEST_CASE("an unknown generator is refused, naming the registered ones", "[examples]") {
   const fs::path dir = FreshDir("unknown_generator");
-  std::string text = tb_test::ReadBytes(fs::path(TB_SOURCE_DIR) / "examples" / "top_edge_pinch" / "plate.yaml");
+  std::string text = tb::testing::ReadBytes(fs::path(TB_SOURCE_DIR) / "examples" / "top_edge_pinch" / "plate.yaml");
   const std::string from = "name: top_edge_pinch";
   text.replace(text.find(from), from.size(), "name: top_edge_pinch_typo");
   const std::string scene = "../../models/scenes/plate.xml";
   text.replace(text.find(scene), scene.size(), (fs::path(TB_SOURCE_DIR) / "models/scenes/plate.xml").string());
-  tb_test::WriteBytes(dir / "typo.yaml", text);
+  tb::testing::WriteBytes(dir / "typo.yaml", text);
   const fs::path db = dir / "results.sqlite";
-  const tb_test::CliResult r = tb_test::RunTestbed(
+  const tb::testing::CliResult r = tb::testing::RunTestbed(
       {"run", (dir / "typo.yaml").string(), "--db", db.string(), "--report", (dir / "report").string(), "-q"}, dir);
   CHECK(r.code != 0);
   CHECK_THAT(r.err, Catch::Contains("unknown grasp generator 'top_edge_pinch_typo'") &&
@@ -111,16 +111,16 @@ TEST_CASE("examples/perception_stage/plate.yaml: the reflex with the table filte
   const fs::path dir = FreshDir("table_filter_run");
   const fs::path scenario = fs::path(TB_SOURCE_DIR) / "examples" / "perception_stage" / "plate.yaml";
   const fs::path db = dir / "results.sqlite", report = dir / "report";
-  const tb_test::CliResult r = tb_test::RunTestbed(
+  const tb::testing::CliResult r = tb::testing::RunTestbed(
       {"run", scenario.string(), "--db", db.string(), "--report", report.string(), "--workers", "2", "-q"}, dir);
   INFO(r.err);
   REQUIRE(r.code == 0);
-  const std::string table1 = tb_test::ReadBytes(report / "paper_table1.csv");
+  const std::string table1 = tb::testing::ReadBytes(report / "paper_table1.csv");
   const std::string tested = CsvCell(table1, "plate [table_filter]", "tested", "gr");
   INFO(table1);
   REQUIRE(!tested.empty());
   CHECK(std::stoi(tested) > 0);
-  CHECK(tb_test::ReadBytes(report / "report.md").find("plate [table_filter]") != std::string::npos);
+  CHECK(tb::testing::ReadBytes(report / "report.md").find("plate [table_filter]") != std::string::npos);
 
   tb::ResultsStore store = tb::ResultsStore::OpenReadOnly(db.string());
   const auto campaigns = store.Campaigns();

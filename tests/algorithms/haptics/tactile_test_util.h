@@ -8,7 +8,7 @@
 #include "algorithms/haptics/quadrant_readout.h"
 #include "sim/tactile/tip_sensor_model.h"
 
-namespace tb::haptics::test {
+namespace tb::haptics::testing {
 
 // A noise-free nominal unit of the preset (no part variation).
 inline tactile::TactileModelConfig QuietConfig(tactile::TactilePreset preset) {
@@ -49,4 +49,4 @@ inline Quad CountsToForces(const ReadoutConfig& rc, const SumCalibration& cal, c
   return QuadrantForces(cal, CountsToConductance(rc, Quad{r.q[0], r.q[1], r.q[2], r.q[3]}));
 }
 
-}  // namespace tb::haptics::test
+}  // namespace tb::haptics::testing

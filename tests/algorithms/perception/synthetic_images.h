@@ -9,7 +9,7 @@
 
 #include <opencv2/core.hpp>
 
-namespace tb::test {
+namespace tb::testing {
 
 using ColourFn = std::function<cv::Vec3d(double x, double y)>;  // RGB in [0, 1]
 
@@ -104,9 +104,9 @@ struct PolygonScene {
   }
 
   cv::Mat Render(cv::Size size, double shift, int supersample = 4) const {
-    return tb::test::Render(
+    return tb::testing::Render(
         size, [&](double x, double y) { return At(x - shift, y); }, supersample);
   }
 };
 
-}  // namespace tb::test
+}  // namespace tb::testing

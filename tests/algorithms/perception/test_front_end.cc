@@ -62,7 +62,7 @@ TEST_CASE("Modality distances respect the half-torus topology", "[perception][di
 TEST_CASE("Stereo front end end to end on a shifted pair", "[perception][front_end]") {
   const cv::Size size(200, 150);
   const double disparity = 16.0, f = 300.0, B = 0.12;
-  const test::PolygonScene scene = test::PolygonScene::Random(size, 12, 4);
+  const testing::PolygonScene scene = testing::PolygonScene::Random(size, 12, 4);
   const cv::Mat left = scene.Render(size, 0.0), right = scene.Render(size, -disparity);
   StereoCalibration calib;
   calib.image_size = size;
@@ -100,7 +100,7 @@ TEST_CASE("Stereo front end end to end on a shifted pair", "[perception][front_e
 TEST_CASE("Stereo front end with three scales concatenates independent scales", "[perception][front_end]") {
   const cv::Size size(240, 180);
   const double disparity = 12.0, f = 300.0, B = 0.12;
-  const test::PolygonScene scene = test::PolygonScene::Random(size, 10, 7);
+  const testing::PolygonScene scene = testing::PolygonScene::Random(size, 10, 7);
   const cv::Mat left = scene.Render(size, 0.0), right = scene.Render(size, -disparity);
   StereoCalibration calib;
   calib.image_size = size;

@@ -46,7 +46,7 @@ TEST_CASE("Affinity follows the printed formulas", "[perception][grouping]") {
 
 TEST_CASE("Groups: one per straight edge, transitive, partitioning", "[perception][grouping]") {
   // Two vertical step edges 40 px apart (dark | bright | mid).
-  const cv::Mat img = test::Render({120, 96}, [](double x, double) {
+  const cv::Mat img = testing::Render({120, 96}, [](double x, double) {
     return x < 40.3 ? cv::Vec3d(0.1, 0.1, 0.1) : (x < 80.6 ? cv::Vec3d(0.9, 0.9, 0.9) : cv::Vec3d(0.4, 0.4, 0.4));
   });
   const std::vector<Primitive2D> prims = ExtractPrimitives(img, {});
@@ -68,7 +68,7 @@ TEST_CASE("Groups: one per straight edge, transitive, partitioning", "[perceptio
 }
 
 TEST_CASE("Groups: a circle is one contour (co-circularity)", "[perception][grouping]") {
-  const cv::Mat img = test::Render({100, 100}, [](double x, double y) {
+  const cv::Mat img = testing::Render({100, 100}, [](double x, double y) {
     return std::hypot(x - 49.5, y - 50.2) < 30 ? cv::Vec3d(0.9, 0.3, 0.2) : cv::Vec3d(0.1, 0.2, 0.6);
   });
   const std::vector<Primitive2D> prims = ExtractPrimitives(img, {});

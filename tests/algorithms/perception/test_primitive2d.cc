@@ -9,8 +9,8 @@
 namespace tb {
 namespace {
 
-using test::OrientationError;
-using test::SignedDistance;
+using testing::OrientationError;
+using testing::SignedDistance;
 
 constexpr double kDeg = M_PI / 180.0;
 const cv::Size kSize(96, 96);
@@ -22,7 +22,7 @@ TEST_CASE("Straight edges: sub-pixel position and orientation", "[perception][pr
   // The edge passes through the image centre shifted by `offset` px along its normal.
   const cv::Point2d n(-std::sin(theta), std::cos(theta));
   const cv::Point2d p0 = cv::Point2d(47.5, 47.5) + offset * n;
-  const cv::Mat img = test::RenderEdge(kSize, p0, theta, {0.15, 0.15, 0.15}, {0.85, 0.85, 0.85});
+  const cv::Mat img = testing::RenderEdge(kSize, p0, theta, {0.15, 0.15, 0.15}, {0.85, 0.85, 0.85});
   const std::vector<Primitive2D> prims = ExtractPrimitives(img, PrimitiveParams{});
   INFO("angle " << angle_deg << " deg, offset " << offset << " px, " << prims.size() << " primitives");
   // The edge crosses ~86 px of the valid area; one primitive per d_leb..d_k along it.
@@ -50,7 +50,7 @@ TEST_CASE("Sub-pixel positioning beats integer positioning", "[perception][primi
     for (double offset : {0.1, 0.35, 0.6, 0.85}) {
       const double theta = angle * kDeg;
       const cv::Point2d p0 = cv::Point2d(47.5, 47.5) + offset * cv::Point2d(-std::sin(theta), std::cos(theta));
-      const cv::Mat img = test::RenderEdge(kSize, p0, theta, {0.2, 0.2, 0.2}, {0.8, 0.8, 0.8});
+      const cv::Mat img = testing::RenderEdge(kSize, p0, theta, {0.2, 0.2, 0.2}, {0.8, 0.8, 0.8});
       for (const Primitive2D& q : ExtractPrimitives(img, PrimitiveParams{})) {
         err_sub += std::abs(SignedDistance(q.pos.x, q.pos.y, p0, theta));
         ++n_sub;
@@ -72,7 +72,7 @@ TEST_CASE("Colour sides follow the orientation convention", "[perception][primit
   const double theta = angle_deg * kDeg;
   const cv::Vec3d red(0.9, 0.1, 0.1), blue(0.1, 0.2, 0.9);
   // red on the −n side ("left"), blue on +n ("right").
-  const cv::Mat img = test::RenderEdge(kSize, {47.3, 48.1}, theta, red, blue);
+  const cv::Mat img = testing::RenderEdge(kSize, {47.3, 48.1}, theta, red, blue);
   const std::vector<Primitive2D> prims = ExtractPrimitives(img, PrimitiveParams{});
   INFO("angle " << angle_deg);
   REQUIRE(prims.size() >= 10);
@@ -92,19 +92,19 @@ TEST_CASE("Phase tells step edges from bright and dark lines", "[perception][pri
   const cv::Point2d p0(47.6, 47.2);
   const cv::Vec3d dark(0.2, 0.2, 0.2), bright(0.8, 0.8, 0.8);
   SECTION("dark to bright along n: +π/2") {
-    for (const Primitive2D& q : ExtractPrimitives(test::RenderEdge(kSize, p0, theta, dark, bright), {})) {
+    for (const Primitive2D& q : ExtractPrimitives(testing::RenderEdge(kSize, p0, theta, dark, bright), {})) {
       const double expect = std::cos(q.theta - theta) > 0 ? M_PI / 2 : -M_PI / 2;
       CHECK(q.phase == Approx(expect).margin(0.25));
     }
   }
   SECTION("bright to dark along n: −π/2") {
-    for (const Primitive2D& q : ExtractPrimitives(test::RenderEdge(kSize, p0, theta, bright, dark), {})) {
+    for (const Primitive2D& q : ExtractPrimitives(testing::RenderEdge(kSize, p0, theta, bright, dark), {})) {
       const double expect = std::cos(q.theta - theta) > 0 ? -M_PI / 2 : M_PI / 2;
       CHECK(q.phase == Approx(expect).margin(0.25));
     }
   }
   SECTION("bright line: 0, middle colour is the line colour") {
-    const auto prims = ExtractPrimitives(test::RenderLine(kSize, p0, theta, 1.5, bright, dark), {});
+    const auto prims = ExtractPrimitives(testing::RenderLine(kSize, p0, theta, 1.5, bright, dark), {});
     REQUIRE(prims.size() >= 10);
     for (const Primitive2D& q : prims) {
       CHECK(std::abs(q.phase) < 0.35);
@@ -116,7 +116,7 @@ TEST_CASE("Phase tells step edges from bright and dark lines", "[perception][pri
     }
   }
   SECTION("dark line: ±π") {
-    const auto prims = ExtractPrimitives(test::RenderLine(kSize, p0, theta, 1.5, dark, bright), {});
+    const auto prims = ExtractPrimitives(testing::RenderLine(kSize, p0, theta, 1.5, dark, bright), {});
     REQUIRE(prims.size() >= 10);
     for (const Primitive2D& q : prims) {
       CHECK(std::abs(q.phase) > M_PI - 0.35);
@@ -129,7 +129,7 @@ TEST_CASE("Phase tells step edges from bright and dark lines", "[perception][pri
 TEST_CASE("Winner-take-all spacing on a cluttered image", "[perception][primitive2d]") {
   const unsigned seed = GENERATE(1u, 2u, 3u);
   const cv::Size size(160, 120);
-  const cv::Mat img = test::PolygonScene::Random(size, 12, seed).Render(size, 0.0);
+  const cv::Mat img = testing::PolygonScene::Random(size, 12, seed).Render(size, 0.0);
   const PrimitiveParams params;
   const std::vector<Primitive2D> prims = ExtractPrimitives(img, params);
   REQUIRE(prims.size() > 50);
@@ -150,7 +150,7 @@ TEST_CASE("Winner-take-all spacing on a cluttered image", "[perception][primitiv
 // line per stripe pair; scale 3 drops almost all of them.
 TEST_CASE("Scales: narrow stripes are edges at scale 1, lines at scale 2", "[perception][primitive2d]") {
   const double w = 5.0, x0 = 30.0;
-  const cv::Mat img = test::Render({200, 80}, [&](double x, double) {
+  const cv::Mat img = testing::Render({200, 80}, [&](double x, double) {
     if (x < x0 || x >= x0 + 12 * w) return cv::Vec3d(0.5, 0.5, 0.5);
     return static_cast<int>(std::floor((x - x0) / w)) % 2 ? cv::Vec3d(0.9, 0.9, 0.9) : cv::Vec3d(0.1, 0.1, 0.1);
   });
@@ -189,7 +189,7 @@ TEST_CASE("Homogeneous image gives no primitives", "[perception][primitive2d]") 
 TEST_CASE("Optic flow per primitive from a previous frame", "[perception][primitive2d]") {
   // A textured scene moved by (+2, 0) px between frames: normal flow along n must match.
   const cv::Size size(128, 96);
-  const test::PolygonScene scene = test::PolygonScene::Random(size, 8, 7);
+  const testing::PolygonScene scene = testing::PolygonScene::Random(size, 8, 7);
   const cv::Mat prev = scene.Render(size, 0.0), cur = scene.Render(size, 2.0);
   const std::vector<Primitive2D> prims = ExtractPrimitives(cur, {}, &prev);
   REQUIRE(prims.size() > 20);

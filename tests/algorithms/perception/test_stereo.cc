@@ -84,7 +84,7 @@ TEST_CASE("3D position and orientation of an analytically projected segment", "[
     double th;
     REQUIRE(ProjectPrimitive(p, g, 0, &pos, &th));
     CHECK(cv::norm(pos - l.pos) < 1e-6);
-    CHECK(test::OrientationError(th, l.theta) < 1e-6);
+    CHECK(testing::OrientationError(th, l.theta) < 1e-6);
     const Eigen::Vector3d t_rect = R1 * p.t;
     const Eigen::Vector2d dl = ProjectPoint(g.P1, X + 1e-3 * t_rect) - ProjectPoint(g.P1, X);
     CHECK(dl.x() * std::cos(l.theta) + dl.y() * std::sin(l.theta) > 0);
@@ -130,7 +130,7 @@ double Auc(const std::vector<double>& correct, const std::vector<double>& wrong)
 TEST_CASE("Shifted textured pair: matches at the true disparity and metric depth", "[perception][stereo]") {
   const double disparity = GENERATE(12.0, 27.5);
   const cv::Size size(240, 180);
-  const test::PolygonScene scene = test::PolygonScene::Random(size, 16, 21);
+  const testing::PolygonScene scene = testing::PolygonScene::Random(size, 16, 21);
   // Content at x in the left image appears at x − d in the right one.
   const cv::Mat left_img = scene.Render(size, 0.0), right_img = scene.Render(size, -disparity);
   const PrimitiveParams pp;
