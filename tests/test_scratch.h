@@ -9,8 +9,12 @@
 
 namespace tb::testing {
 
+// Created on first use (and on every call: cheap, and a case may have removed it).
 inline std::filesystem::path ScratchRoot() {
-  return std::filesystem::path(TB_BINARY_DIR) / "test_scratch" / ("pid" + std::to_string(::getpid()));
+  const std::filesystem::path root =
+      std::filesystem::path(TB_BINARY_DIR) / "test_scratch" / ("pid" + std::to_string(::getpid()));
+  std::filesystem::create_directories(root);
+  return root;
 }
 
 }  // namespace tb::testing

@@ -13,6 +13,8 @@
 #include "evaluation/birth.h"
 #include "sim/world.h"
 
+#include "tests/test_scratch.h"
+
 namespace fs = std::filesystem;
 
 TEST_CASE("body surface distance matches the closed forms of box, cylinder, capsule and sphere", "[birth]") {
@@ -46,7 +48,7 @@ std::string CupScenario() { return std::string(TB_SOURCE_DIR) + "/scenarios/scri
 }  // namespace
 
 TEST_CASE("bad birth options are named errors and write nothing", "[birth]") {
-  const fs::path out = fs::temp_directory_path() / ("tb_birth_bad_" + std::to_string(getpid()));
+  const fs::path out = tb::testing::ScratchRoot() / "tb_birth_bad";
   tb::BirthOptions o;
   o.scenario = CupScenario();
   o.out_dir = out.string();
@@ -59,7 +61,7 @@ TEST_CASE("bad birth options are named errors and write nothing", "[birth]") {
 }
 
 TEST_CASE("a failed grasp is a recorded outcome without a birth phase", "[birth][gl]") {
-  const fs::path out = fs::temp_directory_path() / ("tb_birth_miss_" + std::to_string(getpid()));
+  const fs::path out = tb::testing::ScratchRoot() / "tb_birth_miss";
   tb::BirthOptions o;
   o.scenario = CupScenario();
   o.out_dir = out.string();
@@ -91,7 +93,7 @@ nlohmann::json RunCup(const fs::path& out, const std::string& calibration, int f
 }  // namespace
 
 TEST_CASE("turning the grasped cup 160 degrees: the model is the cup, the background is rejected", "[birth][gl]") {
-  const fs::path out = fs::temp_directory_path() / ("tb_birth_cup_" + std::to_string(getpid()));
+  const fs::path out = tb::testing::ScratchRoot() / "tb_birth_cup";
   const nlohmann::json r = RunCup(out, "model", 32);
   REQUIRE(r["outcome"] == "success");
   CHECK(r["turned_deg"].get<double>() == Approx(160).margin(1.0));  // measured TCP rotation
@@ -117,7 +119,7 @@ TEST_CASE("turning the grasped cup 160 degrees: the model is the cup, the backgr
 }
 
 TEST_CASE("the robot's own hand-eye calibration is within 2 mm and 0.5 degrees of the truth", "[birth][gl]") {
-  const fs::path out = fs::temp_directory_path() / ("tb_birth_he_" + std::to_string(getpid()));
+  const fs::path out = tb::testing::ScratchRoot() / "tb_birth_he";
   const nlohmann::json r = RunCup(out, "estimated", 2);
   REQUIRE(r["outcome"] == "success");
   const nlohmann::json& he = r["hand_eye"];
@@ -129,7 +131,7 @@ TEST_CASE("the robot's own hand-eye calibration is within 2 mm and 0.5 degrees o
 }
 
 TEST_CASE("a calibration that sees too few corners is a named error and writes nothing", "[birth][gl]") {
-  const fs::path out = fs::temp_directory_path() / ("tb_birth_he_bad_" + std::to_string(getpid()));
+  const fs::path out = tb::testing::ScratchRoot() / "tb_birth_he_bad";
   tb::BirthOptions o;
   o.scenario = CupScenario();
   o.out_dir = out.string();
@@ -143,7 +145,7 @@ TEST_CASE("a calibration that sees too few corners is a named error and writes n
 
 TEST_CASE("camera_calibration: estimated in the scenario: the trial runner calibrates, perception uses it",
           "[birth][gl]") {
-  const fs::path dir = fs::temp_directory_path() / ("tb_birth_key_" + std::to_string(getpid()));
+  const fs::path dir = tb::testing::ScratchRoot() / "tb_birth_key";
   fs::create_directories(dir);
   const fs::path yaml = dir / "cup_estimated.yaml";
   std::ofstream(yaml)

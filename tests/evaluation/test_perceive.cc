@@ -14,6 +14,8 @@
 #include "devices/drivers/stereo_calibration_io.h"
 #include "evaluation/perceive.h"
 
+#include "tests/test_scratch.h"
+
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
@@ -24,7 +26,7 @@ class TempDir {
  public:
   TempDir() {
     static int n = 0;
-    path_ = fs::temp_directory_path() / ("tb_eval_" + std::to_string(getpid()) + "_" + std::to_string(n++));
+    path_ = tb::testing::ScratchRoot() / ("tb_eval_" + std::to_string(n++));
     fs::remove_all(path_);
     fs::create_directories(path_);
   }

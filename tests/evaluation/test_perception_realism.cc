@@ -10,6 +10,8 @@
 
 #include "evaluation/perception_realism.h"
 
+#include "tests/test_scratch.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -37,7 +39,7 @@ tb::PerceptionReportOptions Small(const fs::path& dir) {
 }  // namespace
 
 TEST_CASE("realism comparison: the clean column is the plain report, the realistic one differs", "[evaluation][gl]") {
-  const fs::path dir = fs::temp_directory_path() / ("tb_eval_realism_" + std::to_string(getpid()));
+  const fs::path dir = tb::testing::ScratchRoot() / "tb_eval_realism";
   fs::remove_all(dir);
   const tb::RealismComparisonResult r = tb::MakeRealismComparison(Small(dir), tb::ImageRealismPreset("realistic"));
   CHECK(r.clean.pairs == 1);
@@ -83,7 +85,7 @@ TEST_CASE("realism comparison: the clean column is the plain report, the realist
 }
 
 TEST_CASE("realism comparison: invalid realism values are refused before anything is written", "[evaluation]") {
-  const fs::path dir = fs::temp_directory_path() / ("tb_eval_realism_bad_" + std::to_string(getpid()));
+  const fs::path dir = tb::testing::ScratchRoot() / "tb_eval_realism_bad";
   fs::remove_all(dir);
   tb::ImageRealism bad = tb::ImageRealismPreset("realistic");
   bad.read_noise_dn = -1;

@@ -13,6 +13,8 @@
 #include "evaluation/scene_capture.h"
 #include "evaluation/scoring.h"
 
+#include "tests/test_scratch.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -119,7 +121,7 @@ TEST_CASE("scoring refuses a rig whose rectification is not the identity", "[eva
 
 TEST_CASE("perception report: one scene, one layout gives the CSVs, plots and report with sane numbers",
           "[evaluation][gl]") {
-  const fs::path dir = fs::temp_directory_path() / ("tb_eval_report_" + std::to_string(getpid()));
+  const fs::path dir = tb::testing::ScratchRoot() / "tb_eval_report";
   fs::remove_all(dir);
   tb::PerceptionReportOptions o;
   o.scenes = {"cup"};
@@ -218,7 +220,7 @@ TEST_CASE("perception report: one scene, one layout gives the CSVs, plots and re
 }
 
 TEST_CASE("perception report: bad options are refused before anything is written", "[evaluation]") {
-  const fs::path dir = fs::temp_directory_path() / ("tb_eval_bad_" + std::to_string(getpid()));
+  const fs::path dir = tb::testing::ScratchRoot() / "tb_eval_bad";
   fs::remove_all(dir);
   tb::PerceptionReportOptions o;
   o.out_dir = dir.string();

@@ -13,6 +13,8 @@
 #include "sim/sim_rig.h"
 #include "sim/world.h"
 
+#include "tests/test_scratch.h"
+
 namespace {
 constexpr double kMatTop = 0.002;  // models/scenes/white_box_mat.xml: mat at z = 1 mm, half-thickness 1 mm
 
@@ -137,7 +139,7 @@ TEST_CASE("White box on a black mat: the paper's verification outcome", "[surfac
 }
 
 TEST_CASE("testbed verify: an unknown scene or bad parameter is named, and nothing is written", "[surfaces]") {
-  const std::string out = std::string(TB_BINARY_DIR) + "/test_verify_bad_input";
+  const std::string out = (tb::testing::ScratchRoot() / "test_verify_bad_input").string();
   std::filesystem::remove_all(out);
   tb::VerifyOptions o;
   o.scenes = {"white_box_mat", "no_such_scene"};

@@ -7,6 +7,8 @@
 
 #include "experiments/experiment_spec.h"
 
+#include "tests/test_scratch.h"
+
 namespace fs = std::filesystem;
 using tb::experiments::ExperimentKind;
 using tb::experiments::LoadExperimentSpec;
@@ -20,7 +22,7 @@ class TempScenario {
  public:
   explicit TempScenario(const std::string& yaml) {
     static int n = 0;
-    path_ = (fs::path(TB_BINARY_DIR) / ("tactile_spec_" + std::to_string(n++) + ".yaml")).string();
+    path_ = (tb::testing::ScratchRoot() / ("tactile_spec_" + std::to_string(n++) + ".yaml")).string();
     std::ofstream(path_) << "scene: " << (fs::path(TB_SOURCE_DIR) / "models/scenes/tactile_bench.xml").string() << "\n"
                          << yaml;
   }
@@ -95,7 +97,7 @@ TEST_CASE("bad tactile scenarios name the file, the field and what was expected"
   CHECK_THROWS_WITH(LoadExperimentSpec("/nonexistent/x.yaml"),
                     Catch::Contains("/nonexistent/x.yaml") && Catch::Contains("does not exist"));
   {
-    const std::string path = (fs::path(TB_BINARY_DIR) / "tactile_spec_noscene.yaml").string();
+    const std::string path = (tb::testing::ScratchRoot() / "tactile_spec_noscene.yaml").string();
     std::ofstream(path) << "experiment: linearisation\nscene: nowhere.xml\n";
     CHECK_THROWS_WITH(LoadExperimentSpec(path), Catch::Contains("scene") && Catch::Contains("nowhere.xml"));
     fs::remove(path);

@@ -8,6 +8,8 @@
 #include "experiments/paper_data.h"
 #include "experiments/tactile_experiments.h"
 
+#include "tests/test_scratch.h"
+
 namespace fs = std::filesystem;
 using namespace tb::experiments;
 
@@ -20,7 +22,7 @@ ExperimentSpec Shipped(const std::string& name) {
 }
 
 std::string OutDir(const std::string& name) {
-  const fs::path d = fs::path(TB_BINARY_DIR) / "test_experiments_out" / name;
+  const fs::path d = tb::testing::ScratchRoot() / "test_experiments_out" / name;
   fs::remove_all(d);
   return d.string();
 }

@@ -17,6 +17,8 @@
 
 #include "sim/mujoco_errors.h"
 
+#include "tests/test_scratch.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -59,7 +61,7 @@ ModelPtr Load(const fs::path& path) {
 // resolves include paths relative to the main file's directory and rejects absolute ones, so the
 // main file is written under the build tree and includes the object by a relative path.
 ModelPtr LoadSingleObject(const std::string& name) {
-  const fs::path dir = fs::path(TB_BINARY_DIR) / "test_models_tmp";
+  const fs::path dir = tb::testing::ScratchRoot() / "test_models_tmp";
   fs::create_directories(dir);
   const fs::path object = ModelsDir() / "objects" / name / (name + ".xml");
   REQUIRE(fs::exists(object));

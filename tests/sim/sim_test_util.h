@@ -7,6 +7,8 @@
 #include <fstream>
 #include <string>
 
+#include "tests/test_scratch.h"
+
 namespace tb::testing {
 
 inline std::string ScenePath(const std::string& name) { return std::string(TB_SOURCE_DIR) + "/models/scenes/" + name; }
@@ -16,9 +18,8 @@ class TempMjcf {
  public:
   explicit TempMjcf(const std::string& xml, const std::string& dir = "") {
     static int counter = 0;
-    const std::filesystem::path base =
-        dir.empty() ? std::filesystem::temp_directory_path() : std::filesystem::path(dir);
-    path_ = (base / ("tb_test_" + std::to_string(getpid()) + "_" + std::to_string(counter++) + ".xml")).string();
+    const std::filesystem::path base = dir.empty() ? tb::testing::ScratchRoot() : std::filesystem::path(dir);
+    path_ = (base / ("tb_test_" + std::to_string(counter++) + ".xml")).string();
     std::ofstream(path_) << xml;
   }
   ~TempMjcf() { std::filesystem::remove(path_); }

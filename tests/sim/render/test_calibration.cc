@@ -13,6 +13,8 @@
 #include "sim/render/sim_stereo_camera.h"
 #include "sim/world.h"
 
+#include "tests/test_scratch.h"
+
 using tb::testing::ScenePath;
 using tb::testing::TempMjcf;
 
@@ -23,9 +25,7 @@ constexpr double kF480 = 579.4112549695428;
 
 double MaxAbsDiff(const cv::Mat& a, const cv::Mat& b) { return cv::norm(a, b, cv::NORM_INF); }
 
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("tb_render_" + std::to_string(getpid()) + "_" + name)).string();
-}
+std::string TempPath(const std::string& name) { return (tb::testing::ScratchRoot() / ("tb_render_" + name)).string(); }
 
 struct TempFile {
   explicit TempFile(const std::string& name, const std::string& text = "") : path(TempPath(name)) {

@@ -16,6 +16,8 @@
 #include "sim/render/sim_stereo_camera.h"
 #include "sim/world.h"
 
+#include "tests/test_scratch.h"
+
 using tb::testing::ScenePath;
 using tb::testing::TempMjcf;
 
@@ -93,8 +95,7 @@ TEST_CASE("Both back-ends give byte-identical images (the other one in a child p
   REQUIRE(frame.ok());
   REQUIRE(truth.ok());
 
-  const std::string prefix =
-      (std::filesystem::temp_directory_path() / ("tb_render_xbackend_" + std::to_string(getpid()))).string();
+  const std::string prefix = (tb::testing::ScratchRoot() / "tb_render_xbackend").string();
   const std::string cmd = std::string("'") + TB_RENDER_SCENE_EXE + "' '" + world->path() + "' --backend " +
                           OtherBackend() + " --out '" + prefix + "' > '" + prefix + ".log' 2>&1";
   const int rc = std::system(cmd.c_str());
