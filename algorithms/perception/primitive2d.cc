@@ -143,6 +143,319 @@ cv::Vec3d Rgb01(const int bgr_sum[3], int count) {
   return {bgr_sum[2] * s, bgr_sum[1] * s, bgr_sum[0] * s};
 }
 
+
+// Throws on an image the extractor cannot work on; returns the border margin in px.
+int CheckInputsOrThrow(const cv::Mat& bgr, const cv::Mat* prev_bgr, const PrimitiveParams& p) {
+  if (bgr.empty() || bgr.type() != CV_8UC3) {
+    throw std::invalid_argument("ExtractPrimitives: image must be a non-empty CV_8UC3 BGR image");
+  }
+  if (prev_bgr && (prev_bgr->size() != bgr.size() || prev_bgr->type() != CV_8UC3)) {
+    throw std::invalid_argument("ExtractPrimitives: prev_bgr must be CV_8UC3 and the size of the image");
+  }
+  const int margin = p.border_margin >= 0 ? p.border_margin : KernelRadius(p.sigma);
+  if (bgr.cols <= 2 * margin + 4 || bgr.rows <= 2 * margin + 4) {
+    throw std::invalid_argument("ExtractPrimitives: image of " + std::to_string(bgr.cols) + "x" +
+                                std::to_string(bgr.rows) + " is too small for a border margin of " +
+                                std::to_string(margin) + " px");
+  }
+  return margin;
+}
+
+// Grey levels in [0, 1]; gray8 is kept, the optic flow needs it.
+void ToIntensity(const cv::Mat& bgr, cv::Mat* gray8, cv::Mat* intensity) {
+  cv::cvtColor(bgr, *gray8, cv::COLOR_BGR2GRAY);
+  intensity->create(bgr.size(), CV_32F);
+  gray8->convertTo(*intensity, CV_32F, 1.0 / 255.0);
+}
+
+// The candidate search of [P] over a hexagonal grid of tiles: per tile, the maximum of the amplitude
+// along the normal through its centre, refined to sub-pixel and kept if it is i1D enough. Holds what
+// every tile needs (the signal, the bounds inside the border margin, the window weights, scratch).
+class CandidateSearch {
+ public:
+  CandidateSearch(const LocalSignal& s, const PrimitiveParams& p, int margin, cv::Mat* strong, cv::Mat* reach,
+                  cv::Mat* seen, std::vector<double>* samples)
+      : s_(s), p_(p), amp_(s.amplitude), reach_(*reach), seen_(*seen), samples_(*samples) {
+    W_ = amp_.cols;
+    H_ = amp_.rows;
+    k_ = p.contrast_constant;
+    // Amplitude below which origin variance a / (a + k) cannot exceed its threshold.
+    a_min_ = k_ * p.min_origin_variance / (1.0 - p.min_origin_variance);
+
+    // Tiles whose disc holds no pixel above a_min cannot yield a candidate: skip them cheaply.
+    R_ = static_cast<int>(std::floor(p.search_radius));
+    strong->create(amp_.size(), CV_8U);
+    cv::compare(amp_, a_min_, *strong, cv::CMP_GT);
+    cv::dilate(*strong, *reach, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * R_ + 1, 2 * R_ + 1)));
+    seen->create(amp_.size(), CV_8U);
+    seen->setTo(0);
+
+    lo_x_ = margin, hi_x_ = W_ - 1 - margin, lo_y_ = margin, hi_y_ = H_ - 1 - margin;
+    ws_ = static_cast<int>(std::lround(p.subpixel_half_width));
+    samples->resize(2 * std::max(R_, ws_) + 1);
+
+    // Gaussian weights of the structure-tensor window.
+    rc_ = p.coherence_radius;
+    cw_.resize((2 * rc_ + 1) * (2 * rc_ + 1));
+    const double sc = 0.5 * rc_ + 0.5;
+    for (int j = -rc_; j <= rc_; ++j)
+      for (int i = -rc_; i <= rc_; ++i)
+        cw_[(j + rc_) * (2 * rc_ + 1) + i + rc_] = std::exp(-(i * i + j * j) / (2 * sc * sc));
+  }
+
+  // Every tile, row by row (odd rows shifted by half a tile): the candidates in that order.
+  std::vector<Candidate> Run() {
+    std::vector<Candidate> cands;
+    cands.reserve(4096);
+    const double dx = p_.grid_dx, dy = std::sqrt(3.0) / 2.0 * dx;
+    for (int row = 0;; ++row) {
+      const double cy = lo_y_ + row * dy;
+      if (cy > hi_y_) break;
+      const double off = (row % 2) ? 0.5 * dx : 0.0;
+      const uchar* reach_row = reach_.ptr<uchar>(static_cast<int>(cy + 0.5));
+      for (int col = 0;; ++col) {
+        const double cx = lo_x_ + off + col * dx;
+        if (cx > hi_x_) break;
+        if (!reach_row[static_cast<int>(cx + 0.5)]) continue;
+        Candidate c;
+        if (AtTile(cx, cy, &c)) cands.push_back(c);
+      }
+    }
+    return cands;
+  }
+
+ private:
+  // The candidate of the tile centred at (cx, cy), if any.
+  bool AtTile(double cx, double cy, Candidate* c) {
+    double nx, ny;
+    if (!NormalAt(s_, cx, cy, &nx, &ny)) return false;
+    int best;
+    double best_m;
+    PeakAlongNormal(cx, cy, nx, ny, &best, &best_m);
+    if (best <= -R_ || best >= R_ || best_m < a_min_) return false;  // the maximum is not inside the tile
+    double qx = cx + best * nx, qy = cy + best * ny;
+    // One candidate per pixel: neighbouring tiles often find the same maximum.
+    uchar& mark = seen_.at<uchar>(static_cast<int>(qy + 0.5), static_cast<int>(qx + 0.5));
+    if (mark) return false;
+    mark = 1;
+    if (!RefineSubpixel(nx, ny, &qx, &qy)) return false;
+    if (qx < lo_x_ || qx > hi_x_ || qy < lo_y_ || qy > hi_y_) return false;
+    const double a = Bilinear(amp_, qx, qy);
+    const double ov = a / (a + k_);
+    if (ov <= p_.min_origin_variance) return false;
+    const double lv = LineVariance(qx, qy);
+    if (lv >= p_.max_line_variance) return false;
+    *c = {qx, qy, a, ov, lv};
+    return true;
+  }
+
+  // i1D hypothesis: argmax of m along the line through the tile centre, normal to the structure
+  // (1 px steps, nearest pixel: RefineSubpixel refines it).
+  void PeakAlongNormal(double cx, double cy, double nx, double ny, int* best_t, double* best_m_out) const {
+    int best = -R_ - 1;
+    double best_m = -1;
+    for (int t = -R_; t <= R_; ++t) {
+      const int x = static_cast<int>(cx + t * nx + 0.5), y = static_cast<int>(cy + t * ny + 0.5);
+      const double m = (x >= 0 && y >= 0 && x < W_ && y < H_) ? amp_.ptr<float>(y)[x] : -1.0;
+      if (m > best_m) {
+        best_m = m;
+        best = t;
+      }
+    }
+    *best_t = best;
+    *best_m_out = best_m;
+  }
+
+  // Sub-pixel: amplitude-weighted centroid (weights above the window minimum) along the normal,
+  // re-centred each iteration (README D4). False if the window left the image.
+  bool RefineSubpixel(double nx, double ny, double* qx_io, double* qy_io) {
+    double qx = *qx_io, qy = *qy_io;
+    std::vector<double>& samples = samples_;
+    const int ws = ws_;
+    bool ok = true;
+    for (int it = 0; it < p_.subpixel_iterations && ok; ++it) {
+      if (!NormalAt(s_, qx, qy, &nx, &ny)) break;
+      double mmin = 1e30;
+      for (int t = -ws; t <= ws; ++t) {
+        const double x = qx + t * nx, y = qy + t * ny;
+        if (!Inside(amp_, x, y)) {
+          ok = false;
+          break;
+        }
+        samples[t + ws] = Bilinear(amp_, x, y);
+        mmin = std::min(mmin, samples[t + ws]);
+      }
+      if (!ok) break;
+      double sw = 0, st = 0;
+      for (int t = -ws; t <= ws; ++t) {
+        const double w = samples[t + ws] - mmin;
+        sw += w;
+        st += w * t;
+      }
+      if (sw <= 0) break;
+      qx += st / sw * nx;
+      qy += st / sw * ny;
+    }
+    *qx_io = qx;
+    *qy_io = qy;
+    return ok;
+  }
+
+  // Line variance: 1 − coherence of the odd responses in the window (structure tensor).
+  double LineVariance(double qx, double qy) const {
+    const int rc = rc_;
+    const int xi = static_cast<int>(qx + 0.5), yi = static_cast<int>(qy + 0.5);
+    double sa = 0, sb = 0, sc = 0;
+    for (int j = -rc; j <= rc; ++j) {
+      const int y = std::clamp(yi + j, 0, H_ - 1);
+      const float* ox = s_.odd_x.ptr<float>(y);
+      const float* oy = s_.odd_y.ptr<float>(y);
+      for (int i = -rc; i <= rc; ++i) {
+        const int x = std::clamp(xi + i, 0, W_ - 1);
+        const double w = cw_[(j + rc) * (2 * rc + 1) + i + rc];
+        sa += w * (ox[x] * ox[x] - oy[x] * oy[x]);
+        sb += w * 2.0 * ox[x] * oy[x];
+        sc += w * (ox[x] * ox[x] + oy[x] * oy[x]);
+      }
+    }
+    return sc > 0 ? 1.0 - std::hypot(sa, sb) / sc : 1.0;
+  }
+
+  const LocalSignal& s_;
+  const PrimitiveParams& p_;
+  const cv::Mat& amp_;
+  const cv::Mat& reach_;  // nonzero where a tile's disc may hold a candidate
+  cv::Mat& seen_;         // pixels already claimed by a candidate
+  std::vector<double>& samples_;
+  std::vector<double> cw_;
+  int W_ = 0, H_ = 0, R_ = 0, ws_ = 0, rc_ = 0;
+  double k_ = 0, a_min_ = 0, lo_x_ = 0, hi_x_ = 0, lo_y_ = 0, hi_y_ = 0;
+};
+
+// Independence test: is c a maximum of m along its own normal at ±d_co?
+bool IsIndependent(const Candidate& c, const LocalSignal& s, const PrimitiveParams& p) {
+  const cv::Mat& amp = s.amplitude;
+  double nx, ny;
+  bool independent = false;
+  if (NormalAt(s, c.x, c.y, &nx, &ny)) {
+    const double x1 = c.x + p.d_co * nx, y1 = c.y + p.d_co * ny;
+    const double x2 = c.x - p.d_co * nx, y2 = c.y - p.d_co * ny;
+    const double m1 = Inside(amp, x1, y1) ? Bilinear(amp, x1, y1) : 0.0;
+    const double m2 = Inside(amp, x2, y2) ? Bilinear(amp, x2, y2) : 0.0;
+    independent = c.amplitude >= m1 && c.amplitude >= m2;
+  }
+  return independent;
+}
+
+// Two-stage winner-take-all, strongest first: none within d_leb of a stronger one; then, within d_k
+// of a kept one, only independent ones. Returns indices into cands.
+std::vector<int> SelectWinners(const std::vector<Candidate>& cands, const LocalSignal& s,
+                               const PrimitiveParams& p) {
+  const cv::Size size = s.amplitude.size();
+  std::vector<int> order(cands.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    if (cands[a].amplitude != cands[b].amplitude) return cands[a].amplitude > cands[b].amplitude;
+    return a < b;
+  });
+  std::vector<int> stage1;
+  {
+    PointGrid grid(size, p.d_leb, cands.size());
+    for (int id : order) {
+      if (grid.AnyWithin(cands[id].x, cands[id].y, p.d_leb)) continue;
+      grid.Add(cands[id].x, cands[id].y);
+      stage1.push_back(id);
+    }
+  }
+  std::vector<int> kept;
+  {
+    PointGrid grid(size, p.d_k, stage1.size());
+    for (int id : stage1) {
+      const Candidate& c = cands[id];
+      if (grid.AnyWithin(c.x, c.y, p.d_k) && !IsIndependent(c, s, p)) continue;
+      grid.Add(c.x, c.y);
+      kept.push_back(id);
+    }
+  }
+  return kept;
+}
+
+// Optic flow current → previous (into back, split into flow[0..1]); negated by the caller, it is the
+// flow of each current pixel from the previous frame.
+void BackwardFlow(const cv::Mat& cur8, const cv::Mat& prev_bgr, int preset, cv::Mat* prev8, cv::Mat* back,
+                  cv::Mat flow[2]) {
+  cv::cvtColor(prev_bgr, *prev8, cv::COLOR_BGR2GRAY);
+  // A fresh DIS instance and output each call: DIS seeds itself from earlier results, which would
+  // make a frame's flow depend on the history of calls.
+  cv::Ptr<cv::DISOpticalFlow> dis = cv::DISOpticalFlow::create(preset);
+  back->release();
+  dis->calc(cur8, *prev8, *back);
+  cv::split(*back, flow);
+}
+
+// The primitive of candidate c without its colours and flow: position, iD confidences, orientation,
+// phase.
+Primitive2D FromCandidate(const Candidate& c, const LocalSignal& s, const PrimitiveParams& p) {
+  Primitive2D q;
+  q.pos = {c.x, c.y};
+  q.amplitude = c.amplitude;
+  q.origin_variance = c.origin_variance;
+  q.line_variance = c.line_variance;
+  // Barycentric iD confidences in the triangle i0D (0,0), i1D (1,0), i2D (1,1) at (ov, ov·lv).
+  q.i1d_confidence = c.origin_variance * (1.0 - c.line_variance);
+  double ox, oy, e;
+  SampleResponses(s, c.x, c.y, &ox, &oy, &e);
+  q.theta = WrapOrientation(std::atan2(oy, ox) + M_PI / 2);
+  const cv::Point2d n = q.normal();
+  const double on = ox * n.x + oy * n.y;
+  double phase = (on < 0 ? -1.0 : 1.0) * std::atan2(std::hypot(ox, oy), e);
+  if (phase >= M_PI) phase -= 2 * M_PI;
+  q.phase = phase;
+  q.is_line = std::abs(std::cos(phase)) > std::abs(std::sin(phase));
+  q.rho = p.rho;
+  q.scale = p.scale;
+  return q;
+}
+
+// Colours: half-discs of radius rho/2 at ±n beyond the gap; the ridge strip |d| <= 0.5 px.
+// Row by row over the disc's span, integer sums.
+void SampleColours(const cv::Mat& bgr, const PrimitiveParams& p, Primitive2D* q) {
+  const int W = bgr.cols, H = bgr.rows;
+  const double rcol = 0.5 * p.rho;
+  const double cx = q->pos.x, cy = q->pos.y;
+  const cv::Point2d n = q->normal();
+  const double gap = q->is_line ? std::max(p.colour_gap, 0.5 * p.d_leb) : p.colour_gap;
+  int sl[3] = {0, 0, 0}, sm[3] = {0, 0, 0}, sr[3] = {0, 0, 0};
+  int nl = 0, nm = 0, nr = 0;
+  const int y0 = std::max(0, static_cast<int>(std::ceil(cy - rcol)));
+  const int y1 = std::min(H - 1, static_cast<int>(std::floor(cy + rcol)));
+  for (int y = y0; y <= y1; ++y) {
+    const double py = y - cy;
+    const double half = std::sqrt(std::max(0.0, rcol * rcol - py * py));
+    const int x0 = std::max(0, static_cast<int>(std::ceil(cx - half)));
+    const int x1 = std::min(W - 1, static_cast<int>(std::floor(cx + half)));
+    const uchar* row = bgr.ptr<uchar>(y);
+    double d = (x0 - cx) * n.x + py * n.y;
+    for (int x = x0; x <= x1; ++x, d += n.x) {
+      const uchar* v = row + 3 * x;
+      if (std::abs(d) <= 0.5) {
+        sm[0] += v[0], sm[1] += v[1], sm[2] += v[2];
+        ++nm;
+      }
+      if (d > gap) {
+        sr[0] += v[0], sr[1] += v[1], sr[2] += v[2];
+        ++nr;
+      } else if (d < -gap) {
+        sl[0] += v[0], sl[1] += v[1], sl[2] += v[2];
+        ++nl;
+      }
+    }
+  }
+  q->c_left = Rgb01(sl, nl);
+  q->c_middle = Rgb01(sm, nm);
+  q->c_right = Rgb01(sr, nr);
+}
+
 }  // namespace
 
 PrimitiveParams PrimitiveParams::ForScale(int scale) {
@@ -205,245 +518,27 @@ std::vector<Primitive2D> ExtractPrimitives(const cv::Mat& bgr, const PrimitivePa
 std::vector<Primitive2D> PrimitiveExtractor::Extract(const cv::Mat& bgr, const cv::Mat* prev_bgr) {
   const PrimitiveParams& p = params_;
   Workspace& wk = *ws_;
-  if (bgr.empty() || bgr.type() != CV_8UC3) {
-    throw std::invalid_argument("ExtractPrimitives: image must be a non-empty CV_8UC3 BGR image");
-  }
-  if (prev_bgr && (prev_bgr->size() != bgr.size() || prev_bgr->type() != CV_8UC3)) {
-    throw std::invalid_argument("ExtractPrimitives: prev_bgr must be CV_8UC3 and the size of the image");
-  }
-  const int margin = p.border_margin >= 0 ? p.border_margin : KernelRadius(p.sigma);
-  if (bgr.cols <= 2 * margin + 4 || bgr.rows <= 2 * margin + 4) {
-    throw std::invalid_argument("ExtractPrimitives: image of " + std::to_string(bgr.cols) + "x" +
-                                std::to_string(bgr.rows) + " is too small for a border margin of " +
-                                std::to_string(margin) + " px");
-  }
-  {
-    cv::cvtColor(bgr, wk.cur8, cv::COLOR_BGR2GRAY);
-    wk.intensity.create(bgr.size(), CV_32F);
-    wk.cur8.convertTo(wk.intensity, CV_32F, 1.0 / 255.0);
-  }
+  const int margin = CheckInputsOrThrow(bgr, prev_bgr, p);
+  ToIntensity(bgr, &wk.cur8, &wk.intensity);
   ComputeLocalSignal(wk.intensity, p.sigma, p.even_weight, &wk.signal, &wk.scratch);
   const LocalSignal& s = wk.signal;
-  const cv::Mat& amp = s.amplitude;
-  const int W = amp.cols, H = amp.rows;
-  const double k = p.contrast_constant;
-  // Amplitude below which origin variance a / (a + k) cannot exceed its threshold.
-  const double a_min = k * p.min_origin_variance / (1.0 - p.min_origin_variance);
 
-  // Tiles whose disc holds no pixel above a_min cannot yield a candidate: skip them cheaply.
-  const int R = static_cast<int>(std::floor(p.search_radius));
-  wk.strong.create(amp.size(), CV_8U);
-  cv::compare(amp, a_min, wk.strong, cv::CMP_GT);
-  cv::dilate(wk.strong, wk.reach, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * R + 1, 2 * R + 1)));
-  const cv::Mat& reach = wk.reach;
-  wk.seen.create(amp.size(), CV_8U);
-  wk.seen.setTo(0);
-  cv::Mat& seen = wk.seen;
+  // Candidates on the tile grid, then the winners among them.
+  std::vector<Candidate> cands =
+      CandidateSearch(s, p, margin, &wk.strong, &wk.reach, &wk.seen, &wk.samples).Run();
+  const std::vector<int> kept = SelectWinners(cands, s, p);
 
-  const double lo_x = margin, hi_x = W - 1 - margin, lo_y = margin, hi_y = H - 1 - margin;
-  const int ws = static_cast<int>(std::lround(p.subpixel_half_width));
-  wk.samples.resize(2 * std::max(R, ws) + 1);
-  std::vector<double>& samples = wk.samples;
-
-  // Gaussian weights of the structure-tensor window.
-  const int rc = p.coherence_radius;
-  std::vector<double> cw((2 * rc + 1) * (2 * rc + 1));
-  {
-    const double sc = 0.5 * rc + 0.5;
-    for (int j = -rc; j <= rc; ++j)
-      for (int i = -rc; i <= rc; ++i) cw[(j + rc) * (2 * rc + 1) + i + rc] = std::exp(-(i * i + j * j) / (2 * sc * sc));
-  }
-
-  std::vector<Candidate> cands;
-  cands.reserve(4096);
-  const double dx = p.grid_dx, dy = std::sqrt(3.0) / 2.0 * dx;
-  for (int row = 0;; ++row) {
-    const double cy = lo_y + row * dy;
-    if (cy > hi_y) break;
-    const double off = (row % 2) ? 0.5 * dx : 0.0;
-    const uchar* reach_row = reach.ptr<uchar>(static_cast<int>(cy + 0.5));
-    for (int col = 0;; ++col) {
-      const double cx = lo_x + off + col * dx;
-      if (cx > hi_x) break;
-      if (!reach_row[static_cast<int>(cx + 0.5)]) continue;
-      double nx, ny;
-      if (!NormalAt(s, cx, cy, &nx, &ny)) continue;
-      // i1D hypothesis: argmax of m along the line through the tile centre, normal to the structure
-      // (1 px steps, nearest pixel: the sub-pixel stage below refines it).
-      int best = -R - 1;
-      double best_m = -1;
-      for (int t = -R; t <= R; ++t) {
-        const int x = static_cast<int>(cx + t * nx + 0.5), y = static_cast<int>(cy + t * ny + 0.5);
-        const double m = (x >= 0 && y >= 0 && x < W && y < H) ? amp.ptr<float>(y)[x] : -1.0;
-        if (m > best_m) {
-          best_m = m;
-          best = t;
-        }
-      }
-      if (best <= -R || best >= R || best_m < a_min) continue;  // the maximum is not inside the tile
-      double qx = cx + best * nx, qy = cy + best * ny;
-      uchar& mark = seen.at<uchar>(static_cast<int>(qy + 0.5), static_cast<int>(qx + 0.5));
-      if (mark) continue;
-      mark = 1;
-      // Sub-pixel: amplitude-weighted centroid (weights above the window minimum) along the normal,
-      // re-centred each iteration (README D4).
-      bool ok = true;
-      for (int it = 0; it < p.subpixel_iterations && ok; ++it) {
-        if (!NormalAt(s, qx, qy, &nx, &ny)) break;
-        double mmin = 1e30;
-        for (int t = -ws; t <= ws; ++t) {
-          const double x = qx + t * nx, y = qy + t * ny;
-          if (!Inside(amp, x, y)) {
-            ok = false;
-            break;
-          }
-          samples[t + ws] = Bilinear(amp, x, y);
-          mmin = std::min(mmin, samples[t + ws]);
-        }
-        if (!ok) break;
-        double sw = 0, st = 0;
-        for (int t = -ws; t <= ws; ++t) {
-          const double w = samples[t + ws] - mmin;
-          sw += w;
-          st += w * t;
-        }
-        if (sw <= 0) break;
-        qx += st / sw * nx;
-        qy += st / sw * ny;
-      }
-      if (!ok || qx < lo_x || qx > hi_x || qy < lo_y || qy > hi_y) continue;
-      const double a = Bilinear(amp, qx, qy);
-      const double ov = a / (a + k);
-      if (ov <= p.min_origin_variance) continue;
-      // Line variance: 1 − coherence of the odd responses in the window (structure tensor).
-      const int xi = static_cast<int>(qx + 0.5), yi = static_cast<int>(qy + 0.5);
-      double sa = 0, sb = 0, sc = 0;
-      for (int j = -rc; j <= rc; ++j) {
-        const int y = std::clamp(yi + j, 0, H - 1);
-        const float* ox = s.odd_x.ptr<float>(y);
-        const float* oy = s.odd_y.ptr<float>(y);
-        for (int i = -rc; i <= rc; ++i) {
-          const int x = std::clamp(xi + i, 0, W - 1);
-          const double w = cw[(j + rc) * (2 * rc + 1) + i + rc];
-          sa += w * (ox[x] * ox[x] - oy[x] * oy[x]);
-          sb += w * 2.0 * ox[x] * oy[x];
-          sc += w * (ox[x] * ox[x] + oy[x] * oy[x]);
-        }
-      }
-      const double lv = sc > 0 ? 1.0 - std::hypot(sa, sb) / sc : 1.0;
-      if (lv >= p.max_line_variance) continue;
-      cands.push_back({qx, qy, a, ov, lv});
-    }
-  }
-
-  // Two-stage winner-take-all, strongest first.
-  std::vector<int> order(cands.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    if (cands[a].amplitude != cands[b].amplitude) return cands[a].amplitude > cands[b].amplitude;
-    return a < b;
-  });
-  std::vector<int> stage1;
-  {
-    PointGrid grid(amp.size(), p.d_leb, cands.size());
-    for (int id : order) {
-      if (grid.AnyWithin(cands[id].x, cands[id].y, p.d_leb)) continue;
-      grid.Add(cands[id].x, cands[id].y);
-      stage1.push_back(id);
-    }
-  }
-  std::vector<int> kept;
-  {
-    PointGrid grid(amp.size(), p.d_k, stage1.size());
-    for (int id : stage1) {
-      const Candidate& c = cands[id];
-      if (grid.AnyWithin(c.x, c.y, p.d_k)) {
-        // Independence test: is c a maximum of m along its own normal at ±d_co?
-        double nx, ny;
-        bool independent = false;
-        if (NormalAt(s, c.x, c.y, &nx, &ny)) {
-          const double x1 = c.x + p.d_co * nx, y1 = c.y + p.d_co * ny;
-          const double x2 = c.x - p.d_co * nx, y2 = c.y - p.d_co * ny;
-          const double m1 = Inside(amp, x1, y1) ? Bilinear(amp, x1, y1) : 0.0;
-          const double m2 = Inside(amp, x2, y2) ? Bilinear(amp, x2, y2) : 0.0;
-          independent = c.amplitude >= m1 && c.amplitude >= m2;
-        }
-        if (!independent) continue;
-      }
-      grid.Add(c.x, c.y);
-      kept.push_back(id);
-    }
-  }
-
-  // Optic flow current → previous, negated: the flow of each current pixel from the previous frame.
-  if (prev_bgr) {
-    cv::cvtColor(*prev_bgr, wk.prev8, cv::COLOR_BGR2GRAY);
-    // A fresh DIS instance and output each call: DIS seeds itself from earlier results, which would
-    // make a frame's flow depend on the history of calls.
-    cv::Ptr<cv::DISOpticalFlow> dis = cv::DISOpticalFlow::create(p.flow_preset);
-    wk.back.release();
-    dis->calc(wk.cur8, wk.prev8, wk.back);
-    cv::split(wk.back, wk.flow);
-  }
+  if (prev_bgr) BackwardFlow(wk.cur8, *prev_bgr, p.flow_preset, &wk.prev8, &wk.back, wk.flow);
   const cv::Mat& flow_x = wk.flow[0];
   const cv::Mat& flow_y = wk.flow[1];
 
   // Attributes at the sub-pixel positions.
   std::vector<Primitive2D> out;
   out.reserve(kept.size());
-  const double rcol = 0.5 * p.rho;
   for (int id : kept) {
     const Candidate& c = cands[id];
-    Primitive2D q;
-    q.pos = {c.x, c.y};
-    q.amplitude = c.amplitude;
-    q.origin_variance = c.origin_variance;
-    q.line_variance = c.line_variance;
-    // Barycentric iD confidences in the triangle i0D (0,0), i1D (1,0), i2D (1,1) at (ov, ov·lv).
-    q.i1d_confidence = c.origin_variance * (1.0 - c.line_variance);
-    double ox, oy, e;
-    SampleResponses(s, c.x, c.y, &ox, &oy, &e);
-    q.theta = WrapOrientation(std::atan2(oy, ox) + M_PI / 2);
-    const cv::Point2d n = q.normal();
-    const double on = ox * n.x + oy * n.y;
-    double phase = (on < 0 ? -1.0 : 1.0) * std::atan2(std::hypot(ox, oy), e);
-    if (phase >= M_PI) phase -= 2 * M_PI;
-    q.phase = phase;
-    q.is_line = std::abs(std::cos(phase)) > std::abs(std::sin(phase));
-    q.rho = p.rho;
-    q.scale = p.scale;
-    // Colours: half-discs of radius rho/2 at ±n beyond the gap; the ridge strip |d| <= 0.5 px.
-    // Row by row over the disc's span, integer sums.
-    const double gap = q.is_line ? std::max(p.colour_gap, 0.5 * p.d_leb) : p.colour_gap;
-    int sl[3] = {0, 0, 0}, sm[3] = {0, 0, 0}, sr[3] = {0, 0, 0};
-    int nl = 0, nm = 0, nr = 0;
-    const int y0 = std::max(0, static_cast<int>(std::ceil(c.y - rcol)));
-    const int y1 = std::min(H - 1, static_cast<int>(std::floor(c.y + rcol)));
-    for (int y = y0; y <= y1; ++y) {
-      const double py = y - c.y;
-      const double half = std::sqrt(std::max(0.0, rcol * rcol - py * py));
-      const int x0 = std::max(0, static_cast<int>(std::ceil(c.x - half)));
-      const int x1 = std::min(W - 1, static_cast<int>(std::floor(c.x + half)));
-      const uchar* row = bgr.ptr<uchar>(y);
-      double d = (x0 - c.x) * n.x + py * n.y;
-      for (int x = x0; x <= x1; ++x, d += n.x) {
-        const uchar* v = row + 3 * x;
-        if (std::abs(d) <= 0.5) {
-          sm[0] += v[0], sm[1] += v[1], sm[2] += v[2];
-          ++nm;
-        }
-        if (d > gap) {
-          sr[0] += v[0], sr[1] += v[1], sr[2] += v[2];
-          ++nr;
-        } else if (d < -gap) {
-          sl[0] += v[0], sl[1] += v[1], sl[2] += v[2];
-          ++nl;
-        }
-      }
-    }
-    q.c_left = Rgb01(sl, nl);
-    q.c_middle = Rgb01(sm, nm);
-    q.c_right = Rgb01(sr, nr);
+    Primitive2D q = FromCandidate(c, s, p);
+    SampleColours(bgr, p, &q);
     if (prev_bgr) {
       q.flow = {-Bilinear(flow_x, c.x, c.y), -Bilinear(flow_y, c.x, c.y)};
       q.has_flow = true;
