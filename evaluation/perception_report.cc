@@ -324,10 +324,8 @@ std::string PlotScript(const std::string& png, const std::string& title, const s
 
 std::string Verdict(bool holds) { return holds ? "**holds**" : "**does not hold**"; }
 
-}  // namespace
-
-PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
-  // --- validate everything before any work or output ---------------------------------------------
+// Everything that is checked before any work or output; returns the scene files.
+std::vector<std::string> ValidatedScenePaths(const PerceptionReportOptions& o) {
   if (o.scenes.empty()) throw std::runtime_error("perception report: scenes: none given");
   if (o.layouts < 1) throw std::runtime_error("perception report: layouts: expected >= 1, got " + std::to_string(o.layouts));
   if (o.out_dir.empty()) throw std::runtime_error("perception report: out_dir: empty");
@@ -343,118 +341,168 @@ PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
   }
   std::vector<std::string> paths;
   for (const std::string& s : o.scenes) paths.push_back(ResolveScenePath(s));
+  return paths;
+}
 
-  PerceptionReportResult result;
+// What the pairs gave: pooled per scene (scene_order is the order of the scenes) and over all, the
+// rows of the per-pair CSV files, and the benchmark.
+struct Collected {
   std::map<std::string, Pool> per_scene;
   std::vector<std::string> scene_order;
   Pool all;
   std::ostringstream layouts_csv, p2_csv, p3_csv;
-  layouts_csv << "scene,layout,seed,left,right,hypotheses,primitives3d,dist2d_median_px,within_1px_frac,"
-                 "theta2d_median_deg,pos3d_median_mm,pos3d_p90_mm,pos3d_over_10mm_frac,pos3d_nonh_median_mm,"
-                 "matched_correct_frac,matched_correct_nonh_frac,auc_combined,auc_combined_nonh,front_end_ms\n";
-  p2_csv << "scene,layout,view,index,x,y,theta,near_horizontal,edge_found,distance_px,has_theta,theta_error_deg,"
-            "edge_kinds\n";
-  p3_csv << "scene,layout,index,left,near_horizontal,conditioning,depth_m,match_correct,position_error_mm,"
-            "has_direction,orientation_error_deg,depth_reliable,orientation_source\n";
   std::unique_ptr<VisionBenchmarkResult> bench;
-  const auto wall0 = std::chrono::steady_clock::now();
+  double wall_s = 0;  // of capturing, perceiving and scoring every pair
 
-  for (size_t si = 0; si < paths.size(); ++si) {
-    const std::string stem = fs::path(paths[si]).stem().string();
-    SceneCapturer capturer(paths[si], o.camera);
-    // The randomisation of this report, applied to the scene's free objects.
-    capturer.SetRandomisation(
-        DefaultRandomisation(capturer.world(), o.randomise_xy, o.randomise_yaw, o.randomise_colour));
-    StereoFrontEnd fe(capturer.calibration(), o.params);
-    scene_order.push_back(stem);
-    Pool& pool = per_scene[stem];
-    for (int k = 0; k < o.layouts; ++k) {
-      const uint64_t seed = LayoutSeed(o.seed, k);
-      SceneCapture pair = capturer.Capture(seed, o.settle_time, true);
-      StereoPerception s = fe.Process(pair.frame.left, pair.frame.right);
-      const PairScore ps =
-          ScorePair(s, pair.truth, capturer.calibration(), capturer.world().model(), capturer.world().data(), o.scoring);
-      pool.Add(ps, s);
-      all.Add(ps, s);
-      Pool one;
-      one.Add(ps, s);
-      const RocCurve comb = one.Curves({}, 0)[3], comb_n = one.Curves({}, 1)[3];
-      const Stats d2 = Describe(one.dist2d), t2 = Describe(one.theta2d), x3 = Describe(one.pos3d_mm),
-                  x3n = Describe(one.pos3d_mm_nonh);
-      layouts_csv << stem << "," << k << "," << seed << "," << s.left.size() << "," << s.right.size() << ","
-                  << s.matches.hypotheses.size() << "," << CountBestHypotheses(s.primitives) << "," << F(d2.median) << ","
-                  << F(Frac(one.within1, one.n2d), 4) << "," << F(t2.median, 2) << "," << F(x3.median, 2) << ","
-                  << F(x3.p90, 2) << "," << F(Over(one.pos3d_mm, 10.0), 4) << "," << F(x3n.median, 2) << ","
-                  << F(Frac(one.wta[0].correct, one.wta[0].matched), 4) << ","
-                  << F(Frac(one.wta[1].correct, one.wta[1].matched), 4) << "," << F(comb.auc, 4) << ","
-                  << F(comb_n.auc, 4) << "," << F(s.timing.total, 1) << "\n";
-      if (o.per_primitive_csv) {
-        for (const Primitive2DScore& p : ps.primitives2d) {
-          p2_csv << stem << "," << k << "," << p.view << "," << p.index << "," << F(p.pos.x, 3) << ","
-                 << F(p.pos.y, 3) << "," << F(p.theta, 5) << "," << p.near_horizontal << "," << p.edge_found << ","
-                 << (p.edge_found ? F(p.distance_px, 4) : std::string()) << "," << p.has_theta << ","
-                 << (p.has_theta ? F(p.theta_error_deg, 3) : std::string()) << "," << p.kinds << "\n";
-        }
-        for (const Primitive3DScore& p : ps.primitives3d) {
-          p3_csv << stem << "," << k << "," << p.index << "," << p.left << "," << p.near_horizontal << ","
-                 << F(p.conditioning, 4) << "," << F(p.depth, 5) << "," << p.match_correct << ","
-                 << F(1000 * p.position_error_m, 3) << "," << p.has_direction << ","
-                 << (p.has_direction ? F(p.orientation_error_deg, 3) : std::string()) << "," << p.depth_reliable
-                 << "," << p.orientation_source << "\n";
-        }
-      }
-      if (o.progress) {
-        std::fprintf(stderr,
-                     "perception report: %s layout %d/%d: %zu/%zu primitives, 3D median %.2f mm (non-horizontal "
-                     "%.2f), AUC combined %.3f (non-horizontal %.3f)\n",
-                     stem.c_str(), k + 1, o.layouts, s.left.size(), s.right.size(), x3.median, x3n.median, comb.auc,
-                     comb_n.auc);
-      }
-      if (o.benchmark && si + 1 == paths.size() && k == 0) {
-        VisionBenchmarkOptions bo;
-        bo.runs = o.benchmark_runs;
-        bo.params = o.params;
-        bo.scoring = o.scoring;
-        bench = std::make_unique<VisionBenchmarkResult>(RunVisionBenchmark(pair, capturer.calibration(), bo));
-      }
+  Collected() {
+    layouts_csv << "scene,layout,seed,left,right,hypotheses,primitives3d,dist2d_median_px,within_1px_frac,"
+                   "theta2d_median_deg,pos3d_median_mm,pos3d_p90_mm,pos3d_over_10mm_frac,pos3d_nonh_median_mm,"
+                   "matched_correct_frac,matched_correct_nonh_frac,auc_combined,auc_combined_nonh,front_end_ms\n";
+    p2_csv << "scene,layout,view,index,x,y,theta,near_horizontal,edge_found,distance_px,has_theta,theta_error_deg,"
+              "edge_kinds\n";
+    p3_csv << "scene,layout,index,left,near_horizontal,conditioning,depth_m,match_correct,position_error_mm,"
+              "has_direction,orientation_error_deg,depth_reliable,orientation_source\n";
+  }
+};
+
+// The rows of one pair's primitives in primitives2d.csv and primitives3d.csv.
+void AppendPrimitiveRows(const std::string& stem, int k, const PairScore& ps, std::ostream& p2_csv,
+                         std::ostream& p3_csv) {
+  for (const Primitive2DScore& p : ps.primitives2d) {
+    p2_csv << stem << "," << k << "," << p.view << "," << p.index << "," << F(p.pos.x, 3) << ","
+           << F(p.pos.y, 3) << "," << F(p.theta, 5) << "," << p.near_horizontal << "," << p.edge_found << ","
+           << (p.edge_found ? F(p.distance_px, 4) : std::string()) << "," << p.has_theta << ","
+           << (p.has_theta ? F(p.theta_error_deg, 3) : std::string()) << "," << p.kinds << "\n";
+  }
+  for (const Primitive3DScore& p : ps.primitives3d) {
+    p3_csv << stem << "," << k << "," << p.index << "," << p.left << "," << p.near_horizontal << ","
+           << F(p.conditioning, 4) << "," << F(p.depth, 5) << "," << p.match_correct << ","
+           << F(1000 * p.position_error_m, 3) << "," << p.has_direction << ","
+           << (p.has_direction ? F(p.orientation_error_deg, 3) : std::string()) << "," << p.depth_reliable
+           << "," << p.orientation_source << "\n";
+  }
+}
+
+// One pair's row of layouts.csv (scored on its own), its primitives and its progress line.
+void RecordPair(const PerceptionReportOptions& o, const std::string& stem, int k, uint64_t seed,
+                const StereoPerception& s, const PairScore& ps, Collected* run) {
+  std::ostringstream& layouts_csv = run->layouts_csv;
+  Pool one;
+  one.Add(ps, s);
+  const RocCurve comb = one.Curves({}, 0)[3], comb_n = one.Curves({}, 1)[3];
+  const Stats d2 = Describe(one.dist2d), t2 = Describe(one.theta2d), x3 = Describe(one.pos3d_mm),
+              x3n = Describe(one.pos3d_mm_nonh);
+  layouts_csv << stem << "," << k << "," << seed << "," << s.left.size() << "," << s.right.size() << ","
+              << s.matches.hypotheses.size() << "," << CountBestHypotheses(s.primitives) << "," << F(d2.median) << ","
+              << F(Frac(one.within1, one.n2d), 4) << "," << F(t2.median, 2) << "," << F(x3.median, 2) << ","
+              << F(x3.p90, 2) << "," << F(Over(one.pos3d_mm, 10.0), 4) << "," << F(x3n.median, 2) << ","
+              << F(Frac(one.wta[0].correct, one.wta[0].matched), 4) << ","
+              << F(Frac(one.wta[1].correct, one.wta[1].matched), 4) << "," << F(comb.auc, 4) << ","
+              << F(comb_n.auc, 4) << "," << F(s.timing.total, 1) << "\n";
+  if (o.per_primitive_csv) AppendPrimitiveRows(stem, k, ps, run->p2_csv, run->p3_csv);
+  if (o.progress) {
+    std::fprintf(stderr,
+                 "perception report: %s layout %d/%d: %zu/%zu primitives, 3D median %.2f mm (non-horizontal "
+                 "%.2f), AUC combined %.3f (non-horizontal %.3f)\n",
+                 stem.c_str(), k + 1, o.layouts, s.left.size(), s.right.size(), x3.median, x3n.median, comb.auc,
+                 comb_n.auc);
+  }
+}
+
+// The layouts of one scene: capture, perceive, score, pool and record each pair; the benchmark on
+// layout 0 if with_benchmark.
+void CollectScene(const PerceptionReportOptions& o, const std::string& path, bool with_benchmark,
+                  Collected* run) {
+  const std::string stem = fs::path(path).stem().string();
+  SceneCapturer capturer(path, o.camera);
+  // The randomisation of this report, applied to the scene's free objects.
+  capturer.SetRandomisation(
+      DefaultRandomisation(capturer.world(), o.randomise_xy, o.randomise_yaw, o.randomise_colour));
+  StereoFrontEnd fe(capturer.calibration(), o.params);
+  run->scene_order.push_back(stem);
+  Pool& pool = run->per_scene[stem];
+  for (int k = 0; k < o.layouts; ++k) {
+    const uint64_t seed = LayoutSeed(o.seed, k);
+    SceneCapture pair = capturer.Capture(seed, o.settle_time, true);
+    StereoPerception s = fe.Process(pair.frame.left, pair.frame.right);
+    const PairScore ps =
+        ScorePair(s, pair.truth, capturer.calibration(), capturer.world().model(), capturer.world().data(), o.scoring);
+    pool.Add(ps, s);
+    run->all.Add(ps, s);
+    RecordPair(o, stem, k, seed, s, ps, run);
+    if (with_benchmark && k == 0) {
+      VisionBenchmarkOptions bo;
+      bo.runs = o.benchmark_runs;
+      bo.params = o.params;
+      bo.scoring = o.scoring;
+      run->bench =
+          std::make_unique<VisionBenchmarkResult>(RunVisionBenchmark(pair, capturer.calibration(), bo));
     }
   }
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  result.pairs = all.pairs;
+}
 
-  // --- tables ------------------------------------------------------------------------------------
-  std::vector<RocCurve> curves[kPopulations];
-  for (int k = 0; k < kPopulations; ++k) curves[k] = all.Curves(o.external_thresholds, k);
+// Every layout of every scene, timed.
+void CollectPairs(const PerceptionReportOptions& o, const std::vector<std::string>& paths, Collected* run) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  for (size_t si = 0; si < paths.size(); ++si) {
+    CollectScene(o, paths[si], o.benchmark && si + 1 == paths.size(), run);
+  }
+  run->wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+}
+
+// The ROC curves of both populations: over all pairs with the c_ext filters, per scene without.
+struct RocCurves {
+  std::vector<RocCurve> all[kPopulations];
+  std::map<std::string, std::vector<RocCurve>[kPopulations]> per_scene;
+};
+
+RocCurves ComputeCurves(const PerceptionReportOptions& o, const Collected& run) {
+  RocCurves c;
+  for (int k = 0; k < kPopulations; ++k) c.all[k] = run.all.Curves(o.external_thresholds, k);
+  for (const std::string& s : run.scene_order) {
+    for (int k = 0; k < kPopulations; ++k) c.per_scene[s][k] = run.per_scene.at(s).Curves({}, k);
+  }
+  return c;
+}
+
+std::string SummaryCsv(const Collected& run, const RocCurves& roc) {
   std::ostringstream summary;
   summary << SummaryHeader();
-  std::map<std::string, std::vector<RocCurve>[kPopulations]> scene_curves;
-  for (const std::string& s : scene_order) {
-    for (int k = 0; k < kPopulations; ++k) scene_curves[s][k] = per_scene[s].Curves({}, k);
-    summary << SummaryRow(s, per_scene[s], scene_curves[s]);
+  for (const std::string& s : run.scene_order) {
+    summary << SummaryRow(s, run.per_scene.at(s), roc.per_scene.at(s));
   }
-  summary << SummaryRow("all", all, curves);
+  summary << SummaryRow("all", run.all, roc.all);
+  return summary.str();
+}
 
-  auto cue_rows = [](const WtaCounts& w) {
-    return std::vector<std::pair<std::string, long>>{{"orientation", w.orientation},
-                                                     {"phase", w.phase},
-                                                     {"colour", w.colour},
-                                                     {"combined", w.combined},
-                                                     {"oracle (any candidate correct)", w.oracle}};
-  };
+// The winner-take-all rows of one population: per cue, the number of primitives it gets right.
+std::vector<std::pair<std::string, long>> CueRows(const WtaCounts& w) {
+  return std::vector<std::pair<std::string, long>>{{"orientation", w.orientation},
+                                                   {"phase", w.phase},
+                                                   {"colour", w.colour},
+                                                   {"combined", w.combined},
+                                                   {"oracle (any candidate correct)", w.oracle}};
+}
+
+std::string WtaCsv(const Pool& all) {
   std::ostringstream wta;
   wta << "population,cue,primitives,correct,correct_frac\n";
   for (int k = 0; k < kPopulations; ++k) {
     const WtaCounts& w = all.wta[k];
-    for (const auto& [n, v] : cue_rows(w)) {
+    for (const auto& [n, v] : CueRows(w)) {
       wta << kPopulationName[k] << "," << CsvEscape(n) << "," << w.n << "," << v << "," << F(Frac(v, w.n), 4) << "\n";
     }
     wta << kPopulationName[k] << ",front end (after c_ext filter)," << w.matched << "," << w.correct << ","
         << F(Frac(w.correct, w.matched), 4) << "\n";
   }
+  return wta.str();
+}
 
-  const Stats d2 = Describe(all.dist2d), t2 = Describe(all.theta2d), t2n = Describe(all.theta2d_nonh);
-  const Stats x3 = Describe(all.pos3d_mm), x3n = Describe(all.pos3d_mm_nonh), x3c = Describe(all.pos3d_mm_correct);
-  const Stats o3 = Describe(all.ori3d), o3n = Describe(all.ori3d_nonh);
+void FillResult(const Pool& all, const std::vector<RocCurve> (&curves)[kPopulations],
+                PerceptionReportResult* r) {
+  PerceptionReportResult& result = *r;
+  const Stats d2 = Describe(all.dist2d), t2 = Describe(all.theta2d);
+  const Stats x3 = Describe(all.pos3d_mm), x3n = Describe(all.pos3d_mm_nonh);
   result.auc_orientation = AucOf(curves[0], "orientation");
   result.auc_phase = AucOf(curves[0], "phase");
   result.auc_colour = AucOf(curves[0], "colour");
@@ -471,42 +519,49 @@ PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
     result.recall_kept[k] = Frac(all.wta[k].kept_any, all.wta[k].kept_n);
     result.kept_per_primitive[k] = Frac(all.wta[k].kept_total, all.wta[k].kept_n);
   }
+}
 
+std::string BenchmarkCsv(const VisionBenchmarkResult& r) {
+  std::ostringstream b;
+  b << "metric,value\n"
+    << "width," << r.width << "\nheight," << r.height << "\nruns," << r.runs << "\nextract_left_ms,"
+    << F(r.extract_left, 3) << "\nextract_right_ms," << F(r.extract_right, 3) << "\nmatch_ms," << F(r.match, 3)
+    << "\ngroup_ms," << F(r.group, 3) << "\nexternal_ms," << F(r.external, 3) << "\nreconstruct_ms,"
+    << F(r.reconstruct, 3) << "\nsmooth_ms," << F(r.smooth, 3) << "\ntotal_wall_ms," << F(r.total_wall, 3)
+    << "\ntotal_cpu_ms," << F(r.total_cpu, 3) << "\nstereo_bm_cpu_ms," << F(r.bm_cpu, 3)
+    << "\nstereo_sgbm_cpu_ms," << F(r.sgbm_cpu, 3) << "\nprimitives_scored," << r.primitives_scored
+    << "\nprimitive_median_abs_px," << F(r.primitive_median_abs, 4) << "\nprimitive_within_1px,"
+    << F(r.primitive_within_1px, 4) << "\nsgbm_valid," << r.sgbm_valid << "\nsgbm_median_abs_px,"
+    << F(r.sgbm_median_abs, 4) << "\nsgbm_within_1px," << F(r.sgbm_within_1px, 4)
+    << "\nprimitive_median_abs_common_px," << F(r.primitive_median_abs_common, 4)
+    << "\nprimitive_within_1px_common," << F(r.primitive_within_1px_common, 4) << "\nbm_valid," << r.bm_valid
+    << "\nbm_median_abs_px," << F(r.bm_median_abs, 4) << "\nbm_within_1px," << F(r.bm_within_1px, 4)
+    << "\nnonh_common," << r.nonh_common << "\nnonh_primitive_median_abs_px," << F(r.nonh_primitive_median_abs, 4)
+    << "\nnonh_primitive_within_1px," << F(r.nonh_primitive_within_1px, 4) << "\nnonh_sgbm_median_abs_px,"
+    << F(r.nonh_sgbm_median_abs, 4) << "\nnonh_sgbm_within_1px," << F(r.nonh_sgbm_within_1px, 4)
+    << "\nsgbm_dense_valid," << F(r.sgbm_dense_valid, 4) << "\nsgbm_dense_within_1px,"
+    << F(r.sgbm_dense_within_1px, 4) << "\nbm_dense_valid," << F(r.bm_dense_valid, 4) << "\nbm_dense_within_1px,"
+    << F(r.bm_dense_within_1px, 4) << "\n";
+  return b.str();
+}
+
+// Every file but report.md and the plots, written together; their names go to result.files.
+void WriteTables(const PerceptionReportOptions& o, const Collected& run, const RocCurves& roc,
+                 PerceptionReportResult* result) {
+  const Pool& all = run.all;
+  const std::vector<RocCurve>(&curves)[kPopulations] = roc.all;
   OutputFiles files;
   const fs::path dir(o.out_dir);
-  files.Add((dir / "summary.csv").string(), summary.str());
-  files.Add((dir / "layouts.csv").string(), layouts_csv.str());
+  files.Add((dir / "summary.csv").string(), SummaryCsv(run, roc));
+  files.Add((dir / "layouts.csv").string(), run.layouts_csv.str());
   files.Add((dir / "roc.csv").string(), RocCsv(curves));
   files.Add((dir / "auc.csv").string(), AucCsv(curves));
-  files.Add((dir / "wta.csv").string(), wta.str());
+  files.Add((dir / "wta.csv").string(), WtaCsv(all));
   if (o.per_primitive_csv) {
-    files.Add((dir / "primitives2d.csv").string(), p2_csv.str());
-    files.Add((dir / "primitives3d.csv").string(), p3_csv.str());
+    files.Add((dir / "primitives2d.csv").string(), run.p2_csv.str());
+    files.Add((dir / "primitives3d.csv").string(), run.p3_csv.str());
   }
-  if (bench) {
-    std::ostringstream b;
-    const VisionBenchmarkResult& r = *bench;
-    b << "metric,value\n"
-      << "width," << r.width << "\nheight," << r.height << "\nruns," << r.runs << "\nextract_left_ms,"
-      << F(r.extract_left, 3) << "\nextract_right_ms," << F(r.extract_right, 3) << "\nmatch_ms," << F(r.match, 3)
-      << "\ngroup_ms," << F(r.group, 3) << "\nexternal_ms," << F(r.external, 3) << "\nreconstruct_ms,"
-      << F(r.reconstruct, 3) << "\nsmooth_ms," << F(r.smooth, 3) << "\ntotal_wall_ms," << F(r.total_wall, 3)
-      << "\ntotal_cpu_ms," << F(r.total_cpu, 3) << "\nstereo_bm_cpu_ms," << F(r.bm_cpu, 3)
-      << "\nstereo_sgbm_cpu_ms," << F(r.sgbm_cpu, 3) << "\nprimitives_scored," << r.primitives_scored
-      << "\nprimitive_median_abs_px," << F(r.primitive_median_abs, 4) << "\nprimitive_within_1px,"
-      << F(r.primitive_within_1px, 4) << "\nsgbm_valid," << r.sgbm_valid << "\nsgbm_median_abs_px,"
-      << F(r.sgbm_median_abs, 4) << "\nsgbm_within_1px," << F(r.sgbm_within_1px, 4)
-      << "\nprimitive_median_abs_common_px," << F(r.primitive_median_abs_common, 4)
-      << "\nprimitive_within_1px_common," << F(r.primitive_within_1px_common, 4) << "\nbm_valid," << r.bm_valid
-      << "\nbm_median_abs_px," << F(r.bm_median_abs, 4) << "\nbm_within_1px," << F(r.bm_within_1px, 4)
-      << "\nnonh_common," << r.nonh_common << "\nnonh_primitive_median_abs_px," << F(r.nonh_primitive_median_abs, 4)
-      << "\nnonh_primitive_within_1px," << F(r.nonh_primitive_within_1px, 4) << "\nnonh_sgbm_median_abs_px,"
-      << F(r.nonh_sgbm_median_abs, 4) << "\nnonh_sgbm_within_1px," << F(r.nonh_sgbm_within_1px, 4)
-      << "\nsgbm_dense_valid," << F(r.sgbm_dense_valid, 4) << "\nsgbm_dense_within_1px,"
-      << F(r.sgbm_dense_within_1px, 4) << "\nbm_dense_valid," << F(r.bm_dense_valid, 4) << "\nbm_dense_within_1px,"
-      << F(r.bm_dense_within_1px, 4) << "\n";
-    files.Add((dir / "benchmark.csv").string(), b.str());
-  }
+  if (run.bench) files.Add((dir / "benchmark.csv").string(), BenchmarkCsv(*run.bench));
   std::vector<std::string> mod_names = {"orientation", "phase", "colour"};
   if (all.AnyFlow()) mod_names.push_back("flow");
   mod_names.push_back("combined");
@@ -518,9 +573,13 @@ PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
   files.Add((dir / "roc_external.gp").string(),
             PlotScript("roc_external.png", "Combined distance after c_ext filters (cf. [G] Fig. 6b)", curves, ext_names));
   files.Commit();
-  for (const auto& f : files.files()) result.files.push_back(f.first);
+  for (const auto& f : files.files()) result->files.push_back(f.first);
+}
 
-  // --- plots (gnuplot reads roc.csv) ---------------------------------------------------------------
+// The PNG plots (gnuplot reads roc.csv); returns the note for report.md on why there are none, if so.
+std::string RunPlots(const PerceptionReportOptions& o, PerceptionReportResult* r) {
+  PerceptionReportResult& result = *r;
+  const fs::path dir(o.out_dir);
   std::string plot_note;
   if (o.plots) {
     if (!HaveGnuplot()) {
@@ -542,11 +601,15 @@ PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
   } else {
     plot_note = "plots were not asked for.";
   }
+  return plot_note;
+}
 
-  // --- report.md -----------------------------------------------------------------------------------
-  const EdgeTruthSelfError self = MeasureEdgeTruthError(o.scoring.edges);
-  const EdgeTruthSelfError self_exact = MeasureEdgeTruthError(o.scoring.edges, 36, 5, true);
-  std::ostringstream md;
+// --- report.md, section by section ----------------------------------------------------------------
+
+void MdIntro(std::ostream& md, const PerceptionReportOptions& o, const Collected& run) {
+  const std::vector<std::string>& scene_order = run.scene_order;
+  const Pool& all = run.all;
+  const double wall_s = run.wall_s;
   md << "# Perception report: stereo front end against rendered ground truth\n\n"
      << "Code version `" << CodeVersion() << "`. Scenes: ";
   for (size_t i = 0; i < scene_order.size(); ++i) md << (i ? ", " : "") << "`" << scene_order[i] << "`";
@@ -570,27 +633,35 @@ PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
      << "° of the epipolar direction: there a contour gives no disparity (the front end takes the right "
         "primitive's centre), so every stereo figure is given for all primitives and for the rest "
         "(\"non-horizontal\").\n\n";
+}
 
+void MdPerSceneRow(std::ostream& md, const std::string& name, const Pool& p) {
+  const Stats a = Describe(p.dist2d), b = Describe(p.theta2d), c = Describe(p.pos3d_mm), cn = Describe(p.pos3d_mm_nonh),
+              e = Describe(p.ori3d), en = Describe(p.ori3d_nonh);
+  md << "| " << name << " | " << p.pairs << " | " << F(Frac(p.left, p.pairs), 0) << " / "
+     << F(Frac(p.right, p.pairs), 0) << " | " << F(Frac(p.hyps, p.left), 1) << " | " << F(Frac(p.p3d, p.pairs), 0)
+     << " | " << Pct(Frac(p.within1, p.n2d)) << " / " << Pct(Frac(p.within2, p.n2d)) << " | " << F(a.median, 2)
+     << " / " << F(a.p90, 2) << " | " << F(b.median, 1) << " / " << F(b.p90, 1) << " | " << F(c.median, 1) << " / "
+     << F(c.p90, 0) << " (" << F(cn.median, 1) << " / " << F(cn.p90, 0) << ") | " << Pct(Over(p.pos3d_mm, 10.0))
+     << " (" << Pct(Over(p.pos3d_mm_nonh, 10.0)) << ") | " << F(e.median, 1) << " (" << F(en.median, 1) << ") | "
+     << Pct(Frac(p.wta[0].correct, p.wta[0].matched)) << " (" << Pct(Frac(p.wta[1].correct, p.wta[1].matched))
+     << ") |\n";
+}
+
+void MdPerScene(std::ostream& md, const Collected& run) {
   md << "## Per scene\n\n"
      << "| scene | pairs | 2D prims L / R per pair | hyp. per left | 3D per pair | within 1 / 2 px of a true edge | "
         "2D dist median / p90 [px] | 2D θ err median / p90 [°] | 3D pos median / p90 [mm] (non-horiz.) | 3D > 1 cm "
         "(non-horiz.) | 3D Θ err median (non-horiz.) [°] | matches correct (non-horiz.) |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  auto row = [&](const std::string& name, const Pool& p) {
-    const Stats a = Describe(p.dist2d), b = Describe(p.theta2d), c = Describe(p.pos3d_mm), cn = Describe(p.pos3d_mm_nonh),
-                e = Describe(p.ori3d), en = Describe(p.ori3d_nonh);
-    md << "| " << name << " | " << p.pairs << " | " << F(Frac(p.left, p.pairs), 0) << " / "
-       << F(Frac(p.right, p.pairs), 0) << " | " << F(Frac(p.hyps, p.left), 1) << " | " << F(Frac(p.p3d, p.pairs), 0)
-       << " | " << Pct(Frac(p.within1, p.n2d)) << " / " << Pct(Frac(p.within2, p.n2d)) << " | " << F(a.median, 2)
-       << " / " << F(a.p90, 2) << " | " << F(b.median, 1) << " / " << F(b.p90, 1) << " | " << F(c.median, 1) << " / "
-       << F(c.p90, 0) << " (" << F(cn.median, 1) << " / " << F(cn.p90, 0) << ") | " << Pct(Over(p.pos3d_mm, 10.0))
-       << " (" << Pct(Over(p.pos3d_mm_nonh, 10.0)) << ") | " << F(e.median, 1) << " (" << F(en.median, 1) << ") | "
-       << Pct(Frac(p.wta[0].correct, p.wta[0].matched)) << " (" << Pct(Frac(p.wta[1].correct, p.wta[1].matched))
-       << ") |\n";
-  };
-  for (const std::string& s : scene_order) row(s, per_scene[s]);
-  row("**all**", all);
+  for (const std::string& s : run.scene_order) MdPerSceneRow(md, s, run.per_scene.at(s));
+  MdPerSceneRow(md, "**all**", run.all);
+}
 
+void Md2D(std::ostream& md, const PerceptionReportOptions& o, const Pool& all) {
+  const EdgeTruthSelfError self = MeasureEdgeTruthError(o.scoring.edges);
+  const EdgeTruthSelfError self_exact = MeasureEdgeTruthError(o.scoring.edges, 36, 5, true);
+  const Stats d2 = Describe(all.dist2d), t2 = Describe(all.theta2d), t2n = Describe(all.theta2d_nonh);
   md << "\n## 2D primitives against the true edges (all scenes, both images)\n\n"
      << "| measure | value |\n|---|---|\n"
      << "| primitives scored | " << all.n2d << " |\n"
@@ -616,7 +687,11 @@ PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
         "fit over ±" << F(o.scoring.edges.fit_radius, 0) << " px cuts the curvature of rims (≈ 0.06 px for a 27 px image "
         "radius). The rendered images are not anti-aliased unless MSAA is on, so an edge in the image is itself "
         "quantised to the pixel grid: a primitive cannot be more accurate than ≈ 0.25 px on axis-aligned edges.\n";
+}
 
+void Md3D(std::ostream& md, const Pool& all) {
+  const Stats x3 = Describe(all.pos3d_mm), x3n = Describe(all.pos3d_mm_nonh), x3c = Describe(all.pos3d_mm_correct);
+  const Stats o3 = Describe(all.ori3d), o3n = Describe(all.ori3d_nonh);
   md << "\n## 3D primitives against the rendered geometry (all scenes)\n\n"
      << "| measure | all | non-horizontal | correct matches only |\n|---|---|---|---|\n"
      << "| n | " << x3.n << " | " << x3n.n << " | " << x3c.n << " |\n"
@@ -634,9 +709,14 @@ PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
         "either image's θ tilts Θ by several degrees in depth. For correctly matched non-horizontal primitives (n = "
      << oc.n << ") the Θ error is median " << F(oc.median, 1) << "°, p90 " << F(oc.p90, 1)
      << "° (the true direction itself is exact to well under 1° where its boundary points are refined).\n";
+}
 
+void MdRoc(std::ostream& md, const Collected& run, const RocCurves& roc, bool plotted,
+           const std::string& plot_note) {
+  const Pool& all = run.all;
+  const std::vector<RocCurve>(&curves)[kPopulations] = roc.all;
   md << "\n## Stereo matching: ROC of the candidates (cf. [G] Fig. 6)\n\n";
-  if (result.plotted) {
+  if (plotted) {
     md << "![ROC per cue](roc_modalities.png)\n\n![ROC with c_ext filters](roc_external.png)\n\n";
   } else {
     md << "(" << plot_note << ")\n\n";
@@ -654,10 +734,10 @@ PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
     }
   }
   md << "\nPer-scene AUC, orientation / phase / colour / combined (all; non-horizontal):\n\n";
-  for (const std::string& s : scene_order) {
+  for (const std::string& s : run.scene_order) {
     md << "- " << s << ":";
     for (int k = 0; k < kPopulations; ++k) {
-      const auto& c = scene_curves[s][k];
+      const auto& c = roc.per_scene.at(s)[k];
       md << (k ? ";" : "") << " " << F(AucOf(c, "orientation"), 3) << " / " << F(AucOf(c, "phase"), 3) << " / "
          << F(AucOf(c, "colour"), 3) << " / " << F(AucOf(c, "combined"), 3);
     }
@@ -666,7 +746,7 @@ PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
   md << "\nWinner-take-all by one cue alone, over left primitives with truth and at least one candidate:\n\n"
      << "| cue | all (n = " << all.wta[0].n << ") | non-horizontal (n = " << all.wta[1].n << ") |\n|---|---|---|\n";
   {
-    const auto r0 = cue_rows(all.wta[0]), r1 = cue_rows(all.wta[1]);
+    const auto r0 = CueRows(all.wta[0]), r1 = CueRows(all.wta[1]);
     for (size_t i = 0; i < r0.size(); ++i) {
       md << "| " << r0[i].first << " | " << Pct(Frac(r0[i].second, all.wta[0].n)) << " | "
          << Pct(Frac(r1[i].second, all.wta[1].n)) << " |\n";
@@ -675,7 +755,10 @@ PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
        << Pct(Frac(all.wta[0].correct, all.wta[0].matched)) << " | " << Pct(Frac(all.wta[1].correct, all.wta[1].matched))
        << " |\n";
   }
+}
 
+// Only with K > 1 hypotheses per primitive; nothing otherwise.
+void MdMultipleHypotheses(std::ostream& md, const PerceptionReportOptions& o, const Pool& all) {
   const MultiHypothesisParams& mh = o.params.hypotheses;
   if (mh.max_hypotheses > 1) {
     md << "\n## Multiple hypotheses (K = " << mh.max_hypotheses << ", margin " << F(mh.margin, 3) << ", separation "
@@ -690,41 +773,47 @@ PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
     }
     md << "\nThe other sections score rank 0 only.\n";
   }
+}
 
+struct Finding {
+  std::string here;
+  std::string verdict;
+};
+
+// The findings of [G] on the cues and the c_ext filter, checked on the curves of one population.
+std::vector<Finding> Findings(const std::vector<RocCurve>& c) {
+  std::vector<Finding> f;
+  const double a_o = AucOf(c, "orientation"), a_p = AucOf(c, "phase"), a_c = AucOf(c, "colour"),
+               a_m = AucOf(c, "combined");
+  const double best = std::max({a_o, a_p, a_c});
+  f.push_back({"orientation " + F(a_o, 3) + ", phase " + F(a_p, 3) + ", colour " + F(a_c, 3),
+               Verdict(a_o > 0.5 && a_p > 0.5 && a_c > 0.5)});
+  f.push_back({std::string("best single: ") + (a_c >= best ? "colour" : (a_o >= best ? "orientation" : "phase")),
+               Verdict(a_c >= best)});
+  f.push_back({"combined " + F(a_m, 3) + " vs best single " + F(best, 3), Verdict(a_m > best)});
+  const RocCurve* m0 = Find(c, "combined");
+  std::string detail, best_t;
+  double best_gain = -1e9;
+  bool any = false, every = true;
+  for (const RocCurve& r : c) {
+    if (r.name.rfind("combined (c_ext", 0) != 0) continue;
+    const double gain = r.TprAt(0.10) - m0->TprAt(0.10);
+    detail += r.name.substr(9) + ": " + (gain >= 0 ? "+" : "") + F(gain, 3) + "; ";
+    any |= gain > 0;
+    every &= gain > 0;
+    if (gain > best_gain) best_gain = gain, best_t = r.name.substr(9);
+  }
+  f.push_back({detail, every ? Verdict(true) : (any ? "**partly**" : Verdict(false))});
+  f.push_back({"best: " + best_t, Verdict(best_t.find("-0.3") != std::string::npos)});
+  return f;
+}
+
+void MdComparison(std::ostream& md, const PerceptionReportOptions& o, const Pool& all,
+                  const std::vector<RocCurve> (&curves)[kPopulations]) {
   // Comparison with the paper's findings, computed from the numbers above.
   md << "\n## Comparison with [G] (docs/primitives_stereo.md §Evaluation)\n\n"
      << "| finding of [G] | all primitives | verdict | non-horizontal | verdict |\n|---|---|---|---|---|\n";
-  struct Finding {
-    std::string here;
-    std::string verdict;
-  };
-  auto findings = [&](const std::vector<RocCurve>& c) {
-    std::vector<Finding> f;
-    const double a_o = AucOf(c, "orientation"), a_p = AucOf(c, "phase"), a_c = AucOf(c, "colour"),
-                 a_m = AucOf(c, "combined");
-    const double best = std::max({a_o, a_p, a_c});
-    f.push_back({"orientation " + F(a_o, 3) + ", phase " + F(a_p, 3) + ", colour " + F(a_c, 3),
-                 Verdict(a_o > 0.5 && a_p > 0.5 && a_c > 0.5)});
-    f.push_back({std::string("best single: ") + (a_c >= best ? "colour" : (a_o >= best ? "orientation" : "phase")),
-                 Verdict(a_c >= best)});
-    f.push_back({"combined " + F(a_m, 3) + " vs best single " + F(best, 3), Verdict(a_m > best)});
-    const RocCurve* m0 = Find(c, "combined");
-    std::string detail, best_t;
-    double best_gain = -1e9;
-    bool any = false, every = true;
-    for (const RocCurve& r : c) {
-      if (r.name.rfind("combined (c_ext", 0) != 0) continue;
-      const double gain = r.TprAt(0.10) - m0->TprAt(0.10);
-      detail += r.name.substr(9) + ": " + (gain >= 0 ? "+" : "") + F(gain, 3) + "; ";
-      any |= gain > 0;
-      every &= gain > 0;
-      if (gain > best_gain) best_gain = gain, best_t = r.name.substr(9);
-    }
-    f.push_back({detail, every ? Verdict(true) : (any ? "**partly**" : Verdict(false))});
-    f.push_back({"best: " + best_t, Verdict(best_t.find("-0.3") != std::string::npos)});
-    return f;
-  };
-  const std::vector<Finding> f0 = findings(curves[0]), f1 = findings(curves[1]);
+  const std::vector<Finding> f0 = Findings(curves[0]), f1 = Findings(curves[1]);
   const char* claims[] = {"every cue beats chance (AUC > 0.5)", "colour is the strongest single cue",
                           "the combined distance beats every single cue",
                           "a c_ext threshold moves the ROC up (gain in TPR at FPR 0.10 over the unfiltered combined)",
@@ -740,30 +829,38 @@ PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
      << (o.camera.realism.enabled ? "renders with simulated camera noise, blur and exposure" : "noise-free renders")
      << " of a few untextured objects on a plain table, "
      << F(Frac(all.hyps, all.left), 1) << " candidates per left primitive.\n\n";
-  {
-    const RocCurve* c0 = Find(curves[0], "combined");
-    const RocCurve* c1 = Find(curves[1], "combined");
-    const double neg_h = c0 && c1 ? Frac(c0->negatives - c1->negatives, c0->negatives) : kNaN;
-    long ties = 0;
-    for (size_t i = 0; i < all.s_o.size(); ++i) ties += !all.positive[i] && all.s_o[i] > 0.99 && all.s_c[i] > 0.99;
-    md << "**Where ours differs.** Over *all* primitives the single cues orientation and phase rank below chance and "
-          "the combined distance below colour: "
-       << Pct(neg_h) << " of the wrong candidates belong to near-horizontal primitives, "
-       << Pct(Frac(ties, c0 ? c0->negatives : 0))
-       << " of all wrong candidates are within 1% of the left primitive in both orientation and colour distance. The "
-          "table's far edge and the horizon are straight horizontal lines across the image: every right primitive on "
-          "them is an identical candidate, and only one (the one whose centre happens to lie at the right place along "
-          "the row) has the right disparity, so the best-scored candidates are mostly wrong. No local cue can tell "
-          "them apart; the papers do not say how [G] treated such contours, and its real indoor and outdoor scenes "
-          "differ from a plain table. Restricted to the contours where stereo is posed "
-          "(non-horizontal), every finding of [G] on the cues is reproduced: all beat chance, colour is the "
-          "strongest single cue (the objects have random, saturated colours against a plain table), and the "
-          "combined distance is best. The c_ext filter at −0.6 … 0 moves the ROC up (most at −0.3, as in [G]); "
-          "+0.3 removes so many correct candidates that its curve ends early. Over all primitives the threshold "
-          "ranking is an artefact of large blocks of tied scores (a tie block is a straight diagonal step of the "
-          "curve). Optic flow was not measured (one static pair).\n";
-  }
+}
 
+// Why the "all" population departs from [G], with the numbers behind it.
+void MdWhereOursDiffers(std::ostream& md, const Pool& all,
+                        const std::vector<RocCurve> (&curves)[kPopulations]) {
+  const RocCurve* c0 = Find(curves[0], "combined");
+  const RocCurve* c1 = Find(curves[1], "combined");
+  const double neg_h = c0 && c1 ? Frac(c0->negatives - c1->negatives, c0->negatives) : kNaN;
+  long ties = 0;
+  for (size_t i = 0; i < all.s_o.size(); ++i) ties += !all.positive[i] && all.s_o[i] > 0.99 && all.s_c[i] > 0.99;
+  md << "**Where ours differs.** Over *all* primitives the single cues orientation and phase rank below chance and "
+        "the combined distance below colour: "
+     << Pct(neg_h) << " of the wrong candidates belong to near-horizontal primitives, "
+     << Pct(Frac(ties, c0 ? c0->negatives : 0))
+     << " of all wrong candidates are within 1% of the left primitive in both orientation and colour distance. The "
+        "table's far edge and the horizon are straight horizontal lines across the image: every right primitive on "
+        "them is an identical candidate, and only one (the one whose centre happens to lie at the right place along "
+        "the row) has the right disparity, so the best-scored candidates are mostly wrong. No local cue can tell "
+        "them apart; the papers do not say how [G] treated such contours, and its real indoor and outdoor scenes "
+        "differ from a plain table. Restricted to the contours where stereo is posed "
+        "(non-horizontal), every finding of [G] on the cues is reproduced: all beat chance, colour is the "
+        "strongest single cue (the objects have random, saturated colours against a plain table), and the "
+        "combined distance is best. The c_ext filter at −0.6 … 0 moves the ROC up (most at −0.3, as in [G]); "
+        "+0.3 removes so many correct candidates that its curve ends early. Over all primitives the threshold "
+        "ranking is an artefact of large blocks of tied scores (a tie block is a straight diagonal step of the "
+        "curve). Optic flow was not measured (one static pair).\n";
+}
+
+void MdBenchmarkAndFiles(std::ostream& md, const PerceptionReportOptions& o, const Collected& run,
+                         bool plotted, const std::string& plot_note) {
+  const std::vector<std::string>& scene_order = run.scene_order;
+  const std::unique_ptr<VisionBenchmarkResult>& bench = run.bench;
   md << "\n## Benchmark (one core)\n\n";
   if (bench) {
     md << "Pair: layout 0 of `" << scene_order.back() << "`. cv::setNumThreads(1). BM / SGBM: 128 disparities, "
@@ -774,10 +871,48 @@ PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
   }
   md << "\n## Files\n\n`summary.csv`, `layouts.csv`, `roc.csv`, `auc.csv`, `wta.csv`"
      << (o.per_primitive_csv ? ", `primitives2d.csv`, `primitives3d.csv`" : "") << (bench ? ", `benchmark.csv`" : "")
-     << ", `roc_modalities.gp`, `roc_external.gp`" << (result.plotted ? ", `roc_modalities.png`, `roc_external.png`" : "")
+     << ", `roc_modalities.gp`, `roc_external.gp`"
+     << (plotted ? ", `roc_modalities.png`, `roc_external.png`" : "")
      << ". " << plot_note << "\n";
+}
+
+std::string ReportMarkdown(const PerceptionReportOptions& o, const Collected& run, const RocCurves& roc,
+                           const PerceptionReportResult& result, const std::string& plot_note) {
+  std::ostringstream md;
+  MdIntro(md, o, run);
+  MdPerScene(md, run);
+  Md2D(md, o, run.all);
+  Md3D(md, run.all);
+  MdRoc(md, run, roc, result.plotted, plot_note);
+  MdMultipleHypotheses(md, o, run.all);
+  MdComparison(md, o, run.all, roc.all);
+  MdWhereOursDiffers(md, run.all, roc.all);
+  MdBenchmarkAndFiles(md, o, run, result.plotted, plot_note);
+  return md.str();
+}
+
+}  // namespace
+
+PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
+  // Bad options throw here, before any work or output.
+  const std::vector<std::string> paths = ValidatedScenePaths(o);
+
+  // Capture, perceive and score every pair, pooled per scene and over all.
+  Collected run;
+  CollectPairs(o, paths, &run);
+  const RocCurves roc = ComputeCurves(o, run);
+
+  PerceptionReportResult result;
+  result.pairs = run.all.pairs;
+  FillResult(run.all, roc.all, &result);
+
+  // The tables first: gnuplot reads roc.csv, and report.md says whether the plots were made.
+  WriteTables(o, run, roc, &result);
+  const std::string plot_note = RunPlots(o, &result);
+
+  const fs::path dir(o.out_dir);
   OutputFiles report;
-  report.Add((dir / "report.md").string(), md.str());
+  report.Add((dir / "report.md").string(), ReportMarkdown(o, run, roc, result, plot_note));
   report.Commit();
   result.files.push_back((dir / "report.md").string());
   return result;
