@@ -158,7 +158,9 @@ struct Pool {
     }
   }
 
-  bool AnyFlow() const { return std::any_of(has_flow.begin(), has_flow.end(), [](char c) { return c != 0; }); }
+  bool AnyFlow() const {
+    return std::any_of(has_flow.begin(), has_flow.end(), [](char c) { return c != 0; });
+  }
 
   // The curves of one population: each cue, the combined distance, and the combined distance after
   // each c_ext filter.
@@ -241,14 +243,13 @@ std::string SummaryRow(const std::string& name, const Pool& p, const std::vector
   std::ostringstream o;
   o << CsvEscape(name) << "," << p.pairs << "," << F(Frac(p.left, p.pairs), 1) << "," << F(Frac(p.right, p.pairs), 1)
     << "," << F(Frac(p.hyps, p.left), 2) << "," << F(Frac(p.p3d, p.pairs), 1) << "," << F(Frac(p.found, p.n2d), 4)
-    << "," << F(Frac(p.within1, p.n2d), 4) << "," << F(Frac(p.within2, p.n2d), 4) << ","
-    << F(Frac(p.within3, p.n2d), 4) << "," << F(d2.median, 3) << "," << F(d2.p90, 3) << "," << F(t2.median, 2)
-    << "," << F(t2.p90, 2) << "," << F(t2n.median, 2) << "," << F(x3.median, 2) << "," << F(x3.p90, 2) << ","
-    << F(Over(p.pos3d_mm, 10.0), 4) << "," << F(x3n.median, 2) << "," << F(x3n.p90, 2) << ","
-    << F(Over(p.pos3d_mm_nonh, 10.0), 4) << "," << F(x3c.median, 2) << "," << F(o3.median, 2) << "," << F(o3.p90, 2)
-    << "," << F(o3n.median, 2) << "," << F(o3n.p90, 2) << "," << F(Frac(p.wta[0].correct, p.wta[0].matched), 4)
-    << "," << F(Frac(p.wta[1].correct, p.wta[1].matched), 4) << "," << F(Frac(p.wta[0].oracle, p.wta[0].n), 4) << ","
-    << F(Frac(p.wta[1].oracle, p.wta[1].n), 4);
+    << "," << F(Frac(p.within1, p.n2d), 4) << "," << F(Frac(p.within2, p.n2d), 4) << "," << F(Frac(p.within3, p.n2d), 4)
+    << "," << F(d2.median, 3) << "," << F(d2.p90, 3) << "," << F(t2.median, 2) << "," << F(t2.p90, 2) << ","
+    << F(t2n.median, 2) << "," << F(x3.median, 2) << "," << F(x3.p90, 2) << "," << F(Over(p.pos3d_mm, 10.0), 4) << ","
+    << F(x3n.median, 2) << "," << F(x3n.p90, 2) << "," << F(Over(p.pos3d_mm_nonh, 10.0), 4) << "," << F(x3c.median, 2)
+    << "," << F(o3.median, 2) << "," << F(o3.p90, 2) << "," << F(o3n.median, 2) << "," << F(o3n.p90, 2) << ","
+    << F(Frac(p.wta[0].correct, p.wta[0].matched), 4) << "," << F(Frac(p.wta[1].correct, p.wta[1].matched), 4) << ","
+    << F(Frac(p.wta[0].oracle, p.wta[0].n), 4) << "," << F(Frac(p.wta[1].oracle, p.wta[1].n), 4);
   for (int k = 0; k < kPopulations; ++k) {
     for (const char* cue : {"orientation", "phase", "colour", "combined"}) o << "," << F(AucOf(curves[k], cue), 4);
   }
@@ -288,8 +289,8 @@ std::string AucCsv(const std::vector<RocCurve> (&curves)[kPopulations]) {
 bool HaveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
 // Two panels (all primitives | non-horizontal) of the named curves, read from roc.csv.
-std::string PlotScript(const std::string& png, const std::string& title, const std::vector<RocCurve> (&curves)[kPopulations],
-                       const std::vector<std::string>& names) {
+std::string PlotScript(const std::string& png, const std::string& title,
+                       const std::vector<RocCurve> (&curves)[kPopulations], const std::vector<std::string>& names) {
   std::ostringstream o;
   o << "# gnuplot script written by the perception report; run in this directory: gnuplot "
     << png.substr(0, png.size() - 4) << ".gp\n"
@@ -327,11 +328,14 @@ std::string Verdict(bool holds) { return holds ? "**holds**" : "**does not hold*
 // Everything that is checked before any work or output; returns the scene files.
 std::vector<std::string> ValidatedScenePaths(const PerceptionReportOptions& o) {
   if (o.scenes.empty()) throw std::runtime_error("perception report: scenes: none given");
-  if (o.layouts < 1) throw std::runtime_error("perception report: layouts: expected >= 1, got " + std::to_string(o.layouts));
+  if (o.layouts < 1)
+    throw std::runtime_error("perception report: layouts: expected >= 1, got " + std::to_string(o.layouts));
   if (o.out_dir.empty()) throw std::runtime_error("perception report: out_dir: empty");
   if (o.params.external.iterations != 1) {
-    throw std::runtime_error("perception report: params.external.iterations: expected 1 (the c_ext ROC filters the "
-                             "values of one BSCE round), got " + std::to_string(o.params.external.iterations));
+    throw std::runtime_error(
+        "perception report: params.external.iterations: expected 1 (the c_ext ROC filters the "
+        "values of one BSCE round), got " +
+        std::to_string(o.params.external.iterations));
   }
   if (o.benchmark && o.benchmark_runs < 1) throw std::runtime_error("perception report: benchmark_runs: expected >= 1");
   try {
@@ -369,8 +373,8 @@ struct Collected {
 void AppendPrimitiveRows(const std::string& stem, int k, const PairScore& ps, std::ostream& p2_csv,
                          std::ostream& p3_csv) {
   for (const Primitive2DScore& p : ps.primitives2d) {
-    p2_csv << stem << "," << k << "," << p.view << "," << p.index << "," << F(p.pos.x, 3) << ","
-           << F(p.pos.y, 3) << "," << F(p.theta, 5) << "," << p.near_horizontal << "," << p.edge_found << ","
+    p2_csv << stem << "," << k << "," << p.view << "," << p.index << "," << F(p.pos.x, 3) << "," << F(p.pos.y, 3) << ","
+           << F(p.theta, 5) << "," << p.near_horizontal << "," << p.edge_found << ","
            << (p.edge_found ? F(p.distance_px, 4) : std::string()) << "," << p.has_theta << ","
            << (p.has_theta ? F(p.theta_error_deg, 3) : std::string()) << "," << p.kinds << "\n";
   }
@@ -378,8 +382,8 @@ void AppendPrimitiveRows(const std::string& stem, int k, const PairScore& ps, st
     p3_csv << stem << "," << k << "," << p.index << "," << p.left << "," << p.near_horizontal << ","
            << F(p.conditioning, 4) << "," << F(p.depth, 5) << "," << p.match_correct << ","
            << F(1000 * p.position_error_m, 3) << "," << p.has_direction << ","
-           << (p.has_direction ? F(p.orientation_error_deg, 3) : std::string()) << "," << p.depth_reliable
-           << "," << p.orientation_source << "\n";
+           << (p.has_direction ? F(p.orientation_error_deg, 3) : std::string()) << "," << p.depth_reliable << ","
+           << p.orientation_source << "\n";
   }
 }
 
@@ -397,8 +401,8 @@ void RecordPair(const PerceptionReportOptions& o, const std::string& stem, int k
               << F(Frac(one.within1, one.n2d), 4) << "," << F(t2.median, 2) << "," << F(x3.median, 2) << ","
               << F(x3.p90, 2) << "," << F(Over(one.pos3d_mm, 10.0), 4) << "," << F(x3n.median, 2) << ","
               << F(Frac(one.wta[0].correct, one.wta[0].matched), 4) << ","
-              << F(Frac(one.wta[1].correct, one.wta[1].matched), 4) << "," << F(comb.auc, 4) << ","
-              << F(comb_n.auc, 4) << "," << F(s.timing.total, 1) << "\n";
+              << F(Frac(one.wta[1].correct, one.wta[1].matched), 4) << "," << F(comb.auc, 4) << "," << F(comb_n.auc, 4)
+              << "," << F(s.timing.total, 1) << "\n";
   if (o.per_primitive_csv) AppendPrimitiveRows(stem, k, ps, run->p2_csv, run->p3_csv);
   if (o.progress) {
     std::fprintf(stderr,
@@ -411,8 +415,7 @@ void RecordPair(const PerceptionReportOptions& o, const std::string& stem, int k
 
 // The layouts of one scene: capture, perceive, score, pool and record each pair; the benchmark on
 // layout 0 if with_benchmark.
-void CollectScene(const PerceptionReportOptions& o, const std::string& path, bool with_benchmark,
-                  Collected* run) {
+void CollectScene(const PerceptionReportOptions& o, const std::string& path, bool with_benchmark, Collected* run) {
   const std::string stem = fs::path(path).stem().string();
   SceneCapturer capturer(path, o.camera);
   // The randomisation of this report, applied to the scene's free objects.
@@ -435,8 +438,7 @@ void CollectScene(const PerceptionReportOptions& o, const std::string& path, boo
       bo.runs = o.benchmark_runs;
       bo.params = o.params;
       bo.scoring = o.scoring;
-      run->bench =
-          std::make_unique<VisionBenchmarkResult>(RunVisionBenchmark(pair, capturer.calibration(), bo));
+      run->bench = std::make_unique<VisionBenchmarkResult>(RunVisionBenchmark(pair, capturer.calibration(), bo));
     }
   }
 }
@@ -498,8 +500,7 @@ std::string WtaCsv(const Pool& all) {
   return wta.str();
 }
 
-void FillResult(const Pool& all, const std::vector<RocCurve> (&curves)[kPopulations],
-                PerceptionReportResult* r) {
+void FillResult(const Pool& all, const std::vector<RocCurve> (&curves)[kPopulations], PerceptionReportResult* r) {
   PerceptionReportResult& result = *r;
   const Stats d2 = Describe(all.dist2d), t2 = Describe(all.theta2d);
   const Stats x3 = Describe(all.pos3d_mm), x3n = Describe(all.pos3d_mm_nonh);
@@ -528,20 +529,18 @@ std::string BenchmarkCsv(const VisionBenchmarkResult& r) {
     << F(r.extract_left, 3) << "\nextract_right_ms," << F(r.extract_right, 3) << "\nmatch_ms," << F(r.match, 3)
     << "\ngroup_ms," << F(r.group, 3) << "\nexternal_ms," << F(r.external, 3) << "\nreconstruct_ms,"
     << F(r.reconstruct, 3) << "\nsmooth_ms," << F(r.smooth, 3) << "\ntotal_wall_ms," << F(r.total_wall, 3)
-    << "\ntotal_cpu_ms," << F(r.total_cpu, 3) << "\nstereo_bm_cpu_ms," << F(r.bm_cpu, 3)
-    << "\nstereo_sgbm_cpu_ms," << F(r.sgbm_cpu, 3) << "\nprimitives_scored," << r.primitives_scored
-    << "\nprimitive_median_abs_px," << F(r.primitive_median_abs, 4) << "\nprimitive_within_1px,"
-    << F(r.primitive_within_1px, 4) << "\nsgbm_valid," << r.sgbm_valid << "\nsgbm_median_abs_px,"
-    << F(r.sgbm_median_abs, 4) << "\nsgbm_within_1px," << F(r.sgbm_within_1px, 4)
-    << "\nprimitive_median_abs_common_px," << F(r.primitive_median_abs_common, 4)
+    << "\ntotal_cpu_ms," << F(r.total_cpu, 3) << "\nstereo_bm_cpu_ms," << F(r.bm_cpu, 3) << "\nstereo_sgbm_cpu_ms,"
+    << F(r.sgbm_cpu, 3) << "\nprimitives_scored," << r.primitives_scored << "\nprimitive_median_abs_px,"
+    << F(r.primitive_median_abs, 4) << "\nprimitive_within_1px," << F(r.primitive_within_1px, 4) << "\nsgbm_valid,"
+    << r.sgbm_valid << "\nsgbm_median_abs_px," << F(r.sgbm_median_abs, 4) << "\nsgbm_within_1px,"
+    << F(r.sgbm_within_1px, 4) << "\nprimitive_median_abs_common_px," << F(r.primitive_median_abs_common, 4)
     << "\nprimitive_within_1px_common," << F(r.primitive_within_1px_common, 4) << "\nbm_valid," << r.bm_valid
-    << "\nbm_median_abs_px," << F(r.bm_median_abs, 4) << "\nbm_within_1px," << F(r.bm_within_1px, 4)
-    << "\nnonh_common," << r.nonh_common << "\nnonh_primitive_median_abs_px," << F(r.nonh_primitive_median_abs, 4)
+    << "\nbm_median_abs_px," << F(r.bm_median_abs, 4) << "\nbm_within_1px," << F(r.bm_within_1px, 4) << "\nnonh_common,"
+    << r.nonh_common << "\nnonh_primitive_median_abs_px," << F(r.nonh_primitive_median_abs, 4)
     << "\nnonh_primitive_within_1px," << F(r.nonh_primitive_within_1px, 4) << "\nnonh_sgbm_median_abs_px,"
     << F(r.nonh_sgbm_median_abs, 4) << "\nnonh_sgbm_within_1px," << F(r.nonh_sgbm_within_1px, 4)
-    << "\nsgbm_dense_valid," << F(r.sgbm_dense_valid, 4) << "\nsgbm_dense_within_1px,"
-    << F(r.sgbm_dense_within_1px, 4) << "\nbm_dense_valid," << F(r.bm_dense_valid, 4) << "\nbm_dense_within_1px,"
-    << F(r.bm_dense_within_1px, 4) << "\n";
+    << "\nsgbm_dense_valid," << F(r.sgbm_dense_valid, 4) << "\nsgbm_dense_within_1px," << F(r.sgbm_dense_within_1px, 4)
+    << "\nbm_dense_valid," << F(r.bm_dense_valid, 4) << "\nbm_dense_within_1px," << F(r.bm_dense_within_1px, 4) << "\n";
   return b.str();
 }
 
@@ -570,8 +569,9 @@ void WriteTables(const PerceptionReportOptions& o, const Collected& run, const R
     if (c.name.rfind("combined (c_ext", 0) == 0) ext_names.push_back(c.name);
   files.Add((dir / "roc_modalities.gp").string(),
             PlotScript("roc_modalities.png", "Stereo candidates: ROC per cue (cf. [G] Fig. 6a)", curves, mod_names));
-  files.Add((dir / "roc_external.gp").string(),
-            PlotScript("roc_external.png", "Combined distance after c_ext filters (cf. [G] Fig. 6b)", curves, ext_names));
+  files.Add(
+      (dir / "roc_external.gp").string(),
+      PlotScript("roc_external.png", "Combined distance after c_ext filters (cf. [G] Fig. 6b)", curves, ext_names));
   files.Commit();
   for (const auto& f : files.files()) result->files.push_back(f.first);
 }
@@ -614,9 +614,10 @@ void MdIntro(std::ostream& md, const PerceptionReportOptions& o, const Collected
      << "Code version `" << CodeVersion() << "`. Scenes: ";
   for (size_t i = 0; i < scene_order.size(); ++i) md << (i ? ", " : "") << "`" << scene_order[i] << "`";
   md << "; " << o.layouts << " randomised layouts each (seed " << o.seed << "; objects ±" << F(100 * o.randomise_xy, 1)
-     << " cm, yaw ±" << F(o.randomise_yaw * 180 / M_PI, 0) << "°" << (o.randomise_colour ? ", random colour per object" : "")
-     << "), settled " << F(o.settle_time, 2) << " s; " << o.camera.render.width << "×" << o.camera.render.height
-     << " renders, shadows " << (EffectiveRenderOptions(o.camera).shadows ? "on" : "off") << ", MSAA "
+     << " cm, yaw ±" << F(o.randomise_yaw * 180 / M_PI, 0) << "°"
+     << (o.randomise_colour ? ", random colour per object" : "") << "), settled " << F(o.settle_time, 2) << " s; "
+     << o.camera.render.width << "×" << o.camera.render.height << " renders, shadows "
+     << (EffectiveRenderOptions(o.camera).shadows ? "on" : "off") << ", MSAA "
      << EffectiveRenderOptions(o.camera).msaa_samples << ", image realism "
      << (o.camera.realism.enabled ? "on (exposure ±" + F(100 * o.camera.realism.gain_jitter, 0) + " %, PSF σ " +
                                         F(o.camera.realism.psf_sigma_px, 2) + " px, shot noise " +
@@ -640,10 +641,10 @@ void MdPerSceneRow(std::ostream& md, const std::string& name, const Pool& p) {
               e = Describe(p.ori3d), en = Describe(p.ori3d_nonh);
   md << "| " << name << " | " << p.pairs << " | " << F(Frac(p.left, p.pairs), 0) << " / "
      << F(Frac(p.right, p.pairs), 0) << " | " << F(Frac(p.hyps, p.left), 1) << " | " << F(Frac(p.p3d, p.pairs), 0)
-     << " | " << Pct(Frac(p.within1, p.n2d)) << " / " << Pct(Frac(p.within2, p.n2d)) << " | " << F(a.median, 2)
-     << " / " << F(a.p90, 2) << " | " << F(b.median, 1) << " / " << F(b.p90, 1) << " | " << F(c.median, 1) << " / "
-     << F(c.p90, 0) << " (" << F(cn.median, 1) << " / " << F(cn.p90, 0) << ") | " << Pct(Over(p.pos3d_mm, 10.0))
-     << " (" << Pct(Over(p.pos3d_mm_nonh, 10.0)) << ") | " << F(e.median, 1) << " (" << F(en.median, 1) << ") | "
+     << " | " << Pct(Frac(p.within1, p.n2d)) << " / " << Pct(Frac(p.within2, p.n2d)) << " | " << F(a.median, 2) << " / "
+     << F(a.p90, 2) << " | " << F(b.median, 1) << " / " << F(b.p90, 1) << " | " << F(c.median, 1) << " / "
+     << F(c.p90, 0) << " (" << F(cn.median, 1) << " / " << F(cn.p90, 0) << ") | " << Pct(Over(p.pos3d_mm, 10.0)) << " ("
+     << Pct(Over(p.pos3d_mm_nonh, 10.0)) << ") | " << F(e.median, 1) << " (" << F(en.median, 1) << ") | "
      << Pct(Frac(p.wta[0].correct, p.wta[0].matched)) << " (" << Pct(Frac(p.wta[1].correct, p.wta[1].matched))
      << ") |\n";
 }
@@ -672,7 +673,8 @@ void Md2D(std::ostream& md, const PerceptionReportOptions& o, const Pool& all) {
      << "| distance to the true edge, median / p90 / mean [px] (those with one) | " << F(d2.median, 3) << " / "
      << F(d2.p90, 3) << " / " << F(d2.mean, 3) << " |\n"
      << "| orientation error, median / p90 [°] (within 2 px) | " << F(t2.median, 2) << " / " << F(t2.p90, 2) << " |\n"
-     << "| orientation error, non-horizontal, median / p90 [°] | " << F(t2n.median, 2) << " / " << F(t2n.p90, 2) << " |\n"
+     << "| orientation error, non-horizontal, median / p90 [°] | " << F(t2n.median, 2) << " / " << F(t2n.p90, 2)
+     << " |\n"
      << "| boundary points refined by ray casting (mean over views) | "
      << (o.scoring.refine_boundaries ? Pct(Frac(all.refined_sum, 2.0 * all.pairs)) : std::string("off")) << " |\n"
      << "| the truth's own error, refined boundaries, straight edges (ideal half-planes, " << self_exact.samples
@@ -684,7 +686,9 @@ void Md2D(std::ostream& md, const PerceptionReportOptions& o, const Pool& all) {
      << " / " << F(self.max_deg, 2) << " |\n\n"
      << "Refined boundaries are those of the analytic geometry; the renderer draws curved geoms as polygons "
         "(MuJoCo's default 28 slices: a 4 cm radius is off by up to 0.25 mm ≈ 0.2 px at 0.85 m), and the local line "
-        "fit over ±" << F(o.scoring.edges.fit_radius, 0) << " px cuts the curvature of rims (≈ 0.06 px for a 27 px image "
+        "fit over ±"
+     << F(o.scoring.edges.fit_radius, 0)
+     << " px cuts the curvature of rims (≈ 0.06 px for a 27 px image "
         "radius). The rendered images are not anti-aliased unless MSAA is on, so an edge in the image is itself "
         "quantised to the pixel grid: a primitive cannot be more accurate than ≈ 0.25 px on axis-aligned edges.\n";
 }
@@ -705,14 +709,14 @@ void Md3D(std::ostream& md, const Pool& all) {
   const Stats cn = Describe(all.cond_nonh), oc = Describe(all.ori3d_good);
   md << "\nΘ comes from the two back-projected planes, which meet at an angle of only asin(conditioning): median "
         "conditioning of the non-horizontal 3D primitives "
-     << F(cn.median, 3) << " (a 0.12 m baseline at 0.85 m gives ≈ 0.14 for a vertical contour), so a 1° error in "
+     << F(cn.median, 3)
+     << " (a 0.12 m baseline at 0.85 m gives ≈ 0.14 for a vertical contour), so a 1° error in "
         "either image's θ tilts Θ by several degrees in depth. For correctly matched non-horizontal primitives (n = "
      << oc.n << ") the Θ error is median " << F(oc.median, 1) << "°, p90 " << F(oc.p90, 1)
      << "° (the true direction itself is exact to well under 1° where its boundary points are refined).\n";
 }
 
-void MdRoc(std::ostream& md, const Collected& run, const RocCurves& roc, bool plotted,
-           const std::string& plot_note) {
+void MdRoc(std::ostream& md, const Collected& run, const RocCurves& roc, bool plotted, const std::string& plot_note) {
   const Pool& all = run.all;
   const std::vector<RocCurve>(&curves)[kPopulations] = roc.all;
   md << "\n## Stereo matching: ROC of the candidates (cf. [G] Fig. 6)\n\n";
@@ -721,8 +725,8 @@ void MdRoc(std::ostream& md, const Collected& run, const RocCurves& roc, bool pl
   } else {
     md << "(" << plot_note << ")\n\n";
   }
-  md << "Candidates: every hypothesis of the " << all.lefts_truth << " left primitives with truth ("
-     << all.lefts_nonh << " non-horizontal; " << Pct(Frac(all.ambiguous, all.lefts_truth))
+  md << "Candidates: every hypothesis of the " << all.lefts_truth << " left primitives with truth (" << all.lefts_nonh
+     << " non-horizontal; " << Pct(Frac(all.ambiguous, all.lefts_truth))
      << " at a depth edge, where d_true is the occluder's). Positive = correct; score = 1 − distance.\n\n"
      << "| population | curve | AUC | P / N | kept P / N | TPR @ FPR 0.05 | 0.10 | 0.20 |\n"
      << "|---|---|---|---|---|---|---|---|\n";
@@ -752,8 +756,8 @@ void MdRoc(std::ostream& md, const Collected& run, const RocCurves& roc, bool pl
          << Pct(Frac(r1[i].second, all.wta[1].n)) << " |\n";
     }
     md << "| front end's own choice after the c_ext filter (of the matched) | "
-       << Pct(Frac(all.wta[0].correct, all.wta[0].matched)) << " | " << Pct(Frac(all.wta[1].correct, all.wta[1].matched))
-       << " |\n";
+       << Pct(Frac(all.wta[0].correct, all.wta[0].matched)) << " | "
+       << Pct(Frac(all.wta[1].correct, all.wta[1].matched)) << " |\n";
   }
 }
 
@@ -765,7 +769,8 @@ void MdMultipleHypotheses(std::ostream& md, const PerceptionReportOptions& o, co
        << F(mh.min_separation, 2) << " px; docs/primitives_stereo.md §Multiple hypotheses)\n\n"
        << "Over left primitives with truth and at least one kept 3D primitive: is the correct match (|d − d_true| < "
        << F(ScoringParams{}.correct_px, 1) << " px) the rank-0 one, or among the kept ones?\n\n"
-       << "| population | n | rank 0 correct | correct among kept (recall@K) | kept per primitive |\n|---|---|---|---|---|\n";
+       << "| population | n | rank 0 correct | correct among kept (recall@K) | kept per primitive "
+          "|\n|---|---|---|---|---|\n";
     for (int k = 0; k < kPopulations; ++k) {
       const WtaCounts& w = all.wta[k];
       md << "| " << kPopulationName[k] << " | " << w.kept_n << " | " << Pct(Frac(w.kept_rank0, w.kept_n)) << " | "
@@ -827,13 +832,12 @@ void MdComparison(std::ostream& md, const PerceptionReportOptions& o, const Pool
      << "Setting: [G] used real sequences with range-scanner depth and 10–20 candidates per primitive (disparity "
         "0–200 px); here "
      << (o.camera.realism.enabled ? "renders with simulated camera noise, blur and exposure" : "noise-free renders")
-     << " of a few untextured objects on a plain table, "
-     << F(Frac(all.hyps, all.left), 1) << " candidates per left primitive.\n\n";
+     << " of a few untextured objects on a plain table, " << F(Frac(all.hyps, all.left), 1)
+     << " candidates per left primitive.\n\n";
 }
 
 // Why the "all" population departs from [G], with the numbers behind it.
-void MdWhereOursDiffers(std::ostream& md, const Pool& all,
-                        const std::vector<RocCurve> (&curves)[kPopulations]) {
+void MdWhereOursDiffers(std::ostream& md, const Pool& all, const std::vector<RocCurve> (&curves)[kPopulations]) {
   const RocCurve* c0 = Find(curves[0], "combined");
   const RocCurve* c1 = Find(curves[1], "combined");
   const double neg_h = c0 && c1 ? Frac(c0->negatives - c1->negatives, c0->negatives) : kNaN;
@@ -857,13 +861,14 @@ void MdWhereOursDiffers(std::ostream& md, const Pool& all,
         "curve). Optic flow was not measured (one static pair).\n";
 }
 
-void MdBenchmarkAndFiles(std::ostream& md, const PerceptionReportOptions& o, const Collected& run,
-                         bool plotted, const std::string& plot_note) {
+void MdBenchmarkAndFiles(std::ostream& md, const PerceptionReportOptions& o, const Collected& run, bool plotted,
+                         const std::string& plot_note) {
   const std::vector<std::string>& scene_order = run.scene_order;
   const std::unique_ptr<VisionBenchmarkResult>& bench = run.bench;
   md << "\n## Benchmark (one core)\n\n";
   if (bench) {
-    md << "Pair: layout 0 of `" << scene_order.back() << "`. cv::setNumThreads(1). BM / SGBM: 128 disparities, "
+    md << "Pair: layout 0 of `" << scene_order.back()
+       << "`. cv::setNumThreads(1). BM / SGBM: 128 disparities, "
           "blocks 15 / 5. The true disparity at a primitive's pixel is defined as for the matches above.\n\n"
        << BenchmarkMarkdown(*bench);
   } else {
@@ -871,8 +876,7 @@ void MdBenchmarkAndFiles(std::ostream& md, const PerceptionReportOptions& o, con
   }
   md << "\n## Files\n\n`summary.csv`, `layouts.csv`, `roc.csv`, `auc.csv`, `wta.csv`"
      << (o.per_primitive_csv ? ", `primitives2d.csv`, `primitives3d.csv`" : "") << (bench ? ", `benchmark.csv`" : "")
-     << ", `roc_modalities.gp`, `roc_external.gp`"
-     << (plotted ? ", `roc_modalities.png`, `roc_external.png`" : "")
+     << ", `roc_modalities.gp`, `roc_external.gp`" << (plotted ? ", `roc_modalities.png`, `roc_external.png`" : "")
      << ". " << plot_note << "\n";
 }
 
@@ -920,17 +924,19 @@ PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
 
 int RunPerceptionReport(const PerceptionReportOptions& options) {
   const PerceptionReportResult r = MakePerceptionReport(options);
-  std::printf("perception report: %d pairs; AUC combined %.3f (orientation %.3f, phase %.3f, colour %.3f); 3D median "
-              "%.2f mm (non-horizontal %.2f), p90 %.2f mm, %.1f%% > 1 cm; AUC combined non-horizontal %.3f -> "
-              "%s/report.md\n",
-              r.pairs, r.auc_combined, r.auc_orientation, r.auc_phase, r.auc_colour, r.median_3d_error_mm,
-              r.median_3d_error_nonh_mm, r.p90_3d_error_mm, 100 * r.fraction_3d_over_1cm, r.auc_combined_nonh,
-              options.out_dir.c_str());
+  std::printf(
+      "perception report: %d pairs; AUC combined %.3f (orientation %.3f, phase %.3f, colour %.3f); 3D median "
+      "%.2f mm (non-horizontal %.2f), p90 %.2f mm, %.1f%% > 1 cm; AUC combined non-horizontal %.3f -> "
+      "%s/report.md\n",
+      r.pairs, r.auc_combined, r.auc_orientation, r.auc_phase, r.auc_colour, r.median_3d_error_mm,
+      r.median_3d_error_nonh_mm, r.p90_3d_error_mm, 100 * r.fraction_3d_over_1cm, r.auc_combined_nonh,
+      options.out_dir.c_str());
   if (options.params.hypotheses.max_hypotheses > 1) {
-    std::printf("multiple hypotheses K = %d: correct at rank 0 %.1f%%, among kept %.1f%% (non-horizontal %.1f%% / "
-                "%.1f%%), %.2f kept per primitive\n",
-                options.params.hypotheses.max_hypotheses, 100 * r.recall_rank0[0], 100 * r.recall_kept[0],
-                100 * r.recall_rank0[1], 100 * r.recall_kept[1], r.kept_per_primitive[0]);
+    std::printf(
+        "multiple hypotheses K = %d: correct at rank 0 %.1f%%, among kept %.1f%% (non-horizontal %.1f%% / "
+        "%.1f%%), %.2f kept per primitive\n",
+        options.params.hypotheses.max_hypotheses, 100 * r.recall_rank0[0], 100 * r.recall_kept[0],
+        100 * r.recall_rank0[1], 100 * r.recall_kept[1], r.kept_per_primitive[0]);
   }
   return 0;
 }

@@ -143,7 +143,6 @@ cv::Vec3d Rgb01(const int bgr_sum[3], int count) {
   return {bgr_sum[2] * s, bgr_sum[1] * s, bgr_sum[0] * s};
 }
 
-
 // Throws on an image the extractor cannot work on; returns the border margin in px.
 int CheckInputsOrThrow(const cv::Mat& bgr, const cv::Mat* prev_bgr, const PrimitiveParams& p) {
   if (bgr.empty() || bgr.type() != CV_8UC3) {
@@ -349,8 +348,7 @@ bool IsIndependent(const Candidate& c, const LocalSignal& s, const PrimitivePara
 
 // Two-stage winner-take-all, strongest first: none within d_leb of a stronger one; then, within d_k
 // of a kept one, only independent ones. Returns indices into cands.
-std::vector<int> SelectWinners(const std::vector<Candidate>& cands, const LocalSignal& s,
-                               const PrimitiveParams& p) {
+std::vector<int> SelectWinners(const std::vector<Candidate>& cands, const LocalSignal& s, const PrimitiveParams& p) {
   const cv::Size size = s.amplitude.size();
   std::vector<int> order(cands.size());
   std::iota(order.begin(), order.end(), 0);
@@ -524,8 +522,7 @@ std::vector<Primitive2D> PrimitiveExtractor::Extract(const cv::Mat& bgr, const c
   const LocalSignal& s = wk.signal;
 
   // Candidates on the tile grid, then the winners among them.
-  std::vector<Candidate> cands =
-      CandidateSearch(s, p, margin, &wk.strong, &wk.reach, &wk.seen, &wk.samples).Run();
+  std::vector<Candidate> cands = CandidateSearch(s, p, margin, &wk.strong, &wk.reach, &wk.seen, &wk.samples).Run();
   const std::vector<int> kept = SelectWinners(cands, s, p);
 
   if (prev_bgr) BackwardFlow(wk.cur8, *prev_bgr, p.flow_preset, &wk.prev8, &wk.back, wk.flow);
