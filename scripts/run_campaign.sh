@@ -13,7 +13,7 @@
 #               (bowl, pan, mug: objects no default was chosen on); about 5 minutes on 2 cores
 #   --ablations the default set plus scenarios/ablation/*.yaml: the oracle ablation (ground-truth 3D
 #               primitives: the "why grasps fail" table) and the paper's unsigned plane normal, on the
-#               same layouts (about 12 minutes); report in results/ablations/
+#               same layouts (about 25 minutes on 2 cores); report in results/ablations/
 #   --quick     scenarios/paper/quick/*.yaml: 2 layouts per scene (about a minute); report in results/quick/
 #   --scripted  the scripted (hand-placed) campaigns of scenarios/scripted/ instead; report in
 #               results/scripted/
