@@ -151,6 +151,70 @@ const RealMethodScore* RealPairResult::Find(const std::string& method, const std
   return nullptr;
 }
 
+namespace {
+
+// real_primitives.csv's rows and the "why wrong" counts: per left primitive, every method at its pixel
+// and the candidate nearest the ground truth (hypotheses [first[i], first[i+1]) are sorted by d_m, so
+// the offset is the candidate's rank).
+template <typename GtAt>
+void DiagnosePrimitives(const StereoPerception& res, const std::vector<int>& reliable, double sin_h, const GtAt& gt_at,
+                        const cv::Mat& d_sgbm, const cv::Mat& d_bm, RealPairResult* r) {
+  const StereoMatches& m = res.matches;
+  for (size_t i = 0; i < res.left.size(); ++i) {
+    const Primitive2D& q = res.left[i];
+    RealPrimitiveRow row;
+    row.index = static_cast<int>(i);
+    row.x = q.pos.x;
+    row.y = q.pos.y;
+    row.theta_deg = q.theta * 180.0 / M_PI;
+    row.non_horizontal = std::abs(std::sin(q.theta)) >= sin_h;
+    row.gt = gt_at(q.pos);
+    const int h = m.best[i];
+    if (h >= 0) {
+      row.ours = m.hypotheses[h].disparity;
+      row.best_distance = m.hypotheses[h].distance;
+    }
+    const int x = static_cast<int>(std::lround(q.pos.x)), y = static_cast<int>(std::lround(q.pos.y));
+    row.sgbm = DenseAt(d_sgbm, x, y);
+    row.bm = DenseAt(d_bm, x, y);
+    row.depth_reliable = reliable[i];
+    row.candidates = m.CandidateCount(static_cast<int>(i));
+    if (row.gt > 0) {
+      double nearest = 1.0;  // within 1 px, or none
+      for (int k = m.first[i]; k < m.first[i + 1]; ++k) {
+        const double e = std::abs(m.hypotheses[k].disparity - row.gt);
+        if (e <= nearest) {
+          nearest = e;
+          row.correct_rank = k - m.first[i];
+          row.correct_distance = m.hypotheses[k].distance;
+        }
+      }
+      if (h >= 0 && std::abs(row.ours - row.gt) > 1.0) {
+        ++r->wrong;
+        ++(row.correct_rank < 0 ? r->wrong_no_correct_candidate : r->wrong_correct_not_chosen);
+      }
+    }
+    r->rows.push_back(row);
+  }
+}
+
+std::string CsvNum(double v, int digits) { return std::isfinite(v) ? F(v, digits) : std::string(); }
+
+std::string PrimitivesCsv(const RealPairResult& r) {
+  std::ostringstream c;
+  c << "index,x,y,theta_deg,non_horizontal,gt_disparity,ours,sgbm,bm,depth_reliable,candidates,correct_rank,"
+       "best_distance,correct_distance\n";
+  for (const RealPrimitiveRow& p : r.rows) {
+    c << p.index << "," << F(p.x, 2) << "," << F(p.y, 2) << "," << F(p.theta_deg, 1) << "," << p.non_horizontal << ","
+      << (p.gt > 0 ? F(p.gt, 3) : std::string()) << "," << CsvNum(p.ours, 3) << "," << CsvNum(p.sgbm, 3) << ","
+      << CsvNum(p.bm, 3) << "," << p.depth_reliable << "," << p.candidates << "," << p.correct_rank << ","
+      << CsvNum(p.best_distance, 4) << "," << CsvNum(p.correct_distance, 4) << "\n";
+  }
+  return c.str();
+}
+
+}  // namespace
+
 RealPairResult ScoreRealPair(const RealPairOptions& o) {
   // --- validate and load everything before any work or output -------------------------------------
   if (!(o.gt_scale > 0 && o.gt_scale <= 16)) {
@@ -336,6 +400,7 @@ RealPairResult ScoreRealPair(const RealPairOptions& o) {
       r.scores.push_back(s);
     }
   }
+  DiagnosePrimitives(res, reliable, sin_h, gt_at, d_sgbm, d_bm, &r);
   {
     // The alternatives' refined disparities (left_pos.x − right_pos.x of their 3D primitives).
     std::vector<std::vector<double>> alts(res.left.size());
@@ -408,11 +473,17 @@ int RunRealPairReport(const RealPairOptions& o) {
        << " have the best hypothesis within 1 px, " << Pct(r.kept_within_1px) << " one of the kept ones ("
        << F(r.kept_per_primitive, 2) << " kept per primitive).\n";
   }
+  md << "\nWhy ours is wrong where it is (`real_primitives.csv`: every left primitive, each method at its pixel, and "
+        "the rank of the candidate nearest the ground truth): of the "
+     << r.wrong << " scored primitives more than 1 px off, " << r.wrong_no_correct_candidate
+     << " had no candidate within 1 px (nothing to choose: features or search) and " << r.wrong_correct_not_chosen
+     << " had one but chose another (the choice: distances, uniqueness, smoothing).\n";
   OutputFiles files;
   files.Add((dir / "real.csv").string(), csv.str());
+  files.Add((dir / "real_primitives.csv").string(), PrimitivesCsv(r));
   files.Add((dir / "report.md").string(), md.str());
   files.Commit();
-  r.files = {(dir / "real.csv").string(), (dir / "report.md").string()};
+  r.files = {(dir / "real.csv").string(), (dir / "real_primitives.csv").string(), (dir / "report.md").string()};
   const RealMethodScore* a = r.Find("ours", "all");
   const RealMethodScore* b = r.Find("sgbm", "all");
   const RealMethodScore* c = r.Find("bm", "all");

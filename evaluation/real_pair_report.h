@@ -15,6 +15,7 @@
 // throws std::runtime_error naming the file, before anything is written.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,24 @@ struct RealMethodScore {
   double ms = 0;                                      // one thread, whole method
 };
 
+// One left primitive, for diagnosing the matcher (real_primitives.csv): where it is, what each method
+// says at its pixel, and whether any of the front end's candidates for it was right.
+struct RealPrimitiveRow {
+  int index = -1;  // into the left primitive list
+  double x = 0, y = 0, theta_deg = 0;
+  bool non_horizontal = false;                    // tangent more than horizontal_deg off the rows
+  double gt = 0;                                  // ground-truth disparity [px]; 0 = unknown
+  double ours = std::nan("");                     // the chosen hypothesis' (refined) disparity; NaN = unmatched
+  double sgbm = std::nan(""), bm = std::nan("");  // dense maps at the rounded pixel; NaN = invalid
+  int depth_reliable = -1;                        // -1: no 3D primitive; 0 / 1: its depth_reliable flag
+  int candidates = 0;                             // stereo candidates (hypotheses) of this primitive
+  // Rank (by multi-modal distance d_m, 0 = smallest) of the candidate nearest the ground truth if it
+  // is within 1 px, else -1 (no candidate was right: the matcher could not have chosen well). -1 too
+  // without ground truth.
+  int correct_rank = -1;
+  double best_distance = std::nan(""), correct_distance = std::nan("");  // d_m of the chosen / that one
+};
+
 struct RealPairResult {
   int width = 0, height = 0, num_disparities = 0;
   size_t left = 0, right = 0, hypotheses = 0, primitives3d = 0;
@@ -56,6 +75,10 @@ struct RealPairResult {
   // 3D primitive) include one within 1 px, and the mean number kept.
   int max_hypotheses = 1, kept_scored = 0;
   double rank0_within_1px = 0, kept_within_1px = 0, kept_per_primitive = 0;
+  std::vector<RealPrimitiveRow> rows;  // every left primitive (real_primitives.csv)
+  // Of the scored primitives more than 1 px off: how many had no candidate within 1 px (a matching
+  // problem upstream of the choice: features or search range), and how many had one but chose another.
+  int wrong = 0, wrong_no_correct_candidate = 0, wrong_correct_not_chosen = 0;
   const RealMethodScore* Find(const std::string& method, const std::string& population) const;
 };
 

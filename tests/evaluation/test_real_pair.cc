@@ -1,6 +1,7 @@
 // The real-pair scoring (evaluation/real_pair_report.h) on the Middlebury "Aloe" pair that Debian's
 // opencv-doc ships, against its ground-truth disparity image, and its bad-input errors.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -49,6 +50,7 @@ void ExpectThrowsNaming(const tb::RealPairOptions& o, const std::string& file) {
     CHECK(std::string(e.what()).find(file) != std::string::npos);
   }
   CHECK_FALSE(fs::exists(out / "real.csv"));
+  CHECK_FALSE(fs::exists(out / "real_primitives.csv"));
   CHECK_FALSE(fs::exists(out / "report.md"));
 }
 
@@ -86,6 +88,32 @@ TEST_CASE("real pair: the opencv-doc Aloe pair scored against its ground-truth d
   const tb::RealMethodScore* nonh = r.Find("ours", "non-horizontal");
   REQUIRE(nonh);
   CHECK(nonh->over_1px <= ours->over_1px + 0.02);
+
+  // The per-primitive rows (real_primitives.csv) recount the aggregate figures another way.
+  REQUIRE(r.rows.size() == r.left);
+  int matched = 0, scored = 0, over1 = 0, sgbm_invalid = 0;
+  for (const tb::RealPrimitiveRow& p : r.rows) {
+    if (std::isnan(p.ours)) continue;
+    ++matched;
+    if (!(p.gt > 0)) continue;
+    ++scored;
+    const bool off = std::abs(p.ours - p.gt) > 1.0;
+    over1 += off;
+    sgbm_invalid += std::isnan(p.sgbm);
+    // A primitive within 1 px has a right candidate (the chosen one, at least); a wrong one's right
+    // candidate, if any, was not ranked first or was not chosen.
+    if (!off) CHECK(p.correct_rank >= 0);
+    CHECK(p.candidates >= 1);
+  }
+  CHECK(matched == ours->matched);
+  CHECK(scored == ours->scored);
+  CHECK(sgbm_invalid == sgbm->invalid);
+  CHECK(over1 == r.wrong);
+  CHECK_THAT(static_cast<double>(over1) / scored, Catch::Matchers::WithinAbs(ours->over_1px, 1e-9));
+  CHECK(r.wrong == r.wrong_no_correct_candidate + r.wrong_correct_not_chosen);
+  INFO("wrong " << r.wrong << ": no correct candidate " << r.wrong_no_correct_candidate << ", correct not chosen "
+                << r.wrong_correct_not_chosen);
+  CHECK(r.wrong_no_correct_candidate > 0);  // the known state of this pair (docs/primitives_stereo.md)
 }
 
 TEST_CASE("real pair: report files, and bad input names the file and writes nothing", "[real]") {
@@ -103,6 +131,12 @@ TEST_CASE("real pair: report files, and bad input names the file and writes noth
     for (std::string line; std::getline(csv, line);) rows += !line.empty();
     CHECK(rows == 9);  // 3 methods x 3 populations
     CHECK(fs::exists(dir / "good" / "report.md"));
+    std::ifstream prim(dir / "good" / "real_primitives.csv");
+    std::getline(prim, header);
+    CHECK(header.rfind("index,x,y,theta_deg,non_horizontal,gt_disparity,ours,sgbm,bm,", 0) == 0);
+    int prows = 0;
+    for (std::string line; std::getline(prim, line);) prows += !line.empty();
+    CHECK(prows > 500);  // one per left primitive
   }
   tb::RealPairOptions o = AloeOptions();
   o.out_dir = (dir / "bad").string();
