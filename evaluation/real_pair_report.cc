@@ -160,6 +160,7 @@ template <typename GtAt>
 void DiagnosePrimitives(const StereoPerception& res, const std::vector<int>& reliable, double sin_h, const GtAt& gt_at,
                         const cv::Mat& d_sgbm, const cv::Mat& d_bm, RealPairResult* r) {
   const StereoMatches& m = res.matches;
+  int wrong_sgbm_valid = 0;
   for (size_t i = 0; i < res.left.size(); ++i) {
     const Primitive2D& q = res.left[i];
     RealPrimitiveRow row;
@@ -193,9 +194,15 @@ void DiagnosePrimitives(const StereoPerception& res, const std::vector<int>& rel
         ++r->wrong;
         ++(row.correct_rank < 0 ? r->wrong_no_correct_candidate : r->wrong_correct_not_chosen);
       }
+      if (h >= 0 && std::isfinite(row.sgbm)) {
+        ++r->scored_sgbm_valid;
+        wrong_sgbm_valid += std::abs(row.ours - row.gt) > 1.0;
+      }
     }
     r->rows.push_back(row);
   }
+  if (r->scored_sgbm_valid > 0)
+    r->ours_over_1px_sgbm_valid = static_cast<double>(wrong_sgbm_valid) / r->scored_sgbm_valid;
 }
 
 std::string CsvNum(double v, int digits) { return std::isfinite(v) ? F(v, digits) : std::string(); }
@@ -477,7 +484,9 @@ int RunRealPairReport(const RealPairOptions& o) {
         "the rank of the candidate nearest the ground truth): of the "
      << r.wrong << " scored primitives more than 1 px off, " << r.wrong_no_correct_candidate
      << " had no candidate within 1 px (nothing to choose: features or search) and " << r.wrong_correct_not_chosen
-     << " had one but chose another (the choice: distances, uniqueness, smoothing).\n";
+     << " had one but chose another (the choice: distances, uniqueness, smoothing). On the " << r.scored_sgbm_valid
+     << " scored pixels where SGBM has a value (the pixels of its figure), ours is more than 1 px "
+     << "off at " << Pct(r.ours_over_1px_sgbm_valid) << ".\n";
   OutputFiles files;
   files.Add((dir / "real.csv").string(), csv.str());
   files.Add((dir / "real_primitives.csv").string(), PrimitivesCsv(r));

@@ -79,6 +79,10 @@ struct RealPairResult {
   // Of the scored primitives more than 1 px off: how many had no candidate within 1 px (a matching
   // problem upstream of the choice: features or search range), and how many had one but chose another.
   int wrong = 0, wrong_no_correct_candidate = 0, wrong_correct_not_chosen = 0;
+  // Ours on the same pixels as SGBM's figure (those where SGBM has a value): SGBM's invalid pixels
+  // (occlusions, weak texture) are left out of its error, so this is the like-for-like comparison.
+  int scored_sgbm_valid = 0;
+  double ours_over_1px_sgbm_valid = std::nan("");
   const RealMethodScore* Find(const std::string& method, const std::string& population) const;
 };
 

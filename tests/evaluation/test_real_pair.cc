@@ -111,6 +111,7 @@ TEST_CASE("real pair: the opencv-doc Aloe pair scored against its ground-truth d
   CHECK(over1 == r.wrong);
   CHECK_THAT(static_cast<double>(over1) / scored, Catch::Matchers::WithinAbs(ours->over_1px, 1e-9));
   CHECK(r.wrong == r.wrong_no_correct_candidate + r.wrong_correct_not_chosen);
+  CHECK(r.scored_sgbm_valid == sgbm->scored - sgbm->invalid);  // the pixels of SGBM's own figure
   INFO("wrong " << r.wrong << ": no correct candidate " << r.wrong_no_correct_candidate << ", correct not chosen "
                 << r.wrong_correct_not_chosen);
   CHECK(r.wrong_no_correct_candidate > 0);  // the known state of this pair (docs/primitives_stereo.md)
