@@ -68,7 +68,8 @@ MergeSummary MergeShards(const std::vector<std::string>& inputs, const std::stri
         throw std::runtime_error(in + ": trial " + std::to_string(r.trial_index) + " (layout " +
                                  std::to_string(r.layout_index) + ") is also in " + inputs[it->second.first] +
                                  ": duplicate trials (overlapping shards, or one shard given twice)");
-      by_index.emplace(r.trial_index, std::make_pair(k, std::move(r)));
+      const int index = r.trial_index;  // read before the move: argument order is unspecified
+      by_index.emplace(index, std::make_pair(k, std::move(r)));
     }
   }
   std::vector<int64_t> missing;
