@@ -179,6 +179,9 @@ double Rate::rate() const { return tested > 0 ? static_cast<double>(successes) /
 double VerdictRow::precision() const { return tp + fp > 0 ? static_cast<double>(tp) / (tp + fp) : kNaN; }
 double VerdictRow::recall() const { return tp + fn > 0 ? static_cast<double>(tp) / (tp + fn) : kNaN; }
 
+// ---------------------------------------------------------------------------------------------
+// Building.
+
 namespace {
 
 // The paper scene of a row key ("cup [oracle]" → cup's).
@@ -192,79 +195,95 @@ void Count(Rate* r, bool success) {
   r->successes += success;
 }
 
-}  // namespace
+using LayoutKey = std::pair<int64_t, int>;  // (campaign, layout)
 
-// ---------------------------------------------------------------------------------------------
-// Building.
+// A layout's plan info, read once from the first of its trials that carries it.
+struct LayoutPlan {
+  std::string row;
+  std::array<double, 8> hyp{}, pairs{};
+  double primitives = 0, large_groups = 0, capture = 0, perception = 0, generation = 0;
+  int max_pairs = -1, all_eight = 0;  // max_pairs < 0: no slot plan (an older campaign: all-8 only)
+  std::vector<std::string> modes;
+  std::map<std::string, int> population, infeasible;
+  std::map<std::string, bool> sampled;
+  bool oracle = false;
+  double shift_mm = kNaN, turn_deg = kNaN;
+};
 
-PaperTables BuildPaperTables(const std::vector<TrialRecord>& records) {
-  PaperTables t;
-  using LayoutKey = std::pair<int64_t, int>;  // (campaign, layout)
-  struct LayoutPlan {
-    std::string row;
-    std::array<double, 8> hyp{}, pairs{};
-    double primitives = 0, large_groups = 0, capture = 0, perception = 0, generation = 0;
-    int max_pairs = -1, all_eight = 0;  // max_pairs < 0: no slot plan (an older campaign: all-8 only)
-    std::vector<std::string> modes;
-    std::map<std::string, int> population, infeasible;
-    std::map<std::string, bool> sampled;
-    bool oracle = false;
-    double shift_mm = kNaN, turn_deg = kNaN;
-  };
+// Table II's counts per mode, and the planning times.
+void ReadCounts(const nlohmann::json& j, LayoutPlan* p) {
+  p->primitives = j.value("primitives", 0.0);
+  p->large_groups = j.value("large_groups", 0.0);
+  const nlohmann::json counts = j.value("counts", nlohmann::json::object());
+  for (int m = 0; m < 8; ++m) {
+    const nlohmann::json c = counts.value(TableTwoModeNames()[static_cast<size_t>(m)], nlohmann::json::object());
+    p->hyp[static_cast<size_t>(m)] = c.value("hypotheses", 0.0);
+    p->pairs[static_cast<size_t>(m)] = c.value("pairs_emitted", 0.0);
+  }
+  const nlohmann::json ms = j.value("ms", nlohmann::json::object());
+  p->capture = ms.value("capture", 0.0);
+  p->perception = ms.value("perception", 0.0);
+  p->generation = ms.value("generation", 0.0);
+}
+
+// The slot plan (which slots are chosen EGAs, which the all-8 sample) and what the sampling did per mode.
+void ReadSlots(const nlohmann::json& j, LayoutPlan* p) {
+  if (j.contains("slots") && j["slots"].is_object()) {
+    const nlohmann::json& sl = j["slots"];
+    p->max_pairs = sl.value("max_pairs", -1);
+    p->all_eight = sl.value("all_eight_pairs", 0);
+    if (sl.contains("modes") && sl["modes"].is_array())
+      for (const auto& m : sl["modes"]) p->modes.push_back(m.get<std::string>());
+  }
+  for (const char* field : {"population", "infeasible"}) {
+    if (!j.contains(field) || !j[field].is_object()) continue;
+    for (const auto& [m, v] : j[field].items())
+      (std::string(field) == "population" ? p->population : p->infeasible)[m] = v.get<int>();
+  }
+  if (j.contains("sampled") && j["sampled"].is_object())
+    for (const auto& [m, v] : j["sampled"].items()) p->sampled[m] = v.get<bool>();
+}
+
+// An oracle layout: how far the oracle moved perception's primitives.
+void ReadOracle(const nlohmann::json& j, LayoutPlan* p) {
+  if (j.contains("oracle") && j["oracle"].is_object()) {
+    p->oracle = true;
+    const nlohmann::json& o = j["oracle"];
+    if (o.contains("position_shift_mm_median") && o["position_shift_mm_median"].is_number())
+      p->shift_mm = o["position_shift_mm_median"].get<double>();
+    if (o.contains("direction_change_deg_median") && o["direction_change_deg_median"].is_number())
+      p->turn_deg = o["direction_change_deg_median"].get<double>();
+  }
+}
+
+// The plan of r's layout: parsed from r's plan_info the first time, then cached in *plans; nullptr
+// if there is none. Throws naming the trial if the plan info is not a JSON object.
+const LayoutPlan* PlanOf(const TrialRecord& r, std::map<LayoutKey, LayoutPlan>* plans) {
+  const LayoutKey key{r.campaign_id, r.layout_index};
+  auto it = plans->find(key);
+  if (it != plans->end()) return &it->second;
+  if (r.plan_info.empty()) return nullptr;
+  const nlohmann::json j = nlohmann::json::parse(r.plan_info, nullptr, false);
+  if (j.is_discarded() || !j.is_object())
+    throw std::runtime_error("trial " + std::to_string(r.trial_index) + " of campaign " +
+                             std::to_string(r.campaign_id) + ": plan_info: expected a JSON object, got '" +
+                             r.plan_info.substr(0, 60) + "'");
+  LayoutPlan p;
+  const std::string variant = j.value("variant", std::string());
+  p.row = variant.empty() ? r.scene : r.scene + " [" + variant + "]";
+  ReadCounts(j, &p);
+  ReadSlots(j, &p);
+  ReadOracle(j, &p);
+  return &((*plans)[key] = p);
+}
+
+struct PairAgg {
+  bool tested = false, gt = false, robot = false;
+};
+
+// Everything counted over the trials, by row (and mode); the tables are made from it row by row.
+struct Tally {
   std::map<LayoutKey, LayoutPlan> plans;
-  auto plan_of = [&](const TrialRecord& r) -> const LayoutPlan* {
-    const LayoutKey key{r.campaign_id, r.layout_index};
-    auto it = plans.find(key);
-    if (it != plans.end()) return &it->second;
-    if (r.plan_info.empty()) return nullptr;
-    const nlohmann::json j = nlohmann::json::parse(r.plan_info, nullptr, false);
-    if (j.is_discarded() || !j.is_object())
-      throw std::runtime_error("trial " + std::to_string(r.trial_index) + " of campaign " +
-                               std::to_string(r.campaign_id) + ": plan_info: expected a JSON object, got '" +
-                               r.plan_info.substr(0, 60) + "'");
-    LayoutPlan p;
-    const std::string variant = j.value("variant", std::string());
-    p.row = variant.empty() ? r.scene : r.scene + " [" + variant + "]";
-    p.primitives = j.value("primitives", 0.0);
-    p.large_groups = j.value("large_groups", 0.0);
-    const nlohmann::json counts = j.value("counts", nlohmann::json::object());
-    for (int m = 0; m < 8; ++m) {
-      const nlohmann::json c = counts.value(TableTwoModeNames()[static_cast<size_t>(m)], nlohmann::json::object());
-      p.hyp[static_cast<size_t>(m)] = c.value("hypotheses", 0.0);
-      p.pairs[static_cast<size_t>(m)] = c.value("pairs_emitted", 0.0);
-    }
-    const nlohmann::json ms = j.value("ms", nlohmann::json::object());
-    p.capture = ms.value("capture", 0.0);
-    p.perception = ms.value("perception", 0.0);
-    p.generation = ms.value("generation", 0.0);
-    if (j.contains("slots") && j["slots"].is_object()) {
-      const nlohmann::json& sl = j["slots"];
-      p.max_pairs = sl.value("max_pairs", -1);
-      p.all_eight = sl.value("all_eight_pairs", 0);
-      if (sl.contains("modes") && sl["modes"].is_array())
-        for (const auto& m : sl["modes"]) p.modes.push_back(m.get<std::string>());
-    }
-    for (const char* field : {"population", "infeasible"}) {
-      if (!j.contains(field) || !j[field].is_object()) continue;
-      for (const auto& [m, v] : j[field].items())
-        (std::string(field) == "population" ? p.population : p.infeasible)[m] = v.get<int>();
-    }
-    if (j.contains("sampled") && j["sampled"].is_object())
-      for (const auto& [m, v] : j["sampled"].items()) p.sampled[m] = v.get<bool>();
-    if (j.contains("oracle") && j["oracle"].is_object()) {
-      p.oracle = true;
-      const nlohmann::json& o = j["oracle"];
-      if (o.contains("position_shift_mm_median") && o["position_shift_mm_median"].is_number())
-        p.shift_mm = o["position_shift_mm_median"].get<double>();
-      if (o.contains("direction_change_deg_median") && o["direction_change_deg_median"].is_number())
-        p.turn_deg = o["direction_change_deg_median"].get<double>();
-    }
-    return &(plans[key] = p);
-  };
-
-  struct PairAgg {
-    bool tested = false, gt = false, robot = false;
-  };
   // (row, mode) -> pair key -> aggregate, for the all-8 sample
   std::map<std::pair<std::string, std::string>, std::map<std::tuple<int64_t, int, int>, PairAgg>> all8;
   std::map<std::pair<std::string, std::string>, TableOneCell> cells;
@@ -274,321 +293,401 @@ PaperTables BuildPaperTables(const std::vector<TrialRecord>& records) {
   std::map<std::string, int> chosen_total;
   std::map<std::string, TimingRow> timing;
   std::set<std::string> rows;
+  int generated_trials = 0;
+};
 
-  for (const TrialRecord& r : records) {
-    const bool generated = !r.filter_mode.empty();
-    const LayoutPlan* plan = plan_of(r);
-    const std::string row = plan ? plan->row : r.scene;
-    if (plan != nullptr) rows.insert(row);
-    if (plan != nullptr || generated) {
-      TimingRow& tr = timing[row];
-      if (generated) {
-        ++tr.trials;
-        tr.trial_wall_s += r.wall_time;
-        tr.trial_step_s += r.step_time;
-      } else {
-        ++tr.empty_slots;
-      }
-    } else if (IsEmptySlot(r)) {
-      continue;
-    }
-    if (!generated) continue;
-    ++t.generated_trials;
-    rows.insert(row);
-    const bool verdict = HasVerdict(r.outcome);
-    const bool robot = IsRobotSuccess(r.outcome);
-    // The trial's role (see the header); without a slot plan every trial is of the all-8 kind.
-    bool chosen = false;
-    if (plan != nullptr && plan->max_pairs >= 0) {
-      const int block = plan->max_pairs + 8 * plan->all_eight;  // 8 = kEgasPerPair (ega.h)
-      chosen = block > 0 && r.grasp_index % block < plan->max_pairs;
-    }
-    TableOneCell& cell = cells[{row, r.filter_mode}];
-    if (!verdict) ++cell.sim_errors;
+void CountTiming(const TrialRecord& r, bool generated, TimingRow* tr) {
+  if (generated) {
+    ++tr->trials;
+    tr->trial_wall_s += r.wall_time;
+    tr->trial_step_s += r.step_time;
+  } else {
+    ++tr->empty_slots;
+  }
+}
+
+// The trial's role (see the header); without a slot plan every trial is of the all-8 kind.
+bool IsChosen(const TrialRecord& r, const LayoutPlan* plan) {
+  bool chosen = false;
+  if (plan != nullptr && plan->max_pairs >= 0) {
+    const int block = plan->max_pairs + 8 * plan->all_eight;  // 8 = kEgasPerPair (ega.h)
+    chosen = block > 0 && r.grasp_index % block < plan->max_pairs;
+  }
+  return chosen;
+}
+
+// Every trial with a verdict, in its row and in all rows.
+void CountVerdict(const TrialRecord& r, const std::string& row, bool robot, Tally* t) {
+  for (const std::string& s : {row, std::string()}) {
+    VerdictRow& v = t->verdicts[s];
+    if (robot && r.gt_success)
+      ++v.tp;
+    else if (robot)
+      ++v.fp;
+    else if (r.gt_success)
+      ++v.fn;
+    else
+      ++v.tn;
+  }
+}
+
+// A pair's chosen EGA: Table I's headline, the oracle attribution and the type the rule chose.
+void CountChosen(const TrialRecord& r, const std::string& row, bool verdict, bool robot, TableOneCell* cell, Tally* t) {
+  if (verdict) {
+    Count(&cell->chosen_robot, robot);
+    Count(&cell->chosen_gt, r.gt_success);
+    ++t->chosen_outcomes[{row, r.outcome}];
+    ++t->chosen_total[row];
+  }
+  for (const std::string& s : {row, std::string()}) {
+    if (verdict) Count(&t->types[{s, r.grasp_type}].chosen_robot, robot);
+  }
+}
+
+// One EGA of the all-8 sample: per EGA, per pair (any of its 8) and per EGA type.
+void CountAllEight(const TrialRecord& r, const std::string& row, const LayoutPlan* plan, bool verdict, bool robot,
+                   TableOneCell* cell, Tally* t) {
+  if (verdict) {
+    Count(&cell->egas_gt, r.gt_success);
+    Count(&cell->egas_robot, robot);
+  }
+  // A pair of the all-8 sample is its index in the mode's output; older campaigns (no slot plan)
+  // numbered their drawn pairs by pair_rank.
+  const int pair = plan != nullptr && plan->max_pairs >= 0 ? r.pair_index : r.pair_rank;
+  PairAgg& pa = t->all8[{row, r.filter_mode}][{r.campaign_id, r.layout_index, pair}];
+  if (verdict) {
+    pa.tested = true;
+    pa.gt |= r.gt_success;
+    pa.robot |= robot;
+  }
+  for (const std::string& s : {row, std::string()}) {
+    EgaTypeRow& tr = t->types[{s, r.grasp_type}];
+    ++tr.trials;
+    ++tr.outcomes[static_cast<size_t>(OutcomeIndex(r.outcome))];
     if (verdict) {
-      for (const std::string& s : {row, std::string()}) {
-        VerdictRow& v = verdicts[s];
-        if (robot && r.gt_success)
-          ++v.tp;
-        else if (robot)
-          ++v.fp;
-        else if (r.gt_success)
-          ++v.fn;
-        else
-          ++v.tn;
-      }
-    }
-    if (chosen) {
-      if (verdict) {
-        Count(&cell.chosen_robot, robot);
-        Count(&cell.chosen_gt, r.gt_success);
-        ++chosen_outcomes[{row, r.outcome}];
-        ++chosen_total[row];
-      }
-      for (const std::string& s : {row, std::string()}) {
-        if (verdict) Count(&types[{s, r.grasp_type}].chosen_robot, robot);
-      }
-      continue;
-    }
-    if (verdict) {
-      Count(&cell.egas_gt, r.gt_success);
-      Count(&cell.egas_robot, robot);
-    }
-    // A pair of the all-8 sample is its index in the mode's output; older campaigns (no slot plan)
-    // numbered their drawn pairs by pair_rank.
-    const int pair = plan != nullptr && plan->max_pairs >= 0 ? r.pair_index : r.pair_rank;
-    PairAgg& pa = all8[{row, r.filter_mode}][{r.campaign_id, r.layout_index, pair}];
-    if (verdict) {
-      pa.tested = true;
-      pa.gt |= r.gt_success;
-      pa.robot |= robot;
-    }
-    for (const std::string& s : {row, std::string()}) {
-      EgaTypeRow& tr = types[{s, r.grasp_type}];
-      ++tr.trials;
-      ++tr.outcomes[static_cast<size_t>(OutcomeIndex(r.outcome))];
-      if (verdict) {
-        Count(&tr.gt, r.gt_success);
-        Count(&tr.robot, robot);
-      }
+      Count(&tr.gt, r.gt_success);
+      Count(&tr.robot, robot);
     }
   }
+}
 
-  // Rows: paper scenes first (each followed by its variants), then the others by name.
+// One trial: its layout's timing (empty slots included), then, if generated, its counts.
+void CountTrial(const TrialRecord& r, Tally* t) {
+  const bool generated = !r.filter_mode.empty();
+  const LayoutPlan* plan = PlanOf(r, &t->plans);
+  const std::string row = plan ? plan->row : r.scene;
+  if (plan != nullptr) t->rows.insert(row);
+  if (plan != nullptr || generated) {
+    CountTiming(r, generated, &t->timing[row]);
+  } else if (IsEmptySlot(r)) {
+    return;
+  }
+  if (!generated) return;
+  ++t->generated_trials;
+  t->rows.insert(row);
+  const bool verdict = HasVerdict(r.outcome);
+  const bool robot = IsRobotSuccess(r.outcome);
+  const bool chosen = IsChosen(r, plan);
+  TableOneCell& cell = t->cells[{row, r.filter_mode}];
+  if (!verdict) ++cell.sim_errors;
+  if (verdict) CountVerdict(r, row, robot, t);
+  if (chosen)
+    CountChosen(r, row, verdict, robot, &cell, t);
+  else
+    CountAllEight(r, row, plan, verdict, robot, &cell, t);
+}
+
+// Rows: paper scenes first (each followed by its variants), then the others by name.
+std::vector<std::string> RowOrder(const std::set<std::string>& rows) {
   std::vector<std::string> order;
-  {
-    std::set<std::string> bases;
-    for (const std::string& r : rows) bases.insert(BaseScene(r));
-    for (const std::string& base : SceneOrder(bases)) {
-      if (rows.count(base)) order.push_back(base);
-      for (const std::string& r : rows)
-        if (r != base && BaseScene(r) == base) order.push_back(r);
-    }
+  std::set<std::string> bases;
+  for (const std::string& r : rows) bases.insert(BaseScene(r));
+  for (const std::string& base : SceneOrder(bases)) {
+    if (rows.count(base)) order.push_back(base);
+    for (const std::string& r : rows)
+      if (r != base && BaseScene(r) == base) order.push_back(r);
   }
-  for (const std::string& row : order) {
-    const PaperScene* paper = FindPaper(BaseScene(row));
-    TableTwoRow row2;
-    row2.scene = row;
-    TimingRow& tr = timing[row];
-    tr.scene = row;
-    std::map<std::string, double> population;
-    std::map<std::string, int> sampled, infeasible;
-    std::vector<double> shifts, turns;
-    for (const auto& [key, p] : plans) {
-      if (p.row != row) continue;
-      ++row2.layouts;
-      row2.primitives += p.primitives;
-      row2.large_groups += p.large_groups;
-      for (size_t m = 0; m < 8; ++m) row2.hypotheses[m] += p.hyp[m], row2.pairs[m] += p.pairs[m];
-      for (const auto& [m, n] : p.population) population[m] += n;
-      for (const auto& [m, b] : p.sampled) sampled[m] += b ? 1 : 0;
-      for (const auto& [m, n] : p.infeasible) infeasible[m] += n;
-      if (std::isfinite(p.shift_mm)) shifts.push_back(p.shift_mm);
-      if (std::isfinite(p.turn_deg)) turns.push_back(p.turn_deg);
-      tr.capture_ms += p.capture;
-      tr.perception_ms += p.perception;
-      tr.generation_ms += p.generation;
-    }
-    tr.layouts = row2.layouts;
-    const double nl = row2.layouts;
-    row2.primitives = nl > 0 ? row2.primitives / nl : kNaN;
-    row2.large_groups = nl > 0 ? row2.large_groups / nl : kNaN;
-    for (size_t m = 0; m < 8; ++m) {
-      row2.hypotheses[m] = nl > 0 ? row2.hypotheses[m] / nl : kNaN;
-      row2.pairs[m] = nl > 0 ? row2.pairs[m] / nl : kNaN;
-      row2.paper[m] = paper ? paper->table2[m] : -1;
-    }
-    row2.paper_primitives = paper ? paper->primitives : -1;
-    if (nl > 0) tr.capture_ms /= nl, tr.perception_ms /= nl, tr.generation_ms /= nl;
-    t.table2.push_back(row2);
-    t.timing.push_back(tr);
-    if (!shifts.empty()) {
-      std::sort(shifts.begin(), shifts.end());
-      std::sort(turns.begin(), turns.end());
-      t.oracle_errors.push_back({row, {shifts[shifts.size() / 2], turns.empty() ? kNaN : turns[turns.size() / 2]}});
-    }
+  return order;
+}
 
-    for (int m = 0; m < 4; ++m) {
-      const std::string mode = TableOneModes()[static_cast<size_t>(m)];
-      TableOneCell cell = cells[{row, mode}];
-      cell.scene = row;
-      cell.mode = mode;
-      cell.layouts = row2.layouts;
-      for (const auto& [k, pa] : all8[{row, mode}]) {
-        if (!pa.tested) continue;
-        Count(&cell.any8_gt, pa.gt);
-        Count(&cell.any8_robot, pa.robot);
-      }
-      for (Rate* r :
-           {&cell.chosen_robot, &cell.chosen_gt, &cell.any8_gt, &cell.any8_robot, &cell.egas_gt, &cell.egas_robot})
-        Finish(r);
-      const int m2 = ModeIndex(mode, TableTwoModeNames().data(), 8);
-      cell.population = population.count(mode) && nl > 0 ? population[mode] / nl : row2.pairs[static_cast<size_t>(m2)];
-      cell.sampled_layouts = sampled[mode];
-      cell.infeasible = infeasible[mode];
-      if (paper) {
-        cell.paper_successes = paper->table1_successes[static_cast<size_t>(m)];
-        cell.paper_tested = paper->table1_tested[static_cast<size_t>(m)];
-      }
-      t.table1.push_back(cell);
-    }
-    VerdictRow v = verdicts[row];
-    v.scene = row;
-    t.verdict.push_back(v);
+// A row's layout plans, summed: Table II and the planning times (in *tr), and per mode what Table I
+// reports of the sampling.
+struct RowSums {
+  TableTwoRow row2;
+  std::map<std::string, double> population;
+  std::map<std::string, int> sampled, infeasible;
+  std::vector<double> shifts, turns;
+};
+
+RowSums SumLayouts(const std::string& row, const std::map<LayoutKey, LayoutPlan>& plans, TimingRow* tr) {
+  RowSums s;
+  TableTwoRow& row2 = s.row2;
+  row2.scene = row;
+  for (const auto& [key, p] : plans) {
+    if (p.row != row) continue;
+    ++row2.layouts;
+    row2.primitives += p.primitives;
+    row2.large_groups += p.large_groups;
+    for (size_t m = 0; m < 8; ++m) row2.hypotheses[m] += p.hyp[m], row2.pairs[m] += p.pairs[m];
+    for (const auto& [m, n] : p.population) s.population[m] += n;
+    for (const auto& [m, b] : p.sampled) s.sampled[m] += b ? 1 : 0;
+    for (const auto& [m, n] : p.infeasible) s.infeasible[m] += n;
+    if (std::isfinite(p.shift_mm)) s.shifts.push_back(p.shift_mm);
+    if (std::isfinite(p.turn_deg)) s.turns.push_back(p.turn_deg);
+    tr->capture_ms += p.capture;
+    tr->perception_ms += p.perception;
+    tr->generation_ms += p.generation;
   }
-  VerdictRow all = verdicts[""];
-  all.scene = "";
-  t.verdict.push_back(all);
-  // Per EGA type: each row in order, then all rows.
+  tr->layouts = row2.layouts;
+  return s;
+}
+
+// The sums as means per layout (NaN without layouts), with the paper's numbers beside them.
+void AverageLayouts(const PaperScene* paper, TableTwoRow* row2, TimingRow* tr) {
+  const double nl = row2->layouts;
+  row2->primitives = nl > 0 ? row2->primitives / nl : kNaN;
+  row2->large_groups = nl > 0 ? row2->large_groups / nl : kNaN;
+  for (size_t m = 0; m < 8; ++m) {
+    row2->hypotheses[m] = nl > 0 ? row2->hypotheses[m] / nl : kNaN;
+    row2->pairs[m] = nl > 0 ? row2->pairs[m] / nl : kNaN;
+    row2->paper[m] = paper ? paper->table2[m] : -1;
+  }
+  row2->paper_primitives = paper ? paper->primitives : -1;
+  if (nl > 0) tr->capture_ms /= nl, tr->perception_ms /= nl, tr->generation_ms /= nl;
+}
+
+// Oracle rows: the medians over layouts of how far the oracle moved perception's primitives.
+void AddOracleErrors(const std::string& row, RowSums* s, PaperTables* t) {
+  std::vector<double>& shifts = s->shifts;
+  std::vector<double>& turns = s->turns;
+  if (!shifts.empty()) {
+    std::sort(shifts.begin(), shifts.end());
+    std::sort(turns.begin(), turns.end());
+    t->oracle_errors.push_back({row, {shifts[shifts.size() / 2], turns.empty() ? kNaN : turns[turns.size() / 2]}});
+  }
+}
+
+// Table I's cell of a row and its m-th grouped mode: the counts, the all-8 pairs, the intervals and
+// the paper's numbers.
+TableOneCell MakeTableOneCell(const std::string& row, int m, const PaperScene* paper, RowSums* s, Tally* t) {
+  const TableTwoRow& row2 = s->row2;
+  const double nl = row2.layouts;
+  const std::string mode = TableOneModes()[static_cast<size_t>(m)];
+  TableOneCell cell = t->cells[{row, mode}];
+  cell.scene = row;
+  cell.mode = mode;
+  cell.layouts = row2.layouts;
+  for (const auto& [k, pa] : t->all8[{row, mode}]) {
+    if (!pa.tested) continue;
+    Count(&cell.any8_gt, pa.gt);
+    Count(&cell.any8_robot, pa.robot);
+  }
+  for (Rate* r :
+       {&cell.chosen_robot, &cell.chosen_gt, &cell.any8_gt, &cell.any8_robot, &cell.egas_gt, &cell.egas_robot})
+    Finish(r);
+  const int m2 = ModeIndex(mode, TableTwoModeNames().data(), 8);
+  cell.population =
+      s->population.count(mode) && nl > 0 ? s->population[mode] / nl : row2.pairs[static_cast<size_t>(m2)];
+  cell.sampled_layouts = s->sampled[mode];
+  cell.infeasible = s->infeasible[mode];
+  if (paper) {
+    cell.paper_successes = paper->table1_successes[static_cast<size_t>(m)];
+    cell.paper_tested = paper->table1_tested[static_cast<size_t>(m)];
+  }
+  return cell;
+}
+
+// One row of every per-row table: Table II, timing, oracle errors, Table I's four cells, the verdict.
+void AddRow(const std::string& row, Tally* tally, PaperTables* t) {
+  const PaperScene* paper = FindPaper(BaseScene(row));
+  TimingRow& tr = tally->timing[row];
+  tr.scene = row;
+  RowSums sums = SumLayouts(row, tally->plans, &tr);
+  AverageLayouts(paper, &sums.row2, &tr);
+  t->table2.push_back(sums.row2);
+  t->timing.push_back(tr);
+  AddOracleErrors(row, &sums, t);
+  for (int m = 0; m < 4; ++m) t->table1.push_back(MakeTableOneCell(row, m, paper, &sums, tally));
+  VerdictRow v = tally->verdicts[row];
+  v.scene = row;
+  t->verdict.push_back(v);
+}
+
+// Per EGA type: each row in order, then all rows.
+void AddTypeRows(const std::vector<std::string>& order, Tally* tally, PaperTables* t) {
   std::vector<std::string> type_rows = order;
   type_rows.push_back("");
   for (const std::string& row : type_rows) {
-    for (auto& [key, tr] : types) {
+    for (auto& [key, tr] : tally->types) {
       if (key.first != row) continue;
       tr.scene = key.first;
       tr.type = key.second;
       Finish(&tr.gt);
       Finish(&tr.robot);
       Finish(&tr.chosen_robot);
-      t.by_type.push_back(tr);
+      t->by_type.push_back(tr);
     }
   }
-  // Oracle ablation: a scene's plain row beside its "[oracle]" row.
+}
+
+// Oracle ablation: a scene's plain row beside its "[oracle]" row.
+void AddAttribution(const std::vector<std::string>& order, Tally* tally, PaperTables* t) {
   for (const std::string& row : order) {
     const std::string oracle = row + " [oracle]";
-    if (BaseScene(row) != row || !rows.count(oracle)) continue;
+    if (BaseScene(row) != row || !tally->rows.count(oracle)) continue;
     for (const Outcome oc : AllOutcomes()) {
       AttributionRow a;
       a.scene = row;
       a.outcome = oc;
-      a.perceived = chosen_outcomes[{row, oc}];
-      a.perceived_total = chosen_total[row];
-      a.oracle = chosen_outcomes[{oracle, oc}];
-      a.oracle_total = chosen_total[oracle];
-      if (a.perceived + a.oracle > 0) t.attribution.push_back(a);
+      a.perceived = tally->chosen_outcomes[{row, oc}];
+      a.perceived_total = tally->chosen_total[row];
+      a.oracle = tally->chosen_outcomes[{oracle, oc}];
+      a.oracle_total = tally->chosen_total[oracle];
+      if (a.perceived + a.oracle > 0) t->attribution.push_back(a);
     }
   }
+}
+
+}  // namespace
+
+PaperTables BuildPaperTables(const std::vector<TrialRecord>& records) {
+  Tally tally;
+  for (const TrialRecord& r : records) CountTrial(r, &tally);
+  PaperTables t;
+  t.generated_trials = tally.generated_trials;
+  const std::vector<std::string> order = RowOrder(tally.rows);
+  for (const std::string& row : order) AddRow(row, &tally, &t);
+  VerdictRow all = tally.verdicts[""];
+  all.scene = "";
+  t.verdict.push_back(all);
+  AddTypeRows(order, &tally, &t);
+  AddAttribution(order, &tally, &t);
   return t;
 }
 
 // ---------------------------------------------------------------------------------------------
 // Writing.
 
-std::string WritePaperTables(const PaperTables& t, const std::string& dir_name) {
-  const fs::path dir(dir_name);
-  std::ostringstream o;
-  if (t.empty()) return "";
+namespace {
 
-  // CSV files.
-  {
-    std::ostringstream c;
-    // The issue's columns first, then CIs and the other readings.
-    c << "scene,mode,layouts,population_pairs,tested,success_robot,success_gt,any8_success_gt,"
-         "per_ega_success_robot,per_ega_trials,paper_tested,paper_success,"
-         "paper_label,rate_robot,rate_robot_ci_lo,rate_robot_ci_hi,rate_gt,rate_gt_ci_lo,rate_gt_ci_hi,"
-         "any8_tested,any8_success_robot,per_ega_success_gt,sampled_layouts,infeasible,sim_errors\n";
-    for (const TableOneCell& x : t.table1) {
-      const PaperScene* p = FindPaper(BaseScene(x.scene));
-      c << CsvField(x.scene) << "," << x.mode << "," << x.layouts << "," << Fixed(x.population, 6) << ","
-        << x.chosen_robot.tested << "," << x.chosen_robot.successes << "," << x.chosen_gt.successes << ","
-        << x.any8_gt.successes << "," << x.egas_robot.successes << "," << x.egas_robot.tested << ",";
-      if (x.paper_tested >= 0)
-        c << x.paper_tested << "," << x.paper_successes;
-      else
-        c << ",";
-      c << "," << CsvField(p ? p->label : "") << "," << Fixed(x.chosen_robot.rate(), 6) << ","
-        << Fixed(x.chosen_robot.tested ? x.chosen_robot.ci.lo : kNaN, 6) << ","
-        << Fixed(x.chosen_robot.tested ? x.chosen_robot.ci.hi : kNaN, 6) << "," << Fixed(x.chosen_gt.rate(), 6) << ","
-        << Fixed(x.chosen_gt.tested ? x.chosen_gt.ci.lo : kNaN, 6) << ","
-        << Fixed(x.chosen_gt.tested ? x.chosen_gt.ci.hi : kNaN, 6) << "," << x.any8_gt.tested << ","
-        << x.any8_robot.successes << "," << x.egas_gt.successes << "," << x.sampled_layouts << "," << x.infeasible
-        << "," << x.sim_errors << "\n";
-    }
-    WriteFile(dir / "paper_table1.csv", c.str());
+// One line per Table I cell.
+void WriteTableOneCsv(const PaperTables& t, const fs::path& dir) {
+  std::ostringstream c;
+  // The issue's columns first, then CIs and the other readings.
+  c << "scene,mode,layouts,population_pairs,tested,success_robot,success_gt,any8_success_gt,"
+       "per_ega_success_robot,per_ega_trials,paper_tested,paper_success,"
+       "paper_label,rate_robot,rate_robot_ci_lo,rate_robot_ci_hi,rate_gt,rate_gt_ci_lo,rate_gt_ci_hi,"
+       "any8_tested,any8_success_robot,per_ega_success_gt,sampled_layouts,infeasible,sim_errors\n";
+  for (const TableOneCell& x : t.table1) {
+    const PaperScene* p = FindPaper(BaseScene(x.scene));
+    c << CsvField(x.scene) << "," << x.mode << "," << x.layouts << "," << Fixed(x.population, 6) << ","
+      << x.chosen_robot.tested << "," << x.chosen_robot.successes << "," << x.chosen_gt.successes << ","
+      << x.any8_gt.successes << "," << x.egas_robot.successes << "," << x.egas_robot.tested << ",";
+    if (x.paper_tested >= 0)
+      c << x.paper_tested << "," << x.paper_successes;
+    else
+      c << ",";
+    c << "," << CsvField(p ? p->label : "") << "," << Fixed(x.chosen_robot.rate(), 6) << ","
+      << Fixed(x.chosen_robot.tested ? x.chosen_robot.ci.lo : kNaN, 6) << ","
+      << Fixed(x.chosen_robot.tested ? x.chosen_robot.ci.hi : kNaN, 6) << "," << Fixed(x.chosen_gt.rate(), 6) << ","
+      << Fixed(x.chosen_gt.tested ? x.chosen_gt.ci.lo : kNaN, 6) << ","
+      << Fixed(x.chosen_gt.tested ? x.chosen_gt.ci.hi : kNaN, 6) << "," << x.any8_gt.tested << ","
+      << x.any8_robot.successes << "," << x.egas_gt.successes << "," << x.sampled_layouts << "," << x.infeasible << ","
+      << x.sim_errors << "\n";
   }
-  {
-    std::ostringstream c;
-    c << "scene,mode,hypotheses_mean,paper_hypotheses,groups_mean,pairs_mean,primitives_mean,paper_primitives,"
-         "layouts\n";
-    for (const TableTwoRow& r : t.table2) {
-      for (size_t m = 0; m < 8; ++m) {
-        c << CsvField(r.scene) << "," << TableTwoModeNames()[m] << "," << Fixed(r.hypotheses[m], 3) << ","
-          << (r.paper[m] >= 0 ? std::to_string(r.paper[m]) : "") << "," << Fixed(r.large_groups, 3) << ","
-          << Fixed(r.pairs[m], 3) << "," << Fixed(r.primitives, 3) << ","
-          << (r.paper_primitives >= 0 ? std::to_string(r.paper_primitives) : "") << "," << r.layouts << "\n";
-      }
+  WriteFile(dir / "paper_table1.csv", c.str());
+}
+
+void WriteTableTwoCsv(const PaperTables& t, const fs::path& dir) {
+  std::ostringstream c;
+  c << "scene,mode,hypotheses_mean,paper_hypotheses,groups_mean,pairs_mean,primitives_mean,paper_primitives,"
+       "layouts\n";
+  for (const TableTwoRow& r : t.table2) {
+    for (size_t m = 0; m < 8; ++m) {
+      c << CsvField(r.scene) << "," << TableTwoModeNames()[m] << "," << Fixed(r.hypotheses[m], 3) << ","
+        << (r.paper[m] >= 0 ? std::to_string(r.paper[m]) : "") << "," << Fixed(r.large_groups, 3) << ","
+        << Fixed(r.pairs[m], 3) << "," << Fixed(r.primitives, 3) << ","
+        << (r.paper_primitives >= 0 ? std::to_string(r.paper_primitives) : "") << "," << r.layouts << "\n";
     }
-    WriteFile(dir / "paper_table2.csv", c.str());
   }
-  {
-    std::ostringstream c;
-    c << "scene,ega_type,trials,gt_successes,tested,gt_rate,gt_ci_lo,gt_ci_hi,robot_successes,robot_tested,robot_rate,"
-         "robot_ci_lo,robot_ci_hi,chosen_robot_successes,chosen_tested,chosen_robot_rate,chosen_ci_lo,chosen_ci_hi";
-    for (const Outcome oc : AllOutcomes()) c << "," << ToString(oc);
+  WriteFile(dir / "paper_table2.csv", c.str());
+}
+
+void WriteEgaTypesCsv(const PaperTables& t, const fs::path& dir) {
+  std::ostringstream c;
+  c << "scene,ega_type,trials,gt_successes,tested,gt_rate,gt_ci_lo,gt_ci_hi,robot_successes,robot_tested,robot_rate,"
+       "robot_ci_lo,robot_ci_hi,chosen_robot_successes,chosen_tested,chosen_robot_rate,chosen_ci_lo,chosen_ci_hi";
+  for (const Outcome oc : AllOutcomes()) c << "," << ToString(oc);
+  c << "\n";
+  for (const EgaTypeRow& r : t.by_type) {
+    c << CsvField(r.scene.empty() ? "all" : r.scene) << "," << CsvField(r.type) << "," << r.trials << ","
+      << RateCsv(r.gt) << "," << RateCsv(r.robot) << "," << RateCsv(r.chosen_robot);
+    for (const int n : r.outcomes) c << "," << n;
     c << "\n";
-    for (const EgaTypeRow& r : t.by_type) {
-      c << CsvField(r.scene.empty() ? "all" : r.scene) << "," << CsvField(r.type) << "," << r.trials << ","
-        << RateCsv(r.gt) << "," << RateCsv(r.robot) << "," << RateCsv(r.chosen_robot);
-      for (const int n : r.outcomes) c << "," << n;
-      c << "\n";
-    }
-    WriteFile(dir / "ega_types.csv", c.str());
   }
-  {
-    std::ostringstream c;
-    c << "scene,tp,fp,fn,tn,precision,recall\n";
-    for (const VerdictRow& v : t.verdict)
-      c << CsvField(v.scene.empty() ? "all" : v.scene) << "," << v.tp << "," << v.fp << "," << v.fn << "," << v.tn
-        << "," << Fixed(v.precision(), 6) << "," << Fixed(v.recall(), 6) << "\n";
-    WriteFile(dir / "paper_verdict.csv", c.str());
-  }
-  if (!t.attribution.empty()) {
-    std::ostringstream c;
-    c << "scene,outcome,perceived,perceived_total,oracle,oracle_total\n";
-    for (const AttributionRow& a : t.attribution)
-      c << CsvField(a.scene) << "," << ToString(a.outcome) << "," << a.perceived << "," << a.perceived_total << ","
-        << a.oracle << "," << a.oracle_total << "\n";
-    WriteFile(dir / "paper_attribution.csv", c.str());
-  }
-  {
-    std::ostringstream c;
-    c << "scene,layouts,capture_ms,perception_ms,generation_ms,trials,empty_slots,trial_wall_s,trial_step_s\n";
-    for (const TimingRow& r : t.timing) {
-      c << CsvField(r.scene) << "," << r.layouts << "," << Fixed(r.capture_ms, 3) << "," << Fixed(r.perception_ms, 3)
-        << "," << Fixed(r.generation_ms, 3) << "," << r.trials << "," << r.empty_slots << ","
-        << Fixed(r.trial_wall_s, 3) << "," << Fixed(r.trial_step_s, 3) << "\n";
-    }
-    WriteFile(dir / "paper_timing.csv", c.str());
-  }
-  // Plot data: one line per row; per mode ours (robot verdict: rate, lo, hi) and the paper's rate, in %.
-  bool have_plot = false;
-  {
-    std::ostringstream d;
-    d << "# row, then per mode (gr, gr+pl, gr+col, gr+pl+col): ours_pct ours_lo ours_hi paper_pct\n";
-    for (size_t k = 0; k < t.table1.size(); ++k) {
-      const TableOneCell& x = t.table1[k];
-      if (k % 4 == 0) {
-        const PaperScene* p = FindPaper(x.scene);
-        std::string name = p ? p->label : x.scene;
-        for (char& ch : name) {
-          if (ch == '"') ch = '\'';
-        }
-        d << "\"" << name << "\"";
-      }
-      const Rate& r = x.chosen_robot;
-      const auto pct = [](double v) { return Fixed(std::isnan(v) ? 0.0 : 100.0 * v, 3); };
-      d << " " << pct(r.rate()) << " " << pct(r.tested ? r.ci.lo : 0.0) << " " << pct(r.tested ? r.ci.hi : 0.0) << " "
-        << pct(x.paper_tested > 0 ? 1.0 * x.paper_successes / x.paper_tested : 0.0);
-      if (k % 4 == 3) d << "\n";
-    }
-    WriteFile(dir / "paper_success.dat", d.str());
-    WriteFile(dir / "paper_success.gp", kPlotScript);
-    std::string why;
-    have_plot = RunGnuplot(dir.string(), "paper_success.gp", "paper_success.png", &why);
-    if (!have_plot) std::cerr << "report: " << why << "; paper_success.png not made (paper_success.gp written)\n";
-  }
+  WriteFile(dir / "ega_types.csv", c.str());
+}
 
-  // Markdown.
+void WriteVerdictCsv(const PaperTables& t, const fs::path& dir) {
+  std::ostringstream c;
+  c << "scene,tp,fp,fn,tn,precision,recall\n";
+  for (const VerdictRow& v : t.verdict)
+    c << CsvField(v.scene.empty() ? "all" : v.scene) << "," << v.tp << "," << v.fp << "," << v.fn << "," << v.tn << ","
+      << Fixed(v.precision(), 6) << "," << Fixed(v.recall(), 6) << "\n";
+  WriteFile(dir / "paper_verdict.csv", c.str());
+}
+
+void WriteAttributionCsv(const PaperTables& t, const fs::path& dir) {
+  std::ostringstream c;
+  c << "scene,outcome,perceived,perceived_total,oracle,oracle_total\n";
+  for (const AttributionRow& a : t.attribution)
+    c << CsvField(a.scene) << "," << ToString(a.outcome) << "," << a.perceived << "," << a.perceived_total << ","
+      << a.oracle << "," << a.oracle_total << "\n";
+  WriteFile(dir / "paper_attribution.csv", c.str());
+}
+
+void WriteTimingCsv(const PaperTables& t, const fs::path& dir) {
+  std::ostringstream c;
+  c << "scene,layouts,capture_ms,perception_ms,generation_ms,trials,empty_slots,trial_wall_s,trial_step_s\n";
+  for (const TimingRow& r : t.timing) {
+    c << CsvField(r.scene) << "," << r.layouts << "," << Fixed(r.capture_ms, 3) << "," << Fixed(r.perception_ms, 3)
+      << "," << Fixed(r.generation_ms, 3) << "," << r.trials << "," << r.empty_slots << "," << Fixed(r.trial_wall_s, 3)
+      << "," << Fixed(r.trial_step_s, 3) << "\n";
+  }
+  WriteFile(dir / "paper_timing.csv", c.str());
+}
+
+// Plot data: one line per row; per mode ours (robot verdict: rate, lo, hi) and the paper's rate, in %.
+// Returns whether gnuplot made paper_success.png.
+bool WritePlot(const PaperTables& t, const fs::path& dir) {
+  std::ostringstream d;
+  d << "# row, then per mode (gr, gr+pl, gr+col, gr+pl+col): ours_pct ours_lo ours_hi paper_pct\n";
+  for (size_t k = 0; k < t.table1.size(); ++k) {
+    const TableOneCell& x = t.table1[k];
+    if (k % 4 == 0) {
+      const PaperScene* p = FindPaper(x.scene);
+      std::string name = p ? p->label : x.scene;
+      for (char& ch : name) {
+        if (ch == '"') ch = '\'';
+      }
+      d << "\"" << name << "\"";
+    }
+    const Rate& r = x.chosen_robot;
+    const auto pct = [](double v) { return Fixed(std::isnan(v) ? 0.0 : 100.0 * v, 3); };
+    d << " " << pct(r.rate()) << " " << pct(r.tested ? r.ci.lo : 0.0) << " " << pct(r.tested ? r.ci.hi : 0.0) << " "
+      << pct(x.paper_tested > 0 ? 1.0 * x.paper_successes / x.paper_tested : 0.0);
+    if (k % 4 == 3) d << "\n";
+  }
+  WriteFile(dir / "paper_success.dat", d.str());
+  WriteFile(dir / "paper_success.gp", kPlotScript);
+  std::string why;
+  const bool have_plot = RunGnuplot(dir.string(), "paper_success.gp", "paper_success.png", &why);
+  if (!have_plot) std::cerr << "report: " << why << "; paper_success.png not made (paper_success.gp written)\n";
+  return have_plot;
+}
+
+// What the section is and how it counts.
+void MdIntro(std::ostream& o) {
   o << "## Paper [A] Table I and Table II, regenerated with physics\n\n";
   o << "Grasps from the **ega** generator: each layout is seen through the robot's simulated stereo camera; the "
        "reflex pipeline (3D primitives → groups → filter modes → one EGA per pair) plans from what the robot "
@@ -603,7 +702,10 @@ std::string WritePaperTables(const PaperTables& t, const std::string& dir_name) 
        "Two more readings come from a uniform sample of `all_eight_pairs` pairs per mode and layout executed "
        "with all 8 EGAs: *any of 8* (a pair succeeds if one of its EGAs did: an upper bound) and *random EGA* "
        "(the success of one EGA drawn at random). Unreachable poses are tested failures.\n\n";
+}
 
+// The headline: ours beside the paper's per row and grouped mode, and the plot if gnuplot made it.
+void MdTableOne(std::ostream& o, const PaperTables& t, bool have_plot) {
   o << "### Table I: successful / tested pairs (robot verdict, chosen EGA) — ours vs paper\n\n";
   o << "| scene | gr | gr+pl | gr+col | gr+pl+col |\n|---|---|---|---|---|\n";
   for (size_t k = 0; k < t.table1.size(); k += 4) {
@@ -616,6 +718,10 @@ std::string WritePaperTables(const PaperTables& t, const std::string& dir_name) 
   }
   o << "\n";
   if (have_plot) o << "![Table I: success by scene and filter](paper_success.png)\n\n";
+}
+
+// Every reading of each Table I cell, with both intervals.
+void MdTableOneDetails(std::ostream& o, const PaperTables& t) {
   o << "Details (CI: Wilson 95 %; paper CI for comparison):\n\n";
   o << "| scene | mode | layouts | population (pairs/layout) | sampled | tested | robot | robot 95 % CI | GT | paper "
        "| paper 95 % CI | any of 8 (GT) | random EGA (robot) | infeasible | sim errors |\n";
@@ -634,7 +740,9 @@ std::string WritePaperTables(const PaperTables& t, const std::string& dir_name) 
       << " | " << x.sim_errors << " |\n";
   }
   o << "\n";
+}
 
+void MdTableTwo(std::ostream& o, const PaperTables& t) {
   o << "### Table II: hypotheses per layout (mean) — ours (paper)\n\n";
   o << "| scene | layouts | 3D primitives N | large groups";
   for (const char* m : TableTwoModeNames()) o << " | " << (std::string(m) == "none" ? "no gr" : m);
@@ -652,7 +760,9 @@ std::string WritePaperTables(const PaperTables& t, const std::string& dir_name) 
   o << "\nThe paper's N is derived from its \"no gr\" column (8·C(N, 2)); ours counts 3D primitives inside the "
        "arm's workspace. Our ungrouped counts leave out degenerate pairs (coincident or collinear), the paper's "
        "8·C(N, 2) does not. The paper implies about 4, 11, 9 and 29 large groups (grouped pairs = C(G+1, 2)).\n\n";
+}
 
+void MdVerdict(std::ostream& o, const PaperTables& t) {
   o << "### The robot's verdict against ground truth (every executed EGA)\n\n";
   o << "| scene | robot ✓ GT ✓ | robot ✓ GT ✗ | robot ✗ GT ✓ | robot ✗ GT ✗ | precision | recall |\n"
        "|---|--:|--:|--:|--:|--:|--:|\n";
@@ -660,28 +770,31 @@ std::string WritePaperTables(const PaperTables& t, const std::string& dir_name) 
     o << "| " << (v.scene.empty() ? "**all**" : v.scene) << " | " << v.tp << " | " << v.fp << " | " << v.fn << " | "
       << v.tn << " | " << Pct(v.precision()) << " | " << Pct(v.recall()) << " |\n";
   o << "\n";
+}
 
-  if (!t.attribution.empty()) {
-    o << "### Why grasps fail: perception vs reflex geometry (oracle ablation)\n\n";
-    o << "The *oracle* rows run the same reflex on the same layouts with every perceived 3D primitive moved to "
-         "the true edge (position and direction from the rendered ground truth; evaluation/oracle_source.h). "
-         "Per outcome class of the chosen EGAs: the share with perception, the share with the oracle; what the "
-         "oracle removes is caused by perception error, what remains is the reflex's geometry (and execution).\n\n";
-    o << "| scene | outcome | perceived | oracle | change |\n|---|---|--:|--:|--:|\n";
-    for (const AttributionRow& a : t.attribution) {
-      const double p = a.perceived_total ? 1.0 * a.perceived / a.perceived_total : kNaN;
-      const double q = a.oracle_total ? 1.0 * a.oracle / a.oracle_total : kNaN;
-      o << "| " << a.scene << " | " << ToString(a.outcome) << " | " << a.perceived << "/" << a.perceived_total << " ("
-        << Pct(p) << ") | " << a.oracle << "/" << a.oracle_total << " (" << Pct(q) << ") | "
-        << (std::isnan(p) || std::isnan(q) ? "n/a" : Fixed(100.0 * (q - p), 1) + " pp") << " |\n";
-    }
-    o << "\n";
-    for (const auto& [row, e] : t.oracle_errors)
-      o << "- " << row << ": the oracle moved perceived primitives by " << Fixed(e[0], 1) << " mm and turned them by "
-        << Fixed(e[1], 1) << "° (medians of per-layout medians): perception's position and direction error.\n";
-    o << "\n";
+// Only with oracle rows: per outcome class, perceived vs oracle, and the oracle's corrections.
+void MdAttribution(std::ostream& o, const PaperTables& t) {
+  o << "### Why grasps fail: perception vs reflex geometry (oracle ablation)\n\n";
+  o << "The *oracle* rows run the same reflex on the same layouts with every perceived 3D primitive moved to "
+       "the true edge (position and direction from the rendered ground truth; evaluation/oracle_source.h). "
+       "Per outcome class of the chosen EGAs: the share with perception, the share with the oracle; what the "
+       "oracle removes is caused by perception error, what remains is the reflex's geometry (and execution).\n\n";
+  o << "| scene | outcome | perceived | oracle | change |\n|---|---|--:|--:|--:|\n";
+  for (const AttributionRow& a : t.attribution) {
+    const double p = a.perceived_total ? 1.0 * a.perceived / a.perceived_total : kNaN;
+    const double q = a.oracle_total ? 1.0 * a.oracle / a.oracle_total : kNaN;
+    o << "| " << a.scene << " | " << ToString(a.outcome) << " | " << a.perceived << "/" << a.perceived_total << " ("
+      << Pct(p) << ") | " << a.oracle << "/" << a.oracle_total << " (" << Pct(q) << ") | "
+      << (std::isnan(p) || std::isnan(q) ? "n/a" : Fixed(100.0 * (q - p), 1) + " pp") << " |\n";
   }
+  o << "\n";
+  for (const auto& [row, e] : t.oracle_errors)
+    o << "- " << row << ": the oracle moved perceived primitives by " << Fixed(e[0], 1) << " mm and turned them by "
+      << Fixed(e[1], 1) << "° (medians of per-layout medians): perception's position and direction error.\n";
+  o << "\n";
+}
 
+void MdEgaTypes(std::ostream& o, const PaperTables& t) {
   o << "### Success per EGA type and outcome classes (not in the paper)\n\n";
   o << "From the all-8 sample (every type as often as a pair has it), and how often the rule chose the type.\n\n";
   o << "| scene | EGA | trials | GT success | GT 95 % CI | robot success | chosen (robot)";
@@ -699,7 +812,10 @@ std::string WritePaperTables(const PaperTables& t, const std::string& dir_name) 
     o << " |\n";
   }
   o << "\n";
-  // Every type should succeed somewhere; where one never did, say how its trials ended.
+}
+
+// Every type should succeed somewhere; where one never did, say how its trials ended.
+void MdNeverSucceeded(std::ostream& o, const PaperTables& t) {
   for (const EgaTypeRow& r : t.by_type) {
     if (!r.scene.empty() || r.robot.successes > 0 || r.chosen_robot.successes > 0) continue;
     o << "- **" << r.type << " never succeeded** (" << r.robot.tested << " all-8 trials, " << r.chosen_robot.tested
@@ -714,7 +830,9 @@ std::string WritePaperTables(const PaperTables& t, const std::string& dir_name) 
     o << ".\n";
   }
   o << "\n";
+}
 
+void MdTiming(std::ostream& o, const PaperTables& t) {
   o << "### Where the time goes\n\n";
   o << "| scene | layouts | render (capture) ms/layout | perception ms/layout | generation ms/layout | EGA trials | "
        "empty slots | trial wall s (sum) | physics s (sum, mj_step) |\n|---|--:|--:|--:|--:|--:|--:|--:|--:|\n";
@@ -727,9 +845,42 @@ std::string WritePaperTables(const PaperTables& t, const std::string& dir_name) 
        "time is inside the wall time of the layout's first trial. *Empty slots* are the slots a mode left unused "
        "(fewer pairs than `max_pairs`): no trial, no physics. A slot whose grasp repeats an earlier one of the same "
        "layout (the chosen EGA of a pair in the all-8 sample, or the same pair in two modes) reuses that trial.\n\n";
+}
+
+// The files written beside the section (the optional ones only when there).
+void MdFiles(std::ostream& o, const PaperTables& t, bool have_plot) {
   o << "Files: paper_table1.csv, paper_table2.csv, ega_types.csv, paper_verdict.csv"
     << (t.attribution.empty() ? "" : ", paper_attribution.csv") << ", paper_timing.csv"
     << (have_plot ? ", paper_success.png" : "") << " (paper_success.gp regenerates the plot).\n\n";
+}
+
+}  // namespace
+
+std::string WritePaperTables(const PaperTables& t, const std::string& dir_name) {
+  const fs::path dir(dir_name);
+  std::ostringstream o;
+  if (t.empty()) return "";
+
+  // CSV files.
+  WriteTableOneCsv(t, dir);
+  WriteTableTwoCsv(t, dir);
+  WriteEgaTypesCsv(t, dir);
+  WriteVerdictCsv(t, dir);
+  if (!t.attribution.empty()) WriteAttributionCsv(t, dir);
+  WriteTimingCsv(t, dir);
+  const bool have_plot = WritePlot(t, dir);
+
+  // Markdown.
+  MdIntro(o);
+  MdTableOne(o, t, have_plot);
+  MdTableOneDetails(o, t);
+  MdTableTwo(o, t);
+  MdVerdict(o, t);
+  if (!t.attribution.empty()) MdAttribution(o, t);
+  MdEgaTypes(o, t);
+  MdNeverSucceeded(o, t);
+  MdTiming(o, t);
+  MdFiles(o, t, have_plot);
   return o.str();
 }
 
