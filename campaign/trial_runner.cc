@@ -115,6 +115,72 @@ std::string NearestObject(const GroundTruth& truth, const Vec3& p) {
   return best;
 }
 
+// The planned grasp, into the record (the target: as planned, or the object nearest the grasp).
+void DescribeGrasp(const PlannedGrasp& g, const GroundTruth& truth, TrialRecord* rec) {
+  rec->grasp_name = g.name;
+  rec->grasp_type = g.type;
+  rec->filter_mode = g.filter_mode;
+  rec->ega_variant = g.variant;
+  rec->pair_rank = g.pair_rank;
+  rec->pair_index = g.pair_index;
+  rec->prim_i = g.prim_i;
+  rec->prim_j = g.prim_j;
+  rec->prim_i_pos = g.prim_i_pos;
+  rec->prim_j_pos = g.prim_j_pos;
+  rec->target = g.target.empty() ? NearestObject(truth, g.X_WE.translation()) : g.target;
+  rec->grasp_position = g.X_WE.translation();
+  const Quat q(g.X_WE.linear());
+  rec->grasp_quat = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+  rec->opening = g.opening;
+}
+
+// A duplicate's result: everything the execution and the referee gave the trial it repeats.
+void CopyResult(const TrialRecord& o, TrialRecord* rec) {
+  rec->target = o.target;
+  rec->outcome = o.outcome;
+  rec->stop_reason = o.stop_reason;
+  rec->width_after_close = o.width_after_close;
+  rec->width_final = o.width_final;
+  rec->approach_travel = o.approach_travel;
+  rec->peak_force = o.peak_force;
+  rec->error = o.error;
+  rec->gt_lifted = o.gt_lifted;
+  rec->gt_held = o.gt_held;
+  rec->gt_success = o.gt_success;
+  rec->gt_lift = o.gt_lift;
+  rec->gt_slip = o.gt_slip;
+}
+
+// What the executor needs of a planned grasp.
+GraspPlan ExecutorPlan(const PlannedGrasp& g) {
+  GraspPlan plan;
+  plan.X_WE = g.X_WE;
+  plan.opening = g.opening;
+  plan.close = g.close;
+  plan.pinch = g.pinch;
+  plan.side_contact = g.side_contact;
+  return plan;
+}
+
+// The executor's log and the referee's ground truth, into the record.
+void Score(const ExecutionLog& log, const Referee& referee, const SuccessCriteria& success, const GroundTruth& truth,
+           const PlannedGrasp& g, TrialRecord* rec) {
+  // "*": the object that rose most, or the nearest one if the trial ended before the lift.
+  rec->target = referee.target() == "*" ? NearestObject(truth, g.X_WE.translation()) : referee.target();
+  rec->outcome = log.outcome;
+  rec->stop_reason = log.stop_reason;
+  rec->width_after_close = log.width_after_close;
+  rec->width_final = log.width_final;
+  rec->approach_travel = log.approach_travel;
+  rec->peak_force = log.peak_force;
+  rec->error = log.detail;
+  rec->gt_lifted = referee.lifted_ && referee.rise_lift_ >= success.min_lift;
+  rec->gt_lift = referee.done_ ? referee.rise_end_ : (referee.lifted_ ? referee.rise_lift_ : 0.0);
+  rec->gt_slip = referee.slip_;
+  rec->gt_held = referee.done_ && referee.rise_end_ >= success.min_lift && referee.slip_ <= success.max_slip;
+  rec->gt_success = rec->gt_lifted && rec->gt_held;
+}
+
 }  // namespace
 
 TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
@@ -333,210 +399,206 @@ void TrialRunner::Explain(const TrialRecord& rec) {
   source_->Explain(rec.grasp_index, rec, end_left, path);
 }
 
-TrialRecord TrialRunner::Run(int index) {
+// Where the world's counters stood when the trial began: the record's steps, physics time and wall
+// time are counted from here.
+struct TrialRunner::TrialClock {
   using WallClock = std::chrono::steady_clock;
-  const auto wall0 = WallClock::now();
-  SimWorld& world = rig_->world();
-  int64_t steps0 = world.step_count();
-  double step_s0 = world.step_seconds();
+  explicit TrialClock(const SimWorld& world)
+      : wall0(WallClock::now()), steps0(world.step_count()), step_s0(world.step_seconds()) {}
+  WallClock::time_point wall0;
+  int64_t steps0;
+  double step_s0;
+};
 
-  interrupted_ = false;
+TrialRecord TrialRunner::NewRecord(int index) const {
   TrialRecord rec;
   rec.trial_index = index;
   rec.layout_index = index / slots();
   rec.grasp_index = index % slots();
   rec.trial_seed = LayoutSeed(scenario_.seed, rec.layout_index);
   rec.scene = scene_stem_;
-  auto finish = [&](TrialRecord& r) -> TrialRecord& {
-    if (world.interrupted()) {  // abandoned, not a result
-      interrupted_ = true;
-      r.outcome = Outcome::kSimError;
-      r.error = "interrupted";
-    }
-    r.steps = world.step_count() - steps0;
-    // MuJoCo resets the state (time included) when it detects instability, so after a divergence
-    // the simulated time is only known from the step count.
-    r.sim_time = world.diverged() ? static_cast<double>(r.steps) * world.timestep() : world.time();
-    r.step_time = world.step_seconds() - step_s0;
-    r.wall_time = std::chrono::duration<double>(WallClock::now() - wall0).count();
-    EndRecording(r);
-    return r;
-  };
+  return rec;
+}
 
+TrialRecord& TrialRunner::Finish(TrialRecord& r, const TrialClock& start) {
+  SimWorld& world = rig_->world();
+  if (world.interrupted()) {  // abandoned, not a result
+    interrupted_ = true;
+    r.outcome = Outcome::kSimError;
+    r.error = "interrupted";
+  }
+  r.steps = world.step_count() - start.steps0;
+  // MuJoCo resets the state (time included) when it detects instability, so after a divergence
+  // the simulated time is only known from the step count.
+  r.sim_time = world.diverged() ? static_cast<double>(r.steps) * world.timestep() : world.time();
+  r.step_time = world.step_seconds() - start.step_s0;
+  r.wall_time = std::chrono::duration<double>(TrialClock::WallClock::now() - start.wall0).count();
+  EndRecording(r);
+  return r;
+}
+
+bool TrialRunner::SlotIsEmpty(const TrialRecord& rec) const {
+  return planned_layout_ == rec.layout_index &&
+         (rec.grasp_index >= static_cast<int>(plan_.size()) || plan_[static_cast<size_t>(rec.grasp_index)].none);
+}
+
+TrialRecord TrialRunner::RecordEmptySlot(TrialRecord& rec, const TrialClock& start) {
+  rec.outcome = Outcome::kUnreachable;
+  rec.error = "the grasp source produced no grasp for this slot";
+  rec.layout_json.clear();
+  rec.plan_info.clear();
+  TrialRecord& r = Finish(rec, start);
+  r.steps = 0, r.sim_time = 0, r.step_time = 0;  // the same record whichever worker planned the layout
+  return r;
+}
+
+bool TrialRunner::SettleLayout(TrialRecord* rec) {
+  SimWorld& world = rig_->world();
+  if (Status s = rig_->Reset(); !s.ok()) throw std::runtime_error(s.ToString());
+  world.set_step_limit(world.step_count() + step_limit_);
+  layout_->Apply(rec->trial_seed);
+  if (Status s = rig_->Resync(); !s.ok()) throw std::runtime_error(s.ToString());
+  if (Status s = world.Step(std::max(1, static_cast<int>(std::lround(scenario_.settle_time / world.timestep()))));
+      !s.ok()) {
+    rec->outcome = Outcome::kSimError;
+    rec->error = "settling: " + s.message();
+    return false;
+  }
+  return true;
+}
+
+void TrialRunner::PlanLayout(const TrialRecord& rec) {
+  EnsureCamera();
+  // Realism (off by default): the plan's images follow from the layout alone, whichever worker plans.
+  if (camera_ != nullptr) camera_->ReseedRealism(rec.trial_seed);
+  planned_layout_ = -1;
+  source_->SetLayout(rec.layout_index, rec.trial_seed);
+  // Only an experimenter's source gets the view of ground truth (campaign/grasp_source.h).
+  if (auto* x = dynamic_cast<ExperimenterGraspSource*>(source_.get())) {
+    TruthView view(rig_->truth(), camera_.get(), &rig_->world());
+    plan_ = x->Plan(robot(), view);
+  } else if (auto* r = dynamic_cast<RobotGraspSource*>(source_.get())) {
+    plan_ = r->Plan(robot());
+  } else {
+    throw std::logic_error("grasp source '" + source_->name() + "' is neither a robot nor an experimenter source");
+  }
+  plan_info_ = source_->LayoutInfo();
+  FindDuplicates();
+  planned_layout_ = rec.layout_index;
+  if (recording_ != nullptr && !record_tmp_.empty()) {
+    std::ofstream f(std::filesystem::path(record_tmp_) / "plan.json");
+    f << PlanRecordJson(*source_, plan_).dump(1) << '\n';
+    if (!f) throw std::runtime_error(record_tmp_ + "/plan.json: write failed");
+    record_planned_ = true;
+  }
+}
+
+bool TrialRunner::ReuseDuplicate(TrialRecord* rec, bool explain, const TrialClock& start) {
+  const int original = duplicate_of_[static_cast<size_t>(rec->grasp_index)];
+  if (original < 0 || explain || after_grasp_) return false;
+  const auto it = executed_.find(original);
+  if (it == executed_.end()) return false;
+  const TrialRecord& o = it->second;
+  CopyResult(o, rec);
+  Finish(*rec, start);
+  rec->steps = o.steps;  // the trial it stands for
+  rec->sim_time = o.sim_time;
+  return true;
+}
+
+void TrialRunner::ExecuteAndScore(const PlannedGrasp& g, bool explain, const TrialClock& start, TrialRecord* rec) {
+  const GraspPlan plan = ExecutorPlan(g);
+  ExecutionParams params = ExecutionParamsFor(scenario_);
+  params.readout = readout_.get();
+  if (g.max_pinch_width >= 0.0) params.max_pinch_width = g.max_pinch_width;
+  Referee referee(rig_->truth(), rec->target);
+  if (recording_ != nullptr) record_grasp_ = PlannedGraspJson(g).dump();
+  const ExecutionLog log = ExecuteGrasp(robot(), plan, params, &referee);
+  if (recording_ != nullptr) {
+    record_executed_ = true;
+    record_log_ = ExecutionLogJson(log).dump();
+  }
+  Score(log, referee, scenario_.success, rig_->truth(), g, rec);
+  if (!RecordPhysicsFailure(rec)) {
+    if (explain) Explain(*rec);
+    if (after_grasp_) RunAfterGrasp(*rec);
+  }
+  // Only a trial whose physics held (checked again: the phase after the grasp steps the world too)
+  // may stand for its duplicates.
+  SimWorld& world = rig_->world();
+  if (!world.diverged() && !world.over_budget() && !world.interrupted()) {
+    TrialRecord& kept = executed_[rec->grasp_index];
+    kept = *rec;
+    Finish(kept, start);
+  }
+}
+
+bool TrialRunner::RecordPhysicsFailure(TrialRecord* rec) {
+  SimWorld& world = rig_->world();
+  if (world.diverged()) {
+    rec->outcome = Outcome::kSimError;
+    rec->error = world.divergence();
+    rec->gt_lifted = rec->gt_held = rec->gt_success = false;
+    return true;
+  }
+  if (world.over_budget() || world.interrupted()) {
+    rec->outcome = Outcome::kSimError;
+    rec->error =
+        world.interrupted() ? "interrupted" : "step budget of " + std::to_string(step_limit_) + " steps exhausted";
+    rec->gt_lifted = rec->gt_held = rec->gt_success = false;
+    return true;
+  }
+  return false;
+}
+
+void TrialRunner::RunAfterGrasp(const TrialRecord& rec) {
+  EnsureCamera();
+  // Same light as the layout's plan (the exposure follows the layout's seed), but frames of its own per
+  // grasp slot, so the noise never repeats the plan's.
+  if (camera_ != nullptr) camera_->ReseedRealism(rec.trial_seed, (static_cast<uint64_t>(rec.grasp_index) + 1) << 32);
+  rig_->world().set_step_limit(-1);  // the grasp's budget does not cover the extra phase
+  TruthView view(rig_->truth(), camera_.get(), &rig_->world());
+  after_grasp_(rec, rig_->robot(), view);
+}
+
+TrialRecord TrialRunner::Run(int index) {
+  SimWorld& world = rig_->world();
+  TrialClock start(world);
+  interrupted_ = false;
+  TrialRecord rec = NewRecord(index);
   // A slot the cached plan of this layout leaves empty is no trial: no reset, no physics.
-  auto empty_slot = [&]() {
-    return planned_layout_ == rec.layout_index &&
-           (rec.grasp_index >= static_cast<int>(plan_.size()) || plan_[static_cast<size_t>(rec.grasp_index)].none);
-  };
-  auto record_empty = [&]() -> TrialRecord {
-    rec.outcome = Outcome::kUnreachable;
-    rec.error = "the grasp source produced no grasp for this slot";
-    rec.layout_json.clear();
-    rec.plan_info.clear();
-    TrialRecord& r = finish(rec);
-    r.steps = 0, r.sim_time = 0, r.step_time = 0;  // the same record whichever worker planned the layout
-    return r;
-  };
-  if (empty_slot()) return record_empty();
+  if (SlotIsEmpty(rec)) return RecordEmptySlot(rec, start);
 
   try {
     if (scenario_.camera_calibration == "estimated" && camera_ != nullptr && estimated_camera_ == nullptr) {
       CalibrateCamera();
-      steps0 = world.step_count();  // the calibration is not part of the trial
-      step_s0 = world.step_seconds();
+      start.steps0 = world.step_count();  // the calibration is not part of the trial
+      start.step_s0 = world.step_seconds();
     }
-    if (Status s = rig_->Reset(); !s.ok()) throw std::runtime_error(s.ToString());
-    world.set_step_limit(world.step_count() + step_limit_);
-    layout_->Apply(rec.trial_seed);
-    if (Status s = rig_->Resync(); !s.ok()) throw std::runtime_error(s.ToString());
-    if (Status s = world.Step(std::max(1, static_cast<int>(std::lround(scenario_.settle_time / world.timestep()))));
-        !s.ok()) {
-      rec.outcome = Outcome::kSimError;
-      rec.error = "settling: " + s.message();
-      return finish(rec);
-    }
+    if (!SettleLayout(&rec)) return Finish(rec, start);
     rec.layout_json = LayoutJson(rig_->truth());
     BeginRecording(index);
 
     // The plan depends only on the layout; a source may be expensive (perception), so plan once.
     // Reusing the plan across slots is valid because every slot starts from the same settled state.
-    if (planned_layout_ != rec.layout_index) {
-      EnsureCamera();
-      // Realism (off by default): the plan's images follow from the layout alone, whichever worker plans.
-      if (camera_ != nullptr) camera_->ReseedRealism(rec.trial_seed);
-      planned_layout_ = -1;
-      source_->SetLayout(rec.layout_index, rec.trial_seed);
-      // Only an experimenter's source gets the view of ground truth (campaign/grasp_source.h).
-      if (auto* x = dynamic_cast<ExperimenterGraspSource*>(source_.get())) {
-        TruthView view(rig_->truth(), camera_.get(), &rig_->world());
-        plan_ = x->Plan(robot(), view);
-      } else if (auto* r = dynamic_cast<RobotGraspSource*>(source_.get())) {
-        plan_ = r->Plan(robot());
-      } else {
-        throw std::logic_error("grasp source '" + source_->name() + "' is neither a robot nor an experimenter source");
-      }
-      plan_info_ = source_->LayoutInfo();
-      FindDuplicates();
-      planned_layout_ = rec.layout_index;
-      if (recording_ != nullptr && !record_tmp_.empty()) {
-        std::ofstream f(std::filesystem::path(record_tmp_) / "plan.json");
-        f << PlanRecordJson(*source_, plan_).dump(1) << '\n';
-        if (!f) throw std::runtime_error(record_tmp_ + "/plan.json: write failed");
-        record_planned_ = true;
-      }
-    }
+    if (planned_layout_ != rec.layout_index) PlanLayout(rec);
     if (recording_ != nullptr) recording_->recorder().Mark(kExecuteMarker);
-    if (empty_slot()) return record_empty();
+    if (SlotIsEmpty(rec)) return RecordEmptySlot(rec, start);
     rec.plan_info = plan_info_;
     const PlannedGrasp& g = plan_[rec.grasp_index];
-    rec.grasp_name = g.name;
-    rec.grasp_type = g.type;
-    rec.filter_mode = g.filter_mode;
-    rec.ega_variant = g.variant;
-    rec.pair_rank = g.pair_rank;
-    rec.pair_index = g.pair_index;
-    rec.prim_i = g.prim_i;
-    rec.prim_j = g.prim_j;
-    rec.prim_i_pos = g.prim_i_pos;
-    rec.prim_j_pos = g.prim_j_pos;
-    rec.target = g.target.empty() ? NearestObject(rig_->truth(), g.X_WE.translation()) : g.target;
-    rec.grasp_position = g.X_WE.translation();
-    const Quat q(g.X_WE.linear());
-    rec.grasp_quat = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
-    rec.opening = g.opening;
+    DescribeGrasp(g, rig_->truth(), &rec);
 
     // A grasp identical to an earlier slot of this layout (e.g. the same pair drawn in two filter
     // modes) starts from the same settled state, so its trial would repeat that one exactly: reuse it.
-    const int original = duplicate_of_[static_cast<size_t>(rec.grasp_index)];
     const bool explain = !explain_dir_.empty() && source_->WantsExplanation(rec.grasp_index);
-    if (original >= 0 && !explain && !after_grasp_) {
-      const auto it = executed_.find(original);
-      if (it != executed_.end()) {
-        const TrialRecord& o = it->second;
-        rec.target = o.target;
-        rec.outcome = o.outcome;
-        rec.stop_reason = o.stop_reason;
-        rec.width_after_close = o.width_after_close;
-        rec.width_final = o.width_final;
-        rec.approach_travel = o.approach_travel;
-        rec.peak_force = o.peak_force;
-        rec.error = o.error;
-        rec.gt_lifted = o.gt_lifted;
-        rec.gt_held = o.gt_held;
-        rec.gt_success = o.gt_success;
-        rec.gt_lift = o.gt_lift;
-        rec.gt_slip = o.gt_slip;
-        finish(rec);
-        rec.steps = o.steps;  // the trial it stands for
-        rec.sim_time = o.sim_time;
-        return rec;
-      }
-    }
-
-    GraspPlan plan;
-    plan.X_WE = g.X_WE;
-    plan.opening = g.opening;
-    plan.close = g.close;
-    plan.pinch = g.pinch;
-    plan.side_contact = g.side_contact;
-    ExecutionParams params = ExecutionParamsFor(scenario_);
-    params.readout = readout_.get();
-    if (g.max_pinch_width >= 0.0) params.max_pinch_width = g.max_pinch_width;
-    Referee referee(rig_->truth(), rec.target);
-    if (recording_ != nullptr) record_grasp_ = PlannedGraspJson(g).dump();
-    const ExecutionLog log = ExecuteGrasp(robot(), plan, params, &referee);
-    if (recording_ != nullptr) {
-      record_executed_ = true;
-      record_log_ = ExecutionLogJson(log).dump();
-    }
-    // "*": the object that rose most, or the nearest one if the trial ended before the lift.
-    rec.target = referee.target() == "*" ? NearestObject(rig_->truth(), g.X_WE.translation()) : referee.target();
-    rec.outcome = log.outcome;
-    rec.stop_reason = log.stop_reason;
-    rec.width_after_close = log.width_after_close;
-    rec.width_final = log.width_final;
-    rec.approach_travel = log.approach_travel;
-    rec.peak_force = log.peak_force;
-    rec.error = log.detail;
-    rec.gt_lifted = referee.lifted_ && referee.rise_lift_ >= scenario_.success.min_lift;
-    rec.gt_lift = referee.done_ ? referee.rise_end_ : (referee.lifted_ ? referee.rise_lift_ : 0.0);
-    rec.gt_slip = referee.slip_;
-    rec.gt_held =
-        referee.done_ && referee.rise_end_ >= scenario_.success.min_lift && referee.slip_ <= scenario_.success.max_slip;
-    rec.gt_success = rec.gt_lifted && rec.gt_held;
-    if (world.diverged()) {
-      rec.outcome = Outcome::kSimError;
-      rec.error = world.divergence();
-      rec.gt_lifted = rec.gt_held = rec.gt_success = false;
-    } else if (world.over_budget() || world.interrupted()) {
-      rec.outcome = Outcome::kSimError;
-      rec.error =
-          world.interrupted() ? "interrupted" : "step budget of " + std::to_string(step_limit_) + " steps exhausted";
-      rec.gt_lifted = rec.gt_held = rec.gt_success = false;
-    } else {
-      if (explain) Explain(rec);
-      if (after_grasp_) {
-        EnsureCamera();
-        // Same light as the layout's plan (the exposure follows the layout's seed), but frames of its own per
-        // grasp slot, so the noise never repeats the plan's.
-        if (camera_ != nullptr)
-          camera_->ReseedRealism(rec.trial_seed, (static_cast<uint64_t>(rec.grasp_index) + 1) << 32);
-        world.set_step_limit(-1);  // the grasp's budget does not cover the extra phase
-        TruthView view(rig_->truth(), camera_.get(), &rig_->world());
-        after_grasp_(rec, rig_->robot(), view);
-      }
-    }
-    if (!world.diverged() && !world.over_budget() && !world.interrupted()) {
-      TrialRecord& kept = executed_[rec.grasp_index];
-      kept = rec;
-      finish(kept);
-    }
+    if (ReuseDuplicate(&rec, explain, start)) return rec;
+    ExecuteAndScore(g, explain, start, &rec);
   } catch (const std::exception& e) {
     rec.outcome = Outcome::kSimError;
     rec.error = e.what();
     rec.gt_lifted = rec.gt_held = rec.gt_success = false;
   }
-  return finish(rec);
+  return Finish(rec, start);
 }
 
 }  // namespace tb

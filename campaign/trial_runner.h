@@ -78,6 +78,25 @@ class TrialRunner {
   void Explain(const TrialRecord& record);
   void FindDuplicates();  // duplicate_of_ for plan_
 
+  // Run(), step by step.
+  struct TrialClock;                       // the world's counters at the trial's start (trial_runner.cc)
+  TrialRecord NewRecord(int index) const;  // the slot's indices, seed and scene
+  // The trial's steps and times since `start`, ended as abandoned if interrupted; ends its recording.
+  TrialRecord& Finish(TrialRecord& r, const TrialClock& start);
+  // A slot the cached plan of its layout leaves without a grasp, and its record (no physics).
+  bool SlotIsEmpty(const TrialRecord& rec) const;
+  TrialRecord RecordEmptySlot(TrialRecord& rec, const TrialClock& start);
+  // Reset, the layout applied and settled; false (a simulation error in *rec) if settling failed.
+  bool SettleLayout(TrialRecord* rec);
+  void PlanLayout(const TrialRecord& rec);  // plan_, plan_info_, duplicate_of_ for rec's layout
+  // The result of an earlier identical slot of this layout, if there is one to reuse.
+  bool ReuseDuplicate(TrialRecord* rec, bool explain, const TrialClock& start);
+  // Executes g, scores it with ground truth and runs the phases after it; kept for its duplicates.
+  void ExecuteAndScore(const PlannedGrasp& g, bool explain, const TrialClock& start, TrialRecord* rec);
+  // Divergence, an exhausted step budget or an interrupt: a simulation error whatever the referee saw.
+  bool RecordPhysicsFailure(TrialRecord* rec);
+  void RunAfterGrasp(const TrialRecord& rec);  // after_grasp_, with the camera and no step limit
+
   Scenario scenario_;
   std::unique_ptr<SimRig> rig_;
   std::unique_ptr<LayoutRandomiser> layout_;
