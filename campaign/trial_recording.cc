@@ -108,6 +108,16 @@ Json PlanRecordJson(const GraspSource& source, const std::vector<PlannedGrasp>& 
   return out;
 }
 
+GraspPlan ExecutorPlan(const PlannedGrasp& g) {
+  GraspPlan plan;
+  plan.X_WE = g.X_WE;
+  plan.opening = g.opening;
+  plan.close = g.close;
+  plan.pinch = g.pinch;
+  plan.side_contact = g.side_contact;
+  return plan;
+}
+
 ExecutionParams ExecutionParamsFor(const Scenario& s) {
   ExecutionParams p;
   const ExecutionSettings& e = s.execution;
@@ -220,12 +230,7 @@ TrialReplay ReplayTrial(const std::string& trial_dir, const Scenario& scenario) 
   }
   if (out.executed) {
     const PlannedGrasp g = PlannedGraspFrom(stream::At(trial, "grasp"));
-    GraspPlan plan;
-    plan.X_WE = g.X_WE;
-    plan.opening = g.opening;
-    plan.close = g.close;
-    plan.pinch = g.pinch;
-    plan.side_contact = g.side_contact;
+    const GraspPlan plan = ExecutorPlan(g);
     ExecutionParams params = ExecutionParamsFor(scenario);
     std::unique_ptr<TouchReadout> readout;
     if (FingertipSensor* t = replay.robot().tactile) {

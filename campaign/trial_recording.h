@@ -35,6 +35,8 @@ nlohmann::json PlanRecordJson(const GraspSource& source, const std::vector<Plann
 
 // The execution parameters a scenario gives every trial (before per-grasp overrides).
 ExecutionParams ExecutionParamsFor(const Scenario& s);
+// What the executor needs of a planned grasp (the trial runner and the replay execute the same plan).
+GraspPlan ExecutorPlan(const PlannedGrasp& g);
 
 // Writes DIR/recording.json and DIR/scenario.yaml (atomically; the same content from every worker).
 void WriteRecordingHeader(const std::string& dir, const Scenario& scenario);

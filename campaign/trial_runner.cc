@@ -151,17 +151,6 @@ void CopyResult(const TrialRecord& o, TrialRecord* rec) {
   rec->gt_slip = o.gt_slip;
 }
 
-// What the executor needs of a planned grasp.
-GraspPlan ExecutorPlan(const PlannedGrasp& g) {
-  GraspPlan plan;
-  plan.X_WE = g.X_WE;
-  plan.opening = g.opening;
-  plan.close = g.close;
-  plan.pinch = g.pinch;
-  plan.side_contact = g.side_contact;
-  return plan;
-}
-
 // The executor's log and the referee's ground truth, into the record.
 void Score(const ExecutionLog& log, const Referee& referee, const SuccessCriteria& success, const GroundTruth& truth,
            const PlannedGrasp& g, TrialRecord* rec) {
