@@ -50,13 +50,6 @@ namespace {
 
 std::atomic<bool> g_interrupt{false};
 std::atomic<int> g_signal{0};
-// A scenario file, with the parser's notes (a deprecated key) printed to stderr.
-tb::Scenario LoadScenarioWarning(const std::string& path) {
-  tb::Scenario s = tb::LoadScenario(path);
-  for (const std::string& w : s.warnings) std::cerr << "warning: " << w << "\n";
-  return s;
-}
-
 // The campaign runner and the simulated world poll the flag, so a running trial ends within a step.
 // A second signal of the same kind gets the default action (kill), as users expect of Ctrl-C twice.
 void OnSignal(int sig) {
@@ -145,7 +138,7 @@ class RunCommand final : public Command {
     }
     // Parse and validate every file first, so a bad one stops the run before anything is written.
     std::vector<tb::Scenario> scenarios;
-    for (const std::string& f : run_scenarios) scenarios.push_back(LoadScenarioWarning(f));
+    for (const std::string& f : run_scenarios) scenarios.push_back(tb::LoadScenario(f));
     for (const tb::Scenario& s : scenarios) tb::TrialRunner check(s);
     std::vector<int64_t> ids;
     bool all_finished = true;
@@ -273,7 +266,7 @@ class ValidateCommand final : public Command {
   }
   int Run() override {
     for (const std::string& f : val_scenarios) {
-      const tb::Scenario s = LoadScenarioWarning(f);
+      const tb::Scenario s = tb::LoadScenario(f);
       tb::TrialRunner runner(s);
       std::cout << "# " << f << ": ok, " << runner.total_trials() << " trials, hash " << tb::ScenarioHash(s) << "\n"
                 << tb::ResolvedScenarioYaml(s) << "\n";

@@ -603,6 +603,7 @@ Scenario LoadScenario(const std::string& path) {
   if (in.bad()) throw std::runtime_error(path + ": error reading scenario file");
   const fs::path abs = fs::absolute(fs::path(path)).lexically_normal();
   Scenario s = ParseScenario(text.str(), abs.string(), abs.parent_path().string());
+  for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   return s;
 }
 

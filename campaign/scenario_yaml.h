@@ -70,7 +70,9 @@
 namespace tb {
 
 // Reads and parses `path`; errors name `path`. source_path is set to the absolute path of the file and
-// relative scene paths are resolved against its directory.
+// relative scene paths are resolved against its directory. The parser's warnings (a deprecated key)
+// are printed to stderr as "warning: ..." here, so every tool that reads a scenario file shows them;
+// they stay in Scenario::warnings too. ParseScenario prints nothing.
 Scenario LoadScenario(const std::string& path);
 
 // Parses YAML text. `source_name` is used in error messages and stored as source_path; `base_dir`
