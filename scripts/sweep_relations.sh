@@ -11,14 +11,15 @@ values=("$@")
 [ ${#values[@]} -gt 0 ] || values=(0.80 0.85 0.90 0.93 0.95)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+root=$(pwd)
 echo "| threshold | scene | pl keeps (paper) | col keeps (paper) |"
 echo "|---|---|--:|--:|"
 for v in "${values[@]}"; do
   files=()
   for s in plate cup cup_knife box_cup_bottle; do
-    # Same directory as the paper scenarios, so their relative scene paths resolve.
-    f="scenarios/paper/.sweep_${v}_$s.yaml"
-    sed -e "s/^name: paper_/name: sweep_${v}_/" \
+    # The scene path becomes absolute: the copy lives in the temporary directory.
+    f="$tmp/sweep_${v}_$s.yaml"
+    sed -e "s/^name: paper_/name: sweep_${v}_/" -e "s|^scene: \.\./\.\./|scene: $root/|" \
         -e "s/^    max_pairs: .*/    max_pairs: 1/" -e "s/^    all_eight_pairs: .*/    all_eight_pairs: 0/" \
         -e "s/^    modes: .*/    modes: \"gr\"/" -e "/^    min_coplanarity:/d" \
         -e "s/^    seed: 1$/    seed: 1\n    min_coplanarity: $v\n    min_cocolority: $v/" \
@@ -26,8 +27,7 @@ for v in "${values[@]}"; do
     files+=("$f")
   done
   "$build/bin/testbed" run "${files[@]}" --db "$tmp/sweep.sqlite" --report "$tmp/report_$v" --workers 2 --quiet \
-    > /dev/null 2> "$tmp/log_$v" || { rm -f "${files[@]}"; cat "$tmp/log_$v"; exit 1; }
-  rm -f "${files[@]}"
+    > /dev/null 2> "$tmp/log_$v" || { cat "$tmp/log_$v"; exit 1; }
   awk -F, -v v="$v" '
     NR > 1 && $2 == "none" { none[$1] = $3 }
     NR > 1 && $2 == "pl" { pl[$1] = $3; ppl[$1] = $4 }
