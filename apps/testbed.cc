@@ -12,6 +12,7 @@
 //   testbed replay DIR           re-run perception, planning and execution on a recording (run --record)
 //   testbed verify               surfaces from vision verified by touch (docs/haptics_surfaces.md)
 //   testbed birth SCENARIO       grasp, then turn the object and accumulate its 3D model (docs/objectbirth.md)
+//   testbed serve-robot          a scene's simulated robot over the loopback robot protocol (docs/robot_server.md)
 // Each subcommand is a Command below: its options, registered on the app, and what it does once parsed.
 #include <CLI/CLI.hpp>
 
@@ -31,6 +32,7 @@
 #include "campaign/paper_tables.h"
 #include "campaign/report.h"
 #include "campaign/results_store.h"
+#include "campaign/robot_server.h"
 #include "campaign/scenario_yaml.h"
 #include "campaign/trial_recording.h"
 #include "campaign/trial_runner.h"
@@ -121,6 +123,9 @@ class RunCommand final : public Command {
                     "Record every trial's device streams (images, calibration, gripper, fingertips, TCP pose "
                     "and wrench, timestamps) under this directory (docs/record_replay.md); several scenarios "
                     "go to DIR/<name>");
+    sub->add_option("--robot", run_opts.robot,
+                    "Run on the robot served at tcp://HOST:PORT (`testbed serve-robot`, docs/robot_server.md) "
+                    "instead of in-process rigs; one worker");
   }
   int Run() override {
     std::signal(SIGINT, OnSignal);
@@ -139,7 +144,10 @@ class RunCommand final : public Command {
     // Parse and validate every file first, so a bad one stops the run before anything is written.
     std::vector<tb::Scenario> scenarios;
     for (const std::string& f : run_scenarios) scenarios.push_back(tb::LoadScenario(f));
-    for (const tb::Scenario& s : scenarios) tb::TrialRunner check(s);
+    // On a remote robot the campaign itself checks each scenario against the robot, before the store.
+    if (run_opts.robot.empty()) {
+      for (const tb::Scenario& s : scenarios) tb::TrialRunner check(s);
+    }
     std::vector<int64_t> ids;
     bool all_finished = true;
     for (const tb::Scenario& s : scenarios) {
@@ -497,6 +505,36 @@ class VerifyCommand final : public Command {
   tb::VerifyOptions ver;
 };
 
+class ServeRobotCommand final : public Command {
+ public:
+  explicit ServeRobotCommand(CLI::App& app) {
+    sub = app.add_subcommand("serve-robot",
+                             "Serve a scene's simulated robot over the loopback robot protocol, for `run --robot`");
+    sub->add_option("--scene", opts.scene, "MJCF scene the robot simulates")->required()->check(CLI::ExistingFile);
+    sub->add_option("--port", opts.port, "TCP port on 127.0.0.1 (0: any free one, printed)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 65535));
+    sub->add_option("--clients", opts.max_clients, "Stop after serving this many clients (-1: until a signal)")
+        ->capture_default_str();
+    sub->add_option("--idle-timeout", opts.idle_timeout_s, "Drop a client silent for this many seconds (-1: never)")
+        ->capture_default_str();
+  }
+  int Run() override {
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    opts.stop = &g_interrupt;
+    // The address on stdout (one line, flushed), so a script can start a client as soon as it appears.
+    opts.on_listening = [](int port) {
+      std::printf("serve-robot: listening on tcp://127.0.0.1:%d\n", port);
+      std::fflush(stdout);
+    };
+    return tb::ServeRobot(opts);
+  }
+
+ private:
+  tb::RobotServerOptions opts;
+};
+
 class BirthCommand final : public Command {
  public:
   explicit BirthCommand(CLI::App& app) {
@@ -564,6 +602,7 @@ int main(int argc, char** argv) {
   commands.push_back(std::make_unique<ExperimentCommand>(app));
   commands.push_back(std::make_unique<VerifyCommand>(app));
   commands.push_back(std::make_unique<BirthCommand>(app));
+  commands.push_back(std::make_unique<ServeRobotCommand>(app));
 
   CLI11_PARSE(app, argc, argv);
 

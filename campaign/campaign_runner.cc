@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "campaign/display.h"
+#include "campaign/remote_bench.h"
 #include "campaign/results_store.h"
 #include "campaign/scenario_yaml.h"
 #include "campaign/trial_runner.h"
@@ -60,12 +61,18 @@ class Progress {
 CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   if (options.workers < 1) throw std::runtime_error("--workers: expected at least 1");
+  // One robot, one worker; every in-process worker has a rig of its own.
+  const int workers = options.robot.empty() ? options.workers : 1;
+  auto make_runner = [&] {
+    if (options.robot.empty()) return std::make_unique<TrialRunner>(scenario);
+    return std::make_unique<TrialRunner>(scenario, std::make_unique<RemoteBench>(scenario, options.robot));
+  };
   if (options.shard_count < 1 || options.shard_index < 0 || options.shard_index >= options.shard_count)
     throw std::runtime_error("--shard: expected I/N with 0 <= I < N, got " + std::to_string(options.shard_index) + "/" +
                              std::to_string(options.shard_count));
 
   // Validate everything before touching the store: the scene loads, the names resolve.
-  auto first = std::make_unique<TrialRunner>(scenario);
+  auto first = make_runner();
   const int total = static_cast<int>(first->total_trials());  // bounded by kMaxCampaignTrials
   const int slots = std::max(1, first->slots());
   auto in_shard = [&](int trial) { return (trial / slots) % options.shard_count == options.shard_index; };
@@ -121,7 +128,8 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
     std::fprintf(stderr, "%s campaign %lld '%s'%s: %d trials (%d stored, %d to run) on %d worker%s\n",
                  sum.resumed ? "resuming" : "starting", static_cast<long long>(info->id),
                  ShortForDisplay(scenario.name).c_str(), shard.c_str(), shard_total, sum.already_done,
-                 static_cast<int>(pending.size()), options.workers, options.workers > 1 ? "s" : "");
+                 static_cast<int>(pending.size()), workers, workers > 1 ? "s" : "");
+    if (!options.robot.empty()) std::fprintf(stderr, "on the robot at %s\n", options.robot.c_str());
   }
 
   // Work queue: whole layouts. A worker claims the next layout's pending trials and runs them in
@@ -137,7 +145,8 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
   std::mutex mu;  // guards the store, the summary and the progress line
   std::string fatal;
   Progress progress(options.progress, shard_total, sum.already_done);
-  const int nworkers = std::min<int>(options.workers, std::max<size_t>(1, chunks.size()));
+  const int nworkers = std::min<int>(workers, std::max<size_t>(1, chunks.size()));
+  std::string fatal_run;  // a trial that could not run at all (a lost robot link): the campaign stops
 
   auto stop_requested = [&] {
     return (options.interrupt != nullptr && options.interrupt->load()) ||
@@ -150,7 +159,14 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
       for (int index : chunks[c]) {
         if (stop_requested()) return;
         if (options.stop_after >= 0 && launched.fetch_add(1) >= options.stop_after) return;
-        TrialRecord rec = runner->Run(index);
+        TrialRecord rec;
+        try {
+          rec = runner->Run(index);
+        } catch (const std::exception& e) {
+          std::lock_guard<std::mutex> lock(mu);
+          if (fatal_run.empty()) fatal_run = e.what();
+          return;
+        }
         if (runner->interrupted()) return;  // abandoned mid-trial: not stored, rerun on resume
         rec.campaign_id = info->id;
         std::lock_guard<std::mutex> lock(mu);
@@ -175,7 +191,7 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
 
   std::vector<std::unique_ptr<TrialRunner>> runners;
   runners.push_back(std::move(first));
-  for (int w = 1; w < nworkers; ++w) runners.push_back(std::make_unique<TrialRunner>(scenario));
+  for (int w = 1; w < nworkers; ++w) runners.push_back(make_runner());
   for (auto& r : runners) {
     r->set_explain_dir(options.explain_dir);
     if (!options.record_dir.empty()) r->set_record_dir(options.record_dir);
@@ -187,6 +203,10 @@ CampaignSummary RunCampaign(const Scenario& scenario, const CampaignOptions& opt
   for (std::thread& t : threads) t.join();
   progress.Update(sum.ran, sum.gt_success, sum.robot_success, sum.sim_errors, true);
   if (!fatal.empty()) throw std::runtime_error(options.db_path + ": " + fatal);
+  if (!fatal_run.empty()) {
+    throw std::runtime_error(fatal_run + "; the " + std::to_string(sum.already_done + sum.ran) + " trials stored in " +
+                             options.db_path + " are kept: the same command resumes");
+  }
 
   sum.finished = sum.already_done + sum.ran == shard_total;
   if (sum.finished && !info->finished) store.MarkFinished(info->id);

@@ -38,6 +38,10 @@ struct CampaignOptions {
   // merged with campaign/merge.h. Resume matches the shard too.
   int shard_index = 0;
   int shard_count = 1;
+  // The robot to run on: "" = an in-process simulated rig per worker; "tcp://HOST:PORT" = the one
+  // robot `testbed serve-robot` serves there (campaign/remote_bench.h), on one worker. The trials are
+  // the same either way.
+  std::string robot;
 };
 
 struct CampaignSummary {

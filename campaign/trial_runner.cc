@@ -11,6 +11,7 @@
 #include "algorithms/haptics/touch_readout.h"
 #include "algorithms/objectbirth/hand_eye.h"
 #include "campaign/display.h"
+#include "campaign/sim_bench.h"
 #include "campaign/trial_budget.h"
 #include "campaign/trial_recording.h"
 #include "devices/drivers/recording.h"
@@ -23,8 +24,7 @@ namespace {
 
 class TruthView : public ExperimenterView {
  public:
-  TruthView(const GroundTruth& t, SimStereoCamera* camera, const SimWorld* world)
-      : t_(t), camera_(camera), world_(world) {}
+  explicit TruthView(TrialBench& bench) : t_(bench.truth()), camera_(bench.truth_camera()), world_(bench.world()) {}
   bool HasObject(const std::string& body) const override { return t_.HasObject(body); }
   Pose ObjectPose(const std::string& body) const override { return t_.BodyPose(body); }
   std::vector<std::string> Objects() const override { return t_.Objects(); }
@@ -32,7 +32,7 @@ class TruthView : public ExperimenterView {
   const SimWorld* world() const override { return world_; }
 
  private:
-  const GroundTruth& t_;
+  const WorldTruth& t_;
   SimStereoCamera* camera_;
   const SimWorld* world_;
 };
@@ -41,7 +41,7 @@ class TruthView : public ExperimenterView {
 // watched, and the one that rose most by the end of the lift becomes the target.
 class Referee : public ExecutionObserver {
  public:
-  Referee(const GroundTruth& truth, std::string target) : truth_(truth), target_(std::move(target)) {}
+  Referee(const WorldTruth& truth, std::string target) : truth_(truth), target_(std::move(target)) {}
   void OnPhase(Phase phase) override {
     if (target_.empty()) return;
     if (target_ == "*") {
@@ -83,12 +83,12 @@ class Referee : public ExecutionObserver {
   Vec3 p_EO_hold_ = Vec3::Zero();
 
  private:
-  const GroundTruth& truth_;
+  const WorldTruth& truth_;
   std::string target_;
   std::vector<std::pair<std::string, double>> z0_all_;
 };
 
-std::string LayoutJson(const GroundTruth& truth) {
+std::string LayoutJson(const WorldTruth& truth) {
   std::ostringstream o;
   o.precision(6);
   o << std::fixed << "{";
@@ -105,7 +105,7 @@ std::string LayoutJson(const GroundTruth& truth) {
 }
 
 // Nearest object to a point: the target of a world-frame grasp that names none.
-std::string NearestObject(const GroundTruth& truth, const Vec3& p) {
+std::string NearestObject(const WorldTruth& truth, const Vec3& p) {
   std::string best;
   double best_d = 1e9;
   for (const std::string& b : truth.Objects()) {
@@ -116,7 +116,7 @@ std::string NearestObject(const GroundTruth& truth, const Vec3& p) {
 }
 
 // The planned grasp, into the record (the target: as planned, or the object nearest the grasp).
-void DescribeGrasp(const PlannedGrasp& g, const GroundTruth& truth, TrialRecord* rec) {
+void DescribeGrasp(const PlannedGrasp& g, const WorldTruth& truth, TrialRecord* rec) {
   rec->grasp_name = g.name;
   rec->grasp_type = g.type;
   rec->filter_mode = g.filter_mode;
@@ -152,7 +152,7 @@ void CopyResult(const TrialRecord& o, TrialRecord* rec) {
 }
 
 // The executor's log and the referee's ground truth, into the record.
-void Score(const ExecutionLog& log, const Referee& referee, const SuccessCriteria& success, const GroundTruth& truth,
+void Score(const ExecutionLog& log, const Referee& referee, const SuccessCriteria& success, const WorldTruth& truth,
            const PlannedGrasp& g, TrialRecord* rec) {
   // "*": the object that rose most, or the nearest one if the trial ended before the lift.
   rec->target = referee.target() == "*" ? NearestObject(truth, g.X_WE.translation()) : referee.target();
@@ -173,15 +173,23 @@ void Score(const ExecutionLog& log, const Referee& referee, const SuccessCriteri
 }  // namespace
 
 TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
-  SimRigOptions opts;
-  opts.timestep = scenario.timestep;
-  opts.fingertips = scenario.fingertips;
-  try {
-    rig_ = std::make_unique<SimRig>(scenario.scene, opts);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(scenario.source_path + ": scene: " + e.what());
-  }
-  const GroundTruth& truth = rig_->truth();
+  auto sim = std::make_unique<SimBench>(scenario);
+  sim_ = sim.get();
+  bench_ = std::move(sim);
+  Validate();
+}
+
+TrialRunner::TrialRunner(const Scenario& scenario, std::unique_ptr<TrialBench> bench)
+    : scenario_(scenario), bench_(std::move(bench)) {
+  if (bench_ == nullptr) throw std::invalid_argument("TrialRunner: no bench");
+  sim_ = dynamic_cast<SimBench*>(bench_.get());
+  Validate();
+}
+
+void TrialRunner::Validate() {
+  const Scenario& scenario = scenario_;
+  Robot& robot = bench_->robot();
+  const WorldTruth& truth = bench_->truth();
   std::string objects;
   for (const std::string& o : truth.Objects()) objects += (objects.empty() ? "" : ", ") + o;
   auto require_object = [&](const std::string& field, const std::string& body) {
@@ -197,8 +205,8 @@ TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
     if (!g.target.empty()) require_object("grasps." + ShortForDisplay(g.name) + ".target", g.target);
   }
   // Execution settings must respect the device layer's safety limits, or every trial would be refused.
-  const SafetyLimits& lim = rig_->arm().limits();
-  const GripperInfo jaw = rig_->gripper().info();
+  const SafetyLimits& lim = robot.arm->limits();
+  const GripperInfo jaw = robot.gripper->info();
   auto require_at_most = [&](const char* field, double value, double limit, const char* unit) {
     if (value > limit) {
       throw std::runtime_error(scenario.source_path + ": " + field + ": expected at most " + std::to_string(limit) +
@@ -223,36 +231,42 @@ TrialRunner::TrialRunner(const Scenario& scenario) : scenario_(scenario) {
   }
   // FSR tips report raw counts: the robot compares newtons through the host's inverse (the nominal
   // electronics and the paper's sum calibration), as a real rig's software would.
-  if (FingertipSensor* t = rig_->robot().tactile) {
+  if (FingertipSensor* t = robot.tactile) {
     const std::vector<TipInfo> tips = t->tips();
     if (!tips.empty() && tips[0].unit == "counts") readout_ = std::make_unique<haptics::FsrTouchReadout>();
   }
-  layout_ = std::make_unique<LayoutRandomiser>(&rig_->world(), scenario.randomise);
   source_ = MakeGraspSource(scenario);
-  ValidateTrialBudget(scenario, source_->slots(), rig_->world().timestep(), lim);
-  step_limit_ = TrialStepLimit(EstimateTrialBudget(scenario, rig_->world().timestep(), lim));
+  const double timestep = bench_->counters().timestep;
+  ValidateTrialBudget(scenario, source_->slots(), timestep, lim);
+  step_limit_ = TrialStepLimit(EstimateTrialBudget(scenario, timestep, lim));
   scene_stem_ = std::filesystem::path(scenario.scene).stem().string();
-  if (source_->needs_camera()) {
-    // Validates the camera names and the image size now; the GL context comes with the first trial.
-    try {
-      camera_ = MakeCamera(scenario);
-    } catch (const std::exception& err) {
-      throw std::runtime_error(scenario.source_path + ": generator." + source_->name() +
-                               ": the grasp source needs the stereo camera: " + err.what());
-    }
+  // Validates the camera names and the image size now; the GL context comes with the first trial.
+  if (source_->needs_camera()) MakeCamera("generator." + source_->name() + ": the grasp source");
+}
+
+void TrialRunner::MakeCamera(const std::string& who) {
+  try {
+    camera_ = bench_->camera();
+  } catch (const std::exception& err) {
+    throw std::runtime_error(scenario_.source_path + ": " + who + " needs the stereo camera: " + err.what());
   }
+}
+
+SimRig& TrialRunner::rig() {
+  if (sim_ == nullptr) throw std::logic_error("TrialRunner::rig(): the bench is " + bench_->where());
+  return sim_->rig();
 }
 
 TrialRunner::~TrialRunner() = default;
 
-Robot& TrialRunner::robot() { return recording_ != nullptr ? recording_->robot() : rig_->robot(); }
+Robot& TrialRunner::robot() { return recording_ != nullptr ? recording_->robot() : bench_->robot(); }
 
 void TrialRunner::set_record_dir(const std::string& dir) {
   record_dir_ = dir;
   recording_.reset();
   if (dir.empty()) return;
   WriteRecordingHeader(dir, scenario_);
-  recording_ = std::make_unique<RecordingRobot>(rig_->robot());
+  recording_ = std::make_unique<RecordingRobot>(bench_->robot());
 }
 
 void TrialRunner::BeginRecording(int index) {
@@ -298,27 +312,12 @@ void TrialRunner::EndRecording(const TrialRecord& r) {
   std::filesystem::rename(tmp, final_dir);
 }
 
-std::unique_ptr<SimStereoCamera> TrialRunner::MakeCamera(const Scenario& scenario) const {
-  SimStereoCameraOptions options;
-  options.render.width = scenario.camera.width;
-  options.render.height = scenario.camera.height;
-  options.realism = scenario.camera.realism;
-  return std::make_unique<SimStereoCamera>(rig_->world(), options);
-}
-
 void TrialRunner::set_after_grasp(AfterGrasp f) {
   after_grasp_ = std::move(f);
-  if (after_grasp_ && camera_ == nullptr) {
-    try {
-      camera_ = MakeCamera(scenario_);
-    } catch (const std::exception& err) {
-      throw std::runtime_error(scenario_.source_path +
-                               ": the phase after the grasp needs the stereo camera: " + err.what());
-    }
-  }
+  if (after_grasp_ && camera_ == nullptr) MakeCamera("the phase after the grasp");
 }
 
-void TrialRunner::set_interrupt(const std::atomic<bool>* flag) { rig_->world().set_interrupt(flag); }
+void TrialRunner::set_interrupt(const std::atomic<bool>* flag) { bench_->set_interrupt(flag); }
 
 void TrialRunner::EnsureCamera() {
   if (camera_ == nullptr) return;
@@ -328,20 +327,18 @@ void TrialRunner::EnsureCamera() {
     }
     if (Status s = camera_->activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
   }
-  StereoCamera* cam =
-      estimated_camera_ != nullptr ? estimated_camera_.get() : static_cast<StereoCamera*>(camera_.get());
-  rig_->robot().camera = cam;
+  StereoCamera* cam = estimated_camera_ != nullptr ? estimated_camera_.get() : camera_;
+  bench_->robot().camera = cam;
   if (recording_ != nullptr) recording_->set_camera(cam);
 }
 
 void TrialRunner::CalibrateCamera() {
-  SimWorld& world = rig_->world();
-  if (Status s = rig_->Reset(); !s.ok()) throw std::runtime_error(s.ToString());
-  world.set_step_limit(-1);
+  if (Status s = bench_->Reset(); !s.ok()) throw std::runtime_error(s.ToString());
+  bench_->SetStepBudget(-1);
   EnsureCamera();
-  const objectbirth::HandEyeResult he = objectbirth::CalibrateHandEye(rig_->robot(), objectbirth::HandEyeParams{});
+  const objectbirth::HandEyeResult he = objectbirth::CalibrateHandEye(bench_->robot(), objectbirth::HandEyeParams{});
   if (!he.ok) throw std::runtime_error(scenario_.source_path + ": camera_calibration: estimated: " + he.error);
-  auto cam = std::make_unique<RecalibratedStereoCamera>(camera_.get(), he.X_WC1);
+  auto cam = std::make_unique<RecalibratedStereoCamera>(camera_, he.X_WC1);
   if (Status s = cam->configure(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
   if (Status s = cam->activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
   estimated_camera_ = std::move(cam);
@@ -392,8 +389,8 @@ void TrialRunner::Explain(const TrialRecord& rec) {
 // time are counted from here.
 struct TrialRunner::TrialClock {
   using WallClock = std::chrono::steady_clock;
-  explicit TrialClock(const SimWorld& world)
-      : wall0(WallClock::now()), steps0(world.step_count()), step_s0(world.step_seconds()) {}
+  explicit TrialClock(const PhysicsCounters& world)
+      : wall0(WallClock::now()), steps0(world.steps), step_s0(world.step_seconds) {}
   WallClock::time_point wall0;
   int64_t steps0;
   double step_s0;
@@ -410,17 +407,17 @@ TrialRecord TrialRunner::NewRecord(int index) const {
 }
 
 TrialRecord& TrialRunner::Finish(TrialRecord& r, const TrialClock& start) {
-  SimWorld& world = rig_->world();
-  if (world.interrupted()) {  // abandoned, not a result
+  const PhysicsCounters world = bench_->counters();
+  if (world.interrupted) {  // abandoned, not a result
     interrupted_ = true;
     r.outcome = Outcome::kSimError;
     r.error = "interrupted";
   }
-  r.steps = world.step_count() - start.steps0;
+  r.steps = world.steps - start.steps0;
   // MuJoCo resets the state (time included) when it detects instability, so after a divergence
   // the simulated time is only known from the step count.
-  r.sim_time = world.diverged() ? static_cast<double>(r.steps) * world.timestep() : world.time();
-  r.step_time = world.step_seconds() - start.step_s0;
+  r.sim_time = world.diverged ? static_cast<double>(r.steps) * world.timestep : world.time;
+  r.step_time = world.step_seconds - start.step_s0;
   r.wall_time = std::chrono::duration<double>(TrialClock::WallClock::now() - start.wall0).count();
   EndRecording(r);
   return r;
@@ -442,12 +439,11 @@ TrialRecord TrialRunner::RecordEmptySlot(TrialRecord& rec, const TrialClock& sta
 }
 
 bool TrialRunner::SettleLayout(TrialRecord* rec) {
-  SimWorld& world = rig_->world();
-  if (Status s = rig_->Reset(); !s.ok()) throw std::runtime_error(s.ToString());
-  world.set_step_limit(world.step_count() + step_limit_);
-  layout_->Apply(rec->trial_seed);
-  if (Status s = rig_->Resync(); !s.ok()) throw std::runtime_error(s.ToString());
-  if (Status s = world.Step(std::max(1, static_cast<int>(std::lround(scenario_.settle_time / world.timestep()))));
+  if (Status s = bench_->Reset(); !s.ok()) throw std::runtime_error(s.ToString());
+  bench_->SetStepBudget(step_limit_);
+  if (Status s = bench_->ApplyLayout(rec->trial_seed); !s.ok()) throw std::runtime_error(s.ToString());
+  const double timestep = bench_->counters().timestep;
+  if (Status s = bench_->Settle(std::max(1, static_cast<int>(std::lround(scenario_.settle_time / timestep))));
       !s.ok()) {
     rec->outcome = Outcome::kSimError;
     rec->error = "settling: " + s.message();
@@ -459,12 +455,12 @@ bool TrialRunner::SettleLayout(TrialRecord* rec) {
 void TrialRunner::PlanLayout(const TrialRecord& rec) {
   EnsureCamera();
   // Realism (off by default): the plan's images follow from the layout alone, whichever worker plans.
-  if (camera_ != nullptr) camera_->ReseedRealism(rec.trial_seed);
+  if (camera_ != nullptr) bench_->ReseedCamera(rec.trial_seed, 0);
   planned_layout_ = -1;
   source_->SetLayout(rec.layout_index, rec.trial_seed);
   // Only an experimenter's source gets the view of ground truth (campaign/grasp_source.h).
   if (auto* x = dynamic_cast<ExperimenterGraspSource*>(source_.get())) {
-    TruthView view(rig_->truth(), camera_.get(), &rig_->world());
+    TruthView view(*bench_);
     plan_ = x->Plan(robot(), view);
   } else if (auto* r = dynamic_cast<RobotGraspSource*>(source_.get())) {
     plan_ = r->Plan(robot());
@@ -500,22 +496,22 @@ void TrialRunner::ExecuteAndScore(const PlannedGrasp& g, bool explain, const Tri
   ExecutionParams params = ExecutionParamsFor(scenario_);
   params.readout = readout_.get();
   if (g.max_pinch_width >= 0.0) params.max_pinch_width = g.max_pinch_width;
-  Referee referee(rig_->truth(), rec->target);
+  Referee referee(bench_->truth(), rec->target);
   if (recording_ != nullptr) record_grasp_ = PlannedGraspJson(g).dump();
   const ExecutionLog log = ExecuteGrasp(robot(), plan, params, &referee);
   if (recording_ != nullptr) {
     record_executed_ = true;
     record_log_ = ExecutionLogJson(log).dump();
   }
-  Score(log, referee, scenario_.success, rig_->truth(), g, rec);
+  Score(log, referee, scenario_.success, bench_->truth(), g, rec);
   if (!RecordPhysicsFailure(rec)) {
     if (explain) Explain(*rec);
     if (after_grasp_) RunAfterGrasp(*rec);
   }
   // Only a trial whose physics held (checked again: the phase after the grasp steps the world too)
   // may stand for its duplicates.
-  SimWorld& world = rig_->world();
-  if (!world.diverged() && !world.over_budget() && !world.interrupted()) {
+  const PhysicsCounters world = bench_->counters();
+  if (!world.diverged && !world.over_budget && !world.interrupted) {
     TrialRecord& kept = executed_[rec->grasp_index];
     kept = *rec;
     Finish(kept, start);
@@ -523,17 +519,17 @@ void TrialRunner::ExecuteAndScore(const PlannedGrasp& g, bool explain, const Tri
 }
 
 bool TrialRunner::RecordPhysicsFailure(TrialRecord* rec) {
-  SimWorld& world = rig_->world();
-  if (world.diverged()) {
+  const PhysicsCounters world = bench_->counters();
+  if (world.diverged) {
     rec->outcome = Outcome::kSimError;
-    rec->error = world.divergence();
+    rec->error = world.divergence;
     rec->gt_lifted = rec->gt_held = rec->gt_success = false;
     return true;
   }
-  if (world.over_budget() || world.interrupted()) {
+  if (world.over_budget || world.interrupted) {
     rec->outcome = Outcome::kSimError;
     rec->error =
-        world.interrupted() ? "interrupted" : "step budget of " + std::to_string(step_limit_) + " steps exhausted";
+        world.interrupted ? "interrupted" : "step budget of " + std::to_string(step_limit_) + " steps exhausted";
     rec->gt_lifted = rec->gt_held = rec->gt_success = false;
     return true;
   }
@@ -544,15 +540,14 @@ void TrialRunner::RunAfterGrasp(const TrialRecord& rec) {
   EnsureCamera();
   // Same light as the layout's plan (the exposure follows the layout's seed), but frames of its own per
   // grasp slot, so the noise never repeats the plan's.
-  if (camera_ != nullptr) camera_->ReseedRealism(rec.trial_seed, (static_cast<uint64_t>(rec.grasp_index) + 1) << 32);
-  rig_->world().set_step_limit(-1);  // the grasp's budget does not cover the extra phase
-  TruthView view(rig_->truth(), camera_.get(), &rig_->world());
-  after_grasp_(rec, rig_->robot(), view);
+  if (camera_ != nullptr) bench_->ReseedCamera(rec.trial_seed, (static_cast<uint64_t>(rec.grasp_index) + 1) << 32);
+  bench_->SetStepBudget(-1);  // the grasp's budget does not cover the extra phase
+  TruthView view(*bench_);
+  after_grasp_(rec, bench_->robot(), view);
 }
 
 TrialRecord TrialRunner::Run(int index) {
-  SimWorld& world = rig_->world();
-  TrialClock start(world);
+  TrialClock start(bench_->counters());
   interrupted_ = false;
   TrialRecord rec = NewRecord(index);
   // A slot the cached plan of this layout leaves empty is no trial: no reset, no physics.
@@ -561,11 +556,12 @@ TrialRecord TrialRunner::Run(int index) {
   try {
     if (scenario_.camera_calibration == "estimated" && camera_ != nullptr && estimated_camera_ == nullptr) {
       CalibrateCamera();
-      start.steps0 = world.step_count();  // the calibration is not part of the trial
-      start.step_s0 = world.step_seconds();
+      const PhysicsCounters now = bench_->counters();
+      start.steps0 = now.steps;  // the calibration is not part of the trial
+      start.step_s0 = now.step_seconds;
     }
     if (!SettleLayout(&rec)) return Finish(rec, start);
-    rec.layout_json = LayoutJson(rig_->truth());
+    rec.layout_json = LayoutJson(bench_->truth());
     BeginRecording(index);
 
     // The plan depends only on the layout; a source may be expensive (perception), so plan once.
@@ -575,7 +571,7 @@ TrialRecord TrialRunner::Run(int index) {
     if (SlotIsEmpty(rec)) return RecordEmptySlot(rec, start);
     rec.plan_info = plan_info_;
     const PlannedGrasp& g = plan_[rec.grasp_index];
-    DescribeGrasp(g, rig_->truth(), &rec);
+    DescribeGrasp(g, bench_->truth(), &rec);
 
     // A grasp identical to an earlier slot of this layout (e.g. the same pair drawn in two filter
     // modes) starts from the same settled state, so its trial would repeat that one exactly: reuse it.
@@ -586,6 +582,14 @@ TrialRecord TrialRunner::Run(int index) {
     rec.outcome = Outcome::kSimError;
     rec.error = e.what();
     rec.gt_lifted = rec.gt_held = rec.gt_success = false;
+  }
+  // A bench that broke (the robot's link lost) gave this trial no fair chance: it is not a result.
+  if (const std::string why = bench_->broken(); !why.empty()) {
+    if (recording_ != nullptr) recording_->End();
+    if (!record_tmp_.empty()) std::filesystem::remove_all(record_tmp_);
+    record_tmp_.clear();
+    throw std::runtime_error("robot " + bench_->where() + ": " + why + " (trial " + std::to_string(index) +
+                             " not stored)");
   }
   return Finish(rec, start);
 }

@@ -1,8 +1,9 @@
-// Runs the trials of one scenario on one simulated rig (one worker). Each trial: reset the world,
+// Runs the trials of one scenario on one bench (one worker): an in-process simulated rig, or a
+// simulator behind the loopback robot protocol (campaign/trial_bench.h). Each trial: reset the world,
 // randomise the layout (seeded by the layout index, so every worker count gives the same layout),
 // settle, plan, execute through the device layer, and score with ground truth.
-// A grasp source that needs_camera() gets a SimStereoCamera on the rig's world as robot.camera; its
-// GL context is made on the first trial, on the thread that runs the trials (one runner, one thread).
+// A grasp source that needs_camera() gets the bench's stereo camera as robot.camera; its GL context
+// is made on the first trial, on the thread that runs the trials (one runner, one thread).
 #pragma once
 
 #include <atomic>
@@ -16,19 +17,24 @@
 #include "campaign/grasp_source.h"
 #include "campaign/layout.h"
 #include "campaign/scenario.h"
+#include "campaign/trial_bench.h"
 #include "campaign/trial_record.h"
-#include "sim/sim_rig.h"
 
 namespace tb {
 
-class SimStereoCamera;
 class RecordingRobot;
+class SimBench;
+class SimRig;
 
 class TrialRunner {
  public:
   // Loads the scene and checks every body the scenario names; throws std::runtime_error naming the
   // scenario file and field on any mismatch.
+  // On an in-process simulated rig (campaign/sim_bench.h).
   explicit TrialRunner(const Scenario& scenario);
+  // On the given bench (e.g. a remote robot, campaign/remote_bench.h), which must serve the
+  // scenario's scene.
+  TrialRunner(const Scenario& scenario, std::unique_ptr<TrialBench> bench);
   ~TrialRunner();
 
   int slots() const { return source_->slots(); }
@@ -44,7 +50,9 @@ class TrialRunner {
   void set_interrupt(const std::atomic<bool>* flag);
   bool interrupted() const { return interrupted_; }  // of the last Run()
 
-  SimRig& rig() { return *rig_; }
+  // The in-process rig; throws std::logic_error on any other bench.
+  SimRig& rig();
+  TrialBench& bench() { return *bench_; }
   // The hand-eye estimate's error against the model's camera pose (camera_calibration: estimated,
   // after the first trial that needed the camera); negative before.
   double hand_eye_error_mm() const { return hand_eye_error_mm_; }
@@ -61,7 +69,8 @@ class TrialRunner {
   // A phase after the grasp (e.g. "birth of an object", evaluation/birth.h): called after every
   // executed grasp that did not end in a simulation error, while the robot still holds what it
   // grasped, with the trial's record and the experimenter's view (for scoring only). Setting one
-  // gives the robot a stereo camera and turns off the reuse of duplicate grasps' trials.
+  // gives the robot a stereo camera and turns off the reuse of duplicate grasps' trials. Throws
+  // std::runtime_error if the bench has no camera to give.
   using AfterGrasp = std::function<void(const TrialRecord& record, Robot& robot, const ExperimenterView& view)>;
   void set_after_grasp(AfterGrasp f);
 
@@ -97,15 +106,16 @@ class TrialRunner {
   bool RecordPhysicsFailure(TrialRecord* rec);
   void RunAfterGrasp(const TrialRecord& rec);  // after_grasp_, with the camera and no step limit
 
+  void Validate();  // the constructor's checks of the scenario against the bench's scene and limits
+  void MakeCamera(const std::string& who);  // camera_, from the bench; throws naming `who`
+
   Scenario scenario_;
-  std::unique_ptr<SimRig> rig_;
-  std::unique_ptr<LayoutRandomiser> layout_;
+  std::unique_ptr<TrialBench> bench_;
+  SimBench* sim_ = nullptr;  // bench_, when it is the in-process one
   std::unique_ptr<GraspSource> source_;
   std::string scene_stem_;
-  // The robot's stereo camera as the scenario's camera block sets it (size, realism).
-  std::unique_ptr<SimStereoCamera> MakeCamera(const Scenario& scenario) const;
 
-  std::unique_ptr<SimStereoCamera> camera_;         // only if the source needs_camera()
+  StereoCamera* camera_ = nullptr;                  // the bench's; only if the source needs_camera()
   std::unique_ptr<StereoCamera> estimated_camera_;  // camera_ seen through the robot's own calibration
   std::unique_ptr<TouchReadout> readout_;           // raw-count (FSR) tips: their calibrated inverse
   std::string explain_dir_;

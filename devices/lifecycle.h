@@ -36,6 +36,8 @@ class Component {
   LifecycleState state() const { return state_; }
   const std::string& name() const { return name_; }
   bool active() const { return state_ == LifecycleState::kActive; }
+  // Why the device faulted (empty unless state() is kError).
+  const std::string& fault_reason() const { return fault_reason_; }
 
  protected:
   // Driver hooks; the default does nothing and succeeds. A failing hook leaves the state unchanged.

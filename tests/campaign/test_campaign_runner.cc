@@ -30,6 +30,7 @@
 #include "campaign/scenario_yaml.h"
 #include "campaign/trial_budget.h"
 #include "campaign/trial_runner.h"
+#include "sim/sim_rig.h"
 #include "tests/apps/trial_compare.h"
 
 namespace fs = std::filesystem;

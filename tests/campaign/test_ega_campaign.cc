@@ -27,6 +27,7 @@
 #include "campaign/scenario_yaml.h"
 #include "campaign/trial_runner.h"
 #include "sim/render/sim_stereo_camera.h"
+#include "sim/sim_rig.h"
 #include "tests/apps/trial_compare.h"
 
 namespace fs = std::filesystem;

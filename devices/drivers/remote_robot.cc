@@ -1,0 +1,267 @@
+#include "devices/drivers/remote_robot.h"
+
+#include <unistd.h>
+
+#include <stdexcept>
+
+namespace tb {
+
+using link::Msg;
+
+// ---- RobotLink -------------------------------------------------------------------------------
+RobotLink::RobotLink(const std::string& url, const std::string& scenario_yaml, const std::string& scenario_path,
+                     double reply_timeout_s)
+    : url_(url), timeout_s_(reply_timeout_s) {
+  std::string host, error;
+  int port = 0;
+  if (!link::ParseTcpUrl(url, &host, &port, &error)) throw std::runtime_error("--robot: " + error);
+  fd_ = link::ConnectTcp(host, port, 10.0, &error);
+  if (fd_ < 0) throw std::runtime_error(url + ": " + error + " (is `testbed serve-robot` running there?)");
+  link::Writer w;
+  w.U32(link::kVersion);
+  w.Str(scenario_yaml);
+  w.Str(scenario_path);
+  std::string rest;
+  const Status s = Call(Msg::kHello, w.take(), &rest);
+  if (!s.ok()) throw std::runtime_error(url + ": the robot refused the scenario: " + s.message());
+  try {
+    link::Reader r(rest);
+    info_.scene = r.Str();
+    info_.period = r.F64();
+    info_.arm_name = r.Str();
+    info_.arm_limits = r.Limits();
+    info_.gripper_name = r.Str();
+    info_.gripper_limits = r.Limits();
+    info_.gripper = r.GripperInfo();
+    info_.has_tactile = r.Bool();
+    info_.tactile_name = r.Str();
+    info_.tips = r.Tips();
+  } catch (const link::WireError& e) {
+    throw std::runtime_error(url + ": malformed hello reply: " + e.what());
+  }
+}
+
+RobotLink::~RobotLink() {
+  if (fd_ >= 0) {
+    if (broken_.empty()) {
+      std::string ignored;
+      link::SendFrame(fd_, {Msg::kBye, ++seq_, {}}, &ignored);
+    }
+    ::close(fd_);
+  }
+}
+
+Status RobotLink::Break(const std::string& why) {
+  if (broken_.empty()) broken_ = why;
+  return {StatusCode::kFault, url_ + ": " + broken_};
+}
+
+Status RobotLink::Call(Msg type, const std::string& payload, std::string* rest) {
+  if (!broken_.empty()) return {StatusCode::kFault, url_ + ": " + broken_};
+  if (interrupt_ != nullptr && interrupt_->load()) {
+    interrupted_ = true;
+    return {StatusCode::kFault, "interrupted"};
+  }
+  const bool timed = type == Msg::kClockSleep;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string error;
+  link::Frame f{type, ++seq_, payload};
+  if (!link::SendFrame(fd_, f, &error)) return Break("connection lost: " + error);
+  link::Frame reply;
+  if (!link::ReceiveFrame(fd_, timeout_s_, &reply, &error)) {
+    return Break(error == "timed out" ? "no reply to " + std::string(link::ToString(type)) + " within " +
+                                            std::to_string(timeout_s_) + " s"
+                                      : "connection lost: " + error);
+  }
+  if (reply.seq != f.seq || reply.type != type) {
+    return Break("reply out of sequence (" + std::string(link::ToString(reply.type)) + " #" +
+                 std::to_string(reply.seq) + " for " + link::ToString(type) + " #" + std::to_string(f.seq) + ")");
+  }
+  ++stats_.calls;
+  stats_.bytes_out += static_cast<int64_t>(payload.size() + 12);
+  stats_.bytes_in += static_cast<int64_t>(reply.payload.size() + 12);
+  if (timed) stats_.sleep_rtt_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  try {
+    link::Reader r(reply.payload);
+    Status s = r.Status();
+    if (rest != nullptr) {
+      const size_t used = 1 + 4 + s.message().size();
+      *rest = reply.payload.substr(used);
+    }
+    return s;
+  } catch (const link::WireError& e) {
+    return Break(std::string("malformed reply to ") + link::ToString(type) + ": " + e.what());
+  }
+}
+
+// ---- Device proxies ----------------------------------------------------------------------------
+namespace {
+
+// A device request's reply: status, then the robot-side device state, then the value (if ok).
+// Mirrors a robot-side fault into `device` and breaks the device on a broken link.
+template <class Device, class Parse>
+Status Exchange(RobotLink* link, Device* device, Msg type, const std::string& payload, Parse parse) {
+  std::string rest;
+  Status s = link->Call(type, payload, &rest);
+  if (!link->broken().empty()) return device->Fault("robot link: " + link->broken());
+  if (link->interrupted()) return s;
+  try {
+    link::Reader r(rest);
+    const link::Reader::Device d = r.DeviceState();
+    if (d.state == LifecycleState::kError && device->state() != LifecycleState::kError) device->Fault(d.fault_reason);
+    if (s.ok()) parse(r);
+  } catch (const link::WireError& e) {
+    return device->Fault(std::string("robot link: malformed ") + link::ToString(type) + " reply: " + e.what());
+  }
+  return s;
+}
+
+}  // namespace
+
+class RemoteRobot::Clock : public tb::Clock {
+ public:
+  explicit Clock(RobotLink* link) : link_(link) {}
+  Timestamp now() const override {
+    std::string rest;
+    if (!link_->Call(Msg::kClockNow, {}, &rest).ok()) return last_;
+    try {
+      link::Reader r(rest);
+      last_ = r.F64();
+    } catch (const link::WireError&) {
+    }
+    return last_;
+  }
+  Status sleep_for(double seconds) override {
+    link::Writer w;
+    w.F64(seconds);
+    return link_->Call(Msg::kClockSleep, w.take(), nullptr);
+  }
+  double period() const override { return link_->info().period; }
+
+ private:
+  RobotLink* link_;
+  mutable Timestamp last_ = 0.0;  // returned when the link is broken (now() cannot fail)
+};
+
+class RemoteRobot::Arm : public EndEffector {
+ public:
+  explicit Arm(RobotLink* link) : EndEffector(link->info().arm_name, link->info().arm_limits), link_(link) {}
+  double period() const override { return link_->info().period; }
+  Status Fault(const std::string& why) { return fault(why); }
+
+ protected:
+  Status do_write_setpoint(const Pose& X_WE) override {
+    link::Writer w;
+    w.Pose(X_WE);
+    return Exchange(link_, this, Msg::kArmWrite, w.take(), [](link::Reader&) {});
+  }
+  Result<EndEffectorState> do_read() override {
+    Result<EndEffectorState> out;
+    out.status = Exchange(link_, this, Msg::kArmRead, {}, [&](link::Reader& r) { out.value = r.ArmState(); });
+    return out;
+  }
+
+ private:
+  RobotLink* link_;
+};
+
+class RemoteRobot::Grip : public Gripper {
+ public:
+  explicit Grip(RobotLink* link) : Gripper(link->info().gripper_name, link->info().gripper_limits), link_(link) {}
+  GripperInfo info() const override { return link_->info().gripper; }
+  Status Fault(const std::string& why) { return fault(why); }
+
+ protected:
+  Status do_command(const GripperCommand& cmd) override {
+    link::Writer w;
+    w.GripperCommand(cmd);
+    return Exchange(link_, this, Msg::kGripCommand, w.take(), [](link::Reader&) {});
+  }
+  Result<GripperState> do_read() override {
+    Result<GripperState> out;
+    out.status = Exchange(link_, this, Msg::kGripRead, {}, [&](link::Reader& r) { out.value = r.GripperState(); });
+    return out;
+  }
+
+ private:
+  RobotLink* link_;
+};
+
+class RemoteRobot::Tactile : public FingertipSensor {
+ public:
+  explicit Tactile(RobotLink* link) : FingertipSensor(link->info().tactile_name), link_(link) {}
+  std::vector<TipInfo> tips() const override { return link_->info().tips; }
+  Status Fault(const std::string& why) { return fault(why); }
+
+ protected:
+  Result<TactileFrame> do_read() override {
+    Result<TactileFrame> out;
+    out.status = Exchange(link_, this, Msg::kTactileRead, {}, [&](link::Reader& r) { out.value = r.Tactile(); });
+    return out;
+  }
+
+ private:
+  RobotLink* link_;
+};
+
+class RemoteRobot::Camera : public StereoCamera {
+ public:
+  explicit Camera(RobotLink* link) : StereoCamera("remote_stereo_camera"), link_(link) {}
+  const StereoCalibration& calibration() const override { return calibration_; }
+  Status Fault(const std::string& why) { return fault(why); }
+
+ protected:
+  Status on_configure() override {
+    return Exchange(link_, this, Msg::kCamConfigure, {}, [&](link::Reader& r) { calibration_ = r.Calibration(); });
+  }
+  Status on_activate() override {
+    return Exchange(link_, this, Msg::kCamActivate, {}, [](link::Reader&) {});
+  }
+  Status on_deactivate() override {
+    return Exchange(link_, this, Msg::kCamDeactivate, {}, [](link::Reader&) {});
+  }
+  Result<StereoFrame> do_capture() override {
+    Result<StereoFrame> out;
+    out.status = Exchange(link_, this, Msg::kCamCapture, {}, [&](link::Reader& r) { out.value = r.Frame(); });
+    return out;
+  }
+
+ private:
+  RobotLink* link_;
+  StereoCalibration calibration_;
+};
+
+// ---- RemoteRobot -------------------------------------------------------------------------------
+RemoteRobot::RemoteRobot(RobotLink* link) : link_(link) {
+  clock_ = std::make_unique<Clock>(link);
+  arm_ = std::make_unique<Arm>(link);
+  gripper_ = std::make_unique<Grip>(link);
+  if (link->info().has_tactile) tactile_ = std::make_unique<Tactile>(link);
+  robot_.clock = clock_.get();
+  robot_.arm = arm_.get();
+  robot_.gripper = gripper_.get();
+  robot_.tactile = tactile_.get();
+  for (Component* c : devices()) {
+    if (Status s = c->configure(); !s.ok()) throw std::runtime_error(link->url() + ": " + s.message());
+    if (Status s = c->activate(); !s.ok()) throw std::runtime_error(link->url() + ": " + s.message());
+  }
+}
+
+RemoteRobot::~RemoteRobot() = default;
+
+std::vector<Component*> RemoteRobot::devices() {
+  std::vector<Component*> d{arm_.get(), gripper_.get()};
+  if (tactile_ != nullptr) d.push_back(tactile_.get());
+  return d;
+}
+
+StereoCamera* RemoteRobot::camera() {
+  if (camera_ == nullptr) {
+    const Status s = link_->Call(Msg::kCamCreate, {}, nullptr);
+    if (!s.ok()) throw std::runtime_error(s.message());
+    camera_ = std::make_unique<Camera>(link_);
+  }
+  return camera_.get();
+}
+
+}  // namespace tb
