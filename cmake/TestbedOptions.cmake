@@ -84,6 +84,9 @@ function(tb_add_test name)
   target_compile_definitions(${name} PRIVATE TB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              TB_BINARY_DIR="${CMAKE_BINARY_DIR}")
   set(labels ${ARG_LABELS})
+  # -w NoTests: a CTest entry that matches no test case fails instead of passing with nothing run
+  # (catch_discover_tests splits a test case's name at ';', and each half then matched nothing).
   catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+                       EXTRA_ARGS -w NoTests
                        PROPERTIES LABELS "${labels}" TIMEOUT 600)
 endfunction()

@@ -25,3 +25,6 @@ foreach(check "calibration;4;0" "other_layouts;8;2000")
   set_tests_properties(campaign.table2_reproduction.${what} PROPERTIES LABELS paper
     ENVIRONMENT "TB_BUILD_DIR=${CMAKE_BINARY_DIR};TB_SWEEP_MIN_WITHIN=12;TB_SWEEP_LAYOUTS=${layouts};TB_SWEEP_SEED_OFFSET=${offset}")
 endforeach()
+# The loopback robot: campaigns over serve-robot on a thread give the in-process trials; a lost robot
+# stops the campaign and a new one resumes it (about 15 s).
+tb_add_test(test_robot_server SOURCES test_robot_server.cc DEPS tb_campaign LABELS campaign)

@@ -103,7 +103,7 @@ TEST_CASE("Exp. 1 force invariance: the shares do not depend on the stop force o
   CHECK(Metric(r, "mean_within_group_std_instant_stop") > 2 * paper::kExp1WithinGroupStd);
 }
 
-TEST_CASE("Exp. 4 roll × tilt (MicroNav): ΔP ≈ tan(tilt) up to 22.5°, then it falls; roll recovered",
+TEST_CASE("Exp. 4 roll × tilt (MicroNav): ΔP ≈ tan(tilt) up to 22.5°, then it falls, roll recovered",
           "[experiments][slow]") {
   ExperimentSpec spec = Shipped("roll_tilt_micronav");
   spec.tilts_rad = {0.0, 11.25 * kDeg, 22.5 * kDeg, 33.75 * kDeg};

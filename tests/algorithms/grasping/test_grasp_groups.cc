@@ -63,7 +63,7 @@ TEST_CASE("3D collinearity: closed-form cases", "[grasping][groups]") {
   CHECK_THAT(Collinearity3D({0, 0, 0}, x, {0, 0, 0}, y), WithinAbs(0.0, 1e-12));
 }
 
-TEST_CASE("a straight contour is one group; a corner splits it in two", "[grasping][groups]") {
+TEST_CASE("a straight contour is one group, a corner splits it in two", "[grasping][groups]") {
   Contour c;
   Line(&c, {0, 0, 0}, {1, 0, 0}, 10);
   GraspGroups g = GroupGraspPrimitives(c.X, c.t, c.links);
@@ -73,8 +73,9 @@ TEST_CASE("a straight contour is one group; a corner splits it in two", "[graspi
   CHECK(g.small[0] == std::vector<int>{1});
   CHECK(g.small[5] == (std::vector<int>{4, 6}));
 
-  // An L: the second leg starts 8 mm beyond the first leg's end, turned by 90°; the link across the
-  // corner is a candidate, the per-link limit (20° by default) refuses the union.
+  // An L: the second leg starts 8 mm beyond the first leg's end, turned by 90°. By default the link
+  // across the corner fails the 3D collinearity test (col3 = 1 − sin 45° ≈ 0.29 < 0.7) and is dropped
+  // before any union is tried: two groups, and the small groups do not see across the corner.
   Line(&c, {0.08, 0.0, 0}, {0, 1, 0}, 10);
   c.links.emplace_back(9, 10);
   g = GroupGraspPrimitives(c.X, c.t, c.links);
@@ -82,11 +83,21 @@ TEST_CASE("a straight contour is one group; a corner splits it in two", "[graspi
   CHECK(g.group[0] == g.group[9]);
   CHECK(g.group[10] == g.group[19]);
   CHECK(g.group[0] != g.group[10]);
+  CHECK(g.links_kept == 18);
+  CHECK(g.unions_refused == 0);
+  CHECK(std::find(g.small[9].begin(), g.small[9].end(), 10) == g.small[9].end());
+
+  // With the 3D test off the corner link is a candidate, and the per-link turn limit (20° by
+  // default) refuses the union; the small groups then see across the corner (they are
+  // neighbourhoods, not groups).
+  GraspGroupParams p;
+  p.min_collinearity = 0.0;
+  g = GroupGraspPrimitives(c.X, c.t, c.links, p);
+  CHECK(g.num_groups == 2);
+  CHECK(g.links_kept == 19);
   CHECK(g.unions_refused == 1);
-  // The small groups still see across the corner (they are neighbourhoods, not groups).
   CHECK(std::find(g.small[9].begin(), g.small[9].end(), 10) != g.small[9].end());
   // The cumulative limit alone refuses it as well; with neither limit (both 90°) the corner joins them.
-  GraspGroupParams p;
   p.max_link_turn_deg = 90.0;
   p.max_turn_deg = 60.0;
   CHECK(GroupGraspPrimitives(c.X, c.t, c.links, p).num_groups == 2);

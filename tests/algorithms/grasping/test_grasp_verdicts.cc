@@ -131,7 +131,7 @@ TEST_CASE("an opening grasp that is not EGA4 and opens fully is opened_no_contac
   CHECK(log.outcome == tb::Outcome::kOpenedNoContact);
 }
 
-TEST_CASE("an opening grasp bearing on both finger sides holds; on one side it is lost", "[grasping][verdict]") {
+TEST_CASE("an opening grasp bearing on both finger sides holds, on one side it is lost", "[grasping][verdict]") {
   SECTION("both sides: success (EGA4 passes R_fc, then holds)") {
     Rig r;
     r.gripper.open_stop = 0.04;

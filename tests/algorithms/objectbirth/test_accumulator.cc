@@ -178,7 +178,7 @@ TEST_CASE("the turning cube is kept and the static background forgotten", "[obje
   CHECK(r.updates.back().forgotten > 100);
 }
 
-TEST_CASE("multiple hypotheses: a wrong alternative is born, not confirmed and forgotten; rank 0 only by default",
+TEST_CASE("multiple hypotheses: a wrong alternative is born, not confirmed and forgotten, rank 0 only by default",
           "[objectbirth][hypotheses]") {
   AccumulatorParams p;
   p.remove_gripper = false;
@@ -229,7 +229,7 @@ TEST_CASE("primitives inside the gripper's boxes are removed", "[objectbirth]") 
   }
 }
 
-TEST_CASE("gripper boxes follow the jaw width; orientation distance wraps at pi", "[objectbirth]") {
+TEST_CASE("gripper boxes follow the jaw width, orientation distance wraps at pi", "[objectbirth]") {
   GripperBoxes b;
   b.margin = 0;
   CHECK(b.Contains(Eigen::Vector3d(0, 0.04 + 0.009, 0), 0.08));   // inside the left finger at 8 cm

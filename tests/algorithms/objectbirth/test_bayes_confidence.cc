@@ -32,7 +32,7 @@ TEST_CASE("with the 0.5 cut at n = 5 a primitive survives iff m >= 4", "[objectb
   for (int m = 0; m <= 5; ++m) CHECK((BayesPosterior(5, m, p) >= p.keep) == (m >= 4));
 }
 
-TEST_CASE("eq. 12 against its closed form for other constants; no underflow for long histories", "[objectbirth]") {
+TEST_CASE("eq. 12 against its closed form for other constants, no underflow for long histories", "[objectbirth]") {
   BayesParams p;
   p.alpha = 0.3, p.beta = 0.9, p.gamma = 0.2;
   const double a = 0.9 * 0.9 * 0.1 * 0.3, b = 0.2 * 0.2 * 0.8 * 0.7;  // n = 3, m = 2

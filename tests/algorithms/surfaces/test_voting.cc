@@ -247,7 +247,7 @@ TEST_CASE("CombineHistogram: the crowded bin wins where the weighted mean is pul
   REQUIRE_FALSE(CombineHistogram({}, ray, p).valid);
 }
 
-TEST_CASE("FitQuadric: a sphere is recovered; ray intersection and gradient match the closed form", "[surfaces]") {
+TEST_CASE("FitQuadric: a sphere is recovered, ray intersection and gradient match the closed form", "[surfaces]") {
   const Eigen::Vector3d c(0.05, -0.02, 1.0);
   const double R = 0.2;
   std::vector<Eigen::Vector3d> pts;

@@ -17,3 +17,9 @@ tb_add_test(test_video_stereo_camera
   SOURCES test_video_stereo_camera.cc
   DEPS tb_drivers tb_render tb_sim
   LABELS drivers)
+# The loopback robot protocol and its client drivers against a scripted fake robot on 127.0.0.1
+# (under a second).
+tb_add_test(test_robot_link
+  SOURCES test_robot_link.cc
+  DEPS tb_drivers
+  LABELS drivers)

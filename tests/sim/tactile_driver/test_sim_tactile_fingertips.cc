@@ -256,7 +256,7 @@ TEST_CASE("the MicroJoystick stick takes the force at its tip wherever it lands 
   CHECK_THAT(f.tips[0].q[kN], WithinAbs(f.tips[0].q[kS], 1.0));
 }
 
-TEST_CASE("NaN contact data make the reading invalid and the device fault; recovery restores it",
+TEST_CASE("NaN contact data make the reading invalid and the device fault, recovery restores it",
           "[sim][tactile_driver]") {
   Bench b(Quiet("micronav"));
   b.Place("tactile_scale", tb::Vec3(0, 0, kPadZ));
@@ -344,7 +344,7 @@ TEST_CASE("an out-of-range sensor configuration is refused with the tip and fiel
   CHECK_THROWS_WITH(tb::MakeSimTactileOptions("piezo"), Catch::Contains("piezo") && Catch::Contains("micronav"));
 }
 
-TEST_CASE("SimRig builds the chosen fingertip model; the default stays the load-cell model", "[sim][tactile_driver]") {
+TEST_CASE("SimRig builds the chosen fingertip model, the default stays the load-cell model", "[sim][tactile_driver]") {
   {
     tb::SimRig rig(BenchPath());
     REQUIRE(rig.robot().tactile != nullptr);
@@ -382,7 +382,7 @@ TEST_CASE("the two tips are different units with different noise", "[sim][tactil
   CHECK(tips.model(0).config().mechanics.max_contact_offset_m >= std::hypot(0.015, 0.010));
 }
 
-TEST_CASE("a long hold gives a new noisy sample every 100 ms; the sensor's clock never restarts",
+TEST_CASE("a long hold gives a new noisy sample every 100 ms, the sensor's clock never restarts",
           "[sim][tactile_driver]") {
   Bench b(tb::MakeSimTactileOptions("microjoystick"));  // with the preset's noise
   b.Place("tactile_scale", tb::Vec3(0, 0, kPadZ));
