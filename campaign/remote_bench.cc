@@ -6,7 +6,7 @@
 
 namespace tb {
 
-using link::Msg;
+using wire::Msg;
 
 // Ground truth by request. A failed request (broken link) throws: the trial runner records the
 // trial as failed and the campaign stops at the broken link (TrialBench::broken).
@@ -16,7 +16,7 @@ class RemoteBench::Truth : public WorldTruth {
   std::vector<std::string> Objects() const override {
     std::string rest;
     Require(link_->Call(Msg::kTruthObjects, {}, &rest));
-    link::Reader r(rest);
+    wire::Reader r(rest);
     std::vector<std::string> out(r.U32());
     for (std::string& o : out) o = r.Str();
     return out;
@@ -28,17 +28,17 @@ class RemoteBench::Truth : public WorldTruth {
     return false;
   }
   Pose BodyPose(const std::string& body) const override {
-    link::Writer w;
+    wire::Writer w;
     w.Str(body);
     std::string rest;
     Require(link_->Call(Msg::kTruthBodyPose, w.take(), &rest));
-    link::Reader r(rest);
+    wire::Reader r(rest);
     return r.Pose();
   }
   Pose TcpPose() const override {
     std::string rest;
     Require(link_->Call(Msg::kTruthTcpPose, {}, &rest));
-    link::Reader r(rest);
+    wire::Reader r(rest);
     return r.Pose();
   }
 
@@ -84,20 +84,20 @@ Status RemoteBench::Reset() {
 }
 
 Status RemoteBench::ApplyLayout(uint64_t layout_seed) {
-  link::Writer w;
+  wire::Writer w;
   w.U64(layout_seed);
   if (Status s = link_->Call(Msg::kBenchLayout, w.take(), nullptr); !s.ok()) return s;
   return CycleDevices();
 }
 
 Status RemoteBench::Settle(int steps) {
-  link::Writer w;
+  wire::Writer w;
   w.I32(steps);
   return link_->Call(Msg::kBenchSettle, w.take(), nullptr);
 }
 
 void RemoteBench::SetStepBudget(int64_t steps) {
-  link::Writer w;
+  wire::Writer w;
   w.I64(steps);
   link_->Call(Msg::kBenchBudget, w.take(), nullptr);  // a broken link shows at the next call
 }
@@ -111,7 +111,7 @@ PhysicsCounters RemoteBench::counters() const {
     c.timestep = link_->info().period;
     return c;
   }
-  link::Reader r(rest);
+  wire::Reader r(rest);
   c.steps = r.I64();
   c.step_seconds = r.F64();
   c.time = r.F64();
@@ -124,7 +124,7 @@ PhysicsCounters RemoteBench::counters() const {
 }
 
 void RemoteBench::ReseedCamera(uint64_t seed, uint64_t first_frame) {
-  link::Writer w;
+  wire::Writer w;
   w.U64(seed);
   w.U64(first_frame);
   link_->Call(Msg::kCamReseed, w.take(), nullptr);

@@ -14,7 +14,7 @@
 namespace tb {
 namespace {
 
-using link::Msg;
+using wire::Msg;
 
 std::string Canonical(const std::string& path) {
   std::error_code ec;
@@ -27,10 +27,10 @@ class Session {
  public:
   explicit Session(const std::string& served_scene) : served_scene_(served_scene) {}
 
-  // The reply payload to one request; throws link::WireError on a request it cannot decode.
-  std::string Handle(const link::Frame& f) {
-    link::Reader r(f.payload);
-    link::Writer w;
+  // The reply payload to one request; throws wire::WireError on a request it cannot decode.
+  std::string Handle(const wire::Frame& f) {
+    wire::Reader r(f.payload);
+    wire::Writer w;
     if (f.type == Msg::kHello) {
       Hello(r, &w);
       return w.take();
@@ -113,7 +113,7 @@ class Session {
       case Msg::kBenchLayout:
         try {
           w.Status(bench_->ApplyLayout(r.U64()));
-        } catch (const link::WireError&) {
+        } catch (const wire::WireError&) {
           throw;
         } catch (const std::exception& e) {  // the randomiser cannot place the objects
           w.Status({StatusCode::kInvalidArgument, e.what()});
@@ -161,20 +161,20 @@ class Session {
         w.Pose(bench_->truth().TcpPose());
         break;
       default:
-        throw link::WireError("unknown request type " + std::to_string(static_cast<int>(f.type)));
+        throw wire::WireError("unknown request type " + std::to_string(static_cast<int>(f.type)));
     }
-    if (!r.done()) throw link::WireError(std::string("trailing bytes in ") + link::ToString(f.type));
+    if (!r.done()) throw wire::WireError(std::string("trailing bytes in ") + wire::ToString(f.type));
     return w.take();
   }
 
  private:
-  void Hello(link::Reader& r, link::Writer* w) {
+  void Hello(wire::Reader& r, wire::Writer* w) {
     const uint32_t version = r.U32();
     const std::string yaml = r.Str();
     const std::string path = r.Str();
-    if (version != link::kVersion) {
+    if (version != wire::kVersion) {
       w->Status({StatusCode::kInvalidArgument, "protocol version " + std::to_string(version) +
-                                                   ", this robot speaks version " + std::to_string(link::kVersion)});
+                                                   ", this robot speaks version " + std::to_string(wire::kVersion)});
       return;
     }
     try {
@@ -204,7 +204,7 @@ class Session {
     w->Tips(robot.tactile != nullptr ? robot.tactile->tips() : std::vector<TipInfo>{});
   }
 
-  void Camera(Msg type, link::Writer* w) {
+  void Camera(Msg type, wire::Writer* w) {
     if (!bench_->has_camera()) {
       w->Status({StatusCode::kUnavailable, "camera.create first"});
       w->U8(static_cast<uint8_t>(LifecycleState::kUnconfigured));
@@ -247,13 +247,13 @@ int ServeRobot(const RobotServerOptions& options) {
   if (!std::filesystem::is_regular_file(scene)) throw std::runtime_error("--scene: no such file: " + options.scene);
   std::string error;
   int port = 0;
-  const int listen_fd = link::ListenLoopback(options.port, &port, &error);
+  const int listen_fd = wire::ListenLoopback(options.port, &port, &error);
   if (listen_fd < 0) throw std::runtime_error("serve-robot: cannot listen on " + error);
   if (options.on_listening) options.on_listening(port);
   auto stopped = [&] { return options.stop != nullptr && options.stop->load(); };
   int served = 0;
   while (!stopped() && (options.max_clients < 0 || served < options.max_clients)) {
-    const int fd = link::AcceptOne(listen_fd, 0.2, &error);
+    const int fd = wire::AcceptOne(listen_fd, 0.2, &error);
     if (fd < 0) continue;  // a timeout: look at the stop flag again
     ++served;
     if (options.log) std::fprintf(stderr, "serve-robot: client %d connected\n", served);
@@ -261,15 +261,15 @@ int ServeRobot(const RobotServerOptions& options) {
     std::string why = "said bye";
     int64_t requests = 0;
     for (;;) {
-      link::Frame f;
+      wire::Frame f;
       // Idle waits in short slices, so a stop request is seen even while a client is silent; a frame
       // once begun is read whole (10 s for the rest of it).
       double waited = 0;
       bool got = false;
       error.clear();
       while (!stopped()) {
-        if (link::WaitForData(fd, 0.2)) {
-          got = link::ReceiveFrame(fd, 10.0, &f, &error);
+        if (wire::WaitForData(fd, 0.2)) {
+          got = wire::ReceiveFrame(fd, 10.0, &f, &error);
           break;
         }
         waited += 0.2;
@@ -283,15 +283,15 @@ int ServeRobot(const RobotServerOptions& options) {
         break;
       }
       if (f.type == Msg::kBye) break;
-      link::Frame reply{f.type, f.seq, {}};
+      wire::Frame reply{f.type, f.seq, {}};
       try {
         reply.payload = session.Handle(f);
-      } catch (const link::WireError& e) {
+      } catch (const wire::WireError& e) {
         why = std::string("bad request: ") + e.what();
         break;
       }
       ++requests;
-      if (!link::SendFrame(fd, reply, &error)) {
+      if (!wire::SendFrame(fd, reply, &error)) {
         why = error;
         break;
       }

@@ -6,7 +6,7 @@
 
 namespace tb {
 
-using link::Msg;
+using wire::Msg;
 
 // ---- RobotLink -------------------------------------------------------------------------------
 RobotLink::RobotLink(const std::string& url, const std::string& scenario_yaml, const std::string& scenario_path,
@@ -14,18 +14,31 @@ RobotLink::RobotLink(const std::string& url, const std::string& scenario_yaml, c
     : url_(url), timeout_s_(reply_timeout_s) {
   std::string host, error;
   int port = 0;
-  if (!link::ParseTcpUrl(url, &host, &port, &error)) throw std::runtime_error("--robot: " + error);
-  fd_ = link::ConnectTcp(host, port, 10.0, &error);
+  if (!wire::ParseTcpUrl(url, &host, &port, &error)) throw std::runtime_error("--robot: " + error);
+  fd_ = wire::ConnectTcp(host, port, 10.0, &error);
   if (fd_ < 0) throw std::runtime_error(url + ": " + error + " (is `testbed serve-robot` running there?)");
-  link::Writer w;
-  w.U32(link::kVersion);
+  try {
+    Hello(scenario_yaml, scenario_path);
+  } catch (...) {  // the destructor does not run for a constructor that throws
+    ::close(fd_);
+    fd_ = -1;
+    throw;
+  }
+}
+
+void RobotLink::Hello(const std::string& scenario_yaml, const std::string& scenario_path) {
+  wire::Writer w;
+  w.U32(wire::kVersion);
   w.Str(scenario_yaml);
   w.Str(scenario_path);
   std::string rest;
   const Status s = Call(Msg::kHello, w.take(), &rest);
-  if (!s.ok()) throw std::runtime_error(url + ": the robot refused the scenario: " + s.message());
+  if (!s.ok()) {
+    throw std::runtime_error(url_ + ": " +
+                             (broken_.empty() ? "the robot refused the scenario: " + s.message() : broken_));
+  }
   try {
-    link::Reader r(rest);
+    wire::Reader r(rest);
     info_.scene = r.Str();
     info_.period = r.F64();
     info_.arm_name = r.Str();
@@ -36,8 +49,8 @@ RobotLink::RobotLink(const std::string& url, const std::string& scenario_yaml, c
     info_.has_tactile = r.Bool();
     info_.tactile_name = r.Str();
     info_.tips = r.Tips();
-  } catch (const link::WireError& e) {
-    throw std::runtime_error(url + ": malformed hello reply: " + e.what());
+  } catch (const wire::WireError& e) {
+    throw std::runtime_error(url_ + ": malformed hello reply: " + e.what());
   }
 }
 
@@ -45,7 +58,7 @@ RobotLink::~RobotLink() {
   if (fd_ >= 0) {
     if (broken_.empty()) {
       std::string ignored;
-      link::SendFrame(fd_, {Msg::kBye, ++seq_, {}}, &ignored);
+      wire::SendFrame(fd_, {Msg::kBye, ++seq_, {}}, &ignored);
     }
     ::close(fd_);
   }
@@ -65,32 +78,32 @@ Status RobotLink::Call(Msg type, const std::string& payload, std::string* rest) 
   const bool timed = type == Msg::kClockSleep;
   const auto t0 = std::chrono::steady_clock::now();
   std::string error;
-  link::Frame f{type, ++seq_, payload};
-  if (!link::SendFrame(fd_, f, &error)) return Break("connection lost: " + error);
-  link::Frame reply;
-  if (!link::ReceiveFrame(fd_, timeout_s_, &reply, &error)) {
-    return Break(error == "timed out" ? "no reply to " + std::string(link::ToString(type)) + " within " +
+  wire::Frame f{type, ++seq_, payload};
+  if (!wire::SendFrame(fd_, f, &error)) return Break("connection lost: " + error);
+  wire::Frame reply;
+  if (!wire::ReceiveFrame(fd_, timeout_s_, &reply, &error)) {
+    return Break(error == "timed out" ? "no reply to " + std::string(wire::ToString(type)) + " within " +
                                             std::to_string(timeout_s_) + " s"
                                       : "connection lost: " + error);
   }
   if (reply.seq != f.seq || reply.type != type) {
-    return Break("reply out of sequence (" + std::string(link::ToString(reply.type)) + " #" +
-                 std::to_string(reply.seq) + " for " + link::ToString(type) + " #" + std::to_string(f.seq) + ")");
+    return Break("reply out of sequence (" + std::string(wire::ToString(reply.type)) + " #" +
+                 std::to_string(reply.seq) + " for " + wire::ToString(type) + " #" + std::to_string(f.seq) + ")");
   }
   ++stats_.calls;
   stats_.bytes_out += static_cast<int64_t>(payload.size() + 12);
   stats_.bytes_in += static_cast<int64_t>(reply.payload.size() + 12);
   if (timed) stats_.sleep_rtt_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   try {
-    link::Reader r(reply.payload);
+    wire::Reader r(reply.payload);
     Status s = r.Status();
     if (rest != nullptr) {
       const size_t used = 1 + 4 + s.message().size();
       *rest = reply.payload.substr(used);
     }
     return s;
-  } catch (const link::WireError& e) {
-    return Break(std::string("malformed reply to ") + link::ToString(type) + ": " + e.what());
+  } catch (const wire::WireError& e) {
+    return Break(std::string("malformed reply to ") + wire::ToString(type) + ": " + e.what());
   }
 }
 
@@ -106,12 +119,12 @@ Status Exchange(RobotLink* link, Device* device, Msg type, const std::string& pa
   if (!link->broken().empty()) return device->Fault("robot link: " + link->broken());
   if (link->interrupted()) return s;
   try {
-    link::Reader r(rest);
-    const link::Reader::Device d = r.DeviceState();
+    wire::Reader r(rest);
+    const wire::Reader::Device d = r.DeviceState();
     if (d.state == LifecycleState::kError && device->state() != LifecycleState::kError) device->Fault(d.fault_reason);
     if (s.ok()) parse(r);
-  } catch (const link::WireError& e) {
-    return device->Fault(std::string("robot link: malformed ") + link::ToString(type) + " reply: " + e.what());
+  } catch (const wire::WireError& e) {
+    return device->Fault(std::string("robot link: malformed ") + wire::ToString(type) + " reply: " + e.what());
   }
   return s;
 }
@@ -125,14 +138,14 @@ class RemoteRobot::Clock : public tb::Clock {
     std::string rest;
     if (!link_->Call(Msg::kClockNow, {}, &rest).ok()) return last_;
     try {
-      link::Reader r(rest);
+      wire::Reader r(rest);
       last_ = r.F64();
-    } catch (const link::WireError&) {
+    } catch (const wire::WireError&) {
     }
     return last_;
   }
   Status sleep_for(double seconds) override {
-    link::Writer w;
+    wire::Writer w;
     w.F64(seconds);
     return link_->Call(Msg::kClockSleep, w.take(), nullptr);
   }
@@ -151,13 +164,13 @@ class RemoteRobot::Arm : public EndEffector {
 
  protected:
   Status do_write_setpoint(const Pose& X_WE) override {
-    link::Writer w;
+    wire::Writer w;
     w.Pose(X_WE);
-    return Exchange(link_, this, Msg::kArmWrite, w.take(), [](link::Reader&) {});
+    return Exchange(link_, this, Msg::kArmWrite, w.take(), [](wire::Reader&) {});
   }
   Result<EndEffectorState> do_read() override {
     Result<EndEffectorState> out;
-    out.status = Exchange(link_, this, Msg::kArmRead, {}, [&](link::Reader& r) { out.value = r.ArmState(); });
+    out.status = Exchange(link_, this, Msg::kArmRead, {}, [&](wire::Reader& r) { out.value = r.ArmState(); });
     return out;
   }
 
@@ -173,13 +186,13 @@ class RemoteRobot::Grip : public Gripper {
 
  protected:
   Status do_command(const GripperCommand& cmd) override {
-    link::Writer w;
+    wire::Writer w;
     w.GripperCommand(cmd);
-    return Exchange(link_, this, Msg::kGripCommand, w.take(), [](link::Reader&) {});
+    return Exchange(link_, this, Msg::kGripCommand, w.take(), [](wire::Reader&) {});
   }
   Result<GripperState> do_read() override {
     Result<GripperState> out;
-    out.status = Exchange(link_, this, Msg::kGripRead, {}, [&](link::Reader& r) { out.value = r.GripperState(); });
+    out.status = Exchange(link_, this, Msg::kGripRead, {}, [&](wire::Reader& r) { out.value = r.GripperState(); });
     return out;
   }
 
@@ -196,7 +209,7 @@ class RemoteRobot::Tactile : public FingertipSensor {
  protected:
   Result<TactileFrame> do_read() override {
     Result<TactileFrame> out;
-    out.status = Exchange(link_, this, Msg::kTactileRead, {}, [&](link::Reader& r) { out.value = r.Tactile(); });
+    out.status = Exchange(link_, this, Msg::kTactileRead, {}, [&](wire::Reader& r) { out.value = r.Tactile(); });
     return out;
   }
 
@@ -212,17 +225,17 @@ class RemoteRobot::Camera : public StereoCamera {
 
  protected:
   Status on_configure() override {
-    return Exchange(link_, this, Msg::kCamConfigure, {}, [&](link::Reader& r) { calibration_ = r.Calibration(); });
+    return Exchange(link_, this, Msg::kCamConfigure, {}, [&](wire::Reader& r) { calibration_ = r.Calibration(); });
   }
   Status on_activate() override {
-    return Exchange(link_, this, Msg::kCamActivate, {}, [](link::Reader&) {});
+    return Exchange(link_, this, Msg::kCamActivate, {}, [](wire::Reader&) {});
   }
   Status on_deactivate() override {
-    return Exchange(link_, this, Msg::kCamDeactivate, {}, [](link::Reader&) {});
+    return Exchange(link_, this, Msg::kCamDeactivate, {}, [](wire::Reader&) {});
   }
   Result<StereoFrame> do_capture() override {
     Result<StereoFrame> out;
-    out.status = Exchange(link_, this, Msg::kCamCapture, {}, [&](link::Reader& r) { out.value = r.Frame(); });
+    out.status = Exchange(link_, this, Msg::kCamCapture, {}, [&](wire::Reader& r) { out.value = r.Frame(); });
     return out;
   }
 

@@ -64,7 +64,7 @@ class RobotLink {
 
   // One request and its reply. The reply's leading Status is returned; the rest of the payload is
   // left in *rest (may be null). A broken link returns kFault "<url>: <reason>" without sending.
-  Status Call(link::Msg type, const std::string& payload, std::string* rest);
+  Status Call(wire::Msg type, const std::string& payload, std::string* rest);
   // The reason the link broke ("" while it works).
   const std::string& broken() const { return broken_; }
   const std::string& url() const { return url_; }
@@ -75,6 +75,7 @@ class RobotLink {
   LinkStats& stats() { return stats_; }
 
  private:
+  void Hello(const std::string& scenario_yaml, const std::string& scenario_path);
   Status Break(const std::string& why);
   std::string url_;
   int fd_ = -1;

@@ -13,7 +13,7 @@
 #include <chrono>
 #include <cstring>
 
-namespace tb::link {
+namespace tb::wire {
 
 static_assert(sizeof(double) == 8, "doubles cross the link as 64-bit IEEE-754");
 
@@ -596,4 +596,4 @@ int AcceptOne(int listen_fd, double timeout_s, std::string* error) {
   return fd;
 }
 
-}  // namespace tb::link
+}  // namespace tb::wire

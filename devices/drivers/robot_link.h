@@ -24,7 +24,7 @@
 #include "devices/status.h"
 #include "devices/stereo_camera.h"
 
-namespace tb::link {
+namespace tb::wire {
 
 constexpr uint16_t kMagic = 0x4247;
 constexpr uint32_t kVersion = 1;
@@ -161,4 +161,4 @@ int ListenLoopback(int port, int* bound_port, std::string* error);
 // Accepts one connection (TCP_NODELAY), waiting up to timeout_s (< 0: forever); -1 on timeout/error.
 int AcceptOne(int listen_fd, double timeout_s, std::string* error);
 
-}  // namespace tb::link
+}  // namespace tb::wire
