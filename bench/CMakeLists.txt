@@ -7,6 +7,7 @@
 #   bench_tactile         ns per TipSensorModel::Update against mj_step
 #   bench_tactile_driver  the FSR fingertip driver per physics step, as % of mj_step
 #   bench_render          ms per stereo pair for each render configuration against bare mjr_render
+#   bench_robot_link      trials/s and control-loop latency over the loopback robot against in-process
 # The campaign runner's benchmark is `testbed bench` (apps/bench.cc); the scale-out one is
 # scripts/slurm/bench.sh.
 add_executable(bench_ega bench_ega.cc)
@@ -29,3 +30,7 @@ add_executable(bench_render bench_render.cc)
 target_link_libraries(bench_render PRIVATE tb_render tb_warnings)
 target_compile_definitions(bench_render PRIVATE TB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # (The GL plug-ins it loads are built before tb_render: sim/render/CMakeLists.txt.)
+
+add_executable(bench_robot_link bench_robot_link.cc)
+target_link_libraries(bench_robot_link PRIVATE tb_campaign tb_warnings)
+target_compile_definitions(bench_robot_link PRIVATE TB_SOURCE_DIR_BENCH="${PROJECT_SOURCE_DIR}")

@@ -21,3 +21,8 @@ add_dependencies(test_kill_soak testbed)
 tb_add_test(test_cli_record_replay SOURCES test_cli_record_replay.cc DEPS tb_campaign LABELS apps)
 target_compile_definitions(test_cli_record_replay PRIVATE TB_TESTBED_EXE="$<TARGET_FILE:testbed>")
 add_dependencies(test_cli_record_replay testbed)
+# The loopback robot from the command line (docs/robot_server.md): serve-robot and run --robot in two
+# processes give the in-process tables; a robot killed mid-campaign is survived (about 40 s).
+tb_add_test(test_cli_robot SOURCES test_cli_robot.cc DEPS tb_campaign LABELS apps)
+target_compile_definitions(test_cli_robot PRIVATE TB_TESTBED_EXE="$<TARGET_FILE:testbed>")
+add_dependencies(test_cli_robot testbed)
