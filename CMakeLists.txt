@@ -30,7 +30,7 @@ find_package(Threads REQUIRED)
 # The code version stamped into every campaign (git describe at configure time, "+dirty" if modified).
 include(cmake/CodeVersion.cmake)
 
-foreach(dir devices algorithms sim campaign experiments evaluation apps examples fuzz)
+foreach(dir reporting devices algorithms sim campaign experiments evaluation apps examples fuzz)
   add_subdirectory(${dir})
 endforeach()
 if(TB_BUILD_BENCHMARKS)

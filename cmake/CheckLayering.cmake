@@ -31,6 +31,7 @@ function(tb_check_layering)
   get_property(exported GLOBAL PROPERTY TB_EXPORTED_LIBRARIES)
   set(checked tb_devices tb_drivers tb_grasping tb_perception tb_relations tb_haptics tb_objectbirth tb_surfaces
               tb_surfaces_front_end tb_surface_verification tb_example_top_edge_pinch tb_example_perception_stage
+              tb_reporting tb_campaign_data
               ${exported})
   list(REMOVE_DUPLICATES checked)
   foreach(t ${checked})
