@@ -2,7 +2,7 @@
 # reporting side builds and tests without MuJoCo.
 tb_add_library(tb_campaign_data
   SOURCES scenario_yaml.cc results_store.cc report.cc paper_tables.cc wilson.cc outcome_names.cc merge.cc
-  DEPS yaml-cpp PkgConfig::SQLITE3 nlohmann_json::nlohmann_json Eigen3::Eigen)
+  DEPS tb_reporting yaml-cpp PkgConfig::SQLITE3 nlohmann_json::nlohmann_json Eigen3::Eigen)
 
 # The campaign runner: trials on simulated rigs, layouts, grasp sources.
 # The "ega" source (ega_source.cc) perceives through the simulated stereo camera the trial runner

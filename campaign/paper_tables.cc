@@ -1,9 +1,7 @@
 #include "campaign/paper_tables.h"
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -12,6 +10,11 @@
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
+
+#include "reporting/csv.h"
+#include "reporting/format.h"
+#include "reporting/gnuplot.h"
+#include "reporting/output_files.h"
 
 namespace tb {
 namespace {
@@ -47,12 +50,10 @@ std::vector<std::string> SceneOrder(const std::set<std::string>& scenes) {
 
 void Finish(Rate* r) { r->ci = Wilson95(r->successes, r->tested); }
 
-std::string Fixed(double v, int digits) {
-  if (std::isnan(v)) return "";
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  return buf;
-}
+using reporting::CsvField;
+
+// Rates, bounds and means: an empty CSV cell for NaN (nothing tested).
+std::string Fixed(double v, int digits) { return reporting::FixedOr(v, digits, ""); }
 std::string Pct(double fraction) { return std::isnan(fraction) ? "n/a" : Fixed(100.0 * fraction, 1) + " %"; }
 std::string Frac(int s, int n) { return std::to_string(s) + "/" + std::to_string(n); }
 std::string RateMd(const Rate& r) {
@@ -72,12 +73,6 @@ std::string Num(double v) {
   if (std::abs(v) >= 100) return Fixed(v, 0);
   return Fixed(v, 1);
 }
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (const char c : s) out += (c == '"') ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
 std::string RateCsv(const Rate& r) {
   return std::to_string(r.successes) + "," + std::to_string(r.tested) + "," + Fixed(r.rate(), 6) + "," +
          Fixed(r.ci.lo, 6) + "," + Fixed(r.ci.hi, 6);
@@ -87,13 +82,7 @@ std::string Label(const std::string& stem) {
   return p ? std::string(p->label) + " (" + stem + ")" : stem;
 }
 
-void WriteFile(const fs::path& path, const std::string& content) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error(path.string() + ": cannot create report file");
-  out << content;
-  out.close();
-  if (!out) throw std::runtime_error(path.string() + ": error writing report file");
-}
+void WriteFile(const fs::path& path, const std::string& content) { reporting::WriteFileAtomic(path.string(), content); }
 
 const char* Signal(Outcome o) {
   switch (o) {
@@ -680,10 +669,10 @@ bool WritePlot(const PaperTables& t, const fs::path& dir) {
   }
   WriteFile(dir / "paper_success.dat", d.str());
   WriteFile(dir / "paper_success.gp", kPlotScript);
-  std::string why;
-  const bool have_plot = RunGnuplot(dir.string(), "paper_success.gp", "paper_success.png", &why);
-  if (!have_plot) std::cerr << "report: " << why << "; paper_success.png not made (paper_success.gp written)\n";
-  return have_plot;
+  const reporting::PlotResult plot = reporting::RunGnuplot({dir.string(), "paper_success.gp", "paper_success.png", {}});
+  if (!plot.ok())
+    std::cerr << "report: " << plot.message << "; paper_success.png not made (paper_success.gp written)\n";
+  return plot.ok();
 }
 
 // What the section is and how it counts.

@@ -1,23 +1,19 @@
 #include "campaign/report.h"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <atomic>
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
+
+#include "reporting/csv.h"
+#include "reporting/format.h"
+#include "reporting/gnuplot.h"
+#include "reporting/markdown.h"
+#include "reporting/output_files.h"
 
 namespace tb {
 namespace {
@@ -47,101 +43,93 @@ void Finish(SuccessRow* row) {
 // ---------------------------------------------------------------------------------------------
 // Text helpers
 
-std::string Fixed(double v, int digits) {
-  if (std::isnan(v)) return "";
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  return buf;
-}
+// Rates and bounds in CSV: an empty cell for NaN (nothing tested).
+std::string Fixed(double v, int digits) { return reporting::FixedOr(v, digits, ""); }
 
 std::string Pct(double fraction) {
   if (std::isnan(fraction)) return "n/a";
   return Fixed(100.0 * fraction, 1) + " %";
 }
 
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (const char c : s) out += (c == '"') ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
 std::string Md(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    if (c == '|')
-      out += "\\|";
-    else if (c == '\n' || c == '\r')
-      out += ' ';
-    else
-      out += c;
-  }
+  const std::string out = reporting::MarkdownCell(s);
   return out.empty() ? "(none)" : out;
 }
 
-std::string MdCell(int successes, int tested, const Interval& ci) {
-  if (tested == 0) return "0/0 | n/a";
-  return std::to_string(successes) + "/" + std::to_string(tested) + " (" + Pct(Ratio(successes, tested)) + ") | " +
-         Fixed(100.0 * ci.lo, 1) + "-" + Fixed(100.0 * ci.hi, 1) + " %";
+// "successes/tested (rate)" and its Wilson interval, two table cells.
+std::string MdRate(int successes, int tested) {
+  if (tested == 0) return "0/0";
+  return std::to_string(successes) + "/" + std::to_string(tested) + " (" + Pct(Ratio(successes, tested)) + ")";
+}
+std::string MdInterval(int tested, const Interval& ci) {
+  if (tested == 0) return "n/a";
+  return Fixed(100.0 * ci.lo, 1) + "-" + Fixed(100.0 * ci.hi, 1) + " %";
 }
 
-std::string CsvRateColumns(const SuccessRow& r) {
-  return std::to_string(r.trials) + "," + std::to_string(r.sim_errors) + "," + std::to_string(r.tested) + "," +
-         std::to_string(r.gt_successes) + "," + Fixed(r.gt_rate(), 6) + "," + Fixed(r.gt_ci.lo, 6) + "," +
-         Fixed(r.gt_ci.hi, 6) + "," + std::to_string(r.robot_successes) + "," + Fixed(r.robot_rate(), 6) + "," +
-         Fixed(r.robot_ci.lo, 6) + "," + Fixed(r.robot_ci.hi, 6);
+// A table whose first `keys` columns are text and the others right-aligned numbers.
+reporting::MarkdownTable MdTable(std::vector<std::string> header, size_t keys) {
+  reporting::MarkdownTable md;
+  md.align.assign(header.size(), reporting::Align::kRight);
+  for (size_t i = 0; i < keys && i < header.size(); ++i) md.align[i] = reporting::Align::kNone;
+  md.header = std::move(header);
+  return md;
 }
-constexpr const char* kCsvRateHeader =
-    "trials,sim_errors,tested,gt_successes,gt_rate,gt_ci_lo,gt_ci_hi,robot_successes,robot_rate,robot_ci_lo,"
-    "robot_ci_hi";
 
-void WriteFile(const fs::path& path, const std::string& content) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error(path.string() + ": cannot create report file");
-  out << content;
-  out.close();
-  if (!out) throw std::runtime_error(path.string() + ": error writing report file");
+std::vector<std::string> CsvRateFields(const SuccessRow& r) {
+  return {std::to_string(r.trials), std::to_string(r.sim_errors),
+          std::to_string(r.tested), std::to_string(r.gt_successes),
+          Fixed(r.gt_rate(), 6),    Fixed(r.gt_ci.lo, 6),
+          Fixed(r.gt_ci.hi, 6),     std::to_string(r.robot_successes),
+          Fixed(r.robot_rate(), 6), Fixed(r.robot_ci.lo, 6),
+          Fixed(r.robot_ci.hi, 6)};
 }
+const std::vector<std::string> kCsvRateHeader = {"trials",     "sim_errors",  "tested",     "gt_successes",
+                                                 "gt_rate",    "gt_ci_lo",    "gt_ci_hi",   "robot_successes",
+                                                 "robot_rate", "robot_ci_lo", "robot_ci_hi"};
+
+void WriteFile(const fs::path& path, const std::string& content) { reporting::WriteFileAtomic(path.string(), content); }
 
 // ---------------------------------------------------------------------------------------------
 // Files
 
 std::string SuccessCsv(const std::vector<SuccessRow>& rows, bool scene, bool type) {
-  std::ostringstream o;
-  if (scene) o << "scene,";
-  if (type) o << "grasp_type,";
-  o << kCsvRateHeader << "\n";
+  std::vector<std::string> header;
+  if (scene) header.push_back("scene");
+  if (type) header.push_back("grasp_type");
+  header.insert(header.end(), kCsvRateHeader.begin(), kCsvRateHeader.end());
+  reporting::CsvTable csv(header);
   for (const auto& r : rows) {
-    if (scene) o << CsvField(r.scene) << ",";
-    if (type) o << CsvField(r.grasp_type) << ",";
-    o << CsvRateColumns(r) << "\n";
+    std::vector<std::string> fields;
+    if (scene) fields.push_back(r.scene);
+    if (type) fields.push_back(r.grasp_type);
+    const std::vector<std::string> rates = CsvRateFields(r);
+    fields.insert(fields.end(), rates.begin(), rates.end());
+    csv.AddRow(fields);
   }
-  return o.str();
+  return csv.str();
 }
 
 std::string OutcomesCsv(const ReportTables& t) {
-  std::ostringstream o;
-  o << "grasp_type,trials";
-  for (const Outcome oc : AllOutcomes()) o << "," << ToString(oc);
-  o << "\n";
+  std::vector<std::string> header = {"grasp_type", "trials"};
+  for (const Outcome oc : AllOutcomes()) header.push_back(ToString(oc));
+  reporting::CsvTable csv(header);
   for (const auto& r : t.outcomes_by_type) {
-    o << CsvField(r.grasp_type) << "," << r.trials;
-    for (const int c : r.counts) o << "," << c;
-    o << "\n";
+    std::vector<std::string> fields = {r.grasp_type, std::to_string(r.trials)};
+    for (const int c : r.counts) fields.push_back(std::to_string(c));
+    csv.AddRow(fields);
   }
-  return o.str();
+  return csv.str();
 }
 
 std::string ConfusionCsv(const ReportTables& t) {
-  std::ostringstream o;
   const BinaryConfusion& c = t.confusion;
-  o << "table,robot_verdict,gt_success,gt_failure,total\n";
-  o << "binary,success," << c.tp << "," << c.fp << "," << (c.tp + c.fp) << "\n";
-  o << "binary,not_success," << c.fn << "," << c.tn << "," << (c.fn + c.tn) << "\n";
+  const auto n = [](int v) { return std::to_string(v); };
+  reporting::CsvTable csv({"table", "robot_verdict", "gt_success", "gt_failure", "total"});
+  csv.AddRow({"binary", "success", n(c.tp), n(c.fp), n(c.tp + c.fp)});
+  csv.AddRow({"binary", "not_success", n(c.fn), n(c.tn), n(c.fn + c.tn)});
   for (const auto& r : t.outcome_confusion)
-    o << "outcome," << ToString(r.outcome) << "," << r.gt_success << "," << r.gt_failure << ","
-      << (r.gt_success + r.gt_failure) << "\n";
-  return o.str();
+    csv.AddRow({"outcome", ToString(r.outcome), n(r.gt_success), n(r.gt_failure), n(r.gt_success + r.gt_failure)});
+  return csv.str();
 }
 
 std::string PlotData(const ReportTables& t) {
@@ -176,35 +164,6 @@ set xtics rotate by -20
 plot 'success_by_scene.dat' using 2:3:4:xtic(1) title 'ground truth', \
      '' using 5:6:7 title 'robot verdict'
 )gp";
-
-std::string FindOnPath(const std::string& exe) {
-  const char* path = std::getenv("PATH");
-  if (path == nullptr) return "";
-  std::stringstream dirs(path);
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    if (dir.empty()) continue;
-    const fs::path candidate = fs::path(dir) / exe;
-    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
-  }
-  return "";
-}
-
-// Runs `exe script` with `dir` as working directory; returns its exit status (-1 if it did not run).
-int RunIn(const fs::path& dir, const std::string& exe, const std::string& script) {
-  const pid_t pid = ::fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    if (::chdir(dir.c_str()) != 0) ::_exit(126);
-    ::execl(exe.c_str(), exe.c_str(), script.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 std::string Markdown(const ReportTables& t, const std::vector<CampaignInfo>& infos, bool have_plot,
                      const std::string& extra) {
@@ -248,21 +207,26 @@ std::string Markdown(const ReportTables& t, const std::vector<CampaignInfo>& inf
   o << extra;
 
   const auto success_table = [&o](const std::vector<SuccessRow>& rows, bool scene, bool type, const SuccessRow* total) {
-    if (scene) o << "| scene ";
-    if (type) o << "| grasp type ";
-    o << "| tested | sim errors | ground truth | GT 95 % CI | robot | robot 95 % CI |\n";
-    if (scene) o << "|---";
-    if (type) o << "|---";
-    o << "|--:|--:|--:|--:|--:|--:|\n";
+    std::vector<std::string> header;
+    if (scene) header.push_back("scene");
+    if (type) header.push_back("grasp type");
+    const size_t keys = header.size();
+    for (const char* h : {"tested", "sim errors", "ground truth", "GT 95 % CI", "robot", "robot 95 % CI"})
+      header.push_back(h);
+    reporting::MarkdownTable md = MdTable(header, keys);
     const auto line = [&](const SuccessRow& r, bool is_total) {
-      if (scene) o << "| " << (is_total ? "**all**" : Md(r.scene)) << " ";
-      if (type) o << "| " << (is_total && !scene ? "**all**" : (is_total ? "" : Md(r.grasp_type))) << " ";
-      o << "| " << r.tested << " | " << r.sim_errors << " | " << MdCell(r.gt_successes, r.tested, r.gt_ci) << " | "
-        << MdCell(r.robot_successes, r.tested, r.robot_ci) << " |\n";
+      std::vector<std::string> cells;
+      if (scene) cells.push_back(is_total ? "**all**" : Md(r.scene));
+      if (type) cells.push_back(is_total && !scene ? "**all**" : (is_total ? "" : Md(r.grasp_type)));
+      for (const std::string& cell :
+           {std::to_string(r.tested), std::to_string(r.sim_errors), MdRate(r.gt_successes, r.tested),
+            MdInterval(r.tested, r.gt_ci), MdRate(r.robot_successes, r.tested), MdInterval(r.tested, r.robot_ci)})
+        cells.push_back(cell);
+      md.rows.push_back(cells);
     };
     for (const auto& r : rows) line(r, false);
     if (total) line(*total, true);
-    o << "\n";
+    o << md.Render() << "\n";
   };
 
   o << "## Success by scene\n\n";
@@ -273,82 +237,35 @@ std::string Markdown(const ReportTables& t, const std::vector<CampaignInfo>& inf
   o << "## Success by scene and grasp type\n\n";
   success_table(t.by_scene_type, true, true, nullptr);
 
-  o << "## Outcome classes by grasp type\n\n| grasp type | trials";
-  for (const Outcome oc : AllOutcomes()) o << " | " << ToString(oc);
-  o << " |\n|---|--:";
-  for (int i = 0; i < kOutcomeCount; ++i) o << "|--:";
-  o << "|\n";
+  std::vector<std::string> outcome_header = {"grasp type", "trials"};
+  for (const Outcome oc : AllOutcomes()) outcome_header.push_back(ToString(oc));
+  reporting::MarkdownTable outcomes = MdTable(outcome_header, 1);
   for (const auto& r : t.outcomes_by_type) {
-    o << "| " << Md(r.grasp_type) << " | " << r.trials;
-    for (const int c : r.counts) o << " | " << c;
-    o << " |\n";
+    std::vector<std::string> cells = {Md(r.grasp_type), std::to_string(r.trials)};
+    for (const int c : r.counts) cells.push_back(std::to_string(c));
+    outcomes.rows.push_back(cells);
   }
-  o << "\n";
+  o << "## Outcome classes by grasp type\n\n" << outcomes.Render() << "\n";
 
   const BinaryConfusion& c = t.confusion;
   o << "## Robot verdict vs ground truth\n\n";
   o << "Sim-error trials excluded (" << t.overall.sim_errors << ").\n\n";
-  o << "| robot verdict | GT success | GT failure | total |\n|---|--:|--:|--:|\n";
-  o << "| success | " << c.tp << " | " << c.fp << " | " << (c.tp + c.fp) << " |\n";
-  o << "| not success | " << c.fn << " | " << c.tn << " | " << (c.fn + c.tn) << " |\n";
-  o << "| total | " << (c.tp + c.fn) << " | " << (c.fp + c.tn) << " | " << c.total() << " |\n\n";
+  const auto n = [](int v) { return std::to_string(v); };
+  reporting::MarkdownTable binary = MdTable({"robot verdict", "GT success", "GT failure", "total"}, 1);
+  binary.rows = {{"success", n(c.tp), n(c.fp), n(c.tp + c.fp)},
+                 {"not success", n(c.fn), n(c.tn), n(c.fn + c.tn)},
+                 {"total", n(c.tp + c.fn), n(c.fp + c.tn), n(c.total())}};
+  o << binary.Render() << "\n";
   o << "- precision (robot says success and it was): " << Pct(c.precision()) << "\n";
   o << "- recall (true successes the robot recognised): " << Pct(c.recall()) << "\n";
   o << "- accuracy: " << Pct(c.accuracy()) << "\n\n";
-  o << "### Outcome class vs ground truth\n\n| outcome | GT success | GT failure | total "
-       "|\n|---|--:|--:|--:|\n";
+  reporting::MarkdownTable by_class = MdTable({"outcome", "GT success", "GT failure", "total"}, 1);
   for (const auto& r : t.outcome_confusion)
-    o << "| " << ToString(r.outcome) << " | " << r.gt_success << " | " << r.gt_failure << " | "
-      << (r.gt_success + r.gt_failure) << " |\n";
+    by_class.rows.push_back({ToString(r.outcome), n(r.gt_success), n(r.gt_failure), n(r.gt_success + r.gt_failure)});
+  o << "### Outcome class vs ground truth\n\n" << by_class.Render();
   o << "\nFiles: success_by_scene.csv, success_by_type.csv, success_by_scene_type.csv, outcomes_by_type.csv, "
        "confusion.csv, scenario.yaml (the resolved scenario).\n";
   return o.str();
-}
-
-// A process killed while writing a report leaves ".<name>.tmp-<pid>-<n>" (or its ".old") behind:
-// remove those whose process is gone, so they do not pile up. A live writer's are left alone.
-void RemoveStaleTemporaries(const fs::path& parent, const std::string& name) {
-  const std::string prefix = "." + name + ".tmp-";
-  std::error_code ec;
-  std::vector<fs::path> stale;
-  for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string f = it->path().filename().string();
-    if (f.compare(0, prefix.size(), prefix) != 0) continue;
-    const long pid = std::strtol(f.c_str() + prefix.size(), nullptr, 10);
-    if (pid <= 0 || pid == ::getpid()) continue;
-    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive (or not ours)
-    stale.push_back(it->path());
-  }
-  for (const fs::path& p : stale) fs::remove_all(p, ec);
-}
-
-// Replaces `out` by `tmp` (see the header's atomicity note). `tmp` is gone afterwards.
-void Publish(const fs::path& tmp, const fs::path& out) {
-  std::error_code ec;
-  if (!fs::exists(out, ec)) {
-    fs::rename(tmp, out, ec);
-    if (ec) throw std::runtime_error(out.string() + ": moving the finished report into place: " + ec.message());
-    return;
-  }
-  if (!fs::is_directory(out, ec)) throw std::runtime_error(out.string() + ": exists and is not a directory");
-  if (!fs::is_empty(out, ec) && !fs::exists(out / "report.md", ec))
-    throw std::runtime_error(out.string() + ": refusing to replace a non-empty directory that holds no report.md");
-  if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, out.c_str(), RENAME_EXCHANGE) == 0) {
-    fs::remove_all(tmp, ec);  // now the old report
-    return;
-  }
-  // No atomic exchange on this file system: move the old one aside first.
-  fs::path old = tmp;
-  old += ".old";
-  fs::rename(out, old, ec);
-  if (ec) throw std::runtime_error(out.string() + ": moving the previous report aside: " + ec.message());
-  fs::rename(tmp, out, ec);
-  if (ec) {
-    std::error_code ignore;
-    fs::rename(old, out, ignore);
-    throw std::runtime_error(out.string() + ": moving the finished report into place: " + ec.message());
-  }
-  fs::remove_all(old, ec);
 }
 
 }  // namespace
@@ -444,80 +361,51 @@ void WriteReport(const ReportTables& tables, const std::vector<CampaignInfo>& in
   WriteReport(tables, infos, out_dir, {});
 }
 
-bool RunGnuplot(const std::string& dir, const std::string& script, const std::string& png, std::string* why) {
-  const std::string gnuplot = FindOnPath("gnuplot");
-  if (gnuplot.empty()) {
-    if (why) *why = "gnuplot not found on PATH (install gnuplot-nox)";
-    return false;
-  }
-  const int rc = RunIn(dir, gnuplot, script);
-  std::error_code ec;
-  if (rc == 0 && fs::exists(fs::path(dir) / png, ec)) return true;
-  if (why) *why = "gnuplot failed (exit status " + std::to_string(rc) + ")";
-  return false;
-}
-
 void WriteReport(const ReportTables& tables, const std::vector<CampaignInfo>& infos, const std::string& out_dir,
                  const std::vector<ReportSection>& sections) {
   if (infos.empty()) throw std::runtime_error("report: expected at least one campaign");
-  if (out_dir.empty()) throw std::runtime_error("report: expected an output directory, got ''");
-  fs::path out = fs::absolute(fs::path(out_dir)).lexically_normal();
-  if (out.filename().empty()) out = out.parent_path();  // "dir/" -> "dir"
-  const fs::path parent = out.parent_path();
-  std::error_code ec;
-  fs::create_directories(parent, ec);
-  if (ec) throw std::runtime_error(parent.string() + ": creating report parent directory: " + ec.message());
-
-  RemoveStaleTemporaries(parent, out.filename().string());
-  static std::atomic<int> counter{0};
-  const fs::path tmp =
-      parent / ("." + out.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-  fs::remove_all(tmp, ec);
-  if (!fs::create_directory(tmp, ec) || ec)
-    throw std::runtime_error(tmp.string() + ": creating temporary report directory: " + ec.message());
-  try {
-    WriteFile(tmp / "success_by_scene.csv", SuccessCsv(tables.by_scene, true, false));
-    WriteFile(tmp / "success_by_type.csv", SuccessCsv(tables.by_type, false, true));
-    WriteFile(tmp / "success_by_scene_type.csv", SuccessCsv(tables.by_scene_type, true, true));
-    WriteFile(tmp / "outcomes_by_type.csv", OutcomesCsv(tables));
-    WriteFile(tmp / "confusion.csv", ConfusionCsv(tables));
-    if (infos.size() == 1) {
-      WriteFile(tmp / "scenario.yaml", infos.front().scenario_yaml);
-    } else {
-      fs::create_directory(tmp / "scenarios");
-      for (const CampaignInfo& c : infos) {
-        std::string stem = c.name;
-        for (char& ch : stem) {
-          if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_') ch = '_';
-        }
-        WriteFile(tmp / "scenarios" / (std::to_string(c.id) + "_" + stem + ".yaml"), c.scenario_yaml);
+  reporting::StagedDirectory stage(out_dir, "report.md");  // removed unless published
+  const fs::path& tmp = stage.path();
+  WriteFile(tmp / "success_by_scene.csv", SuccessCsv(tables.by_scene, true, false));
+  WriteFile(tmp / "success_by_type.csv", SuccessCsv(tables.by_type, false, true));
+  WriteFile(tmp / "success_by_scene_type.csv", SuccessCsv(tables.by_scene_type, true, true));
+  WriteFile(tmp / "outcomes_by_type.csv", OutcomesCsv(tables));
+  WriteFile(tmp / "confusion.csv", ConfusionCsv(tables));
+  if (infos.size() == 1) {
+    WriteFile(tmp / "scenario.yaml", infos.front().scenario_yaml);
+  } else {
+    fs::create_directory(tmp / "scenarios");
+    for (const CampaignInfo& c : infos) {
+      std::string stem = c.name;
+      for (char& ch : stem) {
+        if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_') ch = '_';
       }
+      WriteFile(tmp / "scenarios" / (std::to_string(c.id) + "_" + stem + ".yaml"), c.scenario_yaml);
     }
-    WriteFile(tmp / "success_by_scene.dat", PlotData(tables));
-    WriteFile(tmp / "success_by_scene.gp", kPlotScript);
-
-    bool have_plot = false;
-    const std::string gnuplot = FindOnPath("gnuplot");
-    if (tables.by_scene.empty()) {
-      std::cerr << "report: no trials, so no plot (success_by_scene.gp written)\n";
-    } else if (gnuplot.empty()) {
-      std::cerr << "report: gnuplot not found on PATH (install gnuplot-nox); wrote "
-                << (out / "success_by_scene.gp").string() << " but no PNG\n";
-    } else {
-      const int rc = RunIn(tmp, gnuplot, "success_by_scene.gp");
-      have_plot = rc == 0 && fs::exists(tmp / "success_by_scene.png", ec);
-      if (!have_plot) std::cerr << "report: gnuplot failed (exit status " << rc << "); success_by_scene.png not made\n";
-    }
-    std::string extra;
-    for (const ReportSection& section : sections) {
-      if (section) extra += section(tmp.string());
-    }
-    WriteFile(tmp / "report.md", Markdown(tables, infos, have_plot, extra));
-    Publish(tmp, out);
-  } catch (...) {
-    fs::remove_all(tmp, ec);
-    throw;
   }
+  WriteFile(tmp / "success_by_scene.dat", PlotData(tables));
+  WriteFile(tmp / "success_by_scene.gp", kPlotScript);
+
+  bool have_plot = false;
+  if (tables.by_scene.empty()) {
+    std::cerr << "report: no trials, so no plot (success_by_scene.gp written)\n";
+  } else {
+    const reporting::PlotResult plot =
+        reporting::RunGnuplot({tmp.string(), "success_by_scene.gp", "success_by_scene.png", {}});
+    have_plot = plot.ok();
+    if (plot.status == reporting::PlotStatus::kMissing) {
+      std::cerr << "report: " << plot.message << "; wrote " << (stage.out() / "success_by_scene.gp").string()
+                << " but no PNG\n";
+    } else if (!have_plot) {
+      std::cerr << "report: " << plot.message << "; success_by_scene.png not made\n";
+    }
+  }
+  std::string extra;
+  for (const ReportSection& section : sections) {
+    if (section) extra += section(tmp.string());
+  }
+  WriteFile(tmp / "report.md", Markdown(tables, infos, have_plot, extra));
+  stage.Publish();
 }
 
 }  // namespace tb

@@ -20,12 +20,14 @@
 //   outcomes_by_type.csv, confusion.csv, scenario.yaml (info.scenario_yaml),
 //   success_by_scene.dat + success_by_scene.gp (gnuplot input; rerun with `gnuplot success_by_scene.gp`
 //   inside out_dir) and success_by_scene.png when gnuplot is on PATH (else a note on stderr).
-//   CSV: comma-separated, one header line, RFC 4180 quoting, rates and bounds as fractions in [0, 1].
-//   Atomicity: everything is written into a hidden temporary sibling directory which then replaces
-//   out_dir in one rename (an atomic exchange where the file system supports it), so a failure leaves
-//   either the old report or none, never a half-written one. An existing out_dir is replaced only if
-//   it is empty or holds a report.md (so a mistyped path cannot wipe an unrelated directory).
-//   Temporaries left by a writer that was killed (its process is gone) are removed first.
+//   CSV: comma-separated, one header line, RFC 4180 quoting, rates and bounds as fractions in [0, 1]
+//   (reporting/csv.h, reporting/format.h).
+//   Atomicity (reporting::StagedDirectory, reporting/output_files.h): everything is written into a
+//   hidden temporary sibling directory which then replaces out_dir in one rename (an atomic exchange
+//   where the file system supports it), so a failure leaves either the old report or none, never a
+//   half-written one. An existing out_dir is replaced only if it is empty or holds a report.md (so a
+//   mistyped path cannot wipe an unrelated directory). Temporaries left by a writer that was killed
+//   (its process is gone) are removed first. The plot: reporting::RunGnuplot (reporting/gnuplot.h).
 #pragma once
 
 #include <array>
@@ -106,9 +108,5 @@ void WriteReport(const ReportTables& tables, const std::vector<CampaignInfo>& in
 using ReportSection = std::function<std::string(const std::string& dir)>;
 void WriteReport(const ReportTables& tables, const std::vector<CampaignInfo>& infos, const std::string& out_dir,
                  const std::vector<ReportSection>& sections);
-
-// Runs gnuplot (found on PATH) on `script` inside `dir`. Returns true if it exited 0 and made
-// `png`; otherwise false with the reason in *why (gnuplot missing, its exit status).
-bool RunGnuplot(const std::string& dir, const std::string& script, const std::string& png, std::string* why);
 
 }  // namespace tb

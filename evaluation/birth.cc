@@ -24,8 +24,8 @@
 #include "campaign/campaign_runner.h"
 #include "campaign/scenario_yaml.h"
 #include "campaign/trial_runner.h"
-#include "evaluation/atomic_write.h"
 #include "evaluation/edge_truth.h"
+#include "evaluation/png_output.h"
 #include "evaluation/scoring.h"
 #include "evaluation/surface_truth.h"
 #include "sim/render/sim_stereo_camera.h"
@@ -581,7 +581,7 @@ int RunBirth(const BirthOptions& o) {
       throw std::invalid_argument(o.scenario + ": --grasp '" + want + "': no such grasp in the scenario");
   }
 
-  OutputFiles out;
+  reporting::OutputFiles out;
   std::vector<RunSummary> runs;
   const std::string stem = std::filesystem::path(scenario.scene).stem().string();
   RunSummary* current = nullptr;
@@ -672,7 +672,7 @@ int RunBirth(const BirthOptions& o) {
       for (size_t k = 0; k < pics.size(); ++k) {
         char name[64];
         std::snprintf(name, sizeof name, "/frames/frame_%02zu.png", k);
-        out.AddPng(dir + name, pics[k]);
+        AddPng(&out, dir + name, pics[k]);
       }
       auto [video_name, bytes] = Video(pics);
       if (!video_name.empty()) out.Add(dir + "/" + video_name, std::move(bytes));

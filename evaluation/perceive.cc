@@ -15,8 +15,8 @@
 #include "campaign/campaign_runner.h"
 #include "devices/drivers/file_stereo_camera.h"
 #include "devices/drivers/stereo_calibration_io.h"
-#include "evaluation/atomic_write.h"
 #include "evaluation/perception_json.h"
+#include "evaluation/png_output.h"
 #include "evaluation/scene_capture.h"
 
 namespace tb {
@@ -149,7 +149,7 @@ PerceiveResult PerceiveImpl(const PerceiveOptions& o) {
   r.document["code_version"] = CodeVersion();
   r.document["created_utc"] = UtcNow();
 
-  OutputFiles out;
+  reporting::OutputFiles out;
   out.Add(o.output, r.document.dump(1) + "\n");
   const std::string prefix = Prefix(o);
   if (o.overlays) {
@@ -157,15 +157,17 @@ PerceiveResult PerceiveImpl(const PerceiveOptions& o) {
     // Overlays show one hypothesis per primitive (rank 0).
     const StereoPerception best = BestHypotheses(r.perception);
     for (const Primitive3D& p : best.primitives) world.push_back(ToWorld(p, r.calibration));
-    out.AddPng(prefix + "_orientation.png", DrawOrientationOverlay(r.left, r.perception.left, o.style));
-    out.AddPng(prefix + "_colour.png", DrawColourOverlay(r.left, r.perception.left, o.style));
-    out.AddPng(prefix + "_groups.png", DrawGroupOverlay(r.left, r.perception.left, r.perception.left_groups, o.style));
-    out.AddPng(prefix + "_reprojection.png", DrawReprojectionOverlay(r.right, best.primitives, r.calibration, o.style));
-    out.AddPng(prefix + "_topdown.png", DrawTopDown(world));
+    AddPng(&out, prefix + "_orientation.png", DrawOrientationOverlay(r.left, r.perception.left, o.style));
+    AddPng(&out, prefix + "_colour.png", DrawColourOverlay(r.left, r.perception.left, o.style));
+    AddPng(&out, prefix + "_groups.png",
+           DrawGroupOverlay(r.left, r.perception.left, r.perception.left_groups, o.style));
+    AddPng(&out, prefix + "_reprojection.png",
+           DrawReprojectionOverlay(r.right, best.primitives, r.calibration, o.style));
+    AddPng(&out, prefix + "_topdown.png", DrawTopDown(world));
   }
   if (o.save_inputs) {
-    out.AddPng(prefix + "_left.png", r.left);
-    out.AddPng(prefix + "_right.png", r.right);
+    AddPng(&out, prefix + "_left.png", r.left);
+    AddPng(&out, prefix + "_right.png", r.right);
     out.Add(prefix + "_calib.yaml", CalibrationYaml(r.calibration));
   }
   out.Commit();

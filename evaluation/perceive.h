@@ -5,7 +5,7 @@
 //      DefaultRandomisation: object poses and colours) and settled, then rendered by SimStereoCamera;
 //   B  an image pair + OpenCV stereo calibration file, read by FileStereoCamera (rectified on the fly
 //      unless already_rectified).
-// Output (all-or-nothing, evaluation/atomic_write.h):
+// Output (all-or-nothing, reporting/output_files.h):
 //   <output>                       JSON, schema tb.perception/1 (evaluation/README.md)
 //   <prefix>_orientation.png       primitives on the left image, hue = orientation
 //   <prefix>_colour.png            their sampled side colours

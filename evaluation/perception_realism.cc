@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "evaluation/atomic_write.h"
+#include "reporting/output_files.h"
 
 namespace tb {
 namespace {
@@ -147,7 +147,7 @@ RealismComparisonResult MakeRealismComparison(const PerceptionReportOptions& opt
       md << "| " << c << " | " << x << " | " << y << " | " << Change(x, y) << " |\n";
     }
   }
-  OutputFiles files;
+  reporting::OutputFiles files;
   files.Add((dir / "realism.csv").string(), csv.str());
   files.Add((dir / "realism.md").string(), md.str());
   files.Commit();

@@ -15,10 +15,13 @@
 
 #include "campaign/campaign_runner.h"
 #include "campaign/layout.h"
-#include "evaluation/atomic_write.h"
 #include "evaluation/edge_truth.h"
 #include "evaluation/roc.h"
 #include "evaluation/scene_capture.h"
+#include "reporting/csv.h"
+#include "reporting/format.h"
+#include "reporting/gnuplot.h"
+#include "reporting/output_files.h"
 
 namespace tb {
 namespace {
@@ -53,12 +56,7 @@ Stats Describe(std::vector<double> v) {
 
 double Frac(double a, double b) { return b > 0 ? a / b : kNaN; }
 
-std::string F(double v, int prec = 3) {
-  if (!std::isfinite(v)) return "n/a";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
-}
+std::string F(double v, int prec = 3) { return reporting::FixedOr(v, prec, "n/a"); }
 std::string Pct(double f, int prec = 1) { return std::isfinite(f) ? F(100 * f, prec) + "%" : "n/a"; }
 
 // Winner-take-all counts over left primitives with truth and at least one candidate.
@@ -203,12 +201,7 @@ const RocCurve* Find(const std::vector<RocCurve>& c, const std::string& name) {
   return nullptr;
 }
 
-std::string CsvEscape(const std::string& s) {
-  if (s.find_first_of(",\"") == std::string::npos) return s;
-  std::string o = "\"";
-  for (char ch : s) o += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  return o + "\"";
-}
+using reporting::CsvField;
 
 std::string SummaryHeader() {
   return "scene,pairs,left_per_pair,right_per_pair,hypotheses_per_left,primitives3d_per_pair,"
@@ -241,7 +234,7 @@ std::string SummaryRow(const std::string& name, const Pool& p, const std::vector
   const Stats x3 = Describe(p.pos3d_mm), x3n = Describe(p.pos3d_mm_nonh), x3c = Describe(p.pos3d_mm_correct);
   const Stats o3 = Describe(p.ori3d), o3n = Describe(p.ori3d_nonh);
   std::ostringstream o;
-  o << CsvEscape(name) << "," << p.pairs << "," << F(Frac(p.left, p.pairs), 1) << "," << F(Frac(p.right, p.pairs), 1)
+  o << CsvField(name) << "," << p.pairs << "," << F(Frac(p.left, p.pairs), 1) << "," << F(Frac(p.right, p.pairs), 1)
     << "," << F(Frac(p.hyps, p.left), 2) << "," << F(Frac(p.p3d, p.pairs), 1) << "," << F(Frac(p.found, p.n2d), 4)
     << "," << F(Frac(p.within1, p.n2d), 4) << "," << F(Frac(p.within2, p.n2d), 4) << "," << F(Frac(p.within3, p.n2d), 4)
     << "," << F(d2.median, 3) << "," << F(d2.p90, 3) << "," << F(t2.median, 2) << "," << F(t2.p90, 2) << ","
@@ -263,7 +256,7 @@ std::string RocCsv(const std::vector<RocCurve> (&curves)[kPopulations]) {
   for (int k = 0; k < kPopulations; ++k) {
     for (const RocCurve& c : curves[k]) {
       for (const RocPoint& p : Thin(c.points, 400)) {
-        o << kPopulationName[k] << "," << CsvEscape(c.name) << "," << F(p.threshold, 6) << "," << F(p.fpr, 6) << ","
+        o << kPopulationName[k] << "," << CsvField(c.name) << "," << F(p.threshold, 6) << "," << F(p.fpr, 6) << ","
           << F(p.tpr, 6) << "\n";
       }
     }
@@ -277,7 +270,7 @@ std::string AucCsv(const std::vector<RocCurve> (&curves)[kPopulations]) {
        "tpr_at_fpr_0.10,tpr_at_fpr_0.20\n";
   for (int k = 0; k < kPopulations; ++k) {
     for (const RocCurve& c : curves[k]) {
-      o << kPopulationName[k] << "," << CsvEscape(c.name) << "," << F(c.auc, 4) << "," << c.positives << ","
+      o << kPopulationName[k] << "," << CsvField(c.name) << "," << F(c.auc, 4) << "," << c.positives << ","
         << c.negatives << "," << c.kept_positives << "," << c.kept_negatives << "," << F(c.points.back().fpr, 4) << ","
         << F(c.points.back().tpr, 4) << "," << F(c.TprAt(0.05), 4) << "," << F(c.TprAt(0.10), 4) << ","
         << F(c.TprAt(0.20), 4) << "\n";
@@ -285,8 +278,6 @@ std::string AucCsv(const std::vector<RocCurve> (&curves)[kPopulations]) {
   }
   return o.str();
 }
-
-bool HaveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
 // Two panels (all primitives | non-horizontal) of the named curves, read from roc.csv.
 std::string PlotScript(const std::string& png, const std::string& title,
@@ -492,7 +483,7 @@ std::string WtaCsv(const Pool& all) {
   for (int k = 0; k < kPopulations; ++k) {
     const WtaCounts& w = all.wta[k];
     for (const auto& [n, v] : CueRows(w)) {
-      wta << kPopulationName[k] << "," << CsvEscape(n) << "," << w.n << "," << v << "," << F(Frac(v, w.n), 4) << "\n";
+      wta << kPopulationName[k] << "," << CsvField(n) << "," << w.n << "," << v << "," << F(Frac(v, w.n), 4) << "\n";
     }
     wta << kPopulationName[k] << ",front end (after c_ext filter)," << w.matched << "," << w.correct << ","
         << F(Frac(w.correct, w.matched), 4) << "\n";
@@ -549,7 +540,7 @@ void WriteTables(const PerceptionReportOptions& o, const Collected& run, const R
                  PerceptionReportResult* result) {
   const Pool& all = run.all;
   const std::vector<RocCurve>(&curves)[kPopulations] = roc.all;
-  OutputFiles files;
+  reporting::OutputFiles files;
   const fs::path dir(o.out_dir);
   files.Add((dir / "summary.csv").string(), SummaryCsv(run, roc));
   files.Add((dir / "layouts.csv").string(), run.layouts_csv.str());
@@ -582,22 +573,27 @@ std::string RunPlots(const PerceptionReportOptions& o, PerceptionReportResult* r
   const fs::path dir(o.out_dir);
   std::string plot_note;
   if (o.plots) {
-    if (!HaveGnuplot()) {
-      plot_note = "gnuplot is not installed: no PNG plots (the .gp scripts and roc.csv are there).";
-    } else {
-      bool ok = true;
-      for (const char* gp : {"roc_modalities", "roc_external"}) {
-        const std::string cmd = "cd '" + dir.string() + "' && gnuplot " + gp + ".gp > " + gp + ".log 2>&1";
-        if (std::system(cmd.c_str()) != 0) {
-          ok = false;
-          plot_note += std::string("gnuplot failed on ") + gp + ".gp (see " + gp + ".log). ";
-        } else {
-          fs::remove(dir / (std::string(gp) + ".log"));
-          result.files.push_back((dir / (std::string(gp) + ".png")).string());
-        }
+    bool ok = true;
+    for (const char* gp : {"roc_modalities", "roc_external"}) {
+      reporting::GnuplotRun run;
+      run.dir = dir.string();
+      run.script = std::string(gp) + ".gp";
+      run.process.log = std::string(gp) + ".log";  // kept if gnuplot fails
+      const reporting::PlotResult plot = reporting::RunGnuplot(run);
+      if (plot.status == reporting::PlotStatus::kMissing) {
+        plot_note = "gnuplot is not installed: no PNG plots (the .gp scripts and roc.csv are there).";
+        ok = false;
+        break;
       }
-      result.plotted = ok;
+      if (!plot.ok()) {
+        ok = false;
+        plot_note += std::string("gnuplot failed on ") + gp + ".gp (see " + gp + ".log). ";
+      } else {
+        fs::remove(dir / (std::string(gp) + ".log"));
+        result.files.push_back((dir / (std::string(gp) + ".png")).string());
+      }
     }
+    result.plotted = ok;
   } else {
     plot_note = "plots were not asked for.";
   }
@@ -915,7 +911,7 @@ PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
   const std::string plot_note = RunPlots(o, &result);
 
   const fs::path dir(o.out_dir);
-  OutputFiles report;
+  reporting::OutputFiles report;
   report.Add((dir / "report.md").string(), ReportMarkdown(o, run, roc, result, plot_note));
   report.Commit();
   result.files.push_back((dir / "report.md").string());

@@ -15,7 +15,8 @@
 
 #include "campaign/campaign_runner.h"
 #include "devices/drivers/stereo_calibration_io.h"
-#include "evaluation/atomic_write.h"
+#include "reporting/format.h"
+#include "reporting/output_files.h"
 
 namespace tb {
 namespace {
@@ -40,12 +41,7 @@ double Over(const std::vector<double>& v, double t) {
   return static_cast<double>(std::count_if(v.begin(), v.end(), [&](double x) { return x > t; })) / v.size();
 }
 
-std::string F(double v, int prec = 3) {
-  if (!std::isfinite(v)) return "n/a";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
-}
+std::string F(double v, int prec = 3) { return reporting::FixedOr(v, prec, "n/a"); }
 std::string Pct(double f) { return std::isfinite(f) ? F(100 * f, 1) + "%" : "n/a"; }
 
 cv::Mat ReadImage(const std::string& path, const char* what) {
@@ -205,7 +201,7 @@ void DiagnosePrimitives(const StereoPerception& res, const std::vector<int>& rel
     r->ours_over_1px_sgbm_valid = static_cast<double>(wrong_sgbm_valid) / r->scored_sgbm_valid;
 }
 
-std::string CsvNum(double v, int digits) { return std::isfinite(v) ? F(v, digits) : std::string(); }
+std::string CsvNum(double v, int digits) { return reporting::FixedOr(v, digits, ""); }
 
 std::string PrimitivesCsv(const RealPairResult& r) {
   std::ostringstream c;
@@ -487,7 +483,7 @@ int RunRealPairReport(const RealPairOptions& o) {
      << " had one but chose another (the choice: distances, uniqueness, smoothing). On the " << r.scored_sgbm_valid
      << " scored pixels where SGBM has a value (the pixels of its figure), ours is more than 1 px "
      << "off at " << Pct(r.ours_over_1px_sgbm_valid) << ".\n";
-  OutputFiles files;
+  reporting::OutputFiles files;
   files.Add((dir / "real.csv").string(), csv.str());
   files.Add((dir / "real_primitives.csv").string(), PrimitivesCsv(r));
   files.Add((dir / "report.md").string(), md.str());

@@ -5,7 +5,7 @@
 //                       beside ours when the scene is white_box_mat
 //   <out>/verify.json   every run: surfaces, verdicts, probes (outcome, reason, times), scores
 //   <out>/<scene>_<seed>_surfaces.png   overlay (DrawSurfaceOverlay)
-// Written all-or-nothing (evaluation/atomic_write.h). Bad input (an unknown scene, bad options): a
+// Written all-or-nothing (reporting/output_files.h). Bad input (an unknown scene, bad options): a
 // std::runtime_error naming it, before anything runs.
 #pragma once
 

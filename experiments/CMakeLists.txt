@@ -3,4 +3,4 @@
 tb_add_library(tb_experiments
   SOURCES experiment_spec.cc experiment_common.cc report_io.cc paper_data.cc tactile_rig.cc
           tactile_experiments.cc linearisation.cc surface_touch.cc cup_experiments.cc
-  DEPS tb_sim tb_haptics tb_devices yaml-cpp Eigen3::Eigen)
+  DEPS tb_reporting tb_sim tb_haptics tb_devices yaml-cpp Eigen3::Eigen)

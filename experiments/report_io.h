@@ -1,40 +1,29 @@
 // Output of an experiment: CSV tables, a gnuplot PNG and a Markdown page with the paper's numbers beside
-// the simulated ones. Everything lands in one output directory (created if missing).
+// the simulated ones. Everything lands in one output directory (created if missing). The CSV, number,
+// Markdown and gnuplot code is the reporting library's (reporting/); the experiments use its names.
 #pragma once
 
 #include <map>
 #include <string>
 #include <vector>
 
+#include "reporting/csv.h"
+#include "reporting/format.h"
+#include "reporting/markdown.h"
+
 namespace tb::experiments {
 
-// A CSV file: header first, one Row() per line; numbers with up to 6 significant digits.
-class CsvWriter {
- public:
-  // Throws std::runtime_error naming the path if it cannot be written.
-  CsvWriter(const std::string& path, const std::vector<std::string>& header);
-  void Row(const std::vector<double>& values);
-  void Row(const std::vector<std::string>& values);
-  const std::string& path() const { return path_; }
+// A CSV file: header first, one Row() per line; numbers with up to 6 significant digits. The file is
+// complete after every row (reporting::CsvFile).
+using CsvWriter = reporting::CsvFile;
+using reporting::MarkdownTable;
 
- private:
-  std::string path_;
-  size_t columns_;
-  std::string text_;
-  void Flush();
-};
-
-std::string Num(double v, int precision = 3);  // fixed, "nan" for NaN; "-0.000" printed as "0.000"
-
-// A Markdown table.
-struct MarkdownTable {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::string Render() const;
-};
+// Fixed with `precision` digits, "nan" for NaN; "-0.000" printed as "0.000" (reporting::FixedUnsignedZero).
+inline std::string Num(double v, int precision = 3) { return reporting::FixedUnsignedZero(v, precision); }
 
 // Writes `script` to out_dir/<stem>.gp and, if gnuplot is on PATH, runs it inside out_dir (the script
-// writes <stem>.png there). Returns true if the PNG exists afterwards; otherwise writes a note to `note`.
+// writes <stem>.png there; gnuplot's messages go to stdout). Returns true if the PNG exists afterwards;
+// otherwise writes a note to `note`.
 bool RunGnuplot(const std::string& out_dir, const std::string& stem, const std::string& script, std::string* note);
 
 // What one experiment run produced.
