@@ -50,8 +50,6 @@ std::vector<std::string> SceneOrder(const std::set<std::string>& scenes) {
 
 void Finish(Rate* r) { r->ci = Wilson95(r->successes, r->tested); }
 
-using reporting::CsvField;
-
 // Rates, bounds and means: an empty CSV cell for NaN (nothing tested).
 std::string Fixed(double v, int digits) { return reporting::FixedOr(v, digits, ""); }
 std::string Pct(double fraction) { return std::isnan(fraction) ? "n/a" : Fixed(100.0 * fraction, 1) + " %"; }
@@ -73,10 +71,13 @@ std::string Num(double v) {
   if (std::abs(v) >= 100) return Fixed(v, 0);
   return Fixed(v, 1);
 }
-std::string RateCsv(const Rate& r) {
-  return std::to_string(r.successes) + "," + std::to_string(r.tested) + "," + Fixed(r.rate(), 6) + "," +
-         Fixed(r.ci.lo, 6) + "," + Fixed(r.ci.hi, 6);
+// successes, tested, rate, ci_lo, ci_hi: five CSV fields, appended to *fields.
+void AddRateFields(const Rate& r, std::vector<std::string>* fields) {
+  for (const std::string& f : {std::to_string(r.successes), std::to_string(r.tested), Fixed(r.rate(), 6),
+                               Fixed(r.ci.lo, 6), Fixed(r.ci.hi, 6)})
+    fields->push_back(f);
 }
+std::string Int(long v) { return std::to_string(v); }
 std::string Label(const std::string& stem) {
   const PaperScene* p = FindPaper(stem);
   return p ? std::string(p->label) + " (" + stem + ")" : stem;
@@ -561,87 +562,124 @@ namespace {
 
 // One line per Table I cell.
 void WriteTableOneCsv(const PaperTables& t, const fs::path& dir) {
-  std::ostringstream c;
   // The columns first, then CIs and the other readings.
-  c << "scene,mode,layouts,population_pairs,tested,success_robot,success_gt,any8_success_gt,"
-       "per_ega_success_robot,per_ega_trials,paper_tested,paper_success,"
-       "paper_label,rate_robot,rate_robot_ci_lo,rate_robot_ci_hi,rate_gt,rate_gt_ci_lo,rate_gt_ci_hi,"
-       "any8_tested,any8_success_robot,per_ega_success_gt,sampled_layouts,infeasible,sim_errors\n";
+  reporting::CsvTable c({"scene",
+                         "mode",
+                         "layouts",
+                         "population_pairs",
+                         "tested",
+                         "success_robot",
+                         "success_gt",
+                         "any8_success_gt",
+                         "per_ega_success_robot",
+                         "per_ega_trials",
+                         "paper_tested",
+                         "paper_success",
+                         "paper_label",
+                         "rate_robot",
+                         "rate_robot_ci_lo",
+                         "rate_robot_ci_hi",
+                         "rate_gt",
+                         "rate_gt_ci_lo",
+                         "rate_gt_ci_hi",
+                         "any8_tested",
+                         "any8_success_robot",
+                         "per_ega_success_gt",
+                         "sampled_layouts",
+                         "infeasible",
+                         "sim_errors"});
   for (const TableOneCell& x : t.table1) {
     const PaperScene* p = FindPaper(BaseScene(x.scene));
-    c << CsvField(x.scene) << "," << x.mode << "," << x.layouts << "," << Fixed(x.population, 6) << ","
-      << x.chosen_robot.tested << "," << x.chosen_robot.successes << "," << x.chosen_gt.successes << ","
-      << x.any8_gt.successes << "," << x.egas_robot.successes << "," << x.egas_robot.tested << ",";
-    if (x.paper_tested >= 0)
-      c << x.paper_tested << "," << x.paper_successes;
-    else
-      c << ",";
-    c << "," << CsvField(p ? p->label : "") << "," << Fixed(x.chosen_robot.rate(), 6) << ","
-      << Fixed(x.chosen_robot.tested ? x.chosen_robot.ci.lo : kNaN, 6) << ","
-      << Fixed(x.chosen_robot.tested ? x.chosen_robot.ci.hi : kNaN, 6) << "," << Fixed(x.chosen_gt.rate(), 6) << ","
-      << Fixed(x.chosen_gt.tested ? x.chosen_gt.ci.lo : kNaN, 6) << ","
-      << Fixed(x.chosen_gt.tested ? x.chosen_gt.ci.hi : kNaN, 6) << "," << x.any8_gt.tested << ","
-      << x.any8_robot.successes << "," << x.egas_gt.successes << "," << x.sampled_layouts << "," << x.infeasible << ","
-      << x.sim_errors << "\n";
+    const bool paper = x.paper_tested >= 0;
+    const Rate& robot = x.chosen_robot;
+    const Rate& gt = x.chosen_gt;
+    c.AddRow({x.scene,
+              x.mode,
+              Int(x.layouts),
+              Fixed(x.population, 6),
+              Int(robot.tested),
+              Int(robot.successes),
+              Int(gt.successes),
+              Int(x.any8_gt.successes),
+              Int(x.egas_robot.successes),
+              Int(x.egas_robot.tested),
+              paper ? Int(x.paper_tested) : "",
+              paper ? Int(x.paper_successes) : "",
+              p ? p->label : "",
+              Fixed(robot.rate(), 6),
+              Fixed(robot.tested ? robot.ci.lo : kNaN, 6),
+              Fixed(robot.tested ? robot.ci.hi : kNaN, 6),
+              Fixed(gt.rate(), 6),
+              Fixed(gt.tested ? gt.ci.lo : kNaN, 6),
+              Fixed(gt.tested ? gt.ci.hi : kNaN, 6),
+              Int(x.any8_gt.tested),
+              Int(x.any8_robot.successes),
+              Int(x.egas_gt.successes),
+              Int(x.sampled_layouts),
+              Int(x.infeasible),
+              Int(x.sim_errors)});
   }
   WriteFile(dir / "paper_table1.csv", c.str());
 }
 
 void WriteTableTwoCsv(const PaperTables& t, const fs::path& dir) {
-  std::ostringstream c;
-  c << "scene,mode,hypotheses_mean,paper_hypotheses,groups_mean,pairs_mean,primitives_mean,paper_primitives,"
-       "layouts\n";
+  reporting::CsvTable c({"scene", "mode", "hypotheses_mean", "paper_hypotheses", "groups_mean", "pairs_mean",
+                         "primitives_mean", "paper_primitives", "layouts"});
   for (const TableTwoRow& r : t.table2) {
     for (size_t m = 0; m < 8; ++m) {
-      c << CsvField(r.scene) << "," << TableTwoModeNames()[m] << "," << Fixed(r.hypotheses[m], 3) << ","
-        << (r.paper[m] >= 0 ? std::to_string(r.paper[m]) : "") << "," << Fixed(r.large_groups, 3) << ","
-        << Fixed(r.pairs[m], 3) << "," << Fixed(r.primitives, 3) << ","
-        << (r.paper_primitives >= 0 ? std::to_string(r.paper_primitives) : "") << "," << r.layouts << "\n";
+      c.AddRow({r.scene, TableTwoModeNames()[m], Fixed(r.hypotheses[m], 3), r.paper[m] >= 0 ? Int(r.paper[m]) : "",
+                Fixed(r.large_groups, 3), Fixed(r.pairs[m], 3), Fixed(r.primitives, 3),
+                r.paper_primitives >= 0 ? Int(r.paper_primitives) : "", Int(r.layouts)});
     }
   }
   WriteFile(dir / "paper_table2.csv", c.str());
 }
 
 void WriteEgaTypesCsv(const PaperTables& t, const fs::path& dir) {
-  std::ostringstream c;
-  c << "scene,ega_type,trials,gt_successes,tested,gt_rate,gt_ci_lo,gt_ci_hi,robot_successes,robot_tested,robot_rate,"
-       "robot_ci_lo,robot_ci_hi,chosen_robot_successes,chosen_tested,chosen_robot_rate,chosen_ci_lo,chosen_ci_hi";
-  for (const Outcome oc : AllOutcomes()) c << "," << ToString(oc);
-  c << "\n";
+  std::vector<std::string> header = {"scene",           "ega_type",
+                                     "trials",          "gt_successes",
+                                     "tested",          "gt_rate",
+                                     "gt_ci_lo",        "gt_ci_hi",
+                                     "robot_successes", "robot_tested",
+                                     "robot_rate",      "robot_ci_lo",
+                                     "robot_ci_hi",     "chosen_robot_successes",
+                                     "chosen_tested",   "chosen_robot_rate",
+                                     "chosen_ci_lo",    "chosen_ci_hi"};
+  for (const Outcome oc : AllOutcomes()) header.push_back(ToString(oc));
+  reporting::CsvTable c(header);
   for (const EgaTypeRow& r : t.by_type) {
-    c << CsvField(r.scene.empty() ? "all" : r.scene) << "," << CsvField(r.type) << "," << r.trials << ","
-      << RateCsv(r.gt) << "," << RateCsv(r.robot) << "," << RateCsv(r.chosen_robot);
-    for (const int n : r.outcomes) c << "," << n;
-    c << "\n";
+    std::vector<std::string> fields = {r.scene.empty() ? "all" : r.scene, r.type, Int(r.trials)};
+    AddRateFields(r.gt, &fields);
+    AddRateFields(r.robot, &fields);
+    AddRateFields(r.chosen_robot, &fields);
+    for (const int n : r.outcomes) fields.push_back(Int(n));
+    c.AddRow(fields);
   }
   WriteFile(dir / "ega_types.csv", c.str());
 }
 
 void WriteVerdictCsv(const PaperTables& t, const fs::path& dir) {
-  std::ostringstream c;
-  c << "scene,tp,fp,fn,tn,precision,recall\n";
+  reporting::CsvTable c({"scene", "tp", "fp", "fn", "tn", "precision", "recall"});
   for (const VerdictRow& v : t.verdict)
-    c << CsvField(v.scene.empty() ? "all" : v.scene) << "," << v.tp << "," << v.fp << "," << v.fn << "," << v.tn << ","
-      << Fixed(v.precision(), 6) << "," << Fixed(v.recall(), 6) << "\n";
+    c.AddRow({v.scene.empty() ? "all" : v.scene, Int(v.tp), Int(v.fp), Int(v.fn), Int(v.tn), Fixed(v.precision(), 6),
+              Fixed(v.recall(), 6)});
   WriteFile(dir / "paper_verdict.csv", c.str());
 }
 
 void WriteAttributionCsv(const PaperTables& t, const fs::path& dir) {
-  std::ostringstream c;
-  c << "scene,outcome,perceived,perceived_total,oracle,oracle_total\n";
+  reporting::CsvTable c({"scene", "outcome", "perceived", "perceived_total", "oracle", "oracle_total"});
   for (const AttributionRow& a : t.attribution)
-    c << CsvField(a.scene) << "," << ToString(a.outcome) << "," << a.perceived << "," << a.perceived_total << ","
-      << a.oracle << "," << a.oracle_total << "\n";
+    c.AddRow(
+        {a.scene, ToString(a.outcome), Int(a.perceived), Int(a.perceived_total), Int(a.oracle), Int(a.oracle_total)});
   WriteFile(dir / "paper_attribution.csv", c.str());
 }
 
 void WriteTimingCsv(const PaperTables& t, const fs::path& dir) {
-  std::ostringstream c;
-  c << "scene,layouts,capture_ms,perception_ms,generation_ms,trials,empty_slots,trial_wall_s,trial_step_s\n";
+  reporting::CsvTable c({"scene", "layouts", "capture_ms", "perception_ms", "generation_ms", "trials", "empty_slots",
+                         "trial_wall_s", "trial_step_s"});
   for (const TimingRow& r : t.timing) {
-    c << CsvField(r.scene) << "," << r.layouts << "," << Fixed(r.capture_ms, 3) << "," << Fixed(r.perception_ms, 3)
-      << "," << Fixed(r.generation_ms, 3) << "," << r.trials << "," << r.empty_slots << "," << Fixed(r.trial_wall_s, 3)
-      << "," << Fixed(r.trial_step_s, 3) << "\n";
+    c.AddRow({r.scene, Int(r.layouts), Fixed(r.capture_ms, 3), Fixed(r.perception_ms, 3), Fixed(r.generation_ms, 3),
+              Int(r.trials), Int(r.empty_slots), Fixed(r.trial_wall_s, 3), Fixed(r.trial_step_s, 3)});
   }
   WriteFile(dir / "paper_timing.csv", c.str());
 }

@@ -80,7 +80,7 @@ std::string Heading(const ExperimentSpec& spec, const std::string& what) {
 
 void AddPlot(const std::string& out_dir, const std::string& stem, const std::string& script, ExperimentReport* rep) {
   std::string note;
-  const bool ok = RunGnuplot(out_dir, stem, script, &note);
+  const bool ok = WriteAndPlot(out_dir, stem, script, &note);
   rep->files.push_back(OutPath(out_dir, stem + ".gp"));
   if (ok) {
     rep->files.push_back(OutPath(out_dir, stem + ".png"));

@@ -10,7 +10,7 @@ namespace tb::experiments {
 
 namespace fs = std::filesystem;
 
-bool RunGnuplot(const std::string& out_dir, const std::string& stem, const std::string& script, std::string* note) {
+bool WriteAndPlot(const std::string& out_dir, const std::string& stem, const std::string& script, std::string* note) {
   const fs::path gp = fs::path(out_dir) / (stem + ".gp");
   try {
     reporting::WriteFileAtomic(gp.string(), script);

@@ -24,7 +24,7 @@ inline std::string Num(double v, int precision = 3) { return reporting::FixedUns
 // Writes `script` to out_dir/<stem>.gp and, if gnuplot is on PATH, runs it inside out_dir (the script
 // writes <stem>.png there; gnuplot's messages go to stdout). Returns true if the PNG exists afterwards;
 // otherwise writes a note to `note`.
-bool RunGnuplot(const std::string& out_dir, const std::string& stem, const std::string& script, std::string* note);
+bool WriteAndPlot(const std::string& out_dir, const std::string& stem, const std::string& script, std::string* note);
 
 // What one experiment run produced.
 struct ExperimentReport {
