@@ -251,32 +251,27 @@ std::string SummaryRow(const std::string& name, const Pool& p, const std::vector
 }
 
 std::string RocCsv(const std::vector<RocCurve> (&curves)[kPopulations]) {
-  std::ostringstream o;
-  o << "population,curve,threshold,fpr,tpr\n";
+  reporting::CsvTable csv({"population", "curve", "threshold", "fpr", "tpr"});
   for (int k = 0; k < kPopulations; ++k) {
     for (const RocCurve& c : curves[k]) {
-      for (const RocPoint& p : Thin(c.points, 400)) {
-        o << kPopulationName[k] << "," << CsvField(c.name) << "," << F(p.threshold, 6) << "," << F(p.fpr, 6) << ","
-          << F(p.tpr, 6) << "\n";
-      }
+      for (const RocPoint& p : Thin(c.points, 400))
+        csv.AddRow({kPopulationName[k], c.name, F(p.threshold, 6), F(p.fpr, 6), F(p.tpr, 6)});
     }
   }
-  return o.str();
+  return csv.str();
 }
 
 std::string AucCsv(const std::vector<RocCurve> (&curves)[kPopulations]) {
-  std::ostringstream o;
-  o << "population,curve,auc,positives,negatives,kept_positives,kept_negatives,end_fpr,end_tpr,tpr_at_fpr_0.05,"
-       "tpr_at_fpr_0.10,tpr_at_fpr_0.20\n";
+  reporting::CsvTable csv({"population", "curve", "auc", "positives", "negatives", "kept_positives", "kept_negatives",
+                           "end_fpr", "end_tpr", "tpr_at_fpr_0.05", "tpr_at_fpr_0.10", "tpr_at_fpr_0.20"});
   for (int k = 0; k < kPopulations; ++k) {
     for (const RocCurve& c : curves[k]) {
-      o << kPopulationName[k] << "," << CsvField(c.name) << "," << F(c.auc, 4) << "," << c.positives << ","
-        << c.negatives << "," << c.kept_positives << "," << c.kept_negatives << "," << F(c.points.back().fpr, 4) << ","
-        << F(c.points.back().tpr, 4) << "," << F(c.TprAt(0.05), 4) << "," << F(c.TprAt(0.10), 4) << ","
-        << F(c.TprAt(0.20), 4) << "\n";
+      csv.AddRow({kPopulationName[k], c.name, F(c.auc, 4), std::to_string(c.positives), std::to_string(c.negatives),
+                  std::to_string(c.kept_positives), std::to_string(c.kept_negatives), F(c.points.back().fpr, 4),
+                  F(c.points.back().tpr, 4), F(c.TprAt(0.05), 4), F(c.TprAt(0.10), 4), F(c.TprAt(0.20), 4)});
     }
   }
-  return o.str();
+  return csv.str();
 }
 
 // Two panels (all primitives | non-horizontal) of the named curves, read from roc.csv.
@@ -478,17 +473,15 @@ std::vector<std::pair<std::string, long>> CueRows(const WtaCounts& w) {
 }
 
 std::string WtaCsv(const Pool& all) {
-  std::ostringstream wta;
-  wta << "population,cue,primitives,correct,correct_frac\n";
+  reporting::CsvTable csv({"population", "cue", "primitives", "correct", "correct_frac"});
   for (int k = 0; k < kPopulations; ++k) {
     const WtaCounts& w = all.wta[k];
-    for (const auto& [n, v] : CueRows(w)) {
-      wta << kPopulationName[k] << "," << CsvField(n) << "," << w.n << "," << v << "," << F(Frac(v, w.n), 4) << "\n";
-    }
-    wta << kPopulationName[k] << ",front end (after c_ext filter)," << w.matched << "," << w.correct << ","
-        << F(Frac(w.correct, w.matched), 4) << "\n";
+    for (const auto& [n, v] : CueRows(w))
+      csv.AddRow({kPopulationName[k], n, std::to_string(w.n), std::to_string(v), F(Frac(v, w.n), 4)});
+    csv.AddRow({kPopulationName[k], "front end (after c_ext filter)", std::to_string(w.matched),
+                std::to_string(w.correct), F(Frac(w.correct, w.matched), 4)});
   }
-  return wta.str();
+  return csv.str();
 }
 
 void FillResult(const Pool& all, const std::vector<RocCurve> (&curves)[kPopulations], PerceptionReportResult* r) {
