@@ -49,7 +49,7 @@ TEST_CASE("CsvTable refuses a row of the wrong length", "[reporting][csv]") {
   CHECK(t.str() == "a,b\n");
 }
 
-TEST_CASE("CsvFile is complete on disk after every row; a bad row leaves it as it was", "[reporting][csv]") {
+TEST_CASE("CsvFile is complete on disk after every row, and a bad row leaves it as it was", "[reporting][csv]") {
   const fs::path dir = ScratchRoot() / "csv_file";
   fs::remove_all(dir);
   fs::create_directories(dir);
