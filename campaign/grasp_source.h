@@ -93,6 +93,9 @@ class RobotGraspSource : public GraspSource {
 class ExperimenterGraspSource : public GraspSource {
  public:
   virtual std::vector<PlannedGrasp> Plan(Robot& robot, const ExperimenterView& view) = 0;
+  // True if Plan() needs the view's simulator itself (truth_camera(), world()), which only an
+  // in-process bench has: the trial runner refuses such a source on a remote robot up front.
+  virtual bool needs_simulator() const { return false; }
 };
 
 using GraspSourceFactory = std::function<std::unique_ptr<GraspSource>(const Scenario&)>;

@@ -240,6 +240,13 @@ void TrialRunner::Validate() {
   ValidateTrialBudget(scenario, source_->slots(), timestep, lim);
   step_limit_ = TrialStepLimit(EstimateTrialBudget(scenario, timestep, lim));
   scene_stem_ = std::filesystem::path(scenario.scene).stem().string();
+  if (auto* x = dynamic_cast<ExperimenterGraspSource*>(source_.get());
+      x != nullptr && x->needs_simulator() && bench_->world() == nullptr) {
+    throw std::runtime_error(scenario.source_path + ": generator." + source_->name() +
+                             ": this source plans from the simulator's own state, which only an in-process rig "
+                             "has; it cannot run on the robot at " +
+                             bench_->where());
+  }
   // Validates the camera names and the image size now; the GL context comes with the first trial.
   if (source_->needs_camera()) MakeCamera("generator." + source_->name() + ": the grasp source");
 }
@@ -313,6 +320,12 @@ void TrialRunner::EndRecording(const TrialRecord& r) {
 }
 
 void TrialRunner::set_after_grasp(AfterGrasp f) {
+  if (f && bench_->world() == nullptr) {
+    throw std::runtime_error(scenario_.source_path +
+                             ": the phase after the grasp scores against the simulator, which only an in-process "
+                             "rig has; it cannot run on the robot at " +
+                             bench_->where());
+  }
   after_grasp_ = std::move(f);
   if (after_grasp_ && camera_ == nullptr) MakeCamera("the phase after the grasp");
 }

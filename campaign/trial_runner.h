@@ -70,7 +70,8 @@ class TrialRunner {
   // executed grasp that did not end in a simulation error, while the robot still holds what it
   // grasped, with the trial's record and the experimenter's view (for scoring only). Setting one
   // gives the robot a stereo camera and turns off the reuse of duplicate grasps' trials. Throws
-  // std::runtime_error if the bench has no camera to give.
+  // std::runtime_error if the bench has no camera to give, or is not in-process (the phase scores
+  // against the simulator).
   using AfterGrasp = std::function<void(const TrialRecord& record, Robot& robot, const ExperimenterView& view)>;
   void set_after_grasp(AfterGrasp f);
 

@@ -32,6 +32,7 @@ class OracleEgaGraspSource : public ExperimenterGraspSource {
   std::string name() const override { return "ega_oracle"; }
   int slots() const override { return inner_.slots(); }
   bool needs_camera() const override { return true; }
+  bool needs_simulator() const override { return true; }
   void SetLayout(int layout_index, uint64_t layout_seed) override { inner_.SetLayout(layout_index, layout_seed); }
   // Throws std::runtime_error if the view has no truth camera or world, or the truth render fails.
   std::vector<PlannedGrasp> Plan(Robot& robot, const ExperimenterView& view) override;

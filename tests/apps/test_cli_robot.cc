@@ -2,6 +2,7 @@
 // (docs/robot_server.md):
 //   - an EGA campaign (camera, perception, reflex, FSR fingertips) over the loopback robot writes the
 //     same trials and the same paper tables as in-process;
+//   - a generator that needs the simulator itself (ega_oracle) is refused before anything is written;
 //   - a robot killed mid-campaign ends `run` with exit 1 and a message naming the robot; the stored
 //     trials are kept, and the same command against a new robot finishes with the same tables.
 // About 40 s.
@@ -127,4 +128,21 @@ TEST_CASE("testbed run --robot: the loopback robot gives the in-process trials a
     CHECK(tb::testing::WaitExit(again.pid) == 0);
     RequireSameOutputs(dir / "local", dir / "local.sqlite", dir / "killed", db);
   }
+}
+
+TEST_CASE("testbed run --robot: a source that plans from the simulator itself is refused, naming the field",
+          "[apps][cli][robot]") {
+  const fs::path dir = tb::testing::ScratchRoot() / "cli_robot_oracle";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Server cup = StartServer(dir, std::string(TB_SOURCE_DIR) + "/models/scenes/cup.xml", "oracle");
+  const tb::testing::CliResult r =
+      tb::testing::RunTestbed({"run", std::string(TB_SOURCE_DIR) + "/scenarios/ablation/oracle_cup.yaml", "--db",
+                               (dir / "oracle.sqlite").string(), "--robot", cup.url, "-q"},
+                              dir);
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Contains("generator.ega_oracle") && Contains("cannot run on the robot at " + cup.url));
+  CHECK_FALSE(fs::exists(dir / "oracle.sqlite"));  // nothing written
+  ::kill(cup.pid, SIGTERM);
+  CHECK(tb::testing::WaitExit(cup.pid) == 0);
 }
