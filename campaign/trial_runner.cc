@@ -336,9 +336,9 @@ void TrialRunner::EnsureCamera() {
   if (camera_ == nullptr) return;
   if (!camera_->active()) {
     if (camera_->state() == LifecycleState::kUnconfigured) {
-      if (Status s = camera_->configure(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+      if (Status s = camera_->Configure(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
     }
-    if (Status s = camera_->activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+    if (Status s = camera_->Activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
   }
   StereoCamera* cam = estimated_camera_ != nullptr ? estimated_camera_.get() : camera_;
   bench_->robot().camera = cam;
@@ -352,8 +352,8 @@ void TrialRunner::CalibrateCamera() {
   const objectbirth::HandEyeResult he = objectbirth::CalibrateHandEye(bench_->robot(), objectbirth::HandEyeParams{});
   if (!he.ok) throw std::runtime_error(scenario_.source_path + ": camera_calibration: estimated: " + he.error);
   auto cam = std::make_unique<RecalibratedStereoCamera>(camera_, he.X_WC1);
-  if (Status s = cam->configure(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
-  if (Status s = cam->activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+  if (Status s = cam->Configure(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+  if (Status s = cam->Activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
   estimated_camera_ = std::move(cam);
   hand_eye_corners_ = he.corners_seen;
   const Pose truth = camera_->calibration().X_WC1;  // the model's pose: for the report only
@@ -383,7 +383,7 @@ void TrialRunner::FindDuplicates() {
 void TrialRunner::Explain(const TrialRecord& rec) {
   cv::Mat end_left;
   if (camera_ != nullptr && camera_->active()) {
-    Result<StereoFrame> f = camera_->capture();
+    Result<StereoFrame> f = camera_->Capture();
     if (f.ok()) end_left = f.value.left;
   }
   std::error_code ec;
@@ -420,6 +420,17 @@ TrialRecord TrialRunner::NewRecord(int index) const {
 }
 
 TrialRecord& TrialRunner::Finish(TrialRecord& r, const TrialClock& start) {
+  // A bench that broke (the robot's link lost) gave this trial no fair chance: it is not a result,
+  // whichever step it failed at. Every path of Run() ends here, so none can store it.
+  if (const std::string why = bench_->broken(); !why.empty()) {
+    if (recording_ != nullptr && !record_tmp_.empty()) {
+      recording_->End();
+      std::filesystem::remove_all(record_tmp_);
+      record_tmp_.clear();
+    }
+    throw std::runtime_error("robot " + bench_->where() + ": " + why + " (trial " + std::to_string(r.trial_index) +
+                             " not stored)");
+  }
   const PhysicsCounters world = bench_->counters();
   if (world.interrupted) {  // abandoned, not a result
     interrupted_ = true;
@@ -595,14 +606,6 @@ TrialRecord TrialRunner::Run(int index) {
     rec.outcome = Outcome::kSimError;
     rec.error = e.what();
     rec.gt_lifted = rec.gt_held = rec.gt_success = false;
-  }
-  // A bench that broke (the robot's link lost) gave this trial no fair chance: it is not a result.
-  if (const std::string why = bench_->broken(); !why.empty()) {
-    if (recording_ != nullptr) recording_->End();
-    if (!record_tmp_.empty()) std::filesystem::remove_all(record_tmp_);
-    record_tmp_.clear();
-    throw std::runtime_error("robot " + bench_->where() + ": " + why + " (trial " + std::to_string(index) +
-                             " not stored)");
   }
   return Finish(rec, start);
 }

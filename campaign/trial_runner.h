@@ -92,6 +92,7 @@ class TrialRunner {
   struct TrialClock;                       // the world's counters at the trial's start (trial_runner.cc)
   TrialRecord NewRecord(int index) const;  // the slot's indices, seed and scene
   // The trial's steps and times since `start`, ended as abandoned if interrupted; ends its recording.
+  // Throws (nothing to store) if the bench broke during the trial.
   TrialRecord& Finish(TrialRecord& r, const TrialClock& start);
   // A slot the cached plan of its layout leaves without a grasp, and its record (no physics).
   bool SlotIsEmpty(const TrialRecord& rec) const;

@@ -116,15 +116,16 @@ template <class Device, class Parse>
 Status Exchange(RobotLink* link, Device* device, Msg type, const std::string& payload, Parse parse) {
   std::string rest;
   Status s = link->Call(type, payload, &rest);
-  if (!link->broken().empty()) return device->Fault("robot link: " + link->broken());
+  if (!link->broken().empty()) return device->MarkFaulted("robot link: " + link->broken());
   if (link->interrupted()) return s;
   try {
     wire::Reader r(rest);
     const wire::Reader::Device d = r.DeviceState();
-    if (d.state == LifecycleState::kError && device->state() != LifecycleState::kError) device->Fault(d.fault_reason);
+    if (d.state == LifecycleState::kError && device->state() != LifecycleState::kError)
+      device->MarkFaulted(d.fault_reason);
     if (s.ok()) parse(r);
   } catch (const wire::WireError& e) {
-    return device->Fault(std::string("robot link: malformed ") + wire::ToString(type) + " reply: " + e.what());
+    return device->MarkFaulted(std::string("robot link: malformed ") + wire::ToString(type) + " reply: " + e.what());
   }
   return s;
 }
@@ -144,7 +145,7 @@ class RemoteRobot::Clock : public tb::Clock {
     }
     return last_;
   }
-  Status sleep_for(double seconds) override {
+  Status SleepFor(double seconds) override {
     wire::Writer w;
     w.F64(seconds);
     return link_->Call(Msg::kClockSleep, w.take(), nullptr);
@@ -160,15 +161,15 @@ class RemoteRobot::Arm : public EndEffector {
  public:
   explicit Arm(RobotLink* link) : EndEffector(link->info().arm_name, link->info().arm_limits), link_(link) {}
   double period() const override { return link_->info().period; }
-  Status Fault(const std::string& why) { return fault(why); }
+  Status MarkFaulted(const std::string& why) { return Fault(why); }  // for Exchange()
 
  protected:
-  Status do_write_setpoint(const Pose& X_WE) override {
+  Status DoWriteSetpoint(const Pose& X_WE) override {
     wire::Writer w;
     w.Pose(X_WE);
     return Exchange(link_, this, Msg::kArmWrite, w.take(), [](wire::Reader&) {});
   }
-  Result<EndEffectorState> do_read() override {
+  Result<EndEffectorState> DoRead() override {
     Result<EndEffectorState> out;
     out.status = Exchange(link_, this, Msg::kArmRead, {}, [&](wire::Reader& r) { out.value = r.ArmState(); });
     return out;
@@ -182,15 +183,15 @@ class RemoteRobot::Grip : public Gripper {
  public:
   explicit Grip(RobotLink* link) : Gripper(link->info().gripper_name, link->info().gripper_limits), link_(link) {}
   GripperInfo info() const override { return link_->info().gripper; }
-  Status Fault(const std::string& why) { return fault(why); }
+  Status MarkFaulted(const std::string& why) { return Fault(why); }  // for Exchange()
 
  protected:
-  Status do_command(const GripperCommand& cmd) override {
+  Status DoCommand(const GripperCommand& cmd) override {
     wire::Writer w;
     w.GripperCommand(cmd);
     return Exchange(link_, this, Msg::kGripCommand, w.take(), [](wire::Reader&) {});
   }
-  Result<GripperState> do_read() override {
+  Result<GripperState> DoRead() override {
     Result<GripperState> out;
     out.status = Exchange(link_, this, Msg::kGripRead, {}, [&](wire::Reader& r) { out.value = r.GripperState(); });
     return out;
@@ -204,10 +205,10 @@ class RemoteRobot::Tactile : public FingertipSensor {
  public:
   explicit Tactile(RobotLink* link) : FingertipSensor(link->info().tactile_name), link_(link) {}
   std::vector<TipInfo> tips() const override { return link_->info().tips; }
-  Status Fault(const std::string& why) { return fault(why); }
+  Status MarkFaulted(const std::string& why) { return Fault(why); }  // for Exchange()
 
  protected:
-  Result<TactileFrame> do_read() override {
+  Result<TactileFrame> DoRead() override {
     Result<TactileFrame> out;
     out.status = Exchange(link_, this, Msg::kTactileRead, {}, [&](wire::Reader& r) { out.value = r.Tactile(); });
     return out;
@@ -221,19 +222,19 @@ class RemoteRobot::Camera : public StereoCamera {
  public:
   explicit Camera(RobotLink* link) : StereoCamera("remote_stereo_camera"), link_(link) {}
   const StereoCalibration& calibration() const override { return calibration_; }
-  Status Fault(const std::string& why) { return fault(why); }
+  Status MarkFaulted(const std::string& why) { return Fault(why); }  // for Exchange()
 
  protected:
-  Status on_configure() override {
+  Status OnConfigure() override {
     return Exchange(link_, this, Msg::kCamConfigure, {}, [&](wire::Reader& r) { calibration_ = r.Calibration(); });
   }
-  Status on_activate() override {
+  Status OnActivate() override {
     return Exchange(link_, this, Msg::kCamActivate, {}, [](wire::Reader&) {});
   }
-  Status on_deactivate() override {
+  Status OnDeactivate() override {
     return Exchange(link_, this, Msg::kCamDeactivate, {}, [](wire::Reader&) {});
   }
-  Result<StereoFrame> do_capture() override {
+  Result<StereoFrame> DoCapture() override {
     Result<StereoFrame> out;
     out.status = Exchange(link_, this, Msg::kCamCapture, {}, [&](wire::Reader& r) { out.value = r.Frame(); });
     return out;
@@ -255,8 +256,8 @@ RemoteRobot::RemoteRobot(RobotLink* link) : link_(link) {
   robot_.gripper = gripper_.get();
   robot_.tactile = tactile_.get();
   for (Component* c : devices()) {
-    if (Status s = c->configure(); !s.ok()) throw std::runtime_error(link->url() + ": " + s.message());
-    if (Status s = c->activate(); !s.ok()) throw std::runtime_error(link->url() + ": " + s.message());
+    if (Status s = c->Configure(); !s.ok()) throw std::runtime_error(link->url() + ": " + s.message());
+    if (Status s = c->Activate(); !s.ok()) throw std::runtime_error(link->url() + ": " + s.message());
   }
 }
 

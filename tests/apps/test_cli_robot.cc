@@ -105,9 +105,10 @@ TEST_CASE("testbed run --robot: the loopback robot gives the in-process trials a
         dir / "killed.out", dir / "killed.err");
     // Kill the robot as soon as the first trial is stored (the progress line says so); the campaign
     // needs seconds more.
-    for (int k = 0; k < 600; ++k) {
-      if (tb::testing::ReadBytes(dir / "killed.err").find("[    1/") != std::string::npos) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const std::regex progress("\\[ *[0-9]+/ *[0-9]+\\]");  // the first progress line, whatever its count
+    for (int k = 0; k < 1500; ++k) {
+      if (std::regex_search(tb::testing::ReadBytes(dir / "killed.err"), progress)) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     ::kill(doomed.pid, SIGKILL);
     tb::testing::WaitExit(doomed.pid);
@@ -119,6 +120,14 @@ TEST_CASE("testbed run --robot: the loopback robot gives the in-process trials a
     const size_t stored = Trials(db).size();
     CHECK(stored > 0);
     CHECK(stored < total);
+    // What was stored before the robot died is exactly what in-process gives for those trials: the
+    // trial the lost link cut short is not among them.
+    const std::vector<tb::TrialRecord> all = Trials(dir / "local.sqlite");
+    for (const tb::TrialRecord& r : Trials(db)) {
+      REQUIRE(r.trial_index < static_cast<int>(all.size()));
+      INFO(tb::testing::DiffTrials(all[static_cast<size_t>(r.trial_index)], r));
+      CHECK(tb::testing::DiffTrials(all[static_cast<size_t>(r.trial_index)], r).empty());
+    }
 
     Server again = StartServer(dir, scene, "c");
     tb::testing::CliResult resumed = tb::testing::RunTestbed(

@@ -136,7 +136,7 @@ TEST_CASE("robot server: a robot lost mid-campaign stops it, and a new robot res
     stored = store.Trials(c[0].id).size();
     CHECK(stored < local.size());
     // No trial the lost link touched is stored as a result.
-    for (const tb::TrialRecord& r : store.Trials(c[0].id)) CHECK(r.outcome != tb::Outcome::kHardwareFault);
+    for (const tb::TrialRecord& r : store.Trials(c[0].id)) CHECK(tb::HasVerdict(r.outcome));
   }
   ServerThread again(s.scene);
   o.robot = again.url();
