@@ -4,20 +4,30 @@
 #include <filesystem>
 #include <map>
 #include <stdexcept>
+#include <type_traits>
 
 #include "campaign/results_store.h"
 
 namespace tb {
 namespace {
 
-// The fields a rerun of the same trial reproduces, plus its costs (equal only for the same run).
+// Every field but the campaign id, a NaN (an SQL NULL) equal to a NaN: the same trials, as merged before.
 bool SameTrial(const TrialRecord& a, const TrialRecord& b) {
-  return a.trial_index == b.trial_index && a.layout_index == b.layout_index && a.grasp_index == b.grasp_index &&
-         a.trial_seed == b.trial_seed && a.grasp_name == b.grasp_name && a.grasp_type == b.grasp_type &&
-         a.target == b.target && a.layout_json == b.layout_json && a.outcome == b.outcome &&
-         a.gt_success == b.gt_success && a.gt_lifted == b.gt_lifted && a.gt_held == b.gt_held && a.steps == b.steps &&
-         a.error == b.error && a.plan_info == b.plan_info &&
-         (a.wall_time == b.wall_time || (a.wall_time != a.wall_time && b.wall_time != b.wall_time));
+  bool same = true;
+  VisitTrialFields(
+      [&](const TrialField& f, const auto& x, const auto& y) {
+        if (f.flags & kTrialKey) return;
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, double>) {
+          same = same && (x == y || (x != x && y != y));
+        } else if constexpr (std::is_same_v<T, Eigen::Vector3d> || std::is_same_v<T, Eigen::Vector4d>) {
+          for (int k = 0; k < x.size(); ++k) same = same && (x[k] == y[k] || (x[k] != x[k] && y[k] != y[k]));
+        } else {
+          same = same && x == y;
+        }
+      },
+      a, b);
+  return same;
 }
 
 std::string List(const std::vector<int64_t>& v) {

@@ -2,48 +2,55 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 namespace tb {
 namespace {
 
-// Tripwire: a field added to TrialRecord must also get a column below (kTrialColumns, the schema,
-// InsertTrialsLocked, Trials) and a check in the round-trip test; then update this size.
-#if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(TrialRecord) == 560, "TrialRecord changed: store the new field in results_store.cc");
-#endif
+const TrialRecord kBlank;  // for visits that only read the field descriptions
 
-// The trials table, one column per TrialRecord field, in the order they are bound and read.
-constexpr const char* kTrialColumns[] = {"campaign_id",  "trial_index",
-                                         "layout_index", "grasp_index",
-                                         "trial_seed",   "scene",
-                                         "grasp_name",   "grasp_type",
-                                         "target",       "layout_json",
-                                         "gx",           "gy",
-                                         "gz",           "qw",
-                                         "qx",           "qy",
-                                         "qz",           "opening",
-                                         "filter_mode",  "ega_variant",
-                                         "pair_rank",    "pair_index",
-                                         "prim_i",       "prim_j",
-                                         "pix",          "piy",
-                                         "piz",          "pjx",
-                                         "pjy",          "pjz",
-                                         "plan_info",    "outcome",
-                                         "stop_reason",  "width_after_close",
-                                         "width_final",  "approach_travel",
-                                         "peak_force",   "gt_lifted",
-                                         "gt_held",      "gt_success",
-                                         "gt_lift",      "gt_slip",
-                                         "sim_time",     "wall_time",
-                                         "steps",        "step_time",
-                                         "error"};
-constexpr int kTrialColumnCount = static_cast<int>(sizeof(kTrialColumns) / sizeof(kTrialColumns[0]));
+// The trials table's columns, in the order they are bound and read: VisitTrialFields's.
+std::vector<std::string> TrialColumns() {
+  std::vector<std::string> out;
+  VisitTrialFields(
+      [&](const TrialField& f, const auto&) {
+        for (int i = 0; i < f.column_count(); ++i) out.push_back(f.column(i));
+      },
+      kBlank);
+  return out;
+}
+
+// CREATE TABLE trials, from VisitTrialFields, laid out as it always was (the text SQLite keeps in
+// sqlite_master).
+std::string TrialsTableSql() {
+  std::string sql = "CREATE TABLE trials (\n";
+  VisitTrialFields(
+      [&](const TrialField& f, const auto&) {
+        std::string line = "  ";
+        if (f.column_count() == 1) {
+          line += f.name;
+          line += std::string(static_cast<size_t>(std::max(1, 18 - static_cast<int>(std::strlen(f.name)))), ' ') +
+                  f.sql + ",";
+        } else {
+          for (int i = 0; i < f.column_count(); ++i) line += std::string(i ? ", " : "") + f.column(i) + " " + f.sql;
+          line += ",";
+        }
+        if (f.comment != nullptr)
+          line += std::string(static_cast<size_t>(std::max(2, 36 - static_cast<int>(line.size()))), ' ') + "-- " +
+                  f.comment;
+        sql += line + "\n";
+      },
+      kBlank);
+  return sql + "  UNIQUE (campaign_id, trial_index)\n);\n";
+}
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE campaigns (
@@ -61,47 +68,6 @@ CREATE TABLE campaigns (
   shard_count   INTEGER NOT NULL DEFAULT 1
 );
 CREATE INDEX campaigns_by_hash ON campaigns(scenario_hash, finished);
-CREATE TABLE trials (
-  campaign_id       INTEGER NOT NULL REFERENCES campaigns(id),
-  trial_index       INTEGER NOT NULL,
-  layout_index      INTEGER NOT NULL,
-  grasp_index       INTEGER NOT NULL,
-  trial_seed        TEXT NOT NULL,  -- uint64 as decimal text
-  scene             TEXT NOT NULL,
-  grasp_name        TEXT NOT NULL,
-  grasp_type        TEXT NOT NULL,
-  target            TEXT NOT NULL,
-  layout_json       TEXT NOT NULL,
-  gx REAL, gy REAL, gz REAL,        -- grasp position, world, m
-  qw REAL, qx REAL, qy REAL, qz REAL,  -- grasp orientation, world
-  opening           REAL,
-  filter_mode       TEXT NOT NULL,  -- generated grasps: the filter mode of the pair ("" scripted)
-  ega_variant       INTEGER NOT NULL,
-  pair_rank         INTEGER NOT NULL,
-  pair_index        INTEGER NOT NULL,
-  prim_i            INTEGER NOT NULL,
-  prim_j            INTEGER NOT NULL,
-  pix REAL, piy REAL, piz REAL,     -- primitive i position, world, m
-  pjx REAL, pjy REAL, pjz REAL,     -- primitive j position, world, m
-  plan_info         TEXT NOT NULL,  -- the grasp source's JSON for the layout ("" scripted)
-  outcome           TEXT NOT NULL,  -- ToString(Outcome)
-  stop_reason       TEXT NOT NULL,
-  width_after_close REAL,
-  width_final       REAL,
-  approach_travel   REAL,
-  peak_force        REAL,
-  gt_lifted         INTEGER NOT NULL,
-  gt_held           INTEGER NOT NULL,
-  gt_success        INTEGER NOT NULL,
-  gt_lift           REAL,
-  gt_slip           REAL,
-  sim_time          REAL,
-  wall_time         REAL,
-  steps             INTEGER NOT NULL,
-  step_time         REAL,
-  error             TEXT NOT NULL,
-  UNIQUE (campaign_id, trial_index)
-);
 )sql";
 
 // Schema 1 -> 2: the columns TrialRecord gained for generated grasps, with scripted defaults.
@@ -309,7 +275,7 @@ void ValidateSchema(sqlite3* db, const std::string& path, bool shard_columns = t
   }
   if (!shard_columns) campaign_cols.resize(campaign_cols.size() - 2);
   require("campaigns", campaign_cols);
-  require("trials", std::vector<std::string>(kTrialColumns, kTrialColumns + kTrialColumnCount));
+  require("trials", TrialColumns());
 }
 
 sqlite3* OpenHandle(const std::string& path, int flags) {
@@ -381,7 +347,7 @@ ResultsStore ResultsStore::Open(const std::string& path) {
     const int64_t tables =
         QueryInt(db, path, "SELECT count(*) FROM sqlite_master WHERE type = 'table'", "listing tables");
     if (version == 0 && tables == 0) {
-      store.Exec(kSchema, "creating schema");
+      store.Exec((kSchema + TrialsTableSql()).c_str(), "creating schema");
       store.Exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str(), "setting schema version");
     } else if (version == 0) {
       throw std::runtime_error(path + ": not a results database: it has " + std::to_string(tables) +
@@ -572,53 +538,30 @@ int64_t ResultsStore::InsertCampaignWithTrials(const CampaignInfo& info, std::ve
 }
 
 void ResultsStore::InsertTrialsLocked(const std::vector<TrialRecord>& records) {
+  const std::vector<std::string> columns = TrialColumns();
   std::string sql = "INSERT INTO trials (";
-  for (int i = 0; i < kTrialColumnCount; ++i) sql += std::string(i ? ", " : "") + kTrialColumns[i];
+  for (size_t i = 0; i < columns.size(); ++i) sql += (i ? ", " : "") + columns[i];
   sql += ") VALUES (";
-  for (int i = 0; i < kTrialColumnCount; ++i) sql += i ? ", ?" : "?";
+  for (size_t i = 0; i < columns.size(); ++i) sql += i ? ", ?" : "?";
   sql += ")";
   for (const TrialRecord& r : records) {
     Stmt st(db_, sql, path_);
     int c = 0;
-    st.Bind(++c, r.campaign_id);
-    st.Bind(++c, r.trial_index);
-    st.Bind(++c, r.layout_index);
-    st.Bind(++c, r.grasp_index);
-    st.BindU64(++c, r.trial_seed);
-    st.Bind(++c, r.scene);
-    st.Bind(++c, r.grasp_name);
-    st.Bind(++c, r.grasp_type);
-    st.Bind(++c, r.target);
-    st.Bind(++c, r.layout_json);
-    for (int k = 0; k < 3; ++k) st.Bind(++c, r.grasp_position[k]);
-    for (int k = 0; k < 4; ++k) st.Bind(++c, r.grasp_quat[k]);
-    st.Bind(++c, r.opening);
-    st.Bind(++c, r.filter_mode);
-    st.Bind(++c, r.ega_variant);
-    st.Bind(++c, r.pair_rank);
-    st.Bind(++c, r.pair_index);
-    st.Bind(++c, r.prim_i);
-    st.Bind(++c, r.prim_j);
-    for (int k = 0; k < 3; ++k) st.Bind(++c, r.prim_i_pos[k]);
-    for (int k = 0; k < 3; ++k) st.Bind(++c, r.prim_j_pos[k]);
-    st.Bind(++c, r.plan_info);
-    st.Bind(++c, std::string(ToString(r.outcome)));
-    st.Bind(++c, r.stop_reason);
-    st.Bind(++c, r.width_after_close);
-    st.Bind(++c, r.width_final);
-    st.Bind(++c, r.approach_travel);
-    st.Bind(++c, r.peak_force);
-    st.Bind(++c, r.gt_lifted);
-    st.Bind(++c, r.gt_held);
-    st.Bind(++c, r.gt_success);
-    st.Bind(++c, r.gt_lift);
-    st.Bind(++c, r.gt_slip);
-    st.Bind(++c, r.sim_time);
-    st.Bind(++c, r.wall_time);
-    st.Bind(++c, r.steps);
-    st.Bind(++c, r.step_time);
-    st.Bind(++c, r.error);
-    if (c != kTrialColumnCount) throw std::logic_error("ResultsStore: trial column count mismatch");
+    VisitTrialFields(
+        [&](const TrialField&, const auto& v) {
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, uint64_t>) {
+            st.BindU64(++c, v);
+          } else if constexpr (std::is_same_v<T, Outcome>) {
+            st.Bind(++c, std::string(ToString(v)));
+          } else if constexpr (std::is_same_v<T, Eigen::Vector3d> || std::is_same_v<T, Eigen::Vector4d>) {
+            for (int k = 0; k < v.size(); ++k) st.Bind(++c, v[k]);
+          } else {
+            st.Bind(++c, v);
+          }
+        },
+        r);
+    if (c != static_cast<int>(columns.size())) throw std::logic_error("ResultsStore: trial column count mismatch");
     int rc = 0;
     st.Step(&rc);
     if (rc == SQLITE_DONE) continue;
@@ -633,8 +576,9 @@ void ResultsStore::InsertTrialsLocked(const std::vector<TrialRecord>& records) {
 }
 
 std::vector<TrialRecord> ResultsStore::Trials(int64_t campaign_id) const {
+  const std::vector<std::string> columns = TrialColumns();
   std::string sql = "SELECT ";
-  for (int i = 0; i < kTrialColumnCount; ++i) sql += std::string(i ? ", " : "") + kTrialColumns[i];
+  for (size_t i = 0; i < columns.size(); ++i) sql += (i ? ", " : "") + columns[i];
   sql += " FROM trials WHERE campaign_id = ? ORDER BY trial_index";
   Stmt st(db_, sql, path_);
   st.Bind(1, campaign_id);
@@ -643,48 +587,31 @@ std::vector<TrialRecord> ResultsStore::Trials(int64_t campaign_id) const {
   while (st.Step(&rc)) {
     TrialRecord r;
     int c = 0;
-    r.campaign_id = st.Int(c++);
-    r.trial_index = static_cast<int>(st.Int(c++));
-    r.layout_index = static_cast<int>(st.Int(c++));
-    r.grasp_index = static_cast<int>(st.Int(c++));
-    r.trial_seed = st.U64(c++);
-    r.scene = st.Text(c++);
-    r.grasp_name = st.Text(c++);
-    r.grasp_type = st.Text(c++);
-    r.target = st.Text(c++);
-    r.layout_json = st.Text(c++);
-    for (int k = 0; k < 3; ++k) r.grasp_position[k] = st.Real(c++);
-    for (int k = 0; k < 4; ++k) r.grasp_quat[k] = st.Real(c++);
-    r.opening = st.Real(c++);
-    r.filter_mode = st.Text(c++);
-    r.ega_variant = static_cast<int>(st.Int(c++));
-    r.pair_rank = static_cast<int>(st.Int(c++));
-    r.pair_index = static_cast<int>(st.Int(c++));
-    r.prim_i = static_cast<int>(st.Int(c++));
-    r.prim_j = static_cast<int>(st.Int(c++));
-    for (int k = 0; k < 3; ++k) r.prim_i_pos[k] = st.Real(c++);
-    for (int k = 0; k < 3; ++k) r.prim_j_pos[k] = st.Real(c++);
-    r.plan_info = st.Text(c++);
-    const std::string outcome = st.Text(c++);
-    if (!ParseOutcome(outcome, &r.outcome))
-      throw std::runtime_error(path_ + ": trial " + std::to_string(r.trial_index) + " of campaign " +
-                               std::to_string(campaign_id) + ": outcome: expected an outcome name, got '" + outcome +
-                               "'");
-    r.stop_reason = st.Text(c++);
-    r.width_after_close = st.Real(c++);
-    r.width_final = st.Real(c++);
-    r.approach_travel = st.Real(c++);
-    r.peak_force = st.Real(c++);
-    r.gt_lifted = st.Int(c++) != 0;
-    r.gt_held = st.Int(c++) != 0;
-    r.gt_success = st.Int(c++) != 0;
-    r.gt_lift = st.Real(c++);
-    r.gt_slip = st.Real(c++);
-    r.sim_time = st.Real(c++);
-    r.wall_time = st.Real(c++);
-    r.steps = st.Int(c++);
-    r.step_time = st.Real(c++);
-    r.error = st.Text(c++);
+    VisitTrialFields(
+        [&](const TrialField&, auto& v) {
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, uint64_t>) {
+            v = st.U64(c++);
+          } else if constexpr (std::is_same_v<T, std::string>) {
+            v = st.Text(c++);
+          } else if constexpr (std::is_same_v<T, double>) {
+            v = st.Real(c++);
+          } else if constexpr (std::is_same_v<T, bool>) {
+            v = st.Int(c++) != 0;
+          } else if constexpr (std::is_same_v<T, Outcome>) {
+            const std::string outcome = st.Text(c++);
+            if (!ParseOutcome(outcome, &v))
+              throw std::runtime_error(path_ + ": trial " + std::to_string(r.trial_index) + " of campaign " +
+                                       std::to_string(campaign_id) + ": outcome: expected an outcome name, got '" +
+                                       outcome + "'");
+          } else if constexpr (std::is_same_v<T, Eigen::Vector3d> || std::is_same_v<T, Eigen::Vector4d>) {
+            for (int k = 0; k < v.size(); ++k) v[k] = st.Real(c++);
+          } else {
+            static_assert(std::is_integral_v<T>, "a TrialRecord field type the store cannot read");
+            v = static_cast<T>(st.Int(c++));
+          }
+        },
+        r);
     out.push_back(std::move(r));
   }
   if (rc != SQLITE_DONE) Fail("reading trials of campaign " + std::to_string(campaign_id));

@@ -1,6 +1,9 @@
-// One executed trial, as stored (one row per trial) and reported.
+// One executed trial, as stored (one row per trial) and reported, and VisitTrialFields: the one
+// description of its fields that the results store (schema, INSERT, SELECT), the shard merge, the
+// trial runner (a duplicate's result) and the tests' comparator all read.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 
@@ -58,5 +61,80 @@ struct TrialRecord {
   double step_time = 0.0;  // s spent inside mj_step
   std::string error;       // sim_error / unreachable detail
 };
+
+// What VisitTrialFields tells about one field.
+enum TrialFieldFlags : unsigned {
+  kTrialKey = 1u << 0,              // the store's id of the row's campaign: not part of the trial itself
+  kTrialResult = 1u << 1,           // given by the execution and the referee: a duplicate grasp copies it
+  kTrialTiming = 1u << 2,           // a measured time: differs between two runs of the same trial
+  kTrialJsonWithTimings = 1u << 3,  // a JSON object whose "ms" member holds timings
+};
+
+struct TrialField {
+  const char* name;  // the TrialRecord member
+  // Its column in the store's trials table: SQL type and constraints, and a comment for the schema
+  // (nullptr: none). A vector field has one column per component, named in `columns`.
+  const char* sql;
+  unsigned flags = 0;
+  const char* comment = nullptr;
+  std::array<const char*, 4> columns{};
+  int column_count() const {
+    int n = 0;
+    while (n < 4 && columns[static_cast<size_t>(n)] != nullptr) ++n;
+    return n == 0 ? 1 : n;
+  }
+  const char* column(int i) const { return columns[0] == nullptr ? name : columns[static_cast<size_t>(i)]; }
+};
+
+// Calls v(field, r.member...) for every TrialRecord member, in the store's column order, with the
+// same member of each record passed (one record to read or write it, two to compare or copy). A new
+// TrialRecord field is added here and nowhere else; its column follows (a schema change: bump
+// ResultsStore::kSchemaVersion and migrate).
+template <class V, class... R>
+void VisitTrialFields(V&& v, R&... r) {
+  constexpr const char* kInt = "INTEGER NOT NULL";
+  constexpr const char* kText = "TEXT NOT NULL";
+  constexpr const char* kReal = "REAL";
+  v(TrialField{"campaign_id", "INTEGER NOT NULL REFERENCES campaigns(id)", kTrialKey}, r.campaign_id...);
+  v(TrialField{"trial_index", kInt}, r.trial_index...);
+  v(TrialField{"layout_index", kInt}, r.layout_index...);
+  v(TrialField{"grasp_index", kInt}, r.grasp_index...);
+  v(TrialField{"trial_seed", kText, 0, "uint64 as decimal text"}, r.trial_seed...);
+  v(TrialField{"scene", kText}, r.scene...);
+  v(TrialField{"grasp_name", kText}, r.grasp_name...);
+  v(TrialField{"grasp_type", kText}, r.grasp_type...);
+  v(TrialField{"target", kText, kTrialResult}, r.target...);
+  v(TrialField{"layout_json", kText}, r.layout_json...);
+  v(TrialField{"grasp_position", kReal, 0, "grasp position, world, m", {"gx", "gy", "gz"}}, r.grasp_position...);
+  v(TrialField{"grasp_quat", kReal, 0, "grasp orientation, world", {"qw", "qx", "qy", "qz"}}, r.grasp_quat...);
+  v(TrialField{"opening", kReal}, r.opening...);
+  v(TrialField{"filter_mode", kText, 0, "generated grasps: the filter mode of the pair (\"\" scripted)"},
+    r.filter_mode...);
+  v(TrialField{"ega_variant", kInt}, r.ega_variant...);
+  v(TrialField{"pair_rank", kInt}, r.pair_rank...);
+  v(TrialField{"pair_index", kInt}, r.pair_index...);
+  v(TrialField{"prim_i", kInt}, r.prim_i...);
+  v(TrialField{"prim_j", kInt}, r.prim_j...);
+  v(TrialField{"prim_i_pos", kReal, 0, "primitive i position, world, m", {"pix", "piy", "piz"}}, r.prim_i_pos...);
+  v(TrialField{"prim_j_pos", kReal, 0, "primitive j position, world, m", {"pjx", "pjy", "pjz"}}, r.prim_j_pos...);
+  v(TrialField{"plan_info", kText, kTrialJsonWithTimings, "the grasp source's JSON for the layout (\"\" scripted)"},
+    r.plan_info...);
+  v(TrialField{"outcome", kText, kTrialResult, "ToString(Outcome)"}, r.outcome...);
+  v(TrialField{"stop_reason", kText, kTrialResult}, r.stop_reason...);
+  v(TrialField{"width_after_close", kReal, kTrialResult}, r.width_after_close...);
+  v(TrialField{"width_final", kReal, kTrialResult}, r.width_final...);
+  v(TrialField{"approach_travel", kReal, kTrialResult}, r.approach_travel...);
+  v(TrialField{"peak_force", kReal, kTrialResult}, r.peak_force...);
+  v(TrialField{"gt_lifted", kInt, kTrialResult}, r.gt_lifted...);
+  v(TrialField{"gt_held", kInt, kTrialResult}, r.gt_held...);
+  v(TrialField{"gt_success", kInt, kTrialResult}, r.gt_success...);
+  v(TrialField{"gt_lift", kReal, kTrialResult}, r.gt_lift...);
+  v(TrialField{"gt_slip", kReal, kTrialResult}, r.gt_slip...);
+  v(TrialField{"sim_time", kReal}, r.sim_time...);
+  v(TrialField{"wall_time", kReal, kTrialTiming}, r.wall_time...);
+  v(TrialField{"steps", kInt}, r.steps...);
+  v(TrialField{"step_time", kReal, kTrialTiming}, r.step_time...);
+  v(TrialField{"error", kText, kTrialResult}, r.error...);
+}
 
 }  // namespace tb

@@ -134,21 +134,14 @@ void DescribeGrasp(const PlannedGrasp& g, const WorldTruth& truth, TrialRecord* 
   rec->opening = g.opening;
 }
 
-// A duplicate's result: everything the execution and the referee gave the trial it repeats.
+// A duplicate's result: everything the execution and the referee gave the trial it repeats (the
+// fields VisitTrialFields marks kTrialResult).
 void CopyResult(const TrialRecord& o, TrialRecord* rec) {
-  rec->target = o.target;
-  rec->outcome = o.outcome;
-  rec->stop_reason = o.stop_reason;
-  rec->width_after_close = o.width_after_close;
-  rec->width_final = o.width_final;
-  rec->approach_travel = o.approach_travel;
-  rec->peak_force = o.peak_force;
-  rec->error = o.error;
-  rec->gt_lifted = o.gt_lifted;
-  rec->gt_held = o.gt_held;
-  rec->gt_success = o.gt_success;
-  rec->gt_lift = o.gt_lift;
-  rec->gt_slip = o.gt_slip;
+  VisitTrialFields(
+      [](const TrialField& f, auto& to, const auto& from) {
+        if (f.flags & kTrialResult) to = from;
+      },
+      *rec, o);
 }
 
 // The executor's log and the referee's ground truth, into the record.
@@ -213,7 +206,7 @@ void TrialRunner::Validate() {
                                " " + unit + " (the device's safety limit), got " + std::to_string(value));
     }
   };
-  const ExecutionSettings& e = scenario.execution;
+  const ExecutionParams& e = scenario.execution;
   require_at_most("execution.transfer_speed", e.transfer_speed, lim.max_linear_speed, "m/s");
   require_at_most("execution.approach_speed", e.approach_speed, lim.max_linear_speed, "m/s");
   require_at_most("execution.lift_speed", e.lift_speed, lim.max_linear_speed, "m/s");

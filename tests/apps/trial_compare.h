@@ -1,7 +1,7 @@
 // Test helper shared by tests/apps/test_cli.cc and tests/campaign/test_campaign_runner.cc: compares
 // two stored trials field by field, bitwise for doubles, leaving out what legitimately differs
 // between two runs of the same scenario (campaign_id, the timings wall_time and step_time, and the
-// "ms" timings inside plan_info).
+// "ms" timings inside plan_info), as campaign/trial_record.h's VisitTrialFields marks them.
 // Returns "" when equal, else a description of the first differing field, so a failing CHECK shows
 // which trial and field broke.
 #pragma once
@@ -10,6 +10,7 @@
 #include <cstring>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -18,11 +19,6 @@
 #include "campaign/trial_record.h"
 
 namespace tb::testing {
-
-// Tripwire (as in campaign/results_store.cc): a field added to TrialRecord must be compared below.
-#if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(tb::TrialRecord) == 560, "TrialRecord changed: compare the new field in trial_compare.h");
-#endif
 
 inline uint64_t Bits(double v) {
   uint64_t b = 0;
@@ -46,55 +42,32 @@ inline std::string Hex(double v) {
   return o.str();
 }
 
-// "" if every non-timing field of a and b is identical.
+// "" if every non-timing field of a and b is identical (every field VisitTrialFields lists, but the
+// campaign id and those marked kTrialTiming; the timings inside plan_info left out).
 inline std::string DiffTrials(const tb::TrialRecord& a, const tb::TrialRecord& b) {
   std::ostringstream d;
   const std::string where = "trial " + std::to_string(a.trial_index) + ": ";
-  auto num = [&](const char* name, double x, double y) {
-    if (Bits(x) != Bits(y) && d.tellp() == 0) d << where << name << ": " << Hex(x) << " vs " << Hex(y);
-  };
-  auto str = [&](const char* name, const std::string& x, const std::string& y) {
-    if (x != y && d.tellp() == 0) d << where << name << ": '" << x << "' vs '" << y << "'";
-  };
-  auto integer = [&](const char* name, int64_t x, int64_t y) {
-    if (x != y && d.tellp() == 0) d << where << name << ": " << x << " vs " << y;
-  };
-  integer("trial_index", a.trial_index, b.trial_index);
-  integer("layout_index", a.layout_index, b.layout_index);
-  integer("grasp_index", a.grasp_index, b.grasp_index);
-  if (a.trial_seed != b.trial_seed && d.tellp() == 0)
-    d << where << "trial_seed: " << a.trial_seed << " vs " << b.trial_seed;
-  str("scene", a.scene, b.scene);
-  str("grasp_name", a.grasp_name, b.grasp_name);
-  str("grasp_type", a.grasp_type, b.grasp_type);
-  str("target", a.target, b.target);
-  str("layout_json", a.layout_json, b.layout_json);
-  for (int i = 0; i < 3; ++i) num("grasp_position", a.grasp_position[i], b.grasp_position[i]);
-  for (int i = 0; i < 4; ++i) num("grasp_quat", a.grasp_quat[i], b.grasp_quat[i]);
-  num("opening", a.opening, b.opening);
-  str("filter_mode", a.filter_mode, b.filter_mode);
-  integer("ega_variant", a.ega_variant, b.ega_variant);
-  integer("pair_rank", a.pair_rank, b.pair_rank);
-  integer("pair_index", a.pair_index, b.pair_index);
-  integer("prim_i", a.prim_i, b.prim_i);
-  integer("prim_j", a.prim_j, b.prim_j);
-  for (int i = 0; i < 3; ++i) num("prim_i_pos", a.prim_i_pos[i], b.prim_i_pos[i]);
-  for (int i = 0; i < 3; ++i) num("prim_j_pos", a.prim_j_pos[i], b.prim_j_pos[i]);
-  str("plan_info", WithoutTimings(a.plan_info), WithoutTimings(b.plan_info));
-  integer("outcome", static_cast<int>(a.outcome), static_cast<int>(b.outcome));
-  str("stop_reason", a.stop_reason, b.stop_reason);
-  num("width_after_close", a.width_after_close, b.width_after_close);
-  num("width_final", a.width_final, b.width_final);
-  num("approach_travel", a.approach_travel, b.approach_travel);
-  num("peak_force", a.peak_force, b.peak_force);
-  integer("gt_lifted", a.gt_lifted, b.gt_lifted);
-  integer("gt_held", a.gt_held, b.gt_held);
-  integer("gt_success", a.gt_success, b.gt_success);
-  num("gt_lift", a.gt_lift, b.gt_lift);
-  num("gt_slip", a.gt_slip, b.gt_slip);
-  num("sim_time", a.sim_time, b.sim_time);
-  integer("steps", a.steps, b.steps);
-  str("error", a.error, b.error);
+  tb::VisitTrialFields(
+      [&](const tb::TrialField& f, const auto& x, const auto& y) {
+        if (d.tellp() != 0 || (f.flags & (tb::kTrialKey | tb::kTrialTiming))) return;
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, double>) {
+          if (Bits(x) != Bits(y)) d << where << f.name << ": " << Hex(x) << " vs " << Hex(y);
+        } else if constexpr (std::is_same_v<T, Eigen::Vector3d> || std::is_same_v<T, Eigen::Vector4d>) {
+          for (int i = 0; i < x.size() && d.tellp() == 0; ++i) {
+            if (Bits(x[i]) != Bits(y[i])) d << where << f.name << ": " << Hex(x[i]) << " vs " << Hex(y[i]);
+          }
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          const std::string u = (f.flags & tb::kTrialJsonWithTimings) ? WithoutTimings(x) : x;
+          const std::string w = (f.flags & tb::kTrialJsonWithTimings) ? WithoutTimings(y) : y;
+          if (u != w) d << where << f.name << ": '" << u << "' vs '" << w << "'";
+        } else if constexpr (std::is_same_v<T, uint64_t>) {
+          if (x != y) d << where << f.name << ": " << x << " vs " << y;
+        } else {
+          if (x != y) d << where << f.name << ": " << static_cast<int64_t>(x) << " vs " << static_cast<int64_t>(y);
+        }
+      },
+      a, b);
   return d.str();
 }
 
