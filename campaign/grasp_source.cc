@@ -45,7 +45,7 @@ std::unique_ptr<GraspSource> MakeGraspSource(const Scenario& scenario) {
 }
 
 ScriptedGraspSource::ScriptedGraspSource(const Scenario& scenario)
-    : grasps_(scenario.grasps), max_pinch_width_(scenario.verdict.max_pinch_width) {}
+    : grasps_(scenario.grasps), max_pinch_width_(scenario.execution.max_pinch_width) {}
 
 std::vector<PlannedGrasp> ScriptedGraspSource::Plan(Robot& /*robot*/, const ExperimenterView& view) {
   std::vector<PlannedGrasp> out;

@@ -12,7 +12,8 @@
 
 #include <Eigen/Core>
 
-#include "sim/render/image_realism_params.h"  // header only: a plain struct, no simulator dependency
+#include "algorithms/grasping/execution_params.h"  // header only: a plain struct
+#include "sim/render/image_realism_params.h"       // header only: a plain struct, no simulator dependency
 
 namespace tb {
 
@@ -50,37 +51,12 @@ struct GeneratorSpec {
   std::map<std::string, std::string> params;
 };
 
-struct ExecutionSettings {
-  double pregrasp_distance = 0.10;  // m, stand-off along -approach before the guarded approach
-  double transfer_speed = 0.15;     // m/s, free moves to the pre-grasp
-  double transfer_height = 0.30;    // m, world z of the safe plane the transfer passes (0: direct)
-  double approach_speed = 0.05;     // m/s, guarded approach
-  double approach_max_force = 4.0;  // N, guard on wrist contact force during the approach
-  double approach_max_touch = 0.3;  // N, guard on fingertip/side touch during the approach
-  double grip_force = 20.0;         // N, per jaw
-  double close_speed = 0.05;        // m/s
-  double lift_height = 0.15;        // m
-  double lift_speed = 0.10;         // m/s
-  double hold_time = 2.0;           // s
-  bool shake = false;               // shake after the hold: +-shake_amplitude along y, shake_cycles
-  double shake_amplitude = 0.03;    // m
-  int shake_cycles = 2;
-  double shake_speed = 0.2;  // m/s
-};
-
 // Ground-truth success: the target rose at least min_lift above its start at the end of the lift
 // and was still at least min_lift up, having slipped less than max_slip relative to the TCP, at the
 // end of the hold (and shake).
 struct SuccessCriteria {
   double min_lift = 0.10;  // m
   double max_slip = 0.02;  // m
-};
-
-// Thresholds of the robot's own verdict (campaign/outcome.h).
-struct VerdictSettings {
-  double empty_width = 0.004;       // m: closed to or below this = nothing in the jaws
-  double max_pinch_width = 0.0;     // m: a pinch that stops wider than this is "too wide"; 0 = no check
-  double drop_width_delta = 0.004;  // m: width shrinking by more than this during lift/hold = lost it
 };
 
 // The robot's stereo camera, for grasp sources that need one (campaign/grasp_source.h). The scene's
@@ -112,9 +88,11 @@ struct Scenario {
   std::vector<ObjectRandomisation> randomise;
   std::vector<ScriptedGrasp> grasps;
   std::optional<GeneratorSpec> generator;
-  ExecutionSettings execution;
+  // The executor's settings, every one of them (readout aside: the trial runner sets it from the
+  // rig). YAML `execution:`, except the thresholds of the robot's own verdict (empty_width,
+  // max_pinch_width, drop_width_delta; campaign/outcome.h), which are YAML `verdict:`.
+  ExecutionParams execution;
   SuccessCriteria success;
-  VerdictSettings verdict;
   CameraSettings camera;
 
   int grasp_count() const { return static_cast<int>(grasps.size()); }

@@ -15,22 +15,14 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
+#include <type_traits>
 #include <utility>
 
 namespace tb {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Tripwire: a field added to a scenario struct must also be read, written and documented here (and
-// in scenarios/README.md, and compared in the round-trip test); then update the sizes. (Scenario::warnings
-// is the one field never written: parser notes, not part of the scenario.)
-#if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(Scenario) == 576 && sizeof(ScriptedGrasp) == 240 && sizeof(ObjectRandomisation) == 80 &&
-                  sizeof(ExecutionSettings) == 120 && sizeof(SuccessCriteria) == 16 && sizeof(VerdictSettings) == 24 &&
-                  sizeof(CameraSettings) == 64 && sizeof(ImageRealism) == 56 && sizeof(GeneratorSpec) == 80,
-              "a scenario struct changed: read/write the new field in scenario_yaml.cc");
-#endif
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
@@ -255,7 +247,106 @@ class MapView {
 };
 
 // ---------------------------------------------------------------------------------------------
+// Field tables: the one description of a section's scalar fields, which its reader (allowed keys,
+// reading, range checks, in this order) and the resolved-YAML writer both follow. A field added to
+// one of these structs is added to its table (and documented in scenario_yaml.h and
+// scenarios/README.md); the round-trip test covers it from there.
+
+enum class Range { kAny, kPositive, kNonNegative };
+
+template <class S, class T>
+struct Field {
+  const char* key;
+  T S::*member;
+  Range range;
+  // Written only when it differs from the default, so that the resolved text (and hash) of the
+  // scenarios written before the key existed is unchanged.
+  bool only_if_set;
+};
+
+template <class S, class T>
+constexpr Field<S, T> F(const char* key, T S::*member, Range range = Range::kAny, bool only_if_set = false) {
+  return Field<S, T>{key, member, range, only_if_set};
+}
+
+// `execution:`: every ExecutionParams member but the verdict thresholds (`verdict:`) and readout.
+constexpr auto kExecutionFields = std::make_tuple(
+    F("pregrasp_distance", &ExecutionParams::pregrasp_distance, Range::kNonNegative),
+    F("transfer_speed", &ExecutionParams::transfer_speed, Range::kPositive),
+    F("transfer_height", &ExecutionParams::transfer_height, Range::kNonNegative),
+    F("approach_speed", &ExecutionParams::approach_speed, Range::kPositive),
+    F("approach_max_force", &ExecutionParams::approach_max_force, Range::kPositive),
+    F("approach_max_touch", &ExecutionParams::approach_max_touch, Range::kPositive),
+    F("grip_force", &ExecutionParams::grip_force, Range::kPositive),
+    F("close_speed", &ExecutionParams::close_speed, Range::kPositive),
+    F("lift_height", &ExecutionParams::lift_height, Range::kNonNegative),
+    F("lift_speed", &ExecutionParams::lift_speed, Range::kPositive),
+    F("hold_time", &ExecutionParams::hold_time, Range::kNonNegative), F("shake", &ExecutionParams::shake),
+    F("shake_amplitude", &ExecutionParams::shake_amplitude, Range::kNonNegative),
+    F("shake_cycles", &ExecutionParams::shake_cycles, Range::kNonNegative),
+    F("shake_speed", &ExecutionParams::shake_speed, Range::kPositive),
+    F("hold_touch", &ExecutionParams::hold_touch, Range::kPositive, true),
+    F("side_touch", &ExecutionParams::side_touch, Range::kPositive, true));
+
+// `verdict:`: the thresholds of the robot's own verdict, also ExecutionParams members.
+constexpr auto kVerdictFields =
+    std::make_tuple(F("empty_width", &ExecutionParams::empty_width, Range::kNonNegative),
+                    F("max_pinch_width", &ExecutionParams::max_pinch_width, Range::kNonNegative),
+                    F("drop_width_delta", &ExecutionParams::drop_width_delta, Range::kPositive));
+
+constexpr auto kSuccessFields = std::make_tuple(F("min_lift", &SuccessCriteria::min_lift, Range::kPositive),
+                                                F("max_slip", &SuccessCriteria::max_slip, Range::kPositive));
+
+// `camera:` besides `realism` (its bounds are checked by ReadCamera, after both are read).
+constexpr auto kCameraFields =
+    std::make_tuple(F("width", &CameraSettings::width), F("height", &CameraSettings::height));
+
+// `camera.realism:` as a map (checked as a whole by ValidateImageRealism); `enabled` is not a key.
+constexpr auto kRealismFields =
+    std::make_tuple(F("shadows", &ImageRealism::shadows), F("msaa_samples", &ImageRealism::msaa_samples),
+                    F("gain_jitter", &ImageRealism::gain_jitter), F("gamma_jitter", &ImageRealism::gamma_jitter),
+                    F("psf_sigma_px", &ImageRealism::psf_sigma_px), F("full_well_e", &ImageRealism::full_well_e),
+                    F("read_noise_dn", &ImageRealism::read_noise_dn), F("seed", &ImageRealism::seed));
+
+template <class Table, class Fn>
+void ForEachField(const Table& table, Fn&& fn) {
+  std::apply([&](const auto&... f) { (fn(f), ...); }, table);
+}
+
+// The table's keys, in order, then `extra`.
+template <class Table>
+std::vector<std::string> Keys(const Table& table, std::vector<std::string> extra = {}) {
+  std::vector<std::string> keys;
+  ForEachField(table, [&](const auto& f) { keys.push_back(f.key); });
+  keys.insert(keys.end(), extra.begin(), extra.end());
+  return keys;
+}
+
+// ---------------------------------------------------------------------------------------------
 // Section readers
+
+// Reads every field of `table` present in `m` into *out, checking each as it is read.
+template <class Table, class S>
+void ReadFields(const MapView& m, const Table& table, S* out) {
+  ForEachField(table, [&](const auto& f) {
+    auto& v = out->*f.member;
+    using T = std::decay_t<decltype(v)>;
+    if constexpr (std::is_same_v<T, double>) {
+      m.OptDouble(f.key, &v);
+    } else if constexpr (std::is_same_v<T, bool>) {
+      m.OptBool(f.key, &v);
+    } else if constexpr (std::is_same_v<T, int>) {
+      m.OptInt(f.key, &v);
+    } else {
+      static_assert(std::is_same_v<T, uint64_t>, "a field type ReadFields cannot read");
+      m.OptUint64(f.key, &v);
+    }
+    if constexpr (!std::is_same_v<T, bool>) {
+      if (f.range == Range::kPositive) m.RequirePositive(f.key, static_cast<double>(v));
+      if (f.range == Range::kNonNegative) m.RequireNonNegative(f.key, static_cast<double>(v));
+    }
+  });
+}
 
 std::string ResolveScene(const Reader& r, const YAML::Node& at, const std::string& scene, const std::string& base_dir) {
   if (scene.empty()) r.Fail(at, "scene", "expected a path to an MJCF file, got ''");
@@ -353,51 +444,16 @@ GeneratorSpec ReadGenerator(const Reader& r, const YAML::Node& node, const YAML:
   return gen;
 }
 
-ExecutionSettings ReadExecution(const Reader& r, const YAML::Node& node, const YAML::Node& parent) {
-  const MapView m(r, node, "execution", parent,
-                  {"pregrasp_distance", "transfer_speed", "transfer_height", "approach_speed", "approach_max_force",
-                   "approach_max_touch", "grip_force", "close_speed", "lift_height", "lift_speed", "hold_time", "shake",
-                   "shake_amplitude", "shake_cycles", "shake_speed"});
-  ExecutionSettings e;
-  m.OptDouble("pregrasp_distance", &e.pregrasp_distance);
-  m.RequireNonNegative("pregrasp_distance", e.pregrasp_distance);
-  m.OptDouble("transfer_speed", &e.transfer_speed);
-  m.RequirePositive("transfer_speed", e.transfer_speed);
-  m.OptDouble("transfer_height", &e.transfer_height);
-  m.RequireNonNegative("transfer_height", e.transfer_height);
-  m.OptDouble("approach_speed", &e.approach_speed);
-  m.RequirePositive("approach_speed", e.approach_speed);
-  m.OptDouble("approach_max_force", &e.approach_max_force);
-  m.RequirePositive("approach_max_force", e.approach_max_force);
-  m.OptDouble("approach_max_touch", &e.approach_max_touch);
-  m.RequirePositive("approach_max_touch", e.approach_max_touch);
-  m.OptDouble("grip_force", &e.grip_force);
-  m.RequirePositive("grip_force", e.grip_force);
-  m.OptDouble("close_speed", &e.close_speed);
-  m.RequirePositive("close_speed", e.close_speed);
-  m.OptDouble("lift_height", &e.lift_height);
-  m.RequireNonNegative("lift_height", e.lift_height);
-  m.OptDouble("lift_speed", &e.lift_speed);
-  m.RequirePositive("lift_speed", e.lift_speed);
-  m.OptDouble("hold_time", &e.hold_time);
-  m.RequireNonNegative("hold_time", e.hold_time);
-  m.OptBool("shake", &e.shake);
-  m.OptDouble("shake_amplitude", &e.shake_amplitude);
-  m.RequireNonNegative("shake_amplitude", e.shake_amplitude);
-  m.OptInt("shake_cycles", &e.shake_cycles);
-  m.RequireNonNegative("shake_cycles", e.shake_cycles);
-  m.OptDouble("shake_speed", &e.shake_speed);
-  m.RequirePositive("shake_speed", e.shake_speed);
+ExecutionParams ReadExecution(const Reader& r, const YAML::Node& node, const YAML::Node& parent, ExecutionParams e) {
+  const MapView m(r, node, "execution", parent, Keys(kExecutionFields));
+  ReadFields(m, kExecutionFields, &e);
   return e;
 }
 
 SuccessCriteria ReadSuccess(const Reader& r, const YAML::Node& node, const YAML::Node& parent) {
-  const MapView m(r, node, "success", parent, {"min_lift", "max_slip"});
+  const MapView m(r, node, "success", parent, Keys(kSuccessFields));
   SuccessCriteria s;
-  m.OptDouble("min_lift", &s.min_lift);
-  m.RequirePositive("min_lift", s.min_lift);
-  m.OptDouble("max_slip", &s.max_slip);
-  m.RequirePositive("max_slip", s.max_slip);
+  ReadFields(m, kSuccessFields, &s);
   return s;
 }
 
@@ -410,18 +466,9 @@ ImageRealism ReadRealism(const Reader& r, const YAML::Node& node, const std::str
       r.Expected(node, parent, path, "clean, realistic or a map of realism settings");
     }
   }
-  const MapView m(r, node, path, parent,
-                  {"shadows", "msaa_samples", "gain_jitter", "gamma_jitter", "psf_sigma_px", "full_well_e",
-                   "read_noise_dn", "seed"});
+  const MapView m(r, node, path, parent, Keys(kRealismFields));
   ImageRealism q = ImageRealismPreset("realistic");
-  m.OptBool("shadows", &q.shadows);
-  m.OptInt("msaa_samples", &q.msaa_samples);
-  m.OptDouble("gain_jitter", &q.gain_jitter);
-  m.OptDouble("gamma_jitter", &q.gamma_jitter);
-  m.OptDouble("psf_sigma_px", &q.psf_sigma_px);
-  m.OptDouble("full_well_e", &q.full_well_e);
-  m.OptDouble("read_noise_dn", &q.read_noise_dn);
-  m.OptUint64("seed", &q.seed);
+  ReadFields(m, kRealismFields, &q);
   try {
     ValidateImageRealism(q);
   } catch (const std::invalid_argument& e) {
@@ -434,11 +481,10 @@ ImageRealism ReadRealism(const Reader& r, const YAML::Node& node, const std::str
 }
 
 CameraSettings ReadCamera(const Reader& r, const YAML::Node& node, const YAML::Node& parent) {
-  const MapView m(r, node, "camera", parent, {"width", "height", "realism"});
+  const MapView m(r, node, "camera", parent, Keys(kCameraFields, {"realism"}));
   CameraSettings c;
   if (m.Has("realism")) c.realism = ReadRealism(r, m.Get("realism"), m.PathOf("realism"), node);
-  m.OptInt("width", &c.width);
-  m.OptInt("height", &c.height);
+  ReadFields(m, kCameraFields, &c);
   // Bounds of any sensible camera; the scene's off-screen buffer is checked when the camera is made.
   if (c.width < 32 || c.width > 4096)
     r.Fail(m.At("width"), m.PathOf("width"),
@@ -449,16 +495,11 @@ CameraSettings ReadCamera(const Reader& r, const YAML::Node& node, const YAML::N
   return c;
 }
 
-VerdictSettings ReadVerdict(const Reader& r, const YAML::Node& node, const YAML::Node& parent) {
-  const MapView m(r, node, "verdict", parent, {"empty_width", "max_pinch_width", "drop_width_delta"});
-  VerdictSettings v;
-  m.OptDouble("empty_width", &v.empty_width);
-  m.RequireNonNegative("empty_width", v.empty_width);
-  m.OptDouble("max_pinch_width", &v.max_pinch_width);
-  m.RequireNonNegative("max_pinch_width", v.max_pinch_width);
-  m.OptDouble("drop_width_delta", &v.drop_width_delta);
-  m.RequirePositive("drop_width_delta", v.drop_width_delta);
-  return v;
+// The `verdict:` thresholds into `e` (the rest of it as `execution:` set it).
+ExecutionParams ReadVerdict(const Reader& r, const YAML::Node& node, const YAML::Node& parent, ExecutionParams e) {
+  const MapView m(r, node, "verdict", parent, Keys(kVerdictFields));
+  ReadFields(m, kVerdictFields, &e);
+  return e;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -498,6 +539,21 @@ std::string Vec(const Eigen::Matrix<double, N, 1>& v) {
   std::string s = "[";
   for (int i = 0; i < N; ++i) s += (i ? ", " : "") + Num(v[i]);
   return s + "]";
+}
+
+std::string Text(double v) { return Num(v); }
+std::string Text(bool v) { return v ? "true" : "false"; }
+std::string Text(int v) { return std::to_string(v); }
+std::string Text(uint64_t v) { return std::to_string(v); }
+
+// "<indent><key>: <value>" for every field of `table`, in order.
+template <class Table, class S>
+void WriteFields(std::ostream& o, const char* indent, const Table& table, const S& s) {
+  const S defaults{};
+  ForEachField(table, [&](const auto& f) {
+    if (f.only_if_set && s.*f.member == defaults.*f.member) return;
+    o << indent << f.key << ": " << Text(s.*f.member) << "\n";
+  });
 }
 
 }  // namespace
@@ -585,9 +641,9 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
     }
   }
   if (top.Has("generator")) s.generator = ReadGenerator(r, top.Get("generator"), root);
-  if (top.Has("execution")) s.execution = ReadExecution(r, top.Get("execution"), root);
+  if (top.Has("execution")) s.execution = ReadExecution(r, top.Get("execution"), root, s.execution);
   if (top.Has("success")) s.success = ReadSuccess(r, top.Get("success"), root);
-  if (top.Has("verdict")) s.verdict = ReadVerdict(r, top.Get("verdict"), root);
+  if (top.Has("verdict")) s.execution = ReadVerdict(r, top.Get("verdict"), root, s.execution);
   if (top.Has("camera")) s.camera = ReadCamera(r, top.Get("camera"), root);
   // Last, so that a typo in a section is reported before this consequence of it.
   if (s.grasps.empty() && !s.generator)
@@ -657,44 +713,18 @@ std::string ResolvedScenarioYaml(const Scenario& s) {
       for (const auto& [k, v] : s.generator->params) o << "    " << Quote(k) << ": " << Quote(v) << "\n";
     }
   }
-  const ExecutionSettings& e = s.execution;
   o << "execution:\n";
-  o << "  pregrasp_distance: " << Num(e.pregrasp_distance) << "\n";
-  o << "  transfer_speed: " << Num(e.transfer_speed) << "\n";
-  o << "  transfer_height: " << Num(e.transfer_height) << "\n";
-  o << "  approach_speed: " << Num(e.approach_speed) << "\n";
-  o << "  approach_max_force: " << Num(e.approach_max_force) << "\n";
-  o << "  approach_max_touch: " << Num(e.approach_max_touch) << "\n";
-  o << "  grip_force: " << Num(e.grip_force) << "\n";
-  o << "  close_speed: " << Num(e.close_speed) << "\n";
-  o << "  lift_height: " << Num(e.lift_height) << "\n";
-  o << "  lift_speed: " << Num(e.lift_speed) << "\n";
-  o << "  hold_time: " << Num(e.hold_time) << "\n";
-  o << "  shake: " << (e.shake ? "true" : "false") << "\n";
-  o << "  shake_amplitude: " << Num(e.shake_amplitude) << "\n";
-  o << "  shake_cycles: " << e.shake_cycles << "\n";
-  o << "  shake_speed: " << Num(e.shake_speed) << "\n";
+  WriteFields(o, "  ", kExecutionFields, s.execution);
   o << "success:\n";
-  o << "  min_lift: " << Num(s.success.min_lift) << "\n";
-  o << "  max_slip: " << Num(s.success.max_slip) << "\n";
+  WriteFields(o, "  ", kSuccessFields, s.success);
   o << "verdict:\n";
-  o << "  empty_width: " << Num(s.verdict.empty_width) << "\n";
-  o << "  max_pinch_width: " << Num(s.verdict.max_pinch_width) << "\n";
-  o << "  drop_width_delta: " << Num(s.verdict.drop_width_delta) << "\n";
+  WriteFields(o, "  ", kVerdictFields, s.execution);
   o << "camera:\n";
-  o << "  width: " << s.camera.width << "\n";
-  o << "  height: " << s.camera.height << "\n";
+  WriteFields(o, "  ", kCameraFields, s.camera);
   // Only when on, so the resolved text (and hash) of scenarios without realism is unchanged.
-  if (const ImageRealism& q = s.camera.realism; q.enabled) {
+  if (s.camera.realism.enabled) {
     o << "  realism:\n";
-    o << "    shadows: " << (q.shadows ? "true" : "false") << "\n";
-    o << "    msaa_samples: " << q.msaa_samples << "\n";
-    o << "    gain_jitter: " << Num(q.gain_jitter) << "\n";
-    o << "    gamma_jitter: " << Num(q.gamma_jitter) << "\n";
-    o << "    psf_sigma_px: " << Num(q.psf_sigma_px) << "\n";
-    o << "    full_well_e: " << Num(q.full_well_e) << "\n";
-    o << "    read_noise_dn: " << Num(q.read_noise_dn) << "\n";
-    o << "    seed: " << q.seed << "\n";
+    WriteFields(o, "    ", kRealismFields, s.camera.realism);
   }
   return o.str();
 }

@@ -54,13 +54,19 @@
 //   generator:                       optional plug-in grasp source
 //     name: string                   REQUIRED
 //     params: {key: scalar, ...}     default {}; values kept as their YAML text
-//   execution:                       see ExecutionSettings in campaign/scenario.h for meaning/defaults
-//     pregrasp_distance (m >= 0), transfer_speed (m/s > 0), approach_speed (m/s > 0),
-//     approach_max_force (N > 0), approach_max_touch (N > 0), grip_force (N > 0),
-//     close_speed (m/s > 0), lift_height (m >= 0), lift_speed (m/s > 0), hold_time (s >= 0),
-//     shake (bool), shake_amplitude (m >= 0), shake_cycles (int >= 0), shake_speed (m/s > 0)
+//   execution:                       Scenario::execution, the executor's ExecutionParams
+//                                    (algorithms/grasping/execution_params.h: meaning and defaults)
+//     pregrasp_distance (m >= 0), transfer_speed (m/s > 0), transfer_height (m >= 0),
+//     approach_speed (m/s > 0), approach_max_force (N > 0), approach_max_touch (N > 0),
+//     grip_force (N > 0), close_speed (m/s > 0), lift_height (m >= 0), lift_speed (m/s > 0),
+//     hold_time (s >= 0), shake (bool), shake_amplitude (m >= 0), shake_cycles (int >= 0),
+//     shake_speed (m/s > 0), hold_touch (N > 0), side_touch (N > 0); the last two are written to
+//     the resolved text only when not the default (so the hashes of older scenarios are unchanged)
 //   success:  min_lift (m > 0), max_slip (m > 0)
-//   verdict:  empty_width (m >= 0), max_pinch_width (m >= 0, 0 = off), drop_width_delta (m > 0)
+//   verdict:  ExecutionParams's verdict thresholds: empty_width (m >= 0), max_pinch_width (m >= 0,
+//             0 = off), drop_width_delta (m > 0)
+//   camera:   width, height (px in [32, 4096]), realism (clean | realistic | a map of
+//             sim/render/image_realism_params.h's numbers over the realistic preset)
 #pragma once
 
 #include <string>

@@ -26,7 +26,7 @@ std::string Where(const Scenario& s) { return s.source_path.empty() ? "scenario"
 
 // The phases of one trial, each with the scenario field that sets its length.
 std::vector<std::pair<const char*, double>> Phases(const Scenario& s, const SafetyLimits& lim) {
-  const ExecutionSettings& e = s.execution;
+  const ExecutionParams& e = s.execution;
   const double reach = (lim.workspace.max() - lim.workspace.min()).norm();  // longest straight move
   const double turn = kPi / (0.8 * lim.max_angular_speed);                  // largest reorientation
   auto move = [](double length, double speed, double settle) { return length / speed + kRampTime + settle + kMargin; };

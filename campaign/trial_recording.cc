@@ -118,29 +118,7 @@ GraspPlan ExecutorPlan(const PlannedGrasp& g) {
   return plan;
 }
 
-ExecutionParams ExecutionParamsFor(const Scenario& s) {
-  ExecutionParams p;
-  const ExecutionSettings& e = s.execution;
-  p.pregrasp_distance = e.pregrasp_distance;
-  p.transfer_speed = e.transfer_speed;
-  p.transfer_height = e.transfer_height;
-  p.approach_speed = e.approach_speed;
-  p.approach_max_force = e.approach_max_force;
-  p.approach_max_touch = e.approach_max_touch;
-  p.grip_force = e.grip_force;
-  p.close_speed = e.close_speed;
-  p.lift_height = e.lift_height;
-  p.lift_speed = e.lift_speed;
-  p.hold_time = e.hold_time;
-  p.shake = e.shake;
-  p.shake_amplitude = e.shake_amplitude;
-  p.shake_cycles = e.shake_cycles;
-  p.shake_speed = e.shake_speed;
-  p.empty_width = s.verdict.empty_width;
-  p.max_pinch_width = s.verdict.max_pinch_width;
-  p.drop_width_delta = s.verdict.drop_width_delta;
-  return p;
-}
+ExecutionParams ExecutionParamsFor(const Scenario& s) { return s.execution; }
 
 namespace {
 

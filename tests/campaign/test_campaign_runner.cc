@@ -29,6 +29,7 @@
 #include "campaign/results_store.h"
 #include "campaign/scenario_yaml.h"
 #include "campaign/trial_budget.h"
+#include "campaign/trial_recording.h"
 #include "campaign/trial_runner.h"
 #include "sim/sim_rig.h"
 #include "tests/apps/trial_compare.h"
@@ -531,6 +532,31 @@ TEST_CASE("trial counts are 64-bit and bounded: no wrap-around", "[campaign][run
   big.layouts = static_cast<int>(tb::kMaxCampaignTrials / 3);  // at the bound: accepted, and counted right
   const tb::TrialRunner ok(big);
   CHECK(ok.total_trials() == 3 * big.layouts);
+}
+
+TEST_CASE("every execution parameter is a scenario key and reaches the executor", "[campaign][runner]") {
+  // hold_touch and side_touch were the executor's own constants before the scenario held its
+  // ExecutionParams; the verdict thresholds come from `verdict:`.
+  const tb::Scenario plain_s = Variant("");
+  const tb::Scenario strict_s = Variant("", "{hold_time: 0.3, hold_touch: 500, side_touch: 0.35}");
+  CHECK(tb::ExecutionParamsFor(plain_s).hold_touch == tb::ExecutionParams{}.hold_touch);
+  CHECK(tb::ExecutionParamsFor(strict_s).hold_touch == 500);
+  CHECK(tb::ExecutionParamsFor(strict_s).side_touch == 0.35);
+  CHECK(tb::ExecutionParamsFor(strict_s).hold_time == 0.3);
+  CHECK(tb::ExecutionParamsFor(strict_s).empty_width == 0.002);  // cup_small.yaml's verdict: block
+  CHECK(tb::ScenarioHash(plain_s) != tb::ScenarioHash(strict_s));
+  // No fingertip reads 500 N: a trial held with the default threshold is not held with this one.
+  tb::TrialRunner plain(plain_s);
+  tb::TrialRunner strict(strict_s);
+  bool compared = false;
+  for (int i = 0; i < plain.total_trials() && !compared; ++i) {
+    const tb::TrialRecord a = plain.Run(i);
+    if (a.outcome != tb::Outcome::kSuccess) continue;
+    const tb::TrialRecord b = strict.Run(i);
+    CHECK(b.outcome == tb::Outcome::kLost);
+    compared = true;
+  }
+  CHECK(compared);
 }
 
 TEST_CASE("time and step budgets are checked up front, naming file and field", "[campaign][runner][errors]") {

@@ -90,9 +90,12 @@ void RequireSame(const tb::Scenario& a, const tb::Scenario& b, double angle_tol 
   CHECK(e.shake_speed == f.shake_speed);
   CHECK(a.success.min_lift == b.success.min_lift);
   CHECK(a.success.max_slip == b.success.max_slip);
-  CHECK(a.verdict.empty_width == b.verdict.empty_width);
-  CHECK(a.verdict.max_pinch_width == b.verdict.max_pinch_width);
-  CHECK(a.verdict.drop_width_delta == b.verdict.drop_width_delta);
+  CHECK(e.transfer_height == f.transfer_height);
+  CHECK(e.hold_touch == f.hold_touch);
+  CHECK(e.side_touch == f.side_touch);
+  CHECK(e.empty_width == f.empty_width);
+  CHECK(e.max_pinch_width == f.max_pinch_width);
+  CHECK(e.drop_width_delta == f.drop_width_delta);
   CHECK(a.camera.width == b.camera.width);
   CHECK(a.camera.height == b.camera.height);
   const tb::ImageRealism &q = a.camera.realism, &w = b.camera.realism;
@@ -211,9 +214,9 @@ TEST_CASE("minimal scenario gets every default", "[campaign][scenario]") {
   CHECK(sc.grasps[0].opening == gdef.opening);
   CHECK(sc.grasps[0].mode == "close");
   CHECK(sc.grasps[0].target == "");
-  CHECK(sc.execution.grip_force == tb::ExecutionSettings{}.grip_force);
+  CHECK(sc.execution.grip_force == tb::ExecutionParams{}.grip_force);
   CHECK(sc.success.min_lift == tb::SuccessCriteria{}.min_lift);
-  CHECK(sc.verdict.empty_width == tb::VerdictSettings{}.empty_width);
+  CHECK(sc.execution.empty_width == tb::ExecutionParams{}.empty_width);
   CHECK(sc.camera.width == 640);
   CHECK(sc.camera.height == 480);
   CHECK_FALSE(sc.camera.realism.enabled);                                    // off unless asked for
@@ -258,8 +261,8 @@ TEST_CASE("full scenario reads every field", "[campaign][scenario]") {
   CHECK(sc.execution.shake_cycles == 3);
   CHECK(sc.execution.hold_time == 1.5);
   CHECK(sc.success.max_slip == 0.015);
-  CHECK(sc.verdict.max_pinch_width == 0.05);
-  CHECK(sc.verdict.drop_width_delta == 0.005);
+  CHECK(sc.execution.max_pinch_width == 0.05);
+  CHECK(sc.execution.drop_width_delta == 0.005);
   CHECK(sc.camera.width == 1280);
   CHECK(sc.camera.height == 960);
   // A realism map: the realistic preset with the given numbers replaced.
@@ -309,6 +312,33 @@ TEST_CASE("resolved YAML parses back to the same scenario", "[campaign][scenario
     RequireSame(b, a, 1e-12);                    // 1 rad went through degrees
     CHECK(tb::ResolvedScenarioYaml(b) == text);  // fixed point, so the hash is stable
   }
+}
+
+TEST_CASE("execution: hold_touch and side_touch are written only when set, so old hashes stay",
+          "[campaign][scenario]") {
+  const Scratch s;
+  const std::string head = "scene: " + s.scene() + "\ngrasps: [{name: g, position: [0.4, 0, 0.1]}]\n";
+  const tb::Scenario plain = tb::ParseScenario(head, "p.yaml", s.dir.string());
+  const std::string text = tb::ResolvedScenarioYaml(plain);
+  CHECK(text.find("hold_touch") == std::string::npos);
+  CHECK(text.find("side_touch") == std::string::npos);
+  CHECK_THAT(text, Contains("  shake_speed: 0.2\nsuccess:\n"));
+  // Set to their defaults: the same scenario, the same text and hash.
+  const tb::Scenario same =
+      tb::ParseScenario(head + "execution: {hold_touch: 0.2, side_touch: 0.2}\n", "p.yaml", s.dir.string());
+  CHECK(tb::ResolvedScenarioYaml(same) == text);
+  const tb::Scenario set =
+      tb::ParseScenario(head + "execution: {side_touch: 0.5, hold_touch: 0.25}\n", "p.yaml", s.dir.string());
+  CHECK(set.execution.hold_touch == 0.25);
+  CHECK(set.execution.side_touch == 0.5);
+  const std::string set_text = tb::ResolvedScenarioYaml(set);
+  CHECK_THAT(set_text, Contains("  shake_speed: 0.2\n  hold_touch: 0.25\n  side_touch: 0.5\nsuccess:\n"));
+  RequireSame(set, tb::ParseScenario(set_text, "p.yaml", s.dir.string()));
+  CHECK(tb::ScenarioHash(set) != tb::ScenarioHash(plain));
+  CHECK_THROWS_WITH(tb::ParseScenario(head + "execution:\n  hold_touch: 0\n", "p.yaml", s.dir.string()),
+                    Contains("p.yaml:4: execution.hold_touch: expected a number > 0, got 0"));
+  CHECK_THROWS_WITH(tb::ParseScenario(head + "execution:\n  side_touch: -1\n", "p.yaml", s.dir.string()),
+                    Contains("p.yaml:4: execution.side_touch: expected a number > 0, got -1"));
 }
 
 TEST_CASE("scenario hash is FNV-1a 64 of the resolved text", "[campaign][scenario]") {
