@@ -84,48 +84,35 @@ tb::TrialRecord Record(int64_t campaign, int index) {
   return r;
 }
 
+// Every field, as campaign/trial_record.h's VisitTrialFields lists them.
 void RequireSameRecord(const tb::TrialRecord& a, const tb::TrialRecord& b) {
-  CHECK(a.campaign_id == b.campaign_id);
-  CHECK(a.trial_index == b.trial_index);
-  CHECK(a.layout_index == b.layout_index);
-  CHECK(a.grasp_index == b.grasp_index);
-  CHECK(a.trial_seed == b.trial_seed);
-  CHECK(a.scene == b.scene);
-  CHECK(a.grasp_name == b.grasp_name);
-  CHECK(a.grasp_type == b.grasp_type);
-  CHECK(a.target == b.target);
-  CHECK(a.layout_json == b.layout_json);
-  CHECK(a.grasp_position == b.grasp_position);
-  CHECK(a.grasp_quat == b.grasp_quat);
-  CHECK(a.opening == b.opening);
-  CHECK(a.filter_mode == b.filter_mode);
-  CHECK(a.ega_variant == b.ega_variant);
-  CHECK(a.pair_rank == b.pair_rank);
-  CHECK(a.pair_index == b.pair_index);
-  CHECK(a.prim_i == b.prim_i);
-  CHECK(a.prim_j == b.prim_j);
-  CHECK(a.prim_i_pos == b.prim_i_pos);
-  CHECK(a.prim_j_pos == b.prim_j_pos);
-  CHECK(a.plan_info == b.plan_info);
-  CHECK(a.outcome == b.outcome);
-  CHECK(a.stop_reason == b.stop_reason);
-  CHECK(a.width_after_close == b.width_after_close);
-  CHECK(a.width_final == b.width_final);
-  CHECK(a.approach_travel == b.approach_travel);
-  CHECK(a.peak_force == b.peak_force);
-  CHECK(a.gt_lifted == b.gt_lifted);
-  CHECK(a.gt_held == b.gt_held);
-  CHECK(a.gt_success == b.gt_success);
-  CHECK(a.gt_lift == b.gt_lift);
-  CHECK(a.gt_slip == b.gt_slip);
-  CHECK(a.sim_time == b.sim_time);
-  CHECK(a.wall_time == b.wall_time);
-  CHECK(a.steps == b.steps);
-  CHECK(a.step_time == b.step_time);
-  CHECK(a.error == b.error);
+  tb::VisitTrialFields(
+      [](const tb::TrialField& f, const auto& x, const auto& y) {
+        INFO(f.name);
+        CHECK(x == y);
+      },
+      a, b);
 }
 
 }  // namespace
+
+TEST_CASE("the round-trip record sets every field the field table lists", "[campaign][store]") {
+  // A field added to VisitTrialFields is stored and read back from then on; this makes the round
+  // trip below cover it too.
+  const tb::TrialRecord defaults;
+  const tb::TrialRecord r = Record(1, 4);  // layout 1, grasp 1
+  int fields = 0;
+  tb::VisitTrialFields(
+      [&](const tb::TrialField& f, const auto& x, const auto& d) {
+        ++fields;
+        // The three booleans are set mixed (true, false, true), to catch swapped columns.
+        if (std::string(f.name) == "gt_held") return;
+        INFO(f.name);
+        CHECK_FALSE(x == d);
+      },
+      r, defaults);
+  CHECK(fields == 38);
+}
 
 TEST_CASE("outcome names round-trip", "[campaign][store]") {
   for (int i = 0; i <= static_cast<int>(tb::Outcome::kHardwareFault); ++i) {
