@@ -24,6 +24,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Tripwire for the structs read and written by hand below (not from a field table): a field added
+// to one must also be read, written and documented here (and in scenarios/README.md, and compared in
+// the round-trip test); then update the sizes. (Scenario::warnings is the one field never written:
+// parser notes, not part of the scenario.) The sections with a field table (execution, verdict,
+// success, camera, camera.realism) need none, but Scenario's size counts them: a member added to
+// ExecutionParams trips it too, and belongs in kExecutionFields or kVerdictFields.
+#if defined(__x86_64__) && defined(__GLIBCXX__)
+static_assert(sizeof(Scenario) == 600 && sizeof(ScriptedGrasp) == 240 && sizeof(ObjectRandomisation) == 80 &&
+                  sizeof(GeneratorSpec) == 80,
+              "a scenario struct changed: read/write the new field in scenario_yaml.cc");
+#endif
+
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
 constexpr double kRadToDeg = 180.0 / kPi;
