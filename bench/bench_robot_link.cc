@@ -55,11 +55,11 @@ std::vector<double> ControlPeriods(tb::TrialBench& bench, int n) {
   dt.reserve(static_cast<size_t>(n));
   for (int k = 0; k < n; ++k) {
     const auto t0 = Clock::now();
-    const tb::Result<tb::EndEffectorState> s = r.arm->read();
-    if (!s.ok() || !r.arm->write_setpoint(s.value.setpoint).ok()) break;
-    if (!r.gripper->read().ok()) break;
-    if (r.tactile != nullptr && !r.tactile->read().ok()) break;
-    if (!r.clock->sleep_for(period).ok()) break;
+    const tb::Result<tb::EndEffectorState> s = r.arm->Read();
+    if (!s.ok() || !r.arm->WriteSetpoint(s.value.setpoint).ok()) break;
+    if (!r.gripper->Read().ok()) break;
+    if (r.tactile != nullptr && !r.tactile->Read().ok()) break;
+    if (!r.clock->SleepFor(period).ok()) break;
     dt.push_back(Seconds(t0));
   }
   return dt;

@@ -63,16 +63,16 @@ Status RemoteBench::CycleDevices() {
   const std::vector<Component*> devices = remote_->devices();
   for (Component* c : devices) {
     if (c->active()) {
-      if (Status s = c->deactivate(); !s.ok()) return s;
+      if (Status s = c->Deactivate(); !s.ok()) return s;
     }
   }
   for (Component* c : devices) {
     if (c->state() == LifecycleState::kError) {
-      if (Status s = c->recover(); !s.ok()) return s;
-      if (Status s = c->configure(); !s.ok()) return s;
+      if (Status s = c->Recover(); !s.ok()) return s;
+      if (Status s = c->Configure(); !s.ok()) return s;
     }
     if (c->state() == LifecycleState::kInactive) {
-      if (Status s = c->activate(); !s.ok()) return s;
+      if (Status s = c->Activate(); !s.ok()) return s;
     }
   }
   return Status::Ok();

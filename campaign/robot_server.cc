@@ -46,16 +46,16 @@ class Session {
         w.F64(robot.clock->now());
         break;
       case Msg::kClockSleep:
-        w.Status(robot.clock->sleep_for(r.F64()));
+        w.Status(robot.clock->SleepFor(r.F64()));
         break;
       case Msg::kArmWrite: {
         const Pose X = r.Pose();
-        w.Status(robot.arm->write_setpoint(X));
+        w.Status(robot.arm->WriteSetpoint(X));
         w.DeviceState(*robot.arm);
         break;
       }
       case Msg::kArmRead: {
-        const Result<EndEffectorState> s = robot.arm->read();
+        const Result<EndEffectorState> s = robot.arm->Read();
         w.Status(s.status);
         w.DeviceState(*robot.arm);
         if (s.ok()) w.ArmState(s.value);
@@ -63,12 +63,12 @@ class Session {
       }
       case Msg::kGripCommand: {
         const GripperCommand c = r.GripperCommand();
-        w.Status(robot.gripper->command(c));
+        w.Status(robot.gripper->Command(c));
         w.DeviceState(*robot.gripper);
         break;
       }
       case Msg::kGripRead: {
-        const Result<GripperState> s = robot.gripper->read();
+        const Result<GripperState> s = robot.gripper->Read();
         w.Status(s.status);
         w.DeviceState(*robot.gripper);
         if (s.ok()) w.GripperState(s.value);
@@ -81,7 +81,7 @@ class Session {
           w.Str("");
           break;
         }
-        const Result<TactileFrame> s = robot.tactile->read();
+        const Result<TactileFrame> s = robot.tactile->Read();
         w.Status(s.status);
         w.DeviceState(*robot.tactile);
         if (s.ok()) w.Tactile(s.value);
@@ -216,16 +216,16 @@ class Session {
     Result<StereoFrame> frame;
     switch (type) {
       case Msg::kCamConfigure:
-        s = cam->configure();
+        s = cam->Configure();
         break;
       case Msg::kCamActivate:
-        s = cam->activate();
+        s = cam->Activate();
         break;
       case Msg::kCamDeactivate:
-        s = cam->deactivate();
+        s = cam->Deactivate();
         break;
       default:
-        frame = cam->capture();
+        frame = cam->Capture();
         s = frame.status;
         break;
     }

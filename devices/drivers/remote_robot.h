@@ -8,7 +8,7 @@
 //    description (device names, safety limits, gripper range, tips, control period). It throws
 //    std::runtime_error naming the address on failure (refused, wrong protocol version, a scene the
 //    robot does not serve).
-//  - Calls are lock-step: the robot's simulator advances only inside clock.sleep_for(), so the same
+//  - Calls are lock-step: the robot's simulator advances only inside clock.SleepFor(), so the same
 //    algorithms give the same numbers as in-process, bit for bit.
 //  - A lost connection, a reply that does not arrive within the link's timeout or a malformed reply
 //    breaks the link: that call and every later one fail with kFault naming the reason, and each

@@ -201,9 +201,9 @@ TEST_CASE("robot link: a robot that stops answering faults the devices within th
   tb::Robot& robot = remote.robot();
   CHECK(robot.arm->name() == "fake_arm");
   CHECK(robot.tactile == nullptr);
-  REQUIRE(robot.clock->sleep_for(0.002).ok());
+  REQUIRE(robot.clock->SleepFor(0.002).ok());
   const auto t0 = std::chrono::steady_clock::now();
-  const tb::Status s = robot.clock->sleep_for(0.002);
+  const tb::Status s = robot.clock->SleepFor(0.002);
   const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   CHECK(s.code() == tb::StatusCode::kFault);
   CHECK_THAT(s.message(), Contains("no reply to clock.sleep_for"));
@@ -211,11 +211,11 @@ TEST_CASE("robot link: a robot that stops answering faults the devices within th
   CHECK(waited < 2.0);
   CHECK_FALSE(link_.broken().empty());
   // Every device now refuses, with the link's reason, and moves to Error.
-  const tb::Result<tb::EndEffectorState> a = robot.arm->read();
+  const tb::Result<tb::EndEffectorState> a = robot.arm->Read();
   CHECK(a.status.code() == tb::StatusCode::kFault);
   CHECK_THAT(a.status.message(), Contains("robot link"));
   CHECK(robot.arm->state() == tb::LifecycleState::kError);
-  CHECK(robot.gripper->read().status.code() == tb::StatusCode::kFault);
+  CHECK(robot.gripper->Read().status.code() == tb::StatusCode::kFault);
   CHECK(robot.gripper->state() == tb::LifecycleState::kError);
 }
 
@@ -229,7 +229,7 @@ TEST_CASE("robot link: a non-finite pose, a hang-up and an out-of-sequence reply
     });
     tb::RobotLink link_(fake.url(), "", "");
     tb::RemoteRobot remote(&link_);
-    const tb::Result<tb::EndEffectorState> a = remote.robot().arm->read();
+    const tb::Result<tb::EndEffectorState> a = remote.robot().arm->Read();
     CHECK(a.status.code() == tb::StatusCode::kFault);
     CHECK_THAT(a.status.message(), Contains("non-finite"));
     CHECK(remote.robot().arm->state() == tb::LifecycleState::kError);
@@ -244,10 +244,10 @@ TEST_CASE("robot link: a non-finite pose, a hang-up and an out-of-sequence reply
     });
     tb::RobotLink link_(fake.url(), "", "");
     tb::RemoteRobot remote(&link_);
-    const tb::Status s = remote.robot().clock->sleep_for(0.002);
+    const tb::Status s = remote.robot().clock->SleepFor(0.002);
     CHECK(s.code() == tb::StatusCode::kFault);
     CHECK_THAT(s.message(), Contains("connection"));
-    CHECK(remote.robot().gripper->command({0.05, 0.05, 10}).code() == tb::StatusCode::kFault);
+    CHECK(remote.robot().gripper->Command({0.05, 0.05, 10}).code() == tb::StatusCode::kFault);
     CHECK(remote.robot().gripper->state() == tb::LifecycleState::kError);
   }
   SECTION("out of sequence") {
@@ -260,7 +260,7 @@ TEST_CASE("robot link: a non-finite pose, a hang-up and an out-of-sequence reply
     });
     tb::RobotLink link_(fake.url(), "", "");
     tb::RemoteRobot remote(&link_);
-    const tb::Status s = remote.robot().clock->sleep_for(0.002);
+    const tb::Status s = remote.robot().clock->SleepFor(0.002);
     CHECK(s.code() == tb::StatusCode::kFault);
     CHECK_THAT(s.message(), Contains("out of sequence"));
   }
