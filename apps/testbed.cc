@@ -490,6 +490,11 @@ class VerifyCommand final : public Command {
     sub->add_option("--agree-tolerance", ver.run.probe_params.agree_tolerance,
                     "m: a contact confirms the mono only this close to it (0: any contact, as the paper)")
         ->capture_default_str();
+    ver.db = tb::CampaignOptions{}.db_path;  // the same default store as `testbed run`
+    sub->add_option("--db", ver.db,
+                    "SQLite results database for the verify_runs/verify_surfaces/verify_probes rows (created if "
+                    "missing; '' = none)")
+        ->capture_default_str();
   }
   int Run() override { return tb::RunVerify(ver); }
 

@@ -45,6 +45,77 @@ constexpr const char* kTrialColumns[] = {"campaign_id",  "trial_index",
                                          "error"};
 constexpr int kTrialColumnCount = static_cast<int>(sizeof(kTrialColumns) / sizeof(kTrialColumns[0]));
 
+// The tables of `testbed verify` (schema 4; docs/haptics_surfaces.md): one row per run, per predicted
+// surface and per probe. Part of a new file's schema, and the whole 3 -> 4 migration.
+constexpr const char* kVerifyTables = R"sql(
+CREATE TABLE verify_runs (
+  id               INTEGER PRIMARY KEY AUTOINCREMENT,
+  batch            TEXT NOT NULL,     -- one `testbed verify` invocation: its start, ISO 8601 UTC
+  created_at       TEXT NOT NULL,     -- ISO 8601 UTC
+  code_version     TEXT NOT NULL,
+  scene            TEXT NOT NULL,
+  scene_path       TEXT NOT NULL,
+  seed             TEXT,              -- uint64 as decimal text; NULL: the scene as modelled
+  held_out         INTEGER NOT NULL,
+  fingertips       TEXT NOT NULL,
+  agree_tolerance  REAL,              -- m
+  predicted        INTEGER NOT NULL,
+  predicted_true   INTEGER NOT NULL,
+  accepted         INTEGER NOT NULL,
+  accepted_true    INTEGER NOT NULL,
+  probes           INTEGER NOT NULL,
+  contacts         INTEGER NOT NULL,
+  no_contacts      INTEGER NOT NULL,
+  unreachable      INTEGER NOT NULL,
+  faults           INTEGER NOT NULL,
+  precision_before REAL,
+  precision_after  REAL,              -- NULL: nothing accepted
+  front_end_ms REAL, surfaces_ms REAL, probe_wall_ms REAL, probe_device_s REAL,
+  p0_calibrated    INTEGER NOT NULL,
+  p0x REAL, p0y REAL
+);
+CREATE TABLE verify_surfaces (
+  run_id            INTEGER NOT NULL REFERENCES verify_runs(id),
+  surface           INTEGER NOT NULL,
+  monos             INTEGER NOT NULL,
+  is_true           INTEGER NOT NULL,
+  matches           TEXT NOT NULL,
+  precision         REAL,
+  verdict           TEXT NOT NULL,  -- validated / rejected / unverified / not probed
+  accepted          INTEGER NOT NULL,
+  probes            INTEGER NOT NULL,
+  contacts          INTEGER NOT NULL,
+  no_contacts       INTEGER NOT NULL,
+  unreachable       INTEGER NOT NULL,
+  visual_normal_deg REAL,
+  tactile_normal_source TEXT NOT NULL,  -- contact_plane / p_vector / ''
+  tnx REAL, tny REAL, tnz REAL,         -- the surface's tactile normal, world
+  tactile_normal_deg       REAL,
+  contact_plane_normal_deg REAL,
+  p_vector_normal_deg      REAL,
+  UNIQUE (run_id, surface)
+);
+CREATE TABLE verify_probes (
+  run_id       INTEGER NOT NULL REFERENCES verify_runs(id),
+  probe_index  INTEGER NOT NULL,
+  surface      INTEGER NOT NULL,
+  mono         INTEGER NOT NULL,
+  outcome      TEXT NOT NULL,  -- contact / no_contact / unreachable / fault
+  reason       TEXT NOT NULL,
+  mx REAL, my REAL, mz REAL, nx REAL, ny REAL, nz REAL,  -- visual mono, world
+  ax REAL, ay REAL, az REAL,                             -- approach direction, world
+  travelled_m REAL, offset_m REAL,  -- along the approach; contact beyond M
+  agrees       INTEGER NOT NULL,
+  stop_force_n REAL,
+  cx REAL, cy REAL, cz REAL,     -- contact point, world (NULL: no contact)
+  tnx REAL, tny REAL, tnz REAL,  -- tactile (P-vector) normal
+  dead_zone    INTEGER NOT NULL,
+  visual_normal_deg REAL, tactile_normal_deg REAL,
+  duration_s   REAL,
+  UNIQUE (run_id, probe_index)
+);
+)sql";
+
 constexpr const char* kSchema = R"sql(
 CREATE TABLE campaigns (
   id            INTEGER PRIMARY KEY AUTOINCREMENT,
@@ -127,6 +198,47 @@ ALTER TABLE campaigns ADD COLUMN shard_index INTEGER NOT NULL DEFAULT 0;
 ALTER TABLE campaigns ADD COLUMN shard_count INTEGER NOT NULL DEFAULT 1;
 )sql";
 
+// The verify tables' columns, in the order they are bound and read (verify_runs.id first: assigned).
+constexpr const char* kVerifyRunColumns =
+    "id, batch, created_at, code_version, scene, scene_path, seed, held_out, fingertips, agree_tolerance, "
+    "predicted, predicted_true, accepted, accepted_true, probes, contacts, no_contacts, unreachable, faults, "
+    "precision_before, precision_after, front_end_ms, surfaces_ms, probe_wall_ms, probe_device_s, p0_calibrated, "
+    "p0x, p0y";
+constexpr const char* kVerifySurfaceColumns =
+    "run_id, surface, monos, is_true, matches, precision, verdict, accepted, probes, contacts, no_contacts, "
+    "unreachable, visual_normal_deg, tactile_normal_source, tnx, tny, tnz, tactile_normal_deg, "
+    "contact_plane_normal_deg, p_vector_normal_deg";
+constexpr const char* kVerifyProbeColumns =
+    "run_id, probe_index, surface, mono, outcome, reason, mx, my, mz, nx, ny, nz, ax, ay, az, travelled_m, "
+    "offset_m, agrees, stop_force_n, cx, cy, cz, tnx, tny, tnz, dead_zone, visual_normal_deg, tactile_normal_deg, "
+    "duration_s";
+
+// "a, b, c" -> {"a", "b", "c"}.
+std::vector<std::string> ColumnList(const std::string& list) {
+  std::vector<std::string> out;
+  size_t at = 0;
+  while (at < list.size()) {
+    size_t comma = list.find(',', at);
+    if (comma == std::string::npos) comma = list.size();
+    std::string c = list.substr(at, comma - at);
+    c.erase(0, c.find_first_not_of(' '));
+    out.push_back(c);
+    at = comma + 1;
+  }
+  return out;
+}
+
+// "INSERT INTO table (cols) VALUES (?, ...)" for the columns of `list` from `first` on.
+std::string InsertSql(const char* table, const char* list, size_t first) {
+  const std::vector<std::string> cols = ColumnList(list);
+  std::string names, marks;
+  for (size_t i = first; i < cols.size(); ++i) {
+    names += (i > first ? ", " : "") + cols[i];
+    marks += i > first ? ", ?" : "?";
+  }
+  return std::string("INSERT INTO ") + table + " (" + names + ") VALUES (" + marks + ")";
+}
+
 constexpr const char* kCampaignColumns =
     "id, name, scenario_yaml, scenario_hash, code_version, seed, scene, total_trials, created_at, finished, "
     "shard_index, shard_count";
@@ -154,6 +266,7 @@ class Stmt {
     Check(sqlite3_bind_text(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
   }
   void BindU64(int i, uint64_t v) { Bind(i, std::to_string(v)); }
+  void BindNull(int i) { Check(sqlite3_bind_null(s_, i)); }
 
   // Returns true while there is a row; throws on error. The caller turns `rc` into a message.
   bool Step(int* rc) {
@@ -162,6 +275,7 @@ class Stmt {
   }
 
   int64_t Int(int c) const { return sqlite3_column_int64(s_, c); }
+  bool IsNull(int c) const { return sqlite3_column_type(s_, c) == SQLITE_NULL; }
   double Real(int c) const {
     return sqlite3_column_type(s_, c) == SQLITE_NULL ? std::numeric_limits<double>::quiet_NaN()
                                                      : sqlite3_column_double(s_, c);
@@ -266,7 +380,7 @@ void QuickCheck(sqlite3* db, const std::string& path) {
 }
 
 // Every table and column this build reads and writes must be there, before anything is written.
-void ValidateSchema(sqlite3* db, const std::string& path, bool shard_columns = true) {
+void ValidateSchema(sqlite3* db, const std::string& path, bool shard_columns = true, bool verify_tables = true) {
   auto columns = [&](const std::string& table) {
     std::set<std::string> out;
     sqlite3_stmt* st = nullptr;
@@ -294,22 +408,15 @@ void ValidateSchema(sqlite3* db, const std::string& path, bool shard_columns = t
                                  "'; nothing was written");
     }
   };
-  std::vector<std::string> campaign_cols;
-  {
-    std::string list = kCampaignColumns;
-    size_t at = 0;
-    while (at < list.size()) {
-      size_t comma = list.find(',', at);
-      if (comma == std::string::npos) comma = list.size();
-      std::string c = list.substr(at, comma - at);
-      c.erase(0, c.find_first_not_of(' '));
-      campaign_cols.push_back(c);
-      at = comma + 1;
-    }
-  }
+  std::vector<std::string> campaign_cols = ColumnList(kCampaignColumns);
   if (!shard_columns) campaign_cols.resize(campaign_cols.size() - 2);
   require("campaigns", campaign_cols);
   require("trials", std::vector<std::string>(kTrialColumns, kTrialColumns + kTrialColumnCount));
+  if (verify_tables) {
+    require("verify_runs", ColumnList(kVerifyRunColumns));
+    require("verify_surfaces", ColumnList(kVerifySurfaceColumns));
+    require("verify_probes", ColumnList(kVerifyProbeColumns));
+  }
 }
 
 sqlite3* OpenHandle(const std::string& path, int flags) {
@@ -348,11 +455,12 @@ ResultsStore ResultsStore::OpenReadOnly(const std::string& path) {
                              ": results database schema version 1; `testbed run` with this database "
                              "migrates it to version " +
                              std::to_string(kSchemaVersion) + " (read-only commands do not)");
-  if (version != kSchemaVersion && version != 2)
+  if (version != kSchemaVersion && version != 2 && version != 3)
     throw std::runtime_error(path + ": results database schema version " + std::to_string(version) +
                              ", this build reads version " + std::to_string(kSchemaVersion));
   store.has_shard_columns_ = version != 2;
-  ValidateSchema(db, path, store.has_shard_columns_);
+  store.has_verify_tables_ = version >= 4;
+  ValidateSchema(db, path, store.has_shard_columns_, store.has_verify_tables_);
   store.read_only_ = true;
   return store;
 }
@@ -382,14 +490,17 @@ ResultsStore ResultsStore::Open(const std::string& path) {
         QueryInt(db, path, "SELECT count(*) FROM sqlite_master WHERE type = 'table'", "listing tables");
     if (version == 0 && tables == 0) {
       store.Exec(kSchema, "creating schema");
+      store.Exec(kVerifyTables, "creating the verify tables");
       store.Exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str(), "setting schema version");
     } else if (version == 0) {
       throw std::runtime_error(path + ": not a results database: it has " + std::to_string(tables) +
                                " table(s) but no schema version (PRAGMA user_version = 0)");
-    } else if (version == 1 || version == 2) {
+    } else if (version >= 1 && version <= 3) {
       // Version 1 had no generated-hypothesis columns: add them with the values a scripted trial has.
       if (version == 1) store.Exec(kMigrate1To2, "migrating schema version 1 to 2");
-      store.Exec(kMigrate2To3, "migrating schema version 2 to 3");
+      if (version <= 2) store.Exec(kMigrate2To3, "migrating schema version 2 to 3");
+      // 3 -> 4: the verify tables, empty; nothing else changes.
+      store.Exec(kVerifyTables, "migrating schema version 3 to 4");
       store.Exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str(), "setting schema version");
     } else if (version != kSchemaVersion) {
       throw std::runtime_error(path + ": results database schema version " + std::to_string(version) +
@@ -417,7 +528,8 @@ ResultsStore::ResultsStore(ResultsStore&& other) noexcept
     : path_(std::move(other.path_)),
       db_(other.db_),
       read_only_(other.read_only_),
-      has_shard_columns_(other.has_shard_columns_) {
+      has_shard_columns_(other.has_shard_columns_),
+      has_verify_tables_(other.has_verify_tables_) {
   other.db_ = nullptr;
 }
 
@@ -428,6 +540,7 @@ ResultsStore& ResultsStore::operator=(ResultsStore&& other) noexcept {
     db_ = other.db_;
     read_only_ = other.read_only_;
     has_shard_columns_ = other.has_shard_columns_;
+    has_verify_tables_ = other.has_verify_tables_;
     other.db_ = nullptr;
   }
   return *this;
@@ -688,6 +801,185 @@ std::vector<TrialRecord> ResultsStore::Trials(int64_t campaign_id) const {
     out.push_back(std::move(r));
   }
   if (rc != SQLITE_DONE) Fail("reading trials of campaign " + std::to_string(campaign_id));
+  return out;
+}
+
+int64_t ResultsStore::InsertVerifyRun(const VerifyRunRow& run, const std::vector<VerifySurfaceRow>& surfaces,
+                                      const std::vector<VerifyProbeRow>& probes) {
+  if (!has_verify_tables_) throw std::runtime_error(path_ + ": inserting a verify run: no verify tables (schema < 4)");
+  Exec("BEGIN IMMEDIATE", "starting verify run insert");
+  try {
+    int64_t id = 0;
+    {
+      Stmt st(db_, InsertSql("verify_runs", kVerifyRunColumns, 1), path_);
+      int c = 0;
+      st.Bind(++c, run.batch);
+      st.Bind(++c, run.created_at.empty() ? NowIso8601Utc() : run.created_at);
+      st.Bind(++c, run.code_version);
+      st.Bind(++c, run.scene);
+      st.Bind(++c, run.scene_path);
+      if (run.seed) {
+        st.BindU64(++c, *run.seed);
+      } else {
+        st.BindNull(++c);
+      }
+      st.Bind(++c, run.held_out);
+      st.Bind(++c, run.fingertips);
+      st.Bind(++c, run.agree_tolerance);
+      for (int v : {run.predicted, run.predicted_true, run.accepted, run.accepted_true, run.probes, run.contacts,
+                    run.no_contacts, run.unreachable, run.faults})
+        st.Bind(++c, v);
+      for (double v : {run.precision_before, run.precision_after, run.front_end_ms, run.surfaces_ms, run.probe_wall_ms,
+                       run.probe_device_s})
+        st.Bind(++c, v);
+      st.Bind(++c, run.p0_calibrated);
+      st.Bind(++c, run.p0x);
+      st.Bind(++c, run.p0y);
+      int rc = 0;
+      st.Step(&rc);
+      if (rc != SQLITE_DONE) Fail("inserting verify run of scene '" + run.scene + "'");
+      id = sqlite3_last_insert_rowid(db_);
+    }
+    for (const VerifySurfaceRow& r : surfaces) {
+      Stmt st(db_, InsertSql("verify_surfaces", kVerifySurfaceColumns, 0), path_);
+      int c = 0;
+      st.Bind(++c, id);
+      st.Bind(++c, r.surface);
+      st.Bind(++c, r.monos);
+      st.Bind(++c, r.is_true);
+      st.Bind(++c, r.matches);
+      st.Bind(++c, r.precision);
+      st.Bind(++c, r.verdict);
+      st.Bind(++c, r.accepted);
+      for (int v : {r.probes, r.contacts, r.no_contacts, r.unreachable}) st.Bind(++c, v);
+      st.Bind(++c, r.visual_normal_deg);
+      st.Bind(++c, r.tactile_normal_source);
+      for (double v : {r.tnx, r.tny, r.tnz, r.tactile_normal_deg, r.contact_plane_normal_deg, r.p_vector_normal_deg})
+        st.Bind(++c, v);
+      int rc = 0;
+      st.Step(&rc);
+      if (rc != SQLITE_DONE) Fail("inserting surface " + std::to_string(r.surface) + " of verify run");
+    }
+    for (const VerifyProbeRow& r : probes) {
+      Stmt st(db_, InsertSql("verify_probes", kVerifyProbeColumns, 0), path_);
+      int c = 0;
+      st.Bind(++c, id);
+      st.Bind(++c, r.probe_index);
+      st.Bind(++c, r.surface);
+      st.Bind(++c, r.mono);
+      st.Bind(++c, r.outcome);
+      st.Bind(++c, r.reason);
+      for (double v : {r.mx, r.my, r.mz, r.nx, r.ny, r.nz, r.ax, r.ay, r.az, r.travelled, r.offset}) st.Bind(++c, v);
+      st.Bind(++c, r.agrees);
+      for (double v : {r.stop_force_n, r.cx, r.cy, r.cz, r.tnx, r.tny, r.tnz}) st.Bind(++c, v);
+      st.Bind(++c, r.dead_zone);
+      for (double v : {r.visual_normal_deg, r.tactile_normal_deg, r.duration_s}) st.Bind(++c, v);
+      int rc = 0;
+      st.Step(&rc);
+      if (rc != SQLITE_DONE) Fail("inserting probe " + std::to_string(r.probe_index) + " of verify run");
+    }
+    Exec("COMMIT", "committing verify run");
+    return id;
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+std::vector<VerifyRunRow> ResultsStore::VerifyRuns() const {
+  std::vector<VerifyRunRow> out;
+  if (!has_verify_tables_) return out;
+  Stmt st(db_, std::string("SELECT ") + kVerifyRunColumns + " FROM verify_runs ORDER BY id", path_);
+  int rc = 0;
+  while (st.Step(&rc)) {
+    VerifyRunRow r;
+    int c = 0;
+    r.id = st.Int(c++);
+    r.batch = st.Text(c++);
+    r.created_at = st.Text(c++);
+    r.code_version = st.Text(c++);
+    r.scene = st.Text(c++);
+    r.scene_path = st.Text(c++);
+    if (st.IsNull(c)) {
+      ++c;
+    } else {
+      r.seed = st.U64(c++);
+    }
+    r.held_out = st.Int(c++) != 0;
+    r.fingertips = st.Text(c++);
+    r.agree_tolerance = st.Real(c++);
+    for (int* v : {&r.predicted, &r.predicted_true, &r.accepted, &r.accepted_true, &r.probes, &r.contacts,
+                   &r.no_contacts, &r.unreachable, &r.faults})
+      *v = static_cast<int>(st.Int(c++));
+    for (double* v : {&r.precision_before, &r.precision_after, &r.front_end_ms, &r.surfaces_ms, &r.probe_wall_ms,
+                      &r.probe_device_s})
+      *v = st.Real(c++);
+    r.p0_calibrated = st.Int(c++) != 0;
+    r.p0x = st.Real(c++);
+    r.p0y = st.Real(c++);
+    out.push_back(std::move(r));
+  }
+  if (rc != SQLITE_DONE) Fail("reading verify runs");
+  return out;
+}
+
+std::vector<VerifySurfaceRow> ResultsStore::VerifySurfaces(int64_t run_id) const {
+  std::vector<VerifySurfaceRow> out;
+  if (!has_verify_tables_) return out;
+  Stmt st(db_,
+          std::string("SELECT ") + kVerifySurfaceColumns + " FROM verify_surfaces WHERE run_id = ? ORDER BY surface",
+          path_);
+  st.Bind(1, run_id);
+  int rc = 0;
+  while (st.Step(&rc)) {
+    VerifySurfaceRow r;
+    int c = 0;
+    r.run_id = st.Int(c++);
+    r.surface = static_cast<int>(st.Int(c++));
+    r.monos = static_cast<int>(st.Int(c++));
+    r.is_true = st.Int(c++) != 0;
+    r.matches = st.Text(c++);
+    r.precision = st.Real(c++);
+    r.verdict = st.Text(c++);
+    r.accepted = st.Int(c++) != 0;
+    for (int* v : {&r.probes, &r.contacts, &r.no_contacts, &r.unreachable}) *v = static_cast<int>(st.Int(c++));
+    r.visual_normal_deg = st.Real(c++);
+    r.tactile_normal_source = st.Text(c++);
+    for (double* v :
+         {&r.tnx, &r.tny, &r.tnz, &r.tactile_normal_deg, &r.contact_plane_normal_deg, &r.p_vector_normal_deg})
+      *v = st.Real(c++);
+    out.push_back(std::move(r));
+  }
+  if (rc != SQLITE_DONE) Fail("reading surfaces of verify run " + std::to_string(run_id));
+  return out;
+}
+
+std::vector<VerifyProbeRow> ResultsStore::VerifyProbes(int64_t run_id) const {
+  std::vector<VerifyProbeRow> out;
+  if (!has_verify_tables_) return out;
+  Stmt st(db_,
+          std::string("SELECT ") + kVerifyProbeColumns + " FROM verify_probes WHERE run_id = ? ORDER BY probe_index",
+          path_);
+  st.Bind(1, run_id);
+  int rc = 0;
+  while (st.Step(&rc)) {
+    VerifyProbeRow r;
+    int c = 0;
+    r.run_id = st.Int(c++);
+    r.probe_index = static_cast<int>(st.Int(c++));
+    r.surface = static_cast<int>(st.Int(c++));
+    r.mono = static_cast<int>(st.Int(c++));
+    r.outcome = st.Text(c++);
+    r.reason = st.Text(c++);
+    for (double* v : {&r.mx, &r.my, &r.mz, &r.nx, &r.ny, &r.nz, &r.ax, &r.ay, &r.az, &r.travelled, &r.offset})
+      *v = st.Real(c++);
+    r.agrees = st.Int(c++) != 0;
+    for (double* v : {&r.stop_force_n, &r.cx, &r.cy, &r.cz, &r.tnx, &r.tny, &r.tnz}) *v = st.Real(c++);
+    r.dead_zone = st.Int(c++) != 0;
+    for (double* v : {&r.visual_normal_deg, &r.tactile_normal_deg, &r.duration_s}) *v = st.Real(c++);
+    out.push_back(std::move(r));
+  }
+  if (rc != SQLITE_DONE) Fail("reading probes of verify run " + std::to_string(run_id));
   return out;
 }
 

@@ -4,9 +4,10 @@
 // Contract
 //   - Open() creates the file (and its parent directories) if missing, sets WAL journalling, a 10 s
 //     busy timeout and foreign keys, and creates or checks the schema (PRAGMA user_version =
-//     kSchemaVersion). A file that is not SQLite, or has a newer schema, is an error. Version 1 and 2
+//     kSchemaVersion). A file that is not SQLite, or has a newer schema, is an error. Version 1, 2 and 3
 //     files are migrated in place (the generated-hypothesis columns are added with scripted
-//     defaults; the shard columns as 0/1). OpenReadOnly reads a version 2 file as is (shard 0/1).
+//     defaults; the shard columns as 0/1; the verify tables, empty). OpenReadOnly reads a version 2
+//     file as is (shard 0/1) and a version 2 or 3 one without verify tables (VerifyRuns() is empty).
 //     Before writing anything (schema, WAL switch) it runs PRAGMA quick_check and refuses a corrupt
 //     file; after creating/migrating it checks that every table and column it uses exists, so a
 //     damaged schema fails on open, not half-way through a campaign.
@@ -33,6 +34,7 @@
 #include <vector>
 
 #include "campaign/trial_record.h"
+#include "campaign/verify_rows.h"
 
 struct sqlite3;
 
@@ -61,7 +63,8 @@ std::string NowIso8601Utc();
 class ResultsStore {
  public:
   // 2: the generated-hypothesis columns (filter_mode … plan_info). 3: campaigns.shard_index/count.
-  static constexpr int kSchemaVersion = 3;
+  // 4: the verify tables (verify_runs, verify_surfaces, verify_probes: `testbed verify`).
+  static constexpr int kSchemaVersion = 4;
 
   static ResultsStore Open(const std::string& path);
   static ResultsStore OpenReadOnly(const std::string& path);
@@ -102,6 +105,15 @@ class ResultsStore {
   // The campaign's trials ordered by trial_index.
   std::vector<TrialRecord> Trials(int64_t campaign_id) const;
 
+  // `testbed verify` (docs/haptics_surfaces.md): one run with its surfaces and probes (their run_id is
+  // set to the new id) in one transaction; returns the run's id.
+  int64_t InsertVerifyRun(const VerifyRunRow& run, const std::vector<VerifySurfaceRow>& surfaces,
+                          const std::vector<VerifyProbeRow>& probes);
+  // All verify runs by id; a run's surfaces by surface id; its probes in probing order.
+  std::vector<VerifyRunRow> VerifyRuns() const;
+  std::vector<VerifySurfaceRow> VerifySurfaces(int64_t run_id) const;
+  std::vector<VerifyProbeRow> VerifyProbes(int64_t run_id) const;
+
  private:
   ResultsStore(std::string path, sqlite3* db) : path_(std::move(path)), db_(db) {}
   void Exec(const char* sql, const char* what) const;
@@ -115,6 +127,7 @@ class ResultsStore {
   sqlite3* db_ = nullptr;
   bool read_only_ = false;
   bool has_shard_columns_ = true;  // false: a version 2 file opened read-only
+  bool has_verify_tables_ = true;  // false: a version 2 or 3 file opened read-only
 };
 
 }  // namespace tb

@@ -3,12 +3,15 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
+#include "campaign/campaign_runner.h"
+#include "campaign/results_store.h"
 #include "evaluation/atomic_write.h"
 #include "evaluation/scene_capture.h"
 
@@ -38,7 +41,11 @@ struct Pool {
   int surfaces_probed = 0;
   double probe_sim_s = 0;
   double probe_wall_ms = 0;
-  std::vector<double> visual_deg, tactile_deg, plane_deg, plane_visual_deg, depth_err;
+  std::vector<double> visual_deg, tactile_deg, depth_err;
+  // Per probed surface with a contact: visual (mean over its monos), tactile (the surface's tactile normal),
+  // and the contact-plane normal where there is one.
+  std::vector<double> surf_visual_deg, surf_tactile_deg, surf_plane_deg;
+  int surf_plane = 0, surf_pvector = 0;
   double front_end_ms = 0, surfaces_ms = 0;
   void Add(const SurfaceRun& r) {
     ++runs;
@@ -76,9 +83,15 @@ struct Pool {
       visual_deg.push_back(n.visual_deg);
       tactile_deg.push_back(n.tactile_deg);
     }
-    for (const auto& pv : r.plane_vs_visual_deg) {
-      plane_deg.push_back(pv.first);
-      plane_visual_deg.push_back(pv.second);
+    for (const SurfaceNormalScore& sn : r.surface_normals) {
+      surf_visual_deg.push_back(sn.visual_deg);
+      surf_tactile_deg.push_back(sn.tactile_deg);
+      if (sn.source == surfaces::TactileNormalSource::kContactPlane) {
+        ++surf_plane;
+        surf_plane_deg.push_back(sn.contact_plane_deg);
+      } else {
+        ++surf_pvector;
+      }
     }
     for (const SurfaceScore& s : r.after.surfaces) depth_err.push_back(s.median_depth_error);
     front_end_ms += r.front_end_ms;
@@ -98,7 +111,14 @@ std::string PoolRow(const std::string& label, const Pool& p) {
     << p.probes << " (" << p.contacts << "/" << p.no_contacts << "/" << p.unreachable << ") | "
     << F(Ratio(p.probes, p.surfaces_probed), 1) << " | " << F(Quantile(p.visual_deg, 0.5), 1) << " | "
     << F(Quantile(p.tactile_deg, 0.5), 1) << " | "
-    << (p.plane_deg.empty() ? "–" : F(Quantile(p.plane_deg, 0.5), 1) + " (" + std::to_string(p.plane_deg.size()) + ")")
+    << (p.surf_tactile_deg.empty()
+            ? "–"
+            : F(Quantile(p.surf_visual_deg, 0.5), 1) + " / " + F(Quantile(p.surf_tactile_deg, 0.5), 1) + " (" +
+                  std::to_string(p.surf_plane) + " plane, " + std::to_string(p.surf_pvector) + " P)")
+    << " | "
+    << (p.surf_plane_deg.empty()
+            ? "–"
+            : F(Quantile(p.surf_plane_deg, 0.5), 1) + " (" + std::to_string(p.surf_plane_deg.size()) + ")")
     << " | " << F(p.probes ? p.probe_sim_s / p.probes : 0, 1) << " | "
     << F(p.probes ? p.probe_wall_ms / p.probes : 0, 0) << " |\n";
   return o.str();
@@ -107,8 +127,10 @@ std::string PoolRow(const std::string& label, const Pool& p) {
 const char* kPoolHeader =
     "| set | runs | predicted surfaces | precision before touch | precision after touch | true surfaces found by "
     "vision | kept after touch | probes (contact/none/unreachable) | probes per probed surface | visual normal "
-    "error, median ° | tactile (P vector) normal error, median ° | contact-plane normal error, median ° (surfaces) | "
-    "device time per probe, s | wall time per probe, ms |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    "error at the probed monos, median ° | P-vector normal error there, median ° | surface normal error, visual / "
+    "tactile, median ° (surfaces: tactile from the contact plane, from the P vector) | contact-plane normal error, "
+    "median ° (surfaces) | device time per probe, s | wall time per probe, ms "
+    "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
 
 nlohmann::json RunJson(const RunRow& row) {
   const SurfaceRun& r = row.run;
@@ -126,10 +148,18 @@ nlohmann::json RunJson(const RunRow& row) {
   j["surfaces_ms"] = r.surfaces_ms;
   nlohmann::json ss = nlohmann::json::array();
   for (const SurfaceScore& s : r.before.surfaces) {
-    std::string verdict = "not probed";
+    std::string verdict = "not probed", source;
+    std::vector<double> tn;
     for (const auto& v : r.verification.surfaces)
-      if (v.surface == s.id) verdict = surfaces::ToString(v.verdict);
+      if (v.surface == s.id) {
+        verdict = surfaces::ToString(v.verdict);
+        source = surfaces::ToString(v.tactile_normal_source);
+        if (v.tactile_normal_source != surfaces::TactileNormalSource::kNone)
+          tn = {v.tactile_normal.x(), v.tactile_normal.y(), v.tactile_normal.z()};
+      }
     ss.push_back({{"id", s.id},
+                  {"tactile_normal_source", source},
+                  {"tactile_normal", tn},
                   {"monos", s.monos},
                   {"precision", s.precision},
                   {"true", s.is_true},
@@ -147,11 +177,24 @@ nlohmann::json RunJson(const RunRow& row) {
                         {"outcome", surfaces::ToString(p.outcome)},
                         {"reason", p.reason},
                         {"travelled_m", p.travelled},
+                        {"approach_peak_wrist_n", p.approach_peak_wrist_n},
                         {"stop_force_n", p.stop_force_n},
                         {"duration_s", p.duration_s},
                         {"offset_m", p.offset},
                         {"agrees", p.agrees},
-                        {"p_raw", {p.p_raw.x(), p.p_raw.y()}}};
+                        {"p_raw", {p.p_raw.x(), p.p_raw.y()}},
+                        {"mono_M", {p.visual.M.x(), p.visual.M.y(), p.visual.M.z()}},
+                        {"mono_n", {p.visual.n.x(), p.visual.n.y(), p.visual.n.z()}},
+                        {"start", {p.start.x(), p.start.y(), p.start.z()}},
+                        {"end", {p.end.x(), p.end.y(), p.end.z()}}};
+    if (p.mono >= 0 && static_cast<size_t>(p.mono) < r.truths.size() && r.truths[static_cast<size_t>(p.mono)].valid) {
+      // The ray-cast truth under the mono's pixel: what the probe should have met.
+      const MonoTruth& t = r.truths[static_cast<size_t>(p.mono)];
+      const Eigen::Vector3d X = r.calibration.X_WC1 * t.X;
+      auto it = r.class_names.find(t.surface_class);
+      e["truth"] = {{"class", it == r.class_names.end() ? std::to_string(t.surface_class) : it->second},
+                    {"X", {X.x(), X.y(), X.z()}}};
+    }
     if (p.ms.tactile) {
       e["contact"] = {p.ms.tactile->X.x(), p.ms.tactile->X.y(), p.ms.tactile->X.z()};
       e["tactile_normal"] = {p.ms.tactile->n.x(), p.ms.tactile->n.y(), p.ms.tactile->n.z()};
@@ -175,6 +218,121 @@ nlohmann::json RunJson(const RunRow& row) {
   j["before_touch"] = score(r.before);
   j["after_touch"] = score(r.after);
   return j;
+}
+
+// The results-store rows of one run (campaign/verify_rows.h).
+void StoreRun(ResultsStore& store, const RunRow& row, const VerifyOptions& options, const std::string& batch) {
+  const SurfaceRun& r = row.run;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  VerifyRunRow run;
+  run.batch = batch;
+  run.code_version = CodeVersion();
+  run.scene = row.scene;
+  run.scene_path = r.scene_path;
+  run.seed = row.seed;
+  run.held_out = row.held_out;
+  run.fingertips = options.fingertips;
+  run.agree_tolerance = options.run.probe_params.agree_tolerance;
+  run.predicted = r.before.predicted;
+  run.predicted_true = r.before.predicted_true;
+  run.accepted = r.after.predicted;
+  run.accepted_true = r.after.predicted_true;
+  run.precision_before = r.before.predicted > 0 ? r.before.precision : nan;
+  run.precision_after = r.after.predicted > 0 ? r.after.precision : nan;
+  run.front_end_ms = r.front_end_ms;
+  run.surfaces_ms = r.surfaces_ms;
+  run.probe_wall_ms = r.probe_wall_ms;
+  run.p0_calibrated = r.p0_calibrated;
+  run.p0x = r.p0.x();
+  run.p0y = r.p0.y();
+  std::vector<VerifyProbeRow> probes;
+  for (size_t i = 0; i < r.verification.probes.size(); ++i) {
+    const surfaces::ProbeRecord& p = r.verification.probes[i];
+    ++run.probes;
+    run.contacts += p.outcome == surfaces::ProbeOutcome::kContact;
+    run.no_contacts += p.outcome == surfaces::ProbeOutcome::kNoContact;
+    run.unreachable += p.outcome == surfaces::ProbeOutcome::kUnreachable;
+    run.faults += p.outcome == surfaces::ProbeOutcome::kFault;
+    run.probe_device_s += p.duration_s;
+    VerifyProbeRow q;
+    q.probe_index = static_cast<int>(i);
+    q.surface = p.surface;
+    q.mono = p.mono;
+    q.outcome = surfaces::ToString(p.outcome);
+    q.reason = p.reason;
+    q.mx = p.visual.M.x();
+    q.my = p.visual.M.y();
+    q.mz = p.visual.M.z();
+    q.nx = p.visual.n.x();
+    q.ny = p.visual.n.y();
+    q.nz = p.visual.n.z();
+    const Eigen::Vector3d a = (p.end - p.start).norm() > 0 ? Eigen::Vector3d((p.end - p.start).normalized())
+                                                           : Eigen::Vector3d(-p.visual.n.normalized());
+    q.ax = a.x();
+    q.ay = a.y();
+    q.az = a.z();
+    q.travelled = p.travelled;
+    q.offset = p.offset;
+    q.agrees = p.agrees;
+    q.stop_force_n = p.stop_force_n;
+    q.cx = q.cy = q.cz = q.tnx = q.tny = q.tnz = nan;
+    q.visual_normal_deg = q.tactile_normal_deg = nan;
+    if (p.outcome == surfaces::ProbeOutcome::kContact && p.ms.tactile) {
+      q.cx = p.ms.tactile->X.x();
+      q.cy = p.ms.tactile->X.y();
+      q.cz = p.ms.tactile->X.z();
+      q.tnx = p.ms.tactile->n.x();
+      q.tny = p.ms.tactile->n.y();
+      q.tnz = p.ms.tactile->n.z();
+      q.dead_zone = p.ms.tactile->normal_from_dead_zone;
+    }
+    for (const ProbeNormalScore& ns : r.normals)
+      if (ns.probe == static_cast<int>(i)) {
+        q.visual_normal_deg = ns.visual_deg;
+        q.tactile_normal_deg = ns.tactile_deg;
+      }
+    q.duration_s = p.duration_s;
+    probes.push_back(q);
+  }
+  std::vector<VerifySurfaceRow> surfs;
+  for (const SurfaceScore& sc : r.before.surfaces) {
+    VerifySurfaceRow s;
+    s.surface = sc.id;
+    s.monos = sc.monos;
+    s.is_true = sc.is_true;
+    s.matches = r.SurfaceName(sc.id);
+    s.precision = sc.precision;
+    s.verdict = "not probed";
+    s.accepted = r.accepted[static_cast<size_t>(sc.id)] != 0;
+    s.visual_normal_deg = std::isfinite(sc.median_normal_error_deg) ? sc.median_normal_error_deg : nan;
+    s.tnx = s.tny = s.tnz = s.tactile_normal_deg = s.contact_plane_normal_deg = s.p_vector_normal_deg = nan;
+    for (const auto& v : r.verification.surfaces) {
+      if (v.surface != sc.id) continue;
+      s.verdict = surfaces::ToString(v.verdict);
+      for (int i : v.probes) {
+        const surfaces::ProbeOutcome o = r.verification.probes[static_cast<size_t>(i)].outcome;
+        ++s.probes;
+        s.contacts += o == surfaces::ProbeOutcome::kContact;
+        s.no_contacts += o == surfaces::ProbeOutcome::kNoContact;
+        s.unreachable += o == surfaces::ProbeOutcome::kUnreachable;
+      }
+      s.tactile_normal_source = surfaces::ToString(v.tactile_normal_source);
+      if (v.tactile_normal_source != surfaces::TactileNormalSource::kNone) {
+        s.tnx = v.tactile_normal.x();
+        s.tny = v.tactile_normal.y();
+        s.tnz = v.tactile_normal.z();
+      }
+    }
+    for (const SurfaceNormalScore& sn : r.surface_normals)
+      if (sn.surface == sc.id) {
+        s.visual_normal_deg = sn.visual_deg;
+        s.tactile_normal_deg = sn.tactile_deg;
+        s.contact_plane_normal_deg = sn.contact_plane_deg;
+        s.p_vector_normal_deg = sn.p_vector_deg;
+      }
+    surfs.push_back(s);
+  }
+  store.InsertVerifyRun(run, surfs, probes);
 }
 
 std::string WhiteBoxSection(const SurfaceRun& r) {
@@ -238,6 +396,7 @@ int RunVerify(const VerifyOptions& options) {
   options.run.monos.ValidateOrThrow();
   options.run.probe_params.ValidateOrThrow();
 
+  const std::string batch = NowIso8601Utc();
   std::vector<RunRow> rows;
   for (size_t i = 0; i < all.size(); ++i) {
     const bool held = i >= options.scenes.size();
@@ -281,7 +440,10 @@ int RunVerify(const VerifyOptions& options) {
   if (held.runs > 0) md << PoolRow("**held out**", held);
   md << "\nPrecision: true predicted surfaces / predicted surfaces (after touch: / validated ones). Kept: true "
         "surfaces found by vision that touch validated. Normal errors against the ray-cast truth at the probed "
-        "mono; the contact-plane normal is the plane through a surface's contact points (≥ 3).\n\n";
+        "mono (per probe with a contact), then per probed surface with a contact: the visual normal error (mean "
+        "over its monos) beside the error of the surface's tactile normal, which is the normal of the plane "
+        "through its contact points where it has >= 3 non-collinear ones, else the mean P-vector normal of its "
+        "contacts.\n\n";
   md << "## Runs\n\n| scene | seed | monos | predicted | true | accepted | accepted true | depth error median / "
         "p90, mm | normal error median, ° | monos+voting, ms | front end, ms "
         "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -305,6 +467,11 @@ int RunVerify(const VerifyOptions& options) {
   out.Add((std::filesystem::path(options.out_dir) / "verify.json").string(), doc.dump(1) + "\n");
   out.Commit();
   std::fprintf(stderr, "verify: wrote %s/verify.md\n", options.out_dir.c_str());
+  if (!options.db.empty()) {
+    ResultsStore store = ResultsStore::Open(options.db);
+    for (const RunRow& r : rows) StoreRun(store, r, options, batch);
+    std::fprintf(stderr, "verify: stored %zu runs (batch %s) in %s\n", rows.size(), batch.c_str(), options.db.c_str());
+  }
   return 0;
 }
 

@@ -5,6 +5,9 @@
 //                       beside ours when the scene is white_box_mat
 //   <out>/verify.json   every run: surfaces, verdicts, probes (outcome, reason, times), scores
 //   <out>/<scene>_<seed>_surfaces.png   overlay (DrawSurfaceOverlay)
+//   --db                one verify_runs row per run, with its verify_surfaces and verify_probes rows, in the
+//                       results store (campaign/results_store.h), each run in its own transaction, after the
+//                       files are written
 // Written all-or-nothing (evaluation/atomic_write.h). Bad input (an unknown scene, bad options): a
 // std::runtime_error naming it, before anything runs.
 #pragma once
@@ -25,6 +28,7 @@ struct VerifyOptions {
   std::string fingertips = "microjoystick";
   std::string out_dir = "results/verify";
   bool overlays = true;
+  std::string db;         // SQLite results store for the rows ("" = none; `testbed verify` defaults to results.sqlite)
   SurfaceRunOptions run;  // scene / layout_seed / fingertips are set per run
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -208,11 +209,17 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
       run.normals.push_back(ns);
     }
     for (const auto& v : run.verification.surfaces) {
-      if (v.contact_plane_normal.norm() == 0) continue;
+      if (v.tactile_normal_source == surfaces::TactileNormalSource::kNone) continue;
       const surfaces::PredictedSurface& s = run.prediction.surfaces[static_cast<size_t>(v.surface)];
-      // Truth: the normal under the first probed mono; visual: the mean error over the surface's monos.
-      const surfaces::ProbeRecord& first = run.verification.probes[static_cast<size_t>(v.probes.front())];
-      const MonoTruth& t = run.truths[static_cast<size_t>(first.mono)];
+      // Truth: the normal under the first contact's mono; visual: the mean error over the surface's monos
+      // on the same true surface.
+      const surfaces::ProbeRecord* first = nullptr;
+      for (int i : v.probes)
+        if (first == nullptr &&
+            run.verification.probes[static_cast<size_t>(i)].outcome == surfaces::ProbeOutcome::kContact)
+          first = &run.verification.probes[static_cast<size_t>(i)];
+      if (first == nullptr) continue;
+      const MonoTruth& t = run.truths[static_cast<size_t>(first->mono)];
       if (!t.valid || t.n.norm() == 0) continue;
       double vis = 0;
       int nv = 0;
@@ -223,7 +230,16 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
         ++nv;
       }
       if (nv == 0) continue;
-      run.plane_vs_visual_deg.emplace_back(NormalErrorDeg(v.contact_plane_normal, X_WC.linear() * t.n), vis / nv);
+      const Eigen::Vector3d n_true = X_WC.linear() * t.n;
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      SurfaceNormalScore sn;
+      sn.surface = v.surface;
+      sn.visual_deg = vis / nv;
+      sn.source = v.tactile_normal_source;
+      sn.tactile_deg = NormalErrorDeg(v.tactile_normal, n_true);
+      sn.contact_plane_deg = v.contact_plane_normal.norm() > 0 ? NormalErrorDeg(v.contact_plane_normal, n_true) : nan;
+      sn.p_vector_deg = NormalErrorDeg(v.p_vector_normal, n_true);
+      run.surface_normals.push_back(sn);
     }
   }
   run.before = ScoreSurfaces(run.prediction, run.truths, options.scoring);

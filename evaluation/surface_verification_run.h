@@ -51,6 +51,17 @@ struct ProbeNormalScore {
   double contact_offset_mm = 0;  // |X_contact − X_true of the mono's pixel| along the true normal
 };
 
+// Per probed surface with a contact, normals against the truth under its first contact (degrees, sign-free;
+// NaN where the normal does not exist).
+struct SurfaceNormalScore {
+  int surface = -1;
+  double visual_deg = 0;  // mean over the surface's monos that lie on the same true surface
+  surfaces::TactileNormalSource source = surfaces::TactileNormalSource::kNone;
+  double tactile_deg = 0;        // the surface's tactile normal (contact plane, else P vector)
+  double contact_plane_deg = 0;  // NaN: fewer than 3 non-collinear contacts
+  double p_vector_deg = 0;       // mean P-vector normal of its contacts
+};
+
 struct SurfaceRun {
   StereoCalibration calibration;
   cv::Mat left;                             // rectified left image (BGR)
@@ -62,9 +73,9 @@ struct SurfaceRun {
   std::vector<char> accepted;  // per surface: validated by touch
   SurfaceScoring before, after;
   std::vector<ProbeNormalScore> normals;
-  // Per validated surface with ≥ 3 contacts: the contact-plane normal vs the truth, and the mean visual
-  // normal error of the same surface's monos (degrees).
-  std::vector<std::pair<double, double>> plane_vs_visual_deg;
+  // Per probed surface with a contact: its tactile normal (SurfaceVerification::tactile_normal) against
+  // the truth, beside the visual one (degrees).
+  std::vector<SurfaceNormalScore> surface_normals;
   double front_end_ms = 0, surfaces_ms = 0;  // wall time of the two stages
   double probe_wall_ms = 0;                  // wall time of all probes
   std::string scene_path;

@@ -59,6 +59,18 @@ const char* ToString(SurfaceVerdict v) {
   return "?";
 }
 
+const char* ToString(TactileNormalSource s) {
+  switch (s) {
+    case TactileNormalSource::kNone:
+      return "";
+    case TactileNormalSource::kContactPlane:
+      return "contact_plane";
+    case TactileNormalSource::kPVector:
+      return "p_vector";
+  }
+  return "?";
+}
+
 Eigen::Isometry3d ProbePose(const Eigen::Vector3d& tip_point, const Eigen::Vector3d& n, const Eigen::Isometry3d& X_ET) {
   // Tip frame in world: z_T along −n; y_T horizontal where it can be (so that a tool whose jaws open
   // along y_T keeps them level, clear of the table), else along world x; x_T = y_T × z_T. Deterministic:
@@ -160,6 +172,7 @@ ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip&
   ag.max_force = params.max_wrist_force_n;
   const MoveResult m = MoveLinear(robot, end, params.approach_speed, ag);
   rec.travelled = m.travelled;
+  rec.approach_peak_wrist_n = m.peak_force;
   if (m.stop == MoveStop::kFault || m.stop == MoveStop::kSafetyLimit)
     return finish(ProbeOutcome::kFault, m.status.message());
   if (m.stop == MoveStop::kReached || m.stop == MoveStop::kTimeout) {
@@ -304,11 +317,17 @@ VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, con
     } else if (disagree > 0) {
       v.verdict = SurfaceVerdict::kRejected;
     }
-    // Plane through the contact points (least squares), when they span one.
+    // Plane through the contact points (least squares), when they span one; mean P-vector normal.
     std::vector<Eigen::Vector3d> xs;
+    Eigen::Vector3d pn = Eigen::Vector3d::Zero();
+    const Eigen::Vector3d& vis = s.monos.empty() ? Eigen::Vector3d::UnitZ() : s.monos.front().n;
     for (int i : v.probes)
-      if (out.probes[static_cast<size_t>(i)].outcome == ProbeOutcome::kContact)
-        xs.push_back(out.probes[static_cast<size_t>(i)].ms.tactile->X);
+      if (out.probes[static_cast<size_t>(i)].outcome == ProbeOutcome::kContact) {
+        const haptics::TactilePrimitive& t = *out.probes[static_cast<size_t>(i)].ms.tactile;
+        xs.push_back(t.X);
+        pn += t.n.dot(vis) < 0 ? Eigen::Vector3d(-t.n) : t.n;
+      }
+    if (pn.norm() > 0) v.p_vector_normal = pn.normalized();
     if (xs.size() >= 3) {
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
       for (const auto& x : xs) c += x;
@@ -319,10 +338,16 @@ VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, con
       // Non-collinear: the second eigenvalue is not negligible against the largest.
       if (es.eigenvalues()(1) > 1e-4 * es.eigenvalues()(2)) {
         Eigen::Vector3d nn = es.eigenvectors().col(0);
-        const Eigen::Vector3d& vis = s.monos.front().n;
         if (nn.dot(vis) < 0) nn = -nn;
         v.contact_plane_normal = nn;
       }
+    }
+    if (v.contact_plane_normal.norm() > 0) {
+      v.tactile_normal = v.contact_plane_normal;
+      v.tactile_normal_source = TactileNormalSource::kContactPlane;
+    } else if (v.p_vector_normal.norm() > 0) {
+      v.tactile_normal = v.p_vector_normal;
+      v.tactile_normal_source = TactileNormalSource::kPVector;
     }
     out.surfaces.push_back(v);
   }

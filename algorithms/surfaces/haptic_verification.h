@@ -66,9 +66,10 @@ struct ProbeRecord {
   Eigen::Vector3d start = Eigen::Vector3d::Zero(), end = Eigen::Vector3d::Zero();  // tip line, world
   haptics::MultiSensorialPrimitive ms;                                             // tactile set on contact
   double travelled = 0;                                                            // m along the approach
-  double offset = 0;                                // m, contact point beyond M along −n (travelled − start_offset)
-  bool agrees = false;                              // contact within agree_tolerance of M
-  double stop_force_n = 0;                          // N, tip force at the stop (readout)
+  double approach_peak_wrist_n = 0;  // N, largest wrist force during the approach (tool body or object resisting)
+  double offset = 0;                 // m, contact point beyond M along −n (travelled − start_offset)
+  bool agrees = false;               // contact within agree_tolerance of M
+  double stop_force_n = 0;           // N, tip force at the stop (readout)
   Eigen::Vector2d p_raw = Eigen::Vector2d::Zero();  // direction vector of the hold sample, before p0
   double duration_s = 0;  // device time of the whole probe (transfer, approach, hold, retreat)
 };
@@ -82,12 +83,23 @@ struct SurfaceToProbe {
   std::vector<haptics::VisualMono> monos;  // world frame, same order
 };
 
+// Where a surface's tactile normal comes from (docs/haptics_surfaces.md, "The tactile normal of a surface").
+enum class TactileNormalSource { kNone, kContactPlane, kPVector };
+const char* ToString(TactileNormalSource s);  // "", "contact_plane", "p_vector"
+
 struct SurfaceVerification {
   int surface = -1;
   SurfaceVerdict verdict = SurfaceVerdict::kUnverified;
   std::vector<int> probes;  // indices into VerificationResult::probes
   // Normal of the plane through the contact points (≥ 3 non-collinear contacts), world; zero otherwise.
   Eigen::Vector3d contact_plane_normal = Eigen::Vector3d::Zero();
+  // Normalised mean of the contacts' P-vector normals (Πt.n), world; zero without a contact.
+  Eigen::Vector3d p_vector_normal = Eigen::Vector3d::Zero();
+  // The surface's tactile normal: the contact-plane normal where there is one (it does not depend on the
+  // tip's dead zone), else the P-vector normal; zero (kNone) without a contact. Oriented like the visual
+  // normal of the surface's first candidate.
+  Eigen::Vector3d tactile_normal = Eigen::Vector3d::Zero();
+  TactileNormalSource tactile_normal_source = TactileNormalSource::kNone;
 };
 
 struct VerificationResult {

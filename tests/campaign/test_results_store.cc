@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -496,4 +497,227 @@ TEST_CASE("a version 2 file is read as is by readers and migrated to shards by w
   CHECK(rw.FindResumable("h", 1, 2)->id == id);
   CHECK(rw.FindResumable("h")->id != id);
   CHECK(rw.FindCampaign(id)->shard_index == 1);
+}
+
+namespace {
+
+tb::VerifyRunRow VerifyRun(std::optional<uint64_t> seed) {
+  tb::VerifyRunRow r;
+  r.batch = "2026-01-02T03:04:05Z";
+  r.created_at = "2026-01-02T03:04:06Z";
+  r.code_version = "v0.1.0-3-gabcdef";
+  r.scene = "verify_box_cup_bottle";
+  r.scene_path = "/abs/models/scenes/verify_box_cup_bottle.xml";
+  r.seed = seed;
+  r.held_out = true;
+  r.fingertips = "microjoystick";
+  r.agree_tolerance = 0.01;
+  r.predicted = 7;
+  r.predicted_true = 3;
+  r.accepted = 2;
+  r.accepted_true = 2;
+  r.probes = 11;
+  r.contacts = 5;
+  r.no_contacts = 2;
+  r.unreachable = 3;
+  r.faults = 1;
+  r.precision_before = 3.0 / 7.0;
+  r.precision_after = std::numeric_limits<double>::quiet_NaN();
+  r.front_end_ms = 15.5;
+  r.surfaces_ms = 27.25;
+  r.probe_wall_ms = 1234.5;
+  r.probe_device_s = 81.5;
+  r.p0_calibrated = true;
+  r.p0x = 0.012;
+  r.p0y = -0.034;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("verify runs, surfaces and probes round-trip, NaN as NULL, a missing seed as NULL", "[campaign][store]") {
+  const fs::path db = FreshDir("verify") / "results.sqlite";
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  tb::VerifySurfaceRow s;
+  s.surface = 4;
+  s.monos = 37;
+  s.is_true = true;
+  s.matches = "box_shell/+z";
+  s.precision = 0.97;
+  s.verdict = "validated";
+  s.accepted = true;
+  s.probes = 4;
+  s.contacts = 3;
+  s.no_contacts = 0;
+  s.unreachable = 1;
+  s.visual_normal_deg = 1.5;
+  s.tactile_normal_source = "contact_plane";
+  s.tnx = 0.01;
+  s.tny = -0.02;
+  s.tnz = 0.9997;
+  s.tactile_normal_deg = 0.4;
+  s.contact_plane_normal_deg = 0.4;
+  s.p_vector_normal_deg = 1.8;
+  tb::VerifySurfaceRow s2 = s;
+  s2.surface = 5;
+  s2.tactile_normal_source = "";
+  s2.tnx = s2.tny = s2.tnz = s2.tactile_normal_deg = s2.contact_plane_normal_deg = s2.p_vector_normal_deg = nan;
+  tb::VerifyProbeRow p;
+  p.probe_index = 0;
+  p.surface = 4;
+  p.mono = 99;
+  p.outcome = "contact";
+  p.reason = "";
+  p.mx = 0.1;
+  p.my = -0.2;
+  p.mz = 0.12;
+  p.nx = 0;
+  p.ny = 0;
+  p.nz = 1;
+  p.ax = 0.05;
+  p.ay = 0;
+  p.az = -0.99875;
+  p.travelled = 0.031;
+  p.offset = 0.001;
+  p.agrees = true;
+  p.stop_force_n = 1.4;
+  p.cx = 0.1;
+  p.cy = -0.2;
+  p.cz = 0.119;
+  p.tnx = 0;
+  p.tny = 0.01;
+  p.tnz = 0.99995;
+  p.dead_zone = true;
+  p.visual_normal_deg = 1.1;
+  p.tactile_normal_deg = 1.3;
+  p.duration_s = 7.5;
+  tb::VerifyProbeRow q = p;
+  q.probe_index = 1;
+  q.outcome = "unreachable";
+  q.reason = "transfer to the start pose stopped";
+  q.cx = q.cy = q.cz = q.tnx = q.tny = q.tnz = q.visual_normal_deg = q.tactile_normal_deg = nan;
+  int64_t a = 0, b = 0;
+  {
+    tb::ResultsStore store = tb::ResultsStore::Open(db.string());
+    a = store.InsertVerifyRun(VerifyRun(std::nullopt), {s, s2}, {p, q});
+    b = store.InsertVerifyRun(VerifyRun(18446744073709551557ULL), {}, {});
+    CHECK(b > a);
+  }
+  const tb::ResultsStore ro = tb::ResultsStore::OpenReadOnly(db.string());
+  const std::vector<tb::VerifyRunRow> runs = ro.VerifyRuns();
+  REQUIRE(runs.size() == 2);
+  const tb::VerifyRunRow want = VerifyRun(std::nullopt);
+  CHECK(runs[0].id == a);
+  CHECK_FALSE(runs[0].seed.has_value());
+  CHECK(runs[1].seed == std::optional<uint64_t>(18446744073709551557ULL));
+  CHECK(runs[0].batch == want.batch);
+  CHECK(runs[0].created_at == want.created_at);
+  CHECK(runs[0].code_version == want.code_version);
+  CHECK(runs[0].scene == want.scene);
+  CHECK(runs[0].scene_path == want.scene_path);
+  CHECK(runs[0].held_out == want.held_out);
+  CHECK(runs[0].fingertips == want.fingertips);
+  CHECK(runs[0].agree_tolerance == want.agree_tolerance);
+  CHECK(runs[0].predicted == want.predicted);
+  CHECK(runs[0].predicted_true == want.predicted_true);
+  CHECK(runs[0].accepted == want.accepted);
+  CHECK(runs[0].accepted_true == want.accepted_true);
+  CHECK(runs[0].probes == want.probes);
+  CHECK(runs[0].contacts == want.contacts);
+  CHECK(runs[0].no_contacts == want.no_contacts);
+  CHECK(runs[0].unreachable == want.unreachable);
+  CHECK(runs[0].faults == want.faults);
+  CHECK(runs[0].precision_before == want.precision_before);
+  CHECK(std::isnan(runs[0].precision_after));
+  CHECK(runs[0].front_end_ms == want.front_end_ms);
+  CHECK(runs[0].surfaces_ms == want.surfaces_ms);
+  CHECK(runs[0].probe_wall_ms == want.probe_wall_ms);
+  CHECK(runs[0].probe_device_s == want.probe_device_s);
+  CHECK(runs[0].p0_calibrated == want.p0_calibrated);
+  CHECK(runs[0].p0x == want.p0x);
+  CHECK(runs[0].p0y == want.p0y);
+  const std::vector<tb::VerifySurfaceRow> ss = ro.VerifySurfaces(a);
+  REQUIRE(ss.size() == 2);
+  CHECK(ss[0].run_id == a);
+  CHECK(ss[0].surface == s.surface);
+  CHECK(ss[0].monos == s.monos);
+  CHECK(ss[0].is_true == s.is_true);
+  CHECK(ss[0].matches == s.matches);
+  CHECK(ss[0].precision == s.precision);
+  CHECK(ss[0].verdict == s.verdict);
+  CHECK(ss[0].accepted == s.accepted);
+  CHECK(ss[0].probes == s.probes);
+  CHECK(ss[0].contacts == s.contacts);
+  CHECK(ss[0].no_contacts == s.no_contacts);
+  CHECK(ss[0].unreachable == s.unreachable);
+  CHECK(ss[0].visual_normal_deg == s.visual_normal_deg);
+  CHECK(ss[0].tactile_normal_source == s.tactile_normal_source);
+  CHECK(ss[0].tnx == s.tnx);
+  CHECK(ss[0].tny == s.tny);
+  CHECK(ss[0].tnz == s.tnz);
+  CHECK(ss[0].tactile_normal_deg == s.tactile_normal_deg);
+  CHECK(ss[0].contact_plane_normal_deg == s.contact_plane_normal_deg);
+  CHECK(ss[0].p_vector_normal_deg == s.p_vector_normal_deg);
+  CHECK(ss[1].tactile_normal_source.empty());
+  CHECK(std::isnan(ss[1].tnz));
+  CHECK(std::isnan(ss[1].tactile_normal_deg));
+  const std::vector<tb::VerifyProbeRow> ps = ro.VerifyProbes(a);
+  REQUIRE(ps.size() == 2);
+  CHECK(ps[0].run_id == a);
+  CHECK(ps[0].probe_index == 0);
+  CHECK(ps[0].surface == p.surface);
+  CHECK(ps[0].mono == p.mono);
+  CHECK(ps[0].outcome == p.outcome);
+  CHECK(ps[0].reason == p.reason);
+  CHECK(Eigen::Vector3d(ps[0].mx, ps[0].my, ps[0].mz) == Eigen::Vector3d(p.mx, p.my, p.mz));
+  CHECK(Eigen::Vector3d(ps[0].nx, ps[0].ny, ps[0].nz) == Eigen::Vector3d(p.nx, p.ny, p.nz));
+  CHECK(Eigen::Vector3d(ps[0].ax, ps[0].ay, ps[0].az) == Eigen::Vector3d(p.ax, p.ay, p.az));
+  CHECK(ps[0].travelled == p.travelled);
+  CHECK(ps[0].offset == p.offset);
+  CHECK(ps[0].agrees == p.agrees);
+  CHECK(ps[0].stop_force_n == p.stop_force_n);
+  CHECK(Eigen::Vector3d(ps[0].cx, ps[0].cy, ps[0].cz) == Eigen::Vector3d(p.cx, p.cy, p.cz));
+  CHECK(Eigen::Vector3d(ps[0].tnx, ps[0].tny, ps[0].tnz) == Eigen::Vector3d(p.tnx, p.tny, p.tnz));
+  CHECK(ps[0].dead_zone == p.dead_zone);
+  CHECK(ps[0].visual_normal_deg == p.visual_normal_deg);
+  CHECK(ps[0].tactile_normal_deg == p.tactile_normal_deg);
+  CHECK(ps[0].duration_s == p.duration_s);
+  CHECK(ps[1].outcome == "unreachable");
+  CHECK(ps[1].reason == q.reason);
+  CHECK(std::isnan(ps[1].cx));
+  CHECK(std::isnan(ps[1].tactile_normal_deg));
+  CHECK(ro.VerifyProbes(b).empty());
+}
+
+TEST_CASE("a version 3 file is read as is (no verify rows) and migrated to the verify tables by writers",
+          "[campaign][store]") {
+  const fs::path dir = FreshDir("v3");
+  const fs::path db = GoodDb(dir, 2);
+  RawExec(db, "DROP TABLE verify_probes; DROP TABLE verify_surfaces; DROP TABLE verify_runs; PRAGMA user_version=3;");
+  const std::string before = Bytes(db);
+  {
+    const tb::ResultsStore ro = tb::ResultsStore::OpenReadOnly(db.string());
+    REQUIRE(ro.Campaigns().size() == 1);
+    CHECK(ro.Trials(ro.Campaigns()[0].id).size() == 2);
+    CHECK(ro.VerifyRuns().empty());
+  }
+  CHECK(Bytes(db) == before);
+  {
+    tb::ResultsStore rw = tb::ResultsStore::Open(db.string());
+    CHECK(rw.Trials(rw.Campaigns()[0].id).size() == 2);  // the campaigns are untouched
+    const int64_t id = rw.InsertVerifyRun(VerifyRun(7), {}, {});
+    REQUIRE(rw.VerifyRuns().size() == 1);
+    CHECK(rw.VerifyRuns()[0].id == id);
+  }
+  sqlite3* h = nullptr;
+  REQUIRE(sqlite3_open(db.c_str(), &h) == SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  REQUIRE(sqlite3_prepare_v2(h, "PRAGMA user_version", -1, &st, nullptr) == SQLITE_OK);
+  REQUIRE(sqlite3_step(st) == SQLITE_ROW);
+  CHECK(sqlite3_column_int(st, 0) == tb::ResultsStore::kSchemaVersion);
+  sqlite3_finalize(st);
+  sqlite3_close(h);
+  // A damaged verify table is refused like any other.
+  RawExec(db, "DROP TABLE verify_probes");
+  CHECK_THROWS_WITH(tb::ResultsStore::Open(db.string()), Contains("table 'verify_probes' is missing"));
 }

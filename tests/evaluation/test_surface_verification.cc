@@ -4,9 +4,14 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
 
 #include "algorithms/haptics/touch_readout.h"
 #include "algorithms/surfaces/haptic_verification.h"
+#include "campaign/campaign_runner.h"
+#include "campaign/results_store.h"
 #include "devices/motion.h"
 #include "evaluation/surface_verification_report.h"
 #include "evaluation/surface_verification_run.h"
@@ -154,4 +159,98 @@ TEST_CASE("testbed verify: an unknown scene or bad parameter is named, and nothi
   o.run.probe_params.overshoot = -1;
   REQUIRE_THROWS_WITH(tb::RunVerify(o), Catch::Contains("ProbeParams.overshoot"));
   REQUIRE_FALSE(std::filesystem::exists(out));
+}
+
+TEST_CASE("testbed verify --db: the rows in the results store are the report's runs, surfaces and probes",
+          "[surfaces][sim][gl]") {
+  const std::filesystem::path dir = tb::testing::ScratchRoot() / "test_verify_db";
+  std::filesystem::remove_all(dir);
+  tb::VerifyOptions o;
+  o.scenes = {"white_box_mat"};
+  o.out_dir = (dir / "out").string();
+  o.db = (dir / "results.sqlite").string();
+  o.overlays = false;
+  REQUIRE(tb::RunVerify(o) == 0);
+  nlohmann::json doc;
+  {
+    std::ifstream in(dir / "out" / "verify.json");
+    REQUIRE(in.good());
+    in >> doc;
+  }
+  REQUIRE(doc["runs"].size() == 1);
+  const nlohmann::json& jr = doc["runs"][0];
+  const tb::ResultsStore store = tb::ResultsStore::OpenReadOnly(o.db);
+  const std::vector<tb::VerifyRunRow> runs = store.VerifyRuns();
+  REQUIRE(runs.size() == 1);
+  const tb::VerifyRunRow& run = runs[0];
+  // What produced the rows.
+  CHECK(run.scene == "white_box_mat");
+  CHECK_FALSE(run.seed.has_value());  // as modelled
+  CHECK_FALSE(run.held_out);
+  CHECK(run.code_version == tb::CodeVersion());
+  CHECK(run.fingertips == "microjoystick");
+  CHECK(run.agree_tolerance == o.run.probe_params.agree_tolerance);
+  CHECK(std::filesystem::path(run.scene_path).filename() == "white_box_mat.xml");
+  // The run's counts are the report's.
+  CHECK(run.predicted == jr["before_touch"]["predicted"].get<int>());
+  CHECK(run.predicted_true == jr["before_touch"]["predicted_true"].get<int>());
+  CHECK(run.accepted == jr["after_touch"]["predicted"].get<int>());
+  CHECK(run.accepted_true == jr["after_touch"]["predicted_true"].get<int>());
+  // Probes: one row per probe of the report, same order, outcome and contact point.
+  const std::vector<tb::VerifyProbeRow> probes = store.VerifyProbes(run.id);
+  REQUIRE(probes.size() == jr["probes"].size());
+  REQUIRE(run.probes == static_cast<int>(probes.size()));
+  int contacts = 0, none = 0, unreachable = 0;
+  for (size_t i = 0; i < probes.size(); ++i) {
+    const nlohmann::json& jp = jr["probes"][i];
+    CHECK(probes[i].probe_index == static_cast<int>(i));
+    CHECK(probes[i].outcome == jp["outcome"].get<std::string>());
+    CHECK(probes[i].surface == jp["surface"].get<int>());
+    CHECK(probes[i].mono == jp["mono"].get<int>());
+    CHECK(probes[i].travelled == Approx(jp["travelled_m"].get<double>()).margin(1e-12));
+    contacts += probes[i].outcome == "contact";
+    none += probes[i].outcome == "no_contact";
+    unreachable += probes[i].outcome == "unreachable";
+    if (probes[i].outcome == "contact") {
+      CHECK(probes[i].cx == Approx(jp["contact"][0].get<double>()).margin(1e-12));
+      CHECK(probes[i].cz == Approx(jp["contact"][2].get<double>()).margin(1e-12));
+    } else {
+      CHECK(std::isnan(probes[i].cx));
+    }
+  }
+  CHECK(run.contacts == contacts);
+  CHECK(run.no_contacts == none);
+  CHECK(run.unreachable == unreachable);
+  // Surfaces: one row per predicted surface with the report's verdict; checked against the scene's truth.
+  const std::vector<tb::VerifySurfaceRow> surfs = store.VerifySurfaces(run.id);
+  REQUIRE(surfs.size() == jr["surfaces"].size());
+  bool saw_top = false, saw_false = false;
+  for (size_t i = 0; i < surfs.size(); ++i) {
+    const tb::VerifySurfaceRow& s = surfs[i];
+    const nlohmann::json& js = jr["surfaces"][i];
+    CHECK(s.surface == js["id"].get<int>());
+    CHECK(s.verdict == js["verdict"].get<std::string>());
+    CHECK(s.matches == js["matches"].get<std::string>());
+    CHECK(s.is_true == js["true"].get<bool>());
+    CHECK(s.tactile_normal_source == js["tactile_normal_source"].get<std::string>());
+    int sc = 0;
+    for (const tb::VerifyProbeRow& p : probes) sc += p.surface == s.surface && p.outcome == "contact";
+    CHECK(s.contacts == sc);
+    if (s.matches == "white_box_shell/+z") {
+      // The box top is horizontal in the scene as modelled: its tactile normal (the plane through its 3
+      // contacts) is world +z, and the stored error is the angle to it.
+      saw_top = true;
+      CHECK(s.verdict == "validated");
+      CHECK(s.tactile_normal_source == "contact_plane");
+      const double deg = std::acos(std::min(1.0, std::abs(s.tnz))) * 180 / M_PI;
+      CHECK(deg < 2.0);
+      CHECK(s.tactile_normal_deg == Approx(deg).margin(0.5));
+    }
+    if (s.matches == "false") {
+      saw_false = true;
+      CHECK_FALSE(s.accepted);
+    }
+  }
+  CHECK(saw_top);
+  CHECK(saw_false);
 }
