@@ -490,6 +490,17 @@ class VerifyCommand final : public Command {
     sub->add_option("--agree-tolerance", ver.run.probe_params.agree_tolerance,
                     "m: a contact confirms the mono only this close to it (0: any contact, as the paper)")
         ->capture_default_str();
+    sub->add_flag("--first-no-contact-rejects", ver.run.probe_params.first_no_contact_rejects,
+                  "The first probe without contact rejects its surface, even after confirming contacts (the "
+                  "paper's rule)");
+    sub->add_option("--max-tilt", ver.run.probe_params.max_tilt_deg,
+                    "deg: tilt approaches up to this from the normal where the straight one is blocked (0: never)")
+        ->capture_default_str();
+    sub->add_flag("!--plan-edges-only", ver.run.plan_with_monos,
+                  "The planner avoids the 3D edges only, not the monos of the other predicted surfaces");
+    sub->add_flag("!--no-plan", ver.run.plan_probes,
+                  "Approach every candidate mono straight along its normal, without checking the path against "
+                  "what vision saw");
     ver.db = tb::CampaignOptions{}.db_path;  // the same default store as `testbed run`
     sub->add_option("--db", ver.db,
                     "SQLite results database for the verify_runs/verify_surfaces/verify_probes rows (created if "

@@ -87,6 +87,7 @@ CREATE TABLE verify_surfaces (
   contacts          INTEGER NOT NULL,
   no_contacts       INTEGER NOT NULL,
   unreachable       INTEGER NOT NULL,
+  planned_out       INTEGER NOT NULL,  -- candidate monos skipped without moving (no clear approach)
   visual_normal_deg REAL,
   tactile_normal_source TEXT NOT NULL,  -- contact_plane / p_vector / ''
   tnx REAL, tny REAL, tnz REAL,         -- the surface's tactile normal, world
@@ -104,6 +105,7 @@ CREATE TABLE verify_probes (
   reason       TEXT NOT NULL,
   mx REAL, my REAL, mz REAL, nx REAL, ny REAL, nz REAL,  -- visual mono, world
   ax REAL, ay REAL, az REAL,                             -- approach direction, world
+  tilt_deg REAL, roll_rad REAL,                          -- its tilt from -n, the tool's roll about it
   travelled_m REAL, offset_m REAL,  -- along the approach; contact beyond M
   agrees       INTEGER NOT NULL,
   stop_force_n REAL,
@@ -206,10 +208,11 @@ constexpr const char* kVerifyRunColumns =
     "p0x, p0y";
 constexpr const char* kVerifySurfaceColumns =
     "run_id, surface, monos, is_true, matches, precision, verdict, accepted, probes, contacts, no_contacts, "
-    "unreachable, visual_normal_deg, tactile_normal_source, tnx, tny, tnz, tactile_normal_deg, "
+    "unreachable, planned_out, visual_normal_deg, tactile_normal_source, tnx, tny, tnz, tactile_normal_deg, "
     "contact_plane_normal_deg, p_vector_normal_deg";
 constexpr const char* kVerifyProbeColumns =
-    "run_id, probe_index, surface, mono, outcome, reason, mx, my, mz, nx, ny, nz, ax, ay, az, travelled_m, "
+    "run_id, probe_index, surface, mono, outcome, reason, mx, my, mz, nx, ny, nz, ax, ay, az, tilt_deg, roll_rad, "
+    "travelled_m, "
     "offset_m, agrees, stop_force_n, cx, cy, cz, tnx, tny, tnz, dead_zone, visual_normal_deg, tactile_normal_deg, "
     "duration_s";
 
@@ -851,7 +854,7 @@ int64_t ResultsStore::InsertVerifyRun(const VerifyRunRow& run, const std::vector
       st.Bind(++c, r.precision);
       st.Bind(++c, r.verdict);
       st.Bind(++c, r.accepted);
-      for (int v : {r.probes, r.contacts, r.no_contacts, r.unreachable}) st.Bind(++c, v);
+      for (int v : {r.probes, r.contacts, r.no_contacts, r.unreachable, r.planned_out}) st.Bind(++c, v);
       st.Bind(++c, r.visual_normal_deg);
       st.Bind(++c, r.tactile_normal_source);
       for (double v : {r.tnx, r.tny, r.tnz, r.tactile_normal_deg, r.contact_plane_normal_deg, r.p_vector_normal_deg})
@@ -869,7 +872,9 @@ int64_t ResultsStore::InsertVerifyRun(const VerifyRunRow& run, const std::vector
       st.Bind(++c, r.mono);
       st.Bind(++c, r.outcome);
       st.Bind(++c, r.reason);
-      for (double v : {r.mx, r.my, r.mz, r.nx, r.ny, r.nz, r.ax, r.ay, r.az, r.travelled, r.offset}) st.Bind(++c, v);
+      for (double v :
+           {r.mx, r.my, r.mz, r.nx, r.ny, r.nz, r.ax, r.ay, r.az, r.tilt_deg, r.roll_rad, r.travelled, r.offset})
+        st.Bind(++c, v);
       st.Bind(++c, r.agrees);
       for (double v : {r.stop_force_n, r.cx, r.cy, r.cz, r.tnx, r.tny, r.tnz}) st.Bind(++c, v);
       st.Bind(++c, r.dead_zone);
@@ -942,7 +947,8 @@ std::vector<VerifySurfaceRow> ResultsStore::VerifySurfaces(int64_t run_id) const
     r.precision = st.Real(c++);
     r.verdict = st.Text(c++);
     r.accepted = st.Int(c++) != 0;
-    for (int* v : {&r.probes, &r.contacts, &r.no_contacts, &r.unreachable}) *v = static_cast<int>(st.Int(c++));
+    for (int* v : {&r.probes, &r.contacts, &r.no_contacts, &r.unreachable, &r.planned_out})
+      *v = static_cast<int>(st.Int(c++));
     r.visual_normal_deg = st.Real(c++);
     r.tactile_normal_source = st.Text(c++);
     for (double* v :
@@ -971,7 +977,8 @@ std::vector<VerifyProbeRow> ResultsStore::VerifyProbes(int64_t run_id) const {
     r.mono = static_cast<int>(st.Int(c++));
     r.outcome = st.Text(c++);
     r.reason = st.Text(c++);
-    for (double* v : {&r.mx, &r.my, &r.mz, &r.nx, &r.ny, &r.nz, &r.ax, &r.ay, &r.az, &r.travelled, &r.offset})
+    for (double* v : {&r.mx, &r.my, &r.mz, &r.nx, &r.ny, &r.nz, &r.ax, &r.ay, &r.az, &r.tilt_deg, &r.roll_rad,
+                      &r.travelled, &r.offset})
       *v = st.Real(c++);
     r.agrees = st.Int(c++) != 0;
     for (double* v : {&r.stop_force_n, &r.cx, &r.cy, &r.cz, &r.tnx, &r.tny, &r.tnz}) *v = st.Real(c++);

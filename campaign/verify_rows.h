@@ -40,6 +40,7 @@ struct VerifySurfaceRow {
   std::string verdict;   // validated / rejected / unverified / not probed
   bool accepted = false;
   int probes = 0, contacts = 0, no_contacts = 0, unreachable = 0;
+  int planned_out = 0;           // candidate monos skipped without moving (no clear approach)
   double visual_normal_deg = 0;  // mean over its monos on the matched surface (NaN: no truth)
   // The surface's tactile normal (docs/haptics_surfaces.md): the contact-plane normal with >= 3
   // non-collinear contacts, else the mean P-vector normal of its contacts; "" and NaN when it has none.
@@ -58,6 +59,7 @@ struct VerifyProbeRow {
   std::string reason;
   double mx = 0, my = 0, mz = 0, nx = 0, ny = 0, nz = 0;  // the visual mono
   double ax = 0, ay = 0, az = 0;                          // the approach direction (unit, world; −n unless tilted)
+  double tilt_deg = 0, roll_rad = 0;                      // the approach's tilt from −n, and the tool's roll about it
   double travelled = 0, offset = 0;
   bool agrees = false;
   double stop_force_n = 0;

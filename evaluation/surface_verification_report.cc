@@ -38,7 +38,7 @@ struct Pool {
   int runs = 0, predicted = 0, predicted_true = 0, after_predicted = 0, after_true = 0;
   int vision_true = 0, vision_true_kept = 0;  // true surfaces vision found, and those still accepted
   int probes = 0, contacts = 0, no_contacts = 0, unreachable = 0, faults = 0;
-  int surfaces_probed = 0;
+  int surfaces_probed = 0, planned_out = 0, tilted = 0;
   double probe_sim_s = 0;
   double probe_wall_ms = 0;
   std::vector<double> visual_deg, tactile_deg, depth_err;
@@ -77,7 +77,11 @@ struct Pool {
           break;
       }
     }
-    for (const auto& v : r.verification.surfaces) surfaces_probed += v.probes.empty() ? 0 : 1;
+    for (const auto& v : r.verification.surfaces) {
+      surfaces_probed += v.probes.empty() ? 0 : 1;
+      planned_out += v.planned_out;
+    }
+    for (const auto& p : r.verification.probes) tilted += p.approach.tilt_deg > 0;
     probe_wall_ms += r.probe_wall_ms;
     for (const auto& n : r.normals) {
       visual_deg.push_back(n.visual_deg);
@@ -108,9 +112,9 @@ std::string PoolRow(const std::string& label, const Pool& p) {
   o << "| " << label << " | " << p.runs << " | " << p.predicted << " | " << R(p.predicted_true, p.predicted) << " ("
     << p.predicted_true << ") | " << R(p.after_true, p.after_predicted) << " (" << p.after_true << "/"
     << p.after_predicted << ") | " << p.vision_true << " | " << R(p.vision_true_kept, p.vision_true) << " | "
-    << p.probes << " (" << p.contacts << "/" << p.no_contacts << "/" << p.unreachable << ") | "
-    << F(Ratio(p.probes, p.surfaces_probed), 1) << " | " << F(Quantile(p.visual_deg, 0.5), 1) << " | "
-    << F(Quantile(p.tactile_deg, 0.5), 1) << " | "
+    << p.probes << " (" << p.contacts << "/" << p.no_contacts << "/" << p.unreachable << "; " << p.tilted
+    << " tilted) | " << p.planned_out << " | " << F(Ratio(p.probes, p.surfaces_probed), 1) << " | "
+    << F(Quantile(p.visual_deg, 0.5), 1) << " | " << F(Quantile(p.tactile_deg, 0.5), 1) << " | "
     << (p.surf_tactile_deg.empty()
             ? "–"
             : F(Quantile(p.surf_visual_deg, 0.5), 1) + " / " + F(Quantile(p.surf_tactile_deg, 0.5), 1) + " (" +
@@ -126,11 +130,12 @@ std::string PoolRow(const std::string& label, const Pool& p) {
 
 const char* kPoolHeader =
     "| set | runs | predicted surfaces | precision before touch | precision after touch | true surfaces found by "
-    "vision | kept after touch | probes (contact/none/unreachable) | probes per probed surface | visual normal "
+    "vision | kept after touch | probes (contact/none/unreachable; tilted) | monos planned out | probes per probed "
+    "surface | visual normal "
     "error at the probed monos, median ° | P-vector normal error there, median ° | surface normal error, visual / "
     "tactile, median ° (surfaces: tactile from the contact plane, from the P vector) | contact-plane normal error, "
     "median ° (surfaces) | device time per probe, s | wall time per probe, ms "
-    "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
 
 nlohmann::json RunJson(const RunRow& row) {
   const SurfaceRun& r = row.run;
@@ -150,8 +155,10 @@ nlohmann::json RunJson(const RunRow& row) {
   for (const SurfaceScore& s : r.before.surfaces) {
     std::string verdict = "not probed", source;
     std::vector<double> tn;
+    int planned_out = 0;
     for (const auto& v : r.verification.surfaces)
       if (v.surface == s.id) {
+        planned_out = v.planned_out;
         verdict = surfaces::ToString(v.verdict);
         source = surfaces::ToString(v.tactile_normal_source);
         if (v.tactile_normal_source != surfaces::TactileNormalSource::kNone)
@@ -159,6 +166,7 @@ nlohmann::json RunJson(const RunRow& row) {
       }
     ss.push_back({{"id", s.id},
                   {"tactile_normal_source", source},
+                  {"planned_out", planned_out},
                   {"tactile_normal", tn},
                   {"monos", s.monos},
                   {"precision", s.precision},
@@ -178,6 +186,10 @@ nlohmann::json RunJson(const RunRow& row) {
                         {"reason", p.reason},
                         {"travelled_m", p.travelled},
                         {"approach_peak_wrist_n", p.approach_peak_wrist_n},
+                        {"approach",
+                         {{"direction", {p.approach.direction.x(), p.approach.direction.y(), p.approach.direction.z()}},
+                          {"roll_rad", p.approach.roll},
+                          {"tilt_deg", p.approach.tilt_deg}}},
                         {"stop_force_n", p.stop_force_n},
                         {"duration_s", p.duration_s},
                         {"offset_m", p.offset},
@@ -266,8 +278,9 @@ void StoreRun(ResultsStore& store, const RunRow& row, const VerifyOptions& optio
     q.nx = p.visual.n.x();
     q.ny = p.visual.n.y();
     q.nz = p.visual.n.z();
-    const Eigen::Vector3d a = (p.end - p.start).norm() > 0 ? Eigen::Vector3d((p.end - p.start).normalized())
-                                                           : Eigen::Vector3d(-p.visual.n.normalized());
+    const Eigen::Vector3d a = p.approach.direction;
+    q.tilt_deg = p.approach.tilt_deg;
+    q.roll_rad = p.approach.roll;
     q.ax = a.x();
     q.ay = a.y();
     q.az = a.z();
@@ -316,6 +329,7 @@ void StoreRun(ResultsStore& store, const RunRow& row, const VerifyOptions& optio
         s.no_contacts += o == surfaces::ProbeOutcome::kNoContact;
         s.unreachable += o == surfaces::ProbeOutcome::kUnreachable;
       }
+      s.planned_out = v.planned_out;
       s.tactile_normal_source = surfaces::ToString(v.tactile_normal_source);
       if (v.tactile_normal_source != surfaces::TactileNormalSource::kNone) {
         s.tnx = v.tactile_normal.x();

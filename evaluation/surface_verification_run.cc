@@ -34,6 +34,24 @@ Eigen::Isometry3d ProbeTipInTcp() {
   return X;
 }
 
+// The probe gripper's collision boxes in the TCP frame (models/gripper/gripper_probe.xml, jaws 30 mm open):
+// the palm, the two fingers with their pads, the stalk and the cap (the last two lead the approach).
+std::vector<surfaces::ToolBox> ProbeToolBoxes() {
+  auto box = [](const char* name, Eigen::Vector3d c, Eigen::Vector3d h, bool sensor) {
+    surfaces::ToolBox b;
+    b.name = name;
+    b.centre = c;
+    b.half = h;
+    b.sensor = sensor;
+    return b;
+  };
+  return {box("palm", {0, 0, -0.065}, {0.03, 0.075, 0.02}, false),
+          box("left finger", {0, 0.024, -0.015}, {0.01, 0.009, 0.03}, false),
+          box("right finger", {0, -0.024, -0.015}, {0.01, 0.009, 0.03}, false),
+          box("probe stalk", {0, 0, 0.007}, {0.004, 0.004, 0.052}, true),
+          box("probe cap", {0, 0, 0.062}, {0.01, 0.01, 0.003}, true)};
+}
+
 void Check(const Status& s, const std::string& what) {
   if (!s.ok()) throw std::runtime_error(what + ": " + s.ToString());
 }
@@ -177,6 +195,24 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
     }
     surfaces::ProbeParams pp = options.probe_params;
     pp.X_ET = ProbeTipInTcp();
+    // Planning: what vision saw — the stereo 3D edges, world frame — and the table top the robot stands on
+    // (the zero calibration's reference surface).
+    surfaces::ProbeScene scene;
+    if (options.plan_probes) {
+      pp.tool = ProbeToolBoxes();
+      scene.floor_z = options.calibration_point.z();
+      for (const surfaces::VotingEdge& e : edges)
+        if (e.has_3d) {
+          scene.points.push_back(X_WC * e.X);
+          scene.point_surface.push_back(-1);
+        }
+      if (options.plan_with_monos)
+        for (const surfaces::Mono3D& o : run.prediction.monos)
+          if (o.predicted) {
+            scene.points.push_back(X_WC * o.X);
+            scene.point_surface.push_back(o.surface);
+          }
+    }
     surfaces::ProbeTip tip;
     tip.model = options.fingertips == "micronav" ? haptics::TipResponseModel::MicroNav()
                                                  : haptics::TipResponseModel::MicroJoystick();
@@ -188,7 +224,7 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
       run.p0 = tip.p0;
     }
     const auto p0 = WallClock::now();
-    run.verification = surfaces::VerifySurfaces(robot, readout, tip, todo, pp);
+    run.verification = surfaces::VerifySurfaces(robot, readout, tip, todo, pp, options.plan_probes ? &scene : nullptr);
     run.probe_wall_ms = Ms(p0, WallClock::now());
     for (const auto& v : run.verification.surfaces)
       if (v.verdict == surfaces::SurfaceVerdict::kValidated) run.accepted[static_cast<size_t>(v.surface)] = 1;

@@ -30,6 +30,12 @@ struct SurfaceRunOptions {
   double settle_time = 0.5;                    // s of physics before the capture
   bool probe = true;                           // run the haptic verification
   int max_surfaces = 12;                       // probe at most this many surfaces (largest first)
+  // Plan each probe against what vision saw (the 3D edges and the table top): skip monos with no clear
+  // approach, tilt or turn the tool where the straight one is blocked (surfaces::ApproachClear).
+  bool plan_probes = true;
+  // The other surfaces' monos (and the predicted monos on no surface) count as seen points too: the 3D edges
+  // alone outline an object, the monos fill it in (a cup's wall has edges only at its silhouette and rim).
+  bool plan_with_monos = true;
   // Zero-direction calibration before probing (3 touches straight down on the bare table top at this
   // world point, the reference surface of known normal); off: p0 = 0.
   bool zero_calibration = true;

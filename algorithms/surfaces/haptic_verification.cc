@@ -31,6 +31,11 @@ void ProbeParams::ValidateOrThrow() const {
   if (max_candidates < 1) bad("max_candidates", ">= 1");
   if (!(min_probe_spacing >= 0)) bad("min_probe_spacing", ">= 0 m");
   if (!(agree_tolerance >= 0)) bad("agree_tolerance", ">= 0 m");
+  if (!(plan_margin >= 0)) bad("plan_margin", ">= 0 m");
+  if (plan_min_points < 1) bad("plan_min_points", ">= 1");
+  if (!(max_tilt_deg >= 0 && max_tilt_deg < 90)) bad("max_tilt_deg", "[0, 90) degrees");
+  for (const ToolBox& b : tool)
+    if (!(b.half.minCoeff() > 0) || !b.centre.allFinite()) bad("tool", "boxes with positive half sizes");
 }
 
 const char* ToString(ProbeOutcome o) {
@@ -71,7 +76,8 @@ const char* ToString(TactileNormalSource s) {
   return "?";
 }
 
-Eigen::Isometry3d ProbePose(const Eigen::Vector3d& tip_point, const Eigen::Vector3d& n, const Eigen::Isometry3d& X_ET) {
+Eigen::Isometry3d ProbePose(const Eigen::Vector3d& tip_point, const Eigen::Vector3d& n, const Eigen::Isometry3d& X_ET,
+                            double roll) {
   // Tip frame in world: z_T along −n; y_T horizontal where it can be (so that a tool whose jaws open
   // along y_T keeps them level, clear of the table), else along world x; x_T = y_T × z_T. Deterministic:
   // the same mono always gives the same pose.
@@ -86,6 +92,7 @@ Eigen::Isometry3d ProbePose(const Eigen::Vector3d& tip_point, const Eigen::Vecto
   X_WT.linear().col(0) = y.cross(z);
   X_WT.linear().col(1) = y;
   X_WT.linear().col(2) = z;
+  if (roll != 0) X_WT.linear() = X_WT.linear() * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   X_WT.translation() = tip_point;
   return X_WT * X_ET.inverse();
 }
@@ -105,14 +112,122 @@ Guard TransferGuard(const ProbeParams& params, const TouchReadout& readout) {
 
 }  // namespace
 
+std::vector<Approach> CandidateApproaches(const Eigen::Vector3d& n, const ProbeParams& params) {
+  const Eigen::Vector3d a0 = -n.normalized();
+  const double quarter = 1.5707963267948966;
+  std::vector<Approach> out;
+  Approach straight;
+  straight.direction = a0;
+  out.push_back(straight);
+  straight.roll = quarter;
+  out.push_back(straight);
+  if (params.max_tilt_deg <= 0) return out;
+  Eigen::Vector3d u = a0.cross(Eigen::Vector3d::UnitZ());
+  if (u.norm() < 0.1) u = a0.cross(Eigen::Vector3d::UnitX());
+  u.normalize();
+  const Eigen::Vector3d v = a0.cross(u);
+  for (double tilt : {params.max_tilt_deg / 2, params.max_tilt_deg}) {
+    const double th = tilt * 3.14159265358979323846 / 180;
+    std::vector<Approach> level;
+    for (int k = 0; k < 8; ++k) {
+      const double phi = k * 3.14159265358979323846 / 4;
+      Approach t;
+      t.direction = (std::cos(th) * a0 + std::sin(th) * (std::cos(phi) * u + std::sin(phi) * v)).normalized();
+      t.tilt_deg = tilt;
+      level.push_back(t);
+    }
+    // More from above first (the tip moving downwards: the tool body rises behind it).
+    std::stable_sort(level.begin(), level.end(),
+                     [](const Approach& a, const Approach& b) { return a.direction.z() < b.direction.z() - 1e-9; });
+    for (Approach t : level) {
+      out.push_back(t);
+      t.roll = quarter;
+      out.push_back(t);
+    }
+  }
+  return out;
+}
+
+bool ApproachClear(const haptics::VisualMono& mono, const Approach& approach, const ProbeScene& scene,
+                   const ProbeParams& params, std::string* why, int surface) {
+  const Eigen::Vector3d a = approach.direction.normalized();
+  auto tcp = [&](const Eigen::Vector3d& tip_point) -> Eigen::Vector3d {
+    return ProbePose(tip_point, -a, params.X_ET, approach.roll).translation();
+  };
+  const Eigen::Matrix3d R = ProbePose(mono.M, -a, params.X_ET, approach.roll).linear();
+  const Eigen::Vector3d at_m = tcp(mono.M);
+  const Eigen::Vector3d at_start = tcp(mono.M - params.start_offset * a);
+  const Eigen::Vector3d at_via = tcp(mono.M - (params.start_offset + params.clearance) * a);
+  const Eigen::Vector3d at_top = at_via + std::max(0.0, params.safe_height - at_via.z()) * Eigen::Vector3d::UnitZ();
+  struct Segment {
+    const char* name;
+    Eigen::Vector3d from, to;
+    bool sensor;  // include the sensor boxes
+  };
+  const Segment segments[] = {{"the descent to the via point", at_top, at_via, true},
+                              {"the move to the start point", at_via, at_start, true},
+                              {"the approach", at_start, at_m, false}};
+  for (const Segment& sg : segments) {
+    const Eigen::Vector3d d = R.transpose() * (sg.to - sg.from);
+    for (const ToolBox& b : params.tool) {
+      if (b.sensor && !sg.sensor) continue;
+      const Eigen::Vector3d h = b.half + Eigen::Vector3d::Constant(params.plan_margin);
+      // The support plane: the lowest corner of the box at either end of the (straight) segment.
+      double low = std::numeric_limits<double>::infinity();
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d corner(c & 1 ? h.x() : -h.x(), c & 2 ? h.y() : -h.y(), c & 4 ? h.z() : -h.z());
+        const double z = (R * (b.centre + corner)).z();
+        low = std::min(low, std::min(sg.from.z(), sg.to.z()) + z);
+      }
+      if (low < scene.floor_z) {
+        if (why) *why = std::string(sg.name) + ": the " + b.name + " would go below the support plane";
+        return false;
+      }
+      // Seen points inside the box swept along the segment: per axis, the t in [0, 1] where the point lies
+      // within the slab; inside if the three intervals meet.
+      int inside = 0;
+      const bool labelled = surface >= 0 && scene.point_surface.size() == scene.points.size();
+      for (size_t pi = 0; pi < scene.points.size(); ++pi) {
+        if (labelled && scene.point_surface[pi] == surface) continue;
+        const Eigen::Vector3d& x = scene.points[pi];
+        const Eigen::Vector3d q = R.transpose() * (x - sg.from) - b.centre;
+        double lo = 0, hi = 1;
+        for (int i = 0; i < 3 && lo <= hi; ++i) {
+          if (std::abs(d[i]) < 1e-12) {
+            if (std::abs(q[i]) > h[i]) hi = -1;
+            continue;
+          }
+          double t0 = (q[i] - h[i]) / d[i], t1 = (q[i] + h[i]) / d[i];
+          if (t0 > t1) std::swap(t0, t1);
+          lo = std::max(lo, t0);
+          hi = std::min(hi, t1);
+        }
+        if (lo <= hi && ++inside >= params.plan_min_points) {
+          if (why) *why = std::string(sg.name) + ": seen points inside the " + b.name;
+          return false;
+        }
+      }
+    }
+  }
+  return true;
+}
+
 ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip& tip, const haptics::VisualMono& mono,
-                      const ProbeParams& params) {
+                      const ProbeParams& params, const Approach* approach) {
   params.ValidateOrThrow();
   ProbeRecord rec;
   rec.visual = mono;
   const Eigen::Vector3d n = mono.n.normalized();
-  rec.start = mono.M + params.start_offset * n;
-  rec.end = mono.M - params.overshoot * n;
+  if (approach != nullptr) {
+    rec.approach = *approach;
+    rec.approach.direction.normalize();
+  } else {
+    rec.approach.direction = -n;
+  }
+  const Eigen::Vector3d a = rec.approach.direction;  // the tip moves along a; −a plays n's part below
+  const double roll = rec.approach.roll;
+  rec.start = mono.M - params.start_offset * a;
+  rec.end = mono.M + params.overshoot * a;
   const double t0 = robot.clock->now();
   auto finish = [&](ProbeOutcome o, std::string why) {
     rec.outcome = o;
@@ -121,9 +236,9 @@ ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip&
     return rec;
   };
   if (robot.tactile == nullptr) return finish(ProbeOutcome::kFault, "the robot has no fingertip sensor");
-  const Eigen::Isometry3d via = ProbePose(rec.start + params.clearance * n, n, params.X_ET);
-  const Eigen::Isometry3d start = ProbePose(rec.start, n, params.X_ET);
-  const Eigen::Isometry3d end = ProbePose(rec.end, n, params.X_ET);
+  const Eigen::Isometry3d via = ProbePose(rec.start - params.clearance * a, -a, params.X_ET, roll);
+  const Eigen::Isometry3d start = ProbePose(rec.start, -a, params.X_ET, roll);
+  const Eigen::Isometry3d end = ProbePose(rec.end, -a, params.X_ET, roll);
   for (const Eigen::Isometry3d* p : {&via, &start, &end})
     if (!InWorkspace(robot, p->translation()))
       return finish(ProbeOutcome::kUnreachable, "a probe pose lies outside the arm's workspace");
@@ -280,7 +395,8 @@ bool CalibrateZeroDirection(Robot& robot, const TouchReadout& readout, const Pro
 }
 
 VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, const ProbeTip& tip,
-                                  const std::vector<SurfaceToProbe>& surfaces, const ProbeParams& params) {
+                                  const std::vector<SurfaceToProbe>& surfaces, const ProbeParams& params,
+                                  const ProbeScene* scene) {
   params.ValidateOrThrow();
   VerificationResult out;
   for (const SurfaceToProbe& s : surfaces) {
@@ -288,33 +404,70 @@ VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, con
       throw std::invalid_argument("VerifySurfaces: surface " + std::to_string(s.id) + ": one id per mono expected");
     SurfaceVerification v;
     v.surface = s.id;
-    int contacts = 0, tried = 0, agree = 0, disagree = 0;
+    int contacts = 0, tried = 0, agree = 0, disagree = 0, none = 0;  // contacts: decisive probes
     std::vector<Eigen::Vector3d> points;
-    for (size_t k = 0; k < s.monos.size() && tried < params.max_candidates; ++k) {
-      bool close = false;
-      for (const Eigen::Vector3d& p : points) close = close || (p - s.monos[k].M).norm() < params.min_probe_spacing;
-      if (close) continue;
-      ++tried;
-      ProbeRecord r = ProbeMono(robot, readout, tip, s.monos[k], params);
-      r.surface = s.id;
-      r.mono = s.mono_ids[k];
-      v.probes.push_back(static_cast<int>(out.probes.size()));
-      out.probes.push_back(r);
-      if (r.outcome == ProbeOutcome::kFault) break;
-      if (r.outcome == ProbeOutcome::kUnreachable) continue;
-      points.push_back(s.monos[k].M);
-      if (r.outcome == ProbeOutcome::kNoContact) {
-        disagree = -1;  // the whole group goes, whatever came before
-        break;
+    // Pass 0: the candidates in order, each straight along −n (the tool turned a quarter if the first roll
+    // is blocked); pass 1, only with a plan and only while the surface is undecided: the candidates that had
+    // no clear straight approach, now with the tilted ones. Straight probes come first because within the
+    // MicroJoystick's dead zone a tilted probe reports the pad axis, i.e. the tilt, as its normal.
+    const bool plan = scene != nullptr && !params.tool.empty();
+    std::vector<char> blocked(s.monos.size(), 0);
+    bool done = false;
+    for (int pass = 0; pass < (plan ? 2 : 1) && !done; ++pass) {
+      for (size_t k = 0; k < s.monos.size() && tried < params.max_candidates && !done; ++k) {
+        if (pass == 1 && !blocked[k]) continue;
+        bool close = false;
+        for (const Eigen::Vector3d& p : points) close = close || (p - s.monos[k].M).norm() < params.min_probe_spacing;
+        if (close) continue;
+        Approach ap;
+        ap.direction = -s.monos[k].n.normalized();
+        if (plan) {
+          bool clear = false;
+          for (const Approach& c : CandidateApproaches(s.monos[k].n, params)) {
+            if ((c.tilt_deg > 0) != (pass == 1)) continue;
+            if (ApproachClear(s.monos[k], c, *scene, params, nullptr, s.id)) {
+              ap = c;
+              clear = true;
+              break;
+            }
+          }
+          if (!clear) {
+            blocked[k] = 1;  // nothing moved: not a probe, and never a verdict on the surface
+            continue;
+          }
+          blocked[k] = 0;
+        }
+        ++tried;
+        ProbeRecord r = ProbeMono(robot, readout, tip, s.monos[k], params, &ap);
+        r.surface = s.id;
+        r.mono = s.mono_ids[k];
+        v.probes.push_back(static_cast<int>(out.probes.size()));
+        out.probes.push_back(r);
+        if (r.outcome == ProbeOutcome::kFault) {
+          done = true;
+          break;
+        }
+        if (r.outcome == ProbeOutcome::kUnreachable) continue;
+        points.push_back(s.monos[k].M);
+        if (r.outcome == ProbeOutcome::kNoContact) {
+          ++none;
+          if (params.first_no_contact_rejects || agree == 0) {
+            disagree = -1;  // the whole group goes, whatever came before
+            done = true;
+            break;
+          }
+        } else {
+          (r.agrees ? agree : disagree)++;
+        }
+        if (++contacts >= params.probes_per_surface) done = true;
       }
-      (r.agrees ? agree : disagree)++;
-      if (++contacts >= params.probes_per_surface) break;
     }
+    for (char b : blocked) v.planned_out += b;
     if (disagree < 0) {
       v.verdict = SurfaceVerdict::kRejected;
-    } else if (agree > disagree) {
+    } else if (agree > disagree + none) {
       v.verdict = SurfaceVerdict::kValidated;
-    } else if (disagree > 0) {
+    } else if (disagree + none > 0) {
       v.verdict = SurfaceVerdict::kRejected;
     }
     // Plane through the contact points (least squares), when they span one; mean P-vector normal.

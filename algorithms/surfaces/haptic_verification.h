@@ -24,6 +24,13 @@
 
 namespace tb::surfaces {
 
+// One collision box of the probe tool, in the TCP frame (the tool geometry the host knows).
+struct ToolBox {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero(), half = Eigen::Vector3d::Zero();  // m
+  bool sensor = false;  // the probe cap (or its stalk): it leads the approach and is meant to touch
+  std::string name;
+};
+
 struct ProbeParams {
   double start_offset = 0.03;         // m, tip start point off M along n
   double overshoot = 0.015;           // m, how far past M the move goes before "no contact"
@@ -44,6 +51,19 @@ struct ProbeParams {
   // paper, which validates on any contact); a contact farther away found *a* surface, not the predicted
   // one, and counts against it. 0 disables (any contact confirms, as in the paper).
   double agree_tolerance = 0.01;
+  // true: the first no-contact rejects the surface (the paper's rule). false: only before any confirming
+  // contact; after one, probing goes on to probes_per_surface decisive probes (contact or not) and the
+  // confirming contacts must outnumber the rest — a probe can move a light object (a 100 g box slides at
+  // 0.6 N, below the 1.2 N touch threshold), so a later no-contact on a surface already touched where
+  // vision put it is weaker evidence than the first.
+  bool first_no_contact_rejects = false;
+  // Probe planning (PlanApproach; docs/haptics_surfaces.md, "Choosing the approach"). With `tool` set and
+  // a ProbeScene given, every candidate approach of a mono is checked against what vision saw before the
+  // arm moves; the first clear one is used.
+  std::vector<ToolBox> tool;   // empty: no check, every mono is approached straight along −n
+  double plan_margin = 0.005;  // m, the boxes are inflated by this for the check
+  int plan_min_points = 2;     // seen points inside the swept tool that block an approach (1 = any)
+  double max_tilt_deg = 20;    // approaches tilted up to this from −n (below the MicroJoystick's ≈ 22° dead zone)
   void ValidateOrThrow() const;  // throws std::invalid_argument naming "ProbeParams.<field>"
 };
 
@@ -58,8 +78,28 @@ struct ProbeTip {
 enum class ProbeOutcome { kContact, kNoContact, kUnreachable, kFault };
 const char* ToString(ProbeOutcome o);
 
+// How the tip approaches a mono: the direction it moves (unit, world; −n straight on), the tool's roll
+// about it (0: jaw axis horizontal where possible; π/2: turned a quarter), and the tilt from −n.
+struct Approach {
+  Eigen::Vector3d direction = -Eigen::Vector3d::UnitZ();
+  double roll = 0;      // rad
+  double tilt_deg = 0;  // angle between direction and −n
+};
+
+// What the host knows of the scene when it plans a probe: points vision saw (e.g. the stereo 3D edges),
+// world frame, and the support plane the robot stands on (the table top, known from the set-up; the zero
+// calibration touches it).
+struct ProbeScene {
+  std::vector<Eigen::Vector3d> points;
+  // Per point: the id of the predicted surface it belongs to (its own surface never blocks a probe of it);
+  // empty or −1: none.
+  std::vector<int> point_surface;
+  double floor_z = -1e9;  // m, world z of the support plane (-1e9: none)
+};
+
 struct ProbeRecord {
   int surface = -1, mono = -1;
+  Approach approach;  // the one used
   ProbeOutcome outcome = ProbeOutcome::kFault;
   std::string reason;                                                              // why unreachable / fault
   haptics::VisualMono visual;                                                      // the probed mono (world)
@@ -91,6 +131,9 @@ struct SurfaceVerification {
   int surface = -1;
   SurfaceVerdict verdict = SurfaceVerdict::kUnverified;
   std::vector<int> probes;  // indices into VerificationResult::probes
+  // Candidate monos skipped without moving: no approach of theirs was clear of what vision saw (not probes,
+  // not "no contact").
+  int planned_out = 0;
   // Normal of the plane through the contact points (≥ 3 non-collinear contacts), world; zero otherwise.
   Eigen::Vector3d contact_plane_normal = Eigen::Vector3d::Zero();
   // Normalised mean of the contacts' P-vector normals (Πt.n), world; zero without a contact.
@@ -107,9 +150,24 @@ struct VerificationResult {
   std::vector<SurfaceVerification> surfaces;  // same order as the input
 };
 
-// Probes one mono (world frame). The robot ends back at the start point (or where it stopped).
+// Probes one mono (world frame) along `approach` (default: straight along −n). The robot ends back at the
+// start point (or where it stopped).
 ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip& tip, const haptics::VisualMono& mono,
-                      const ProbeParams& params);
+                      const ProbeParams& params, const Approach* approach = nullptr);
+
+// The approaches tried for a mono, in order: straight along −n, then tilted by max_tilt_deg / 2 and
+// max_tilt_deg about 8 axes perpendicular to n (the ones that come more from above first: they lift the
+// tool body away from the table and over neighbours), each also with the tool turned a quarter about
+// the approach (the 150 mm palm then spans the other way).
+std::vector<Approach> CandidateApproaches(const Eigen::Vector3d& n, const ProbeParams& params);
+
+// Whether the tool, inflated by plan_margin, stays clear of `scene` along the probe's path for `mono` and
+// `approach`: the descent from the safe height to the via point, the move to the start point and the
+// approach up to M (there without the sensor boxes, which are meant to touch). Blocked: plan_min_points
+// or more seen points inside the swept boxes, or a box below the support plane. *why says which.
+// `surface`: the id of the surface being probed (its own points are ignored); −1: none.
+bool ApproachClear(const haptics::VisualMono& mono, const Approach& approach, const ProbeScene& scene,
+                   const ProbeParams& params, std::string* why = nullptr, int surface = -1);
 
 // The zero-direction calibration of the paper's MicroNav experiments: `touches` probes of a reference
 // surface whose normal is known to be `normal` at `point` (e.g. the bare table top, straight down); the
@@ -123,12 +181,16 @@ bool CalibrateZeroDirection(Robot& robot, const TouchReadout& readout, const Pro
 // than min_probe_spacing to an earlier probe point; stops at the first no-contact (the whole group is
 // rejected) or after probes_per_surface contacts. Then: validated if the agreeing contacts outnumber the
 // disagreeing ones, rejected if not (and there was one), unverified if nothing was reachable.
+// With `scene` (and params.tool), each candidate mono gets the first approach ApproachClear accepts; one
+// with none is planned out (counted, not probed) and the next is taken.
 VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, const ProbeTip& tip,
-                                  const std::vector<SurfaceToProbe>& surfaces, const ProbeParams& params);
+                                  const std::vector<SurfaceToProbe>& surfaces, const ProbeParams& params,
+                                  const ProbeScene* scene = nullptr);
 
 // The TCP pose that puts the probe tip at `tip_point` with its axis (z_T) along −n, y_T horizontal
-// (world x when n is vertical).
-Eigen::Isometry3d ProbePose(const Eigen::Vector3d& tip_point, const Eigen::Vector3d& n, const Eigen::Isometry3d& X_ET);
+// (world x when n is vertical), then turned by `roll` about z_T.
+Eigen::Isometry3d ProbePose(const Eigen::Vector3d& tip_point, const Eigen::Vector3d& n, const Eigen::Isometry3d& X_ET,
+                            double roll = 0);
 
 // Candidate order for a surface. clearance[i]: how far point i lies inside its surface (e.g. grid steps to
 // the nearest cell that is not on the surface; empty = all equal). The points with clearance ≥ min(max, 2)

@@ -550,6 +550,7 @@ TEST_CASE("verify runs, surfaces and probes round-trip, NaN as NULL, a missing s
   s.contacts = 3;
   s.no_contacts = 0;
   s.unreachable = 1;
+  s.planned_out = 6;
   s.visual_normal_deg = 1.5;
   s.tactile_normal_source = "contact_plane";
   s.tnx = 0.01;
@@ -577,6 +578,8 @@ TEST_CASE("verify runs, surfaces and probes round-trip, NaN as NULL, a missing s
   p.ax = 0.05;
   p.ay = 0;
   p.az = -0.99875;
+  p.tilt_deg = 10;
+  p.roll_rad = 1.5707963267948966;
   p.travelled = 0.031;
   p.offset = 0.001;
   p.agrees = true;
@@ -650,6 +653,7 @@ TEST_CASE("verify runs, surfaces and probes round-trip, NaN as NULL, a missing s
   CHECK(ss[0].contacts == s.contacts);
   CHECK(ss[0].no_contacts == s.no_contacts);
   CHECK(ss[0].unreachable == s.unreachable);
+  CHECK(ss[0].planned_out == s.planned_out);
   CHECK(ss[0].visual_normal_deg == s.visual_normal_deg);
   CHECK(ss[0].tactile_normal_source == s.tactile_normal_source);
   CHECK(ss[0].tnx == s.tnx);
@@ -672,6 +676,8 @@ TEST_CASE("verify runs, surfaces and probes round-trip, NaN as NULL, a missing s
   CHECK(Eigen::Vector3d(ps[0].mx, ps[0].my, ps[0].mz) == Eigen::Vector3d(p.mx, p.my, p.mz));
   CHECK(Eigen::Vector3d(ps[0].nx, ps[0].ny, ps[0].nz) == Eigen::Vector3d(p.nx, p.ny, p.nz));
   CHECK(Eigen::Vector3d(ps[0].ax, ps[0].ay, ps[0].az) == Eigen::Vector3d(p.ax, p.ay, p.az));
+  CHECK(ps[0].tilt_deg == p.tilt_deg);
+  CHECK(ps[0].roll_rad == p.roll_rad);
   CHECK(ps[0].travelled == p.travelled);
   CHECK(ps[0].offset == p.offset);
   CHECK(ps[0].agrees == p.agrees);

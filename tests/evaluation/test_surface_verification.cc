@@ -254,3 +254,76 @@ TEST_CASE("testbed verify --db: the rows in the results store are the report's r
   CHECK(saw_top);
   CHECK(saw_false);
 }
+
+TEST_CASE(
+    "Probe planning: straight approaches first, tilts within max_tilt; seen points in the tool's path and the "
+    "table block an approach, the surface's own points do not",
+    "[surfaces]") {
+  namespace s = tb::surfaces;
+  s::ProbeParams p;
+  p.X_ET.translation() = Eigen::Vector3d(0, 0, 0.065);
+  auto box = [](const char* name, Eigen::Vector3d c, Eigen::Vector3d h, bool sensor) {
+    s::ToolBox b;
+    b.name = name;
+    b.centre = c;
+    b.half = h;
+    b.sensor = sensor;
+    return b;
+  };
+  // models/gripper/gripper_probe.xml with the jaws 30 mm open.
+  p.tool = {box("palm", {0, 0, -0.065}, {0.03, 0.075, 0.02}, false),
+            box("left finger", {0, 0.024, -0.015}, {0.01, 0.009, 0.03}, false),
+            box("right finger", {0, -0.024, -0.015}, {0.01, 0.009, 0.03}, false),
+            box("probe stalk", {0, 0, 0.007}, {0.004, 0.004, 0.052}, true),
+            box("probe cap", {0, 0, 0.062}, {0.01, 0.01, 0.003}, true)};
+  const Eigen::Vector3d n(0, -1, 0);  // a vertical face looking at −y
+  const std::vector<s::Approach> cands = s::CandidateApproaches(n, p);
+  REQUIRE(cands.size() == 2 + 2 * 8 * 2);
+  REQUIRE(cands[0].direction.dot(-n) == Approx(1.0));
+  REQUIRE(cands[0].roll == 0);
+  REQUIRE(cands[1].direction.dot(-n) == Approx(1.0));
+  REQUIRE(cands[1].roll == Approx(M_PI / 2));
+  for (size_t i = 0; i < cands.size(); ++i) {
+    const double deg = std::acos(std::min(1.0, cands[i].direction.dot(-n))) * 180 / M_PI;
+    REQUIRE(deg == Approx(cands[i].tilt_deg).margin(1e-6));
+    REQUIRE(deg <= p.max_tilt_deg + 1e-9);
+    REQUIRE(cands[i].direction.norm() == Approx(1.0));
+    // Within a tilt level, the approaches that come more from above (tip moving down) come first.
+    if (i > 2 && cands[i].tilt_deg == cands[i - 1].tilt_deg)
+      REQUIRE(cands[i].direction.z() >= cands[i - 1].direction.z() - 1e-9);
+  }
+  tb::haptics::VisualMono m;
+  m.M = Eigen::Vector3d(0, 0, 0.06);
+  m.n = n;
+  s::ProbeScene scene;
+  REQUIRE(s::ApproachClear(m, cands[0], scene, p));
+  // The table: straight on, the palm (±30 mm + margin, vertical) of a probe 20 mm above the table hits it.
+  scene.floor_z = 0;
+  REQUIRE(s::ApproachClear(m, cands[0], scene, p));
+  tb::haptics::VisualMono low = m;
+  low.M.z() = 0.02;
+  std::string why;
+  REQUIRE_FALSE(s::ApproachClear(low, cands[0], scene, p, &why));
+  REQUIRE(why.find("support plane") != std::string::npos);
+  // Two seen points 60 and 65 mm in front of M, on the approach line: the stalk passes there.
+  scene.points = {m.M + 0.060 * n, m.M + 0.065 * n};
+  REQUIRE_FALSE(s::ApproachClear(m, cands[0], scene, p, &why));
+  REQUIRE(why.find("seen points") != std::string::npos);
+  REQUIRE_FALSE(s::ApproachClear(m, cands[1], scene, p));  // turning the tool does not move the stalk
+  int clear_tilted = 0;
+  for (const s::Approach& a : cands)
+    if (s::ApproachClear(m, a, scene, p)) {
+      REQUIRE(a.tilt_deg > 0);
+      ++clear_tilted;
+    }
+  REQUIRE(clear_tilted > 0);
+  // One point does not block (plan_min_points = 2), unless asked to.
+  scene.points.pop_back();
+  REQUIRE(s::ApproachClear(m, cands[0], scene, p));
+  p.plan_min_points = 1;
+  REQUIRE_FALSE(s::ApproachClear(m, cands[0], scene, p));
+  // Points of the probed surface itself never block it.
+  scene.point_surface = {3};
+  REQUIRE(s::ApproachClear(m, cands[0], scene, p, nullptr, 3));
+  REQUIRE_FALSE(s::ApproachClear(m, cands[0], scene, p, nullptr, 4));
+}
