@@ -327,3 +327,54 @@ TEST_CASE(
   REQUIRE(s::ApproachClear(m, cands[0], scene, p, nullptr, 3));
   REQUIRE_FALSE(s::ApproachClear(m, cands[0], scene, p, nullptr, 4));
 }
+
+TEST_CASE(
+    "VerifySurfaces with a plan: a mono under the box is planned out without moving, one on the open mat is "
+    "probed",
+    "[surfaces][sim]") {
+  Probe p;
+  p.params.tool = {[] {
+    tb::surfaces::ToolBox b;  // the probe stalk and cap as one box
+    b.name = "probe";
+    b.centre = Eigen::Vector3d(0, 0, 0.01);
+    b.half = Eigen::Vector3d(0.01, 0.01, 0.055);
+    b.sensor = true;
+    return b;
+  }()};
+  // What vision would have seen of the box top (80 mm high on the 2 mm mat, 150 x 100 mm, centred at the
+  // origin): a grid of points within 40 mm of its centre, inside it whatever its turn.
+  tb::surfaces::ProbeScene scene;
+  scene.floor_z = 0;
+  for (int i = -4; i <= 4; ++i)
+    for (int j = -4; j <= 4; ++j) scene.points.emplace_back(0.01 * i, 0.01 * j, kMatTop + 0.08);
+  tb::surfaces::SurfaceToProbe under, open;
+  under.id = 0;
+  under.mono_ids = {0};
+  under.monos.resize(1);
+  under.monos[0].M = Eigen::Vector3d(0, 0, kMatTop);
+  under.monos[0].n = Eigen::Vector3d::UnitZ();
+  open.id = 1;
+  open.mono_ids = {1};
+  open.monos.resize(1);
+  open.monos[0].M = Eigen::Vector3d(0.12, 0.2, kMatTop + 0.005);
+  open.monos[0].n = Eigen::Vector3d::UnitZ();
+  const int b = p.rig.world().RequireId(mjOBJ_BODY, "white_box");
+  const Eigen::Vector2d box0(p.rig.world().data()->xpos[3 * b], p.rig.world().data()->xpos[3 * b + 1]);
+  const tb::surfaces::VerificationResult r =
+      tb::surfaces::VerifySurfaces(p.rig.robot(), p.readout, p.tip, {under, open}, p.params, &scene);
+  REQUIRE(r.surfaces.size() == 2);
+  // Under the box: every approach (straight or tilted by up to 20 deg) passes through the box top.
+  CHECK(r.surfaces[0].probes.empty());
+  CHECK(r.surfaces[0].planned_out == 1);
+  CHECK(r.surfaces[0].verdict == tb::surfaces::SurfaceVerdict::kUnverified);
+  // The open mat: probed straight down and found where the mat is.
+  REQUIRE(r.surfaces[1].probes.size() == 1);
+  const tb::surfaces::ProbeRecord& q = r.probes[static_cast<size_t>(r.surfaces[1].probes[0])];
+  REQUIRE(q.outcome == tb::surfaces::ProbeOutcome::kContact);
+  CHECK(q.approach.tilt_deg == 0);
+  CHECK(std::abs(q.ms.tactile->X.z() - kMatTop) < 0.002);
+  CHECK(r.surfaces[1].verdict == tb::surfaces::SurfaceVerdict::kValidated);
+  // Nothing moved the box.
+  const Eigen::Vector2d box1(p.rig.world().data()->xpos[3 * b], p.rig.world().data()->xpos[3 * b + 1]);
+  CHECK((box1 - box0).norm() < 0.001);
+}
