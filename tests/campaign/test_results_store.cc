@@ -477,7 +477,7 @@ TEST_CASE("a version 2 file is read as is by readers and migrated to shards by w
   const fs::path db = GoodDb(dir, 2);
   RawExec(db,
           "ALTER TABLE campaigns DROP COLUMN shard_index; ALTER TABLE campaigns DROP COLUMN shard_count; "
-          "PRAGMA user_version=2;");
+          "DROP TABLE verify_probes; DROP TABLE verify_surfaces; DROP TABLE verify_runs; PRAGMA user_version=2;");
   const std::string before = Bytes(db);
   {
     tb::ResultsStore ro = tb::ResultsStore::OpenReadOnly(db.string());
