@@ -197,7 +197,7 @@ int main(int argc, char** argv) {
             r.Render(d, left, tb::kRenderColor);
             r.Render(d, right, tb::kRenderColor);
           });
-      std::printf("%-38s %7.1f / %7.1f %7.1f / %7.1f %+8.1f\n", "RGB only (capture()), no shadows/MSAA",
+      std::printf("%-38s %7.1f / %7.1f %7.1f / %7.1f %+8.1f\n", "RGB only (Capture()), no shadows/MSAA",
                   bare_rgb.median, bare_rgb.p90, rgb_only.median, rgb_only.p90, rgb_only.median - bare_rgb.median);
     }
     std::printf("GL back-end %s: %s\n", tb::LoadedGlBackend().c_str(), gl_renderer.c_str());

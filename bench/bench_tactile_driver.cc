@@ -41,7 +41,7 @@ Sample RunOnce(const std::string& scene, const std::string& preset, int steps) {
   std::vector<tb::Component*> devices{&arm, &gripper};
   if (tips) devices.push_back(tips.get());
   for (tb::Component* c : devices) {
-    if (!c->configure().ok() || !c->activate().ok()) {
+    if (!c->Configure().ok() || !c->Activate().ok()) {
       std::fprintf(stderr, "bench_tactile_driver: %s failed to start\n", c->name().c_str());
       std::exit(1);
     }

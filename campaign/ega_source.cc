@@ -230,7 +230,7 @@ void EgaGraspSource::SetLayout(int layout_index, uint64_t layout_seed) {
 StereoPerception EgaGraspSource::Perceive(Robot& robot) {
   if (robot.camera == nullptr) throw std::runtime_error("ega grasp source: the robot has no stereo camera");
   const auto t0 = WallClock::now();
-  Result<StereoFrame> frame = robot.camera->capture();
+  Result<StereoFrame> frame = robot.camera->Capture();
   if (!frame.ok()) throw std::runtime_error("ega grasp source: stereo capture failed: " + frame.status.ToString());
   const auto t1 = WallClock::now();
   const StereoCalibration& calib = robot.camera->calibration();

@@ -324,9 +324,9 @@ void TrialRunner::EnsureCamera() {
   if (camera_ == nullptr) return;
   if (!camera_->active()) {
     if (camera_->state() == LifecycleState::kUnconfigured) {
-      if (Status s = camera_->configure(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+      if (Status s = camera_->Configure(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
     }
-    if (Status s = camera_->activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+    if (Status s = camera_->Activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
   }
   StereoCamera* cam =
       estimated_camera_ != nullptr ? estimated_camera_.get() : static_cast<StereoCamera*>(camera_.get());
@@ -342,8 +342,8 @@ void TrialRunner::CalibrateCamera() {
   const objectbirth::HandEyeResult he = objectbirth::CalibrateHandEye(rig_->robot(), objectbirth::HandEyeParams{});
   if (!he.ok) throw std::runtime_error(scenario_.source_path + ": camera_calibration: estimated: " + he.error);
   auto cam = std::make_unique<RecalibratedStereoCamera>(camera_.get(), he.X_WC1);
-  if (Status s = cam->configure(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
-  if (Status s = cam->activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+  if (Status s = cam->Configure(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
+  if (Status s = cam->Activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
   estimated_camera_ = std::move(cam);
   hand_eye_corners_ = he.corners_seen;
   const Pose truth = camera_->calibration().X_WC1;  // the model's pose: for the report only
@@ -373,7 +373,7 @@ void TrialRunner::FindDuplicates() {
 void TrialRunner::Explain(const TrialRecord& rec) {
   cv::Mat end_left;
   if (camera_ != nullptr && camera_->active()) {
-    Result<StereoFrame> f = camera_->capture();
+    Result<StereoFrame> f = camera_->Capture();
     if (f.ok()) end_left = f.value.left;
   }
   std::error_code ec;

@@ -1,5 +1,5 @@
-// The clock every driver shares. On hardware, now() reads a monotonic clock and sleep_for() sleeps;
-// in simulation, sleep_for() advances the physics by that much simulated time, so a control loop
+// The clock every driver shares. On hardware, now() reads a monotonic clock and SleepFor() sleeps;
+// in simulation, SleepFor() advances the physics by that much simulated time, so a control loop
 // written against Clock runs identically (and deterministically) on both.
 #pragma once
 
@@ -13,7 +13,7 @@ class Clock {
   virtual ~Clock() = default;
   virtual Timestamp now() const = 0;
   // Advances by `seconds` (>= 0). Fails with kFault if the world could not advance (e.g. diverged).
-  virtual Status sleep_for(double seconds) = 0;
+  virtual Status SleepFor(double seconds) = 0;
   // The control period drivers expect setpoints at, in seconds (the physics step in sim).
   virtual double period() const = 0;
 };

@@ -11,9 +11,9 @@ bool IsRotation(const Eigen::Matrix3d& R, double tol) {
          std::abs(R.determinant() - 1.0) < tol;
 }
 
-Status EndEffector::on_activate() {
+Status EndEffector::OnActivate() {
   // Continue from the setpoint the driver holds (not the measured pose, which may lag it under load).
-  Result<EndEffectorState> s = do_read();
+  Result<EndEffectorState> s = DoRead();
   if (!s.ok()) return s.status;
   last_setpoint_ = base_ = s.value.setpoint;
   last_stamp_ = base_stamp_ = s.value.stamp;
@@ -21,8 +21,8 @@ Status EndEffector::on_activate() {
   return Status::Ok();
 }
 
-Status EndEffector::write_setpoint(const Pose& X_WE) {
-  if (Status s = require_active("end-effector setpoint"); !s.ok()) return s;
+Status EndEffector::WriteSetpoint(const Pose& X_WE) {
+  if (Status s = RequireActive("end-effector setpoint"); !s.ok()) return s;
   const Vec3 p = X_WE.translation();
   if (!p.allFinite() || !X_WE.linear().allFinite()) {
     return {StatusCode::kInvalidArgument, name() + ": setpoint is not finite"};
@@ -36,7 +36,7 @@ Status EndEffector::write_setpoint(const Pose& X_WE) {
   if (!IsRotation(X_WE.linear())) {
     return {StatusCode::kInvalidArgument, name() + ": setpoint rotation is not orthonormal"};
   }
-  Result<EndEffectorState> now = do_read();
+  Result<EndEffectorState> now = DoRead();
   if (!now.ok()) return now.status;
   if (have_setpoint_) {
     // Speed limits against device time: a new period starts from the last accepted setpoint; writes
@@ -65,7 +65,7 @@ Status EndEffector::write_setpoint(const Pose& X_WE) {
       return {StatusCode::kLimitExceeded, name() + ": " + why.str()};
     }
   }
-  Status s = do_write_setpoint(X_WE);
+  Status s = DoWriteSetpoint(X_WE);
   if (s.ok()) {
     last_setpoint_ = X_WE;
     last_stamp_ = now.value.stamp;
@@ -74,11 +74,11 @@ Status EndEffector::write_setpoint(const Pose& X_WE) {
   return s;
 }
 
-Result<EndEffectorState> EndEffector::read() {
-  if (Status s = require_active("end-effector read"); !s.ok()) return {s, {}};
-  Result<EndEffectorState> r = do_read();
+Result<EndEffectorState> EndEffector::Read() {
+  if (Status s = RequireActive("end-effector read"); !s.ok()) return {s, {}};
+  Result<EndEffectorState> r = DoRead();
   if (r.ok() && !(r.value.X_WE.translation().allFinite() && r.value.wrench.force.allFinite())) {
-    return {fault("end effector reported a non-finite pose or wrench"), {}};
+    return {Fault("end effector reported a non-finite pose or wrench"), {}};
   }
   return r;
 }

@@ -1,11 +1,11 @@
 // The end effector (TCP) of the arm: read its pose and the contact wrench; stream pose setpoints.
-// Contract: write_setpoint() is called once per Clock::period() by a motion routine (see
+// Contract: WriteSetpoint() is called once per Clock::period() by a motion routine (see
 // devices/motion.h); the driver's low-level controller tracks it. The base class rejects, without
 // sending: a non-finite setpoint or one whose rotation is not orthonormal (kInvalidArgument); a
 // setpoint outside the workspace; one that moves faster than the speed limits allow for the device
 // time elapsed since the last accepted setpoint (several writes within one period share one period's
 // allowance); and, while the measured contact force exceeds max_wrist_force, any setpoint that does
-// not back away from it (kLimitExceeded). read() returns the measured TCP pose and the
+// not back away from it (kLimitExceeded). Read() returns the measured TCP pose and the
 // tool-weight-compensated wrench at the wrist (as a wrist F/T sensor with tool compensation gives).
 #pragma once
 
@@ -26,17 +26,17 @@ class EndEffector : public Component {
  public:
   EndEffector(std::string name, SafetyLimits limits) : Component(std::move(name)), limits_(limits) {}
 
-  Status write_setpoint(const Pose& X_WE);
-  Result<EndEffectorState> read();
+  Status WriteSetpoint(const Pose& X_WE);
+  Result<EndEffectorState> Read();
   const SafetyLimits& limits() const { return limits_; }
   // Control period in seconds, for the per-setpoint speed check.
   virtual double period() const = 0;
 
  protected:
-  virtual Status do_write_setpoint(const Pose& X_WE) = 0;
-  virtual Result<EndEffectorState> do_read() = 0;
+  virtual Status DoWriteSetpoint(const Pose& X_WE) = 0;
+  virtual Result<EndEffectorState> DoRead() = 0;
   // Called on activate: the first setpoint is checked against the measured pose.
-  Status on_activate() override;
+  Status OnActivate() override;
 
  private:
   SafetyLimits limits_;

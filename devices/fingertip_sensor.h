@@ -2,7 +2,7 @@
 // Tip frame T (per pad): z = inward pad normal (towards the other jaw), x = "north", pointing along
 // the approach direction (towards the fingertip end), y = z × x = "east".
 // Readings are in the sensor's native unit (TipInfo::unit). A reading that failed a plausibility check
-// (NaN, out of range) is marked invalid; the device then also reports kFault from read().
+// (NaN, out of range) is marked invalid; the device then also reports kFault from Read().
 #pragma once
 
 #include <array>
@@ -52,11 +52,11 @@ inline double TipNewtons(const QuadrantReading& raw, int tip, const TouchReadout
 class FingertipSensor : public Component {
  public:
   using Component::Component;
-  Result<TactileFrame> read();
+  Result<TactileFrame> Read();
   virtual std::vector<TipInfo> tips() const = 0;
 
  protected:
-  virtual Result<TactileFrame> do_read() = 0;
+  virtual Result<TactileFrame> DoRead() = 0;
 };
 
 }  // namespace tb

@@ -5,8 +5,8 @@
 
 namespace tb {
 
-Status Gripper::command(const GripperCommand& cmd) {
-  if (Status s = require_active("gripper command"); !s.ok()) return s;
+Status Gripper::Command(const GripperCommand& cmd) {
+  if (Status s = RequireActive("gripper command"); !s.ok()) return s;
   if (!std::isfinite(cmd.width) || !std::isfinite(cmd.speed) || !std::isfinite(cmd.force)) {
     return {StatusCode::kInvalidArgument, name() + ": command has a non-finite field"};
   }
@@ -28,14 +28,14 @@ Status Gripper::command(const GripperCommand& cmd) {
     why << "force " << cmd.force << " N above the limit " << max_force << " N";
     return {StatusCode::kLimitExceeded, name() + ": " + why.str()};
   }
-  return do_command(cmd);
+  return DoCommand(cmd);
 }
 
-Result<GripperState> Gripper::read() {
-  if (Status s = require_active("gripper read"); !s.ok()) return {s, {}};
-  Result<GripperState> r = do_read();
+Result<GripperState> Gripper::Read() {
+  if (Status s = RequireActive("gripper read"); !s.ok()) return {s, {}};
+  Result<GripperState> r = DoRead();
   if (r.ok() && !(std::isfinite(r.value.width) && std::isfinite(r.value.width_rate))) {
-    return {fault("gripper reported a non-finite width"), {}};
+    return {Fault("gripper reported a non-finite width"), {}};
   }
   return r;
 }

@@ -1,6 +1,6 @@
 // Parallel-jaw gripper: command an opening width with a speed and a grip-force limit, read the width.
-// Contract: command() returns at once (like a gripper's firmware interface); the motion completes in
-// the background as the clock advances. read() reports the measured width between the pads, its
+// Contract: Command() returns at once (like a gripper's firmware interface); the motion completes in
+// the background as the clock advances. Read() reports the measured width between the pads, its
 // rate, whether the jaws are still moving, and whether they stalled against something before
 // reaching the target (the classic "object detected" flag). Widths in m, forces in N.
 #pragma once
@@ -38,14 +38,14 @@ class Gripper : public Component {
   Gripper(std::string name, SafetyLimits limits) : Component(std::move(name)), limits_(limits) {}
 
   // Validates against the device range and the safety limits; nothing is sent on failure.
-  Status command(const GripperCommand& cmd);
-  Result<GripperState> read();
+  Status Command(const GripperCommand& cmd);
+  Result<GripperState> Read();
   virtual GripperInfo info() const = 0;
   const SafetyLimits& limits() const { return limits_; }
 
  protected:
-  virtual Status do_command(const GripperCommand& cmd) = 0;
-  virtual Result<GripperState> do_read() = 0;
+  virtual Status DoCommand(const GripperCommand& cmd) = 0;
+  virtual Result<GripperState> DoRead() = 0;
 
  private:
   SafetyLimits limits_;

@@ -18,7 +18,7 @@ const char* ToString(LifecycleState state) {
   return "unknown";
 }
 
-Status Component::transition(LifecycleState from, LifecycleState to, Status (Component::*hook)(), const char* verb) {
+Status Component::Transition(LifecycleState from, LifecycleState to, Status (Component::*hook)(), const char* verb) {
   if (state_ != from) {
     return {StatusCode::kInvalidArgument,
             name_ + ": cannot " + verb + " from state " + ToString(state_) + " (needs " + ToString(from) + ")"};
@@ -29,40 +29,40 @@ Status Component::transition(LifecycleState from, LifecycleState to, Status (Com
   return s;
 }
 
-Status Component::configure() {
-  return transition(LifecycleState::kUnconfigured, LifecycleState::kInactive, &Component::on_configure, "configure");
+Status Component::Configure() {
+  return Transition(LifecycleState::kUnconfigured, LifecycleState::kInactive, &Component::OnConfigure, "configure");
 }
-Status Component::activate() {
-  return transition(LifecycleState::kInactive, LifecycleState::kActive, &Component::on_activate, "activate");
+Status Component::Activate() {
+  return Transition(LifecycleState::kInactive, LifecycleState::kActive, &Component::OnActivate, "activate");
 }
-Status Component::deactivate() {
-  return transition(LifecycleState::kActive, LifecycleState::kInactive, &Component::on_deactivate, "deactivate");
+Status Component::Deactivate() {
+  return Transition(LifecycleState::kActive, LifecycleState::kInactive, &Component::OnDeactivate, "deactivate");
 }
-Status Component::cleanup() {
-  return transition(LifecycleState::kInactive, LifecycleState::kUnconfigured, &Component::on_cleanup, "clean up");
+Status Component::Cleanup() {
+  return Transition(LifecycleState::kInactive, LifecycleState::kUnconfigured, &Component::OnCleanup, "clean up");
 }
 
-Status Component::recover() {
+Status Component::Recover() {
   if (state_ != LifecycleState::kError) {
     return {StatusCode::kInvalidArgument,
-            name_ + ": recover() only from error, state is " + std::string(ToString(state_))};
+            name_ + ": Recover() only from error, state is " + std::string(ToString(state_))};
   }
-  on_recover();
+  OnRecover();
   fault_reason_.clear();
   state_ = LifecycleState::kUnconfigured;
   return Status::Ok();
 }
 
-Status Component::shutdown() {
+Status Component::Shutdown() {
   if (state_ == LifecycleState::kFinalized) return Status::Ok();
-  if (state_ == LifecycleState::kActive) on_deactivate();
-  if (state_ == LifecycleState::kError) on_recover();
-  Status s = on_shutdown();
+  if (state_ == LifecycleState::kActive) OnDeactivate();
+  if (state_ == LifecycleState::kError) OnRecover();
+  Status s = OnShutdown();
   state_ = LifecycleState::kFinalized;
   return s;
 }
 
-Status Component::require_active(const char* operation) const {
+Status Component::RequireActive(const char* operation) const {
   if (state_ == LifecycleState::kActive) return Status::Ok();
   if (state_ == LifecycleState::kError) {
     return {StatusCode::kFault, name_ + ": " + operation + " refused, device faulted: " + fault_reason_};
@@ -70,7 +70,7 @@ Status Component::require_active(const char* operation) const {
   return {StatusCode::kNotActive, name_ + ": " + operation + " needs state active, device is " + ToString(state_)};
 }
 
-Status Component::fault(const std::string& why) {
+Status Component::Fault(const std::string& why) {
   state_ = LifecycleState::kError;
   fault_reason_ = why;
   return {StatusCode::kFault, name_ + ": " + why};

@@ -1,13 +1,13 @@
 // Device lifecycle, after ros2_control's hardware_interface:
 //
-//   Unconfigured --configure()--> Inactive --activate()--> Active
+//   Unconfigured --Configure()--> Inactive --Activate()--> Active
 //        ^                           |  ^                    |
-//        +------- cleanup() ---------+  +---- deactivate() --+
-//   any state --fault--> Error --recover()--> Unconfigured;  any state --shutdown()--> Finalized
+//        +------- Cleanup() ---------+  +---- Deactivate() --+
+//   any state --fault--> Error --Recover()--> Unconfigured;  any state --Shutdown()--> Finalized
 //
-// configure() opens/validates (files, ports, model handles); activate() starts producing data and
+// Configure() opens/validates (files, ports, model handles); Activate() starts producing data and
 // accepting commands; only an Active device reads or writes. A fault (simulation divergence,
-// hardware error) moves the device to Error; every call then fails with kFault until recover().
+// hardware error) moves the device to Error; every call then fails with kFault until Recover().
 #pragma once
 
 #include <string>
@@ -26,12 +26,12 @@ class Component {
   Component(const Component&) = delete;
   Component& operator=(const Component&) = delete;
 
-  Status configure();
-  Status activate();
-  Status deactivate();
-  Status cleanup();
-  Status recover();
-  Status shutdown();
+  Status Configure();
+  Status Activate();
+  Status Deactivate();
+  Status Cleanup();
+  Status Recover();
+  Status Shutdown();
 
   LifecycleState state() const { return state_; }
   const std::string& name() const { return name_; }
@@ -39,22 +39,22 @@ class Component {
 
  protected:
   // Driver hooks; the default does nothing and succeeds. A failing hook leaves the state unchanged.
-  virtual Status on_configure() { return Status::Ok(); }
-  virtual Status on_activate() { return Status::Ok(); }
-  virtual Status on_deactivate() { return Status::Ok(); }
-  virtual Status on_cleanup() { return Status::Ok(); }
-  virtual Status on_shutdown() { return Status::Ok(); }
-  // Called by recover() before leaving Error: release what activate() acquired (controllers,
-  // outputs), since a fault can strike an active device without deactivate() ever running.
-  virtual void on_recover() {}
+  virtual Status OnConfigure() { return Status::Ok(); }
+  virtual Status OnActivate() { return Status::Ok(); }
+  virtual Status OnDeactivate() { return Status::Ok(); }
+  virtual Status OnCleanup() { return Status::Ok(); }
+  virtual Status OnShutdown() { return Status::Ok(); }
+  // Called by Recover() before leaving Error: release what Activate() acquired (controllers,
+  // outputs), since a fault can strike an active device without Deactivate() ever running.
+  virtual void OnRecover() {}
 
   // kOk when Active, otherwise kNotActive/kFault naming the operation.
-  Status require_active(const char* operation) const;
+  Status RequireActive(const char* operation) const;
   // Moves to Error and returns a kFault status carrying `why`.
-  Status fault(const std::string& why);
+  Status Fault(const std::string& why);
 
  private:
-  Status transition(LifecycleState from, LifecycleState to, Status (Component::*hook)(), const char* verb);
+  Status Transition(LifecycleState from, LifecycleState to, Status (Component::*hook)(), const char* verb);
   std::string name_;
   LifecycleState state_ = LifecycleState::kUnconfigured;
   std::string fault_reason_;

@@ -55,7 +55,7 @@ bool GuardTripped(Robot& robot, const Guard& guard, const EndEffectorState& ee, 
     return true;
   }
   if (guard.max_touch > 0.0 && robot.tactile != nullptr) {
-    Result<TactileFrame> tf = robot.tactile->read();
+    Result<TactileFrame> tf = robot.tactile->Read();
     if (!tf.ok()) {
       out->stop = MoveStop::kFault;
       out->status = tf.status;
@@ -80,7 +80,7 @@ MoveResult MoveLinear(Robot& robot, const Pose& target, double speed, const Guar
   Clock& clock = *robot.clock;
   EndEffector& arm = *robot.arm;
   const double t0 = clock.now();
-  Result<EndEffectorState> st = arm.read();
+  Result<EndEffectorState> st = arm.Read();
   if (!st.ok()) {
     out.stop = MoveStop::kFault;
     out.status = st.status;
@@ -139,17 +139,17 @@ MoveResult MoveLinear(Robot& robot, const Pose& target, double speed, const Guar
     Pose sp = Pose::Identity();
     sp.linear() = q0.slerp(s, q1).toRotationMatrix();
     sp.translation() = p0 + s * (p1 - p0);
-    if (Status w = arm.write_setpoint(sp); !w.ok()) {
+    if (Status w = arm.WriteSetpoint(sp); !w.ok()) {
       out.stop = w.code() == StatusCode::kLimitExceeded ? MoveStop::kSafetyLimit : MoveStop::kFault;
       out.status = w;
       return finish(ee);
     }
-    if (Status c = clock.sleep_for(dt); !c.ok()) {
+    if (Status c = clock.SleepFor(dt); !c.ok()) {
       out.stop = MoveStop::kFault;
       out.status = c;
       return finish(ee);
     }
-    st = arm.read();
+    st = arm.Read();
     if (!st.ok()) {
       out.stop = MoveStop::kFault;
       out.status = st.status;
@@ -167,12 +167,12 @@ MoveResult MoveLinear(Robot& robot, const Pose& target, double speed, const Guar
       out.status = {StatusCode::kTimeout, "did not settle within " + std::to_string(guard.tolerance) + " m"};
       return finish(ee);
     }
-    if (Status c = clock.sleep_for(dt); !c.ok()) {
+    if (Status c = clock.SleepFor(dt); !c.ok()) {
       out.stop = MoveStop::kFault;
       out.status = c;
       return finish(ee);
     }
-    st = arm.read();
+    st = arm.Read();
     if (!st.ok()) {
       out.stop = MoveStop::kFault;
       out.status = st.status;
@@ -189,17 +189,17 @@ GripResult GripperMoveAndWait(Robot& robot, const GripperCommand& cmd, double ti
   GripResult out;
   Clock& clock = *robot.clock;
   const double t0 = clock.now();
-  out.status = robot.gripper->command(cmd);
+  out.status = robot.gripper->Command(cmd);
   if (!out.status.ok()) return out;
   const double dt = clock.period();
   // Give the jaws a few periods to start before trusting "not moving".
   const double min_time = 5 * dt;
   while (true) {
-    if (Status c = clock.sleep_for(dt); !c.ok()) {
+    if (Status c = clock.SleepFor(dt); !c.ok()) {
       out.status = c;
       break;
     }
-    Result<GripperState> r = robot.gripper->read();
+    Result<GripperState> r = robot.gripper->Read();
     if (!r.ok()) {
       out.status = r.status;
       break;
@@ -220,8 +220,8 @@ Status Wait(Robot& robot, double seconds) {
   Clock& clock = *robot.clock;
   const double end = clock.now() + seconds;
   while (clock.now() < end - 0.5 * clock.period()) {
-    if (Status s = clock.sleep_for(clock.period()); !s.ok()) return s;
-    Result<EndEffectorState> ee = robot.arm->read();
+    if (Status s = clock.SleepFor(clock.period()); !s.ok()) return s;
+    Result<EndEffectorState> ee = robot.arm->Read();
     if (!ee.ok()) return ee.status;
     const double f = ee.value.wrench.force.norm();
     if (f > robot.arm->limits().max_wrist_force) {

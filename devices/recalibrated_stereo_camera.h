@@ -1,4 +1,4 @@
-// A stereo camera seen through another calibration of its pose: capture() is forwarded to the inner
+// A stereo camera seen through another calibration of its pose: Capture() is forwarded to the inner
 // camera, calibration() is the inner one's with X_WC1 replaced (e.g. by the robot's own hand-eye
 // estimate, algorithms/objectbirth/hand_eye.h). The inner camera must outlive this one and be active
 // while it is used.
@@ -17,7 +17,7 @@ class RecalibratedStereoCamera : public StereoCamera {
   const StereoCalibration& calibration() const override { return calibration_; }
 
  protected:
-  Result<StereoFrame> do_capture() override { return inner_->capture(); }
+  Result<StereoFrame> DoCapture() override { return inner_->Capture(); }
 
  private:
   StereoCamera* inner_;

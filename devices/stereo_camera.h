@@ -26,11 +26,11 @@ struct StereoFrame {
 class StereoCamera : public Component {
  public:
   using Component::Component;
-  Result<StereoFrame> capture();
+  Result<StereoFrame> Capture();
   virtual const StereoCalibration& calibration() const = 0;
 
  protected:
-  virtual Result<StereoFrame> do_capture() = 0;
+  virtual Result<StereoFrame> DoCapture() = 0;
 };
 
 }  // namespace tb

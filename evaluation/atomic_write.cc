@@ -49,7 +49,7 @@ void OutputFiles::Commit() {
       if (ec) throw std::runtime_error(files_[i].first + ": cannot rename into place: " + ec.message());
     }
   } catch (...) {
-    cleanup();
+    Cleanup();
     throw;
   }
 }

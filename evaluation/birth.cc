@@ -663,7 +663,7 @@ int RunBirth(const BirthOptions& o) {
                 {"model_gripper_distance_mm", gdist},
                 {"model_labels", referee.ModelLabels(acc)}};
     const std::string dir = (std::filesystem::path(o.out_dir) / (stem + "_" + Slug(r.grasp))).string();
-    Result<EndEffectorState> ee = robot.arm->read();
+    Result<EndEffectorState> ee = robot.arm->Read();
     const Eigen::Isometry3d X_EC1 = (believed.X_WC1.inverse() * ee.value.X_WE).inverse();
     out.Add(dir + "/model.ply", Ply(acc.Model(), X_EC1));
     out.Add(dir + "/birth.json", r.detail.dump(1) + "\n");

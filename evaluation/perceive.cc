@@ -117,10 +117,10 @@ PerceiveResult PerceiveImpl(const PerceiveOptions& o) {
     cfg.pairs = {{o.left_image, o.right_image}};
     cfg.already_rectified = o.already_rectified;
     FileStereoCamera cam(cfg);
-    if (Status s = cam.configure(); !s.ok()) throw std::runtime_error(s.message());
-    if (Status s = cam.activate(); !s.ok()) throw std::runtime_error(s.message());
+    if (Status s = cam.Configure(); !s.ok()) throw std::runtime_error(s.message());
+    if (Status s = cam.Activate(); !s.ok()) throw std::runtime_error(s.message());
     const auto t1 = Clock::now();
-    Result<StereoFrame> f = cam.capture();
+    Result<StereoFrame> f = cam.Capture();
     if (!f.ok()) throw std::runtime_error(f.status.message());
     const auto t2 = Clock::now();
     timing["camera_setup"] = Ms(t0, t1);

@@ -46,8 +46,8 @@ SceneCapturer::SceneCapturer(const std::string& scene_path, const SimStereoCamer
   layout_ = std::make_unique<LayoutRandomiser>(world_.get(), randomise_);
   original_rgba_.assign(world_->model()->geom_rgba, world_->model()->geom_rgba + 4 * world_->model()->ngeom);
   camera_ = std::make_unique<SimStereoCamera>(*world_, camera);
-  if (Status s = camera_->configure(); !s.ok()) throw std::runtime_error(scene_path + ": camera: " + s.ToString());
-  if (Status s = camera_->activate(); !s.ok()) throw std::runtime_error(scene_path + ": camera: " + s.ToString());
+  if (Status s = camera_->Configure(); !s.ok()) throw std::runtime_error(scene_path + ": camera: " + s.ToString());
+  if (Status s = camera_->Activate(); !s.ok()) throw std::runtime_error(scene_path + ": camera: " + s.ToString());
 }
 
 void SceneCapturer::SetRandomisation(std::vector<ObjectRandomisation> randomise) {
@@ -56,7 +56,7 @@ void SceneCapturer::SetRandomisation(std::vector<ObjectRandomisation> randomise)
 }
 
 SceneCapturer::~SceneCapturer() {
-  if (camera_) (void)camera_->cleanup();
+  if (camera_) (void)camera_->Cleanup();
 }
 
 SceneCapture SceneCapturer::Capture(std::optional<uint64_t> layout_seed, double settle_time, bool with_truth) {
@@ -79,7 +79,7 @@ SceneCapture SceneCapturer::Capture(std::optional<uint64_t> layout_seed, double 
   out.seed = layout_seed;
   // The camera's realism stage (off by default) draws this layout's light and noise from its seed.
   camera_->ReseedRealism(layout_seed.value_or(0));
-  Result<StereoFrame> f = camera_->capture();
+  Result<StereoFrame> f = camera_->Capture();
   if (!f.ok()) throw std::runtime_error(path_ + ": capture: " + f.status.ToString());
   out.frame = f.value;
   if (with_truth) {

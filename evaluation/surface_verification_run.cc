@@ -82,7 +82,7 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
   Check(GripperMoveAndWait(robot, open).status, run.scene_path + ": opening the jaws");
   // The probe would reach into the top of the view from the parked pose: lift the tool 0.1 m first.
   {
-    Result<EndEffectorState> st = robot.arm->read();
+    Result<EndEffectorState> st = robot.arm->Read();
     Check(st.status, run.scene_path + ": arm");
     Pose up = st.value.setpoint;
     up.translation().z() += 0.1;
@@ -97,9 +97,9 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
 
   // Vision.
   SimStereoCamera camera(rig.world(), options.camera);
-  Check(camera.configure(), run.scene_path + ": camera");
-  Check(camera.activate(), run.scene_path + ": camera");
-  Result<StereoFrame> frame = camera.capture();
+  Check(camera.Configure(), run.scene_path + ": camera");
+  Check(camera.Activate(), run.scene_path + ": camera");
+  Result<StereoFrame> frame = camera.Capture();
   Check(frame.status, run.scene_path + ": capture");
   Result<StereoTruth> truth = camera.RenderTruth();
   Check(truth.status, run.scene_path + ": ground truth");
@@ -118,7 +118,7 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
   run.front_end_ms = Ms(t0, t1);
   run.surfaces_ms = Ms(t1, t2);
   run.truths = MonoTruths(run.prediction, truth.value, run.calibration, rig.world().model(), rig.world().data());
-  (void)camera.cleanup();
+  (void)camera.Cleanup();
   {
     const mjModel* m = rig.world().model();
     for (const MonoTruth& t : run.truths) {

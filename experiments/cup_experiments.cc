@@ -48,7 +48,7 @@ void ApproachCup(TactileRig& rig, const Pose& X_WC, double height, const std::st
   Check(GripperMoveAndWait(robot, {rig.gripper().info().max_width, 0.1, 20.0}).status, what + ": open");
   const double edge = std::min(0.595, X_WC.translation().x() + 0.04);  // TCP x where the fingertips clear the cup
   const Pose beside = SideGrasp(X_WC, height, edge - X_WC.translation().x());
-  const Pose now = Check(robot.arm->read(), what + ": arm").X_WE;
+  const Pose now = Check(robot.arm->Read(), what + ": arm").X_WE;
   // Already out beside the cup (after LeaveCup) with the grasp orientation: move straight to the new height.
   const bool outside = now.translation().x() > edge - 0.005 && (now.linear() - beside.linear()).norm() < 0.05;
   if (!outside) MoveFree(robot, SideGrasp(X_WC, 0.15, edge - X_WC.translation().x()), 0.2, what + ": above the edge");
@@ -67,8 +67,8 @@ void LeaveCup(TactileRig& rig, const Pose& X_WC, double height, const std::strin
 haptics::TipObservation Observe(Robot& robot, const HostTip& host, const TactileFrame& f, int tip) {
   haptics::TipObservation o;
   o.quadrant_force_n = host.Read(f.tips.at(static_cast<size_t>(tip))).force_n;
-  const EndEffectorState ee = Check(robot.arm->read(), "arm read");
-  const GripperState gs = Check(robot.gripper->read(), "gripper read");
+  const EndEffectorState ee = Check(robot.arm->Read(), "arm read");
+  const GripperState gs = Check(robot.gripper->Read(), "gripper read");
   o.X_WT = ee.X_WE * haptics::StandardTipPose(tip == 0 ? haptics::FingerSide::kLeft : haptics::FingerSide::kRight,
                                               0.5 * gs.width, 0.0);
   return o;
@@ -80,12 +80,12 @@ haptics::TipObservation Observe(Robot& robot, const HostTip& host, const Tactile
 // every control period with the gripper state.
 template <class F>
 void CloseUntilStall(Robot& robot, double speed, double force, double timeout, const std::string& what, F&& on_period) {
-  Check(robot.gripper->command({0.0, speed, force}), what + ": close");
+  Check(robot.gripper->Command({0.0, speed, force}), what + ": close");
   const double t0 = robot.clock->now();
   std::vector<std::pair<double, double>> history;  // (time, width)
   while (robot.clock->now() - t0 < timeout) {
     Check(Wait(robot, robot.clock->period()), what);
-    const GripperState gs = Check(robot.gripper->read(), what);
+    const GripperState gs = Check(robot.gripper->Read(), what);
     on_period(gs);
     history.emplace_back(robot.clock->now(), gs.width);
     while (history.size() > 2 && history.front().first < robot.clock->now() - 0.3) history.erase(history.begin());
@@ -103,7 +103,7 @@ haptics::WeightEstimate MeanIndicator(Robot& robot, const HostTip& host, const h
   int n = 0;
   for (double t = 0.0; t < seconds - 1e-9; t += 0.1) {
     Check(Wait(robot, 0.1), what);
-    const TactileFrame f = Check(robot.tactile->read(), what);
+    const TactileFrame f = Check(robot.tactile->Read(), what);
     const haptics::WeightEstimate w =
         haptics::WeightIndicator(model, {Observe(robot, host, f, 0), Observe(robot, host, f, 1)}, g);
     mean.indicator_n += w.indicator_n;
@@ -151,7 +151,7 @@ ExperimentReport RunSoftness(const ExperimentSpec& spec, const std::string& out_
     // Start opening, then the slow constant-speed close that stops at the force limit.
     Check(GripperMoveAndWait(robot, {spec.start_opening, 0.02, 20.0}).status, what + ": start opening");
     Check(Wait(robot, 0.3), what);
-    const double w0 = Check(robot.gripper->read(), what).width;
+    const double w0 = Check(robot.gripper->Read(), what).width;
     std::vector<haptics::ForceDistanceSample> tactile, referee;
     Run run;
     run.height = h;
@@ -161,7 +161,7 @@ ExperimentReport RunSoftness(const ExperimentSpec& spec, const std::string& out_
     CloseUntilStall(robot, spec.close_speed, spec.grip_force_n, timeout, what, [&](const GripperState& gs) {
       if (robot.clock->now() >= next_sample) {
         next_sample += 0.1;  // the tactile samples come at 10 Hz
-        const TactileFrame f = Check(robot.tactile->read(), what);
+        const TactileFrame f = Check(robot.tactile->Read(), what);
         const double force = host.Read(f.tips[0]).force_estimate_n;
         double ref = 0;  // the true compression of the left pad (referee)
         for (const auto& c : rig.tips().last_contacts(0)) ref += c.fz;
@@ -302,7 +302,7 @@ ExperimentReport RunWeight(const ExperimentSpec& spec, const std::string& out_di
     r.raw = r.w.indicator_n;
     r.w.indicator_n -= tare.indicator_n;
     r.w.tangential_force_n -= tare.tangential_force_n;
-    const TactileFrame f = Check(robot.tactile->read(), what);
+    const TactileFrame f = Check(robot.tactile->Read(), what);
     r.force_left = host.Read(f.tips[0]).force_estimate_n;
     Eigen::Vector3d sum_f(0, 0, 0);  // referee: the resultant on the left pad in its tip frame
     for (const auto& c : rig.tips().last_contacts(0)) sum_f += Eigen::Vector3d(c.fx, c.fy, c.fz);

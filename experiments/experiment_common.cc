@@ -36,7 +36,7 @@ PadFrame PadFrameOf(TactileRig& rig, int tip) {
 PadFrame LeftPadFrame(TactileRig& rig) { return PadFrameOf(rig, 0); }
 
 QuadrantReading ReadTip(Robot& robot, int tip) {
-  const TactileFrame f = Check(robot.tactile->read(), "fingertip read");
+  const TactileFrame f = Check(robot.tactile->Read(), "fingertip read");
   return f.tips.at(static_cast<size_t>(tip));
 }
 

@@ -55,7 +55,7 @@ ExperimentReport RunLinearisation(const ExperimentSpec& spec, const std::string&
   const PadFrame pad = LeftPadFrame(rig);
   rig.PlaceFixture("tactile_scale", pad.origin + spec.standoff * pad.R.col(2), Eigen::Matrix3d::Identity());
 
-  Pose sp = Check(rig.robot().arm->read(), "linearisation: arm").setpoint;
+  Pose sp = Check(rig.robot().arm->Read(), "linearisation: arm").setpoint;
   // Find the contact: step down until the scale reads something.
   for (int i = 0; i < 400 && rig.NormalForce("gripper_pad_left", "tactile_scale") <= 0.0; ++i) {
     sp.translation().z() -= 0.00005;

@@ -59,7 +59,7 @@ std::vector<Touch> RunTouches(const ExperimentSpec& spec, const SensorSpec& sens
   rig.SetPairFriction("tactile_surface_plate", friction);
   const HostTip host;
   Check(rig.GoToBench(Eigen::Vector3d(0, 0, kBenchHeight + spec.standoff)), spec.name + ": bench pose");
-  const Pose start = Check(rig.robot().arm->read(), spec.name + ": arm").setpoint;
+  const Pose start = Check(rig.robot().arm->Read(), spec.name + ": arm").setpoint;
   const PadFrame pad = LeftPadFrame(rig);
   std::vector<Touch> out;
   for (const Condition& c : conditions) {
@@ -76,7 +76,7 @@ std::vector<Touch> RunTouches(const ExperimentSpec& spec, const SensorSpec& sens
       for (const auto& pc : rig.tips().last_contacts(0)) f += Eigen::Vector3d(pc.fx, pc.fy, pc.fz);
       t.true_phi = std::atan2(std::hypot(f.x(), f.y()), f.z());
       t.n_contacts = static_cast<int>(rig.tips().last_contacts(0).size());
-      t.outer_n = Check(rig.robot().tactile->read(), spec.name + ": read").outer[0];
+      t.outer_n = Check(rig.robot().tactile->Read(), spec.name + ": read").outer[0];
       out.push_back(t);
       Check(MoveSetpoint(rig.robot(), start, 0.01), spec.name + ": retract");
       Check(Wait(rig.robot(), 0.3), spec.name + ": retract");  // let the 10 Hz samples see the release

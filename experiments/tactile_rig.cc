@@ -36,10 +36,10 @@ TactileRig::TactileRig(const std::string& scene_path, const SimTactileOptions& t
   gripper_ = std::make_unique<SimGripper>(world_.get(), limits);
   tips_ = std::make_unique<SimTactileFingertips>(world_.get(), tactile);
   for (Component* c : std::initializer_list<Component*>{arm_.get(), gripper_.get(), tips_.get()}) {
-    if (Status s = c->configure(); !s.ok()) {
+    if (Status s = c->Configure(); !s.ok()) {
       throw std::runtime_error(scene_path + ": cannot configure " + c->name() + ": " + s.message());
     }
-    if (Status s = c->activate(); !s.ok()) {
+    if (Status s = c->Activate(); !s.ok()) {
       throw std::runtime_error(scene_path + ": cannot activate " + c->name() + ": " + s.message());
     }
   }
@@ -182,7 +182,7 @@ HostReading HostTip::Read(const QuadrantReading& r) const {
 }
 
 Status MoveSetpoint(Robot& robot, const Pose& target, double speed) {
-  Result<EndEffectorState> st = robot.arm->read();
+  Result<EndEffectorState> st = robot.arm->Read();
   if (!st.ok()) return st.status;
   const Pose start = st.value.setpoint;
   const Eigen::Vector3d p0 = start.translation(), p1 = target.translation();
@@ -194,8 +194,8 @@ Status MoveSetpoint(Robot& robot, const Pose& target, double speed) {
     Pose sp = Pose::Identity();
     sp.linear() = q0.slerp(s, q1).toRotationMatrix();
     sp.translation() = p0 + s * (p1 - p0);
-    if (Status w = robot.arm->write_setpoint(sp); !w.ok()) return w;
-    if (Status c = robot.clock->sleep_for(dt); !c.ok()) return c;
+    if (Status w = robot.arm->WriteSetpoint(sp); !w.ok()) return w;
+    if (Status c = robot.clock->SleepFor(dt); !c.ok()) return c;
   }
   return Status::Ok();
 }
@@ -203,7 +203,7 @@ Status MoveSetpoint(Robot& robot, const Pose& target, double speed) {
 TouchResult GuardedTouch(Robot& robot, const HostTip& host, int tip, const Eigen::Vector3d& direction, double speed,
                          double max_travel, double stop_force_n, double hold_s, double stop_latency_s) {
   TouchResult out;
-  Result<EndEffectorState> st = robot.arm->read();
+  Result<EndEffectorState> st = robot.arm->Read();
   if (!st.ok()) {
     out.status = st.status;
     return out;
@@ -217,7 +217,7 @@ TouchResult GuardedTouch(Robot& robot, const HostTip& host, int tip, const Eigen
   // Approach: one setpoint per control period; the tip is read every period (it updates at its own rate).
   double stop_at = -1.0;  // clock time at which the robot actually stops (trigger + latency)
   while (true) {
-    Result<TactileFrame> f = robot.tactile->read();
+    Result<TactileFrame> f = robot.tactile->Read();
     if (!f.ok()) {
       out.status = f.status;
       return out;
@@ -232,15 +232,15 @@ TouchResult GuardedTouch(Robot& robot, const HostTip& host, int tip, const Eigen
     if (travel >= max_travel && !out.contact) break;
     travel = std::min(max_travel, travel + speed * dt);
     sp.translation() = start.translation() + travel * dir;
-    if (Status w = robot.arm->write_setpoint(sp); !w.ok()) {
+    if (Status w = robot.arm->WriteSetpoint(sp); !w.ok()) {
       out.status = w;
       return out;
     }
-    if (Status c = robot.clock->sleep_for(dt); !c.ok()) {
+    if (Status c = robot.clock->SleepFor(dt); !c.ok()) {
       out.status = c;
       return out;
     }
-    st = robot.arm->read();
+    st = robot.arm->Read();
     if (!st.ok()) {
       out.status = st.status;
       return out;
@@ -257,11 +257,11 @@ TouchResult GuardedTouch(Robot& robot, const HostTip& host, int tip, const Eigen
   double sum = 0.0;
   int n = 0;
   while (robot.clock->now() < t_end - 1e-9) {
-    if (Status c = robot.clock->sleep_for(dt); !c.ok()) {
+    if (Status c = robot.clock->SleepFor(dt); !c.ok()) {
       out.status = c;
       return out;
     }
-    Result<TactileFrame> f = robot.tactile->read();
+    Result<TactileFrame> f = robot.tactile->Read();
     if (!f.ok()) {
       out.status = f.status;
       return out;
@@ -271,7 +271,7 @@ TouchResult GuardedTouch(Robot& robot, const HostTip& host, int tip, const Eigen
     ++n;
   }
   if (hold_s <= 0.0) {
-    Result<TactileFrame> f = robot.tactile->read();
+    Result<TactileFrame> f = robot.tactile->Read();
     if (f.ok()) out.reading = f.value.tips.at(static_cast<size_t>(tip));
   }
   out.host = host.Read(out.reading);

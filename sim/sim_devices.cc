@@ -25,7 +25,7 @@ Eigen::Matrix3d XMat(const mjData* d, int body) {
 
 }  // namespace
 
-Status SimClock::sleep_for(double seconds) {
+Status SimClock::SleepFor(double seconds) {
   if (!(seconds >= 0.0)) return {StatusCode::kInvalidArgument, "sleep_for needs seconds >= 0"};
   // Round to whole steps; a request shorter than half a step still advances one step.
   const int n = std::max(1, static_cast<int>(std::lround(seconds / world_->timestep())));
@@ -36,7 +36,7 @@ Status SimClock::sleep_for(double seconds) {
 SimEndEffector::SimEndEffector(SimWorld* world, SafetyLimits limits, GripperNames names)
     : EndEffector("sim_end_effector", limits), world_(world), names_(std::move(names)) {}
 
-Status SimEndEffector::on_configure() {
+Status SimEndEffector::OnConfigure() {
   return Lookup([&] {
     const mjModel* m = world_->model();
     const int target = world_->RequireId(mjOBJ_BODY, names_.target_mocap);
@@ -57,7 +57,7 @@ SimEndEffector::~SimEndEffector() {
   if (controller_id_ >= 0) world_->RemoveController(controller_id_);
 }
 
-Status SimEndEffector::on_activate() {
+Status SimEndEffector::OnActivate() {
   // Gravity compensation of mount + tool, applied to the mount (arm side of the F/T sensor).
   if (controller_id_ >= 0) world_->RemoveController(controller_id_);
   controller_id_ = world_->AddController([this](const mjModel* m, mjData* d) {
@@ -71,19 +71,19 @@ Status SimEndEffector::on_activate() {
       d->xfrc_applied[6 * mount_ + 3 + i] = t[i];
     }
   });
-  return EndEffector::on_activate();
+  return EndEffector::OnActivate();
 }
 
-Status SimEndEffector::on_deactivate() {
+Status SimEndEffector::OnDeactivate() {
   if (controller_id_ >= 0) world_->RemoveController(controller_id_);
   controller_id_ = -1;
   for (int i = 0; i < 6; ++i) world_->mutable_data()->xfrc_applied[6 * mount_ + i] = 0.0;
   return Status::Ok();
 }
 
-void SimEndEffector::on_recover() { on_deactivate(); }
+void SimEndEffector::OnRecover() { OnDeactivate(); }
 
-Status SimEndEffector::do_write_setpoint(const Pose& X_WE) {
+Status SimEndEffector::DoWriteSetpoint(const Pose& X_WE) {
   mjData* d = world_->mutable_data();
   const Vec3 p = X_WE.translation();
   const Quat q(X_WE.linear());
@@ -95,9 +95,9 @@ Status SimEndEffector::do_write_setpoint(const Pose& X_WE) {
   return Status::Ok();
 }
 
-Result<EndEffectorState> SimEndEffector::do_read() {
+Result<EndEffectorState> SimEndEffector::DoRead() {
   // After a divergence MuJoCo has reset the state: nothing read now would be a measurement.
-  if (world_->diverged()) return {fault("simulation diverged: " + world_->divergence()), {}};
+  if (world_->diverged()) return {Fault("simulation diverged: " + world_->divergence()), {}};
   const mjModel* m = world_->model();
   const mjData* d = world_->data();
   EndEffectorState s;
@@ -137,7 +137,7 @@ SimGripper::~SimGripper() {
   if (controller_id_ >= 0) world_->RemoveController(controller_id_);
 }
 
-Status SimGripper::on_configure() {
+Status SimGripper::OnConfigure() {
   return Lookup([&] {
     const mjModel* m = world_->model();
     tendon_ = world_->RequireId(mjOBJ_TENDON, names_.width_tendon);
@@ -160,7 +160,7 @@ Status SimGripper::on_configure() {
   });
 }
 
-Status SimGripper::on_activate() {
+Status SimGripper::OnActivate() {
   const mjData* d = world_->data();
   ref_ = d->ten_length[tendon_];
   cmd_ = GripperCommand{};  // hold the current width with the default speed and force
@@ -172,16 +172,16 @@ Status SimGripper::on_activate() {
   return Status::Ok();
 }
 
-Status SimGripper::on_deactivate() {
+Status SimGripper::OnDeactivate() {
   if (controller_id_ >= 0) world_->RemoveController(controller_id_);
   controller_id_ = -1;
   world_->mutable_data()->ctrl[actuator_] = 0.0;
   return Status::Ok();
 }
 
-void SimGripper::on_recover() { on_deactivate(); }
+void SimGripper::OnRecover() { OnDeactivate(); }
 
-Status SimGripper::do_command(const GripperCommand& cmd) {
+Status SimGripper::DoCommand(const GripperCommand& cmd) {
   cmd_ = cmd;
   // Start the reference from the measured width so a new command never jumps.
   ref_ = world_->data()->ten_length[tendon_];
@@ -213,8 +213,8 @@ void SimGripper::Control(const mjModel* m, mjData* d) {
   }
 }
 
-Result<GripperState> SimGripper::do_read() {
-  if (world_->diverged()) return {fault("simulation diverged: " + world_->divergence()), {}};
+Result<GripperState> SimGripper::DoRead() {
+  if (world_->diverged()) return {Fault("simulation diverged: " + world_->divergence()), {}};
   const mjData* d = world_->data();
   GripperState s;
   s.stamp = d->time;
@@ -235,7 +235,7 @@ std::vector<TipInfo> SimFingertips::tips() const {
   return {TipInfo{"left", "N", rate}, TipInfo{"right", "N", rate}};
 }
 
-Status SimFingertips::on_configure() {
+Status SimFingertips::OnConfigure() {
   return Lookup([&] {
     const mjModel* m = world_->model();
     const std::array<const std::string*, 2> pads{&names_.pad_left, &names_.pad_right};
@@ -254,8 +254,8 @@ Status SimFingertips::on_configure() {
   });
 }
 
-Result<TactileFrame> SimFingertips::do_read() {
-  if (world_->diverged()) return {fault("simulation diverged: " + world_->divergence()), {}};
+Result<TactileFrame> SimFingertips::DoRead() {
+  if (world_->diverged()) return {Fault("simulation diverged: " + world_->divergence()), {}};
   const mjModel* m = world_->model();
   const mjData* d = world_->data();
   TactileFrame f;

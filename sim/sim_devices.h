@@ -1,6 +1,6 @@
 // Simulated implementations of the device interfaces on a SimWorld (MuJoCo 2.2.2).
 // They read only what the corresponding real sensor would measure; ground truth is in
-// sim/ground_truth.h. All devices share one SimWorld; SimClock::sleep_for() is what advances it.
+// sim/ground_truth.h. All devices share one SimWorld; SimClock::SleepFor() is what advances it.
 #pragma once
 
 #include <array>
@@ -18,7 +18,7 @@ class SimClock : public Clock {
  public:
   explicit SimClock(SimWorld* world) : world_(world) {}
   Timestamp now() const override { return world_->time(); }
-  Status sleep_for(double seconds) override;
+  Status SleepFor(double seconds) override;
   double period() const override { return world_->timestep(); }
 
  private:
@@ -36,12 +36,12 @@ class SimEndEffector : public EndEffector {
   double period() const override { return world_->timestep(); }
 
  protected:
-  Status on_configure() override;
-  Status on_activate() override;
-  Status on_deactivate() override;
-  void on_recover() override;
-  Status do_write_setpoint(const Pose& X_WE) override;
-  Result<EndEffectorState> do_read() override;
+  Status OnConfigure() override;
+  Status OnActivate() override;
+  Status OnDeactivate() override;
+  void OnRecover() override;
+  Status DoWriteSetpoint(const Pose& X_WE) override;
+  Result<EndEffectorState> DoRead() override;
 
  private:
   SimWorld* world_;
@@ -68,12 +68,12 @@ class SimGripper : public Gripper {
   GripperInfo info() const override { return info_; }
 
  protected:
-  Status on_configure() override;
-  Status on_activate() override;
-  Status on_deactivate() override;
-  void on_recover() override;
-  Status do_command(const GripperCommand& cmd) override;
-  Result<GripperState> do_read() override;
+  Status OnConfigure() override;
+  Status OnActivate() override;
+  Status OnDeactivate() override;
+  void OnRecover() override;
+  Status DoCommand(const GripperCommand& cmd) override;
+  Result<GripperState> DoRead() override;
 
  private:
   void Control(const mjModel* m, mjData* d);
@@ -100,8 +100,8 @@ class SimFingertips : public FingertipSensor {
   std::vector<TipInfo> tips() const override;
 
  protected:
-  Status on_configure() override;
-  Result<TactileFrame> do_read() override;
+  Status OnConfigure() override;
+  Result<TactileFrame> DoRead() override;
 
  private:
   SimWorld* world_;

@@ -24,7 +24,7 @@ SimRig::SimRig(const std::string& scene_path, SimRigOptions options) {
   }
   truth_ = std::make_unique<GroundTruth>(world_.get(), options.names);
   for (Component* c : std::initializer_list<Component*>{arm_.get(), gripper_.get(), tactile_.get()}) {
-    if (Status s = c->configure(); !s.ok()) {
+    if (Status s = c->Configure(); !s.ok()) {
       throw std::runtime_error(scene_path + ": cannot configure " + c->name() + ": " + s.message());
     }
   }
@@ -40,11 +40,11 @@ SimRig::~SimRig() = default;
 Status SimRig::ActivateAll() {
   for (Component* c : std::initializer_list<Component*>{arm_.get(), gripper_.get(), tactile_.get()}) {
     if (c->state() == LifecycleState::kError) {
-      if (Status s = c->recover(); !s.ok()) return s;
-      if (Status s = c->configure(); !s.ok()) return s;
+      if (Status s = c->Recover(); !s.ok()) return s;
+      if (Status s = c->Configure(); !s.ok()) return s;
     }
     if (c->state() == LifecycleState::kInactive) {
-      if (Status s = c->activate(); !s.ok()) return s;
+      if (Status s = c->Activate(); !s.ok()) return s;
     }
   }
   return Status::Ok();
@@ -53,7 +53,7 @@ Status SimRig::ActivateAll() {
 Status SimRig::DeactivateAll() {
   for (Component* c : std::initializer_list<Component*>{arm_.get(), gripper_.get(), tactile_.get()}) {
     if (c->active()) {
-      if (Status s = c->deactivate(); !s.ok()) return s;
+      if (Status s = c->Deactivate(); !s.ok()) return s;
     }
   }
   return Status::Ok();

@@ -63,7 +63,7 @@ const std::vector<tactile::PadContact>& SimTactileFingertips::last_contacts(int 
   return contacts_[tip];
 }
 
-Status SimTactileFingertips::on_configure() {
+Status SimTactileFingertips::OnConfigure() {
   try {
     const mjModel* m = world_->model();
     const std::array<const std::string*, 2> pads{&names_.pad_left, &names_.pad_right};
@@ -95,8 +95,8 @@ Status SimTactileFingertips::on_configure() {
   return Status::Ok();
 }
 
-Status SimTactileFingertips::on_activate() {
-  // After a fault the old controller is still registered (Error skips on_deactivate): replace it.
+Status SimTactileFingertips::OnActivate() {
+  // After a fault the old controller is still registered (Error skips OnDeactivate): replace it.
   if (controller_id_ >= 0) world_->RemoveController(controller_id_);
   for (auto& model : models_) model->Reset(world_->time());
   update_count_ = 0;
@@ -105,7 +105,7 @@ Status SimTactileFingertips::on_activate() {
   return Status::Ok();
 }
 
-Status SimTactileFingertips::on_deactivate() {
+Status SimTactileFingertips::OnDeactivate() {
   if (controller_id_ >= 0) world_->RemoveController(controller_id_);
   controller_id_ = -1;
   return Status::Ok();
@@ -165,7 +165,7 @@ void SimTactileFingertips::UpdateModels() {
   ++update_count_;
 }
 
-Result<TactileFrame> SimTactileFingertips::do_read() {
+Result<TactileFrame> SimTactileFingertips::DoRead() {
   // Catch up with the latest step (the controller ran before it); at an unchanged time this only
   // re-reads the same contacts and takes no sample.
   UpdateModels();

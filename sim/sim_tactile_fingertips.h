@@ -10,7 +10,7 @@
 //   then model_k.Update(t, contacts). Torsional/rolling friction torques (condim 6) are not sensed, nor
 //   contacts that do not press on the pad face (compression ≤ 0: the pad box's edge or side touched from
 //   the side, on the real sensor its housing).
-// read() returns each model's newest sample at or before the world time (zero-order hold); `outer` is the
+// Read() returns each model's newest sample at or before the world time (zero-order hold); `outer` is the
 // summed normal force (N) on each finger link geom, as in SimFingertips.
 //
 // Geometry from the model (SimTactileOptions::geometry_from_model): the support radius r of the quadrants
@@ -22,7 +22,7 @@
 // the tip and the field (e.g. "SimTactileFingertips left tip: fsr.adc_bits = 0: expected ..."). NaN or
 // implausible contact data (non-finite numbers, a contact off the pad, a force above
 // mechanics.max_force_n) make the model's samples of that interval invalid
-// (QuadrantReading::valid = false, all quadrants 0); FingertipSensor::read() then reports kFault.
+// (QuadrantReading::valid = false, all quadrants 0); FingertipSensor::Read() then reports kFault.
 //
 // Time: the world may be reset (time going back); the models then restart unloaded at the new time.
 #pragma once
@@ -68,10 +68,10 @@ class SimTactileFingertips : public FingertipSensor {
   std::int64_t update_count() const { return update_count_; }
 
  protected:
-  Status on_configure() override;
-  Status on_activate() override;
-  Status on_deactivate() override;
-  Result<TactileFrame> do_read() override;
+  Status OnConfigure() override;
+  Status OnActivate() override;
+  Status OnDeactivate() override;
+  Result<TactileFrame> DoRead() override;
 
  private:
   // Collects the pad contacts of the current mjData and updates both models at the world time.

@@ -44,7 +44,7 @@ bool MoveFailed(const MoveResult& r, ExecutionLog* log) {
 // The largest outer-side (finger back) touch of the current tactile frame, N; -1 without a sensor.
 double OuterTouch(Robot& robot) {
   if (robot.tactile == nullptr) return -1.0;
-  Result<TactileFrame> t = robot.tactile->read();
+  Result<TactileFrame> t = robot.tactile->Read();
   if (!t.ok() || t.value.outer.empty()) return -1.0;
   double hi = 0.0;
   for (double o : t.value.outer) hi = std::max(hi, o);
@@ -52,7 +52,7 @@ double OuterTouch(Robot& robot) {
 }
 
 bool Holding(Robot& robot, const GraspPlan& plan, const ExecutionParams& p, double width_after_close, double* width) {
-  Result<GripperState> g = robot.gripper->read();
+  Result<GripperState> g = robot.gripper->Read();
   if (!g.ok()) return false;
   *width = g.value.width;
   // With touch sensing, holding is touch on both pads (or both outer sides) and jaws not closed
@@ -68,7 +68,7 @@ bool Holding(Robot& robot, const GraspPlan& plan, const ExecutionParams& p, doub
     if (g.value.width >= robot.gripper->info().max_width - p.empty_width) return false;
   }
   if (robot.tactile != nullptr) {
-    Result<TactileFrame> t = robot.tactile->read();
+    Result<TactileFrame> t = robot.tactile->Read();
     if (!t.ok()) return false;
     if (plan.close) {
       for (size_t k = 0; k < t.value.tips.size(); ++k) {
@@ -125,7 +125,7 @@ ExecutionLog ExecuteGrasp(Robot& robot, const GraspPlan& plan, const ExecutionPa
   // Via the safe plane (ExecutionParams::transfer_height): every leg starts and ends above the
   // objects except the last, which comes straight down onto the pre-grasp.
   if (p.transfer_height > 0 && pre.translation().z() < p.transfer_height) {
-    Result<EndEffectorState> now = robot.arm->read();
+    Result<EndEffectorState> now = robot.arm->Read();
     if (Failed(now.status, &log)) return log;
     std::vector<Pose> legs;
     if (now.value.X_WE.translation().z() < p.transfer_height) {

@@ -84,7 +84,7 @@ HandEyeResult CalibrateHandEye(Robot& robot, const HandEyeParams& params) {
     throw std::invalid_argument("CalibrateHandEye: the robot needs a clock, an arm and a stereo camera");
   HandEyeResult out;
   const RectifiedGeometry g = RectifiedGeometry::FromCalibration(robot.camera->calibration());
-  Result<EndEffectorState> ee = robot.arm->read();
+  Result<EndEffectorState> ee = robot.arm->Read();
   if (!ee.ok()) {
     out.error = "arm: " + ee.status.ToString();
     return out;
@@ -110,8 +110,8 @@ HandEyeResult CalibrateHandEye(Robot& robot, const HandEyeParams& params) {
       out.error = "settle: " + w.ToString();
       return out;
     }
-    Result<EndEffectorState> st = robot.arm->read();
-    Result<StereoFrame> f = robot.camera->capture();
+    Result<EndEffectorState> st = robot.arm->Read();
+    Result<StereoFrame> f = robot.camera->Capture();
     if (!st.ok() || !f.ok()) {
       out.error = "corner " + std::to_string(c) + ": " + (!st.ok() ? st.status.ToString() : f.status.ToString());
       return out;

@@ -32,7 +32,7 @@ BirthResult RunObjectBirth(Robot& robot, const StereoCalibration& calibration, c
     throw std::invalid_argument("RunObjectBirth: the robot needs a clock, an arm, a gripper and a stereo camera");
   using WallClock = std::chrono::steady_clock;
   BirthResult out;
-  Result<GripperState> g = robot.gripper->read();
+  Result<GripperState> g = robot.gripper->Read();
   if (!g.ok()) {
     out.error = "gripper: " + g.status.ToString();
     return out;
@@ -46,7 +46,7 @@ BirthResult RunObjectBirth(Robot& robot, const StereoCalibration& calibration, c
   guard.max_force = 0.0;  // the held object's weight loads the wrist; only the safety limit applies
   guard.max_touch = 0.0;
   guard.settle_timeout = 2.0;
-  Result<EndEffectorState> ee = robot.arm->read();
+  Result<EndEffectorState> ee = robot.arm->Read();
   if (!ee.ok()) {
     out.error = "arm: " + ee.status.ToString();
     return out;
@@ -73,7 +73,7 @@ BirthResult RunObjectBirth(Robot& robot, const StereoCalibration& calibration, c
   Pose X_prev = Pose::Identity(), X_first = Pose::Identity();
   for (int f = 0; f <= params.frames; ++f) {
     if (f > 0) {
-      Result<EndEffectorState> now = robot.arm->read();
+      Result<EndEffectorState> now = robot.arm->Read();
       if (!now.ok()) {
         out.error = "arm: " + now.status.ToString();
         return out;
@@ -92,9 +92,9 @@ BirthResult RunObjectBirth(Robot& robot, const StereoCalibration& calibration, c
         return out;
       }
     }
-    Result<EndEffectorState> st = robot.arm->read();
-    Result<GripperState> gs = robot.gripper->read();
-    Result<StereoFrame> frame = robot.camera->capture();
+    Result<EndEffectorState> st = robot.arm->Read();
+    Result<GripperState> gs = robot.gripper->Read();
+    Result<StereoFrame> frame = robot.camera->Capture();
     if (!st.ok() || !gs.ok() || !frame.ok()) {
       out.error = "frame " + std::to_string(f) + ": " +
                   (!st.ok()   ? st.status.ToString()

@@ -246,7 +246,7 @@ ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip&
   // the probe orientation, down to the via point, then to the start point. Guarded: a stop on the way means
   // something is in the way (the probe is unreachable from here), never a verdict on the surface.
   const Guard tg = TransferGuard(params, readout);
-  Result<EndEffectorState> now = robot.arm->read();
+  Result<EndEffectorState> now = robot.arm->Read();
   if (!now.ok()) return finish(ProbeOutcome::kFault, now.status.message());
   Eigen::Isometry3d lift = now.value.setpoint;
   lift.translation().z() = std::max(lift.translation().z(), params.safe_height);
@@ -296,7 +296,7 @@ ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip&
     return finish(ProbeOutcome::kNoContact, "");
   }
   // Stopped by a touch or the wrist: which one? Only the probe tip's own force counts as contact.
-  Result<TactileFrame> f = robot.tactile->read();
+  Result<TactileFrame> f = robot.tactile->Read();
   if (!f.ok() || static_cast<size_t>(params.tip) >= f.value.tips.size())
     return finish(ProbeOutcome::kFault, "fingertip read failed after the stop");
   rec.stop_force_n = readout.TipNewtons(f.value.tips[static_cast<size_t>(params.tip)], params.tip);
@@ -310,8 +310,8 @@ ProbeRecord ProbeMono(Robot& robot, const TouchReadout& readout, const ProbeTip&
   }
   // Contact: hold, then take the tactile sample and the pose.
   if (Status s = Wait(robot, params.hold_s); !s.ok()) return finish(ProbeOutcome::kFault, s.message());
-  f = robot.tactile->read();
-  Result<EndEffectorState> st = robot.arm->read();
+  f = robot.tactile->Read();
+  Result<EndEffectorState> st = robot.arm->Read();
   if (!f.ok() || !st.ok()) return finish(ProbeOutcome::kFault, "read failed during the hold");
   const QuadrantReading& raw = f.value.tips[static_cast<size_t>(params.tip)];
   const haptics::Quad forces =

@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 FileStereoCamera::FileStereoCamera(FileStereoCameraConfig config)
     : StereoCamera("file_stereo_camera"), config_(std::move(config)) {}
 
-Status FileStereoCamera::on_configure() {
+Status FileStereoCamera::OnConfigure() {
   if (config_.pairs.empty()) return {StatusCode::kInvalidArgument, name() + ": no image pairs given"};
   if (!(config_.frame_period > 0)) return {StatusCode::kInvalidArgument, name() + ": frame_period must be > 0"};
   try {
@@ -34,12 +34,12 @@ Status FileStereoCamera::on_configure() {
   return Status::Ok();
 }
 
-Status FileStereoCamera::on_activate() {
+Status FileStereoCamera::OnActivate() {
   next_ = 0;
   return Status::Ok();
 }
 
-Result<StereoFrame> FileStereoCamera::do_capture() {
+Result<StereoFrame> FileStereoCamera::DoCapture() {
   if (next_ >= config_.pairs.size()) {
     if (!config_.loop) return {{StatusCode::kUnavailable, name() + ": no more image pairs"}, {}};
     next_ = 0;

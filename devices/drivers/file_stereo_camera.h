@@ -1,16 +1,16 @@
 // A stereo camera that plays back image pairs from disk: the replay driver of the device layer, and
 // the way to run the perception on real photographs.
 // Contract:
-//  - configure() reads the OpenCV stereo calibration (devices/drivers/stereo_calibration_io.h) and
+//  - Configure() reads the OpenCV stereo calibration (devices/drivers/stereo_calibration_io.h) and
 //    checks that every listed image file exists; it fails (kInvalidArgument) naming the file and what
 //    is wrong, so a bad input never produces output.
-//  - capture() returns the next pair, rectified: if the calibration has no rectification, it is
+//  - Capture() returns the next pair, rectified: if the calibration has no rectification, it is
 //    computed with cv::stereoRectify (alpha 0); raw images are remapped with R1/P1 and R2/P2 unless
 //    `already_rectified` is set. An unreadable image, or one whose size differs from the other image
 //    or from the calibration, is a kFault naming the file. Timestamps are index · frame_period.
 //  - calibration() is the file's calibration with R1/R2/P1/P2/Q filled in: the rectified images
 //    follow P1/P2.
-//  - After the last pair, capture() returns kUnavailable, or starts over when `loop` is set.
+//  - After the last pair, Capture() returns kUnavailable, or starts over when `loop` is set.
 #pragma once
 
 #include <string>
@@ -39,9 +39,9 @@ class FileStereoCamera : public StereoCamera {
   int frame_count() const { return static_cast<int>(config_.pairs.size()); }
 
  protected:
-  Status on_configure() override;
-  Status on_activate() override;
-  Result<StereoFrame> do_capture() override;
+  Status OnConfigure() override;
+  Status OnActivate() override;
+  Result<StereoFrame> DoCapture() override;
 
  private:
   FileStereoCameraConfig config_;

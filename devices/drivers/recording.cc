@@ -64,8 +64,8 @@ class RecClock : public Clock {
   RecClock(Clock* inner, StreamRecorder* rec) : inner_(inner), rec_(rec) {}
   Timestamp now() const override { return inner_->now(); }
   double period() const override { return inner_->period(); }
-  Status sleep_for(double seconds) override {
-    Status s = inner_->sleep_for(seconds);
+  Status SleepFor(double seconds) override {
+    Status s = inner_->SleepFor(seconds);
     Json e = Event("clock", "sleep", s);
     e["dt"] = stream::Num(seconds);
     e["now"] = stream::Num(inner_->now());
@@ -85,19 +85,19 @@ class RecArm : public EndEffector {
   double period() const override { return inner_->period(); }
 
  protected:
-  Status do_write_setpoint(const Pose& X) override {
-    Status s = inner_->write_setpoint(X);
+  Status DoWriteSetpoint(const Pose& X) override {
+    Status s = inner_->WriteSetpoint(X);
     Json e = Event("arm", "setpoint", s);
     e["X_WE"] = stream::PoseJson(X);
     rec_->Write(std::move(e));
-    return s.code() == StatusCode::kFault ? fault(s.message()) : s;
+    return s.code() == StatusCode::kFault ? Fault(s.message()) : s;
   }
-  Result<EndEffectorState> do_read() override {
-    Result<EndEffectorState> r = inner_->read();
+  Result<EndEffectorState> DoRead() override {
+    Result<EndEffectorState> r = inner_->Read();
     Json e = Event("arm", "read", r.status);
     e["state"] = stream::EndEffectorStateJson(r.value);
     rec_->Write(std::move(e));
-    if (r.status.code() == StatusCode::kFault) r.status = fault(r.status.message());
+    if (r.status.code() == StatusCode::kFault) r.status = Fault(r.status.message());
     return r;
   }
 
@@ -112,19 +112,19 @@ class RecGripper : public Gripper {
   GripperInfo info() const override { return inner_->info(); }
 
  protected:
-  Status do_command(const GripperCommand& c) override {
-    Status s = inner_->command(c);
+  Status DoCommand(const GripperCommand& c) override {
+    Status s = inner_->Command(c);
     Json e = Event("gripper", "command", s);
     e["command"] = stream::GripperCommandJson(c);
     rec_->Write(std::move(e));
-    return s.code() == StatusCode::kFault ? fault(s.message()) : s;
+    return s.code() == StatusCode::kFault ? Fault(s.message()) : s;
   }
-  Result<GripperState> do_read() override {
-    Result<GripperState> r = inner_->read();
+  Result<GripperState> DoRead() override {
+    Result<GripperState> r = inner_->Read();
     Json e = Event("gripper", "read", r.status);
     e["state"] = stream::GripperStateJson(r.value);
     rec_->Write(std::move(e));
-    if (r.status.code() == StatusCode::kFault) r.status = fault(r.status.message());
+    if (r.status.code() == StatusCode::kFault) r.status = Fault(r.status.message());
     return r;
   }
 
@@ -139,12 +139,12 @@ class RecTactile : public FingertipSensor {
   std::vector<TipInfo> tips() const override { return inner_->tips(); }
 
  protected:
-  Result<TactileFrame> do_read() override {
-    Result<TactileFrame> r = inner_->read();
+  Result<TactileFrame> DoRead() override {
+    Result<TactileFrame> r = inner_->Read();
     Json e = Event("tactile", "read", r.status);
     e["frame"] = stream::TactileFrameJson(r.value);
     rec_->Write(std::move(e));
-    if (r.status.code() == StatusCode::kFault) r.status = fault(r.status.message());
+    if (r.status.code() == StatusCode::kFault) r.status = Fault(r.status.message());
     return r;
   }
 
@@ -159,8 +159,8 @@ class RecCamera : public StereoCamera {
   const StereoCalibration& calibration() const override { return inner_->calibration(); }
 
  protected:
-  Result<StereoFrame> do_capture() override {
-    Result<StereoFrame> r = inner_->capture();
+  Result<StereoFrame> DoCapture() override {
+    Result<StereoFrame> r = inner_->Capture();
     Json e = Event("camera", "capture", r.status);
     e["stamp_left"] = stream::Num(r.value.stamp_left);
     e["stamp_right"] = stream::Num(r.value.stamp_right);
@@ -170,7 +170,7 @@ class RecCamera : public StereoCamera {
       e["right"] = rr;
     }
     rec_->Write(std::move(e));
-    if (r.status.code() == StatusCode::kFault) r.status = fault(r.status.message());
+    if (r.status.code() == StatusCode::kFault) r.status = Fault(r.status.message());
     return r;
   }
 
@@ -207,14 +207,14 @@ void RecordingRobot::set_camera(StereoCamera* camera) {
 }
 
 Status RecordingRobot::Activate(Component& c) {
-  if (c.state() == LifecycleState::kError) c.recover();
+  if (c.state() == LifecycleState::kError) c.Recover();
   if (c.state() == LifecycleState::kActive) {
-    if (Status s = c.deactivate(); !s.ok()) return s;
+    if (Status s = c.Deactivate(); !s.ok()) return s;
   }
   if (c.state() == LifecycleState::kUnconfigured) {
-    if (Status s = c.configure(); !s.ok()) return s;
+    if (Status s = c.Configure(); !s.ok()) return s;
   }
-  return c.activate();
+  return c.Activate();
 }
 
 Status RecordingRobot::Begin(const std::string& dir) {

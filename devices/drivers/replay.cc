@@ -53,7 +53,7 @@ class ReplayClock : public Clock {
   ReplayClock(ReplaySession* s, double period, double start) : s_(s), period_(period), now_(start) {}
   Timestamp now() const override { return now_; }
   double period() const override { return period_; }
-  Status sleep_for(double seconds) override {
+  Status SleepFor(double seconds) override {
     const Json* e = s_->Take("clock", "sleep");
     if (e == nullptr) return s_->Fault();
     const double dt = stream::NumFrom(e->at("dt"), "dt");
@@ -81,21 +81,21 @@ class ReplayArm : public EndEffector {
   double period() const override { return period_; }
 
  protected:
-  Status do_write_setpoint(const Pose& X) override {
+  Status DoWriteSetpoint(const Pose& X) override {
     const Json* e = s_->Take("arm", "setpoint");
-    if (e == nullptr) return fault(s_->divergence);
+    if (e == nullptr) return Fault(s_->divergence);
     if (!(stream::PoseFrom(e->at("X_WE"), "X_WE").matrix() == X.matrix())) {
       s_->Diverge("event " + std::to_string(s_->next - 1) + ": the arm setpoint differs from the recorded one");
-      return fault(s_->divergence);
+      return Fault(s_->divergence);
     }
     Status st = stream::StatusFrom(e->at("status"));
-    return st.code() == StatusCode::kFault ? fault(st.message()) : st;
+    return st.code() == StatusCode::kFault ? Fault(st.message()) : st;
   }
-  Result<EndEffectorState> do_read() override {
+  Result<EndEffectorState> DoRead() override {
     const Json* e = s_->Take("arm", "read");
-    if (e == nullptr) return {fault(s_->divergence), {}};
+    if (e == nullptr) return {Fault(s_->divergence), {}};
     Result<EndEffectorState> r{stream::StatusFrom(e->at("status")), stream::EndEffectorStateFrom(e->at("state"))};
-    if (r.status.code() == StatusCode::kFault) r.status = fault(r.status.message());
+    if (r.status.code() == StatusCode::kFault) r.status = Fault(r.status.message());
     return r;
   }
 
@@ -113,22 +113,22 @@ class ReplayGripper : public Gripper {
   GripperInfo info() const override { return info_; }
 
  protected:
-  Status do_command(const GripperCommand& c) override {
+  Status DoCommand(const GripperCommand& c) override {
     const Json* e = s_->Take("gripper", "command");
-    if (e == nullptr) return fault(s_->divergence);
+    if (e == nullptr) return Fault(s_->divergence);
     const GripperCommand r = stream::GripperCommandFrom(e->at("command"));
     if (!(r.width == c.width && r.speed == c.speed && r.force == c.force)) {
       s_->Diverge("event " + std::to_string(s_->next - 1) + ": the gripper command differs from the recorded one");
-      return fault(s_->divergence);
+      return Fault(s_->divergence);
     }
     Status st = stream::StatusFrom(e->at("status"));
-    return st.code() == StatusCode::kFault ? fault(st.message()) : st;
+    return st.code() == StatusCode::kFault ? Fault(st.message()) : st;
   }
-  Result<GripperState> do_read() override {
+  Result<GripperState> DoRead() override {
     const Json* e = s_->Take("gripper", "read");
-    if (e == nullptr) return {fault(s_->divergence), {}};
+    if (e == nullptr) return {Fault(s_->divergence), {}};
     Result<GripperState> r{stream::StatusFrom(e->at("status")), stream::GripperStateFrom(e->at("state"))};
-    if (r.status.code() == StatusCode::kFault) r.status = fault(r.status.message());
+    if (r.status.code() == StatusCode::kFault) r.status = Fault(r.status.message());
     return r;
   }
 
@@ -145,11 +145,11 @@ class ReplayTactile : public FingertipSensor {
   std::vector<TipInfo> tips() const override { return tips_; }
 
  protected:
-  Result<TactileFrame> do_read() override {
+  Result<TactileFrame> DoRead() override {
     const Json* e = s_->Take("tactile", "read");
-    if (e == nullptr) return {fault(s_->divergence), {}};
+    if (e == nullptr) return {Fault(s_->divergence), {}};
     Result<TactileFrame> r{stream::StatusFrom(e->at("status")), stream::TactileFrameFrom(e->at("frame"))};
-    if (r.status.code() == StatusCode::kFault) r.status = fault(r.status.message());
+    if (r.status.code() == StatusCode::kFault) r.status = Fault(r.status.message());
     return r;
   }
 
@@ -165,9 +165,9 @@ class ReplayCamera : public StereoCamera {
   const StereoCalibration& calibration() const override { return calib_; }
 
  protected:
-  Result<StereoFrame> do_capture() override {
+  Result<StereoFrame> DoCapture() override {
     const Json* e = s_->Take("camera", "capture");
-    if (e == nullptr) return {fault(s_->divergence), {}};
+    if (e == nullptr) return {Fault(s_->divergence), {}};
     Result<StereoFrame> r;
     r.status = stream::StatusFrom(e->at("status"));
     r.value.stamp_left = stream::NumFrom(e->at("stamp_left"), "stamp_left");
@@ -178,10 +178,10 @@ class ReplayCamera : public StereoCamera {
         r.value.right =
             ReadImageFile((fs::path(s_->dir) / e->at("right").get<std::string>()).string(), cv::IMREAD_COLOR);
       } catch (const std::exception& err) {
-        return {fault(err.what()), {}};
+        return {Fault(err.what()), {}};
       }
     }
-    if (r.status.code() == StatusCode::kFault) r.status = fault(r.status.message());
+    if (r.status.code() == StatusCode::kFault) r.status = Fault(r.status.message());
     return r;
   }
 
@@ -249,8 +249,8 @@ ReplayRobot::~ReplayRobot() = default;
 Status ReplayRobot::Start() {
   for (Component* c : std::initializer_list<Component*>{arm_.get(), gripper_.get(), tactile_.get(), camera_.get()}) {
     if (c == nullptr) continue;
-    if (Status s = c->configure(); !s.ok()) return s;
-    if (Status s = c->activate(); !s.ok()) return s;
+    if (Status s = c->Configure(); !s.ok()) return s;
+    if (Status s = c->Activate(); !s.ok()) return s;
   }
   return Status::Ok();
 }

@@ -76,7 +76,7 @@ void RobotiqGripper::Close() {
   ctx_ = nullptr;
 }
 
-Status RobotiqGripper::on_configure() {
+Status RobotiqGripper::OnConfigure() {
   Close();
   ctx_ = modbus_new_rtu(config_.port.c_str(), config_.baud, 'N', 8, 1);
   if (ctx_ == nullptr) return {StatusCode::kInvalidArgument, name() + ": " + config_.port + ": bad line settings"};
@@ -95,7 +95,7 @@ Status RobotiqGripper::on_configure() {
 Status RobotiqGripper::Failure(const std::string& what) {
   const std::string why = what + ": " + modbus_strerror(errno);
   if (++failures_ >= config_.max_failures) {
-    return fault(config_.port + ": " + std::to_string(failures_) + " failed Modbus transactions in a row (" + why +
+    return Fault(config_.port + ": " + std::to_string(failures_) + " failed Modbus transactions in a row (" + why +
                  "): line lost");
   }
   return {StatusCode::kUnavailable, name() + ": " + why};
@@ -122,9 +122,9 @@ Result<robotiq::Status> RobotiqGripper::ReadStatus() {
   return {Status::Ok(), robotiq::DecodeStatus(regs)};
 }
 
-Status RobotiqGripper::on_activate() {
+Status RobotiqGripper::OnActivate() {
   if (ctx_ == nullptr) {
-    if (Status s = on_configure(); !s.ok()) return s;
+    if (Status s = OnConfigure(); !s.ok()) return s;
   }
   // Reset (rACT 0), then activate (rACT 1): the vendor's activation sequence.
   auto retry = [&](auto op) {
@@ -157,24 +157,24 @@ Status RobotiqGripper::on_activate() {
           name() + ": activation not complete within " + std::to_string(config_.activation_timeout) + " s"};
 }
 
-Status RobotiqGripper::on_deactivate() { return Status::Ok(); }
-Status RobotiqGripper::on_cleanup() {
+Status RobotiqGripper::OnDeactivate() { return Status::Ok(); }
+Status RobotiqGripper::OnCleanup() {
   Close();
   return Status::Ok();
 }
-Status RobotiqGripper::on_shutdown() { return on_cleanup(); }
-void RobotiqGripper::on_recover() { Close(); }
+Status RobotiqGripper::OnShutdown() { return OnCleanup(); }
+void RobotiqGripper::OnRecover() { Close(); }
 
-Status RobotiqGripper::do_command(const GripperCommand& cmd) {
+Status RobotiqGripper::DoCommand(const GripperCommand& cmd) {
   return Write(0x09, PositionRequest(cmd.width), SpeedRequest(cmd.speed), ForceRequest(cmd.force));
 }
 
-Result<GripperState> RobotiqGripper::do_read() {
+Result<GripperState> RobotiqGripper::DoRead() {
   Result<robotiq::Status> st = ReadStatus();
   if (!st.ok()) return {st.status, {}};
   const robotiq::Status& s = st.value;
-  if (s.gFLT != 0) return {fault("gripper fault code gFLT = " + std::to_string(s.gFLT)), {}};
-  if (s.gSTA != 3) return {fault("activation lost (gSTA = " + std::to_string(s.gSTA) + ")"), {}};
+  if (s.gFLT != 0) return {Fault("gripper fault code gFLT = " + std::to_string(s.gFLT)), {}};
+  if (s.gSTA != 3) return {Fault("activation lost (gSTA = " + std::to_string(s.gSTA) + ")"), {}};
   GripperState out;
   out.stamp = Since();
   out.width = Width(s.gPO);

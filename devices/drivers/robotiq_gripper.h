@@ -11,11 +11,11 @@
 // force requests 0..255 map linearly onto the configured ranges.
 //
 // Contract
-//  - configure() opens the line (a missing port fails naming it); activate() resets and activates the
+//  - Configure() opens the line (a missing port fails naming it); Activate() resets and activates the
 //    gripper and waits up to activation_timeout for gSTA = 3 (kTimeout otherwise).
-//  - command() goes through Gripper::command, so the device layer's range and safety checks apply
+//  - Command() goes through Gripper::command, so the device layer's range and safety checks apply
 //    before anything is written; the request is rounded to the nearest step.
-//  - read() polls the status registers: width from gPO, moving = gGTO and gOBJ = 0, stalled = gOBJ 1
+//  - Read() polls the status registers: width from gPO, moving = gGTO and gOBJ = 0, stalled = gOBJ 1
 //    or 2, the rate from consecutive reads, the stamp in seconds since activation.
 //  - Faults (the device goes to Error; recover + configure + activate reconnects): a gripper fault
 //    code gFLT != 0 (named in the message), max_failures consecutive failed transactions (a lost or
@@ -65,14 +65,14 @@ class RobotiqGripper : public Gripper {
   int ForceRequest(double force) const;
 
  protected:
-  Status on_configure() override;
-  Status on_activate() override;
-  Status on_deactivate() override;
-  Status on_cleanup() override;
-  Status on_shutdown() override;
-  void on_recover() override;
-  Status do_command(const GripperCommand& cmd) override;
-  Result<GripperState> do_read() override;
+  Status OnConfigure() override;
+  Status OnActivate() override;
+  Status OnDeactivate() override;
+  Status OnCleanup() override;
+  Status OnShutdown() override;
+  void OnRecover() override;
+  Status DoCommand(const GripperCommand& cmd) override;
+  Result<GripperState> DoRead() override;
 
  private:
   Status Write(int action, int pr, int sp, int fr);

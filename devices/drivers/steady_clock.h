@@ -1,4 +1,4 @@
-// The Clock of a real rig: now() is the monotonic wall clock (s since construction), sleep_for()
+// The Clock of a real rig: now() is the monotonic wall clock (s since construction), SleepFor()
 // sleeps, period() is the control period the arm driver expects setpoints at.
 #pragma once
 
@@ -15,7 +15,7 @@ class SteadyClock : public Clock {
   Timestamp now() const override {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
   }
-  Status sleep_for(double seconds) override {
+  Status SleepFor(double seconds) override {
     if (!(seconds >= 0.0)) return {StatusCode::kInvalidArgument, "sleep_for: negative or NaN duration"};
     std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
     return Status::Ok();

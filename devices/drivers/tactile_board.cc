@@ -25,7 +25,7 @@ TactileBoardStats SerialTactileBoard::stats() const {
   return {parser_.stats(), seq_gaps_};
 }
 
-Status SerialTactileBoard::on_configure() {
+Status SerialTactileBoard::OnConfigure() {
   if (config_.tips.empty() || config_.tips.size() > tactile_board::kMaxTips) {
     return {StatusCode::kInvalidArgument, name() + ": tips: expected 1..30 names"};
   }
@@ -40,7 +40,7 @@ Status SerialTactileBoard::on_configure() {
   return Status::Ok();
 }
 
-Status SerialTactileBoard::on_activate() {
+Status SerialTactileBoard::OnActivate() {
   if (!port_.is_open()) {
     try {
       port_.Open(config_.port, config_.baud);
@@ -77,22 +77,22 @@ Status SerialTactileBoard::on_activate() {
                                     (bad_frame_.empty() ? "" : " (" + bad_frame_ + ")")};
 }
 
-Status SerialTactileBoard::on_deactivate() {
+Status SerialTactileBoard::OnDeactivate() {
   StopReader();
   return Status::Ok();
 }
 
-Status SerialTactileBoard::on_cleanup() {
+Status SerialTactileBoard::OnCleanup() {
   StopReader();
   port_.Close();
   return Status::Ok();
 }
 
-Status SerialTactileBoard::on_shutdown() { return on_cleanup(); }
+Status SerialTactileBoard::OnShutdown() { return OnCleanup(); }
 
-void SerialTactileBoard::on_recover() {
+void SerialTactileBoard::OnRecover() {
   StopReader();
-  port_.Close();  // reopened by configure(): the board may have come back on a new line
+  port_.Close();  // reopened by Configure(): the board may have come back on a new line
 }
 
 void SerialTactileBoard::StopReader() {
@@ -138,15 +138,15 @@ void SerialTactileBoard::ReaderLoop() {
   }
 }
 
-Result<TactileFrame> SerialTactileBoard::do_read() {
+Result<TactileFrame> SerialTactileBoard::DoRead() {
   std::lock_guard<std::mutex> lock(mu_);
-  if (line_lost_) return {fault(config_.port + ": connection lost"), {}};
-  if (!bad_frame_.empty()) return {fault(bad_frame_), {}};
+  if (line_lost_) return {Fault(config_.port + ": connection lost"), {}};
+  if (!bad_frame_.empty()) return {Fault(bad_frame_), {}};
   const double silent = std::chrono::duration<double>(Steady::now() - last_valid_).count();
   if (!have_frame_ || silent > config_.watchdog) {
     std::ostringstream why;
     why << "watchdog: no valid frame for " << silent << " s (limit " << config_.watchdog << " s)";
-    return {fault(why.str()), {}};
+    return {Fault(why.str()), {}};
   }
   TactileFrame out;
   out.stamp = latest_time_;

@@ -3,14 +3,14 @@
 // streamed by the board at its sample rate (the FSR electronics sample at 10 Hz).
 //
 // Contract
-//  - configure() opens the port (termios, raw 8N1); a missing or non-tty path fails naming it.
-//  - activate() starts a reader thread and waits up to first_frame_timeout for a valid frame with
+//  - Configure() opens the port (termios, raw 8N1); a missing or non-tty path fails naming it.
+//  - Activate() starts a reader thread and waits up to first_frame_timeout for a valid frame with
 //    the configured number of tips; without one it fails (kTimeout) and the device stays inactive.
-//  - read() returns the newest valid frame: counts as doubles (TipInfo::unit "counts"), the outer
+//  - Read() returns the newest valid frame: counts as doubles (TipInfo::unit "counts"), the outer
 //    channels multiplied by outer_newtons_per_count, and the board time (since activation, s; wraps
 //    of the 32-bit microsecond counter are unwrapped). A count above adc_max marks its tip invalid,
 //    which the device layer turns into a fault.
-//  - Watchdog and faults (the device goes to Error; recover() then configure() and activate() to
+//  - Watchdog and faults (the device goes to Error; Recover() then Configure() and Activate() to
 //    reconnect): no valid frame for `watchdog` seconds (a stalled or silent stream), a lost line
 //    (hang-up, EIO), or a frame with a different tip count.
 //  - Dropped or corrupted bytes cost the frames they hit (counted in stats(), never delivered);
@@ -38,7 +38,7 @@ struct TactileBoardConfig {
   int adc_max = 1023;                                 // largest plausible count (10-bit ADC)
   double outer_newtons_per_count = 0.0;               // outer channels → N (0: the board has none)
   double watchdog = 0.35;                             // s without a valid frame → fault (3.5 periods at 10 Hz)
-  double first_frame_timeout = 1.0;                   // s, in activate()
+  double first_frame_timeout = 1.0;                   // s, in Activate()
 };
 
 struct TactileBoardStats {
@@ -54,13 +54,13 @@ class SerialTactileBoard : public FingertipSensor {
   TactileBoardStats stats() const;
 
  protected:
-  Status on_configure() override;
-  Status on_activate() override;
-  Status on_deactivate() override;
-  Status on_cleanup() override;
-  Status on_shutdown() override;
-  void on_recover() override;
-  Result<TactileFrame> do_read() override;
+  Status OnConfigure() override;
+  Status OnActivate() override;
+  Status OnDeactivate() override;
+  Status OnCleanup() override;
+  Status OnShutdown() override;
+  void OnRecover() override;
+  Result<TactileFrame> DoRead() override;
 
  private:
   using Steady = std::chrono::steady_clock;

@@ -19,7 +19,7 @@ double MonotonicSeconds() {
 VideoStereoCamera::VideoStereoCamera(VideoStereoCameraConfig config, std::string name)
     : StereoCamera(std::move(name)), config_(std::move(config)) {}
 
-Status VideoStereoCamera::on_configure() {
+Status VideoStereoCamera::OnConfigure() {
   sbs_ = !config_.side_by_side.empty();
   if (sbs_ == (!config_.left.empty() || !config_.right.empty())) {
     return {StatusCode::kInvalidArgument, name() + ": give either left and right, or side_by_side"};
@@ -54,7 +54,7 @@ Status VideoStereoCamera::on_configure() {
   return Status::Ok();
 }
 
-Status VideoStereoCamera::on_activate() { return OpenSources(); }
+Status VideoStereoCamera::OnActivate() { return OpenSources(); }
 
 Status VideoStereoCamera::OpenSources() {
   // (Re)open the sources so a file plays from its start and a device from now.
@@ -78,7 +78,7 @@ Status VideoStereoCamera::OpenSources() {
   return Status::Ok();
 }
 
-Status VideoStereoCamera::on_cleanup() {
+Status VideoStereoCamera::OnCleanup() {
   left_.cap.release();
   right_.cap.release();
   return Status::Ok();
@@ -101,7 +101,7 @@ Status VideoStereoCamera::CheckSize(const cv::Mat& m, const std::string& what) c
                                   std::to_string(calibration_.image_size.height) + " BGR"};
 }
 
-Result<StereoFrame> VideoStereoCamera::do_capture() {
+Result<StereoFrame> VideoStereoCamera::DoCapture() {
   StereoFrame f;
   cv::Mat l, r;
   if (sbs_) {

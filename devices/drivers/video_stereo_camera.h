@@ -2,10 +2,10 @@
 // such as /dev/video0 and /dev/video2), or one side-by-side source (left half | right half).
 //
 // Contract
-//  - configure() reads the calibration (the file `testbed calibrate` writes; stereo_calibration_io.h),
+//  - Configure() reads the calibration (the file `testbed calibrate` writes; stereo_calibration_io.h),
 //    opens the sources and checks their frame size against it (each half of a side-by-side frame);
 //    any failure is kInvalidArgument naming the source or file.
-//  - capture() returns one pair, rectified as FileStereoCamera does (cv::stereoRectify with alpha 0
+//  - Capture() returns one pair, rectified as FileStereoCamera does (cv::stereoRectify with alpha 0
 //    when the file has no rectification; no remap when `already_rectified`).
 //  - Timestamps: a file's frame has its presentation time (CAP_PROP_POS_MSEC, s); a live device's
 //    frame the host's monotonic time at grab() (s since activation). Side-by-side halves share one.
@@ -41,10 +41,10 @@ class VideoStereoCamera : public StereoCamera {
   const StereoCalibration& calibration() const override { return calibration_; }
 
  protected:
-  Status on_configure() override;
-  Status on_activate() override;
-  Status on_cleanup() override;
-  Result<StereoFrame> do_capture() override;
+  Status OnConfigure() override;
+  Status OnActivate() override;
+  Status OnCleanup() override;
+  Result<StereoFrame> DoCapture() override;
 
  private:
   struct Source {

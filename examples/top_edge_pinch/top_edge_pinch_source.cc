@@ -29,7 +29,7 @@ class TopEdgePinchSource : public RobotGraspSource {
 
   std::vector<PlannedGrasp> Plan(Robot& robot) override {
     if (robot.camera == nullptr) throw std::runtime_error("top_edge_pinch: the robot has no stereo camera");
-    const Result<StereoFrame> frame = robot.camera->capture();
+    const Result<StereoFrame> frame = robot.camera->Capture();
     if (!frame.ok()) throw std::runtime_error("top_edge_pinch: capture failed: " + frame.status.ToString());
     const StereoCalibration& calib = robot.camera->calibration();
     if (front_end_ == nullptr) {  // made once, from the camera's own calibration

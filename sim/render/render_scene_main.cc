@@ -8,7 +8,7 @@
 // --realism realistic passes the images through the camera's realism stage (docs/realistic_renders.md)
 // with trial seed --realism-seed (default 0); depth, segmentation and calibration stay clean.
 // SCENE is an MJCF path, or a name under models/scenes/ ("cup" or "cup.xml"). Writes
-//   PREFIX_left.png, PREFIX_right.png       the camera images (8-bit BGR, as capture() returns them)
+//   PREFIX_left.png, PREFIX_right.png       the camera images (8-bit BGR, as Capture() returns them)
 //   PREFIX_depth_left.png                   false-colour depth of the left view: red = nearest, blue =
 //                                           0.8 m further or more, black = nothing
 //   PREFIX_depth_left_mm.png                16-bit depth in millimetres (0 = nothing within the far plane)
@@ -118,11 +118,11 @@ int main(int argc, char** argv) {
     }
     tb::SimStereoCamera camera(*world, options);
     const auto t0 = std::chrono::steady_clock::now();
-    if (tb::Status s = camera.configure(); !s.ok()) throw std::runtime_error(s.ToString());
-    if (tb::Status s = camera.activate(); !s.ok()) throw std::runtime_error(s.ToString());
+    if (tb::Status s = camera.Configure(); !s.ok()) throw std::runtime_error(s.ToString());
+    if (tb::Status s = camera.Activate(); !s.ok()) throw std::runtime_error(s.ToString());
     camera.ReseedRealism(realism_seed);
     const auto t1 = std::chrono::steady_clock::now();
-    tb::Result<tb::StereoFrame> frame = camera.capture();
+    tb::Result<tb::StereoFrame> frame = camera.Capture();
     if (!frame.ok()) throw std::runtime_error(frame.status.ToString());
     const auto t2 = std::chrono::steady_clock::now();
     tb::Result<tb::StereoTruth> truth = camera.RenderTruth();

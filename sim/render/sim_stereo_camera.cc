@@ -34,7 +34,7 @@ SimStereoCamera::SimStereoCamera(const SimWorld& world, SimStereoCameraOptions o
 
 SimStereoCamera::~SimStereoCamera() = default;
 
-Status SimStereoCamera::on_configure() {
+Status SimStereoCamera::OnConfigure() {
   try {
     renderer_ = std::make_unique<MujocoRenderer>(world_.model(), world_.path(), options_.render);
   } catch (const std::exception& e) {
@@ -43,17 +43,17 @@ Status SimStereoCamera::on_configure() {
   return Status::Ok();
 }
 
-Status SimStereoCamera::on_cleanup() {
+Status SimStereoCamera::OnCleanup() {
   renderer_.reset();
   return Status::Ok();
 }
 
-Status SimStereoCamera::on_shutdown() {
+Status SimStereoCamera::OnShutdown() {
   renderer_.reset();
   return Status::Ok();
 }
 
-Result<StereoFrame> SimStereoCamera::do_capture() {
+Result<StereoFrame> SimStereoCamera::DoCapture() {
   if (!renderer_) return {{StatusCode::kFault, name() + ": no renderer (not configured)"}, {}};
   StereoFrame frame;
   try {
@@ -68,7 +68,7 @@ Result<StereoFrame> SimStereoCamera::do_capture() {
       ++realism_frame_;
     }
   } catch (const std::exception& e) {
-    return {fault(std::string("render failed: ") + e.what()), {}};
+    return {Fault(std::string("render failed: ") + e.what()), {}};
   }
   frame.stamp_left = frame.stamp_right = world_.time();
   return {Status::Ok(), std::move(frame)};
@@ -82,7 +82,7 @@ void SimStereoCamera::ReseedRealism(uint64_t trial_seed, uint64_t first_frame) {
 
 Result<StereoTruth> SimStereoCamera::RenderTruth() {
   if (!renderer_) {
-    return {{StatusCode::kNotActive, name() + ": ground truth needs a configured camera (call configure())"}, {}};
+    return {{StatusCode::kNotActive, name() + ": ground truth needs a configured camera (call Configure())"}, {}};
   }
   StereoTruth t;
   try {

@@ -1,17 +1,17 @@
 // The simulated stereo camera: tb::StereoCamera on a SimWorld's two model cameras.
 //
-// capture() renders the world's CURRENT state (it never steps), left then right; both stamps are the
+// Capture() renders the world's CURRENT state (it never steps), left then right; both stamps are the
 // simulation time. calibration() is derived from the model's camera poses and fovy at construction
 // (see camera_model.h for the conventions), in OpenCV's format, rectification included.
 // RenderTruth() gives per-pixel metric depth and geom/body ids of both views: ground truth for SCORING
 // perception, never an input to it.
 //
 // Lifecycle: the constructor validates (camera names, fixed cameras, size vs the off-screen buffer) and
-// throws std::runtime_error / tb::MujocoError naming the model file; configure() creates the GL context
-// (fails with the back-end's reason); cleanup() releases it. The world must outlive the camera.
+// throws std::runtime_error / tb::MujocoError naming the model file; Configure() creates the GL context
+// (fails with the back-end's reason); Cleanup() releases it. The world must outlive the camera.
 //
 // Image realism (options.realism, default OFF; image_realism_params.h, docs/realistic_renders.md): when
-// enabled, capture() passes each rendered image through ApplyImageRealism (exposure of the trial, PSF,
+// enabled, Capture() passes each rendered image through ApplyImageRealism (exposure of the trial, PSF,
 // shot + read noise) and the renderer adds the realism's shadows / MSAA to options.render. The noise of
 // frame f of view v comes from (realism.seed, trial seed, f, v): ReseedRealism(trial) sets the trial
 // seed (the exposure draw with it) and restarts the frame counter. RenderTruth() stays clean.
@@ -59,7 +59,7 @@ class SimStereoCamera : public StereoCamera {
   MujocoRenderer* renderer() { return renderer_.get(); }
 
   // Ground truth for scoring only: renders depth + segmentation of both views of the current state.
-  // Works when configured (Inactive or Active); kNotActive before configure(), kFault if rendering fails.
+  // Works when configured (Inactive or Active); kNotActive before Configure(), kFault if rendering fails.
   Result<StereoTruth> RenderTruth();
 
   // Starts a trial for the realism stage: its exposure draw and noise streams follow from trial_seed;
@@ -69,10 +69,10 @@ class SimStereoCamera : public StereoCamera {
   const ExposureDraw& realism_exposure() const { return exposure_; }
 
  protected:
-  Status on_configure() override;
-  Status on_cleanup() override;
-  Status on_shutdown() override;
-  Result<StereoFrame> do_capture() override;
+  Status OnConfigure() override;
+  Status OnCleanup() override;
+  Status OnShutdown() override;
+  Result<StereoFrame> DoCapture() override;
 
  private:
   const SimWorld& world_;

@@ -14,7 +14,7 @@ namespace tb::testing {
 class MockClock : public Clock {
  public:
   Timestamp now() const override { return t_; }
-  Status sleep_for(double s) override {
+  Status SleepFor(double s) override {
     const int n = std::max(1, static_cast<int>(std::lround(s / dt_)));
     for (int i = 0; i < n; ++i) {
       t_ += dt_;
@@ -41,13 +41,13 @@ class MockArm : public EndEffector {
   const Clock* clock = nullptr;  // device time for the readings (0 without)
 
  protected:
-  Status do_write_setpoint(const Pose& X) override {
+  Status DoWriteSetpoint(const Pose& X) override {
     max_step = std::max(max_step, (X.translation() - X_.translation()).norm());
     X_ = X;
     ++setpoints;
     return Status::Ok();
   }
-  Result<EndEffectorState> do_read() override {
+  Result<EndEffectorState> DoRead() override {
     EndEffectorState s;
     s.stamp = clock != nullptr ? clock->now() : 0.0;
     s.X_WE = X_;
@@ -73,12 +73,12 @@ class MockGripper : public Gripper {
   }
 
  protected:
-  Status do_command(const GripperCommand& c) override {
+  Status DoCommand(const GripperCommand& c) override {
     cmd = c;
     moving_ = true;
     return Status::Ok();
   }
-  Result<GripperState> do_read() override {
+  Result<GripperState> DoRead() override {
     GripperState s;
     s.width = width;
     s.target_width = cmd.width;

@@ -15,10 +15,10 @@ struct Rig {
   Rig() {
     arm.X_.translation() = tb::Vec3(0, 0, 0.5);
     arm.clock = &clock;
-    REQUIRE(arm.configure().ok());
-    REQUIRE(arm.activate().ok());
-    REQUIRE(gripper.configure().ok());
-    REQUIRE(gripper.activate().ok());
+    REQUIRE(arm.Configure().ok());
+    REQUIRE(arm.Activate().ok());
+    REQUIRE(gripper.Configure().ok());
+    REQUIRE(gripper.Activate().ok());
     clock.on_tick = [this](double dt) { gripper.Tick(dt); };
     robot.clock = &clock;
     robot.arm = &arm;

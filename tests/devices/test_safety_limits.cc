@@ -26,17 +26,17 @@ TEST_CASE("end effector refuses setpoints outside the workspace or too fast, sen
   tb::SafetyLimits lim;
   lim.max_linear_speed = 0.1;
   tb::testing::MockArm arm(lim);
-  REQUIRE(arm.configure().ok());
-  REQUIRE(arm.write_setpoint(At(0, 0, 0)).code() == StatusCode::kNotActive);
-  REQUIRE(arm.activate().ok());
+  REQUIRE(arm.Configure().ok());
+  REQUIRE(arm.WriteSetpoint(At(0, 0, 0)).code() == StatusCode::kNotActive);
+  REQUIRE(arm.Activate().ok());
   // One period at 0.1 m/s allows 0.2 mm (+10% slack).
-  CHECK(arm.write_setpoint(At(0.0002, 0, 0)).ok());
+  CHECK(arm.WriteSetpoint(At(0.0002, 0, 0)).ok());
   const int sent = arm.setpoints;
-  CHECK(arm.write_setpoint(At(0.0010, 0, 0)).code() == StatusCode::kLimitExceeded);
-  CHECK(arm.write_setpoint(At(5.0, 0, 0)).code() == StatusCode::kLimitExceeded);
+  CHECK(arm.WriteSetpoint(At(0.0010, 0, 0)).code() == StatusCode::kLimitExceeded);
+  CHECK(arm.WriteSetpoint(At(5.0, 0, 0)).code() == StatusCode::kLimitExceeded);
   tb::Pose nan = At(0, 0, 0);
   nan.translation().x() = std::nan("");
-  CHECK(arm.write_setpoint(nan).code() == StatusCode::kInvalidArgument);
+  CHECK(arm.WriteSetpoint(nan).code() == StatusCode::kInvalidArgument);
   CHECK(arm.setpoints == sent);
   CHECK(arm.X_.translation().x() == Approx(0.0002));
 }
@@ -45,13 +45,13 @@ TEST_CASE("end effector refuses setpoint rotations faster than the limit", "[dev
   tb::SafetyLimits lim;
   lim.max_angular_speed = 1.0;  // rad/s -> 2 mrad per period
   tb::testing::MockArm arm(lim);
-  REQUIRE(arm.configure().ok());
-  REQUIRE(arm.activate().ok());
+  REQUIRE(arm.Configure().ok());
+  REQUIRE(arm.Activate().ok());
   tb::Pose X = At(0, 0, 0);
   X.linear() = Eigen::AngleAxisd(0.0015, tb::Vec3::UnitZ()).toRotationMatrix();
-  CHECK(arm.write_setpoint(X).ok());
+  CHECK(arm.WriteSetpoint(X).ok());
   X.linear() = Eigen::AngleAxisd(0.02, tb::Vec3::UnitZ()).toRotationMatrix();
-  CHECK(arm.write_setpoint(X).code() == StatusCode::kLimitExceeded);
+  CHECK(arm.WriteSetpoint(X).code() == StatusCode::kLimitExceeded);
 }
 
 TEST_CASE("gripper refuses force, speed and width outside limits", "[devices]") {
@@ -59,16 +59,16 @@ TEST_CASE("gripper refuses force, speed and width outside limits", "[devices]") 
   lim.max_grip_force = 30;
   lim.max_finger_speed = 0.1;
   tb::testing::MockGripper g(lim);
-  REQUIRE(g.configure().ok());
-  CHECK(g.command({0.05, 0.05, 10}).code() == StatusCode::kNotActive);
-  REQUIRE(g.activate().ok());
-  CHECK(g.command({0.05, 0.05, 10}).ok());
-  CHECK(g.command({0.05, 0.05, 31}).code() == StatusCode::kLimitExceeded);
-  CHECK(g.command({0.05, 0.11, 10}).code() == StatusCode::kLimitExceeded);
-  CHECK(g.command({0.12, 0.05, 10}).code() == StatusCode::kInvalidArgument);
-  CHECK(g.command({-0.01, 0.05, 10}).code() == StatusCode::kInvalidArgument);
-  CHECK(g.command({0.05, 0.0, 10}).code() == StatusCode::kInvalidArgument);
-  CHECK(g.command({0.05, 0.05, std::nan("")}).code() == StatusCode::kInvalidArgument);
+  REQUIRE(g.Configure().ok());
+  CHECK(g.Command({0.05, 0.05, 10}).code() == StatusCode::kNotActive);
+  REQUIRE(g.Activate().ok());
+  CHECK(g.Command({0.05, 0.05, 10}).ok());
+  CHECK(g.Command({0.05, 0.05, 31}).code() == StatusCode::kLimitExceeded);
+  CHECK(g.Command({0.05, 0.11, 10}).code() == StatusCode::kLimitExceeded);
+  CHECK(g.Command({0.12, 0.05, 10}).code() == StatusCode::kInvalidArgument);
+  CHECK(g.Command({-0.01, 0.05, 10}).code() == StatusCode::kInvalidArgument);
+  CHECK(g.Command({0.05, 0.0, 10}).code() == StatusCode::kInvalidArgument);
+  CHECK(g.Command({0.05, 0.05, std::nan("")}).code() == StatusCode::kInvalidArgument);
   CHECK(g.cmd.force == 10);  // the last accepted command is still in force
 }
 
@@ -78,15 +78,15 @@ TEST_CASE("several setpoints within one period share one period's speed allowanc
   tb::testing::MockClock clock;
   tb::testing::MockArm arm(lim);
   arm.clock = &clock;
-  REQUIRE(arm.configure().ok());
-  REQUIRE(arm.activate().ok());
+  REQUIRE(arm.Configure().ok());
+  REQUIRE(arm.Activate().ok());
   // Ten 0.1 mm steps without the clock advancing: the third already exceeds 0.22 mm from the start.
   int accepted = 0;
-  for (int i = 1; i <= 10; ++i) accepted += arm.write_setpoint(At(0.0001 * i, 0, 0)).ok();
+  for (int i = 1; i <= 10; ++i) accepted += arm.WriteSetpoint(At(0.0001 * i, 0, 0)).ok();
   CHECK(accepted == 2);
   // Once time passes, motion at the limit is accepted again.
-  REQUIRE(clock.sleep_for(0.002).ok());
-  CHECK(arm.write_setpoint(At(0.0002 + 0.0002, 0, 0)).ok());
+  REQUIRE(clock.SleepFor(0.002).ok());
+  CHECK(arm.WriteSetpoint(At(0.0002 + 0.0002, 0, 0)).ok());
 }
 
 TEST_CASE("above the force limit only setpoints that back away are accepted", "[devices]") {
@@ -97,10 +97,10 @@ TEST_CASE("above the force limit only setpoints that back away are accepted", "[
   arm.X_.translation() = tb::Vec3(0, 0, 0.3);
   arm.wall_z = 0.31;     // the arm is 1 cm into a wall below it...
   arm.stiffness = 5000;  // ...so the wall pushes up with 50 N (> 40 N)
-  REQUIRE(arm.configure().ok());
-  REQUIRE(arm.activate().ok());
-  REQUIRE(clock.sleep_for(0.002).ok());
-  CHECK(arm.write_setpoint(At(0, 0, 0.2999)).code() == StatusCode::kLimitExceeded);    // pushing further in
-  CHECK(arm.write_setpoint(At(0.0001, 0, 0.3)).code() == StatusCode::kLimitExceeded);  // sideways
-  CHECK(arm.write_setpoint(At(0, 0, 0.3001)).ok());                                    // backing out
+  REQUIRE(arm.Configure().ok());
+  REQUIRE(arm.Activate().ok());
+  REQUIRE(clock.SleepFor(0.002).ok());
+  CHECK(arm.WriteSetpoint(At(0, 0, 0.2999)).code() == StatusCode::kLimitExceeded);    // pushing further in
+  CHECK(arm.WriteSetpoint(At(0.0001, 0, 0.3)).code() == StatusCode::kLimitExceeded);  // sideways
+  CHECK(arm.WriteSetpoint(At(0, 0, 0.3001)).ok());                                    // backing out
 }

@@ -121,7 +121,7 @@ TEST_CASE("the wrist wrench matches the contact force the table exerts on the gr
   REQUIRE(tb::MoveLinear(r, above, 0.2, NoGuard()).stop == tb::MoveStop::kReached);
   REQUIRE(tb::Wait(r, 0.3).ok());
   // Free space, at rest: tool compensation leaves (almost) nothing.
-  tb::Result<tb::EndEffectorState> free = r.arm->read();
+  tb::Result<tb::EndEffectorState> free = r.arm->Read();
   REQUIRE(free.ok());
   CHECK(free.value.wrench.force.norm() < 0.05);
   // Press: the setpoint 3 mm into the table.
@@ -129,7 +129,7 @@ TEST_CASE("the wrist wrench matches the contact force the table exerts on the gr
   g.settle_timeout = 0.2;
   tb::MoveLinear(r, TopDown(tb::Vec3(0.3, -0.25, 0.012), tb::Vec3(0, 1, 0)), 0.03, g);
   REQUIRE(tb::Wait(r, 0.3).ok());
-  const tb::Result<tb::EndEffectorState> s = r.arm->read();
+  const tb::Result<tb::EndEffectorState> s = r.arm->Read();
   REQUIRE(s.ok());
   const mjModel* m = rig.world().model();
   const int mount = rig.world().RequireId(mjOBJ_BODY, "gripper_mount");
@@ -179,7 +179,7 @@ TEST_CASE("fingertip quadrants sum to the pad's contact force and centre on a ce
   REQUIRE(tb::MoveLinear(r, grasp, 0.05, tb::Guard{}).stop == tb::MoveStop::kReached);
   REQUIRE(tb::GripperMoveAndWait(r, {0.0, 0.05, 15}).status.ok());
   REQUIRE(tb::Wait(r, 0.2).ok());
-  const tb::Result<tb::TactileFrame> t = r.tactile->read();
+  const tb::Result<tb::TactileFrame> t = r.tactile->Read();
   REQUIRE(t.ok());
   REQUIRE(t.value.tips.size() == 2);
   const mjModel* m = rig.world().model();
@@ -213,9 +213,9 @@ TEST_CASE("after a divergence the devices fault, and a reset restores them exact
   CHECK_THAT(fresh, WithinAbs(0.05, 0.01));
 
   rig.world().mutable_data()->qvel[0] = std::nan("");
-  CHECK(r.clock->sleep_for(0.01).code() == tb::StatusCode::kFault);
-  CHECK(r.arm->read().status.code() == tb::StatusCode::kFault);
-  CHECK(r.gripper->read().status.code() == tb::StatusCode::kFault);
+  CHECK(r.clock->SleepFor(0.01).code() == tb::StatusCode::kFault);
+  CHECK(r.arm->Read().status.code() == tb::StatusCode::kFault);
+  CHECK(r.gripper->Read().status.code() == tb::StatusCode::kFault);
   CHECK(r.arm->state() == tb::LifecycleState::kError);
   CHECK(r.gripper->state() == tb::LifecycleState::kError);
 

@@ -31,12 +31,12 @@ class OpeningGripper : public tb::Gripper {
   bool at_stop() const { return open_stop > 0 && width >= open_stop - 1e-9; }
 
  protected:
-  tb::Status do_command(const tb::GripperCommand& c) override {
+  tb::Status DoCommand(const tb::GripperCommand& c) override {
     cmd_ = c;
     moving_ = true;
     return tb::Status::Ok();
   }
-  tb::Result<tb::GripperState> do_read() override {
+  tb::Result<tb::GripperState> DoRead() override {
     tb::GripperState s;
     s.width = width;
     s.target_width = cmd_.width;
@@ -58,7 +58,7 @@ class SideTactile : public tb::FingertipSensor {
   std::array<double, 2> outer_at_stop{0.0, 0.0};
 
  protected:
-  tb::Result<tb::TactileFrame> do_read() override {
+  tb::Result<tb::TactileFrame> DoRead() override {
     tb::TactileFrame f;
     f.tips.assign(2, tb::QuadrantReading{});
     f.outer = {0.0, 0.0};
@@ -80,8 +80,8 @@ struct Rig {
     arm.X_.translation() = tb::Vec3(0, 0, 0.5);
     arm.clock = &clock;
     for (tb::Component* c : std::initializer_list<tb::Component*>{&arm, &gripper, &tactile}) {
-      REQUIRE(c->configure().ok());
-      REQUIRE(c->activate().ok());
+      REQUIRE(c->Configure().ok());
+      REQUIRE(c->Activate().ok());
     }
     clock.on_tick = [this](double dt) { gripper.Tick(dt); };
     robot.clock = &clock;

@@ -27,7 +27,7 @@ class FailingTactile : public tb::FingertipSensor {
   int setpoints_at_fault = -1;  // the arm's setpoint count when the fault was reported
 
  protected:
-  tb::Result<tb::TactileFrame> do_read() override {
+  tb::Result<tb::TactileFrame> DoRead() override {
     tb::TactileFrame f;
     f.stamp = clock_->now();
     f.tips.assign(2, tb::QuadrantReading{});
@@ -35,7 +35,7 @@ class FailingTactile : public tb::FingertipSensor {
     if (gripper_->width <= gripper_->object_width + 1e-9) f.tips[0].q[0] = f.tips[1].q[0] = 1.0;
     if (mode != Mode::kNone && clock_->now() >= fail_at) {
       if (setpoints_at_fault < 0) setpoints_at_fault = arm_->setpoints;
-      if (mode == Mode::kStall) return {fault("watchdog: no valid frame for 0.4 s"), {}};
+      if (mode == Mode::kStall) return {Fault("watchdog: no valid frame for 0.4 s"), {}};
       f.tips[1].q[2] = std::numeric_limits<double>::quiet_NaN();
     }
     return {tb::Status::Ok(), f};
@@ -55,16 +55,16 @@ class LosingGripper : public tb::testing::MockGripper {
   int commands = 0, commands_at_fault = -1;
 
  protected:
-  tb::Status do_command(const tb::GripperCommand& c) override {
+  tb::Status DoCommand(const tb::GripperCommand& c) override {
     ++commands;
-    return MockGripper::do_command(c);
+    return MockGripper::DoCommand(c);
   }
-  tb::Result<tb::GripperState> do_read() override {
+  tb::Result<tb::GripperState> DoRead() override {
     if (clock_->now() >= lose_at) {
       if (commands_at_fault < 0) commands_at_fault = commands;
-      return {fault("/dev/ttyUSB0: 3 failed Modbus transactions in a row: line lost"), {}};
+      return {Fault("/dev/ttyUSB0: 3 failed Modbus transactions in a row: line lost"), {}};
     }
-    return MockGripper::do_read();
+    return MockGripper::DoRead();
   }
 
  private:
@@ -82,8 +82,8 @@ struct Rig {
     arm.clock = &clock;
     gripper.object_width = 0.03;
     for (tb::Component* c : std::initializer_list<tb::Component*>{&arm, &gripper, &tactile}) {
-      REQUIRE(c->configure().ok());
-      REQUIRE(c->activate().ok());
+      REQUIRE(c->Configure().ok());
+      REQUIRE(c->Activate().ok());
     }
     clock.on_tick = [this](double dt) { gripper.Tick(dt); };
     robot.clock = &clock;

@@ -74,8 +74,8 @@ TEST_CASE("the Modbus gripper driver against a pty gripper", "[drivers][robotiq]
   emu.Start();
   tb::SafetyLimits limits;  // max_grip_force 60 N, max_finger_speed 0.15 m/s
   tb::RobotiqGripper g(Config(emu.link()), limits);
-  REQUIRE(g.configure().ok());
-  REQUIRE(g.activate().ok());
+  REQUIRE(g.Configure().ok());
+  REQUIRE(g.Activate().ok());
   tb::SteadyClock clock(0.01);
   tb::Robot robot;
   robot.clock = &clock;
@@ -98,32 +98,32 @@ TEST_CASE("the Modbus gripper driver against a pty gripper", "[drivers][robotiq]
   }
   SECTION("the safety limits refuse before anything reaches the line") {
     const int before = emu.writes;
-    CHECK(g.command({0.02, 0.05, 100.0}).code() == tb::StatusCode::kLimitExceeded);  // > 60 N
-    CHECK(g.command({0.02, 0.5, 20.0}).code() == tb::StatusCode::kLimitExceeded);    // > 0.15 m/s
-    CHECK(g.command({0.2, 0.05, 20.0}).code() == tb::StatusCode::kInvalidArgument);  // beyond the stroke
+    CHECK(g.Command({0.02, 0.05, 100.0}).code() == tb::StatusCode::kLimitExceeded);  // > 60 N
+    CHECK(g.Command({0.02, 0.5, 20.0}).code() == tb::StatusCode::kLimitExceeded);    // > 0.15 m/s
+    CHECK(g.Command({0.2, 0.05, 20.0}).code() == tb::StatusCode::kInvalidArgument);  // beyond the stroke
     CHECK(emu.writes == before);
-    CHECK(g.command({0.02, 0.05, 20.0}).ok());
+    CHECK(g.Command({0.02, 0.05, 20.0}).ok());
     CHECK(emu.writes == before + 1);
   }
   SECTION("a gripper fault code faults the device; a reconnect after clearing it recovers") {
     emu.fault_code = 0x0A;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    tb::Result<tb::GripperState> r = g.read();
+    tb::Result<tb::GripperState> r = g.Read();
     CHECK(r.status.code() == tb::StatusCode::kFault);
     CHECK_THAT(r.status.message(), Contains("gFLT = 10"));
     CHECK(g.state() == tb::LifecycleState::kError);
     emu.fault_code = 0;
-    REQUIRE(g.recover().ok());
-    REQUIRE(g.configure().ok());
-    REQUIRE(g.activate().ok());
-    CHECK(g.read().ok());
+    REQUIRE(g.Recover().ok());
+    REQUIRE(g.Configure().ok());
+    REQUIRE(g.Activate().ok());
+    CHECK(g.Read().ok());
   }
   SECTION("a silent line faults after max_failures transactions, in bounded time") {
     emu.silent = true;
     const auto t0 = std::chrono::steady_clock::now();
-    CHECK(g.read().status.code() == tb::StatusCode::kUnavailable);
-    CHECK(g.read().status.code() == tb::StatusCode::kUnavailable);
-    const tb::Result<tb::GripperState> r = g.read();
+    CHECK(g.Read().status.code() == tb::StatusCode::kUnavailable);
+    CHECK(g.Read().status.code() == tb::StatusCode::kUnavailable);
+    const tb::Result<tb::GripperState> r = g.Read();
     CHECK(r.status.code() == tb::StatusCode::kFault);
     CHECK_THAT(r.status.message(), Contains("line lost"));
     CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 1.5);
@@ -131,20 +131,20 @@ TEST_CASE("the Modbus gripper driver against a pty gripper", "[drivers][robotiq]
   SECTION("a lost line faults; a new line on the same path reconnects") {
     emu.Disconnect();
     tb::Status last;
-    for (int k = 0; k < 5 && g.state() != tb::LifecycleState::kError; ++k) last = g.read().status;
+    for (int k = 0; k < 5 && g.state() != tb::LifecycleState::kError; ++k) last = g.Read().status;
     CHECK(g.state() == tb::LifecycleState::kError);
     emu.Start();
-    REQUIRE(g.recover().ok());
-    REQUIRE(g.configure().ok());
-    REQUIRE(g.activate().ok());
-    CHECK(g.read().ok());
+    REQUIRE(g.Recover().ok());
+    REQUIRE(g.Configure().ok());
+    REQUIRE(g.Activate().ok());
+    CHECK(g.Read().ok());
   }
-  g.shutdown();
+  g.Shutdown();
 }
 
 TEST_CASE("the Modbus gripper refuses a missing port, naming it", "[drivers][robotiq]") {
   tb::RobotiqGripper g(Config(LinkPath("no_such_gripper")), tb::SafetyLimits{});
-  const tb::Status s = g.configure();
+  const tb::Status s = g.Configure();
   CHECK(s.code() == tb::StatusCode::kInvalidArgument);
   CHECK_THAT(s.message(), Contains("no_such_gripper"));
 }

@@ -119,13 +119,13 @@ TEST_CASE("a calibration survives a write/read round trip and the file driver re
   cv::imwrite((dir / "l.png").string(), img);
   cv::imwrite((dir / "r.png").string(), img);
   tb::FileStereoCamera cam({file, {{(dir / "l.png").string(), (dir / "r.png").string()}}, false, false, 0.1});
-  REQUIRE(cam.configure().ok());
-  REQUIRE(cam.activate().ok());
+  REQUIRE(cam.Configure().ok());
+  REQUIRE(cam.Activate().ok());
   CHECK(cam.calibration().rectified());
-  const tb::Result<tb::StereoFrame> f = cam.capture();
+  const tb::Result<tb::StereoFrame> f = cam.Capture();
   REQUIRE(f.ok());
   CHECK(f.value.left.size() == cv::Size(640, 480));
-  CHECK(cam.capture().status.code() == tb::StatusCode::kUnavailable);  // one pair only, no loop
+  CHECK(cam.Capture().status.code() == tb::StatusCode::kUnavailable);  // one pair only, no loop
 }
 
 TEST_CASE("the file driver rejects missing, unreadable and mismatched inputs with the file named", "[drivers]") {
@@ -146,7 +146,7 @@ TEST_CASE("the file driver rejects missing, unreadable and mismatched inputs wit
 
   SECTION("missing image") {
     tb::FileStereoCamera cam({calib, {{good, (dir / "nope.png").string()}}});
-    const tb::Status s = cam.configure();
+    const tb::Status s = cam.Configure();
     CHECK(s.code() == tb::StatusCode::kInvalidArgument);
     CHECK_THAT(s.message(), Catch::Contains("nope.png"));
   }
@@ -154,24 +154,24 @@ TEST_CASE("the file driver rejects missing, unreadable and mismatched inputs wit
     const std::string partial = (dir / "partial.yaml").string();
     std::ofstream(partial) << "%YAML:1.0\n---\nimage_width: 64\nimage_height: 48\n";
     tb::FileStereoCamera cam({partial, {{good, good}}});
-    const tb::Status s = cam.configure();
+    const tb::Status s = cam.Configure();
     CHECK(s.code() == tb::StatusCode::kInvalidArgument);
     CHECK_THAT(s.message(), Catch::Contains("partial.yaml") && Catch::Contains("K1"));
   }
   SECTION("unreadable image") {
     tb::FileStereoCamera cam({calib, {{good, junk}}});
-    REQUIRE(cam.configure().ok());
-    REQUIRE(cam.activate().ok());
-    const tb::Result<tb::StereoFrame> f = cam.capture();
+    REQUIRE(cam.Configure().ok());
+    REQUIRE(cam.Activate().ok());
+    const tb::Result<tb::StereoFrame> f = cam.Capture();
     CHECK(f.status.code() == tb::StatusCode::kFault);
     CHECK_THAT(f.status.message(), Catch::Contains("junk.png"));
     CHECK(f.value.left.empty());
   }
   SECTION("image size differs from the calibration") {
     tb::FileStereoCamera cam({calib, {{good, big}}});
-    REQUIRE(cam.configure().ok());
-    REQUIRE(cam.activate().ok());
-    const tb::Result<tb::StereoFrame> f = cam.capture();
+    REQUIRE(cam.Configure().ok());
+    REQUIRE(cam.Activate().ok());
+    const tb::Result<tb::StereoFrame> f = cam.Capture();
     CHECK(f.status.code() == tb::StatusCode::kFault);
     CHECK_THAT(f.status.message(), Catch::Contains("big.png") && Catch::Contains("128x96"));
   }

@@ -6,7 +6,7 @@
 //     frames the board sent, intact, with the board's time; dropped bytes, a bad CRC and a sequence
 //     gap are counted and the stream goes on; a stalled stream trips the watchdog (fault); a lost
 //     line faults; a reconnect (recover, configure, activate) brings it back; a wrong tip count or
-//     an implausible count faults; a missing port fails configure() naming it;
+//     an implausible count faults; a missing port fails Configure() naming it;
 //   - a guarded move reading the board stops (MoveStop::kFault) when the board stalls.
 // About 10 s of wall time (the board streams at the FSR model's 10 Hz).
 #include <catch2/catch.hpp>
@@ -109,14 +109,14 @@ TEST_CASE("the serial tactile board driver against a pty board", "[drivers][tact
   tb::TactileBoardConfig cfg;
   cfg.port = board.link();
   tb::SerialTactileBoard dev(cfg);
-  REQUIRE(dev.configure().ok());
-  REQUIRE(dev.activate().ok());
+  REQUIRE(dev.Configure().ok());
+  REQUIRE(dev.Activate().ok());
   REQUIRE(dev.tips().size() == 2);
   CHECK(dev.tips()[0].unit == "counts");
 
   // Readings are frames the board sent intact; the board time advances by its period.
   Sleep(1.2);
-  tb::Result<tb::TactileFrame> r = dev.read();
+  tb::Result<tb::TactileFrame> r = dev.Read();
   REQUIRE(r.ok());
   const std::vector<tb::testing::TactileBoardEmulator::Sent> sent = board.sent();
   REQUIRE(sent.size() >= 8);
@@ -132,7 +132,7 @@ TEST_CASE("the serial tactile board driver against a pty board", "[drivers][tact
   const double stamp0 = r.value.stamp;
   CHECK(std::abs(stamp0 * 10.0 - std::round(stamp0 * 10.0)) < 1e-9);  // on the 10 Hz grid
   Sleep(0.35);
-  r = dev.read();
+  r = dev.Read();
   REQUIRE(r.ok());
   CHECK(r.value.stamp > stamp0);
 
@@ -148,58 +148,58 @@ TEST_CASE("the serial tactile board driver against a pty board", "[drivers][tact
     const tb::TactileBoardStats after = dev.stats();
     CHECK(after.parser.crc_errors + after.parser.malformed - before.parser.crc_errors - before.parser.malformed >= 2);
     CHECK(after.seq_gaps - before.seq_gaps == 5);  // 1 + 1 damaged frames, 3 never sent
-    CHECK(dev.read().ok());
+    CHECK(dev.Read().ok());
     CHECK(dev.active());
   }
   SECTION("a stalled stream trips the watchdog; once it streams again, a reconnect recovers") {
     board.stalled = true;
     Sleep(cfg.watchdog + 0.2);
-    r = dev.read();
+    r = dev.Read();
     CHECK(r.status.code() == tb::StatusCode::kFault);
     CHECK_THAT(r.status.message(), Contains("watchdog"));
     CHECK(dev.state() == tb::LifecycleState::kError);
-    CHECK_FALSE(dev.read().ok());  // stays faulted
+    CHECK_FALSE(dev.Read().ok());  // stays faulted
     board.stalled = false;
-    REQUIRE(dev.recover().ok());
-    REQUIRE(dev.configure().ok());
-    REQUIRE(dev.activate().ok());
-    CHECK(dev.read().ok());
+    REQUIRE(dev.Recover().ok());
+    REQUIRE(dev.Configure().ok());
+    REQUIRE(dev.Activate().ok());
+    CHECK(dev.Read().ok());
   }
   SECTION("a lost line faults; a new line on the same path reconnects") {
     board.Disconnect();
-    REQUIRE(WaitFor([&] { return !dev.read().ok(); }, 0.5));
+    REQUIRE(WaitFor([&] { return !dev.Read().ok(); }, 0.5));
     CHECK(dev.state() == tb::LifecycleState::kError);
-    REQUIRE(dev.recover().ok());
-    CHECK(dev.configure().code() == tb::StatusCode::kInvalidArgument);  // nothing there yet
+    REQUIRE(dev.Recover().ok());
+    CHECK(dev.Configure().code() == tb::StatusCode::kInvalidArgument);  // nothing there yet
     board.Reconnect();
-    REQUIRE(dev.configure().ok());
-    REQUIRE(dev.activate().ok());
-    r = dev.read();
+    REQUIRE(dev.Configure().ok());
+    REQUIRE(dev.Activate().ok());
+    r = dev.Read();
     REQUIRE(r.ok());
     CHECK(r.value.tips[0].sum() > 0.0);
   }
   SECTION("a frame with another tip count faults, naming both counts") {
     board.tips_sent = 3;
     Sleep(0.3);
-    r = dev.read();
+    r = dev.Read();
     CHECK(r.status.code() == tb::StatusCode::kFault);
     CHECK_THAT(r.status.message(), Contains("3 tips") && Contains("names 2"));
   }
   SECTION("a count above the ADC's range is an invalid reading: the device faults") {
     board.overrange = true;
     Sleep(0.3);
-    r = dev.read();
+    r = dev.Read();
     CHECK(r.status.code() == tb::StatusCode::kFault);
     CHECK(dev.state() == tb::LifecycleState::kError);
   }
-  dev.shutdown();
+  dev.Shutdown();
 }
 
 TEST_CASE("the tactile board driver refuses a missing port and a silent one", "[drivers][tactile_board]") {
   tb::TactileBoardConfig cfg;
   cfg.port = LinkPath("no_such_board");
   tb::SerialTactileBoard dev(cfg);
-  const tb::Status s = dev.configure();
+  const tb::Status s = dev.Configure();
   CHECK(s.code() == tb::StatusCode::kInvalidArgument);
   CHECK_THAT(s.message(), Contains("no_such_board"));
 
@@ -209,8 +209,8 @@ TEST_CASE("the tactile board driver refuses a missing port and a silent one", "[
   cfg.port = board.link();
   cfg.first_frame_timeout = 0.3;
   tb::SerialTactileBoard quiet(cfg);
-  REQUIRE(quiet.configure().ok());
-  const tb::Status a = quiet.activate();
+  REQUIRE(quiet.Configure().ok());
+  const tb::Status a = quiet.Activate();
   CHECK(a.code() == tb::StatusCode::kTimeout);
   CHECK(quiet.state() == tb::LifecycleState::kInactive);
 }
@@ -221,13 +221,13 @@ TEST_CASE("a guarded move stops when the tactile board stalls", "[drivers][tacti
   tb::TactileBoardConfig cfg;
   cfg.port = board.link();
   tb::SerialTactileBoard dev(cfg);
-  REQUIRE(dev.configure().ok());
-  REQUIRE(dev.activate().ok());
+  REQUIRE(dev.Configure().ok());
+  REQUIRE(dev.Activate().ok());
   tb::SteadyClock clock(0.01);
   tb::testing::MockArm arm;
   arm.clock = &clock;
-  REQUIRE(arm.configure().ok());
-  REQUIRE(arm.activate().ok());
+  REQUIRE(arm.Configure().ok());
+  REQUIRE(arm.Activate().ok());
   tb::Robot robot;
   robot.clock = &clock;
   robot.arm = &arm;
@@ -250,5 +250,5 @@ TEST_CASE("a guarded move stops when the tactile board stalls", "[drivers][tacti
   const int setpoints = arm.setpoints;
   Sleep(0.1);
   CHECK(arm.setpoints == setpoints);
-  dev.shutdown();
+  dev.Shutdown();
 }

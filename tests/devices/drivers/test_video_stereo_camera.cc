@@ -3,7 +3,7 @@
 //   - two files at different frame rates (left 10 fps; right 20 fps, whose odd frames are
 //     decoys): the driver pairs by timestamp, and every pair is the rendered pair, pixel for pixel;
 //   - one side-by-side file: the halves are the rendered views;
-//   - the calibration is the file's; a frame size that does not match it fails configure() naming
+//   - the calibration is the file's; a frame size that does not match it fails Configure() naming
 //     the source; a missing source is named; the end of a stream is kUnavailable.
 // About 2 s (one GL context, three 3-frame videos).
 #include <catch2/catch.hpp>
@@ -46,9 +46,9 @@ TEST_CASE("the VideoCapture stereo camera replays rendered frames from video fil
   const fs::path dir = Dir();
   std::unique_ptr<tb::SimWorld> world = tb::SimWorld::Load(std::string(TB_SOURCE_DIR) + "/models/scenes/cup.xml");
   tb::SimStereoCamera cam(*world);
-  REQUIRE(cam.configure().ok());
-  REQUIRE(cam.activate().ok());
-  tb::Result<tb::StereoFrame> shot = cam.capture();
+  REQUIRE(cam.Configure().ok());
+  REQUIRE(cam.Activate().ok());
+  tb::Result<tb::StereoFrame> shot = cam.Capture();
   REQUIRE(shot.ok());
   const std::string calib = (dir / "calib.yaml").string();
   tb::WriteStereoCalibration(calib, cam.calibration());
@@ -84,13 +84,13 @@ TEST_CASE("the VideoCapture stereo camera replays rendered frames from video fil
     c.right = (dir / "right.avi").string();
     c.already_rectified = true;
     tb::VideoStereoCamera v(c);
-    const tb::Status s = v.configure();
+    const tb::Status s = v.Configure();
     INFO(s.ToString());
     REQUIRE(s.ok());
-    REQUIRE(v.activate().ok());
+    REQUIRE(v.Activate().ok());
     CHECK(v.calibration().P1.at<double>(0, 0) == cam.calibration().P1.at<double>(0, 0));
     for (int k = 0; k < 3; ++k) {
-      tb::Result<tb::StereoFrame> f = v.capture();
+      tb::Result<tb::StereoFrame> f = v.Capture();
       INFO("pair " << k << ": " << f.status.ToString());
       REQUIRE(f.ok());
       CHECK(f.value.stamp_left == Approx(0.1 * k).margin(1e-6));
@@ -98,7 +98,7 @@ TEST_CASE("the VideoCapture stereo camera replays rendered frames from video fil
       CHECK(Same(f.value.left, rendered[static_cast<size_t>(k)].first));
       CHECK(Same(f.value.right, rendered[static_cast<size_t>(k)].second));
     }
-    CHECK(v.capture().status.code() == tb::StatusCode::kUnavailable);
+    CHECK(v.Capture().status.code() == tb::StatusCode::kUnavailable);
   }
   SECTION("one side-by-side file splits into the two views") {
     tb::VideoStereoCameraConfig c;
@@ -106,10 +106,10 @@ TEST_CASE("the VideoCapture stereo camera replays rendered frames from video fil
     c.side_by_side = (dir / "sbs.avi").string();
     c.already_rectified = true;
     tb::VideoStereoCamera v(c);
-    REQUIRE(v.configure().ok());
-    REQUIRE(v.activate().ok());
+    REQUIRE(v.Configure().ok());
+    REQUIRE(v.Activate().ok());
     for (int k = 0; k < 3; ++k) {
-      tb::Result<tb::StereoFrame> f = v.capture();
+      tb::Result<tb::StereoFrame> f = v.Capture();
       REQUIRE(f.ok());
       CHECK(Same(f.value.left, rendered[static_cast<size_t>(k)].first));
       CHECK(Same(f.value.right, rendered[static_cast<size_t>(k)].second));
@@ -121,12 +121,12 @@ TEST_CASE("the VideoCapture stereo camera replays rendered frames from video fil
     c.left = (dir / "sbs.avi").string();  // twice as wide
     c.right = (dir / "right.avi").string();
     tb::VideoStereoCamera v(c);
-    tb::Status s = v.configure();
+    tb::Status s = v.Configure();
     CHECK(s.code() == tb::StatusCode::kInvalidArgument);
     CHECK_THAT(s.message(), Contains("sbs.avi"));
     c.left = (dir / "nothing.avi").string();
     tb::VideoStereoCamera w(c);
-    s = w.configure();
+    s = w.Configure();
     CHECK(s.code() == tb::StatusCode::kInvalidArgument);
     CHECK_THAT(s.message(), Contains("nothing.avi"));
   }

@@ -181,27 +181,27 @@ TEST_CASE("Realism parameters out of range are refused, naming the field", "[ren
 TEST_CASE("SimStereoCamera: realism off keeps the render, on adds the stated noise reproducibly", "[render][gl]") {
   auto world = tb::SimWorld::Load(tb::testing::ScenePath("cup.xml"));
   tb::SimStereoCamera clean(*world);
-  REQUIRE(clean.configure().ok());
-  REQUIRE(clean.activate().ok());
+  REQUIRE(clean.Configure().ok());
+  REQUIRE(clean.Activate().ok());
   tb::SimStereoCameraOptions o;
   o.realism = NoiseOnly(3000, 2.0);  // noise only, so the clean render is the noise-free signal
   tb::SimStereoCamera noisy(*world, o);
-  REQUIRE(noisy.configure().ok());
-  REQUIRE(noisy.activate().ok());
+  REQUIRE(noisy.Configure().ok());
+  REQUIRE(noisy.Activate().ok());
   CHECK(noisy.options().render.shadows == false);
   world->Forward();
 
   // Off (the default): exactly the renderer's image.
-  const tb::Result<tb::StereoFrame> c = clean.capture();
+  const tb::Result<tb::StereoFrame> c = clean.Capture();
   REQUIRE(c.ok());
   const tb::RenderedView v = clean.renderer()->Render(world->data(), clean.left_camera_id(), tb::kRenderColor);
   CHECK(cv::norm(c.value.left, v.bgr, cv::NORM_INF) == 0.0);
 
   noisy.ReseedRealism(7);
-  const tb::Result<tb::StereoFrame> a = noisy.capture();
-  const tb::Result<tb::StereoFrame> a2 = noisy.capture();  // frame 1: new noise
+  const tb::Result<tb::StereoFrame> a = noisy.Capture();
+  const tb::Result<tb::StereoFrame> a2 = noisy.Capture();  // frame 1: new noise
   noisy.ReseedRealism(7);
-  const tb::Result<tb::StereoFrame> b = noisy.capture();  // frame 0 again
+  const tb::Result<tb::StereoFrame> b = noisy.Capture();  // frame 0 again
   REQUIRE(a.ok());
   REQUIRE(a2.ok());
   REQUIRE(b.ok());
@@ -235,13 +235,13 @@ TEST_CASE("SimStereoCamera: realism off keeps the render, on adds the stated noi
   tb::SimStereoCamera real(*world, r);
   CHECK(real.options().render.shadows);
   CHECK(real.options().render.msaa_samples == 4);
-  REQUIRE(real.configure().ok());
-  REQUIRE(real.activate().ok());
+  REQUIRE(real.Configure().ok());
+  REQUIRE(real.Activate().ok());
   const tb::Result<tb::StereoTruth> t0 = clean.RenderTruth(), t1 = real.RenderTruth();
   REQUIRE(t0.ok());
   REQUIRE(t1.ok());
   CHECK(cv::norm(t0.value.geom_left, t1.value.geom_left, cv::NORM_INF) == 0.0);
-  const tb::Result<tb::StereoFrame> rf = real.capture();
+  const tb::Result<tb::StereoFrame> rf = real.Capture();
   REQUIRE(rf.ok());
   CHECK(rf.value.left.type() == CV_8UC3);
   CHECK(rf.value.left.size() == c.value.left.size());

@@ -29,10 +29,10 @@ std::string OtherBackend() { return ThisBackend() == "osmesa" ? "egl" : "osmesa"
 // An active camera on `world` (default options unless given).
 std::unique_ptr<tb::SimStereoCamera> ActiveCamera(const tb::SimWorld& world, tb::SimStereoCameraOptions o = {}) {
   auto cam = std::make_unique<tb::SimStereoCamera>(world, o);
-  const tb::Status configured = cam->configure();
+  const tb::Status configured = cam->Configure();
   INFO(configured.ToString());
   REQUIRE(configured.ok());
-  REQUIRE(cam->activate().ok());
+  REQUIRE(cam->Activate().ok());
   return cam;
 }
 
@@ -74,12 +74,12 @@ TEST_CASE("GL context: the other back-end in the same process is a clear error",
   tb::SimStereoCameraOptions o;
   o.render.gl_backend = OtherBackend();
   tb::SimStereoCamera cam(*world, o);
-  const tb::Status s = cam.configure();
+  const tb::Status s = cam.Configure();
   CHECK(s.code() == tb::StatusCode::kFault);
   CHECK_THAT(s.message(), Catch::Contains("already uses"));
   // ... and the loaded back-end still renders.
   auto good = ActiveCamera(*world);
-  CHECK(good->capture().ok());
+  CHECK(good->Capture().ok());
 }
 
 TEST_CASE("GL context: unknown back-end names are refused", "[render][gl]") {
@@ -90,7 +90,7 @@ TEST_CASE("GL context: unknown back-end names are refused", "[render][gl]") {
 TEST_CASE("Both back-ends give byte-identical images (the other one in a child process)", "[render][gl]") {
   auto world = tb::SimWorld::Load(ScenePath("box_cup_bottle.xml"));
   auto cam = ActiveCamera(*world);
-  const tb::Result<tb::StereoFrame> frame = cam->capture();
+  const tb::Result<tb::StereoFrame> frame = cam->Capture();
   const tb::Result<tb::StereoTruth> truth = cam->RenderTruth();
   REQUIRE(frame.ok());
   REQUIRE(truth.ok());
@@ -258,18 +258,18 @@ TEST_CASE("Projection with K1/X_WC1 and K2/R/T matches rendered sphere centroids
   }
 }
 
-TEST_CASE("capture() renders the current state without stepping, stamped with sim time", "[render][gl]") {
+TEST_CASE("Capture() renders the current state without stepping, stamped with sim time", "[render][gl]") {
   auto world = tb::SimWorld::Load(ScenePath("cup.xml"));
   tb::SimStereoCamera cam(*world);
-  CHECK(cam.capture().status.code() == tb::StatusCode::kNotActive);
+  CHECK(cam.Capture().status.code() == tb::StatusCode::kNotActive);
   CHECK(cam.RenderTruth().status.code() == tb::StatusCode::kNotActive);
-  REQUIRE(cam.configure().ok());
+  REQUIRE(cam.Configure().ok());
   CHECK(cam.RenderTruth().ok());  // truth works once configured
-  REQUIRE(cam.activate().ok());
+  REQUIRE(cam.Activate().ok());
   REQUIRE(world->Step(25).ok());
   const double t = world->time();
   const std::vector<double> qpos(world->data()->qpos, world->data()->qpos + world->model()->nq);
-  const tb::Result<tb::StereoFrame> a = cam.capture();
+  const tb::Result<tb::StereoFrame> a = cam.Capture();
   REQUIRE(a.ok());
   CHECK(a.value.stamp_left == t);
   CHECK(a.value.stamp_right == t);
@@ -279,7 +279,7 @@ TEST_CASE("capture() renders the current state without stepping, stamped with si
   CHECK(a.value.left.size() == cv::Size(640, 480));
   // The two views differ (0.12 m apart), and a second capture of the same state is identical.
   CHECK(cv::norm(a.value.left, a.value.right, cv::NORM_L1) > 0.0);
-  const tb::Result<tb::StereoFrame> b = cam.capture();
+  const tb::Result<tb::StereoFrame> b = cam.Capture();
   REQUIRE(b.ok());
   CHECK(cv::norm(a.value.left, b.value.left, cv::NORM_INF) == 0.0);
   // BGR: the cup is blue (rgba 0.18 0.34 0.68), so at its centre channel 0 (B) dominates channel 2 (R).
@@ -297,7 +297,7 @@ TEST_CASE("capture() renders the current state without stepping, stamped with si
   small.render.width = 320;
   small.render.height = 240;
   auto cam_small = ActiveCamera(*world, small);
-  const tb::Result<tb::StereoFrame> s = cam_small->capture();
+  const tb::Result<tb::StereoFrame> s = cam_small->Capture();
   REQUIRE(s.ok());
   CHECK(s.value.left.size() == cv::Size(320, 240));
   CHECK(cam_small->calibration().K1.at<double>(0, 2) == 159.5);
@@ -320,8 +320,8 @@ TEST_CASE("Ground truth stays single-sample with MSAA and shadows on", "[render]
   cv::Mat finite = a.value.depth_left < 1e30f;
   CHECK(cv::norm(a.value.depth_left, b.value.depth_left, cv::NORM_INF, finite) == 0.0);
   // The colour images do differ (shadows, smoothed edges).
-  const tb::Result<tb::StereoFrame> fa = plain->capture();
-  const tb::Result<tb::StereoFrame> fb = fancy->capture();
+  const tb::Result<tb::StereoFrame> fa = plain->Capture();
+  const tb::Result<tb::StereoFrame> fb = fancy->Capture();
   REQUIRE(fa.ok());
   REQUIRE(fb.ok());
   CHECK(cv::norm(fa.value.left, fb.value.left, cv::NORM_L1) > 0.0);

@@ -59,15 +59,15 @@ struct Bench {
         gripper(world.get(), tb::SafetyLimits{}),
         tips(world.get(), options) {
     for (tb::Component* c : std::initializer_list<tb::Component*>{&arm, &gripper, &tips}) {
-      REQUIRE(c->configure().ok());
-      REQUIRE(c->activate().ok());
+      REQUIRE(c->Configure().ok());
+      REQUIRE(c->Activate().ok());
     }
     robot.clock = &clock;
     robot.arm = &arm;
     robot.gripper = &gripper;
     robot.tactile = &tips;
     REQUIRE(tb::GripperMoveAndWait(robot, {0.1, 0.1, 20}).status.ok());
-    const double half = 0.5 * gripper.read().value.width;
+    const double half = 0.5 * gripper.Read().value.width;
     REQUIRE(tb::MakeToolPose(tb::Vec3(0, 0, kPadZ + 0.001 - half), tb::Vec3(1, 0, 0), tb::Vec3(0, 0, 1), &work));
     REQUIRE(tb::MoveLinear(robot, work, 0.15, NoGuard()).stop == tb::MoveStop::kReached);
   }
@@ -88,7 +88,7 @@ struct Bench {
     target.translation().z() -= 0.001 + depth;
     REQUIRE(tb::MoveLinear(robot, target, 0.01, Loose()).stop == tb::MoveStop::kReached);
     REQUIRE(tb::Wait(robot, 0.35).ok());
-    tb::Result<tb::TactileFrame> r = tips.read();
+    tb::Result<tb::TactileFrame> r = tips.Read();
     REQUIRE(r.ok());
     return r.value;
   }
@@ -145,7 +145,7 @@ TEST_CASE("FSR fingertips report raw counts at the model's 10 Hz", "[sim][tactil
     CHECK(t.sample_rate == 10.0);
   }
   // Unloaded: every quadrant reads 0 counts (below the break force), validly.
-  const tb::Result<tb::TactileFrame> r = b.tips.read();
+  const tb::Result<tb::TactileFrame> r = b.tips.Read();
   REQUIRE(r.ok());
   REQUIRE(r.value.tips.size() == 2);
   for (const auto& tip : r.value.tips) {
@@ -261,12 +261,12 @@ TEST_CASE("NaN contact data make the reading invalid and the device fault; recov
   Bench b(Quiet("micronav"));
   b.Place("tactile_scale", tb::Vec3(0, 0, kPadZ));
   b.Press(0.001);
-  REQUIRE(b.tips.read().ok());
+  REQUIRE(b.tips.Read().ok());
   // A controller registered after the driver's runs after it, so corrupt the data *before* the step
   // through a controller that runs first: remove the driver's and re-add it after the corrupter.
   bool corrupt = true;
   const int pad = b.world->RequireId(mjOBJ_GEOM, "gripper_pad_left");
-  b.tips.deactivate();
+  b.tips.Deactivate();
   const int id = b.world->AddController([&](const mjModel*, mjData* d) {
     if (!corrupt) return;
     for (int i = 0; i < d->ncon; ++i) {
@@ -275,11 +275,11 @@ TEST_CASE("NaN contact data make the reading invalid and the device fault; recov
       }
     }
   });
-  REQUIRE(b.tips.activate().ok());
+  REQUIRE(b.tips.Activate().ok());
   REQUIRE(tb::Wait(b.robot, 0.25).ok());  // the corrupted contacts are re-computed by each mj_step
-  // read() itself re-reads the clean contacts of the last step, so the invalid samples come from the
+  // Read() itself re-reads the clean contacts of the last step, so the invalid samples come from the
   // steps the corrupter saw: at least two 10 Hz samples were taken in them.
-  const tb::Result<tb::TactileFrame> bad = b.tips.read();
+  const tb::Result<tb::TactileFrame> bad = b.tips.Read();
   CHECK(bad.status.code() == tb::StatusCode::kFault);
   CHECK(b.tips.state() == tb::LifecycleState::kError);
   REQUIRE(bad.value.tips.size() == 2);
@@ -289,11 +289,11 @@ TEST_CASE("NaN contact data make the reading invalid and the device fault; recov
 
   corrupt = false;
   b.world->RemoveController(id);
-  REQUIRE(b.tips.recover().ok());
-  REQUIRE(b.tips.configure().ok());
-  REQUIRE(b.tips.activate().ok());
+  REQUIRE(b.tips.Recover().ok());
+  REQUIRE(b.tips.Configure().ok());
+  REQUIRE(b.tips.Activate().ok());
   REQUIRE(tb::Wait(b.robot, 0.25).ok());
-  const tb::Result<tb::TactileFrame> good = b.tips.read();
+  const tb::Result<tb::TactileFrame> good = b.tips.Read();
   REQUIRE(good.ok());
   CHECK(good.value.tips[0].valid);
   CHECK(good.value.tips[0].sum() > 0.0);
@@ -311,15 +311,15 @@ TEST_CASE("an implausible contact force (above mechanics.max_force_n) is a devic
   REQUIRE(tb::MoveLinear(b.robot, target, 0.01, Loose()).stop == tb::MoveStop::kReached);
   REQUIRE(tb::Wait(b.robot, 0.25).ok());
   REQUIRE(b.PadNormalForce() > 1.5);
-  const tb::Result<tb::TactileFrame> r = b.tips.read();
+  const tb::Result<tb::TactileFrame> r = b.tips.Read();
   CHECK(r.status.code() == tb::StatusCode::kFault);
   CHECK_FALSE(r.value.tips[0].valid);
   // A guarded motion reading the tips stops on the fault.
-  REQUIRE(b.tips.recover().ok());
-  REQUIRE(b.tips.configure().ok());
-  REQUIRE(b.tips.activate().ok());
+  REQUIRE(b.tips.Recover().ok());
+  REQUIRE(b.tips.Configure().ok());
+  REQUIRE(b.tips.Activate().ok());
   tb::Guard g = Loose();
-  g.max_touch = 1e9;  // never trips on touch; only read() faults can stop the motion
+  g.max_touch = 1e9;  // never trips on touch; only Read() faults can stop the motion
   tb::Pose deeper = target;
   deeper.translation().z() -= 0.002;
   CHECK(tb::MoveLinear(b.robot, deeper, 0.01, g).stop == tb::MoveStop::kFault);
@@ -358,11 +358,11 @@ TEST_CASE("SimRig builds the chosen fingertip model; the default stays the load-
     CHECK(info[0].unit == "counts");
     CHECK(info[0].sample_rate == 10.0);
     REQUIRE(tb::Wait(rig.robot(), 0.2).ok());
-    CHECK(rig.robot().tactile->read().ok());
+    CHECK(rig.robot().tactile->Read().ok());
     // Reset (time back to 0) restarts the sensor models instead of failing on decreasing time.
     REQUIRE(rig.Reset().ok());
     REQUIRE(tb::Wait(rig.robot(), 0.2).ok());
-    CHECK(rig.robot().tactile->read().ok());
+    CHECK(rig.robot().tactile->Read().ok());
   }
   tb::SimRigOptions bad;
   bad.fingertips = "piezo";
@@ -373,7 +373,7 @@ TEST_CASE("SimRig builds the chosen fingertip model; the default stays the load-
 TEST_CASE("the two tips are different units with different noise", "[sim][tactile_driver]") {
   auto world = tb::SimWorld::Load(BenchPath());
   tb::SimTactileFingertips tips(world.get(), tb::MakeSimTactileOptions("micronav", 7));
-  REQUIRE(tips.configure().ok());
+  REQUIRE(tips.Configure().ok());
   CHECK(tips.model(0).config().noise.part_seed != tips.model(1).config().noise.part_seed);
   CHECK(tips.model(0).config().noise.noise_seed != tips.model(1).config().noise.noise_seed);
   CHECK(tips.model(0).part().gain != tips.model(1).part().gain);
@@ -395,7 +395,7 @@ TEST_CASE("a long hold gives a new noisy sample every 100 ms; the sensor's clock
   const int steps = static_cast<int>(std::lround(10.0 / b.world->timestep()));
   for (int i = 0; i < steps; ++i) {
     REQUIRE(b.world->Step(1).ok());
-    const tb::Result<tb::TactileFrame> r = b.tips.read();
+    const tb::Result<tb::TactileFrame> r = b.tips.Read();
     REQUIRE(r.ok());
     zero_reads += r.value.tips[0].sum() == 0.0 ? 1 : 0;
     const double t = b.tips.model(0).last_sample_time();
@@ -425,7 +425,7 @@ TEST_CASE("a push on the pad's end face (not its sensing face) is not sensed and
   REQUIRE(tb::MoveLinear(b.robot, target, 0.01, Loose()).stop == tb::MoveStop::kReached);
   REQUIRE(tb::Wait(b.robot, 0.3).ok());
   REQUIRE(b.PadNormalForce() > 0.5);  // MuJoCo does see a contact on the pad geom
-  const tb::Result<tb::TactileFrame> r = b.tips.read();
+  const tb::Result<tb::TactileFrame> r = b.tips.Read();
   REQUIRE(r.ok());
   CHECK(r.value.tips[0].valid);
   CHECK(r.value.tips[0].sum() == 0.0);
@@ -452,7 +452,7 @@ TEST_CASE("MoveLinear's touch guard compares newtons through the FSR tips' calib
     REQUIRE(r.stop == tb::MoveStop::kTouch);
     force_at_stop[with_readout] = b.PadNormalForce();
     if (with_readout) {
-      const tb::Result<tb::TactileFrame> f = b.tips.read();
+      const tb::Result<tb::TactileFrame> f = b.tips.Read();
       REQUIRE(f.ok());
       CHECK(readout.TipNewtons(f.value.tips[0], 0) > 3.0);
       CHECK(f.value.tips[0].sum() > 50.0);  // counts, not newtons
