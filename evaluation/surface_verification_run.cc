@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -31,6 +32,24 @@ Eigen::Isometry3d ProbeTipInTcp() {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = Eigen::Vector3d(0, 0, 0.065);
   return X;
+}
+
+// The probe gripper's collision boxes in the TCP frame (models/gripper/gripper_probe.xml, jaws 30 mm open):
+// the palm, the two fingers with their pads, the stalk and the cap (the last two lead the approach).
+std::vector<surfaces::ToolBox> ProbeToolBoxes() {
+  auto box = [](const char* name, Eigen::Vector3d c, Eigen::Vector3d h, bool sensor) {
+    surfaces::ToolBox b;
+    b.name = name;
+    b.centre = c;
+    b.half = h;
+    b.sensor = sensor;
+    return b;
+  };
+  return {box("palm", {0, 0, -0.065}, {0.03, 0.075, 0.02}, false),
+          box("left finger", {0, 0.024, -0.015}, {0.01, 0.009, 0.03}, false),
+          box("right finger", {0, -0.024, -0.015}, {0.01, 0.009, 0.03}, false),
+          box("probe stalk", {0, 0, 0.007}, {0.004, 0.004, 0.052}, true),
+          box("probe cap", {0, 0, 0.062}, {0.01, 0.01, 0.003}, true)};
 }
 
 void Check(const Status& s, const std::string& what) {
@@ -176,6 +195,24 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
     }
     surfaces::ProbeParams pp = options.probe_params;
     pp.X_ET = ProbeTipInTcp();
+    // Planning: what vision saw — the stereo 3D edges, world frame — and the table top the robot stands on
+    // (the zero calibration's reference surface).
+    surfaces::ProbeScene scene;
+    if (options.plan_probes) {
+      pp.tool = ProbeToolBoxes();
+      scene.floor_z = options.calibration_point.z();
+      for (const surfaces::VotingEdge& e : edges)
+        if (e.has_3d) {
+          scene.points.push_back(X_WC * e.X);
+          scene.point_surface.push_back(-1);
+        }
+      if (options.plan_with_monos)
+        for (const surfaces::Mono3D& o : run.prediction.monos)
+          if (o.predicted) {
+            scene.points.push_back(X_WC * o.X);
+            scene.point_surface.push_back(o.surface);
+          }
+    }
     surfaces::ProbeTip tip;
     tip.model = options.fingertips == "micronav" ? haptics::TipResponseModel::MicroNav()
                                                  : haptics::TipResponseModel::MicroJoystick();
@@ -187,7 +224,7 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
       run.p0 = tip.p0;
     }
     const auto p0 = WallClock::now();
-    run.verification = surfaces::VerifySurfaces(robot, readout, tip, todo, pp);
+    run.verification = surfaces::VerifySurfaces(robot, readout, tip, todo, pp, options.plan_probes ? &scene : nullptr);
     run.probe_wall_ms = Ms(p0, WallClock::now());
     for (const auto& v : run.verification.surfaces)
       if (v.verdict == surfaces::SurfaceVerdict::kValidated) run.accepted[static_cast<size_t>(v.surface)] = 1;
@@ -208,11 +245,17 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
       run.normals.push_back(ns);
     }
     for (const auto& v : run.verification.surfaces) {
-      if (v.contact_plane_normal.norm() == 0) continue;
+      if (v.tactile_normal_source == surfaces::TactileNormalSource::kNone) continue;
       const surfaces::PredictedSurface& s = run.prediction.surfaces[static_cast<size_t>(v.surface)];
-      // Truth: the normal under the first probed mono; visual: the mean error over the surface's monos.
-      const surfaces::ProbeRecord& first = run.verification.probes[static_cast<size_t>(v.probes.front())];
-      const MonoTruth& t = run.truths[static_cast<size_t>(first.mono)];
+      // Truth: the normal under the first contact's mono; visual: the mean error over the surface's monos
+      // on the same true surface.
+      const surfaces::ProbeRecord* first = nullptr;
+      for (int i : v.probes)
+        if (first == nullptr &&
+            run.verification.probes[static_cast<size_t>(i)].outcome == surfaces::ProbeOutcome::kContact)
+          first = &run.verification.probes[static_cast<size_t>(i)];
+      if (first == nullptr) continue;
+      const MonoTruth& t = run.truths[static_cast<size_t>(first->mono)];
       if (!t.valid || t.n.norm() == 0) continue;
       double vis = 0;
       int nv = 0;
@@ -223,7 +266,16 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
         ++nv;
       }
       if (nv == 0) continue;
-      run.plane_vs_visual_deg.emplace_back(NormalErrorDeg(v.contact_plane_normal, X_WC.linear() * t.n), vis / nv);
+      const Eigen::Vector3d n_true = X_WC.linear() * t.n;
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      SurfaceNormalScore sn;
+      sn.surface = v.surface;
+      sn.visual_deg = vis / nv;
+      sn.source = v.tactile_normal_source;
+      sn.tactile_deg = NormalErrorDeg(v.tactile_normal, n_true);
+      sn.contact_plane_deg = v.contact_plane_normal.norm() > 0 ? NormalErrorDeg(v.contact_plane_normal, n_true) : nan;
+      sn.p_vector_deg = NormalErrorDeg(v.p_vector_normal, n_true);
+      run.surface_normals.push_back(sn);
     }
   }
   run.before = ScoreSurfaces(run.prediction, run.truths, options.scoring);

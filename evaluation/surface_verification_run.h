@@ -30,6 +30,12 @@ struct SurfaceRunOptions {
   double settle_time = 0.5;                    // s of physics before the capture
   bool probe = true;                           // run the haptic verification
   int max_surfaces = 12;                       // probe at most this many surfaces (largest first)
+  // Plan each probe against what vision saw (the 3D edges and the table top): skip monos with no clear
+  // approach, tilt or turn the tool where the straight one is blocked (surfaces::ApproachClear).
+  bool plan_probes = true;
+  // The other surfaces' monos (and the predicted monos on no surface) count as seen points too: the 3D edges
+  // alone outline an object, the monos fill it in (a cup's wall has edges only at its silhouette and rim).
+  bool plan_with_monos = true;
   // Zero-direction calibration before probing (3 touches straight down on the bare table top at this
   // world point, the reference surface of known normal); off: p0 = 0.
   bool zero_calibration = true;
@@ -51,6 +57,17 @@ struct ProbeNormalScore {
   double contact_offset_mm = 0;  // |X_contact − X_true of the mono's pixel| along the true normal
 };
 
+// Per probed surface with a contact, normals against the truth under its first contact (degrees, sign-free;
+// NaN where the normal does not exist).
+struct SurfaceNormalScore {
+  int surface = -1;
+  double visual_deg = 0;  // mean over the surface's monos that lie on the same true surface
+  surfaces::TactileNormalSource source = surfaces::TactileNormalSource::kNone;
+  double tactile_deg = 0;        // the surface's tactile normal (contact plane, else P vector)
+  double contact_plane_deg = 0;  // NaN: fewer than 3 non-collinear contacts
+  double p_vector_deg = 0;       // mean P-vector normal of its contacts
+};
+
 struct SurfaceRun {
   StereoCalibration calibration;
   cv::Mat left;                             // rectified left image (BGR)
@@ -62,9 +79,9 @@ struct SurfaceRun {
   std::vector<char> accepted;  // per surface: validated by touch
   SurfaceScoring before, after;
   std::vector<ProbeNormalScore> normals;
-  // Per validated surface with ≥ 3 contacts: the contact-plane normal vs the truth, and the mean visual
-  // normal error of the same surface's monos (degrees).
-  std::vector<std::pair<double, double>> plane_vs_visual_deg;
+  // Per probed surface with a contact: its tactile normal (SurfaceVerification::tactile_normal) against
+  // the truth, beside the visual one (degrees).
+  std::vector<SurfaceNormalScore> surface_normals;
   double front_end_ms = 0, surfaces_ms = 0;  // wall time of the two stages
   double probe_wall_ms = 0;                  // wall time of all probes
   std::string scene_path;

@@ -4,9 +4,14 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
 
 #include "algorithms/haptics/touch_readout.h"
 #include "algorithms/surfaces/haptic_verification.h"
+#include "campaign/campaign_runner.h"
+#include "campaign/results_store.h"
 #include "devices/motion.h"
 #include "evaluation/surface_verification_report.h"
 #include "evaluation/surface_verification_run.h"
@@ -154,4 +159,222 @@ TEST_CASE("testbed verify: an unknown scene or bad parameter is named, and nothi
   o.run.probe_params.overshoot = -1;
   REQUIRE_THROWS_WITH(tb::RunVerify(o), Catch::Contains("ProbeParams.overshoot"));
   REQUIRE_FALSE(std::filesystem::exists(out));
+}
+
+TEST_CASE("testbed verify --db: the rows in the results store are the report's runs, surfaces and probes",
+          "[surfaces][sim][gl]") {
+  const std::filesystem::path dir = tb::testing::ScratchRoot() / "test_verify_db";
+  std::filesystem::remove_all(dir);
+  tb::VerifyOptions o;
+  o.scenes = {"white_box_mat"};
+  o.out_dir = (dir / "out").string();
+  o.db = (dir / "results.sqlite").string();
+  o.overlays = false;
+  REQUIRE(tb::RunVerify(o) == 0);
+  nlohmann::json doc;
+  {
+    std::ifstream in(dir / "out" / "verify.json");
+    REQUIRE(in.good());
+    in >> doc;
+  }
+  REQUIRE(doc["runs"].size() == 1);
+  const nlohmann::json& jr = doc["runs"][0];
+  const tb::ResultsStore store = tb::ResultsStore::OpenReadOnly(o.db);
+  const std::vector<tb::VerifyRunRow> runs = store.VerifyRuns();
+  REQUIRE(runs.size() == 1);
+  const tb::VerifyRunRow& run = runs[0];
+  // What produced the rows.
+  CHECK(run.scene == "white_box_mat");
+  CHECK_FALSE(run.seed.has_value());  // as modelled
+  CHECK_FALSE(run.held_out);
+  CHECK(run.code_version == tb::CodeVersion());
+  CHECK(run.fingertips == "microjoystick");
+  CHECK(run.agree_tolerance == o.run.probe_params.agree_tolerance);
+  CHECK(std::filesystem::path(run.scene_path).filename() == "white_box_mat.xml");
+  // The run's counts are the report's.
+  CHECK(run.predicted == jr["before_touch"]["predicted"].get<int>());
+  CHECK(run.predicted_true == jr["before_touch"]["predicted_true"].get<int>());
+  CHECK(run.accepted == jr["after_touch"]["predicted"].get<int>());
+  CHECK(run.accepted_true == jr["after_touch"]["predicted_true"].get<int>());
+  // Probes: one row per probe of the report, same order, outcome and contact point.
+  const std::vector<tb::VerifyProbeRow> probes = store.VerifyProbes(run.id);
+  REQUIRE(probes.size() == jr["probes"].size());
+  REQUIRE(run.probes == static_cast<int>(probes.size()));
+  int contacts = 0, none = 0, unreachable = 0;
+  for (size_t i = 0; i < probes.size(); ++i) {
+    const nlohmann::json& jp = jr["probes"][i];
+    CHECK(probes[i].probe_index == static_cast<int>(i));
+    CHECK(probes[i].outcome == jp["outcome"].get<std::string>());
+    CHECK(probes[i].surface == jp["surface"].get<int>());
+    CHECK(probes[i].mono == jp["mono"].get<int>());
+    CHECK(probes[i].travelled == Approx(jp["travelled_m"].get<double>()).margin(1e-12));
+    contacts += probes[i].outcome == "contact";
+    none += probes[i].outcome == "no_contact";
+    unreachable += probes[i].outcome == "unreachable";
+    if (probes[i].outcome == "contact") {
+      CHECK(probes[i].cx == Approx(jp["contact"][0].get<double>()).margin(1e-12));
+      CHECK(probes[i].cz == Approx(jp["contact"][2].get<double>()).margin(1e-12));
+    } else {
+      CHECK(std::isnan(probes[i].cx));
+    }
+  }
+  CHECK(run.contacts == contacts);
+  CHECK(run.no_contacts == none);
+  CHECK(run.unreachable == unreachable);
+  // Surfaces: one row per predicted surface with the report's verdict; checked against the scene's truth.
+  const std::vector<tb::VerifySurfaceRow> surfs = store.VerifySurfaces(run.id);
+  REQUIRE(surfs.size() == jr["surfaces"].size());
+  bool saw_top = false, saw_false = false;
+  for (size_t i = 0; i < surfs.size(); ++i) {
+    const tb::VerifySurfaceRow& s = surfs[i];
+    const nlohmann::json& js = jr["surfaces"][i];
+    CHECK(s.surface == js["id"].get<int>());
+    CHECK(s.verdict == js["verdict"].get<std::string>());
+    CHECK(s.matches == js["matches"].get<std::string>());
+    CHECK(s.is_true == js["true"].get<bool>());
+    CHECK(s.tactile_normal_source == js["tactile_normal_source"].get<std::string>());
+    int sc = 0;
+    for (const tb::VerifyProbeRow& p : probes) sc += p.surface == s.surface && p.outcome == "contact";
+    CHECK(s.contacts == sc);
+    if (s.matches == "white_box_shell/+z") {
+      // The box top is horizontal in the scene as modelled: its tactile normal (the plane through its 3
+      // contacts) is world +z, and the stored error is the angle to it.
+      saw_top = true;
+      CHECK(s.verdict == "validated");
+      CHECK(s.tactile_normal_source == "contact_plane");
+      const double deg = std::acos(std::min(1.0, std::abs(s.tnz))) * 180 / M_PI;
+      CHECK(deg < 2.0);
+      CHECK(s.tactile_normal_deg == Approx(deg).margin(0.5));
+    }
+    if (s.matches == "false") {
+      saw_false = true;
+      CHECK_FALSE(s.accepted);
+    }
+  }
+  CHECK(saw_top);
+  CHECK(saw_false);
+}
+
+TEST_CASE(
+    "Probe planning: straight approaches first, tilts within max_tilt; seen points in the tool's path and the "
+    "table block an approach, the surface's own points do not",
+    "[surfaces]") {
+  namespace s = tb::surfaces;
+  s::ProbeParams p;
+  p.X_ET.translation() = Eigen::Vector3d(0, 0, 0.065);
+  auto box = [](const char* name, Eigen::Vector3d c, Eigen::Vector3d h, bool sensor) {
+    s::ToolBox b;
+    b.name = name;
+    b.centre = c;
+    b.half = h;
+    b.sensor = sensor;
+    return b;
+  };
+  // models/gripper/gripper_probe.xml with the jaws 30 mm open.
+  p.tool = {box("palm", {0, 0, -0.065}, {0.03, 0.075, 0.02}, false),
+            box("left finger", {0, 0.024, -0.015}, {0.01, 0.009, 0.03}, false),
+            box("right finger", {0, -0.024, -0.015}, {0.01, 0.009, 0.03}, false),
+            box("probe stalk", {0, 0, 0.007}, {0.004, 0.004, 0.052}, true),
+            box("probe cap", {0, 0, 0.062}, {0.01, 0.01, 0.003}, true)};
+  const Eigen::Vector3d n(0, -1, 0);  // a vertical face looking at −y
+  const std::vector<s::Approach> cands = s::CandidateApproaches(n, p);
+  REQUIRE(cands.size() == 2 + 2 * 8 * 2);
+  REQUIRE(cands[0].direction.dot(-n) == Approx(1.0));
+  REQUIRE(cands[0].roll == 0);
+  REQUIRE(cands[1].direction.dot(-n) == Approx(1.0));
+  REQUIRE(cands[1].roll == Approx(M_PI / 2));
+  for (size_t i = 0; i < cands.size(); ++i) {
+    const double deg = std::acos(std::min(1.0, cands[i].direction.dot(-n))) * 180 / M_PI;
+    REQUIRE(deg == Approx(cands[i].tilt_deg).margin(1e-6));
+    REQUIRE(deg <= p.max_tilt_deg + 1e-9);
+    REQUIRE(cands[i].direction.norm() == Approx(1.0));
+    // Within a tilt level, the approaches that come more from above (tip moving down) come first.
+    if (i > 2 && cands[i].tilt_deg == cands[i - 1].tilt_deg)
+      REQUIRE(cands[i].direction.z() >= cands[i - 1].direction.z() - 1e-9);
+  }
+  tb::haptics::VisualMono m;
+  m.M = Eigen::Vector3d(0, 0, 0.06);
+  m.n = n;
+  s::ProbeScene scene;
+  REQUIRE(s::ApproachClear(m, cands[0], scene, p));
+  // The table: straight on, the palm (±30 mm + margin, vertical) of a probe 20 mm above the table hits it.
+  scene.floor_z = 0;
+  REQUIRE(s::ApproachClear(m, cands[0], scene, p));
+  tb::haptics::VisualMono low = m;
+  low.M.z() = 0.02;
+  std::string why;
+  REQUIRE_FALSE(s::ApproachClear(low, cands[0], scene, p, &why));
+  REQUIRE(why.find("support plane") != std::string::npos);
+  // Two seen points 60 and 65 mm in front of M, on the approach line: the stalk passes there.
+  scene.points = {m.M + 0.060 * n, m.M + 0.065 * n};
+  REQUIRE_FALSE(s::ApproachClear(m, cands[0], scene, p, &why));
+  REQUIRE(why.find("seen points") != std::string::npos);
+  REQUIRE_FALSE(s::ApproachClear(m, cands[1], scene, p));  // turning the tool does not move the stalk
+  int clear_tilted = 0;
+  for (const s::Approach& a : cands)
+    if (s::ApproachClear(m, a, scene, p)) {
+      REQUIRE(a.tilt_deg > 0);
+      ++clear_tilted;
+    }
+  REQUIRE(clear_tilted > 0);
+  // One point does not block (plan_min_points = 2), unless asked to.
+  scene.points.pop_back();
+  REQUIRE(s::ApproachClear(m, cands[0], scene, p));
+  p.plan_min_points = 1;
+  REQUIRE_FALSE(s::ApproachClear(m, cands[0], scene, p));
+  // Points of the probed surface itself never block it.
+  scene.point_surface = {3};
+  REQUIRE(s::ApproachClear(m, cands[0], scene, p, nullptr, 3));
+  REQUIRE_FALSE(s::ApproachClear(m, cands[0], scene, p, nullptr, 4));
+}
+
+TEST_CASE(
+    "VerifySurfaces with a plan: a mono under the box is planned out without moving, one on the open mat is "
+    "probed",
+    "[surfaces][sim]") {
+  Probe p;
+  p.params.tool = {[] {
+    tb::surfaces::ToolBox b;  // the probe stalk and cap as one box
+    b.name = "probe";
+    b.centre = Eigen::Vector3d(0, 0, 0.01);
+    b.half = Eigen::Vector3d(0.01, 0.01, 0.055);
+    b.sensor = true;
+    return b;
+  }()};
+  // What vision would have seen of the box top (80 mm high on the 2 mm mat, 150 x 100 mm, centred at the
+  // origin): a grid of points within 40 mm of its centre, inside it whatever its turn.
+  tb::surfaces::ProbeScene scene;
+  scene.floor_z = 0;
+  for (int i = -4; i <= 4; ++i)
+    for (int j = -4; j <= 4; ++j) scene.points.emplace_back(0.01 * i, 0.01 * j, kMatTop + 0.08);
+  tb::surfaces::SurfaceToProbe under, open;
+  under.id = 0;
+  under.mono_ids = {0};
+  under.monos.resize(1);
+  under.monos[0].M = Eigen::Vector3d(0, 0, kMatTop);
+  under.monos[0].n = Eigen::Vector3d::UnitZ();
+  open.id = 1;
+  open.mono_ids = {1};
+  open.monos.resize(1);
+  open.monos[0].M = Eigen::Vector3d(0.12, 0.2, kMatTop + 0.005);
+  open.monos[0].n = Eigen::Vector3d::UnitZ();
+  const int b = p.rig.world().RequireId(mjOBJ_BODY, "white_box");
+  const Eigen::Vector2d box0(p.rig.world().data()->xpos[3 * b], p.rig.world().data()->xpos[3 * b + 1]);
+  const tb::surfaces::VerificationResult r =
+      tb::surfaces::VerifySurfaces(p.rig.robot(), p.readout, p.tip, {under, open}, p.params, &scene);
+  REQUIRE(r.surfaces.size() == 2);
+  // Under the box: every approach (straight or tilted by up to 20 deg) passes through the box top.
+  CHECK(r.surfaces[0].probes.empty());
+  CHECK(r.surfaces[0].planned_out == 1);
+  CHECK(r.surfaces[0].verdict == tb::surfaces::SurfaceVerdict::kUnverified);
+  // The open mat: probed straight down and found where the mat is.
+  REQUIRE(r.surfaces[1].probes.size() == 1);
+  const tb::surfaces::ProbeRecord& q = r.probes[static_cast<size_t>(r.surfaces[1].probes[0])];
+  REQUIRE(q.outcome == tb::surfaces::ProbeOutcome::kContact);
+  CHECK(q.approach.tilt_deg == 0);
+  CHECK(std::abs(q.ms.tactile->X.z() - kMatTop) < 0.002);
+  CHECK(r.surfaces[1].verdict == tb::surfaces::SurfaceVerdict::kValidated);
+  // Nothing moved the box.
+  const Eigen::Vector2d box1(p.rig.world().data()->xpos[3 * b], p.rig.world().data()->xpos[3 * b + 1]);
+  CHECK((box1 - box0).norm() < 0.001);
 }
