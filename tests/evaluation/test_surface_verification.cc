@@ -256,7 +256,7 @@ TEST_CASE("testbed verify --db: the rows in the results store are the report's r
 }
 
 TEST_CASE(
-    "Probe planning: straight approaches first, tilts within max_tilt; seen points in the tool's path and the "
+    "Probe planning: straight approaches first, tilts within max_tilt, seen points in the tool's path and the "
     "table block an approach, the surface's own points do not",
     "[surfaces]") {
   namespace s = tb::surfaces;
