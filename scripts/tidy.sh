@@ -11,7 +11,7 @@ command -v run-clang-tidy-14 > /dev/null || { echo "tidy: run-clang-tidy-14 not 
 jobs=${1:-$(nproc 2>/dev/null || echo 2)}
 root=$(pwd)
 run-clang-tidy-14 -p build -j "$jobs" -quiet \
-  "$root/(algorithms|devices|sim|campaign|evaluation|experiments|apps|bench|examples|fuzz|tests)/" > build/tidy.log 2>&1 || true
+  "$root/(algorithms|devices|sim|campaign|evaluation|experiments|reporting|apps|bench|examples|fuzz|tests)/" > build/tidy.log 2>&1 || true
 # One line per distinct finding (a header's finding is reported once per file that includes it).
 sed -r 's/\x1b\[[0-9;]*m//g' build/tidy.log | grep -E "^$root/.*(warning|error): " | sort -u > build/tidy_findings.txt || true
 echo "tidy: $(wc -l < build/tidy_findings.txt) distinct findings (build/tidy_findings.txt), per check:"

@@ -8,7 +8,7 @@
 #include "algorithms/haptics/quadrant_readout.h"
 #include "sim/tactile/tip_sensor_model.h"
 
-namespace tb::haptics::testing {
+namespace tb::testing {
 
 // A noise-free nominal unit of the preset (no part variation).
 inline tactile::TactileModelConfig QuietConfig(tactile::TactilePreset preset) {
@@ -19,11 +19,11 @@ inline tactile::TactileModelConfig QuietConfig(tactile::TactilePreset preset) {
   return c;
 }
 
-inline ReadoutConfig ReadoutOf(const tactile::TactileModelConfig& c) {
-  return ReadoutConfig{c.fsr.vcc_v, c.fsr.r_ref_ohm, c.fsr.adc_bits};
+inline haptics::ReadoutConfig ReadoutOf(const tactile::TactileModelConfig& c) {
+  return haptics::ReadoutConfig{c.fsr.vcc_v, c.fsr.r_ref_ohm, c.fsr.adc_bits};
 }
-inline SumCalibration NominalCalibrationOf(const tactile::TactileModelConfig& c) {
-  return SumCalibration{c.fsr.c0_sum_s, c.fsr.c1_s_per_n};
+inline haptics::SumCalibration NominalCalibrationOf(const tactile::TactileModelConfig& c) {
+  return haptics::SumCalibration{c.fsr.c0_sum_s, c.fsr.c1_s_per_n};
 }
 
 // One centred contact whose force on the pad has magnitude F, angle tilt from the pad normal and lean
@@ -45,8 +45,9 @@ inline QuadrantReading PressAndHold(tactile::TipSensorModel* model, const std::v
 }
 
 // Counts → per-quadrant forces with the host's readout and calibration.
-inline Quad CountsToForces(const ReadoutConfig& rc, const SumCalibration& cal, const QuadrantReading& r) {
-  return QuadrantForces(cal, CountsToConductance(rc, Quad{r.q[0], r.q[1], r.q[2], r.q[3]}));
+inline haptics::Quad CountsToForces(const haptics::ReadoutConfig& rc, const haptics::SumCalibration& cal,
+                                    const QuadrantReading& r) {
+  return haptics::QuadrantForces(cal, haptics::CountsToConductance(rc, haptics::Quad{r.q[0], r.q[1], r.q[2], r.q[3]}));
 }
 
-}  // namespace tb::haptics::testing
+}  // namespace tb::testing

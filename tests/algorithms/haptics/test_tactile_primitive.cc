@@ -9,7 +9,7 @@
 #include "tests/algorithms/haptics/tactile_test_util.h"
 
 using namespace tb::haptics;
-using namespace tb::haptics::testing;
+using namespace tb::testing;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 using tb::tactile::PadContact;
