@@ -60,22 +60,8 @@ RemoteBench::~RemoteBench() = default;
 const WorldTruth& RemoteBench::truth() const { return *truth_; }
 
 Status RemoteBench::CycleDevices() {
-  const std::vector<Component*> devices = remote_->devices();
-  for (Component* c : devices) {
-    if (c->active()) {
-      if (Status s = c->Deactivate(); !s.ok()) return s;
-    }
-  }
-  for (Component* c : devices) {
-    if (c->state() == LifecycleState::kError) {
-      if (Status s = c->Recover(); !s.ok()) return s;
-      if (Status s = c->Configure(); !s.ok()) return s;
-    }
-    if (c->state() == LifecycleState::kInactive) {
-      if (Status s = c->Activate(); !s.ok()) return s;
-    }
-  }
-  return Status::Ok();
+  if (Status s = DeactivateAll(remote_->devices()); !s.ok()) return s;
+  return ReactivateAll(remote_->devices());
 }
 
 Status RemoteBench::Reset() {

@@ -76,4 +76,26 @@ Status Component::Fault(const std::string& why) {
   return {StatusCode::kFault, name_ + ": " + why};
 }
 
+Status DeactivateAll(const std::vector<Component*>& devices) {
+  for (Component* c : devices) {
+    if (c->active()) {
+      if (Status s = c->Deactivate(); !s.ok()) return s;
+    }
+  }
+  return Status::Ok();
+}
+
+Status ReactivateAll(const std::vector<Component*>& devices) {
+  for (Component* c : devices) {
+    if (c->state() == LifecycleState::kError) {
+      if (Status s = c->Recover(); !s.ok()) return s;
+      if (Status s = c->Configure(); !s.ok()) return s;
+    }
+    if (c->state() == LifecycleState::kInactive) {
+      if (Status s = c->Activate(); !s.ok()) return s;
+    }
+  }
+  return Status::Ok();
+}
+
 }  // namespace tb

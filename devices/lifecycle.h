@@ -11,6 +11,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "devices/status.h"
 
@@ -61,5 +62,11 @@ class Component {
   LifecycleState state_ = LifecycleState::kUnconfigured;
   std::string fault_reason_;
 };
+
+// A rig's devices cycled as after a re-home, in order: DeactivateAll deactivates the active ones;
+// ReactivateAll brings each back to Active (a faulted one through Recover and Configure first).
+// Both stop at the first failure and return it.
+Status DeactivateAll(const std::vector<Component*>& devices);
+Status ReactivateAll(const std::vector<Component*>& devices);
 
 }  // namespace tb

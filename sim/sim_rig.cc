@@ -32,43 +32,23 @@ SimRig::SimRig(const std::string& scene_path, SimRigOptions options) {
   robot_.arm = arm_.get();
   robot_.gripper = gripper_.get();
   robot_.tactile = tactile_.get();
-  if (Status s = ActivateAll(); !s.ok()) throw std::runtime_error(scene_path + ": " + s.message());
+  if (Status s = ReactivateAll(devices()); !s.ok()) throw std::runtime_error(scene_path + ": " + s.message());
 }
 
 SimRig::~SimRig() = default;
 
-Status SimRig::ActivateAll() {
-  for (Component* c : std::initializer_list<Component*>{arm_.get(), gripper_.get(), tactile_.get()}) {
-    if (c->state() == LifecycleState::kError) {
-      if (Status s = c->Recover(); !s.ok()) return s;
-      if (Status s = c->Configure(); !s.ok()) return s;
-    }
-    if (c->state() == LifecycleState::kInactive) {
-      if (Status s = c->Activate(); !s.ok()) return s;
-    }
-  }
-  return Status::Ok();
-}
-
-Status SimRig::DeactivateAll() {
-  for (Component* c : std::initializer_list<Component*>{arm_.get(), gripper_.get(), tactile_.get()}) {
-    if (c->active()) {
-      if (Status s = c->Deactivate(); !s.ok()) return s;
-    }
-  }
-  return Status::Ok();
-}
+std::vector<Component*> SimRig::devices() { return {arm_.get(), gripper_.get(), tactile_.get()}; }
 
 Status SimRig::Reset() {
-  if (Status s = DeactivateAll(); !s.ok()) return s;
+  if (Status s = DeactivateAll(devices()); !s.ok()) return s;
   world_->Reset();
-  return ActivateAll();
+  return ReactivateAll(devices());
 }
 
 Status SimRig::Resync() {
-  if (Status s = DeactivateAll(); !s.ok()) return s;
+  if (Status s = DeactivateAll(devices()); !s.ok()) return s;
   world_->Forward();
-  return ActivateAll();
+  return ReactivateAll(devices());
 }
 
 }  // namespace tb

@@ -40,8 +40,7 @@ class SimRig {
   SimEndEffector& arm() { return *arm_; }
 
  private:
-  Status ActivateAll();
-  Status DeactivateAll();
+  std::vector<Component*> devices();  // arm, gripper, fingertips: the order they are cycled in
 
   std::unique_ptr<SimWorld> world_;
   std::unique_ptr<SimClock> clock_;
