@@ -8,7 +8,7 @@ tb_add_library(tb_campaign_data
 # The "ega" source (ega_source.cc) perceives through the simulated stereo camera the trial runner
 # gives the robot (tb_render) and the stereo front end (tb_perception).
 tb_add_library(tb_campaign
-  SOURCES layout.cc grasp_source.cc ega_source.cc sim_bench.cc remote_bench.cc robot_server.cc trial_runner.cc trial_recording.cc campaign_runner.cc
+  SOURCES grasp_source.cc ega_source.cc sim_bench.cc remote_bench.cc robot_server.cc trial_runner.cc trial_recording.cc campaign_runner.cc
           trial_budget.cc
   DEPS tb_campaign_data tb_sim tb_drivers tb_render tb_perception tb_grasping tb_haptics tb_objectbirth tb_version Threads::Threads
        opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d)

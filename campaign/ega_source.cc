@@ -16,7 +16,7 @@
 #include <stdexcept>
 
 #include "algorithms/grasping/grasp_execution.h"
-#include "campaign/layout.h"
+#include "sim/split_mix64.h"
 #include "campaign/scenario_yaml.h"
 
 namespace tb {

@@ -13,19 +13,10 @@
 #include <Eigen/Core>
 
 #include "algorithms/grasping/execution_params.h"  // header only: a plain struct
+#include "sim/object_randomisation.h"              // header only: a plain struct, no simulator dependency
 #include "sim/render/image_realism_params.h"       // header only: a plain struct, no simulator dependency
 
 namespace tb {
-
-// Uniform perturbation of one object's nominal pose (the scene's keyframe "home", else its MJCF pose).
-struct ObjectRandomisation {
-  std::string body;          // MJCF body name of a free-floating object
-  Eigen::Vector2d xy{0, 0};  // m, half-ranges: x += U(-xy.x, xy.x), y += U(-xy.y, xy.y)
-  double yaw = 0.0;          // rad, half-range of a rotation about world z
-  // Optional colour randomisation: each RGB channel of the body's geoms is drawn in [lo, hi].
-  bool colour = false;
-  double colour_lo = 0.1, colour_hi = 0.9;
-};
 
 // One scripted grasp: the TCP pose at grasp time (see devices/types.h for the TCP frame) and the
 // jaw opening to start from. `frame` is "world" or the name of an object body: the grasp is then

@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "campaign/layout.h"
+#include "sim/layout_randomiser.h"
 #include "campaign/scenario.h"
 #include "campaign/trial_bench.h"
 #include "sim/sim_rig.h"

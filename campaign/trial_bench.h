@@ -9,7 +9,7 @@
 //    recalibrated view of it) when a grasp source or a phase needs one.
 //  - Reset() puts the world back to its initial state and cycles the devices through
 //    deactivate/activate (as after a re-home); ApplyLayout(seed) then lays the scene out
-//    (campaign/layout.h) and re-syncs the devices; Settle(n) steps the physics n steps.
+//    (sim/layout_randomiser.h) and re-syncs the devices; Settle(n) steps the physics n steps.
 //  - A failing call returns a Status naming what failed; nothing throws for a physics failure.
 //  - truth() is for scoring and for experimenter grasp sources only, never for a robot source.
 #pragma once

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "campaign/grasp_source.h"
-#include "campaign/layout.h"
+#include "sim/split_mix64.h"
 #include "campaign/scenario.h"
 #include "campaign/trial_bench.h"
 #include "campaign/trial_record.h"

@@ -14,7 +14,7 @@
 #include <stdexcept>
 
 #include "campaign/campaign_runner.h"
-#include "campaign/layout.h"
+#include "sim/split_mix64.h"
 #include "evaluation/edge_truth.h"
 #include "evaluation/roc.h"
 #include "evaluation/scene_capture.h"

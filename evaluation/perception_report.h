@@ -2,7 +2,7 @@
 // scenes over randomised layouts (object poses and colours), plus the one-core benchmark.
 //
 // For each scene: one SceneCapturer (one GL context); for layout k the seed LayoutSeed(seed, k)
-// (campaign/layout.h) randomises the free objects (DefaultRandomisation), the world settles for
+// (sim/split_mix64.h) randomises the free objects (DefaultRandomisation), the world settles for
 // settle_time, the pair and its truth are rendered, the front end runs and ScorePair (scoring.h)
 // scores it. Results are pooled per scene and over all scenes.
 //

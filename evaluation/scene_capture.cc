@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "campaign/layout.h"
+#include "sim/layout_randomiser.h"
 
 namespace tb {
 

@@ -3,7 +3,7 @@
 //
 // One SceneCapturer per scene: it loads the MJCF into a SimWorld, makes the SimStereoCamera (one GL
 // context, ≈ 0.5 s) and reuses both for every layout. Capture(seed, settle) = world reset → layout
-// randomisation (LayoutRandomiser, campaign/layout.h) if a seed is given → `settle` seconds of
+// randomisation (LayoutRandomiser, sim/layout_randomiser.h) if a seed is given → `settle` seconds of
 // physics → render (the camera's realism stage, if on, reseeded with the layout seed, 0 without one,
 // so every capture of a layout gets the same light and noise). The world is a bare SimWorld (no device
 // drivers): the parked gripper hangs from its mocap weld and is out of view in the kitchen scenes.

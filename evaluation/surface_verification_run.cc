@@ -12,7 +12,7 @@
 #include "algorithms/haptics/touch_readout.h"
 #include "algorithms/surfaces/front_end_adapter.h"
 #include "algorithms/surfaces/monos.h"
-#include "campaign/layout.h"
+#include "sim/layout_randomiser.h"
 #include "devices/motion.h"
 #include "evaluation/scene_capture.h"
 #include "sim/sim_rig.h"

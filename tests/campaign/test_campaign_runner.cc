@@ -24,7 +24,7 @@
 #include <atomic>
 #include <thread>
 
-#include "campaign/layout.h"
+#include "sim/split_mix64.h"
 #include "campaign/report.h"
 #include "campaign/results_store.h"
 #include "campaign/scenario_yaml.h"

@@ -1,5 +1,6 @@
-// Layout randomisation of a scene's free objects, deterministic in a 64-bit seed.
-// Contract: ApplyLayout() perturbs each named object's nominal pose (its pose after SimWorld::Reset)
+// Layout randomisation of a scene's free objects (a SimWorld), deterministic in a 64-bit seed (SplitMix64,
+// sim/split_mix64.h; the seed of layout i of a campaign is LayoutSeed(seed, i)).
+// Contract: Apply() perturbs each named object's nominal pose (its pose after SimWorld::Reset)
 // by uniform x/y/yaw offsets and optionally recolours its geoms; it retries (deterministically) until
 // no two objects interpenetrate by more than 1 mm, and throws std::runtime_error if it cannot.
 #pragma once
@@ -8,25 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "campaign/scenario.h"
+#include "sim/object_randomisation.h"
+#include "sim/split_mix64.h"
 #include "sim/world.h"
 
 namespace tb {
-
-// SplitMix64: a tiny, portable generator, so layouts are identical on every platform and compiler.
-class SplitMix64 {
- public:
-  explicit SplitMix64(uint64_t seed) : state_(seed) {}
-  uint64_t next();
-  double uniform();                      // [0, 1)
-  double uniform(double lo, double hi);  // [lo, hi)
-
- private:
-  uint64_t state_;
-};
-
-// Seed of layout `index` in a campaign seeded with `campaign_seed`.
-uint64_t LayoutSeed(uint64_t campaign_seed, int index);
 
 class LayoutRandomiser {
  public:

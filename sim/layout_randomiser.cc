@@ -1,25 +1,10 @@
-#include "campaign/layout.h"
+#include "sim/layout_randomiser.h"
 
 #include <Eigen/Geometry>
 #include <cmath>
 #include <stdexcept>
 
 namespace tb {
-
-uint64_t SplitMix64::next() {
-  uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-double SplitMix64::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-double SplitMix64::uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-
-uint64_t LayoutSeed(uint64_t campaign_seed, int index) {
-  SplitMix64 g(campaign_seed ^ (0xD1B54A32D192ED03ULL * static_cast<uint64_t>(index + 1)));
-  return g.next();
-}
 
 LayoutRandomiser::LayoutRandomiser(SimWorld* world, std::vector<ObjectRandomisation> specs) : world_(world) {
   const mjModel* m = world->model();
