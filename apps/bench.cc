@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "campaign/campaign_runner.h"
-#include "campaign/scenario_yaml.h"
+#include "campaign/campaign_run.h"
+#include "campaign/campaign_spec.h"
 #include "campaign/trial_runner.h"
 
 namespace tb {

@@ -26,27 +26,27 @@
 #include <memory>
 
 #include "apps/bench.h"
-#include "campaign/campaign_runner.h"
+#include "campaign/campaign_report.h"
+#include "campaign/campaign_run.h"
+#include "campaign/campaign_spec.h"
 #include "campaign/display.h"
 #include "campaign/merge.h"
 #include "campaign/paper_tables.h"
-#include "campaign/report.h"
 #include "campaign/results_store.h"
 #include "campaign/robot_server.h"
-#include "campaign/scenario_yaml.h"
 #include "campaign/trial_recording.h"
 #include "campaign/trial_runner.h"
 #include "devices/drivers/file_stereo_camera.h"
 #include "devices/drivers/stereo_calibrate.h"
 #include "devices/drivers/stereo_calibration_io.h"
-#include "evaluation/birth.h"
+#include "evaluation/birth_report.h"
 #include "evaluation/oracle_source.h"
 #include "evaluation/perceive.h"
 #include "evaluation/perception_realism.h"
 #include "evaluation/perception_report.h"
 #include "evaluation/real_pair_report.h"
-#include "evaluation/surface_verification_report.h"
-#include "experiments/tactile_experiments.h"
+#include "evaluation/verify_report.h"
+#include "experiments/experiment_run.h"
 
 namespace {
 

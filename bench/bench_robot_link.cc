@@ -14,9 +14,9 @@
 #include <thread>
 #include <vector>
 
+#include "campaign/campaign_spec.h"
 #include "campaign/remote_bench.h"
 #include "campaign/robot_server.h"
-#include "campaign/scenario_yaml.h"
 #include "campaign/trial_runner.h"
 
 namespace {

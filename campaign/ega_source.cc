@@ -16,8 +16,8 @@
 #include <stdexcept>
 
 #include "algorithms/grasping/grasp_execution.h"
+#include "campaign/campaign_spec.h"
 #include "sim/split_mix64.h"
-#include "campaign/scenario_yaml.h"
 
 namespace tb {
 namespace {

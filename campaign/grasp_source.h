@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "campaign/scenario.h"
+#include "campaign/campaign_spec.h"
 #include "campaign/trial_record.h"
 #include "devices/robot.h"
 

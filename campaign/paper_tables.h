@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "campaign/report.h"
+#include "campaign/campaign_report.h"
 #include "campaign/trial_record.h"
 #include "campaign/wilson.h"
 
@@ -137,7 +137,7 @@ PaperTables BuildPaperTables(const std::vector<TrialRecord>& records);
 // timing). Throws std::runtime_error naming the file on an I/O error.
 std::string WritePaperTables(const PaperTables& tables, const std::string& dir);
 
-// A report section for WriteReport (campaign/report.h) built from these records; an empty section
+// A report section for WriteReport (campaign/campaign_report.h) built from these records; an empty section
 // (no Markdown) if none of them is generated.
 ReportSection PaperTablesSection(const std::vector<TrialRecord>& records);
 

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "campaign/scenario_yaml.h"
+#include "campaign/campaign_spec.h"
 
 namespace tb {
 

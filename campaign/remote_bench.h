@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "campaign/scenario.h"
+#include "campaign/campaign_spec.h"
 #include "campaign/trial_bench.h"
 #include "devices/drivers/remote_robot.h"
 

@@ -7,7 +7,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "campaign/scenario_yaml.h"
+#include "campaign/campaign_spec.h"
 #include "campaign/sim_bench.h"
 #include "devices/drivers/robot_link.h"
 

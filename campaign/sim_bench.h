@@ -5,9 +5,9 @@
 #include <memory>
 #include <string>
 
-#include "sim/layout_randomiser.h"
-#include "campaign/scenario.h"
+#include "campaign/campaign_spec.h"
 #include "campaign/trial_bench.h"
+#include "sim/layout_randomiser.h"
 #include "sim/sim_rig.h"
 
 namespace tb {

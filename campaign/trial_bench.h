@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "campaign/scenario.h"
+#include "campaign/campaign_spec.h"
 #include "devices/robot.h"
 #include "devices/status.h"
 #include "devices/stereo_camera.h"

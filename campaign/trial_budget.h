@@ -11,7 +11,7 @@
 
 #include <cstdint>
 
-#include "campaign/scenario.h"
+#include "campaign/campaign_spec.h"
 #include "devices/safety_limits.h"
 
 namespace tb {

@@ -9,8 +9,8 @@
 #include <thread>
 
 #include "algorithms/haptics/touch_readout.h"
+#include "campaign/campaign_spec.h"
 #include "campaign/ega_source.h"
-#include "campaign/scenario_yaml.h"
 #include "devices/drivers/replay.h"
 #include "devices/drivers/stream_json.h"
 

@@ -21,8 +21,8 @@
 #include <nlohmann/json.hpp>
 
 #include "algorithms/grasping/grasp_execution.h"
+#include "campaign/campaign_spec.h"
 #include "campaign/grasp_source.h"
-#include "campaign/scenario.h"
 
 namespace tb {
 

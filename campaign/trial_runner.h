@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
+#include "campaign/campaign_spec.h"
 #include "campaign/grasp_source.h"
-#include "sim/split_mix64.h"
-#include "campaign/scenario.h"
 #include "campaign/trial_bench.h"
 #include "campaign/trial_record.h"
+#include "sim/split_mix64.h"
 
 namespace tb {
 
@@ -66,7 +66,7 @@ class TrialRunner {
   // docs/record_replay.md): the algorithms then run on recording drivers wrapping the rig's. A
   // trial's folder appears complete (written aside and renamed) or not at all; "" = no recording.
   void set_record_dir(const std::string& dir);
-  // A phase after the grasp (e.g. "birth of an object", evaluation/birth.h): called after every
+  // A phase after the grasp (e.g. "birth of an object", evaluation/birth_run.h): called after every
   // executed grasp that did not end in a simulation error, while the robot still holds what it
   // grasped, with the trial's record and the experimenter's view (for scoring only). Setting one
   // gives the robot a stereo camera and turns off the reuse of duplicate grasps' trials. Throws

@@ -12,7 +12,7 @@
 
 #include <opencv2/core/utility.hpp>
 
-#include "campaign/campaign_runner.h"
+#include "campaign/campaign_run.h"
 #include "devices/drivers/file_stereo_camera.h"
 #include "devices/drivers/stereo_calibration_io.h"
 #include "evaluation/perception_json.h"

@@ -13,9 +13,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "campaign/campaign_runner.h"
-#include "sim/split_mix64.h"
+#include "campaign/campaign_run.h"
 #include "evaluation/edge_truth.h"
+#include "evaluation/perception_run.h"
 #include "evaluation/roc.h"
 #include "evaluation/scene_capture.h"
 #include "reporting/csv.h"
@@ -26,174 +26,11 @@
 namespace tb {
 namespace {
 
+using namespace perception_report;  // NOLINT: the stack's own types (perception_run.h)
 namespace fs = std::filesystem;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-struct Stats {
-  size_t n = 0;
-  double median = kNaN, p90 = kNaN, mean = kNaN;
-};
-
-Stats Describe(std::vector<double> v) {
-  Stats s;
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  s.n = v.size();
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  auto q = [&](double f) {
-    const double r = f * (v.size() - 1);
-    const size_t i = static_cast<size_t>(std::floor(r));
-    const double w = r - i;
-    return i + 1 < v.size() ? v[i] * (1 - w) + v[i + 1] * w : v[i];
-  };
-  s.median = q(0.5);
-  s.p90 = q(0.9);
-  double sum = 0;
-  for (double x : v) sum += x;
-  s.mean = sum / v.size();
-  return s;
-}
-
-double Frac(double a, double b) { return b > 0 ? a / b : kNaN; }
 
 std::string F(double v, int prec = 3) { return reporting::FixedOr(v, prec, "n/a"); }
 std::string Pct(double f, int prec = 1) { return std::isfinite(f) ? F(100 * f, prec) + "%" : "n/a"; }
-
-// Winner-take-all counts over left primitives with truth and at least one candidate.
-struct WtaCounts {
-  long n = 0, oracle = 0, orientation = 0, phase = 0, colour = 0, combined = 0, matched = 0, correct = 0;
-  // Multiple hypotheses: left primitives with truth and a kept 3D primitive; of those, rank 0 correct,
-  // any kept one correct (recall@K); 3D primitives kept in all.
-  long kept_n = 0, kept_rank0 = 0, kept_any = 0, kept_total = 0;
-};
-
-// The two populations every stereo figure is given for: all primitives, and those more than
-// horizontal_deg away from the epipolar (horizontal) direction, where matching is well posed.
-constexpr int kPopulations = 2;
-const char* const kPopulationName[kPopulations] = {"all", "non-horizontal"};
-
-// Everything pooled over some pairs.
-struct Pool {
-  int pairs = 0;
-  long left = 0, right = 0, hyps = 0, p3d = 0;
-  long n2d = 0, found = 0, within1 = 0, within2 = 0, within3 = 0;
-  std::vector<double> dist2d, theta2d, theta2d_nonh;
-  std::vector<double> pos3d_mm, pos3d_mm_nonh, pos3d_mm_correct, ori3d, ori3d_nonh;
-  std::vector<double> cond_nonh, ori3d_good;  // conditioning of the non-horizontal; Θ error of correct non-horizontal
-  long lefts_truth = 0, ambiguous = 0, lefts_nonh = 0;
-  double refined_sum = 0;  // of the views' refined fractions
-  WtaCounts wta[kPopulations];
-  // Hypotheses for the ROC.
-  std::vector<double> s_o, s_p, s_c, s_f, s_m, cext;
-  std::vector<char> positive, has_flow, nonh;
-
-  void Add(const PairScore& ps, const StereoPerception& s) {
-    ++pairs;
-    refined_sum += ps.refined_fraction[0] + ps.refined_fraction[1];
-    left += static_cast<long>(s.left.size());
-    right += static_cast<long>(s.right.size());
-    hyps += static_cast<long>(s.matches.hypotheses.size());
-    p3d += CountBestHypotheses(s.primitives);
-    for (const Primitive2DScore& p : ps.primitives2d) {
-      ++n2d;
-      if (!p.edge_found) continue;
-      ++found;
-      dist2d.push_back(p.distance_px);
-      within1 += p.distance_px <= 1.0;
-      within2 += p.distance_px <= 2.0;
-      within3 += p.distance_px <= 3.0;
-      if (p.has_theta && p.distance_px <= 2.0) {
-        theta2d.push_back(p.theta_error_deg);
-        if (!p.near_horizontal) theta2d_nonh.push_back(p.theta_error_deg);
-      }
-    }
-    for (const Primitive3DScore& p : ps.primitives3d) {
-      const double mm = 1000.0 * p.position_error_m;
-      pos3d_mm.push_back(mm);
-      if (!p.near_horizontal) pos3d_mm_nonh.push_back(mm), cond_nonh.push_back(p.conditioning);
-      if (p.has_direction && p.match_correct && !p.near_horizontal) ori3d_good.push_back(p.orientation_error_deg);
-      if (p.match_correct) pos3d_mm_correct.push_back(mm);
-      if (p.has_direction) {
-        ori3d.push_back(p.orientation_error_deg);
-        if (!p.near_horizontal) ori3d_nonh.push_back(p.orientation_error_deg);
-      }
-    }
-    for (const LeftPrimitiveTruth& t : ps.left_truth) {
-      if (!t.has_truth) continue;
-      ++lefts_truth;
-      lefts_nonh += !t.near_horizontal;
-      ambiguous += t.ambiguous;
-      if (t.candidates == 0) continue;
-      for (int k = 0; k < kPopulations; ++k) {
-        if (k == 1 && t.near_horizontal) continue;
-        WtaCounts& w = wta[k];
-        ++w.n;
-        w.oracle += t.any_correct;
-        w.orientation += t.wta_orientation;
-        w.phase += t.wta_phase;
-        w.colour += t.wta_colour;
-        w.combined += t.wta_combined;
-        w.matched += t.matched;
-        w.correct += t.match_correct;
-        if (t.kept3d > 0) {
-          ++w.kept_n;
-          w.kept_rank0 += t.rank0_correct;
-          w.kept_any += t.kept_correct;
-          w.kept_total += t.kept3d;
-        }
-      }
-    }
-    for (const HypothesisScore& h : ps.hypotheses) {
-      s_o.push_back(1 - h.d_orientation);
-      s_p.push_back(1 - h.d_phase);
-      s_c.push_back(1 - h.d_colour);
-      s_f.push_back(h.has_flow ? 1 - h.d_flow : 0.0);
-      s_m.push_back(1 - h.distance);
-      cext.push_back(h.external_confidence);
-      positive.push_back(h.correct);
-      has_flow.push_back(h.has_flow);
-      nonh.push_back(!h.near_horizontal);
-    }
-  }
-
-  bool AnyFlow() const {
-    return std::any_of(has_flow.begin(), has_flow.end(), [](char c) { return c != 0; });
-  }
-
-  // The curves of one population: each cue, the combined distance, and the combined distance after
-  // each c_ext filter.
-  std::vector<RocCurve> Curves(const std::vector<double>& thresholds, int population) const {
-    std::vector<size_t> idx;
-    for (size_t i = 0; i < s_m.size(); ++i)
-      if (population == 0 || nonh[i]) idx.push_back(i);
-    auto pick = [&](const std::vector<double>& v) {
-      std::vector<double> o;
-      for (size_t i : idx) o.push_back(v[i]);
-      return o;
-    };
-    auto pickc = [&](const std::vector<char>& v) {
-      std::vector<char> o;
-      for (size_t i : idx) o.push_back(v[i]);
-      return o;
-    };
-    const std::vector<char> pos = pickc(positive);
-    const std::vector<double> m = pick(s_m), ce = pick(cext);
-    std::vector<RocCurve> c;
-    c.push_back(ComputeRoc("orientation", pick(s_o), pos));
-    c.push_back(ComputeRoc("phase", pick(s_p), pos));
-    c.push_back(ComputeRoc("colour", pick(s_c), pos));
-    if (AnyFlow()) c.push_back(ComputeRoc("flow", pick(s_f), pos, pickc(has_flow)));
-    c.push_back(ComputeRoc("combined", m, pos));
-    for (double t : thresholds) {
-      std::vector<char> kept(ce.size());
-      for (size_t i = 0; i < ce.size(); ++i) kept[i] = ce[i] >= t;
-      char name[64];
-      std::snprintf(name, sizeof name, "combined (c_ext >= %+.1f)", t);  // no commas: gnuplot splits CSV on them
-      c.push_back(ComputeRoc(name, m, pos, kept));
-    }
-    return c;
-  }
-};
 
 const RocCurve* Find(const std::vector<RocCurve>& c, const std::string& name) {
   for (const RocCurve& r : c)
@@ -211,16 +48,6 @@ std::string SummaryHeader() {
          "pos3d_correct_median_mm,ori3d_median_deg,ori3d_p90_deg,ori3d_nonh_median_deg,ori3d_nonh_p90_deg,"
          "matched_correct_frac,matched_correct_nonh_frac,oracle_frac,oracle_nonh_frac,auc_orientation,auc_phase,"
          "auc_colour,auc_combined,auc_orientation_nonh,auc_phase_nonh,auc_colour_nonh,auc_combined_nonh\n";
-}
-
-double Over(const std::vector<double>& v, double t) {
-  long n = 0, k = 0;
-  for (double x : v) {
-    if (!std::isfinite(x)) continue;
-    ++n;
-    k += x > t;
-  }
-  return Frac(k, n);
 }
 
 double AucOf(const std::vector<RocCurve>& c, const char* name) {
@@ -311,149 +138,7 @@ std::string PlotScript(const std::string& png, const std::string& title,
 
 std::string Verdict(bool holds) { return holds ? "**holds**" : "**does not hold**"; }
 
-// Everything that is checked before any work or output; returns the scene files.
-std::vector<std::string> ValidatedScenePaths(const PerceptionReportOptions& o) {
-  if (o.scenes.empty()) throw std::runtime_error("perception report: scenes: none given");
-  if (o.layouts < 1)
-    throw std::runtime_error("perception report: layouts: expected >= 1, got " + std::to_string(o.layouts));
-  if (o.out_dir.empty()) throw std::runtime_error("perception report: out_dir: empty");
-  if (o.params.external.iterations != 1) {
-    throw std::runtime_error(
-        "perception report: params.external.iterations: expected 1 (the c_ext ROC filters the "
-        "values of one BSCE round), got " +
-        std::to_string(o.params.external.iterations));
-  }
-  if (o.benchmark && o.benchmark_runs < 1) throw std::runtime_error("perception report: benchmark_runs: expected >= 1");
-  try {
-    o.params.ValidateOrThrow();
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(std::string("perception report: ") + e.what());
-  }
-  std::vector<std::string> paths;
-  for (const std::string& s : o.scenes) paths.push_back(ResolveScenePath(s));
-  return paths;
-}
-
-// What the pairs gave: pooled per scene (scene_order is the order of the scenes) and over all, the
-// rows of the per-pair CSV files, and the benchmark.
-struct Collected {
-  std::map<std::string, Pool> per_scene;
-  std::vector<std::string> scene_order;
-  Pool all;
-  std::ostringstream layouts_csv, p2_csv, p3_csv;
-  std::unique_ptr<VisionBenchmarkResult> bench;
-  double wall_s = 0;  // of capturing, perceiving and scoring every pair
-
-  Collected() {
-    layouts_csv << "scene,layout,seed,left,right,hypotheses,primitives3d,dist2d_median_px,within_1px_frac,"
-                   "theta2d_median_deg,pos3d_median_mm,pos3d_p90_mm,pos3d_over_10mm_frac,pos3d_nonh_median_mm,"
-                   "matched_correct_frac,matched_correct_nonh_frac,auc_combined,auc_combined_nonh,front_end_ms\n";
-    p2_csv << "scene,layout,view,index,x,y,theta,near_horizontal,edge_found,distance_px,has_theta,theta_error_deg,"
-              "edge_kinds\n";
-    p3_csv << "scene,layout,index,left,near_horizontal,conditioning,depth_m,match_correct,position_error_mm,"
-              "has_direction,orientation_error_deg,depth_reliable,orientation_source\n";
-  }
-};
-
-// The rows of one pair's primitives in primitives2d.csv and primitives3d.csv.
-void AppendPrimitiveRows(const std::string& stem, int k, const PairScore& ps, std::ostream& p2_csv,
-                         std::ostream& p3_csv) {
-  for (const Primitive2DScore& p : ps.primitives2d) {
-    p2_csv << stem << "," << k << "," << p.view << "," << p.index << "," << F(p.pos.x, 3) << "," << F(p.pos.y, 3) << ","
-           << F(p.theta, 5) << "," << p.near_horizontal << "," << p.edge_found << ","
-           << (p.edge_found ? F(p.distance_px, 4) : std::string()) << "," << p.has_theta << ","
-           << (p.has_theta ? F(p.theta_error_deg, 3) : std::string()) << "," << p.kinds << "\n";
-  }
-  for (const Primitive3DScore& p : ps.primitives3d) {
-    p3_csv << stem << "," << k << "," << p.index << "," << p.left << "," << p.near_horizontal << ","
-           << F(p.conditioning, 4) << "," << F(p.depth, 5) << "," << p.match_correct << ","
-           << F(1000 * p.position_error_m, 3) << "," << p.has_direction << ","
-           << (p.has_direction ? F(p.orientation_error_deg, 3) : std::string()) << "," << p.depth_reliable << ","
-           << p.orientation_source << "\n";
-  }
-}
-
-// One pair's row of layouts.csv (scored on its own), its primitives and its progress line.
-void RecordPair(const PerceptionReportOptions& o, const std::string& stem, int k, uint64_t seed,
-                const StereoPerception& s, const PairScore& ps, Collected* run) {
-  std::ostringstream& layouts_csv = run->layouts_csv;
-  Pool one;
-  one.Add(ps, s);
-  const RocCurve comb = one.Curves({}, 0)[3], comb_n = one.Curves({}, 1)[3];
-  const Stats d2 = Describe(one.dist2d), t2 = Describe(one.theta2d), x3 = Describe(one.pos3d_mm),
-              x3n = Describe(one.pos3d_mm_nonh);
-  layouts_csv << stem << "," << k << "," << seed << "," << s.left.size() << "," << s.right.size() << ","
-              << s.matches.hypotheses.size() << "," << CountBestHypotheses(s.primitives) << "," << F(d2.median) << ","
-              << F(Frac(one.within1, one.n2d), 4) << "," << F(t2.median, 2) << "," << F(x3.median, 2) << ","
-              << F(x3.p90, 2) << "," << F(Over(one.pos3d_mm, 10.0), 4) << "," << F(x3n.median, 2) << ","
-              << F(Frac(one.wta[0].correct, one.wta[0].matched), 4) << ","
-              << F(Frac(one.wta[1].correct, one.wta[1].matched), 4) << "," << F(comb.auc, 4) << "," << F(comb_n.auc, 4)
-              << "," << F(s.timing.total, 1) << "\n";
-  if (o.per_primitive_csv) AppendPrimitiveRows(stem, k, ps, run->p2_csv, run->p3_csv);
-  if (o.progress) {
-    std::fprintf(stderr,
-                 "perception report: %s layout %d/%d: %zu/%zu primitives, 3D median %.2f mm (non-horizontal "
-                 "%.2f), AUC combined %.3f (non-horizontal %.3f)\n",
-                 stem.c_str(), k + 1, o.layouts, s.left.size(), s.right.size(), x3.median, x3n.median, comb.auc,
-                 comb_n.auc);
-  }
-}
-
-// The layouts of one scene: capture, perceive, score, pool and record each pair; the benchmark on
-// layout 0 if with_benchmark.
-void CollectScene(const PerceptionReportOptions& o, const std::string& path, bool with_benchmark, Collected* run) {
-  const std::string stem = fs::path(path).stem().string();
-  SceneCapturer capturer(path, o.camera);
-  // The randomisation of this report, applied to the scene's free objects.
-  capturer.SetRandomisation(
-      DefaultRandomisation(capturer.world(), o.randomise_xy, o.randomise_yaw, o.randomise_colour));
-  StereoFrontEnd fe(capturer.calibration(), o.params);
-  run->scene_order.push_back(stem);
-  Pool& pool = run->per_scene[stem];
-  for (int k = 0; k < o.layouts; ++k) {
-    const uint64_t seed = LayoutSeed(o.seed, k);
-    SceneCapture pair = capturer.Capture(seed, o.settle_time, true);
-    StereoPerception s = fe.Process(pair.frame.left, pair.frame.right);
-    const PairScore ps =
-        ScorePair(s, pair.truth, capturer.calibration(), capturer.world().model(), capturer.world().data(), o.scoring);
-    pool.Add(ps, s);
-    run->all.Add(ps, s);
-    RecordPair(o, stem, k, seed, s, ps, run);
-    if (with_benchmark && k == 0) {
-      VisionBenchmarkOptions bo;
-      bo.runs = o.benchmark_runs;
-      bo.params = o.params;
-      bo.scoring = o.scoring;
-      run->bench = std::make_unique<VisionBenchmarkResult>(RunVisionBenchmark(pair, capturer.calibration(), bo));
-    }
-  }
-}
-
-// Every layout of every scene, timed.
-void CollectPairs(const PerceptionReportOptions& o, const std::vector<std::string>& paths, Collected* run) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  for (size_t si = 0; si < paths.size(); ++si) {
-    CollectScene(o, paths[si], o.benchmark && si + 1 == paths.size(), run);
-  }
-  run->wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-}
-
-// The ROC curves of both populations: over all pairs with the c_ext filters, per scene without.
-struct RocCurves {
-  std::vector<RocCurve> all[kPopulations];
-  std::map<std::string, std::vector<RocCurve>[kPopulations]> per_scene;
-};
-
-RocCurves ComputeCurves(const PerceptionReportOptions& o, const Collected& run) {
-  RocCurves c;
-  for (int k = 0; k < kPopulations; ++k) c.all[k] = run.all.Curves(o.external_thresholds, k);
-  for (const std::string& s : run.scene_order) {
-    for (int k = 0; k < kPopulations; ++k) c.per_scene[s][k] = run.per_scene.at(s).Curves({}, k);
-  }
-  return c;
-}
-
-std::string SummaryCsv(const Collected& run, const RocCurves& roc) {
+std::string SummaryCsv(const PerceptionRun& run, const RocCurves& roc) {
   std::ostringstream summary;
   summary << SummaryHeader();
   for (const std::string& s : run.scene_order) {
@@ -529,7 +214,7 @@ std::string BenchmarkCsv(const VisionBenchmarkResult& r) {
 }
 
 // Every file but report.md and the plots, written together; their names go to result.files.
-void WriteTables(const PerceptionReportOptions& o, const Collected& run, const RocCurves& roc,
+void WriteTables(const PerceptionReportOptions& o, const PerceptionRun& run, const RocCurves& roc,
                  PerceptionReportResult* result) {
   const Pool& all = run.all;
   const std::vector<RocCurve>(&curves)[kPopulations] = roc.all;
@@ -595,7 +280,7 @@ std::string RunPlots(const PerceptionReportOptions& o, PerceptionReportResult* r
 
 // --- report.md, section by section ----------------------------------------------------------------
 
-void MdIntro(std::ostream& md, const PerceptionReportOptions& o, const Collected& run) {
+void MdIntro(std::ostream& md, const PerceptionReportOptions& o, const PerceptionRun& run) {
   const std::vector<std::string>& scene_order = run.scene_order;
   const Pool& all = run.all;
   const double wall_s = run.wall_s;
@@ -638,7 +323,7 @@ void MdPerSceneRow(std::ostream& md, const std::string& name, const Pool& p) {
      << ") |\n";
 }
 
-void MdPerScene(std::ostream& md, const Collected& run) {
+void MdPerScene(std::ostream& md, const PerceptionRun& run) {
   md << "## Per scene\n\n"
      << "| scene | pairs | 2D prims L / R per pair | hyp. per left | 3D per pair | within 1 / 2 px of a true edge | "
         "2D dist median / p90 [px] | 2D θ err median / p90 [°] | 3D pos median / p90 [mm] (non-horiz.) | 3D > 1 cm "
@@ -705,7 +390,8 @@ void Md3D(std::ostream& md, const Pool& all) {
      << "° (the true direction itself is exact to well under 1° where its boundary points are refined).\n";
 }
 
-void MdRoc(std::ostream& md, const Collected& run, const RocCurves& roc, bool plotted, const std::string& plot_note) {
+void MdRoc(std::ostream& md, const PerceptionRun& run, const RocCurves& roc, bool plotted,
+           const std::string& plot_note) {
   const Pool& all = run.all;
   const std::vector<RocCurve>(&curves)[kPopulations] = roc.all;
   md << "\n## Stereo matching: ROC of the candidates (cf. [G] Fig. 6)\n\n";
@@ -850,7 +536,7 @@ void MdWhereOursDiffers(std::ostream& md, const Pool& all, const std::vector<Roc
         "curve). Optic flow was not measured (one static pair).\n";
 }
 
-void MdBenchmarkAndFiles(std::ostream& md, const PerceptionReportOptions& o, const Collected& run, bool plotted,
+void MdBenchmarkAndFiles(std::ostream& md, const PerceptionReportOptions& o, const PerceptionRun& run, bool plotted,
                          const std::string& plot_note) {
   const std::vector<std::string>& scene_order = run.scene_order;
   const std::unique_ptr<VisionBenchmarkResult>& bench = run.bench;
@@ -869,7 +555,7 @@ void MdBenchmarkAndFiles(std::ostream& md, const PerceptionReportOptions& o, con
      << ". " << plot_note << "\n";
 }
 
-std::string ReportMarkdown(const PerceptionReportOptions& o, const Collected& run, const RocCurves& roc,
+std::string ReportMarkdown(const PerceptionReportOptions& o, const PerceptionRun& run, const RocCurves& roc,
                            const PerceptionReportResult& result, const std::string& plot_note) {
   std::ostringstream md;
   MdIntro(md, o, run);
@@ -888,11 +574,11 @@ std::string ReportMarkdown(const PerceptionReportOptions& o, const Collected& ru
 
 PerceptionReportResult MakePerceptionReport(const PerceptionReportOptions& o) {
   // Bad options throw here, before any work or output.
-  const std::vector<std::string> paths = ValidatedScenePaths(o);
+  const std::vector<std::string> paths = ValidatePerceptionReport(o);
 
   // Capture, perceive and score every pair, pooled per scene and over all.
-  Collected run;
-  CollectPairs(o, paths, &run);
+  PerceptionRun run;
+  RunPerceptionPairs(o, paths, &run);
   const RocCurves roc = ComputeCurves(o, run);
 
   PerceptionReportResult result;

@@ -1,3 +1,6 @@
+// Stage 3 of the perception-report stack (perception_spec.h → perception_run.h → perception_report.h), and the
+// command itself: MakePerceptionReport() = ValidatePerceptionReport → RunPerceptionPairs → tables, plots, report.md.
+//
 // The perception report: the stereo front end scored against rendered ground truth on simulated
 // scenes over randomised layouts (object poses and colours), plus the one-core benchmark.
 //
@@ -28,36 +31,12 @@
 // Bad input (unknown scene, layouts < 1, ...) throws std::runtime_error before anything is written.
 #pragma once
 
-#include <cstdint>
 #include <string>
 #include <vector>
 
-#include "algorithms/perception/stereo_front_end.h"
-#include "evaluation/scoring.h"
-#include "evaluation/vision_benchmark.h"
-#include "sim/render/sim_stereo_camera.h"
+#include "evaluation/perception_spec.h"
 
 namespace tb {
-
-struct PerceptionReportOptions {
-  std::vector<std::string> scenes = {"plate", "cup", "cup_knife", "box_cup_bottle"};  // names or paths
-  int layouts = 10;                                                                   // randomised layouts per scene
-  uint64_t seed = 1;                                                                  // campaign seed of the layouts
-  double settle_time = 0.3;                                                           // s of physics after randomising
-  double randomise_xy = 0.02;               // m, half-range of the object offsets
-  double randomise_yaw = 3.14159265358979;  // rad, half-range of the object yaw
-  bool randomise_colour = true;
-  std::string out_dir = "results/perception";
-  SimStereoCameraOptions camera;
-  StereoFrontEndParams params;  // params.external.iterations must be 1 (see above)
-  ScoringParams scoring;
-  std::vector<double> external_thresholds = {-0.6, -0.3, 0.0, 0.3};
-  bool benchmark = true;  // RunVisionBenchmark on layout 0 of the last scene
-  int benchmark_runs = 10;
-  bool plots = true;  // run gnuplot
-  bool per_primitive_csv = true;
-  bool progress = true;  // one line per pair on stderr
-};
 
 // What the report found, for callers and tests (the files hold the same numbers).
 struct PerceptionReportResult {

@@ -13,7 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "campaign/campaign_runner.h"
+#include "campaign/campaign_run.h"
 #include "devices/drivers/stereo_calibration_io.h"
 #include "reporting/format.h"
 #include "reporting/output_files.h"

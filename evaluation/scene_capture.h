@@ -19,7 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "campaign/scenario.h"
+#include "campaign/campaign_spec.h"
 #include "sim/render/sim_stereo_camera.h"
 #include "sim/world.h"
 

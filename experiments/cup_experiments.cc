@@ -10,8 +10,8 @@
 
 #include "algorithms/haptics/tactile_primitive.h"
 #include "experiments/experiment_common.h"
+#include "experiments/experiment_run.h"
 #include "experiments/paper_data.h"
-#include "experiments/tactile_experiments.h"
 
 namespace tb::experiments {
 namespace {

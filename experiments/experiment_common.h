@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "devices/status.h"
+#include "experiments/experiment_report.h"
 #include "experiments/experiment_spec.h"
-#include "experiments/report_io.h"
 #include "experiments/tactile_rig.h"
 
 namespace tb::experiments {

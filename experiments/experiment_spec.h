@@ -1,3 +1,5 @@
+// Stage 1 of the experiment stack (experiment_spec.h → experiment_run.h → experiment_report.h).
+//
 // A tactile experiment scenario (scenarios/tactile/*.yaml): which of the paper's experiments to run, on
 // which scene, with which simulated sensor, and its protocol parameters. One flat struct: every kind reads
 // the fields it needs and ignores the rest (each field says which kinds use it).

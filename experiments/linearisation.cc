@@ -8,8 +8,8 @@
 
 #include "algorithms/haptics/calibration.h"
 #include "experiments/experiment_common.h"
+#include "experiments/experiment_run.h"
 #include "experiments/paper_data.h"
-#include "experiments/tactile_experiments.h"
 
 namespace tb::experiments {
 namespace {

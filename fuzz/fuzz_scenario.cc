@@ -1,4 +1,4 @@
-// Fuzz target: the scenario parser (campaign/scenario_yaml.h), on YAML text.
+// Fuzz target: the scenario parser (campaign/campaign_spec.h), on YAML text.
 // Contract checked beyond "no crash": a rejected input throws std::runtime_error naming the file; an
 // accepted one round-trips: parsing ResolvedScenarioYaml(s) gives the same hash, and that text is a
 // fixed point of parse + write (the resume logic relies on both).
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "campaign/scenario_yaml.h"
+#include "campaign/campaign_spec.h"
 #include "fuzz/fuzz_target.h"
 
 #ifndef TB_SOURCE_DIR

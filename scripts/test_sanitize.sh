@@ -17,8 +17,8 @@ cmake -S . -B build-asan -DTB_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTB
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O0 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O0 -g1 -DNDEBUG" \
   > build-asan.log 2>&1 || { cat build-asan.log; exit 1; }
 # The CI subset's executables only (their libraries follow); TB_SANITIZE_TARGETS=all builds everything.
-targets="${TB_SANITIZE_TARGETS:-testbed test_scenario_yaml test_results_store test_wilson test_report test_paper_tables
-  test_campaign_runner test_ega_campaign test_cli test_cli_hardening test_bad_corpus test_drivers
+targets="${TB_SANITIZE_TARGETS:-testbed test_campaign_spec test_results_store test_wilson test_campaign_report test_paper_tables
+  test_campaign_run test_ega_campaign test_cli test_cli_hardening test_bad_corpus test_drivers
   fuzz_replay_scenario fuzz_replay_calibration fuzz_replay_results_store}"
 # shellcheck disable=SC2086
 cmake --build build-asan -j"$jobs" --target $targets >> build-asan.log 2>&1 || { tail -n 60 build-asan.log; exit 1; }

@@ -1,12 +1,12 @@
 // The executor's settings (algorithms/grasping/grasp_execution.h): a plain struct, apart from the
-// executor so that a campaign scenario (campaign/scenario.h) can hold one as its `execution`.
+// executor so that a campaign scenario (campaign/campaign_spec.h) can hold one as its `execution`.
 #pragma once
 
 namespace tb {
 
 class TouchReadout;  // devices/fingertip_sensor.h
 
-// A campaign scenario sets every member but `readout` (campaign/scenario_yaml.h: `execution:`, and
+// A campaign scenario sets every member but `readout` (campaign/campaign_spec.h: `execution:`, and
 // `verdict:` for empty_width, max_pinch_width and drop_width_delta).
 struct ExecutionParams {
   double pregrasp_distance = 0.10;  // m, stand-off along -approach before the guarded approach

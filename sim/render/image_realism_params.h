@@ -1,6 +1,6 @@
 // Parameters of the simulated camera's image-realism stage (sim/render/image_realism.h applies them).
 //
-// Header only and free of OpenCV/MuJoCo, so that scenario files (campaign/scenario.h) can carry it.
+// Header only and free of OpenCV/MuJoCo, so that scenario files (campaign/campaign_spec.h) can carry it.
 // Default: OFF (enabled = false): images are exactly what the renderer drew, as before this stage
 // existed. ImageRealismPreset("realistic") gives the documented camera of docs/realistic_renders.md.
 //

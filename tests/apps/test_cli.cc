@@ -26,9 +26,9 @@
 #include <vector>
 #include "tests/test_scratch.h"
 
-#include "campaign/campaign_runner.h"
+#include "campaign/campaign_run.h"
+#include "campaign/campaign_spec.h"
 #include "campaign/results_store.h"
-#include "campaign/scenario_yaml.h"
 #include "tests/apps/trial_compare.h"
 
 extern char** environ;

@@ -1,4 +1,4 @@
-// Test helper shared by tests/apps/test_cli.cc and tests/campaign/test_campaign_runner.cc: compares
+// Test helper shared by tests/apps/test_cli.cc and tests/campaign/test_campaign_run.cc: compares
 // two stored trials field by field, bitwise for doubles, leaving out what legitimately differs
 // between two runs of the same scenario (campaign_id, the timings wall_time and step_time, and the
 // "ms" timings inside plan_info), as campaign/trial_record.h's VisitTrialFields marks them.

@@ -1,11 +1,11 @@
-tb_add_test(test_scenario_yaml SOURCES test_scenario_yaml.cc DEPS tb_campaign_data LABELS campaign)
+tb_add_test(test_campaign_spec SOURCES test_campaign_spec.cc DEPS tb_campaign_data LABELS campaign)
 tb_add_test(test_results_store SOURCES test_results_store.cc DEPS tb_campaign_data LABELS campaign)
 tb_add_test(test_wilson SOURCES test_wilson.cc DEPS tb_campaign_data LABELS campaign)
-tb_add_test(test_report SOURCES test_report.cc DEPS tb_campaign_data LABELS campaign)
+tb_add_test(test_campaign_report SOURCES test_campaign_report.cc DEPS tb_campaign_data LABELS campaign)
 # Paper [A] Table I / II builders and their files, on hand-built trials.
 tb_add_test(test_paper_tables SOURCES test_paper_tables.cc DEPS tb_campaign_data LABELS campaign)
 # The campaign runner end to end (simulates small campaigns from tests/data/; a few seconds).
-tb_add_test(test_campaign_runner SOURCES test_campaign_runner.cc DEPS tb_campaign LABELS campaign)
+tb_add_test(test_campaign_run SOURCES test_campaign_run.cc DEPS tb_campaign LABELS campaign)
 # The "ega" grasp source end to end: the robot's simulated stereo camera, perception, EGAs, execution
 # (GL contexts and small plate campaigns; about 10 s).
 tb_add_test(test_ega_campaign SOURCES test_ega_campaign.cc DEPS tb_campaign LABELS campaign)

@@ -20,11 +20,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <set>
 
-#include "campaign/campaign_runner.h"
+#include "campaign/campaign_run.h"
+#include "campaign/campaign_spec.h"
 #include "campaign/ega_source.h"
 #include "campaign/paper_tables.h"
 #include "campaign/results_store.h"
-#include "campaign/scenario_yaml.h"
 #include "campaign/trial_runner.h"
 #include "sim/render/sim_stereo_camera.h"
 #include "sim/sim_rig.h"

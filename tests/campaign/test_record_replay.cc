@@ -22,9 +22,9 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "campaign/campaign_runner.h"
+#include "campaign/campaign_run.h"
+#include "campaign/campaign_spec.h"
 #include "campaign/results_store.h"
-#include "campaign/scenario_yaml.h"
 #include "campaign/trial_recording.h"
 #include "devices/drivers/replay.h"
 

@@ -18,10 +18,10 @@
 #include <future>
 #include <thread>
 
-#include "campaign/campaign_runner.h"
+#include "campaign/campaign_run.h"
+#include "campaign/campaign_spec.h"
 #include "campaign/remote_bench.h"
 #include "campaign/results_store.h"
-#include "campaign/scenario_yaml.h"
 #include "campaign/trial_runner.h"
 #include "devices/drivers/robot_link.h"
 #include "tests/apps/trial_compare.h"

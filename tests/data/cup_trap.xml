@@ -1,4 +1,4 @@
-<!-- Test scene (tests/campaign/test_campaign_runner.cc, divergence case): the cup scene (cup
+<!-- Test scene (tests/campaign/test_campaign_run.cc, divergence case): the cup scene (cup
      upright, handle on +x) plus two "traps", small static spheres whose contacts use a direct
      stiffness of 1e14 (solref < 0 means -stiffness, -damping; priority makes the trap's contact
      parameters win). Whatever first touches a trap is asked to accelerate at ~1e12 m/s^2 and MuJoCo

@@ -5,7 +5,7 @@ tb_add_test(test_evaluation
           test_real_pair.cc test_oracle_source.cc test_birth.cc test_perception_realism.cc
   DEPS tb_evaluation opencv_imgcodecs
   LABELS evaluation)
-tb_add_test(test_surface_verification
-  SOURCES test_surface_verification.cc test_surface_scoring.cc
+tb_add_test(test_verify
+  SOURCES test_verify.cc test_surface_scoring.cc
   DEPS tb_evaluation tb_sim
   LABELS evaluation surfaces)

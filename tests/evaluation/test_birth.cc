@@ -10,7 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "../sim/sim_test_util.h"
-#include "evaluation/birth.h"
+#include "evaluation/birth_report.h"
+#include "evaluation/birth_run.h"
 #include "sim/world.h"
 
 #include "tests/test_scratch.h"

@@ -6,8 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "campaign/campaign_spec.h"
 #include "campaign/ega_source.h"
-#include "campaign/scenario_yaml.h"
 #include "campaign/trial_runner.h"
 #include "evaluation/oracle_source.h"
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include "experiments/experiment_run.h"
 #include "experiments/paper_data.h"
-#include "experiments/tactile_experiments.h"
 
 #include "tests/test_scratch.h"
 

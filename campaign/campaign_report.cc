@@ -1,4 +1,4 @@
-#include "campaign/report.h"
+#include "campaign/campaign_report.h"
 
 #include <cmath>
 #include <filesystem>

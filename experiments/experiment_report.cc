@@ -1,4 +1,4 @@
-#include "experiments/report_io.h"
+#include "experiments/experiment_report.h"
 
 #include <filesystem>
 #include <stdexcept>

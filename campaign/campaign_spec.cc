@@ -1,4 +1,4 @@
-#include "campaign/scenario_yaml.h"
+#include "campaign/campaign_spec.h"
 
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>

@@ -1,5 +1,5 @@
 // Scenario YAML: defaults, every field, resolved write-back round trip, hash, and the error messages.
-#include "campaign/scenario_yaml.h"
+#include "campaign/campaign_spec.h"
 
 #include <catch2/catch.hpp>
 

@@ -1,3 +1,6 @@
+// Stage 3 of the campaign stack (campaign_spec.h → campaign_run.h → campaign_report.h): stored campaigns →
+// BuildReport → ReportTables (a plain struct) → WriteReport → report.md, CSV, PNG (formatting: reporting/).
+//
 // Campaign report: success tables with Wilson 95 % intervals, outcome distributions and the
 // confusion of the robot's own verdict against ground truth; written as Markdown, CSV and a PNG.
 //

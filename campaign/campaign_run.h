@@ -1,3 +1,6 @@
+// Stage 2 of the campaign stack (campaign_spec.h → campaign_run.h → campaign_report.h): scenario → trials in the
+// results store → CampaignSummary.
+//
 // Runs a campaign: validates the scenario against its scene, opens (or resumes) the campaign in the
 // results store, runs the pending trials on N workers (threads, one SimRig each), stores each trial
 // in its own transaction as soon as it finishes, and shows progress.
@@ -19,7 +22,7 @@
 #include <functional>
 #include <string>
 
-#include "campaign/scenario.h"
+#include "campaign/campaign_spec.h"
 
 namespace tb {
 

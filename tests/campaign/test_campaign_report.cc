@@ -1,6 +1,6 @@
 // Report tables on a hand-built set of trials (counts worked out by hand below), the CSV files,
 // the Markdown header, the plot, and the all-or-nothing output directory.
-#include "campaign/report.h"
+#include "campaign/campaign_report.h"
 
 #include <catch2/catch.hpp>
 

@@ -1,3 +1,4 @@
+// Stage 2 of the verify stack (verify_spec.h → verify_run.h → verify_report.h): the runs → SurfaceRun / VerifyRow.
 // One run of "surfaces from vision, verified by touch" on a simulated scene (docs/haptics_surfaces.md):
 // SimRig (probe gripper, FSR fingertips) → optional layout randomisation → settle → stereo capture →
 // front end → monos + voting → surfaces → haptic verification through rig.robot() only → scoring of the
@@ -16,37 +17,11 @@
 #include "algorithms/perception/stereo_front_end.h"
 #include "algorithms/surfaces/haptic_verification.h"
 #include "algorithms/surfaces/voting.h"
-#include "campaign/scenario.h"
 #include "evaluation/surface_scoring.h"
+#include "evaluation/verify_spec.h"
 #include "sim/render/sim_stereo_camera.h"
 
 namespace tb {
-
-struct SurfaceRunOptions {
-  std::string scene;                           // MJCF path or a name under models/scenes/
-  std::optional<uint64_t> layout_seed;         // randomise the free objects (see `randomise`)
-  std::vector<ObjectRandomisation> randomise;  // empty: DefaultRandomisation(xy 0.03, full yaw, no colour)
-  std::string fingertips = "microjoystick";    // the probe's sensor model (SimRigOptions::fingertips)
-  double settle_time = 0.5;                    // s of physics before the capture
-  bool probe = true;                           // run the haptic verification
-  int max_surfaces = 12;                       // probe at most this many surfaces (largest first)
-  // Plan each probe against what vision saw (the 3D edges and the table top): skip monos with no clear
-  // approach, tilt or turn the tool where the straight one is blocked (surfaces::ApproachClear).
-  bool plan_probes = true;
-  // The other surfaces' monos (and the predicted monos on no surface) count as seen points too: the 3D edges
-  // alone outline an object, the monos fill it in (a cup's wall has edges only at its silhouette and rim).
-  bool plan_with_monos = true;
-  // Zero-direction calibration before probing (3 touches straight down on the bare table top at this
-  // world point, the reference surface of known normal); off: p0 = 0.
-  bool zero_calibration = true;
-  Eigen::Vector3d calibration_point = Eigen::Vector3d(0.30, -0.25, 0.0);
-  StereoFrontEndParams front_end;
-  surfaces::MonoParams monos;
-  surfaces::VotingParams voting;
-  surfaces::ProbeParams probe_params;  // X_ET is set from the probe gripper's geometry
-  SurfaceScoringParams scoring;
-  SimStereoCameraOptions camera;
-};
 
 // Per probe with a contact: normals against the truth at the probed mono (degrees, sign-free).
 struct ProbeNormalScore {
@@ -98,5 +73,17 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options);
 // Overlay on the left image: monos coloured by surface (grey: none), probe lines (green contact, red no
 // contact, yellow unreachable), haptic monos as red squares with green normals, surface labels.
 cv::Mat DrawSurfaceOverlay(const SurfaceRun& run);
+
+// One run of `testbed verify`: its scene (file stem), layout seed (none: as modelled) and what it gave.
+struct VerifyRow {
+  std::string scene;
+  std::optional<uint64_t> seed;
+  bool held_out = false;
+  SurfaceRun run;
+};
+
+// Every run of the command: for each scene of `scenes` (ValidateVerifyOptions), as modelled or in
+// options.layouts layouts seeded options.seed, options.seed + 1, ...; one progress line per run on stderr.
+std::vector<VerifyRow> RunVerifyRows(const VerifyOptions& options, const std::vector<std::string>& scenes);
 
 }  // namespace tb

@@ -1,3 +1,5 @@
+// Stage 3 of the verify stack (verify_spec.h → verify_run.h → verify_report.h), and the command itself:
+// RunVerify() = ValidateVerifyOptions → RunVerifyRows → report files → results-store rows; returns the exit code.
 // `testbed verify`: surfaces from vision verified by touch, on one scene as modelled (the paper's white-box
 // experiment) or over randomised layouts of several scenes (the campaign), with the report tables
 // (docs/haptics_surfaces.md):
@@ -16,21 +18,10 @@
 #include <string>
 #include <vector>
 
-#include "evaluation/surface_verification_run.h"
+#include "evaluation/verify_run.h"
+#include "evaluation/verify_spec.h"
 
 namespace tb {
-
-struct VerifyOptions {
-  std::vector<std::string> scenes{"white_box_mat"};
-  std::vector<std::string> held_out;  // scenes reported as separate held-out rows (never tuned on)
-  int layouts = 0;                    // 0: each scene as modelled; N: N randomised layouts per scene
-  uint64_t seed = 1;                  // first layout seed (seed, seed + 1, ...)
-  std::string fingertips = "microjoystick";
-  std::string out_dir = "results/verify";
-  bool overlays = true;
-  std::string db;         // SQLite results store for the rows ("" = none; `testbed verify` defaults to results.sqlite)
-  SurfaceRunOptions run;  // scene / layout_seed / fingertips are set per run
-};
 
 int RunVerify(const VerifyOptions& options);
 

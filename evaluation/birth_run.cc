@@ -1,6 +1,5 @@
-#include "evaluation/birth.h"
+#include "evaluation/birth_run.h"
 
-#include <sqlite3.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,8 +20,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "algorithms/grasping/outcome.h"
-#include "campaign/campaign_runner.h"
-#include "campaign/scenario_yaml.h"
+#include "campaign/campaign_spec.h"
 #include "campaign/trial_runner.h"
 #include "evaluation/edge_truth.h"
 #include "evaluation/png_output.h"
@@ -112,15 +110,7 @@ class PointHash {
 
 enum Label : char { kObject = 'o', kGripper = 'g', kBackground = 'b' };
 
-struct FrameScore {
-  int frame = 0, model = 0, on_object = 0, background_in_model = 0, background_decided = 0, gripper_in_model = 0;
-  double precision = 0, background_rejection = 0, coverage = 0;
-  int truth_edges = 0;
-  int round_edges = 0;                            // of truth_edges: occluding contours of round surfaces
-  double coverage_round = 0, coverage_rigid = 0;  // coverage of those, and of all other true edges
-};
-
-json ToJson(const FrameScore& s) {
+json ToJson(const BirthFrameScore& s) {
   return {{"frame", s.frame},
           {"model", s.model},
           {"on_object", s.on_object},
@@ -181,8 +171,8 @@ class BirthReferee : public objectbirth::BirthObserver {
     if (images_) pictures_.push_back(Draw(images.left, acc, frame, scores_.back()));
   }
 
-  const std::vector<FrameScore>& scores() const { return scores_; }
-  const std::vector<FrameScore>& baseline_scores() const { return scores_base_; }
+  const std::vector<BirthFrameScore>& scores() const { return scores_; }
+  const std::vector<BirthFrameScore>& baseline_scores() const { return scores_base_; }
   const std::vector<cv::Mat>& pictures() const { return pictures_; }
   // Per model primitive of `acc` (in order of Model()): its label at birth ('o', 'g', 'b') and the true
   // distance to the gripper now [m].
@@ -262,9 +252,9 @@ class BirthReferee : public objectbirth::BirthObserver {
     }
   }
 
-  FrameScore Score(const Accumulator& acc, const std::unordered_map<int64_t, char>& labels, int frame,
-                   const Eigen::Isometry3d& X_WC1, const Eigen::Isometry3d& X_OW) {
-    FrameScore s;
+  BirthFrameScore Score(const Accumulator& acc, const std::unordered_map<int64_t, char>& labels, int frame,
+                        const Eigen::Isometry3d& X_WC1, const Eigen::Isometry3d& X_OW) {
+    BirthFrameScore s;
     s.frame = frame;
     PointHash model_O(tol_);
     const int window = acc.params().bayes.window;
@@ -301,7 +291,7 @@ class BirthReferee : public objectbirth::BirthObserver {
   }
 
   // Fig. 13's colours: grey = confidence below the cut, green = confirmed in this frame, red = not.
-  cv::Mat Draw(const cv::Mat& left, const Accumulator& acc, int frame, const FrameScore& s) const {
+  cv::Mat Draw(const cv::Mat& left, const Accumulator& acc, int frame, const BirthFrameScore& s) const {
     cv::Mat img = left.clone();
     cv::Mat dim;
     img.convertTo(dim, -1, 0.6, 0);
@@ -342,7 +332,7 @@ class BirthReferee : public objectbirth::BirthObserver {
   std::unordered_set<uint64_t> edge_keys_;
   std::vector<Eigen::Vector3d> edge_points_;
   std::vector<bool> edge_round_;
-  std::vector<FrameScore> scores_, scores_base_;
+  std::vector<BirthFrameScore> scores_, scores_base_;
   std::vector<cv::Mat> pictures_;
 };
 
@@ -384,161 +374,6 @@ std::pair<std::string, std::string> Video(const std::vector<cv::Mat>& frames) {
   return {};
 }
 
-struct RunSummary {
-  std::string grasp, target, outcome, error;
-  bool calibrated = false;  // hand-eye estimated
-  int corners_seen = 0;
-  double calib_mm = 0, calib_deg = 0, calib_rms_mm = 0;
-  bool ran = false;
-  int frames = 0, model = 0;
-  double turned_deg = 0, front_end_ms = 0, accumulate_ms = 0;
-  FrameScore last, last_base;
-  json detail;
-};
-
-void StoreRows(const std::string& db, const std::string& scenario, const std::vector<RunSummary>& runs) {
-  sqlite3* h = nullptr;
-  if (sqlite3_open(db.c_str(), &h) != SQLITE_OK) {
-    const std::string why = h ? sqlite3_errmsg(h) : "out of memory";
-    sqlite3_close(h);
-    throw std::runtime_error(db + ": cannot open the results database: " + why);
-  }
-  auto exec = [&](const std::string& sql) {
-    char* err = nullptr;
-    if (sqlite3_exec(h, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-      const std::string why = err ? err : "?";
-      sqlite3_free(err);
-      sqlite3_close(h);
-      throw std::runtime_error(db + ": birth_runs: " + why);
-    }
-  };
-  exec(
-      "CREATE TABLE IF NOT EXISTS birth_runs (id INTEGER PRIMARY KEY, created_at TEXT DEFAULT CURRENT_TIMESTAMP, "
-      "code_version TEXT, scenario TEXT, grasp TEXT, target TEXT, outcome TEXT, error TEXT, frames INTEGER, "
-      "turned_deg REAL, model INTEGER, precision REAL, background_rejection REAL, coverage REAL, "
-      "gripper_residue INTEGER, precision_no_pruning REAL, background_rejection_no_pruning REAL, "
-      "coverage_no_pruning REAL, front_end_ms REAL, accumulate_ms REAL)");
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(
-      h,
-      "INSERT INTO birth_runs (code_version, scenario, grasp, target, outcome, error, frames, turned_deg, "
-      "model, precision, background_rejection, coverage, gripper_residue, precision_no_pruning, "
-      "background_rejection_no_pruning, coverage_no_pruning, front_end_ms, accumulate_ms) VALUES "
-      "(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
-      -1, &st, nullptr);
-  exec("BEGIN");
-  for (const RunSummary& r : runs) {
-    sqlite3_reset(st);
-    int i = 1;
-    auto text = [&](const std::string& s) { sqlite3_bind_text(st, i++, s.c_str(), -1, SQLITE_TRANSIENT); };
-    auto real = [&](double v) { sqlite3_bind_double(st, i++, v); };
-    text(CodeVersion());
-    text(scenario);
-    text(r.grasp);
-    text(r.target);
-    text(r.outcome);
-    text(r.error);
-    sqlite3_bind_int(st, i++, r.frames);
-    real(r.turned_deg);
-    sqlite3_bind_int(st, i++, r.model);
-    real(r.last.precision);
-    real(r.last.background_rejection);
-    real(r.last.coverage);
-    sqlite3_bind_int(st, i++, r.last.gripper_in_model);
-    real(r.last_base.precision);
-    real(r.last_base.background_rejection);
-    real(r.last_base.coverage);
-    real(r.front_end_ms);
-    real(r.accumulate_ms);
-    if (sqlite3_step(st) != SQLITE_DONE) {
-      const std::string why = sqlite3_errmsg(h);
-      sqlite3_finalize(st);
-      sqlite3_close(h);
-      throw std::runtime_error(db + ": birth_runs: " + why);
-    }
-  }
-  exec("COMMIT");
-  sqlite3_finalize(st);
-  sqlite3_close(h);
-}
-
-std::string Pct(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f %%", 100 * v);
-  return b;
-}
-
-std::string Markdown(const std::string& scenario, const BirthOptions& o, const std::vector<RunSummary>& runs) {
-  std::ostringstream md;
-  md << "## Birth of an object\n\n"
-     << "Scenario `" << scenario << "`, layout " << o.layout << "; " << o.params.frames << " frames of "
-     << o.params.step_deg << "° about (" << o.params.axis.transpose()
-     << ") (world, through the TCP); confirmation r_2D " << o.params.accumulator.confirm.r2d_px << " px, t_Θ "
-     << o.params.accumulator.confirm.t_theta_deg << "°; eq. 12 with α " << o.params.accumulator.bayes.alpha << ", β "
-     << o.params.accumulator.bayes.beta << ", γ " << o.params.accumulator.bayes.gamma << " over "
-     << o.params.accumulator.bayes.window << " frames, cut " << o.params.accumulator.bayes.keep
-     << ". Scores against ground truth within " << 1000 * o.surface_tolerance
-     << " mm (docs/objectbirth.md). Camera calibration: " << o.calibration << ".\n\n"
-     << "| grasp | object | outcome | turned | model | precision | background rejection | coverage | gripper residue "
-        "| precision / rejection / coverage without pruning | accumulation / front end |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const RunSummary& r : runs) {
-    md << "| " << r.grasp << " | " << r.target << " | " << r.outcome;
-    if (!r.ran) {
-      md << " (" << (r.error.empty() ? "no birth phase" : r.error) << ") | | | | | | | | |\n";
-      continue;
-    }
-    char ratio[32];
-    std::snprintf(ratio, sizeof ratio, "%.2f×", r.front_end_ms > 0 ? r.accumulate_ms / r.front_end_ms : 0.0);
-    char turned[32];
-    std::snprintf(turned, sizeof turned, "%.0f°", r.turned_deg);
-    md << " | " << turned << " | " << r.model << " | " << Pct(r.last.precision) << " | "
-       << Pct(r.last.background_rejection) << " | " << Pct(r.last.coverage) << " | " << r.last.gripper_in_model << " | "
-       << Pct(r.last_base.precision) << " / " << Pct(r.last_base.background_rejection) << " / "
-       << Pct(r.last_base.coverage) << " | " << ratio << " |\n";
-  }
-  if (o.calibration == "estimated" ||
-      std::any_of(runs.begin(), runs.end(), [](const RunSummary& r) { return r.calibrated; })) {
-    md << "\nHand-eye calibration by the robot (8 cube corners, fiducial on the flange), error against the truth:\n\n"
-       << "| grasp | corners seen | position error [mm] | rotation error [°] | fit rms [mm] |\n|---|---|---|---|---|\n";
-    for (const RunSummary& r : runs) {
-      if (!r.calibrated) continue;
-      char b[160];
-      std::snprintf(b, sizeof b, "| %s | %d | %.2f | %.3f | %.2f |\n", r.grasp.c_str(), r.corners_seen, r.calib_mm,
-                    r.calib_deg, r.calib_rms_mm);
-      md << b;
-    }
-  }
-  md << "\nThe round-contour limitation: the true visible edges split into occluding contours of round "
-        "surfaces (they do not move rigidly with the object) and all others, coverage of each (with pruning; "
-        "without in brackets):\n\n| grasp | round contours / all true edges | coverage, round | coverage, others |\n"
-        "|---|---|---|---|\n";
-  for (const RunSummary& r : runs) {
-    if (!r.ran) continue;
-    char b[256];
-    std::snprintf(b, sizeof b, "| %s | %d / %d | %s (%s) | %s (%s) |\n", r.grasp.c_str(), r.last.round_edges,
-                  r.last.truth_edges, Pct(r.last.coverage_round).c_str(), Pct(r.last_base.coverage_round).c_str(),
-                  Pct(r.last.coverage_rigid).c_str(), Pct(r.last_base.coverage_rigid).c_str());
-    md << b;
-  }
-  md << "\nPer frame count (with pruning; without in brackets):\n\n"
-     << "| grasp | frame | model | precision | background rejection | coverage |\n|---|---|---|---|---|---|\n";
-  for (const RunSummary& r : runs) {
-    if (!r.ran) continue;
-    const json& f = r.detail["scores"];
-    const json& b = r.detail["scores_no_pruning"];
-    for (size_t k = 0; k < f.size(); ++k) {
-      const int fr = f[k]["frame"].get<int>();
-      if (!(fr == 0 || fr % 8 == 7 || k + 1 == f.size())) continue;
-      md << "| " << r.grasp << " | " << fr << " | " << f[k]["model"].get<int>() << " (" << b[k]["model"].get<int>()
-         << ") | " << Pct(f[k]["precision"]) << " (" << Pct(b[k]["precision"]) << ") | "
-         << Pct(f[k]["background_rejection"]) << " (" << Pct(b[k]["background_rejection"]) << ") | "
-         << Pct(f[k]["coverage"]) << " (" << Pct(b[k]["coverage"]) << ") |\n";
-    }
-  }
-  return md.str();
-}
-
 std::string Slug(std::string s) {
   for (char& c : s)
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
@@ -559,18 +394,7 @@ double BodySurfaceDistance(const mjModel* m, const mjData* d, int body, const Ei
   return best;
 }
 
-int RunBirth(const BirthOptions& o) {
-  o.params.ValidateOrThrow();
-  o.front_end.ValidateOrThrow();
-  if (o.layout < 0) throw std::invalid_argument("birth: --layout: expected >= 0, got " + std::to_string(o.layout));
-  if (!(o.surface_tolerance > 0)) throw std::invalid_argument("birth: surface tolerance: expected > 0 m");
-  if (o.calibration != "model" && o.calibration != "estimated")
-    throw std::invalid_argument("birth: calibration: expected 'model' or 'estimated', got '" + o.calibration + "'");
-  o.hand_eye.ValidateOrThrow();
-  const Scenario scenario = LoadScenario(o.scenario);
-  if (o.layout >= scenario.layouts)
-    throw std::invalid_argument(o.scenario + ": --layout " + std::to_string(o.layout) + ": the scenario has " +
-                                std::to_string(scenario.layouts) + " layouts");
+std::vector<BirthRun> RunBirthGrasps(const BirthOptions& o, const Scenario& scenario, reporting::OutputFiles* files) {
   TrialRunner runner(scenario);
   const int slots = runner.slots();
   if (slots <= 0) throw std::runtime_error(o.scenario + ": no grasp to start from: the scenario plans no grasps");
@@ -581,13 +405,13 @@ int RunBirth(const BirthOptions& o) {
       throw std::invalid_argument(o.scenario + ": --grasp '" + want + "': no such grasp in the scenario");
   }
 
-  reporting::OutputFiles out;
-  std::vector<RunSummary> runs;
+  reporting::OutputFiles& out = *files;
+  std::vector<BirthRun> runs;
   const std::string stem = std::filesystem::path(scenario.scene).stem().string();
-  RunSummary* current = nullptr;
+  BirthRun* current = nullptr;
   std::string calibration_error;
   runner.set_after_grasp([&](const TrialRecord& rec, Robot& robot, const ExperimenterView& view) {
-    RunSummary& r = *current;
+    BirthRun& r = *current;
     r.target = rec.target;
     r.outcome = ToString(rec.outcome);
     if (!IsRobotSuccess(rec.outcome)) return;  // a failed grasp: recorded, no birth
@@ -638,8 +462,8 @@ int RunBirth(const BirthOptions& o) {
     r.last = referee.scores().back();
     r.last_base = referee.baseline_scores().back();
     json scores = json::array(), base_scores = json::array(), updates = json::array();
-    for (const FrameScore& s : referee.scores()) scores.push_back(ToJson(s));
-    for (const FrameScore& s : referee.baseline_scores()) base_scores.push_back(ToJson(s));
+    for (const BirthFrameScore& s : referee.scores()) scores.push_back(ToJson(s));
+    for (const BirthFrameScore& s : referee.baseline_scores()) base_scores.push_back(ToJson(s));
     for (const FrameUpdate& u : b.updates) updates.push_back(ToJson(u));
     r.detail = {{"grasp", r.grasp},
                 {"target", r.target},
@@ -696,16 +520,7 @@ int RunBirth(const BirthOptions& o) {
         runs.back().ran ? ""
                         : (", no birth phase" + (runs.back().error.empty() ? "" : ": " + runs.back().error)).c_str());
   }
-  json all = json::array();
-  for (const RunSummary& r : runs)
-    all.push_back(r.ran ? r.detail
-                        : json{{"grasp", r.grasp}, {"target", r.target}, {"outcome", r.outcome}, {"error", r.error}});
-  out.Add((std::filesystem::path(o.out_dir) / "birth.json").string(), all.dump(1) + "\n");
-  out.Add((std::filesystem::path(o.out_dir) / "birth.md").string(), Markdown(scenario.name, o, runs));
-  out.Commit();
-  if (!o.db.empty()) StoreRows(o.db, scenario.name, runs);
-  std::fprintf(stderr, "birth: %zu run(s) -> %s/birth.md\n", runs.size(), o.out_dir.c_str());
-  return 0;
+  return runs;
 }
 
 }  // namespace tb

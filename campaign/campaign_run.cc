@@ -1,4 +1,4 @@
-#include "campaign/campaign_runner.h"
+#include "campaign/campaign_run.h"
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -10,10 +10,10 @@
 #include <thread>
 #include <vector>
 
+#include "campaign/campaign_spec.h"
 #include "campaign/display.h"
 #include "campaign/remote_bench.h"
 #include "campaign/results_store.h"
-#include "campaign/scenario_yaml.h"
 #include "campaign/trial_runner.h"
 #include "tb_version.h"
 

@@ -1,3 +1,5 @@
+// Stage 3 of the experiment stack (experiment_spec.h → experiment_run.h → experiment_report.h): the writers.
+//
 // Output of an experiment: CSV tables, a gnuplot PNG and a Markdown page with the paper's numbers beside
 // the simulated ones. Everything lands in one output directory (created if missing). The CSV, number,
 // Markdown and gnuplot code is the reporting library's (reporting/); the experiments use its names.

@@ -1,10 +1,10 @@
-// Campaign runner (campaign/campaign_runner.h, campaign/trial_runner.h), in process:
+// Campaign runner (campaign/campaign_run.h, campaign/trial_runner.h), in process:
 //   - the same scenario and seed give the same results table with 1 or 2 workers, and in any order;
 //   - stop_after (an interruption) followed by a resume loses and duplicates nothing;
 //   - bad input is rejected with a message naming file and field, before anything is stored;
 //   - a trial whose simulation diverges is stored as sim_error and the campaign goes on.
 // The scenarios are small files under tests/data/ (2-8 trials, short holds) to keep this fast.
-#include "campaign/campaign_runner.h"
+#include "campaign/campaign_run.h"
 
 #include <sqlite3.h>
 
@@ -24,14 +24,14 @@
 #include <atomic>
 #include <thread>
 
-#include "sim/split_mix64.h"
-#include "campaign/report.h"
+#include "campaign/campaign_report.h"
+#include "campaign/campaign_spec.h"
 #include "campaign/results_store.h"
-#include "campaign/scenario_yaml.h"
 #include "campaign/trial_budget.h"
 #include "campaign/trial_recording.h"
 #include "campaign/trial_runner.h"
 #include "sim/sim_rig.h"
+#include "sim/split_mix64.h"
 #include "tests/apps/trial_compare.h"
 
 namespace fs = std::filesystem;

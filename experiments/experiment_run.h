@@ -1,3 +1,7 @@
+// Stage 2 of the experiment stack (experiment_spec.h → experiment_run.h → experiment_report.h), and the command
+// `testbed experiment` itself (RunTactileExperiment: LoadExperimentSpec → RunExperiment → ExperimentReport).
+// Each kind measures and writes its own tables and page with experiment_report.h's writers.
+//
 // The tactile report's experiments ([F] §3.3, §4.3, §4.4, §4.5,
 // E) run in simulation through the device layer: the robot touches a bench surface, presses a scale or
 // grasps the compliant cup, and reads its FSR fingertips (sim/sim_tactile_fingertips.h); the host side
@@ -11,8 +15,8 @@
 
 #include <string>
 
+#include "experiments/experiment_report.h"
 #include "experiments/experiment_spec.h"
-#include "experiments/report_io.h"
 
 namespace tb {
 

@@ -1,4 +1,4 @@
-#include "experiments/tactile_experiments.h"
+#include "experiments/experiment_run.h"
 
 #include <exception>
 #include <iostream>

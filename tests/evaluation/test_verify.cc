@@ -10,11 +10,11 @@
 
 #include "algorithms/haptics/touch_readout.h"
 #include "algorithms/surfaces/haptic_verification.h"
-#include "campaign/campaign_runner.h"
+#include "campaign/campaign_run.h"
 #include "campaign/results_store.h"
 #include "devices/motion.h"
-#include "evaluation/surface_verification_report.h"
-#include "evaluation/surface_verification_run.h"
+#include "evaluation/verify_report.h"
+#include "evaluation/verify_run.h"
 #include "sim/sim_rig.h"
 #include "sim/world.h"
 

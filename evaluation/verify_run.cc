@@ -1,8 +1,10 @@
-#include "evaluation/surface_verification_run.h"
+#include "evaluation/verify_run.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -12,9 +14,9 @@
 #include "algorithms/haptics/touch_readout.h"
 #include "algorithms/surfaces/front_end_adapter.h"
 #include "algorithms/surfaces/monos.h"
-#include "sim/layout_randomiser.h"
 #include "devices/motion.h"
 #include "evaluation/scene_capture.h"
+#include "sim/layout_randomiser.h"
 #include "sim/sim_rig.h"
 #include "sim/world.h"
 
@@ -353,6 +355,31 @@ cv::Mat DrawSurfaceOverlay(const SurfaceRun& run) {
     cv::arrowedLine(img, x, xn, cv::Scalar(0, 255, 0), 2, cv::LINE_AA, 0, 0.2);
   }
   return img;
+}
+
+std::vector<VerifyRow> RunVerifyRows(const VerifyOptions& options, const std::vector<std::string>& scenes) {
+  std::vector<VerifyRow> rows;
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    const bool held = i >= options.scenes.size();
+    const int n = std::max(1, options.layouts);
+    for (int k = 0; k < n; ++k) {
+      SurfaceRunOptions ro = options.run;
+      ro.scene = scenes[i];
+      ro.fingertips = options.fingertips;
+      if (options.layouts > 0) ro.layout_seed = options.seed + static_cast<uint64_t>(k);
+      VerifyRow row;
+      row.scene = std::filesystem::path(scenes[i]).stem().string();
+      row.seed = ro.layout_seed;
+      row.held_out = held;
+      row.run = RunSurfaceVerification(ro);
+      std::fprintf(stderr, "verify %s seed %s: %d surfaces (%d true) -> %d accepted (%d true), %zu probes\n",
+                   row.scene.c_str(), row.seed ? std::to_string(*row.seed).c_str() : "-", row.run.before.predicted,
+                   row.run.before.predicted_true, row.run.after.predicted, row.run.after.predicted_true,
+                   row.run.verification.probes.size());
+      rows.push_back(std::move(row));
+    }
+  }
+  return rows;
 }
 
 }  // namespace tb

@@ -1,4 +1,4 @@
-#include "evaluation/surface_verification_report.h"
+#include "evaluation/verify_report.h"
 
 #include <cmath>
 #include <cstdio>
@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "campaign/campaign_runner.h"
+#include "campaign/campaign_run.h"
 #include "campaign/results_store.h"
 #include "evaluation/png_output.h"
 #include "evaluation/scene_capture.h"
@@ -20,15 +20,6 @@ namespace tb {
 namespace {
 
 std::string F(double v, int digits = 2) { return reporting::Fixed(v, digits); }
-
-std::string Stem(const std::string& scene) { return std::filesystem::path(scene).stem().string(); }
-
-struct RunRow {
-  std::string scene;
-  std::optional<uint64_t> seed;
-  bool held_out = false;
-  SurfaceRun run;
-};
 
 // Aggregates over runs (sums of counts; pooled normal errors).
 struct Pool {
@@ -134,7 +125,7 @@ const char* kPoolHeader =
     "median ° (surfaces) | device time per probe, s | wall time per probe, ms "
     "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
 
-nlohmann::json RunJson(const RunRow& row) {
+nlohmann::json RunJson(const VerifyRow& row) {
   const SurfaceRun& r = row.run;
   nlohmann::json j;
   j["scene"] = row.scene;
@@ -230,7 +221,7 @@ nlohmann::json RunJson(const RunRow& row) {
 }
 
 // The results-store rows of one run (campaign/verify_rows.h).
-void StoreRun(ResultsStore& store, const RunRow& row, const VerifyOptions& options, const std::string& batch) {
+void StoreRun(ResultsStore& store, const VerifyRow& row, const VerifyOptions& options, const std::string& batch) {
   const SurfaceRun& r = row.run;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   VerifyRunRow run;
@@ -398,37 +389,10 @@ std::string WhiteBoxSection(const SurfaceRun& r) {
 }  // namespace
 
 int RunVerify(const VerifyOptions& options) {
-  if (options.scenes.empty()) throw std::runtime_error("verify: --scenes: expected at least one scene");
-  if (options.layouts < 0) throw std::runtime_error("verify: --layouts: expected >= 0");
-  std::vector<std::string> all = options.scenes;
-  all.insert(all.end(), options.held_out.begin(), options.held_out.end());
-  for (const std::string& s : all) (void)ResolveScenePath(s);  // fails naming the scene
-  options.run.voting.ValidateOrThrow();
-  options.run.monos.ValidateOrThrow();
-  options.run.probe_params.ValidateOrThrow();
+  const std::vector<std::string> all = ValidateVerifyOptions(options);
 
   const std::string batch = NowIso8601Utc();
-  std::vector<RunRow> rows;
-  for (size_t i = 0; i < all.size(); ++i) {
-    const bool held = i >= options.scenes.size();
-    const int n = std::max(1, options.layouts);
-    for (int k = 0; k < n; ++k) {
-      SurfaceRunOptions ro = options.run;
-      ro.scene = all[i];
-      ro.fingertips = options.fingertips;
-      if (options.layouts > 0) ro.layout_seed = options.seed + static_cast<uint64_t>(k);
-      RunRow row;
-      row.scene = Stem(all[i]);
-      row.seed = ro.layout_seed;
-      row.held_out = held;
-      row.run = RunSurfaceVerification(ro);
-      std::fprintf(stderr, "verify %s seed %s: %d surfaces (%d true) -> %d accepted (%d true), %zu probes\n",
-                   row.scene.c_str(), row.seed ? std::to_string(*row.seed).c_str() : "-", row.run.before.predicted,
-                   row.run.before.predicted_true, row.run.after.predicted, row.run.after.predicted_true,
-                   row.run.verification.probes.size());
-      rows.push_back(std::move(row));
-    }
-  }
+  const std::vector<VerifyRow> rows = RunVerifyRows(options, all);
 
   reporting::OutputFiles out;
   std::ostringstream md;
@@ -437,12 +401,12 @@ int RunVerify(const VerifyOptions& options) {
      << options.fingertips << "; layouts per scene: " << options.layouts << " (0 = as modelled), first seed "
      << options.seed << "; a contact confirms its mono within " << F(1000 * options.run.probe_params.agree_tolerance, 0)
      << " mm (0 = any contact, the paper's rule).\n\n";
-  for (const RunRow& r : rows)
+  for (const VerifyRow& r : rows)
     if (r.scene == "white_box_mat" && !r.seed) md << WhiteBoxSection(r.run);
   md << "## Summary\n\n" << kPoolHeader;
   Pool tuned, held;
   std::map<std::string, Pool> per_scene;
-  for (const RunRow& r : rows) {
+  for (const VerifyRow& r : rows) {
     (r.held_out ? held : tuned).Add(r.run);
     per_scene[r.scene + (r.held_out ? " (held out)" : "")].Add(r.run);
   }
@@ -460,7 +424,7 @@ int RunVerify(const VerifyOptions& options) {
         "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   nlohmann::json doc = {
       {"schema", "tb.verify/1"}, {"fingertips", options.fingertips}, {"runs", nlohmann::json::array()}};
-  for (const RunRow& r : rows) {
+  for (const VerifyRow& r : rows) {
     md << "| " << r.scene << (r.held_out ? " (held out)" : "") << " | " << (r.seed ? std::to_string(*r.seed) : "–")
        << " | " << r.run.prediction.monos.size() << " | " << r.run.before.predicted << " | "
        << r.run.before.predicted_true << " | " << r.run.after.predicted << " | " << r.run.after.predicted_true << " | "
@@ -481,7 +445,7 @@ int RunVerify(const VerifyOptions& options) {
   std::fprintf(stderr, "verify: wrote %s/verify.md\n", options.out_dir.c_str());
   if (!options.db.empty()) {
     ResultsStore store = ResultsStore::Open(options.db);
-    for (const RunRow& r : rows) StoreRun(store, r, options, batch);
+    for (const VerifyRow& r : rows) StoreRun(store, r, options, batch);
     std::fprintf(stderr, "verify: stored %zu runs (batch %s) in %s\n", rows.size(), batch.c_str(), options.db.c_str());
   }
   return 0;

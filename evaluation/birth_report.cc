@@ -1,0 +1,185 @@
+#include "evaluation/birth_report.h"
+
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "campaign/campaign_run.h"
+#include "evaluation/birth_run.h"
+#include "reporting/output_files.h"
+
+namespace tb {
+namespace {
+
+using json = nlohmann::json;
+
+void StoreRows(const std::string& db, const std::string& scenario, const std::vector<BirthRun>& runs) {
+  sqlite3* h = nullptr;
+  if (sqlite3_open(db.c_str(), &h) != SQLITE_OK) {
+    const std::string why = h ? sqlite3_errmsg(h) : "out of memory";
+    sqlite3_close(h);
+    throw std::runtime_error(db + ": cannot open the results database: " + why);
+  }
+  auto exec = [&](const std::string& sql) {
+    char* err = nullptr;
+    if (sqlite3_exec(h, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+      const std::string why = err ? err : "?";
+      sqlite3_free(err);
+      sqlite3_close(h);
+      throw std::runtime_error(db + ": birth_runs: " + why);
+    }
+  };
+  exec(
+      "CREATE TABLE IF NOT EXISTS birth_runs (id INTEGER PRIMARY KEY, created_at TEXT DEFAULT CURRENT_TIMESTAMP, "
+      "code_version TEXT, scenario TEXT, grasp TEXT, target TEXT, outcome TEXT, error TEXT, frames INTEGER, "
+      "turned_deg REAL, model INTEGER, precision REAL, background_rejection REAL, coverage REAL, "
+      "gripper_residue INTEGER, precision_no_pruning REAL, background_rejection_no_pruning REAL, "
+      "coverage_no_pruning REAL, front_end_ms REAL, accumulate_ms REAL)");
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(
+      h,
+      "INSERT INTO birth_runs (code_version, scenario, grasp, target, outcome, error, frames, turned_deg, "
+      "model, precision, background_rejection, coverage, gripper_residue, precision_no_pruning, "
+      "background_rejection_no_pruning, coverage_no_pruning, front_end_ms, accumulate_ms) VALUES "
+      "(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+      -1, &st, nullptr);
+  exec("BEGIN");
+  for (const BirthRun& r : runs) {
+    sqlite3_reset(st);
+    int i = 1;
+    auto text = [&](const std::string& s) { sqlite3_bind_text(st, i++, s.c_str(), -1, SQLITE_TRANSIENT); };
+    auto real = [&](double v) { sqlite3_bind_double(st, i++, v); };
+    text(CodeVersion());
+    text(scenario);
+    text(r.grasp);
+    text(r.target);
+    text(r.outcome);
+    text(r.error);
+    sqlite3_bind_int(st, i++, r.frames);
+    real(r.turned_deg);
+    sqlite3_bind_int(st, i++, r.model);
+    real(r.last.precision);
+    real(r.last.background_rejection);
+    real(r.last.coverage);
+    sqlite3_bind_int(st, i++, r.last.gripper_in_model);
+    real(r.last_base.precision);
+    real(r.last_base.background_rejection);
+    real(r.last_base.coverage);
+    real(r.front_end_ms);
+    real(r.accumulate_ms);
+    if (sqlite3_step(st) != SQLITE_DONE) {
+      const std::string why = sqlite3_errmsg(h);
+      sqlite3_finalize(st);
+      sqlite3_close(h);
+      throw std::runtime_error(db + ": birth_runs: " + why);
+    }
+  }
+  exec("COMMIT");
+  sqlite3_finalize(st);
+  sqlite3_close(h);
+}
+
+std::string Pct(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f %%", 100 * v);
+  return b;
+}
+
+std::string Markdown(const std::string& scenario, const BirthOptions& o, const std::vector<BirthRun>& runs) {
+  std::ostringstream md;
+  md << "## Birth of an object\n\n"
+     << "Scenario `" << scenario << "`, layout " << o.layout << "; " << o.params.frames << " frames of "
+     << o.params.step_deg << "° about (" << o.params.axis.transpose()
+     << ") (world, through the TCP); confirmation r_2D " << o.params.accumulator.confirm.r2d_px << " px, t_Θ "
+     << o.params.accumulator.confirm.t_theta_deg << "°; eq. 12 with α " << o.params.accumulator.bayes.alpha << ", β "
+     << o.params.accumulator.bayes.beta << ", γ " << o.params.accumulator.bayes.gamma << " over "
+     << o.params.accumulator.bayes.window << " frames, cut " << o.params.accumulator.bayes.keep
+     << ". Scores against ground truth within " << 1000 * o.surface_tolerance
+     << " mm (docs/objectbirth.md). Camera calibration: " << o.calibration << ".\n\n"
+     << "| grasp | object | outcome | turned | model | precision | background rejection | coverage | gripper residue "
+        "| precision / rejection / coverage without pruning | accumulation / front end |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const BirthRun& r : runs) {
+    md << "| " << r.grasp << " | " << r.target << " | " << r.outcome;
+    if (!r.ran) {
+      md << " (" << (r.error.empty() ? "no birth phase" : r.error) << ") | | | | | | | | |\n";
+      continue;
+    }
+    char ratio[32];
+    std::snprintf(ratio, sizeof ratio, "%.2f×", r.front_end_ms > 0 ? r.accumulate_ms / r.front_end_ms : 0.0);
+    char turned[32];
+    std::snprintf(turned, sizeof turned, "%.0f°", r.turned_deg);
+    md << " | " << turned << " | " << r.model << " | " << Pct(r.last.precision) << " | "
+       << Pct(r.last.background_rejection) << " | " << Pct(r.last.coverage) << " | " << r.last.gripper_in_model << " | "
+       << Pct(r.last_base.precision) << " / " << Pct(r.last_base.background_rejection) << " / "
+       << Pct(r.last_base.coverage) << " | " << ratio << " |\n";
+  }
+  if (o.calibration == "estimated" ||
+      std::any_of(runs.begin(), runs.end(), [](const BirthRun& r) { return r.calibrated; })) {
+    md << "\nHand-eye calibration by the robot (8 cube corners, fiducial on the flange), error against the truth:\n\n"
+       << "| grasp | corners seen | position error [mm] | rotation error [°] | fit rms [mm] |\n|---|---|---|---|---|\n";
+    for (const BirthRun& r : runs) {
+      if (!r.calibrated) continue;
+      char b[160];
+      std::snprintf(b, sizeof b, "| %s | %d | %.2f | %.3f | %.2f |\n", r.grasp.c_str(), r.corners_seen, r.calib_mm,
+                    r.calib_deg, r.calib_rms_mm);
+      md << b;
+    }
+  }
+  md << "\nThe round-contour limitation: the true visible edges split into occluding contours of round "
+        "surfaces (they do not move rigidly with the object) and all others, coverage of each (with pruning; "
+        "without in brackets):\n\n| grasp | round contours / all true edges | coverage, round | coverage, others |\n"
+        "|---|---|---|---|\n";
+  for (const BirthRun& r : runs) {
+    if (!r.ran) continue;
+    char b[256];
+    std::snprintf(b, sizeof b, "| %s | %d / %d | %s (%s) | %s (%s) |\n", r.grasp.c_str(), r.last.round_edges,
+                  r.last.truth_edges, Pct(r.last.coverage_round).c_str(), Pct(r.last_base.coverage_round).c_str(),
+                  Pct(r.last.coverage_rigid).c_str(), Pct(r.last_base.coverage_rigid).c_str());
+    md << b;
+  }
+  md << "\nPer frame count (with pruning; without in brackets):\n\n"
+     << "| grasp | frame | model | precision | background rejection | coverage |\n|---|---|---|---|---|---|\n";
+  for (const BirthRun& r : runs) {
+    if (!r.ran) continue;
+    const json& f = r.detail["scores"];
+    const json& b = r.detail["scores_no_pruning"];
+    for (size_t k = 0; k < f.size(); ++k) {
+      const int fr = f[k]["frame"].get<int>();
+      if (!(fr == 0 || fr % 8 == 7 || k + 1 == f.size())) continue;
+      md << "| " << r.grasp << " | " << fr << " | " << f[k]["model"].get<int>() << " (" << b[k]["model"].get<int>()
+         << ") | " << Pct(f[k]["precision"]) << " (" << Pct(b[k]["precision"]) << ") | "
+         << Pct(f[k]["background_rejection"]) << " (" << Pct(b[k]["background_rejection"]) << ") | "
+         << Pct(f[k]["coverage"]) << " (" << Pct(b[k]["coverage"]) << ") |\n";
+    }
+  }
+  return md.str();
+}
+
+}  // namespace
+
+int RunBirth(const BirthOptions& o) {
+  const Scenario scenario = ValidateBirthOptions(o);
+  reporting::OutputFiles out;
+  const std::vector<BirthRun> runs = RunBirthGrasps(o, scenario, &out);
+  json all = json::array();
+  for (const BirthRun& r : runs)
+    all.push_back(r.ran ? r.detail
+                        : json{{"grasp", r.grasp}, {"target", r.target}, {"outcome", r.outcome}, {"error", r.error}});
+  out.Add((std::filesystem::path(o.out_dir) / "birth.json").string(), all.dump(1) + "\n");
+  out.Add((std::filesystem::path(o.out_dir) / "birth.md").string(), Markdown(scenario.name, o, runs));
+  out.Commit();
+  if (!o.db.empty()) StoreRows(o.db, scenario.name, runs);
+  std::fprintf(stderr, "birth: %zu run(s) -> %s/birth.md\n", runs.size(), o.out_dir.c_str());
+  return 0;
+}
+
+}  // namespace tb

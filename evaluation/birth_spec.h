@@ -1,0 +1,35 @@
+// Stage 1 of the birth stack (birth_spec.h → birth_run.h → birth_report.h): the options of `testbed birth`.
+// Contract: ValidateBirthOptions() throws std::invalid_argument / std::runtime_error naming the option or file,
+// before anything runs, and returns the scenario (LoadScenario), whose layout count it has checked.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "algorithms/objectbirth/hand_eye.h"
+#include "algorithms/objectbirth/object_birth.h"
+#include "algorithms/perception/stereo_front_end.h"
+#include "campaign/campaign_spec.h"
+
+namespace tb {
+
+struct BirthOptions {
+  std::string scenario;  // scenario YAML
+  std::string out_dir = "results/birth";
+  std::string db;                   // SQLite results database ("" = none)
+  int layout = 0;                   // which randomised layout of the scenario
+  std::vector<std::string> grasps;  // grasp names to run (empty = all of the layout's grasps)
+  objectbirth::BirthParams params;
+  StereoFrontEndParams front_end;
+  bool images = true;                // per-frame PNGs and the video
+  double surface_tolerance = 0.003;  // m: "on the object" for precision and coverage
+  // "model": the camera pose of the scene model (a perfect calibration); "estimated": the robot
+  // calibrates itself first (hand_eye.h) and the accumulation uses its estimate.
+  std::string calibration = "model";
+  objectbirth::HandEyeParams hand_eye;
+};
+
+// The checks of the options and the scenario file that need no simulator.
+Scenario ValidateBirthOptions(const BirthOptions& o);
+
+}  // namespace tb
