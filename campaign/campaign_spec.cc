@@ -33,7 +33,7 @@ namespace fs = std::filesystem;
 #if defined(__x86_64__) && defined(__GLIBCXX__)
 static_assert(sizeof(Scenario) == 600 && sizeof(ScriptedGrasp) == 240 && sizeof(ObjectRandomisation) == 80 &&
                   sizeof(GeneratorSpec) == 80,
-              "a scenario struct changed: read/write the new field in scenario_yaml.cc");
+              "a scenario struct changed: read/write the new field in campaign_spec.cc");
 #endif
 
 constexpr double kPi = 3.14159265358979323846;
@@ -261,7 +261,7 @@ class MapView {
 // ---------------------------------------------------------------------------------------------
 // Field tables: the one description of a section's scalar fields, which its reader (allowed keys,
 // reading, range checks, in this order) and the resolved-YAML writer both follow. A field added to
-// one of these structs is added to its table (and documented in scenario_yaml.h and
+// one of these structs is added to its table (and documented in campaign_spec.h and
 // scenarios/README.md); the round-trip test covers it from there.
 
 enum class Range { kAny, kPositive, kNonNegative };

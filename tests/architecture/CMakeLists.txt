@@ -17,3 +17,8 @@ set_tests_properties(architecture.test_file_names PROPERTIES LABELS architecture
 add_test(NAME architecture.clang_format
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(architecture.clang_format PROPERTIES LABELS architecture)
+
+# One shape for the commands' stacks: <stack>_spec.h, <stack>_run.h, <stack>_report.h, each stating its stage.
+add_test(NAME architecture.stack_shape
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_stacks.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(architecture.stack_shape PROPERTIES LABELS architecture)
