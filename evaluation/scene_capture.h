@@ -19,19 +19,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "campaign/campaign_spec.h"
+#include "sim/layout_randomiser.h"  // DefaultRandomisation, ObjectRandomisation
 #include "sim/render/sim_stereo_camera.h"
 #include "sim/world.h"
 
 namespace tb {
 
 class LayoutRandomiser;
-
-// The randomisation used when none is given: every free root body whose name does not start with
-// "gripper" gets x/y offsets within ±xy, a yaw within ±yaw and a random colour per body (each RGB
-// channel in [0.1, 0.9]). The kitchen scenes' objects are 4.5+ cm apart, so ±2 cm keeps them apart.
-std::vector<ObjectRandomisation> DefaultRandomisation(const SimWorld& world, double xy = 0.02,
-                                                      double yaw = 3.14159265358979, bool colour = true);
 
 struct SceneCapture {
   StereoFrame frame;             // rectified BGR pair (the sim rig is parallel: raw = rectified)

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace tb {
 
@@ -72,6 +73,25 @@ void LayoutRandomiser::Apply(uint64_t seed) {
   }
   throw std::runtime_error(world_->path() + ": could not place the objects without overlap in " +
                            std::to_string(kTries) + " tries; reduce the randomisation ranges");
+}
+
+std::vector<ObjectRandomisation> DefaultRandomisation(const SimWorld& world, double xy, double yaw, bool colour) {
+  const mjModel* m = world.model();
+  std::vector<ObjectRandomisation> out;
+  for (int b = 1; b < m->nbody; ++b) {
+    if (m->body_parentid[b] != 0) continue;  // root bodies only
+    const int j = m->body_jntadr[b];
+    if (j < 0 || m->jnt_type[j] != mjJNT_FREE) continue;
+    const char* name = mj_id2name(m, mjOBJ_BODY, b);
+    if (name == nullptr || std::string(name).rfind("gripper", 0) == 0) continue;
+    ObjectRandomisation r;
+    r.body = name;
+    r.xy = {xy, xy};
+    r.yaw = yaw;
+    r.colour = colour;
+    out.push_back(r);
+  }
+  return out;
 }
 
 }  // namespace tb
