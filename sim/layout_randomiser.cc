@@ -1,25 +1,11 @@
-#include "campaign/layout.h"
+#include "sim/layout_randomiser.h"
 
 #include <Eigen/Geometry>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace tb {
-
-uint64_t SplitMix64::next() {
-  uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-double SplitMix64::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-double SplitMix64::uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-
-uint64_t LayoutSeed(uint64_t campaign_seed, int index) {
-  SplitMix64 g(campaign_seed ^ (0xD1B54A32D192ED03ULL * static_cast<uint64_t>(index + 1)));
-  return g.next();
-}
 
 LayoutRandomiser::LayoutRandomiser(SimWorld* world, std::vector<ObjectRandomisation> specs) : world_(world) {
   const mjModel* m = world->model();
@@ -87,6 +73,25 @@ void LayoutRandomiser::Apply(uint64_t seed) {
   }
   throw std::runtime_error(world_->path() + ": could not place the objects without overlap in " +
                            std::to_string(kTries) + " tries; reduce the randomisation ranges");
+}
+
+std::vector<ObjectRandomisation> DefaultRandomisation(const SimWorld& world, double xy, double yaw, bool colour) {
+  const mjModel* m = world.model();
+  std::vector<ObjectRandomisation> out;
+  for (int b = 1; b < m->nbody; ++b) {
+    if (m->body_parentid[b] != 0) continue;  // root bodies only
+    const int j = m->body_jntadr[b];
+    if (j < 0 || m->jnt_type[j] != mjJNT_FREE) continue;
+    const char* name = mj_id2name(m, mjOBJ_BODY, b);
+    if (name == nullptr || std::string(name).rfind("gripper", 0) == 0) continue;
+    ObjectRandomisation r;
+    r.body = name;
+    r.xy = {xy, xy};
+    r.yaw = yaw;
+    r.colour = colour;
+    out.push_back(r);
+  }
+  return out;
 }
 
 }  // namespace tb
