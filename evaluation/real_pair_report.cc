@@ -116,6 +116,18 @@ void SetFrontEndParam(const std::string& kv, StereoFrontEndParams* p) {
     p->contour_orientation.quadratic_min_points = static_cast<int>(v);
   else if (key == "contour_snap")
     p->contour_orientation.snap_position = v != 0;
+  else if (key == "contour_borrow_hops")
+    p->contour_orientation.borrow_hops = static_cast<int>(v);
+  else if (key == "contour_min_points")
+    p->contour_orientation.min_points = static_cast<int>(v);
+  else if (key == "contour_min_extent")
+    p->contour_orientation.min_extent_px = v;
+  else if (key == "contour_max_angle")
+    p->contour_orientation.max_angle_deg = v;
+  else if (key == "contour_max_offset")
+    p->contour_orientation.max_offset_px = v;
+  else if (key == "contour_outlier_factor")
+    p->contour_orientation.outlier_factor = v;
   else if (key == "use_external_confidence")
     p->use_external_confidence = v != 0;
   else if (key == "external_threshold")

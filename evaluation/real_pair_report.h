@@ -90,7 +90,9 @@ RealPairResult ScoreRealPair(const RealPairOptions& options);
 
 // Sets one front-end parameter from "key=value" (the command line's --param), so a run with an
 // earlier configuration can be reproduced: patch_radius, patch_weight, uniqueness_ratio,
-// uniqueness_gap, left_right_check, lr_tolerance, subpixel_refine, contour_orientation,
+// uniqueness_gap, left_right_check, lr_tolerance, subpixel_refine, contour_orientation, contour_hops,
+// contour_radius, contour_quadratic, contour_snap, contour_borrow_hops, contour_min_points,
+// contour_min_extent, contour_max_angle, contour_max_offset, contour_outlier_factor,
 // use_external_confidence, external_threshold, smoothing_iterations, epipolar_tolerance,
 // w_orientation, w_phase, w_colour, reliable_conditioning, max_hypotheses, hypothesis_margin,
 // hypothesis_separation, hypothesis_unmatched. Throws std::runtime_error naming the key.

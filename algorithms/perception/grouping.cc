@@ -292,6 +292,7 @@ void ContourOrientationParams::ValidateOrThrow() const {
   if (!(outlier_factor >= 1)) Bad(o, "outlier_factor", ">= 1", outlier_factor);
   if (quadratic_min_points != 0 && quadratic_min_points < 4)
     Bad(o, "quadratic_min_points", "0 (off) or >= 4", quadratic_min_points);
+  if (borrow_hops < 0 || borrow_hops > 20) Bad(o, "borrow_hops", "0..20", borrow_hops);
 }
 
 void FitContourOrientation(const std::vector<Primitive2D>& left, const Grouping& lg, const RectifiedGeometry& g,
@@ -315,39 +316,60 @@ void FitContourOrientation(const std::vector<Primitive2D>& left, const Grouping&
   std::vector<Eigen::Vector3d> t_new(P.size());
   std::vector<char> fitted(P.size(), 0);
   std::vector<Eigen::Vector3d> x_new(P.size(), Eigen::Vector3d::Constant(std::nan("")));
+  std::vector<Eigen::Vector3d> line_c(P.size());  // a point of the fitted 3D line (C1)
   std::vector<int> seen(left.size(), -1), frontier, next, support;
   std::vector<double> res, ss, ds;
-  for (int k = 0; k < static_cast<int>(P.size()); ++k) {
-    if (!P[k].depth_reliable) continue;
-    const int i = P[k].left;
-    const Primitive2D& a = left[i];
+  // Breadth-first over the left links from primitive k, up to `hops` links, visiting the primitives
+  // within the radius that are roughly collinear with it in 2D (walking on through those without a
+  // usable 3D primitive); visit(q, j) is called with each one's depth-reliable 3D primitive q.
+  int stamp = 0;
+  auto walk = [&](int k, int hops, auto&& visit) {
+    const Primitive2D& a = left[P[k].left];
     const cv::Point2d t2 = a.tangent(), n2 = a.normal();
     const double radius = p.radius_factor * a.rho;
-    // Breadth-first over the links, keeping the roughly collinear primitives near i.
-    support.assign(1, k);
-    frontier.assign(1, i);
-    seen[i] = k;
-    double smin = 0, smax = 0;
-    for (int hop = 0; hop < p.hops && !frontier.empty(); ++hop) {
+    ++stamp;
+    frontier.assign(1, P[k].left);
+    seen[P[k].left] = stamp;
+    for (int hop = 0; hop < hops && !frontier.empty(); ++hop) {
       next.clear();
       for (int u : frontier) {
         for (int j : lg.neighbours[u]) {
-          if (seen[j] == k) continue;
-          seen[j] = k;
+          if (seen[j] == stamp) continue;
+          seen[j] = stamp;
           const cv::Point2d v = left[j].pos - a.pos;
           if (v.dot(v) > radius * radius) continue;
           if (std::abs(v.dot(n2)) > p.max_offset_px) continue;
           if (std::abs(left[j].tangent().dot(t2)) < cos_max) continue;
           next.push_back(j);  // walk on through it even if it has no usable 3D primitive
           const int q = of_left[j];
-          if (q < 0 || !P[q].depth_reliable) continue;
-          support.push_back(q);
-          const double s = v.dot(t2);
-          smin = std::min(smin, s);
-          smax = std::max(smax, s);
+          if (q >= 0 && P[q].depth_reliable) visit(q, j);
         }
       }
       frontier.swap(next);
+    }
+  };
+  // Moves X of primitive k along its left viewing ray to the point nearest the line c + τ·d (C1; the
+  // left camera centre is the origin, the ray is s·u).
+  auto snap = [&](int k, const Eigen::Vector3d& c, const Eigen::Vector3d& d) {
+    const Eigen::Vector3d u = P[k].X.normalized();
+    const double b = u.dot(d), den = 1 - b * b;
+    if (den > 1e-9) {
+      const double s_ray = (u.dot(c) - b * d.dot(c)) / den;
+      if (s_ray > 0) x_new[k] = s_ray * u;
+    }
+  };
+  for (int k = 0; k < static_cast<int>(P.size()); ++k) {
+    if (!P[k].depth_reliable) continue;
+    const int i = P[k].left;
+    const Primitive2D& a = left[i];
+    support.assign(1, k);
+    walk(k, p.hops, [&](int q, int) { support.push_back(q); });
+    const cv::Point2d t2 = a.tangent();
+    double smin = 0, smax = 0;
+    for (int q : support) {
+      const double s = (left[P[q].left].pos - a.pos).dot(t2);
+      smin = std::min(smin, s);
+      smax = std::max(smax, s);
     }
     if (static_cast<int>(support.size()) < p.min_points || smax - smin < p.min_extent_px) continue;
     // Disparity as a linear function of the position s along the left tangent (least squares, then
@@ -417,21 +439,34 @@ void FitContourOrientation(const std::vector<Primitive2D>& left, const Grouping&
     // Sign: the left projection of Θ runs along +t of the left primitive (ends[1] is ahead along t2).
     const Eigen::Vector3d c = g.R1.transpose() * (0.5 * (ends[0] + ends[1]));
     t_new[k] = d;
+    line_c[k] = c;
     fitted[k] = 1;
-    if (p.snap_position) {
-      // The left camera centre in C1 is the origin: ray s·u; nearest point to the line c + τ·d.
-      const Eigen::Vector3d u = P[k].X.normalized();
-      const double b = u.dot(d), den = 1 - b * b;
-      if (den > 1e-9) {
-        const double s_ray = (u.dot(c) - b * d.dot(c)) / den;
-        if (s_ray > 0) x_new[k] = s_ray * u;
-      }
+    if (p.snap_position) snap(k, c, d);
+  }
+  // Too little support of its own: the 3D line of the nearest fitted collinear neighbour.
+  if (p.borrow_hops > 0) {
+    for (int k = 0; k < static_cast<int>(P.size()); ++k) {
+      if (!P[k].depth_reliable || fitted[k]) continue;
+      const Primitive2D& a = left[P[k].left];
+      int best = -1;
+      double best_d2 = 0;
+      walk(k, p.borrow_hops, [&](int q, int j) {
+        if (fitted[q] != 1) return;
+        const cv::Point2d v = left[j].pos - a.pos;
+        if (best < 0 || v.dot(v) < best_d2) best = q, best_d2 = v.dot(v);
+      });
+      if (best < 0) continue;
+      // The neighbour's Θ runs along +t of its own left primitive; tangents are defined mod π.
+      const double sign = left[P[best].left].tangent().dot(a.tangent()) < 0 ? -1.0 : 1.0;
+      t_new[k] = sign * t_new[best];
+      fitted[k] = 2;
+      if (p.snap_position) snap(k, line_c[best], t_new[best]);
     }
   }
   for (int k = 0; k < static_cast<int>(P.size()); ++k) {
     if (!fitted[k]) continue;
     P[k].t = t_new[k];
-    P[k].orientation_source = 1;
+    P[k].orientation_source = fitted[k];
     if (x_new[k].allFinite()) P[k].X = x_new[k];
     Eigen::Vector3d gm = P[k].gamma - P[k].gamma.dot(P[k].t) * P[k].t;
     if (gm.norm() > 1e-12) P[k].gamma = gm.normalized();

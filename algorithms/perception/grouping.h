@@ -73,30 +73,36 @@ void ApplyExternalConfidence(const Grouping& left_groups, const Grouping& right_
 void SmoothAlongGroups(const std::vector<Primitive2D>& left, const Grouping& left_groups, int iterations,
                        std::vector<Primitive3D>* primitives);
 
-// Θ from the contour (README D33): the two back-projected planes of one primitive meet at a small
-// angle on a short baseline (≈ B/Z), so Θ from them alone is noisy. Instead, for each depth-reliable 3D
-// primitive, the 3D positions of the left primitives reached from it through the left grouping links
-// (within `hops` links and radius_factor·ρ px, roughly collinear in 2D, each with a depth-reliable 3D
-// primitive) are fitted by a 3D line (principal axis; one pass that drops points beyond
-// outlier_factor × the median residual), and Θ becomes its direction, signed as before (left
-// projection along +t) with Γ re-orthogonalised. Primitives with fewer than min_points supporting
-// points (itself included) or a support shorter than min_extent_px keep the two-plane Θ.
-// orientation_source tells which (primitive3d.h).
+// Θ from the contour (README D33; docs/primitives_stereo.md §Reconstruction): the two back-projected
+// planes of one primitive meet at a small angle on a short baseline (≈ B/Z), so Θ from them alone is
+// noisy. Instead, for each depth-reliable 3D primitive, the support is the primitive and the left
+// primitives reached from it through the left grouping links (within `hops` links and
+// radius_factor·ρ px, roughly collinear in 2D, each with a depth-reliable 3D primitive); their
+// disparities are regressed linearly on the position along the left tangent (least squares, then once
+// more without the points beyond outlier_factor × the median residual), and Θ is the 3D line through
+// the left 2D line with that disparity profile, signed as before (left projection along +t) with Γ
+// re-orthogonalised. A primitive with fewer than min_points supporting points (itself included), a
+// support shorter than min_extent_px or too few inliers takes the line of its nearest fitted collinear
+// neighbour (borrow_hops), else keeps the two-plane Θ. orientation_source tells which (primitive3d.h).
 struct ContourOrientationParams {
   bool enabled = true;
   int hops = 5;
   double radius_factor = 4.0;   // × ρ of the primitive [px]
   double max_angle_deg = 25.0;  // 2D tangent of a supporting primitive vs the primitive's
   double max_offset_px = 2.5;   // its 2D distance from the primitive's tangent line
-  int min_points = 3;
+  int min_points = 2;
   double min_extent_px = 6.0;  // along the tangent
-  double outlier_factor = 3.0;
+  double outlier_factor = 2.0;
   // With at least this many inliers the disparity profile is quadratic and Θ uses its slope at the
   // primitive (0 = always linear).
   int quadratic_min_points = 0;
   // Also move X along its left viewing ray to the point nearest the fitted line (its left image
   // position stays; its depth becomes the contour's local average).
   bool snap_position = true;
+  // A primitive with too little support of its own takes Θ (and the snap of X) from the 3D line of
+  // the nearest fitted primitive reached through up to `borrow_hops` links that passes the same 2D
+  // collinearity tests (0 = off: it keeps the two-plane Θ); orientation_source 2.
+  int borrow_hops = 3;
   void ValidateOrThrow() const;  // throws std::invalid_argument naming ContourOrientationParams.<field>
 };
 void FitContourOrientation(const std::vector<Primitive2D>& left, const Grouping& left_groups,

@@ -55,8 +55,9 @@ struct Primitive3D {
   // its disparity is set by where the right primitive's centre happens to lie). Downstream users
   // (grasping) should not trust X of such a primitive; its 2D position and appearance are fine.
   bool depth_reliable = true;
-  // How Θ was estimated: 0 two back-projected planes of this primitive alone; 1 a 3D line fitted to the
-  // positions of this primitive and its collinear left-image neighbours (ReconstructionParams.line_fit).
+  // How Θ was estimated: 0 two back-projected planes of this primitive alone; 1 the 3D line fitted to
+  // the disparities of this primitive and its collinear left-image neighbours (FitContourOrientation);
+  // 2 the 3D line of the nearest such fitted neighbour (ContourOrientationParams.borrow_hops).
   int orientation_source = 0;
   int group = -1;  // left-image group id (grouping.h), −1 if none
   // Multiple hypotheses (MultiHypothesisParams): 0 = the left primitive's best hypothesis, the one

@@ -321,5 +321,122 @@ TEST_CASE("FitContourOrientation recovers a receding 3D line from noisy disparit
   CHECK(one[0].t.x() == 1.0);
 }
 
+// A chain of n primitives along the 3D line X0 + τ·D (spacing `step` m), each linked to two
+// neighbours on either side, with the given disparity errors [px]; every two-plane Θ set to (1, 0, 0).
+struct Chain {
+  std::vector<Primitive2D> left;
+  std::vector<Primitive3D> prims;
+  Grouping groups;
+};
+Chain MakeChain(const RectifiedGeometry& g, const Eigen::Vector3d& X0, const Eigen::Vector3d& D, double step,
+                const std::vector<double>& disparity_error) {
+  Chain c;
+  const int n = static_cast<int>(disparity_error.size());
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d X = X0 + (k - n / 2) * step * D;
+    const Primitive2D l = ImagePrimitive(g.P1, X, D);
+    const double disparity = l.pos.x - ProjectPoint(g.P2, X).x() + disparity_error[k];
+    Primitive3D p;
+    p.left = k;
+    p.left_pos = l.pos;
+    p.right_pos = {l.pos.x - disparity, l.pos.y};
+    const double z = kF * kB / disparity;
+    p.X = Eigen::Vector3d((l.pos.x - 159.5) * z / kF, (l.pos.y - 119.5) * z / kF, z);
+    p.t = Eigen::Vector3d(1, 0, 0);
+    p.gamma = Eigen::Vector3d(0, 0, -1);
+    p.depth_reliable = true;
+    c.left.push_back(l);
+    c.prims.push_back(p);
+  }
+  c.groups.neighbours.resize(n);
+  c.groups.affinity.resize(n);
+  c.groups.group.assign(n, 0);
+  for (int k = 0; k < n; ++k)
+    for (int j = std::max(0, k - 2); j <= std::min(n - 1, k + 2); ++j)
+      if (j != k) c.groups.neighbours[k].push_back(j), c.groups.affinity[k].push_back(1.0);
+  return c;
+}
+
+double AxisErrorDeg(const Eigen::Vector3d& t, const Eigen::Vector3d& D) {
+  return std::acos(std::min(1.0, std::abs(t.normalized().dot(D)))) * 180 / M_PI;
+}
+
+// The previous defaults (one median cut at 3×, at least 3 points, no borrowing).
+ContourOrientationParams OldContourParams() {
+  ContourOrientationParams p;
+  p.min_points = 3;
+  p.outlier_factor = 3.0;
+  p.borrow_hops = 0;
+  return p;
+}
+
+TEST_CASE("FitContourOrientation: a primitive with too short a support takes its neighbour's line",
+          "[perception][stereo]") {
+  const StereoCalibration c = MakeCalibration({320, 240});
+  const RectifiedGeometry g = RectifiedGeometry::FromCalibration(c);
+  const Eigen::Vector3d X0(0.02, -0.05, 0.8), D = Eigen::Vector3d(0.2, 1.0, 0.9).normalized();
+  // Exact disparities; primitive 0 (the chain's end) has ρ = 1.5 px, so its own radius (4ρ = 6 px)
+  // holds only its next neighbour (≈ 5 px away): a support shorter than min_extent_px.
+  Chain ch = MakeChain(g, X0, D, 0.012, std::vector<double>(9, 0.0));
+  ch.left[0].rho = 1.5;
+  const double gap = cv::norm(ch.left[1].pos - ch.left[0].pos);
+  REQUIRE(gap < 6.0);
+  REQUIRE(cv::norm(ch.left[2].pos - ch.left[0].pos) > 6.0);
+  Chain old = ch;
+  FitContourOrientation(old.left, old.groups, g, OldContourParams(), &old.prims);
+  CHECK(old.prims[0].orientation_source == 0);  // the two-plane Θ stays (here the wrong (1, 0, 0))
+  CHECK(old.prims[0].t.x() == 1.0);
+  CHECK(old.prims[1].orientation_source == 1);
+  FitContourOrientation(ch.left, ch.groups, g, ContourOrientationParams(), &ch.prims);
+  CHECK(ch.prims[0].orientation_source == 2);
+  CHECK(AxisErrorDeg(ch.prims[0].t, D) < 0.5);
+  // Signed like its own left tangent, and X on the borrowed line.
+  const Eigen::Vector2d a = ProjectPoint(g.P1, ch.prims[0].X),
+                        b = ProjectPoint(g.P1, ch.prims[0].X + 1e-3 * ch.prims[0].t);
+  CHECK((b - a).dot(Eigen::Vector2d(ch.left[0].tangent().x, ch.left[0].tangent().y)) > 0);
+  const Eigen::Vector3d v = ch.prims[0].X - X0;
+  CHECK((v - v.dot(D) * D).norm() < 1e-4);
+  ContourOrientationParams off;
+  off.borrow_hops = 0;
+  Chain none = MakeChain(g, X0, D, 0.012, std::vector<double>(9, 0.0));
+  none.left[0].rho = 1.5;
+  FitContourOrientation(none.left, none.groups, g, off, &none.prims);
+  CHECK(none.prims[0].orientation_source == 0);
+}
+
+// Disparities with small noise and, on some primitives, errors of 0.4–0.9 px (still "correct"
+// matches by the 1 px rule): the one median cut at 2× drops more of them than at 3×, so Θ's error
+// over many trials (closed-form truth: the 3D line) is lower.
+TEST_CASE("FitContourOrientation: a tighter outlier cut bounds the error from sub-pixel disparity outliers",
+          "[perception][stereo]") {
+  const StereoCalibration c = MakeCalibration({320, 240});
+  const RectifiedGeometry g = RectifiedGeometry::FromCalibration(c);
+  const Eigen::Vector3d X0(0.02, -0.05, 0.8), D = Eigen::Vector3d(0.2, 1.0, 0.9).normalized();
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  std::uniform_real_distribution<double> big(0.4, 0.9), u01(0.0, 1.0);
+  std::vector<double> err_old, err_new;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<double> e(7);
+    for (double& x : e) x = noise(rng) + (u01(rng) < 0.2 ? (u01(rng) < 0.5 ? -1 : 1) * big(rng) : 0.0);
+    e[3] = noise(rng);  // the primitive scored: a good disparity of its own
+    Chain a = MakeChain(g, X0, D, 0.004, e), b = a;
+    FitContourOrientation(a.left, a.groups, g, OldContourParams(), &a.prims);
+    FitContourOrientation(b.left, b.groups, g, ContourOrientationParams(), &b.prims);
+    err_old.push_back(AxisErrorDeg(a.prims[3].t, D));
+    err_new.push_back(AxisErrorDeg(b.prims[3].t, D));
+  }
+  auto quantile = [](std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    return v[static_cast<size_t>(q * (v.size() - 1))];
+  };
+  INFO("median old " << quantile(err_old, 0.5) << " new " << quantile(err_new, 0.5) << ", p90 old "
+                     << quantile(err_old, 0.9) << " new " << quantile(err_new, 0.9));
+  CHECK(quantile(err_new, 0.5) < quantile(err_old, 0.5));
+  // Measured: p90 17.4° (3×, ≥ 3 points) vs 14.6° (2×, ≥ 2 points).
+  CHECK(quantile(err_new, 0.9) < 16.0);
+  CHECK(quantile(err_old, 0.9) > 16.0);
+}
+
 }  // namespace
 }  // namespace tb
