@@ -13,6 +13,11 @@
 
 namespace tb::surfaces {
 
+// The RMS spread of the contacts across their long axis below which their plane is not used as the
+// tactile normal (docs/haptics_surfaces.md, "The tactile normal of a surface"): 10 mm keeps the
+// tilt from a 0.2 mm contact-height error near 1 deg.
+constexpr double kMinContactSpread = 0.010;  // m
+
 void ProbeParams::ValidateOrThrow() const {
   auto bad = [](const std::string& f, const std::string& e) {
     throw std::invalid_argument("ProbeParams." + f + ": expected " + e);
@@ -488,8 +493,12 @@ VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, con
       Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
       for (const auto& x : xs) C += (x - c) * (x - c).transpose();
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
-      // Non-collinear: the second eigenvalue is not negligible against the largest.
-      if (es.eigenvalues()(1) > 1e-4 * es.eigenvalues()(2)) {
+      // Only a plane the contacts span well: its tilt about the contacts' long axis is the contact
+      // height error over their spread across it, so three contacts within a few millimetres of one
+      // line (a row of probes along an edge) would tilt it by degrees for 0.1 mm of height. The RMS
+      // spread across the long axis must reach kMinContactSpread.
+      const double across = std::sqrt(std::max(0.0, es.eigenvalues()(1)) / static_cast<double>(xs.size()));
+      if (across >= kMinContactSpread) {
         Eigen::Vector3d nn = es.eigenvectors().col(0);
         if (nn.dot(vis) < 0) nn = -nn;
         v.contact_plane_normal = nn;

@@ -237,11 +237,12 @@ TEST_CASE("testbed verify --db: the rows in the results store are the report's r
     for (const tb::VerifyProbeRow& p : probes) sc += p.surface == s.surface && p.outcome == "contact";
     CHECK(s.contacts == sc);
     if (s.matches == "white_box_shell/+z") {
-      // The box top is horizontal in the scene as modelled: its tactile normal (the plane through its 3
-      // contacts) is world +z, and the stored error is the angle to it.
+      // The box top is horizontal in the scene as modelled: its tactile normal is world +z, and the
+      // stored error is the angle to it. Its 3 contacts lie within a few mm of one line, too narrow a
+      // spread for their plane (docs/haptics_surfaces.md), so the normal is the P vector's.
       saw_top = true;
       CHECK(s.verdict == "validated");
-      CHECK(s.tactile_normal_source == "contact_plane");
+      CHECK(s.tactile_normal_source == "p_vector");
       const double deg = std::acos(std::min(1.0, std::abs(s.tnz))) * 180 / M_PI;
       CHECK(deg < 2.0);
       CHECK(s.tactile_normal_deg == Approx(deg).margin(0.5));
