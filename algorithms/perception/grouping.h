@@ -90,9 +90,9 @@ struct ContourOrientationParams {
   double radius_factor = 4.0;   // × ρ of the primitive [px]
   double max_angle_deg = 25.0;  // 2D tangent of a supporting primitive vs the primitive's
   double max_offset_px = 2.5;   // its 2D distance from the primitive's tangent line
-  int min_points = 2;
+  int min_points = 3;
   double min_extent_px = 6.0;  // along the tangent
-  double outlier_factor = 2.0;
+  double outlier_factor = 3.0;
   // With at least this many inliers the disparity profile is quadratic and Θ uses its slope at the
   // primitive (0 = always linear).
   int quadratic_min_points = 0;
@@ -102,7 +102,7 @@ struct ContourOrientationParams {
   // A primitive with too little support of its own takes Θ (and the snap of X) from the 3D line of
   // the nearest fitted primitive reached through up to `borrow_hops` links that passes the same 2D
   // collinearity tests (0 = off: it keeps the two-plane Θ); orientation_source 2.
-  int borrow_hops = 3;
+  int borrow_hops = 0;  // 3 with min_points 2 and outlier_factor 2: docs/primitives_stereo.md
   void ValidateOrThrow() const;  // throws std::invalid_argument naming ContourOrientationParams.<field>
 };
 void FitContourOrientation(const std::vector<Primitive2D>& left, const Grouping& left_groups,

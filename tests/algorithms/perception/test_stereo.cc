@@ -361,12 +361,23 @@ double AxisErrorDeg(const Eigen::Vector3d& t, const Eigen::Vector3d& D) {
   return std::acos(std::min(1.0, std::abs(t.normalized().dot(D)))) * 180 / M_PI;
 }
 
-// The previous defaults (one median cut at 3×, at least 3 points, no borrowing).
+// The defaults (one median cut at 3×, at least 3 points, no borrowing), stated here so the cases
+// below do not depend on them.
 ContourOrientationParams OldContourParams() {
   ContourOrientationParams p;
   p.min_points = 3;
   p.outlier_factor = 3.0;
   p.borrow_hops = 0;
+  return p;
+}
+
+// The borrowing variant (docs/primitives_stereo.md): not the default, because it lowered the grasp
+// campaigns' success although it lowers the orientation error a little.
+ContourOrientationParams BorrowingContourParams() {
+  ContourOrientationParams p;
+  p.min_points = 2;
+  p.outlier_factor = 2.0;
+  p.borrow_hops = 3;
   return p;
 }
 
@@ -387,7 +398,7 @@ TEST_CASE("FitContourOrientation: a primitive with too short a support takes its
   CHECK(old.prims[0].orientation_source == 0);  // the two-plane Θ stays (here the wrong (1, 0, 0))
   CHECK(old.prims[0].t.x() == 1.0);
   CHECK(old.prims[1].orientation_source == 1);
-  FitContourOrientation(ch.left, ch.groups, g, ContourOrientationParams(), &ch.prims);
+  FitContourOrientation(ch.left, ch.groups, g, BorrowingContourParams(), &ch.prims);
   CHECK(ch.prims[0].orientation_source == 2);
   CHECK(AxisErrorDeg(ch.prims[0].t, D) < 0.5);
   // Signed like its own left tangent, and X on the borrowed line.
@@ -396,7 +407,7 @@ TEST_CASE("FitContourOrientation: a primitive with too short a support takes its
   CHECK((b - a).dot(Eigen::Vector2d(ch.left[0].tangent().x, ch.left[0].tangent().y)) > 0);
   const Eigen::Vector3d v = ch.prims[0].X - X0;
   CHECK((v - v.dot(D) * D).norm() < 1e-4);
-  ContourOrientationParams off;
+  ContourOrientationParams off = BorrowingContourParams();
   off.borrow_hops = 0;
   Chain none = MakeChain(g, X0, D, 0.012, std::vector<double>(9, 0.0));
   none.left[0].rho = 1.5;
@@ -422,7 +433,7 @@ TEST_CASE("FitContourOrientation: a tighter outlier cut bounds the error from su
     e[3] = noise(rng);  // the primitive scored: a good disparity of its own
     Chain a = MakeChain(g, X0, D, 0.004, e), b = a;
     FitContourOrientation(a.left, a.groups, g, OldContourParams(), &a.prims);
-    FitContourOrientation(b.left, b.groups, g, ContourOrientationParams(), &b.prims);
+    FitContourOrientation(b.left, b.groups, g, BorrowingContourParams(), &b.prims);
     err_old.push_back(AxisErrorDeg(a.prims[3].t, D));
     err_new.push_back(AxisErrorDeg(b.prims[3].t, D));
   }
