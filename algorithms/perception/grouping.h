@@ -102,7 +102,7 @@ struct ContourOrientationParams {
   // A primitive with too little support of its own takes Θ (and the snap of X) from the 3D line of
   // the nearest fitted primitive reached through up to `borrow_hops` links that passes the same 2D
   // collinearity tests (0 = off: it keeps the two-plane Θ); orientation_source 2.
-  int borrow_hops = 0;  // 3 with min_points 2 and outlier_factor 2: docs/primitives_stereo.md
+  int borrow_hops = 0;           // 3 with min_points 2 and outlier_factor 2: docs/primitives_stereo.md
   void ValidateOrThrow() const;  // throws std::invalid_argument naming ContourOrientationParams.<field>
 };
 void FitContourOrientation(const std::vector<Primitive2D>& left, const Grouping& left_groups,
