@@ -449,6 +449,12 @@ GeneratorSpec ReadGenerator(const Reader& r, const YAML::Node& node, const YAML:
   if (m.Has("params")) {
     const MapView p(r, m.Get("params"), m.PathOf("params"), m.node(), {});
     for (const auto& [key, value] : p.entries()) {
+      // A key the resolved file could not hold: YAML limits an implicit (quoted) key to 1024
+      // characters, so a longer one would not read back (the fuzz target checks the round trip).
+      if (key.size() > 256) {
+        r.Fail(p.node(), m.PathOf("params"),
+               "expected parameter names of at most 256 characters, got one of " + std::to_string(key.size()));
+      }
       if (!value.IsScalar()) r.Expected(value, p.node(), p.PathOf(key), "a scalar value");
       gen.params[key] = value.Scalar();
     }
@@ -637,6 +643,10 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
     const MapView bodies(r, top.Get("randomise"), "randomise", root, {});
     for (const auto& [body, settings] : bodies.entries()) {
       if (body.empty()) r.Fail(settings, "randomise", "expected a body name, got ''");
+      if (body.size() > 256) {  // as for generator.params: the resolved file must read back
+        r.Fail(settings, "randomise",
+               "expected body names of at most 256 characters, got one of " + std::to_string(body.size()));
+      }
       s.randomise.push_back(ReadRandomisation(r, body, settings, bodies.PathOf(body), bodies.node()));
     }
   }
