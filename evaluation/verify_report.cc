@@ -337,6 +337,25 @@ void StoreRun(ResultsStore& store, const VerifyRow& row, const VerifyOptions& op
   store.InsertVerifyRun(run, surfs, probes);
 }
 
+// A predicted surface's probes, contacts and verdict ("not probed" when it was never verified).
+struct ProbeTally {
+  int probes = 0, contacts = 0;
+  std::string verdict = "not probed";
+};
+
+ProbeTally TallyProbes(const SurfaceRun& r, int surface) {
+  ProbeTally t;
+  for (const auto& v : r.verification.surfaces) {
+    if (v.surface != surface) continue;
+    t.verdict = surfaces::ToString(v.verdict);
+    for (int i : v.probes) {
+      ++t.probes;
+      t.contacts += r.verification.probes[static_cast<size_t>(i)].outcome == surfaces::ProbeOutcome::kContact;
+    }
+  }
+  return t;
+}
+
 std::string WhiteBoxSection(const SurfaceRun& r) {
   std::ostringstream o;
   o << "## The white-box experiment beside the paper\n\n"
@@ -346,16 +365,9 @@ std::string WhiteBoxSection(const SurfaceRun& r) {
     << F(1000 * 0.01, 0) << " mm of a real surface).\n\n"
     << "| surface | monos | matches | precision | probes | contacts | verdict |\n|---|---|---|---|---|---|---|\n";
   for (const SurfaceScore& s : r.before.surfaces) {
-    int probes = 0, contacts = 0;
-    std::string verdict = "not probed";
-    for (const auto& v : r.verification.surfaces) {
-      if (v.surface != s.id) continue;
-      verdict = surfaces::ToString(v.verdict);
-      for (int i : v.probes) {
-        ++probes;
-        contacts += r.verification.probes[static_cast<size_t>(i)].outcome == surfaces::ProbeOutcome::kContact;
-      }
-    }
+    const ProbeTally t = TallyProbes(r, s.id);
+    const int probes = t.probes, contacts = t.contacts;
+    const std::string& verdict = t.verdict;
     o << "| S" << s.id << " | " << s.monos << " | " << r.SurfaceName(s.id) << " | " << F(s.precision) << " | " << probes
       << " | " << contacts << " | " << verdict << " |\n";
   }
@@ -365,16 +377,9 @@ std::string WhiteBoxSection(const SurfaceRun& r) {
   // Top and false surfaces in our run.
   std::string top = "none", fals = "none";
   for (const SurfaceScore& s : r.before.surfaces) {
-    int probes = 0, contacts = 0;
-    std::string verdict = "not probed";
-    for (const auto& v : r.verification.surfaces) {
-      if (v.surface != s.id) continue;
-      verdict = surfaces::ToString(v.verdict);
-      for (int i : v.probes) {
-        ++probes;
-        contacts += r.verification.probes[static_cast<size_t>(i)].outcome == surfaces::ProbeOutcome::kContact;
-      }
-    }
+    const ProbeTally t = TallyProbes(r, s.id);
+    const int probes = t.probes, contacts = t.contacts;
+    const std::string& verdict = t.verdict;
     const std::string text = "S" + std::to_string(s.id) + ": " + std::to_string(probes) + " probes, " +
                              std::to_string(contacts) + " contacts, " + verdict;
     const std::string name = r.SurfaceName(s.id);

@@ -1,12 +1,16 @@
 #include "devices/drivers/stereo_calibration_io.h"
 
 #include <yaml-cpp/yaml.h>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <opencv2/core/persistence.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace tb {
@@ -20,33 +24,71 @@ std::string ShapeOf(const cv::Mat& m) { return std::to_string(m.rows) + "x" + st
   throw std::runtime_error(path + ": key '" + key + "': " + what);
 }
 
-bool Present(const cv::FileStorage& fs, const char* key) {
-  const cv::FileNode n = fs[key];
-  return !n.empty() && !n.isNone();
-}
+// A calibration file's top-level keys, as one of two parsers sees them. YAML goes to yaml-cpp and
+// never to OpenCV, whose YAML parser (4.6) does not terminate on some malformed files (found by
+// fuzzing; docs/hardening.md). XML and JSON go to cv::FileStorage.
+class CalibrationFields {
+ public:
+  virtual ~CalibrationFields() = default;
+  virtual bool Present(const char* key) const = 0;
+  // The key's matrix: its header checked first (CheckDeclaredHeader's rules), then read. An empty
+  // matrix if the node is not a map (a scalar where a matrix belongs): the caller names that.
+  virtual cv::Mat Matrix(const std::string& path, const char* key) const = 0;
+  // The key's value if it is an integer.
+  virtual std::optional<int> Int(const char* key) const = 0;
+};
 
-// Checks an opencv-matrix node's declared header before OpenCV allocates it: OpenCV sizes the matrix
-// from `rows` x `cols` first and compares the data length after, so a damaged header (found by
-// fuzzing: `cols: %`) made it allocate and zero gigabytes. Every matrix of a calibration is at most
-// 4x4 or 1x14, so 16 per side is generous. A node that is not a map is left to the caller's checks.
-void CheckDeclaredHeader(const cv::FileNode& node, const std::string& path, const char* key) {
-  if (!node.isMap()) return;
-  const cv::FileNode rows = node["rows"], cols = node["cols"], dt = node["dt"], data = node["data"];
-  if (!rows.isInt() || !cols.isInt()) Fail(path, key, "matrix 'rows' and 'cols' must be integers");
-  const int r = static_cast<int>(rows), c = static_cast<int>(cols);
-  constexpr int kMaxSide = 16;
+constexpr int kMaxSide = 16;  // every matrix of a calibration is at most 4x4 or 1x14
+
+void CheckDeclaredSize(const std::string& path, const char* key, int r, int c) {
   if (r < 1 || c < 1 || r > kMaxSide || c > kMaxSide) {
     Fail(path, key,
          "declares a " + std::to_string(r) + "x" + std::to_string(c) + " matrix (a calibration matrix has 1 to " +
              std::to_string(kMaxSide) + " rows and columns)");
   }
-  if (!dt.isString()) Fail(path, key, "matrix 'dt' must be a type string such as d");
-  const std::string type = static_cast<std::string>(dt);
+}
+
+// The channel count and the element depth of an opencv-matrix 'dt' string such as "d" or "1d".
+// Returns the cv depth; fails on more than one channel or an unknown element type.
+int ParseElementType(const std::string& path, const char* key, const std::string& type) {
   int channels = 0;
   size_t i = 0;
   while (i < type.size() && i < 2 && type[i] >= '0' && type[i] <= '9') channels = channels * 10 + (type[i++] - '0');
   if (i == 0) channels = 1;
   if (channels != 1) Fail(path, key, "matrix 'dt' must have one channel, got '" + type + "'");
+  if (i + 1 != type.size()) Fail(path, key, "matrix 'dt' must be one element type (u c w s i f d), got '" + type + "'");
+  switch (type[i]) {
+    case 'u':
+      return CV_8U;
+    case 'c':
+      return CV_8S;
+    case 'w':
+      return CV_16U;
+    case 's':
+      return CV_16S;
+    case 'i':
+      return CV_32S;
+    case 'f':
+      return CV_32F;
+    case 'd':
+      return CV_64F;
+    default:
+      Fail(path, key, "matrix 'dt' must be one element type (u c w s i f d), got '" + type + "'");
+  }
+}
+
+// Checks an opencv-matrix node's declared header before OpenCV allocates it: OpenCV sizes the matrix
+// from `rows` x `cols` first and compares the data length after, so a damaged header (found by
+// fuzzing: `cols: %`) made it allocate and zero gigabytes. A node that is not a map is left to the
+// caller's checks.
+void CheckDeclaredHeader(const cv::FileNode& node, const std::string& path, const char* key) {
+  if (!node.isMap()) return;
+  const cv::FileNode rows = node["rows"], cols = node["cols"], dt = node["dt"], data = node["data"];
+  if (!rows.isInt() || !cols.isInt()) Fail(path, key, "matrix 'rows' and 'cols' must be integers");
+  const int r = static_cast<int>(rows), c = static_cast<int>(cols);
+  CheckDeclaredSize(path, key, r, c);
+  if (!dt.isString()) Fail(path, key, "matrix 'dt' must be a type string such as d");
+  ParseElementType(path, key, static_cast<std::string>(dt));
   if (!data.isSeq() || static_cast<long>(data.size()) != static_cast<long>(r) * c) {
     Fail(path, key,
          "declares a " + std::to_string(r) + "x" + std::to_string(c) + " matrix but 'data' holds " +
@@ -54,18 +96,111 @@ void CheckDeclaredHeader(const cv::FileNode& node, const std::string& path, cons
   }
 }
 
-cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& path, const char* key, int rows, int cols) {
-  const cv::FileNode node = fs[key];
-  if (node.empty() || node.isNone()) {
+class OpenCvFields final : public CalibrationFields {
+ public:
+  explicit OpenCvFields(const cv::FileStorage& fs) : fs_(fs) {}
+  bool Present(const char* key) const override {
+    const cv::FileNode n = fs_[key];
+    return !n.empty() && !n.isNone();
+  }
+  cv::Mat Matrix(const std::string& path, const char* key) const override {
+    const cv::FileNode node = fs_[key];
+    CheckDeclaredHeader(node, path, key);
+    cv::Mat m;
+    try {
+      node >> m;
+    } catch (const cv::Exception& e) {
+      Fail(path, key, std::string("not a matrix: ") + e.what());
+    }
+    return m;
+  }
+  std::optional<int> Int(const char* key) const override {
+    const cv::FileNode node = fs_[key];
+    if (!node.isInt()) return std::nullopt;
+    return static_cast<int>(node);
+  }
+
+ private:
+  const cv::FileStorage& fs_;
+};
+
+// A number as OpenCV's YAML writer spells it: decimal or exponent notation, and the non-finite
+// values as ".Nan", ".Inf", "-.Inf" (yaml-cpp knows only the YAML spellings .nan/.NaN/.NAN).
+bool DecodeNumber(const std::string& text, double* v) {
+  std::string lower = text;
+  for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (lower == ".nan") {
+    *v = std::numeric_limits<double>::quiet_NaN();
+    return true;
+  }
+  if (lower == ".inf" || lower == "+.inf" || lower == "-.inf") {
+    *v = lower[0] == '-' ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+    return true;
+  }
+  return YAML::convert<double>::decode(YAML::Node(text), *v);
+}
+
+// The YAML layout cv::FileStorage writes: a map of keys; a matrix is a map (tagged !!opencv-matrix)
+// of rows, cols, dt and data. Values are read as OpenCV reads them: into the declared element type
+// (saturating), then to double.
+class YamlFields final : public CalibrationFields {
+ public:
+  explicit YamlFields(YAML::Node root) : root_(std::move(root)) {}
+  bool Present(const char* key) const override {
+    const YAML::Node n = Get(key);
+    return n.IsDefined() && !n.IsNull();
+  }
+  cv::Mat Matrix(const std::string& path, const char* key) const override {
+    const YAML::Node node = Get(key);
+    if (!node.IsDefined() || !node.IsMap()) return cv::Mat();
+    const std::optional<int> r = ScalarInt(node["rows"]), c = ScalarInt(node["cols"]);
+    if (!r || !c) Fail(path, key, "matrix 'rows' and 'cols' must be integers");
+    CheckDeclaredSize(path, key, *r, *c);
+    const YAML::Node dt = node["dt"];
+    if (!dt.IsDefined() || !dt.IsScalar()) Fail(path, key, "matrix 'dt' must be a type string such as d");
+    const int depth = ParseElementType(path, key, dt.Scalar());
+    const YAML::Node data = node["data"];
+    if (!data.IsDefined() || !data.IsSequence() || data.size() != static_cast<size_t>(*r) * static_cast<size_t>(*c)) {
+      Fail(path, key,
+           "declares a " + std::to_string(*r) + "x" + std::to_string(*c) + " matrix but 'data' holds " +
+               (data.IsDefined() && data.IsSequence() ? std::to_string(data.size()) : std::string("no list of")) +
+               " values");
+    }
+    cv::Mat m(*r, *c, CV_64F);
+    for (size_t i = 0; i < data.size(); ++i) {
+      double v = 0.0;
+      if (!data[i].IsScalar() || !DecodeNumber(data[i].Scalar(), &v)) {
+        Fail(path, key, "not a matrix: 'data' value " + std::to_string(i + 1) + " is not a number");
+      }
+      m.at<double>(static_cast<int>(i / static_cast<size_t>(*c)), static_cast<int>(i % static_cast<size_t>(*c))) = v;
+    }
+    if (depth != CV_64F) {  // as OpenCV stores it
+      cv::Mat typed;
+      m.convertTo(typed, depth);
+      typed.convertTo(m, CV_64F);
+    }
+    return m;
+  }
+  std::optional<int> Int(const char* key) const override { return ScalarInt(Get(key)); }
+
+ private:
+  YAML::Node Get(const char* key) const {
+    const YAML::Node& root = root_;  // const: operator[] must not insert
+    return root[key];
+  }
+  static std::optional<int> ScalarInt(const YAML::Node& n) {
+    int v = 0;
+    if (!n.IsDefined() || !n.IsScalar() || !YAML::convert<int>::decode(n, v)) return std::nullopt;
+    return v;
+  }
+  YAML::Node root_;
+};
+
+cv::Mat ReadMatrix(const CalibrationFields& fs, const std::string& path, const char* key, int rows, int cols) {
+  if (!fs.Present(key)) {
     Fail(path, key, "missing (expected a " + std::to_string(rows) + "x" + std::to_string(cols) + " matrix)");
   }
-  CheckDeclaredHeader(node, path, key);
-  cv::Mat m;
-  try {
-    node >> m;
-  } catch (const cv::Exception& e) {
-    Fail(path, key, std::string("not a matrix: ") + e.what());
-  }
+  const cv::Mat m = fs.Matrix(path, key);
   if (m.empty()) Fail(path, key, "not an opencv-matrix (expected rows, cols, dt, data)");
   if (m.channels() != 1) Fail(path, key, "has " + std::to_string(m.channels()) + " channels (expected 1)");
   if (m.rows != rows || m.cols != cols) {
@@ -77,16 +212,9 @@ cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& path, const cha
   return out;
 }
 
-cv::Mat ReadDistortion(const cv::FileStorage& fs, const std::string& path, const char* key) {
-  const cv::FileNode node = fs[key];
-  if (node.empty() || node.isNone()) Fail(path, key, "missing (expected a 1xN distortion vector)");
-  CheckDeclaredHeader(node, path, key);
-  cv::Mat m;
-  try {
-    node >> m;
-  } catch (const cv::Exception& e) {
-    Fail(path, key, std::string("not a matrix: ") + e.what());
-  }
+cv::Mat ReadDistortion(const CalibrationFields& fs, const std::string& path, const char* key) {
+  if (!fs.Present(key)) Fail(path, key, "missing (expected a 1xN distortion vector)");
+  const cv::Mat m = fs.Matrix(path, key);
   const int n = static_cast<int>(m.total());
   const bool vector_shape = m.channels() == 1 && (m.rows == 1 || m.cols == 1);
   if (m.empty() || !vector_shape || (n != 4 && n != 5 && n != 8 && n != 12 && n != 14)) {
@@ -98,16 +226,9 @@ cv::Mat ReadDistortion(const cv::FileStorage& fs, const std::string& path, const
   return out;
 }
 
-cv::Mat ReadTranslation(const cv::FileStorage& fs, const std::string& path, const char* key) {
-  const cv::FileNode node = fs[key];
-  if (node.empty() || node.isNone()) Fail(path, key, "missing (expected a 3x1 translation in metres)");
-  CheckDeclaredHeader(node, path, key);
-  cv::Mat m;
-  try {
-    node >> m;
-  } catch (const cv::Exception& e) {
-    Fail(path, key, std::string("not a matrix: ") + e.what());
-  }
+cv::Mat ReadTranslation(const CalibrationFields& fs, const std::string& path, const char* key) {
+  if (!fs.Present(key)) Fail(path, key, "missing (expected a 3x1 translation in metres)");
+  const cv::Mat m = fs.Matrix(path, key);
   if (m.empty() || m.channels() != 1 || m.total() != 3 || (m.rows != 1 && m.cols != 1)) {
     Fail(path, key, "expected a 3x1 translation, got " + ShapeOf(m));
   }
@@ -117,11 +238,11 @@ cv::Mat ReadTranslation(const cv::FileStorage& fs, const std::string& path, cons
   return out;
 }
 
-int ReadPositiveInt(const cv::FileStorage& fs, const std::string& path, const char* key) {
-  const cv::FileNode node = fs[key];
-  if (node.empty() || node.isNone()) Fail(path, key, "missing (expected a positive integer)");
-  if (!node.isInt()) Fail(path, key, "expected a positive integer");
-  const int v = static_cast<int>(node);
+int ReadPositiveInt(const CalibrationFields& fs, const std::string& path, const char* key) {
+  if (!fs.Present(key)) Fail(path, key, "missing (expected a positive integer)");
+  const std::optional<int> value = fs.Int(key);
+  if (!value) Fail(path, key, "expected a positive integer");
+  const int v = *value;
   if (v <= 0) Fail(path, key, "expected a positive integer, got " + std::to_string(v));
   return v;
 }
@@ -210,19 +331,17 @@ StereoCalibration ReadStereoCalibration(const std::string& path) {
 }
 
 // OpenCV 4.6's YAML parser loops forever on some malformed files (found by fuzzing: a top-level key
-// indented, then one that is not; fuzz/regressions/calibration/opencv_yaml_parser_loop*.yaml). So a
-// YAML file must be valid YAML to yaml-cpp (OpenCV's non-standard "%YAML:1.0" line aside) and a map
-// with at least one calibration key at its top level before OpenCV sees it; the keys themselves are
-// then checked after OpenCV's parse, as before. yaml-cpp accepts the known looping inputs as YAML,
-// but not as a map with any calibration key. This narrows the hang; it
-// cannot prove that no other input loops inside OpenCV (docs/hardening.md).
-static void CheckYamlStructure(const std::string& path) {
+// indented, then one that is not; fuzz/regressions/calibration/opencv_yaml_parser_loop*.yaml, and the
+// fuzz smoke run found more variants later). So OpenCV never reads a YAML calibration: yaml-cpp
+// parses it (OpenCV's non-standard "%YAML:1.0" line aside), and the fields are read from its tree
+// with OpenCV's rules. Returns nothing for XML or JSON, which cv::FileStorage reads.
+static std::optional<YAML::Node> LoadYamlCalibration(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream buf;
   buf << in.rdbuf();
   std::string text = buf.str();
   const size_t start = text.find_first_not_of(" \t\r\n");
-  if (start == std::string::npos || text[start] == '<' || text[start] == '{') return;  // XML or JSON
+  if (start == std::string::npos || text[start] == '<' || text[start] == '{') return std::nullopt;  // XML, JSON
   if (text.compare(start, 5, "%YAML") == 0) {
     const size_t eol = text.find('\n', start);
     text = eol == std::string::npos ? std::string() : "\n" + text.substr(eol + 1);  // keep line numbers
@@ -231,8 +350,6 @@ static void CheckYamlStructure(const std::string& path) {
   try {
     doc = YAML::Load(text);  // the first document; yaml-cpp 0.7's LoadAll loops on some inputs
   } catch (const YAML::Exception& e) {
-    // Not YAML at all: refused here, since OpenCV may loop on it (a fuzzer found such a variant of
-    // the known inputs within 60 runs once those were seeds).
     std::string where = path;
     if (!e.mark.is_null()) where += ":" + std::to_string(e.mark.line + 1);
     throw std::runtime_error(where + ": cannot parse the stereo calibration: not valid YAML: " + e.msg);
@@ -249,17 +366,30 @@ static void CheckYamlStructure(const std::string& path) {
     throw std::runtime_error(path +
                              ": cannot parse the stereo calibration: expected one YAML map of the keys "
                              "image_width, image_height, K1, D1, K2, D2, R, T at its top level");
+  return doc;
 }
 
+static StereoCalibration ReadFields(const CalibrationFields& fs, const std::string& path);
+
 static StereoCalibration ReadStereoCalibrationChecked(const std::string& path) {
-  CheckYamlStructure(path);
-  cv::FileStorage fs;
+  if (std::optional<YAML::Node> doc = LoadYamlCalibration(path)) {
+    try {
+      return ReadFields(YamlFields(std::move(*doc)), path);
+    } catch (const YAML::Exception& e) {  // a node of an unexpected kind that the checks above missed
+      throw std::runtime_error(path + ": cannot read the stereo calibration: " + e.msg);
+    }
+  }
+  cv::FileStorage storage;
   try {
-    fs.open(path, cv::FileStorage::READ);
+    storage.open(path, cv::FileStorage::READ);
   } catch (const cv::Exception& e) {
     throw std::runtime_error(path + ": cannot parse the stereo calibration: " + e.what());
   }
-  if (!fs.isOpened()) throw std::runtime_error(path + ": cannot open the stereo calibration");
+  if (!storage.isOpened()) throw std::runtime_error(path + ": cannot open the stereo calibration");
+  return ReadFields(OpenCvFields(storage), path);
+}
+
+static StereoCalibration ReadFields(const CalibrationFields& fs, const std::string& path) {
   StereoCalibration c;
   c.image_size.width = ReadPositiveInt(fs, path, "image_width");
   c.image_size.height = ReadPositiveInt(fs, path, "image_height");
@@ -274,11 +404,11 @@ static StereoCalibration ReadStereoCalibrationChecked(const std::string& path) {
   // T: 3x1 as stereoCalibrate writes it; 1x3 is accepted too.
   c.T = ReadTranslation(fs, path, "T");
   int rect_present = 0;
-  for (const char* k : kRectKeys) rect_present += Present(fs, k) ? 1 : 0;
+  for (const char* k : kRectKeys) rect_present += fs.Present(k) ? 1 : 0;
   if (rect_present != 0 && rect_present != 5) {
     std::string missing;
     for (const char* k : kRectKeys) {
-      if (!Present(fs, k)) missing += std::string(missing.empty() ? "" : ", ") + k;
+      if (!fs.Present(k)) missing += std::string(missing.empty() ? "" : ", ") + k;
     }
     Fail(path, missing, "missing: the rectification keys R1, R2, P1, P2, Q must be all present or all absent");
   }
@@ -291,7 +421,7 @@ static StereoCalibration ReadStereoCalibrationChecked(const std::string& path) {
     c.P2 = ReadMatrix(fs, path, "P2", 3, 4);
     c.Q = ReadMatrix(fs, path, "Q", 4, 4);
   }
-  if (Present(fs, "X_WC1")) {
+  if (fs.Present("X_WC1")) {
     const cv::Mat X = ReadMatrix(fs, path, "X_WC1", 4, 4);
     Eigen::Matrix4d M;
     for (int r = 0; r < 4; ++r)

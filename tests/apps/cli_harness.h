@@ -9,6 +9,9 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+
+#include "tests/test_files.h"
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -18,19 +21,6 @@
 extern char** environ;
 
 namespace tb::testing {
-
-inline std::string ReadBytes(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-inline void WriteBytes(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << text;
-  REQUIRE(out.good());
-}
 
 inline pid_t SpawnTestbed(const std::vector<std::string>& args, const std::filesystem::path& out,
                           const std::filesystem::path& err) {

@@ -30,6 +30,7 @@
 #include "campaign/campaign_spec.h"
 #include "campaign/results_store.h"
 #include "tests/apps/trial_compare.h"
+#include "tests/test_files.h"
 
 extern char** environ;
 
@@ -46,19 +47,6 @@ fs::path FreshDir(const std::string& name) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
-}
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void WriteFile(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-  REQUIRE(out.good());
 }
 
 // Starts `args` (args[0] = the program) with stdin from /dev/null and stdout/stderr to files.
@@ -111,8 +99,8 @@ Result Testbed(const std::vector<std::string>& args, const fs::path& dir) {
   const Ended e = Wait(Spawn(full, out, err));
   Result r;
   r.code = e.exited ? e.code : -1;
-  r.out = ReadFile(out);
-  r.err = ReadFile(err);
+  r.out = tb::testing::ReadBytes(out);
+  r.err = tb::testing::ReadBytes(err);
   return r;
 }
 
@@ -188,7 +176,7 @@ void RequireCompleteOnce(const std::vector<tb::TrialRecord>& trials, int total) 
 
 // A CSV file as rows of column name -> cell (the report's cells hold no commas or quotes).
 std::vector<std::map<std::string, std::string>> ReadCsv(const fs::path& p) {
-  std::istringstream in(ReadFile(p));
+  std::istringstream in(tb::testing::ReadBytes(p));
   std::string line;
   auto split = [](const std::string& l) {
     std::vector<std::string> cells;
@@ -274,9 +262,10 @@ TEST_CASE("bad input: non-zero exit, message naming file and field on stderr, no
       {bad / "unknown_frame.yaml", {"on_bottle", "frame", "'bottle'"}},
       {bad / "parallel.yaml", {":8:", "grasps[0].closing", "parallel"}},
   };
-  WriteFile(dir / "broken.xml",
-            "<mujoco>\n  <worldbody>\n    <geom type=\"sphere\" size=\"0.1\"\n  </worldbody>\n</mujoco>\n");
-  WriteFile(dir / "broken.yaml", "scene: broken.xml\ngrasps:\n  - {name: g, position: [0, 0, 0.1]}\n");
+  tb::testing::WriteBytes(
+      dir / "broken.xml",
+      "<mujoco>\n  <worldbody>\n    <geom type=\"sphere\" size=\"0.1\"\n  </worldbody>\n</mujoco>\n");
+  tb::testing::WriteBytes(dir / "broken.yaml", "scene: broken.xml\ngrasps:\n  - {name: g, position: [0, 0, 0.1]}\n");
   cases.push_back({dir / "broken.yaml", {"scene", (dir / "broken.xml").string(), "XML"}});
 
   for (const auto& [file, needles] : cases) {
@@ -368,7 +357,7 @@ TEST_CASE("run shows progress, --stop-after interrupts, a rerun resumes, report 
   for (const char* f : kReportFiles) {
     INFO(f);
     REQUIRE(fs::is_regular_file(out / f));
-    CHECK(ReadFile(out / f) == ReadFile(report / f));
+    CHECK(tb::testing::ReadBytes(out / f) == tb::testing::ReadBytes(report / f));
   }
 
   // ... and the per-type table counts what the database holds.
@@ -457,7 +446,7 @@ TEST_CASE("a run killed with SIGKILL resumes to exactly the uninterrupted result
 
   // The same command again finishes the same campaign.
   const Ended again = Wait(Spawn(cmd, dir / "again_out.txt", dir / "again_err.txt"));
-  INFO("rerun stderr: " << ReadFile(dir / "again_err.txt"));
+  INFO("rerun stderr: " << tb::testing::ReadBytes(dir / "again_err.txt"));
   CHECK(again.exited);
   CHECK(again.code == 0);
   const Stored st = OnlyCampaign(db);
@@ -480,7 +469,7 @@ TEST_CASE("a run stopped with SIGINT exits 130, keeps its trials and resumes", "
   WaitForTrials(pid, db, 2);
   REQUIRE(kill(pid, SIGINT) == 0);
   const Ended e = Wait(pid);
-  const std::string err = ReadFile(dir / "int_err.txt");
+  const std::string err = tb::testing::ReadBytes(dir / "int_err.txt");
   INFO("stderr: " << err);
   CHECK(e.exited);
   CHECK(e.code == 130);
@@ -491,7 +480,7 @@ TEST_CASE("a run stopped with SIGINT exits 130, keeps its trials and resumes", "
   const Ended again = Wait(Spawn(cmd, dir / "again_out.txt", dir / "again_err.txt"));
   CHECK(again.exited);
   CHECK(again.code == 0);
-  CHECK_THAT(ReadFile(dir / "again_err.txt"), Contains("resuming campaign"));
+  CHECK_THAT(tb::testing::ReadBytes(dir / "again_err.txt"), Contains("resuming campaign"));
   const Stored st = OnlyCampaign(db);
   RequireCompleteOnce(st.trials, kResumeTotal);
   CHECK(st.info.finished);

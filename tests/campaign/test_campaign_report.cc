@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "tests/test_files.h"
 #include "tests/test_scratch.h"
 
 #include <unistd.h>
@@ -105,13 +106,6 @@ std::vector<std::vector<std::string>> CheckCsv(const fs::path& path, size_t data
   REQUIRE(rows.size() == data_rows + 1);
   for (const auto& r : rows) CHECK(r.size() == rows[0].size());
   return rows;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 tb::CampaignInfo Info() {
@@ -247,7 +241,7 @@ TEST_CASE("WriteReport writes parseable CSVs, Markdown with the header, and a pl
   CHECK(cf[1] == std::vector<std::string>{"binary", "success", "4", "1", "5"});
   CHECK(cf[2] == std::vector<std::string>{"binary", "not_success", "2", "5", "7"});
 
-  const std::string md = Slurp(out / "report.md");
+  const std::string md = tb::testing::ReadBytes(out / "report.md");
   CHECK_THAT(md, Catch::Matchers::Contains("v9.8.7-test-version"));
   CHECK_THAT(md, Catch::Matchers::Contains("| campaign id | 42 |"));
   CHECK_THAT(md, Catch::Matchers::Contains("0123456789abcdef"));
@@ -255,10 +249,10 @@ TEST_CASE("WriteReport writes parseable CSVs, Markdown with the header, and a pl
   CHECK_THAT(md, Catch::Matchers::Contains("| seed | 777 |"));
   CHECK_THAT(md, Catch::Matchers::Contains("4/7 (57.1 %)"));
   CHECK_THAT(md, Catch::Matchers::Contains("precision (robot says success and it was): 80.0 %"));
-  CHECK(Slurp(out / "scenario.yaml") == Info().scenario_yaml);
+  CHECK(tb::testing::ReadBytes(out / "scenario.yaml") == Info().scenario_yaml);
 
   CHECK(fs::exists(out / "success_by_scene.gp"));
-  const std::string png = Slurp(out / "success_by_scene.png");
+  const std::string png = tb::testing::ReadBytes(out / "success_by_scene.png");
   REQUIRE(png.size() > 8);
   CHECK(png.substr(1, 3) == "PNG");
   CHECK_THAT(md, Catch::Matchers::Contains("success_by_scene.png"));
@@ -309,13 +303,13 @@ TEST_CASE("a report over several campaigns lists each and keeps each resolved sc
   b.scenario_yaml = "# resolved\nname: \"second/scene\"\n";
   b.code_version = "v1.2.3-other";
   tb::WriteReport(tb::BuildReport(Records()), std::vector<tb::CampaignInfo>{a, b}, out.string());
-  const std::string md = Slurp(out / "report.md");
+  const std::string md = tb::testing::ReadBytes(out / "report.md");
   CHECK_THAT(md, Catch::Matchers::Contains("Report over 2 campaigns"));
   CHECK_THAT(md, Catch::Matchers::Contains("| 42 | report test |"));
   CHECK_THAT(md, Catch::Matchers::Contains("v1.2.3-other"));
   CHECK_THAT(md, Catch::Matchers::Contains("v9.8.7-test-version"));
-  CHECK(Slurp(out / "scenarios" / "42_report_test.yaml") == a.scenario_yaml);
-  CHECK(Slurp(out / "scenarios" / "43_second_scene.yaml") == b.scenario_yaml);
+  CHECK(tb::testing::ReadBytes(out / "scenarios" / "42_report_test.yaml") == a.scenario_yaml);
+  CHECK(tb::testing::ReadBytes(out / "scenarios" / "43_second_scene.yaml") == b.scenario_yaml);
   CHECK_FALSE(fs::exists(out / "scenario.yaml"));
   CHECK_THROWS(tb::WriteReport(tb::BuildReport(Records()), std::vector<tb::CampaignInfo>{}, out.string()));
 }

@@ -33,6 +33,7 @@
 #include "sim/sim_rig.h"
 #include "sim/split_mix64.h"
 #include "tests/apps/trial_compare.h"
+#include "tests/test_files.h"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -54,14 +55,6 @@ tb::CampaignOptions Options(const fs::path& db, int workers) {
   o.workers = workers;
   o.progress = false;
   return o;
-}
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  REQUIRE(in.good());
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 void WriteFile(const fs::path& p, const std::string& text) {
@@ -140,9 +133,9 @@ TEST_CASE("1 worker and 2 workers store identical trials and reports", "[campaig
   for (const char* f : {"report.md", "success_by_scene.csv", "success_by_type.csv", "success_by_scene_type.csv",
                         "outcomes_by_type.csv", "confusion.csv", "scenario.yaml"}) {
     INFO(f);
-    const std::string x = ReadFile(dir / "report_one" / f);
+    const std::string x = tb::testing::ReadBytes(dir / "report_one" / f);
     CHECK_FALSE(x.empty());
-    CHECK(x == ReadFile(dir / "report_two" / f));
+    CHECK(x == tb::testing::ReadBytes(dir / "report_two" / f));
     ++compared;
   }
   CHECK(compared == 7);
@@ -396,7 +389,7 @@ Expect Predict(const tb::Scenario& s, int index) {
 // scene stem in the records matches), its include paths rewritten to reach models/ from there; and
 // the scenario `s` pointing at it.
 tb::Scenario PlainScenario(const tb::Scenario& s, const fs::path& dir) {
-  std::string xml = ReadFile(kData / "cup_trap.xml");
+  std::string xml = tb::testing::ReadBytes(kData / "cup_trap.xml");
   for (const char* name : {"<geom name=\"trap_settle\"", "<geom name=\"trap_reach\""}) {
     const size_t b = xml.find(name);
     REQUIRE(b != std::string::npos);
@@ -510,7 +503,7 @@ namespace {
 // cup_small.yaml with `extra` YAML lines appended at the top level (later keys would be duplicates,
 // so `extra` must only use keys cup_small.yaml does not set) and `hold` as its hold time.
 tb::Scenario Variant(const std::string& extra, const std::string& execution = "{hold_time: 0.3}") {
-  std::string text = ReadFile(kData / "cup_small.yaml");
+  std::string text = tb::testing::ReadBytes(kData / "cup_small.yaml");
   const std::string exec_line = "execution: {hold_time: 0.3}\n";
   const size_t at = text.find(exec_line);
   REQUIRE(at != std::string::npos);

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "tests/test_files.h"
 #include "tests/test_scratch.h"
 
 #include <unistd.h>
@@ -170,14 +171,6 @@ const tb::EgaTypeRow& TypeRow(const tb::PaperTables& t, const std::string& scene
 }
 
 int Count(const tb::EgaTypeRow& r, Outcome o) { return r.outcomes[static_cast<size_t>(tb::OutcomeIndex(o))]; }
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  REQUIRE(in.good());
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 }  // namespace
 
@@ -382,20 +375,20 @@ TEST_CASE("the paper section's files and Markdown", "[campaign][paper]") {
     CHECK(fs::exists(dir / f));
   }
   // Table I: the columns first; cup / gr: 2 pairs tested, 1 success by robot and GT, beside 66/17.
-  const std::string t1 = ReadFile(dir / "paper_table1.csv");
+  const std::string t1 = tb::testing::ReadBytes(dir / "paper_table1.csv");
   CHECK(t1.rfind("scene,mode,layouts,population_pairs,tested,success_robot,success_gt,any8_success_gt,"
                  "per_ega_success_robot,per_ega_trials,paper_tested,paper_success,",
                  0) == 0);
   CHECK_THAT(t1, Catch::Matchers::Contains("\ncup,gr,1,2.000000,2,1,1,1,1,8,66,17,Cup,0.500000,"));
   CHECK_THAT(t1, Catch::Matchers::Contains("\nshelf,gr+col,1,1.000000,0,0,0,1,1,2,,,,"));
-  const std::string t2 = ReadFile(dir / "paper_table2.csv");
+  const std::string t2 = tb::testing::ReadBytes(dir / "paper_table2.csv");
   CHECK(t2.rfind("scene,mode,hypotheses_mean,paper_hypotheses,groups_mean,", 0) == 0);
   CHECK_THAT(t2, Catch::Matchers::Contains("\nplate,none,1000.000,46224,0.000,125.000,25.000,108,2\n"));
   CHECK_THAT(t2, Catch::Matchers::Contains("\ncup,gr,16.000,528,3.000,"));
   CHECK(fs::exists(dir / "paper_verdict.csv"));
   CHECK(fs::exists(dir / "paper_attribution.csv"));
   // The plot data: the cup row, gr = 50 % ours (robot, chosen), 25.758 % paper.
-  const std::string dat = ReadFile(dir / "paper_success.dat");
+  const std::string dat = tb::testing::ReadBytes(dir / "paper_success.dat");
   CHECK_THAT(dat, Catch::Matchers::Contains("\"Cup\" 50.000"));
   // The Markdown states the counting rule and shows the tables.
   CHECK_THAT(md, Catch::Matchers::Contains("How we count"));

@@ -10,18 +10,12 @@
 
 #include "evaluation/perception_realism.h"
 
+#include "tests/test_files.h"
 #include "tests/test_scratch.h"
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 tb::PerceptionReportOptions Small(const fs::path& dir) {
   tb::PerceptionReportOptions o;
@@ -52,11 +46,12 @@ TEST_CASE("realism comparison: the clean column is the plain report, the realist
   // The clean run is the report without realism, byte for byte (same layouts, nothing else differs).
   const fs::path plain = dir / "plain";
   tb::MakePerceptionReport(Small(plain));
-  CHECK(Slurp(plain / "summary.csv") == Slurp(dir / "clean" / "summary.csv"));
+  CHECK(tb::testing::ReadBytes(plain / "summary.csv") == tb::testing::ReadBytes(dir / "clean" / "summary.csv"));
   // The realistic report says so, and its images gave other primitives.
-  CHECK(Slurp(dir / "realistic" / "report.md").find("image realism on") != std::string::npos);
-  CHECK(Slurp(dir / "clean" / "report.md").find("image realism off") != std::string::npos);
-  CHECK(Slurp(dir / "realistic" / "summary.csv") != Slurp(dir / "clean" / "summary.csv"));
+  CHECK(tb::testing::ReadBytes(dir / "realistic" / "report.md").find("image realism on") != std::string::npos);
+  CHECK(tb::testing::ReadBytes(dir / "clean" / "report.md").find("image realism off") != std::string::npos);
+  CHECK(tb::testing::ReadBytes(dir / "realistic" / "summary.csv") !=
+        tb::testing::ReadBytes(dir / "clean" / "summary.csv"));
   // realism.csv: every summary column of every scene row, clean and realistic side by side.
   std::ifstream csv(dir / "realism.csv");
   std::string line;
@@ -79,7 +74,7 @@ TEST_CASE("realism comparison: the clean column is the plain report, the realist
     CHECK_FALSE(all[k].second.empty());
   }
   CHECK(all["left_per_pair"].first != all["left_per_pair"].second);
-  const std::string md = Slurp(dir / "realism.md");
+  const std::string md = tb::testing::ReadBytes(dir / "realism.md");
   CHECK(md.find("| all | matched_correct_nonh_frac |") != std::string::npos);
   fs::remove_all(dir);
 }

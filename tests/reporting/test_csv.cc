@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "reporting/csv.h"
+#include "tests/test_files.h"
 #include "tests/test_scratch.h"
 
 namespace tb::testing {
@@ -13,13 +14,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace tb::reporting;
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST_CASE("CsvField quotes commas, quotes and line breaks (RFC 4180) and nothing else", "[reporting][csv]") {
   CHECK(CsvField("cup") == "cup");
@@ -55,13 +49,13 @@ TEST_CASE("CsvFile is complete on disk after every row, and a bad row leaves it 
   fs::create_directories(dir);
   const std::string path = (dir / "t.csv").string();
   CsvFile f(path, {"x", "label"});
-  CHECK(Slurp(path) == "x,label\n");
+  CHECK(tb::testing::ReadBytes(path) == "x,label\n");
   f.Row(std::vector<std::string>{"1", "a,b"});
-  CHECK(Slurp(path) == "x,label\n1,\"a,b\"\n");
+  CHECK(tb::testing::ReadBytes(path) == "x,label\n1,\"a,b\"\n");
   f.Row(std::vector<double>{0.1234567, 1e-7});
-  CHECK(Slurp(path) == "x,label\n1,\"a,b\"\n0.123457,1e-07\n");
+  CHECK(tb::testing::ReadBytes(path) == "x,label\n1,\"a,b\"\n0.123457,1e-07\n");
   CHECK_THROWS_WITH(f.Row(std::vector<double>{1.0}), Catch::Contains(path) && Catch::Contains("1 fields"));
-  CHECK(Slurp(path) == "x,label\n1,\"a,b\"\n0.123457,1e-07\n");
+  CHECK(tb::testing::ReadBytes(path) == "x,label\n1,\"a,b\"\n0.123457,1e-07\n");
   // Only the file itself: no temporaries beside it.
   int entries = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "reporting/gnuplot.h"
+#include "tests/test_files.h"
 #include "tests/test_scratch.h"
 
 namespace tb::testing {
@@ -16,13 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace tb::reporting;
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Sets PATH for one scope.
 class ScopedPath {
@@ -72,7 +66,7 @@ TEST_CASE("RunGnuplot passes the script name as one argument, never through a sh
   const PlotResult r = RunGnuplot({fake.work.string(), script, "", {}});
   REQUIRE(r.ok());
   CHECK(r.message.empty());
-  CHECK(Slurp(fake.work / "args.txt") == "1\n" + script + "\n");
+  CHECK(tb::testing::ReadBytes(fake.work / "args.txt") == "1\n" + script + "\n");
   CHECK_FALSE(fs::exists(fake.work / "pwned"));
   CHECK_FALSE(fs::exists(fake.work / "subst"));
   CHECK_FALSE(fs::exists(fs::current_path() / "pwned"));
@@ -131,7 +125,7 @@ TEST_CASE("RunGnuplot's log option catches stdout and stderr, relative to the di
   GnuplotRun run{fake.work.string(), "x.gp", "", {}};
   run.process.log = "x.log";
   REQUIRE(RunGnuplot(run).ok());
-  CHECK(Slurp(fake.work / "x.log") == "out\nerr\n");
+  CHECK(tb::testing::ReadBytes(fake.work / "x.log") == "out\nerr\n");
 }
 
 TEST_CASE("RunProcess says why a program could not start", "[reporting][gnuplot]") {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "reporting/output_files.h"
+#include "tests/test_files.h"
 #include "tests/test_scratch.h"
 
 namespace tb::testing {
@@ -22,18 +23,6 @@ fs::path Fresh(const std::string& name) {
   return d;
 }
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void Spit(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
-
 std::set<std::string> Names(const fs::path& dir) {
   std::set<std::string> n;
   for (const auto& e : fs::directory_iterator(dir)) n.insert(e.path().filename().string());
@@ -43,9 +32,9 @@ std::set<std::string> Names(const fs::path& dir) {
 TEST_CASE("WriteFileAtomic replaces a file whole and leaves no temporary", "[reporting][output_files]") {
   const fs::path d = Fresh("atomic");
   const fs::path f = d / "table.csv";
-  Spit(f, "old\n");
+  tb::testing::WriteBytes(f, "old\n");
   WriteFileAtomic(f.string(), "new,1\n");
-  CHECK(Slurp(f) == "new,1\n");
+  CHECK(tb::testing::ReadBytes(f) == "new,1\n");
   CHECK(Names(d) == std::set<std::string>{"table.csv"});
 }
 
@@ -65,18 +54,18 @@ TEST_CASE("OutputFiles commits all files or none", "[reporting][output_files]") 
     out.Add((d / "a.csv").string(), "a\n");
     out.Add((d / "sub" / "b.md").string(), "# b\n");
     out.Commit();
-    CHECK(Slurp(d / "a.csv") == "a\n");
-    CHECK(Slurp(d / "sub" / "b.md") == "# b\n");
+    CHECK(tb::testing::ReadBytes(d / "a.csv") == "a\n");
+    CHECK(tb::testing::ReadBytes(d / "sub" / "b.md") == "# b\n");
     CHECK(Names(d) == std::set<std::string>{"a.csv", "sub"});
   }
   SECTION("one unwritable file: nothing appears, no temporaries stay") {
-    Spit(d / "a.csv", "previous\n");
-    Spit(d / "blocker", "a file where a directory is needed");
+    tb::testing::WriteBytes(d / "a.csv", "previous\n");
+    tb::testing::WriteBytes(d / "blocker", "a file where a directory is needed");
     OutputFiles out;
     out.Add((d / "a.csv").string(), "a\n");
     out.Add((d / "blocker" / "b.md").string(), "# b\n");
     CHECK_THROWS_WITH(out.Commit(), Catch::Contains((d / "blocker" / "b.md").string()));
-    CHECK(Slurp(d / "a.csv") == "previous\n");
+    CHECK(tb::testing::ReadBytes(d / "a.csv") == "previous\n");
     CHECK(Names(d) == std::set<std::string>{"a.csv", "blocker"});
   }
 }
@@ -89,17 +78,17 @@ TEST_CASE("StagedDirectory publishes a finished directory in one step", "[report
     CHECK(stage.out() == out);
     CHECK(stage.path().parent_path() == parent);
     CHECK(stage.path().filename().string().rfind(".report.tmp-", 0) == 0);
-    Spit(stage.path() / "report.md", "first\n");
+    tb::testing::WriteBytes(stage.path() / "report.md", "first\n");
     CHECK_FALSE(fs::exists(out));  // nothing visible before Publish
     stage.Publish();
   }
-  CHECK(Slurp(out / "report.md") == "first\n");
+  CHECK(tb::testing::ReadBytes(out / "report.md") == "first\n");
   {
     StagedDirectory stage((out.string() + "/"), "report.md");  // a trailing slash names the same directory
-    Spit(stage.path() / "report.md", "second\n");
+    tb::testing::WriteBytes(stage.path() / "report.md", "second\n");
     stage.Publish();
   }
-  CHECK(Slurp(out / "report.md") == "second\n");
+  CHECK(tb::testing::ReadBytes(out / "report.md") == "second\n");
   CHECK(Names(parent) == std::set<std::string>{"report"});
 }
 
@@ -108,26 +97,26 @@ TEST_CASE("StagedDirectory left unpublished, or refused, leaves the old output a
   const fs::path parent = Fresh("staged_fail");
   const fs::path out = parent / "report";
   fs::create_directories(out);
-  Spit(out / "report.md", "old\n");
+  tb::testing::WriteBytes(out / "report.md", "old\n");
   SECTION("an exception before Publish") {
     try {
       StagedDirectory stage(out.string(), "report.md");
-      Spit(stage.path() / "report.md", "half");
+      tb::testing::WriteBytes(stage.path() / "report.md", "half");
       throw std::runtime_error("writing failed");
     } catch (const std::runtime_error&) {
     }
-    CHECK(Slurp(out / "report.md") == "old\n");
+    CHECK(tb::testing::ReadBytes(out / "report.md") == "old\n");
   }
   SECTION("a directory without the marker is not replaced") {
     const fs::path other = parent / "photos";
     fs::create_directories(other);
-    Spit(other / "holiday.jpg", "not a report");
+    tb::testing::WriteBytes(other / "holiday.jpg", "not a report");
     {
       StagedDirectory stage(other.string(), "report.md");
-      Spit(stage.path() / "report.md", "new\n");
+      tb::testing::WriteBytes(stage.path() / "report.md", "new\n");
       CHECK_THROWS_WITH(stage.Publish(), Catch::Contains("holds no report.md"));
     }
-    CHECK(Slurp(other / "holiday.jpg") == "not a report");
+    CHECK(tb::testing::ReadBytes(other / "holiday.jpg") == "not a report");
     CHECK(Names(other) == std::set<std::string>{"holiday.jpg"});
   }
   std::set<std::string> left = Names(parent);
@@ -140,7 +129,7 @@ TEST_CASE("StagedDirectory removes the temporaries of a writer that died", "[rep
   // pid 2^22 + 1 is above Linux's pid_max limit: certainly no live process.
   const fs::path stale = parent / ".report.tmp-4194305-0";
   fs::create_directories(stale);
-  Spit(stale / "report.md", "orphan");
+  tb::testing::WriteBytes(stale / "report.md", "orphan");
   StagedDirectory stage((parent / "report").string(), "report.md");
   CHECK_FALSE(fs::exists(stale));
 }

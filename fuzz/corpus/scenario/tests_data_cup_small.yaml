@@ -1,4 +1,4 @@
-# Test campaign (tests/campaign/test_campaign_runner.cc, tests/apps/test_cli.cc): 2 layouts x 3 grasps
+# Test campaign (tests/campaign/test_campaign_run.cc, tests/apps/test_cli.cc): 2 layouts x 3 grasps
 # = 6 trials on the cup scene, with a short hold so each trial is ~5 s simulated. Outcomes are mixed
 # (success and closed_empty) so the report tables have more than one non-zero cell.
 name: cup_small

@@ -1,4 +1,4 @@
-# Test campaign for simulation divergence (tests/campaign/test_campaign_runner.cc), on cup_trap.xml:
+# Test campaign for simulation divergence (tests/campaign/test_campaign_run.cc), on cup_trap.xml:
 # 4 layouts x 2 grasps. With this seed the cup lands on trap_settle in one layout (both of its
 # trials diverge while settling) and the "beside" grasp's palm hits trap_reach in another (that
 # trial diverges during execution); the test recomputes which from the layout seeds.

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -227,5 +228,80 @@ TEST_CASE("a calibration file OpenCV's parser chokes on gives a named error, not
     FAIL("the file was accepted");
   } catch (const std::runtime_error& e) {
     CHECK_THAT(e.what(), Catch::StartsWith(found) && Catch::Contains("cannot parse the stereo calibration"));
+  }
+}
+
+// Fuzz regressions: OpenCV 4.6's YAML parser never returns on these. A YAML calibration is therefore
+// read with yaml-cpp only; these must give a named error, promptly.
+TEST_CASE("a YAML calibration that OpenCV's parser loops on gives a named error", "[drivers]") {
+  for (const char* name :
+       {"opencv_yaml_parser_loop.yaml", "opencv_yaml_parser_loop_min.yaml", "opencv_yaml_parser_loop_not_yaml.yaml"}) {
+    const std::string found = std::string(TB_SOURCE_DIR) + "/fuzz/regressions/calibration/" + name;
+    REQUIRE(fs::exists(found));
+    CHECK_THROWS_WITH(tb::ReadStereoCalibration(found),
+                      Catch::StartsWith(found) && Catch::Contains("stereo calibration"));
+  }
+}
+
+// The yaml-cpp reader against OpenCV's own: on well-formed files (which OpenCV parses safely) both
+// give the same values bit for bit, for every element type OpenCV writes, with its saturating
+// conversion into the declared type.
+TEST_CASE("the YAML calibration reader agrees with cv::FileStorage on well-formed files", "[drivers]") {
+  const fs::path dir = Scratch("yaml_vs_opencv");
+  cv::RNG rng(12345);
+  tb::StereoCalibration c;
+  c.image_size = {641, 555};
+  c.K1 = (cv::Mat_<double>(3, 3) << 1870.123456789012, 0.0, 320.5, 0.0, 1869.9876543210987, 277.25, 0.0, 0.0, 1.0);
+  c.K2 = c.K1.clone();
+  c.K2.at<double>(0, 2) = 1e-300;  // tiny, huge and negative exponents survive
+  c.D1 = cv::Mat(1, 14, CV_64F);
+  rng.fill(c.D1, cv::RNG::UNIFORM, -1e3, 1e3);
+  c.D1.at<double>(0, 3) = -0.0;
+  c.D1.at<double>(0, 4) = 4.9406564584124654e-324;
+  c.D2 = cv::Mat(1, 5, CV_64F);
+  rng.fill(c.D2, cv::RNG::NORMAL, 0.0, 1e-7);
+  cv::Rodrigues(cv::Vec3d(0.01, -0.2, 0.03), c.R);
+  c.T = (cv::Mat_<double>(3, 1) << -0.16, 1e-17, 123456.789);
+  const std::string yaml = (dir / "c.yaml").string();
+  tb::WriteStereoCalibration(yaml, c);
+  const tb::StereoCalibration ours = tb::ReadStereoCalibration(yaml);
+  cv::FileStorage reference(yaml, cv::FileStorage::READ);
+  REQUIRE(reference.isOpened());
+  CHECK(ours.image_size.width == static_cast<int>(reference["image_width"]));
+  CHECK(ours.image_size.height == static_cast<int>(reference["image_height"]));
+  for (auto [key, m] : {std::pair{"K1", &ours.K1},
+                        {"D1", &ours.D1},
+                        {"K2", &ours.K2},
+                        {"D2", &ours.D2},
+                        {"R", &ours.R},
+                        {"T", &ours.T}}) {
+    INFO(key);
+    cv::Mat ref;
+    reference[key] >> ref;
+    ref = ref.reshape(1, m->rows);
+    REQUIRE(ref.size() == m->size());
+    CHECK(std::memcmp(ref.ptr<double>(), m->ptr<double>(), m->total() * sizeof(double)) == 0);  // bit for bit
+  }
+
+  // Other element types, as OpenCV stores them: read into the declared type (rounding, saturating).
+  for (const char* dt : {"f", "i", "s", "w", "u", "c"}) {
+    INFO(dt);
+    const std::string f = (dir / (std::string("d1_") + dt + ".yaml")).string();
+    std::ofstream(f)
+        << "%YAML:1.0\n---\nimage_width: 8\nimage_height: 8\n"
+        << "K1: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 8, 0, 4, 0, 8, 4, 0, 0, 1 ]\n"
+        << "D1: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: " << dt
+        << "\n   data: [ 1.6, -2.5, 300.7, 0.1234567890123, -70000 ]\n"
+        << "K2: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 8, 0, 4, 0, 8, 4, 0, 0, 1 ]\n"
+        << "D2: !!opencv-matrix\n   rows: 1\n   cols: 4\n   dt: d\n   data: [ 0, 0, 0, 0 ]\n"
+        << "R: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 1, 0, 0, 0, 1, 0, 0, 0, 1 ]\n"
+        << "T: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ -0.1, 0, 0 ]\n";
+    const tb::StereoCalibration typed = tb::ReadStereoCalibration(f);
+    cv::FileStorage ref_fs(f, cv::FileStorage::READ);
+    cv::Mat ref;
+    ref_fs["D1"] >> ref;
+    ref.convertTo(ref, CV_64F);
+    REQUIRE(ref.total() == typed.D1.total());
+    for (int i = 0; i < 5; ++i) CHECK(typed.D1.at<double>(0, i) == ref.at<double>(0, i));
   }
 }
