@@ -1,4 +1,4 @@
-// Reading and writing a stereo calibration with cv::FileStorage, in the layout of a real rig's file
+// Reading and writing a stereo calibration in the layout of a real rig's file
 // (OpenCV's stereo_calib sample / cv::stereoCalibrate + cv::stereoRectify):
 //
 //   image_width, image_height        int, pixels
@@ -10,6 +10,8 @@
 //                                    real rig files carry the hand-eye pose elsewhere.
 //
 // Matrices are CV_64F. The format follows the file name: .yaml/.yml (default), .xml or .json.
+// Written with cv::FileStorage. Read: XML and JSON with cv::FileStorage, YAML with yaml-cpp (OpenCV's
+// YAML parser loops on some malformed files; docs/hardening.md), by OpenCV's rules.
 // OpenCV-only (no MuJoCo), so hardware and replay drivers use it (target tb_drivers).
 #pragma once
 
