@@ -428,6 +428,8 @@ class PerceptionReportCommand final : public Command {
     sub->add_option("--downscale", real.downscale, "Shrink the real images by this factor first (INTER_AREA)")
         ->capture_default_str();
     sub->add_option("--runs", real.runs, "Timing runs on one thread (real pair)")->capture_default_str();
+    sub->add_flag("--scale-table", real.scale_table,
+                  "Real pair: also score scales 1, 2, 3 and all three, accuracy beside time (real_scales.csv)");
     sub->add_option("--param", fe_params, "Front-end parameter KEY=VALUE (repeatable; see real_pair_report.h)");
   }
   int Run() override {
@@ -439,8 +441,8 @@ class PerceptionReportCommand final : public Command {
       real.out_dir = prep.out_dir;
       return tb::RunRealPairReport(real);
     }
-    if (!real.calibration_file.empty() || !real.gt_disparity.empty()) {
-      throw std::runtime_error("perception-report: --calib / --gt-disparity need --real LEFT RIGHT");
+    if (!real.calibration_file.empty() || !real.gt_disparity.empty() || real.scale_table) {
+      throw std::runtime_error("perception-report: --calib / --gt-disparity / --scale-table need --real LEFT RIGHT");
     }
     tb::ImageRealism realistic = tb::ImageRealismPreset("realistic");
     if (!prep_realism_set.empty() && prep_realism == "clean")

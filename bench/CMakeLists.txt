@@ -14,7 +14,8 @@ add_executable(bench_ega bench_ega.cc)
 target_link_libraries(bench_ega PRIVATE tb_grasping tb_warnings)
 
 add_executable(bench_perception bench_perception.cc)
-target_link_libraries(bench_perception PRIVATE tb_perception opencv_calib3d opencv_imgcodecs tb_warnings)
+target_link_libraries(bench_perception PRIVATE tb_perception tb_evaluation opencv_calib3d opencv_imgcodecs tb_warnings)
+target_compile_definitions(bench_perception PRIVATE TB_SOURCE_DIR_BENCH="${PROJECT_SOURCE_DIR}")
 
 add_executable(bench_surfaces bench_surfaces.cc)
 target_link_libraries(bench_surfaces PRIVATE tb_evaluation tb_warnings)

@@ -22,6 +22,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "algorithms/perception/stereo_front_end.h"
+#include "evaluation/real_pair_scales.h"
 
 namespace {
 
@@ -351,5 +352,62 @@ int main(int argc, char** argv) {
       "smooth %.1f, contour Theta %.1f\n",
       Median(r_st[0]), Median(r_st[1]), Median(r_st[2]), Median(r_st[3]), Median(r_st[4]), Median(r_st[5]),
       Median(r_st[6]), Median(r_st[7]), Median(r_st[8]));
+
+  // Accuracy beside time for each of [P]'s scale settings (scales alone and all three, processed
+  // independently): the synthetic pair, and the real pair scored against its ground truth
+  // (evaluation/real_pair_scales.h; same run, one thread).
+  std::printf(
+      "scales, synthetic 640x480 pair: setting, left primitives, correct of matched non-horizontal, "
+      "front end [ms], / BM\n");
+  for (const std::vector<int>& setting : std::vector<std::vector<int>>{{1}, {2}, {3}, {1, 2, 3}}) {
+    tb::StereoFrontEndParams sp = params;
+    sp.scales = setting;
+    tb::StereoFrontEnd sfe(calib, sp);
+    std::vector<double> t_fe, t_ref;
+    tb::StereoPerception sres;
+    for (int r = 0; r < runs + 1; ++r) {
+      const double c0 = CpuMs();
+      sres = sfe.Process(left, right);
+      const double c1 = CpuMs();
+      bm->compute(grey_l, grey_r, disp_bm);
+      const double c2 = CpuMs();
+      if (r == 0) continue;
+      t_fe.push_back(c1 - c0);
+      t_ref.push_back(c2 - c1);
+    }
+    int n = 0, ok = 0;
+    for (size_t i = 0; i < sres.left.size(); ++i) {
+      const int h = sres.matches.best[i];
+      const tb::Primitive2D& q = sres.left[i];
+      if (h < 0 || std::abs(std::sin(q.theta)) < 0.34) continue;
+      ++n;
+      const cv::Point2d nrm = q.normal();
+      bool good = false;
+      for (double sh : {-2.0, 0.0, 2.0}) {
+        const int x = cvRound(q.pos.x + sh * nrm.x), y = cvRound(q.pos.y + sh * nrm.y);
+        if (x < 0 || y < 0 || x >= size.width || y >= size.height) continue;
+        good |= std::abs(sres.matches.hypotheses[h].disparity - gt.at<float>(y, x)) < 1.0;
+      }
+      ok += good ? 1 : 0;
+    }
+    std::printf("  %-6s %6zu   %5.1f%% of %5d   %7.2f   %5.2f\n", tb::ScaleSettingName(setting).c_str(),
+                sres.left.size(), pct(ok, n), n, Median(t_fe), Median(t_fe) / Median(t_ref));
+  }
+  tb::RealPairOptions ro;
+  ro.left_image = aloe + "L.jpg";
+  ro.right_image = aloe + "R.jpg";
+  ro.gt_disparity = aloe + "GT.png";
+  ro.calibration_file = std::string(TB_SOURCE_DIR_BENCH) + "/tests/data/real/aloe_half_calib.yaml";
+  ro.gt_scale = 2;
+  ro.downscale = 2;
+  ro.runs = std::min(runs, 5);
+  std::printf(
+      "scales, real pair (Aloe, half size, against its ground truth): setting, left primitives, matched, "
+      "> 1 px, > 1 px where SGBM is valid, front end [ms], / BM\n");
+  for (const tb::RealScaleRow& r : tb::ScoreRealPairScales(ro)) {
+    std::printf("  %-6s %6d   %5.1f%%   %5.1f%%   %5.1f%%   %7.2f   %5.2f\n", tb::ScaleSettingName(r.scales).c_str(),
+                r.ours.left_primitives, pct(r.ours.matched, r.ours.left_primitives), 100 * r.ours.over_1px,
+                100 * r.ours_over_1px_sgbm_valid, r.ours_ms, r.ours_ms / r.bm_ms);
+  }
   return 0;
 }

@@ -15,6 +15,7 @@
 
 #include "campaign/campaign_run.h"
 #include "devices/drivers/stereo_calibration_io.h"
+#include "evaluation/real_pair_scales.h"
 #include "reporting/format.h"
 #include "reporting/output_files.h"
 
@@ -67,6 +68,30 @@ void SetFrontEndParam(const std::string& kv, StereoFrontEndParams* p) {
   const size_t eq = kv.find('=');
   if (eq == std::string::npos) throw std::runtime_error("--param " + kv + ": expected KEY=VALUE");
   const std::string key = kv.substr(0, eq), val = kv.substr(eq + 1);
+  if (key == "scale" || key == "scales") {
+    std::vector<int> scales;
+    std::stringstream list(val);
+    std::string item;
+    while (std::getline(list, item, ',')) {
+      if (item.size() != 1 || item[0] < '1' || item[0] > '3')
+        throw std::runtime_error("--param " + kv + ": expected " +
+                                 (key == "scale" ? std::string("one scale 1, 2 or 3") : "scales such as 1,2,3") +
+                                 ", got '" + item + "'");
+      if (std::find(scales.begin(), scales.end(), item[0] - '0') != scales.end())
+        throw std::runtime_error("--param " + kv + ": scale " + item + " listed twice");
+      scales.push_back(item[0] - '0');
+    }
+    if (scales.empty() || (key == "scale" && scales.size() != 1) || val.back() == ',')
+      throw std::runtime_error("--param " + kv + ": expected " +
+                               (key == "scale" ? std::string("one scale 1, 2 or 3") : "scales such as 1,2,3"));
+    if (key == "scale") {
+      p->primitives = PrimitiveParams::ForScale(scales[0]);
+      p->scales.clear();
+    } else {
+      p->scales = scales;
+    }
+    return;
+  }
   double v = 0;
   try {
     size_t used = 0;
@@ -495,12 +520,21 @@ int RunRealPairReport(const RealPairOptions& o) {
      << " had one but chose another (the choice: distances, uniqueness, smoothing). On the " << r.scored_sgbm_valid
      << " scored pixels where SGBM has a value (the pixels of its figure), ours is more than 1 px "
      << "off at " << Pct(r.ours_over_1px_sgbm_valid) << ".\n";
+  std::vector<RealScaleRow> scale_rows;
+  if (o.scale_table) {
+    scale_rows = ScoreRealPairScales(o);
+    md << RealScalesSection(scale_rows, o.runs);
+  }
   reporting::OutputFiles files;
   files.Add((dir / "real.csv").string(), csv.str());
   files.Add((dir / "real_primitives.csv").string(), PrimitivesCsv(r));
   files.Add((dir / "report.md").string(), md.str());
-  files.Commit();
   r.files = {(dir / "real.csv").string(), (dir / "real_primitives.csv").string(), (dir / "report.md").string()};
+  if (o.scale_table) {
+    files.Add((dir / "real_scales.csv").string(), RealScalesCsv(scale_rows));
+    r.files.push_back((dir / "real_scales.csv").string());
+  }
+  files.Commit();
   const RealMethodScore* a = r.Find("ours", "all");
   const RealMethodScore* b = r.Find("sgbm", "all");
   const RealMethodScore* c = r.Find("bm", "all");

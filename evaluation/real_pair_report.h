@@ -33,6 +33,9 @@ struct RealPairOptions {
   double horizontal_deg = 20.0;  // "near-horizontal" primitives: tangent within this of the rows
   std::string out_dir;           // "" = write nothing (score only)
   StereoFrontEndParams params;
+  // RunRealPairReport also scores scales 1, 2, 3 and all three (real_pair_scales.h): real_scales.csv
+  // and a "Scales" section of the report. Four more scoring runs.
+  bool scale_table = false;
 };
 
 struct RealMethodScore {
@@ -95,7 +98,9 @@ RealPairResult ScoreRealPair(const RealPairOptions& options);
 // contour_min_extent, contour_max_angle, contour_max_offset, contour_outlier_factor,
 // use_external_confidence, external_threshold, smoothing_iterations, epipolar_tolerance,
 // w_orientation, w_phase, w_colour, reliable_conditioning, max_hypotheses, hypothesis_margin,
-// hypothesis_separation, hypothesis_unmatched. Throws std::runtime_error naming the key.
+// hypothesis_separation, hypothesis_unmatched; scale=S (one of [P]'s scales 1..3 alone, with its
+// Table 1 parameters) and scales=1,2,3 (a comma-separated subset, each processed on its own and the
+// results concatenated). Throws std::runtime_error naming the key.
 void SetFrontEndParam(const std::string& key_value, StereoFrontEndParams* params);
 // ScoreRealPair + real.csv and report.md in out_dir + one line on stdout. Returns 0.
 int RunRealPairReport(const RealPairOptions& options);

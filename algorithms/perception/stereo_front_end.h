@@ -3,7 +3,7 @@
 // image → external confidence (BSCE) filter and re-selection → 3D primitives of the best hypotheses
 // → interpolation along groups. One object per camera rig: it keeps work buffers between frames.
 //
-// Scales (docs/perception.md "Scales"): by default one scale, `primitives`. With `scales` = {1, 2, 3}
+// Scales (docs/primitives_stereo.md §Scales): by default one scale, `primitives`. With `scales` = {1, 2, 3}
 // (or any subset) each listed scale of [P] runs the whole chain above on its own, as the paper
 // processes its scales independently: primitives, matches, groups and 3D primitives never mix
 // scales. The results are then concatenated in the order listed, every index shifted, so that a

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "evaluation/real_pair_report.h"
+#include "evaluation/real_pair_scales.h"
 #include "tests/test_scratch.h"
 
 namespace fs = std::filesystem;
@@ -172,4 +173,36 @@ TEST_CASE("real pair: report files, and bad input names the file and writes noth
     b.downscale = 1;  // full-size images vs a half-size calibration
     ExpectThrowsNaming(b, kCalib);
   }
+}
+
+// Scales are processed independently and concatenated, so the all-scales setting must hold exactly the
+// primitives and the matches of the three single-scale runs; coarser scales sample fewer primitives
+// (patch diameters 11 / 19 / 37 px).
+TEST_CASE("real pair: the scale table's all-scales row is the sum of the single scales", "[real]") {
+  REQUIRE(HaveAloe());
+  const std::vector<tb::RealScaleRow> rows = tb::ScoreRealPairScales(AloeOptions());
+  REQUIRE(rows.size() == 4);
+  CHECK(tb::ScaleSettingName(rows[0].scales) == "1");
+  CHECK(tb::ScaleSettingName(rows[3].scales) == "1+2+3");
+  CHECK(rows[3].ours.left_primitives ==
+        rows[0].ours.left_primitives + rows[1].ours.left_primitives + rows[2].ours.left_primitives);
+  CHECK(rows[3].ours.matched == rows[0].ours.matched + rows[1].ours.matched + rows[2].ours.matched);
+  CHECK(rows[3].ours.scored == rows[0].ours.scored + rows[1].ours.scored + rows[2].ours.scored);
+  CHECK(rows[0].ours.left_primitives > rows[1].ours.left_primitives);
+  CHECK(rows[1].ours.left_primitives > rows[2].ours.left_primitives);
+  // Scale 1 alone is the default front end: the same figures as the plain scoring.
+  const tb::RealPairResult plain = tb::ScoreRealPair(AloeOptions());
+  CHECK(rows[0].ours.matched == plain.Find("ours", "all")->matched);
+  CHECK(rows[0].ours.over_1px == plain.Find("ours", "all")->over_1px);
+  for (const tb::RealScaleRow& r : rows) CHECK(r.bm_ms > 0);
+
+  // --param scale / scales.
+  tb::StereoFrontEndParams p;
+  tb::SetFrontEndParam("scales=3,1", &p);
+  CHECK(p.scales == std::vector<int>{3, 1});
+  tb::SetFrontEndParam("scale=2", &p);
+  CHECK(p.scales.empty());
+  CHECK(p.primitives.scale == 2);
+  for (const char* bad : {"scales=1,1", "scales=4", "scales=", "scale=1,2", "scales=1,", "scale=x"})
+    CHECK_THROWS_WITH(tb::SetFrontEndParam(bad, &p), Catch::Contains(bad));
 }
