@@ -23,14 +23,9 @@
 
 #include "algorithms/perception/stereo_front_end.h"
 #include "evaluation/real_pair_scales.h"
+#include "reporting/benchmark_stats.h"
 
 namespace {
-
-double CpuMs() {
-  timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-}
 
 struct Layer {
   std::vector<cv::Point2d> v;  // convex polygon, left-image coordinates
@@ -114,11 +109,6 @@ cv::Mat Render(const Scene& s, cv::Size size, double view, cv::Mat* gt, unsigned
   return img;
 }
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -158,34 +148,34 @@ int main(int argc, char** argv) {
   cv::Mat disp_bm, disp_sgbm;
   for (int r = 0; r < runs + 1; ++r) {  // the first run warms caches and allocators and is not counted
     tb::StereoPerception out;
-    const double c0 = CpuMs();
+    const double c0 = tb::reporting::ThreadCpuMs();
     out.left = ex_left.Extract(left);
-    const double c1 = CpuMs();
+    const double c1 = tb::reporting::ThreadCpuMs();
     out.right = ex_right.Extract(right);
-    const double c2 = CpuMs();
+    const double c2 = tb::reporting::ThreadCpuMs();
     tb::StereoImages images;  // the patch cue's grey images (their conversion counts, as in Process)
     cv::cvtColor(left, images.left, cv::COLOR_BGR2GRAY);
     cv::cvtColor(right, images.right, cv::COLOR_BGR2GRAY);
     out.matches = tb::MatchStereo(out.left, out.right, params.matching, images);
-    const double c3 = CpuMs();
+    const double c3 = tb::reporting::ThreadCpuMs();
     out.left_groups = tb::GroupPrimitives(out.left, params.grouping);
     out.right_groups = tb::GroupPrimitives(out.right, params.grouping);
-    const double c4 = CpuMs();
+    const double c4 = tb::reporting::ThreadCpuMs();
     tb::ApplyExternalConfidence(out.left_groups, out.right_groups, params.external, &out.matches);
     tb::FilterMatches(out.left, out.right, params.matching, images, &out.matches);
-    const double c5 = CpuMs();
+    const double c5 = tb::reporting::ThreadCpuMs();
     out.primitives = tb::ReconstructPrimitives(out.left, out.right, out.matches, calib, params.reconstruction);
-    const double c6 = CpuMs();
+    const double c6 = tb::reporting::ThreadCpuMs();
     tb::SmoothAlongGroups(out.left, out.left_groups, params.smoothing_iterations, &out.primitives);
     tb::FitContourOrientation(out.left, out.left_groups, geometry, params.contour_orientation, &out.primitives);
-    const double c7 = CpuMs();
+    const double c7 = tb::reporting::ThreadCpuMs();
     bm->compute(grey_l, grey_r, disp_bm);
-    const double c8 = CpuMs();
+    const double c8 = tb::reporting::ThreadCpuMs();
     sgbm->compute(left, right, disp_sgbm);
-    const double c9 = CpuMs();
+    const double c9 = tb::reporting::ThreadCpuMs();
     (void)ex_left.Extract(left, &prev_left);
     (void)ex_right.Extract(right, &prev_right);
-    const double c10 = CpuMs();
+    const double c10 = tb::reporting::ThreadCpuMs();
     res = out;
     if (r == 0) continue;
     t_el.push_back(c1 - c0);
@@ -263,7 +253,8 @@ int main(int argc, char** argv) {
   dense_accuracy(disp_sgbm, &sg_valid, &sg_good);
   const int dense_px = size.height * (size.width - 64);
 
-  const double total = Median(t_total), t_bm_med = Median(t_bm), t_sgbm_med = Median(t_sgbm);
+  const double total = tb::reporting::Median(t_total), t_bm_med = tb::reporting::Median(t_bm),
+               t_sgbm_med = tb::reporting::Median(t_sgbm);
   std::printf(
       "bench_perception: 640x480 synthetic pair, %d runs, one core (cv::setNumThreads(1)), median thread CPU time "
       "[ms]\n",
@@ -271,15 +262,15 @@ int main(int argc, char** argv) {
   std::printf("  primitives: left %zu, right %zu; hypotheses per left primitive %.1f; 3D primitives %zu\n",
               res.left.size(), res.right.size(), res.left.empty() ? 0.0 : static_cast<double>(n_all) / res.left.size(),
               res.primitives.size());
-  std::printf("  extract left            %7.2f\n", Median(t_el));
-  std::printf("  extract right           %7.2f\n", Median(t_er));
-  std::printf("  match (epipolar, d_m)   %7.2f\n", Median(t_match));
-  std::printf("  group (both images)     %7.2f\n", Median(t_group));
-  std::printf("  c_ext + match filters   %7.2f\n", Median(t_ext));
-  std::printf("  reconstruct 3D          %7.2f\n", Median(t_rec));
-  std::printf("  smooth + contour Theta  %7.2f\n", Median(t_smooth));
+  std::printf("  extract left            %7.2f\n", tb::reporting::Median(t_el));
+  std::printf("  extract right           %7.2f\n", tb::reporting::Median(t_er));
+  std::printf("  match (epipolar, d_m)   %7.2f\n", tb::reporting::Median(t_match));
+  std::printf("  group (both images)     %7.2f\n", tb::reporting::Median(t_group));
+  std::printf("  c_ext + match filters   %7.2f\n", tb::reporting::Median(t_ext));
+  std::printf("  reconstruct 3D          %7.2f\n", tb::reporting::Median(t_rec));
+  std::printf("  smooth + contour Theta  %7.2f\n", tb::reporting::Median(t_smooth));
   std::printf("  front end total         %7.2f\n", total);
-  std::printf("  front end + DIS flow    %7.2f   (optional; flow preset %d)\n", Median(t_flow),
+  std::printf("  front end + DIS flow    %7.2f   (optional; flow preset %d)\n", tb::reporting::Median(t_flow),
               params.primitives.flow_preset);
   std::printf("  cv::StereoBM  (64, 15)  %7.2f   ratio front end / BM   %.2f\n", t_bm_med, total / t_bm_med);
   std::printf("  cv::StereoSGBM(64, 5)   %7.2f   ratio front end / SGBM %.2f\n", t_sgbm_med, total / t_sgbm_med);
@@ -323,15 +314,15 @@ int main(int argc, char** argv) {
   cv::Mat gl, gr, dd;
   size_t nl = 0;
   for (int r = 0; r < runs + 1; ++r) {
-    const double c0 = CpuMs();
+    const double c0 = tb::reporting::ThreadCpuMs();
     const tb::StereoPerception p = fe.Process(al, ar);
-    const double c1 = CpuMs();
+    const double c1 = tb::reporting::ThreadCpuMs();
     cv::cvtColor(al, gl, cv::COLOR_BGR2GRAY);
     cv::cvtColor(ar, gr, cv::COLOR_BGR2GRAY);
     rbm->compute(gl, gr, dd);
-    const double c2 = CpuMs();
+    const double c2 = tb::reporting::ThreadCpuMs();
     rsg->compute(al, ar, dd);
-    const double c3 = CpuMs();
+    const double c3 = tb::reporting::ThreadCpuMs();
     if (r == 0) continue;
     r_fe.push_back(c1 - c0);
     r_bm.push_back(c2 - c1);
@@ -342,7 +333,8 @@ int main(int argc, char** argv) {
     for (int k = 0; k < 9; ++k) r_st[k].push_back(v[k]);
     nl = p.left.size();
   }
-  const double rfe = Median(r_fe), rbm_t = Median(r_bm), rsg_t = Median(r_sg);
+  const double rfe = tb::reporting::Median(r_fe), rbm_t = tb::reporting::Median(r_bm),
+               rsg_t = tb::reporting::Median(r_sg);
   std::printf(
       "real pair (Aloe, %dx%d, %zu left primitives), thread CPU [ms]: front end %.1f, StereoBM (80, 15) %.1f, "
       "StereoSGBM (80, 5) %.1f; front end / BM %.2f, / SGBM %.2f\n",
@@ -350,8 +342,9 @@ int main(int argc, char** argv) {
   std::printf(
       "  stages (wall): extract %.1f + %.1f, match %.1f, group %.1f, c_ext %.1f, filters %.1f, reconstruct %.1f, "
       "smooth %.1f, contour Theta %.1f\n",
-      Median(r_st[0]), Median(r_st[1]), Median(r_st[2]), Median(r_st[3]), Median(r_st[4]), Median(r_st[5]),
-      Median(r_st[6]), Median(r_st[7]), Median(r_st[8]));
+      tb::reporting::Median(r_st[0]), tb::reporting::Median(r_st[1]), tb::reporting::Median(r_st[2]),
+      tb::reporting::Median(r_st[3]), tb::reporting::Median(r_st[4]), tb::reporting::Median(r_st[5]),
+      tb::reporting::Median(r_st[6]), tb::reporting::Median(r_st[7]), tb::reporting::Median(r_st[8]));
 
   // Accuracy beside time for each of [P]'s scale settings (scales alone and all three, processed
   // independently): the synthetic pair, and the real pair scored against its ground truth
@@ -366,11 +359,11 @@ int main(int argc, char** argv) {
     std::vector<double> t_fe, t_ref;
     tb::StereoPerception sres;
     for (int r = 0; r < runs + 1; ++r) {
-      const double c0 = CpuMs();
+      const double c0 = tb::reporting::ThreadCpuMs();
       sres = sfe.Process(left, right);
-      const double c1 = CpuMs();
+      const double c1 = tb::reporting::ThreadCpuMs();
       bm->compute(grey_l, grey_r, disp_bm);
-      const double c2 = CpuMs();
+      const double c2 = tb::reporting::ThreadCpuMs();
       if (r == 0) continue;
       t_fe.push_back(c1 - c0);
       t_ref.push_back(c2 - c1);
@@ -391,7 +384,8 @@ int main(int argc, char** argv) {
       ok += good ? 1 : 0;
     }
     std::printf("  %-6s %6zu   %5.1f%% of %5d   %7.2f   %5.2f\n", tb::ScaleSettingName(setting).c_str(),
-                sres.left.size(), pct(ok, n), n, Median(t_fe), Median(t_fe) / Median(t_ref));
+                sres.left.size(), pct(ok, n), n, tb::reporting::Median(t_fe),
+                tb::reporting::Median(t_fe) / tb::reporting::Median(t_ref));
   }
   tb::RealPairOptions ro;
   ro.left_image = aloe + "L.jpg";

@@ -16,18 +16,9 @@
 #include "algorithms/surfaces/monos.h"
 #include "algorithms/surfaces/voting.h"
 #include "evaluation/scene_capture.h"
+#include "reporting/benchmark_stats.h"
 
-namespace {
-double CpuMs() {
-  timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-}
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-}  // namespace
+namespace {}  // namespace
 
 int main(int argc, char** argv) {
   const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 7;
@@ -46,14 +37,14 @@ int main(int argc, char** argv) {
     std::vector<double> t_fe, t_monos, t_vote;
     size_t n_edges = 0, n_monos = 0, n_pred = 0, n_surf = 0;
     for (int r = 0; r < runs; ++r) {
-      double t0 = CpuMs();
+      double t0 = tb::reporting::ThreadCpuMs();
       const tb::StereoPerception per = fe.Process(c.frame.left, c.frame.right);
-      double t1 = CpuMs();
+      double t1 = tb::reporting::ThreadCpuMs();
       const tb::surfaces::MonoGrid grid = tb::surfaces::ExtractMonos(c.frame.left, tb::surfaces::EdgePositions(per));
-      double t2 = CpuMs();
+      double t2 = tb::reporting::ThreadCpuMs();
       const tb::surfaces::SurfacePrediction sp =
           tb::surfaces::PredictSurfaces(grid, tb::surfaces::EdgesFromPerception(per), P);
-      double t3 = CpuMs();
+      double t3 = tb::reporting::ThreadCpuMs();
       t_fe.push_back(t1 - t0);
       t_monos.push_back(t2 - t1);
       t_vote.push_back(t3 - t2);
@@ -66,7 +57,8 @@ int main(int argc, char** argv) {
       for (const auto& m : sp.monos) n_pred += m.predicted ? 1 : 0;
       n_surf = sp.surfaces.size();
     }
-    const double fe_ms = Median(t_fe), mo = Median(t_monos), vo = Median(t_vote);
+    const double fe_ms = tb::reporting::Median(t_fe), mo = tb::reporting::Median(t_monos),
+                 vo = tb::reporting::Median(t_vote);
     std::printf("| %s | %zu | %zu | %zu | %zu | %.1f | %.1f | %.1f | %.1f | %.2f |\n", scene.c_str(), n_edges, n_monos,
                 n_pred, n_surf, fe_ms, mo, vo, mo + vo, (mo + vo) / fe_ms);
   }

@@ -16,6 +16,7 @@
 #include "campaign/campaign_run.h"
 #include "devices/drivers/stereo_calibration_io.h"
 #include "evaluation/real_pair_scales.h"
+#include "reporting/benchmark_stats.h"
 #include "reporting/format.h"
 #include "reporting/output_files.h"
 
@@ -23,19 +24,6 @@ namespace tb {
 namespace {
 
 namespace fs = std::filesystem;
-
-double CpuMs() {
-  timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 double Over(const std::vector<double>& v, double t) {
   if (v.empty()) return std::nan("");
@@ -355,15 +343,15 @@ RealPairResult ScoreRealPair(const RealPairOptions& o) {
         cv::StereoSGBM::create(0, ndisp, o.sgbm_block, 8 * 3 * b2, 32 * 3 * b2, 1, 0, 10, 100, 2);
     cv::Ptr<cv::StereoBM> bm = cv::StereoBM::create(ndisp, o.bm_block);
     for (int k = 0; k <= o.runs; ++k) {  // run 0 warms caches and allocators
-      const double c0 = CpuMs();
+      const double c0 = reporting::ThreadCpuMs();
       StereoPerception p = fe.Process(left, right);
-      const double c1 = CpuMs();
+      const double c1 = reporting::ThreadCpuMs();
       cv::cvtColor(left, grey_l, cv::COLOR_BGR2GRAY);  // BM works on grey images: its conversion counts
       cv::cvtColor(right, grey_r, cv::COLOR_BGR2GRAY);
       bm->compute(grey_l, grey_r, d_bm);
-      const double c2 = CpuMs();
+      const double c2 = reporting::ThreadCpuMs();
       sgbm->compute(left, right, d_sgbm);
-      const double c3 = CpuMs();
+      const double c3 = reporting::ThreadCpuMs();
       if (k == 0) continue;
       t_ours.push_back(c1 - c0);
       t_bm.push_back(c2 - c1);
@@ -378,11 +366,11 @@ RealPairResult ScoreRealPair(const RealPairOptions& o) {
     throw std::runtime_error(std::string("real pair: ") + e.what());
   }
   cv::setNumThreads(saved_threads);
-  r.ours_ms = Median(t_ours);
-  r.bm_ms = Median(t_bm);
-  r.sgbm_ms = Median(t_sg);
-  r.stages = {Median(st[0]), Median(st[1]), Median(st[2]), Median(st[3]),
-              Median(st[4]), Median(st[5]), Median(st[6]), r.ours_ms};
+  r.ours_ms = reporting::Median(t_ours);
+  r.bm_ms = reporting::Median(t_bm);
+  r.sgbm_ms = reporting::Median(t_sg);
+  r.stages = {reporting::Median(st[0]), reporting::Median(st[1]), reporting::Median(st[2]), reporting::Median(st[3]),
+              reporting::Median(st[4]), reporting::Median(st[5]), reporting::Median(st[6]), r.ours_ms};
   r.left = res.left.size();
   r.right = res.right.size();
   r.hypotheses = res.matches.hypotheses.size();
@@ -433,7 +421,7 @@ RealPairResult ScoreRealPair(const RealPairOptions& o) {
       s.matched = n_matched;
       s.scored = scored;
       s.invalid = invalid[m];
-      s.median_abs = Median(err[m]);
+      s.median_abs = reporting::Median(err[m]);
       s.over_1px = Over(err[m], 1.0);
       s.over_2px = Over(err[m], 2.0);
       s.ms = ms[m];

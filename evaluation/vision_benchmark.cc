@@ -11,22 +11,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "evaluation/surface_truth.h"
+#include "reporting/benchmark_stats.h"
 
 namespace tb {
 namespace {
-
-double CpuMs() {
-  timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 double Fraction(const std::vector<double>& v, double below) {
   if (v.empty()) return std::nan("");
@@ -66,13 +54,13 @@ VisionBenchmarkResult RunVisionBenchmark(const SceneCapture& pair, const StereoC
   cv::Mat d_bm, d_sgbm;
   try {
     for (int k = 0; k <= o.runs; ++k) {  // run 0 warms caches and allocators
-      const double c0 = CpuMs();
+      const double c0 = reporting::ThreadCpuMs();
       StereoPerception p = fe.Process(left, right);
-      const double c1 = CpuMs();
+      const double c1 = reporting::ThreadCpuMs();
       bm->compute(grey_l, grey_r, d_bm);
-      const double c2 = CpuMs();
+      const double c2 = reporting::ThreadCpuMs();
       sgbm->compute(left, right, d_sgbm);
-      const double c3 = CpuMs();
+      const double c3 = reporting::ThreadCpuMs();
       if (k == 0) continue;
       el.push_back(p.timing.extract_left);
       er.push_back(p.timing.extract_right);
@@ -94,19 +82,19 @@ VisionBenchmarkResult RunVisionBenchmark(const SceneCapture& pair, const StereoC
     throw;
   }
   cv::setNumThreads(saved_threads);
-  r.extract_left = Median(el);
-  r.extract_right = Median(er);
-  r.match = Median(ma);
-  r.group = Median(gr);
-  r.external = Median(ex);
-  r.reconstruct = Median(rc);
-  r.smooth = Median(sm);
-  r.filter = Median(fl);
-  r.orientation = Median(oq);
-  r.total_wall = Median(tw);
-  r.total_cpu = Median(tc);
-  r.bm_cpu = Median(tbm);
-  r.sgbm_cpu = Median(tsg);
+  r.extract_left = reporting::Median(el);
+  r.extract_right = reporting::Median(er);
+  r.match = reporting::Median(ma);
+  r.group = reporting::Median(gr);
+  r.external = reporting::Median(ex);
+  r.reconstruct = reporting::Median(rc);
+  r.smooth = reporting::Median(sm);
+  r.filter = reporting::Median(fl);
+  r.orientation = reporting::Median(oq);
+  r.total_wall = reporting::Median(tw);
+  r.total_cpu = reporting::Median(tc);
+  r.bm_cpu = reporting::Median(tbm);
+  r.sgbm_cpu = reporting::Median(tsg);
   r.left_primitives = res.left.size();
   r.right_primitives = res.right.size();
   r.hypotheses = res.matches.hypotheses.size();
@@ -152,20 +140,20 @@ VisionBenchmarkResult RunVisionBenchmark(const SceneCapture& pair, const StereoC
     if (std::isfinite(db)) e_bm.push_back(std::abs(db - dt));
   }
   r.primitives_scored = static_cast<int>(e_prim.size());
-  r.primitive_median_abs = Median(e_prim);
+  r.primitive_median_abs = reporting::Median(e_prim);
   r.primitive_within_1px = Fraction(e_prim, 1.0);
   r.sgbm_valid = static_cast<int>(e_sg.size());
-  r.sgbm_median_abs = Median(e_sg);
+  r.sgbm_median_abs = reporting::Median(e_sg);
   r.sgbm_within_1px = Fraction(e_sg, 1.0);
-  r.primitive_median_abs_common = Median(e_prim_common);
+  r.primitive_median_abs_common = reporting::Median(e_prim_common);
   r.primitive_within_1px_common = Fraction(e_prim_common, 1.0);
   r.nonh_common = static_cast<int>(n_sg.size());
-  r.nonh_primitive_median_abs = Median(n_prim);
+  r.nonh_primitive_median_abs = reporting::Median(n_prim);
   r.nonh_primitive_within_1px = Fraction(n_prim, 1.0);
-  r.nonh_sgbm_median_abs = Median(n_sg);
+  r.nonh_sgbm_median_abs = reporting::Median(n_sg);
   r.nonh_sgbm_within_1px = Fraction(n_sg, 1.0);
   r.bm_valid = static_cast<int>(e_bm.size());
-  r.bm_median_abs = Median(e_bm);
+  r.bm_median_abs = reporting::Median(e_bm);
   r.bm_within_1px = Fraction(e_bm, 1.0);
 
   long n = 0, sg_v = 0, sg_ok = 0, bm_v = 0, bm_ok = 0;

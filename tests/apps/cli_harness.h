@@ -22,23 +22,31 @@ extern char** environ;
 
 namespace tb::testing {
 
-inline pid_t SpawnTestbed(const std::vector<std::string>& args, const std::filesystem::path& out,
+// Starts `args` (args[0] = the program's path) with stdin from /dev/null and stdout/stderr to files.
+inline pid_t SpawnProgram(const std::vector<std::string>& args, const std::filesystem::path& out,
                           const std::filesystem::path& err) {
-  std::vector<std::string> full{TB_TESTBED_EXE};
-  full.insert(full.end(), args.begin(), args.end());
+  REQUIRE_FALSE(args.empty());
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   std::vector<char*> argv;
-  for (const std::string& a : full) argv.push_back(const_cast<char*>(a.c_str()));
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, full[0].c_str(), &fa, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, args[0].c_str(), &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
   REQUIRE(rc == 0);
   return pid;
+}
+
+// The testbed binary (TB_TESTBED_EXE) with `args`.
+inline pid_t SpawnTestbed(const std::vector<std::string>& args, const std::filesystem::path& out,
+                          const std::filesystem::path& err) {
+  std::vector<std::string> full{TB_TESTBED_EXE};
+  full.insert(full.end(), args.begin(), args.end());
+  return SpawnProgram(full, out, err);
 }
 
 // Exit code, or -signal if killed by one.

@@ -29,6 +29,7 @@
 #include "campaign/campaign_run.h"
 #include "campaign/campaign_spec.h"
 #include "campaign/results_store.h"
+#include "tests/apps/cli_harness.h"
 #include "tests/apps/trial_compare.h"
 #include "tests/test_files.h"
 
@@ -47,23 +48,6 @@ fs::path FreshDir(const std::string& name) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
-}
-
-// Starts `args` (args[0] = the program) with stdin from /dev/null and stdout/stderr to files.
-pid_t Spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, args[0].c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  REQUIRE(rc == 0);
-  return pid;
 }
 
 // How a child ended: exit code, or the signal that killed it.
@@ -96,7 +80,7 @@ Result Testbed(const std::vector<std::string>& args, const fs::path& dir) {
   std::vector<std::string> full{kExe};
   full.insert(full.end(), args.begin(), args.end());
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const Ended e = Wait(Spawn(full, out, err));
+  const Ended e = Wait(tb::testing::SpawnProgram(full, out, err));
   Result r;
   r.code = e.exited ? e.code : -1;
   r.out = tb::testing::ReadBytes(out);
@@ -436,7 +420,7 @@ TEST_CASE("a run killed with SIGKILL resumes to exactly the uninterrupted result
   const std::vector<std::string> cmd{
       kExe, "run", (kData / "cup_resume.yaml").string(), "--db", db.string(), "--no-report", "-q", "-j", "2"};
 
-  const pid_t pid = Spawn(cmd, dir / "killed_out.txt", dir / "killed_err.txt");
+  const pid_t pid = tb::testing::SpawnProgram(cmd, dir / "killed_out.txt", dir / "killed_err.txt");
   WaitForTrials(pid, db, 3);
   REQUIRE(kill(pid, SIGKILL) == 0);
   const Ended e = Wait(pid);
@@ -445,7 +429,7 @@ TEST_CASE("a run killed with SIGKILL resumes to exactly the uninterrupted result
   const int k = CheckInterrupted(db, 3);
 
   // The same command again finishes the same campaign.
-  const Ended again = Wait(Spawn(cmd, dir / "again_out.txt", dir / "again_err.txt"));
+  const Ended again = Wait(tb::testing::SpawnProgram(cmd, dir / "again_out.txt", dir / "again_err.txt"));
   INFO("rerun stderr: " << tb::testing::ReadBytes(dir / "again_err.txt"));
   CHECK(again.exited);
   CHECK(again.code == 0);
@@ -465,7 +449,7 @@ TEST_CASE("a run stopped with SIGINT exits 130, keeps its trials and resumes", "
   const std::vector<std::string> cmd{
       kExe, "run", (kData / "cup_resume.yaml").string(), "--db", db.string(), "--no-report", "-j", "2"};
 
-  const pid_t pid = Spawn(cmd, dir / "int_out.txt", dir / "int_err.txt");
+  const pid_t pid = tb::testing::SpawnProgram(cmd, dir / "int_out.txt", dir / "int_err.txt");
   WaitForTrials(pid, db, 2);
   REQUIRE(kill(pid, SIGINT) == 0);
   const Ended e = Wait(pid);
@@ -477,7 +461,7 @@ TEST_CASE("a run stopped with SIGINT exits 130, keeps its trials and resumes", "
   CHECK_THAT(err, Contains("resume"));
   CheckInterrupted(db, 2);
 
-  const Ended again = Wait(Spawn(cmd, dir / "again_out.txt", dir / "again_err.txt"));
+  const Ended again = Wait(tb::testing::SpawnProgram(cmd, dir / "again_out.txt", dir / "again_err.txt"));
   CHECK(again.exited);
   CHECK(again.code == 0);
   CHECK_THAT(tb::testing::ReadBytes(dir / "again_err.txt"), Contains("resuming campaign"));
