@@ -572,6 +572,15 @@ class BirthCommand final : public Command {
     sub->add_option("--t-theta", birth_opts.params.accumulator.confirm.t_theta_deg, "Confirmation angle t_theta [deg]")
         ->capture_default_str();
     sub->add_flag("!--no-images", birth_opts.images, "No per-frame PNGs and no video");
+    sub->add_option("--variant", birth_opts.variants,
+                    "Parameter study: another accumulator on the same frames, NAME:key=value,... (keys r2d, t_theta, "
+                    "keep, margin, keep_unreliable, explain_nearest; repeatable)");
+    sub->add_flag("!--explain-all", birth_opts.params.accumulator.explain_nearest_only,
+                  "A confirmed prediction explains every 2D primitive within r_2D (the reading before), not only the "
+                  "nearest one in each image");
+    sub->add_flag("--merge", birth_opts.merge,
+                  "Merge each later grasp's model of an object with its first grasp's (by the robot's TCP poses at "
+                  "the closures) and score the union");
     sub->add_flag("--refine", birth_opts.params.accumulator.refine_positions,
                   "Average each confirmed primitive's position over the views that confirm it (beyond the paper)");
     sub->add_flag("!--keep-unreliable-depth", birth_opts.params.accumulator.skip_unreliable_depth,

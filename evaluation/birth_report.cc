@@ -146,6 +146,61 @@ std::string Markdown(const std::string& scenario, const BirthOptions& o, const s
                   Pct(r.last.coverage_rigid).c_str(), Pct(r.last_base.coverage_rigid).c_str());
     md << b;
   }
+  md << "\nCoverage in the segment reading (a true edge point within the tolerance of a model primitive's segment, "
+        "its centre ± ρ/2 px along its 3D orientation) beside the point reading, and why the uncovered true edge "
+        "points are not covered (docs/objectbirth.md \"Why coverage is low\"; fractions of all true edge points; "
+        "oracle: every left 2D primitive on the object's edges backprojected at the true depth):\n\n"
+        "| grasp | coverage, points | coverage, segments | oracle 2D (segments) | gripper hole | no 2D primitive "
+        "| no stereo match | unreliable depth | wrong depth | not accumulated | born too late | forgotten |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const BirthRun& r : runs) {
+    if (!r.ran || !r.detail.contains("coverage_diagnosis")) continue;
+    const json& d = r.detail["coverage_diagnosis"];
+    const json& c = d["causes"];
+    md << "| " << r.grasp << " | " << Pct(r.last.coverage) << " | " << Pct(r.last.coverage_segment) << " | "
+       << Pct(d["oracle_2d"]) << " (" << Pct(d["oracle_2d_segment"]) << ") | " << Pct(c["gripper_hole"]) << " | "
+       << Pct(c["no_2d_primitive"]) << " | " << Pct(c["no_stereo_match"]) << " | " << Pct(c["unreliable_depth"])
+       << " | " << Pct(c["wrong_depth"]) << " | " << Pct(c["not_accumulated"]) << " | " << Pct(c["born_too_late"])
+       << " | " << Pct(c["forgotten"]) << " |\n";
+  }
+  if (std::any_of(runs.begin(), runs.end(), [](const BirthRun& r) { return !r.merge.is_null(); })) {
+    md << "\nTwo grasps of one object merged (--merge): the later grasp's model brought into the first grasp's TCP "
+          "frame by the robot's TCP poses at the two closures; coverage on the union of both runs' true edges "
+          "(docs/objectbirth.md \"Two grasps\"):\n\n"
+          "| grasp | merged with | model (first + this) | precision | coverage first / this / merged | merged, "
+          "truth-aligned | segments first / merged | first grasp's gripper hole: points, coverage first / merged "
+          "| alignment error |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const BirthRun& r : runs) {
+      if (r.merge.is_null()) continue;
+      const json& m = r.merge;
+      char al[64];
+      std::snprintf(al, sizeof al, "%.1f mm, %.2f°", m["alignment_error_mm"].get<double>(),
+                    m["alignment_error_deg"].get<double>());
+      md << "| " << r.grasp << " | " << m["with"].get<std::string>() << " | " << m["model"].get<int>() << " ("
+         << m["model_first"].get<int>() << " + " << m["model_this"].get<int>() << ") | " << Pct(m["precision"]) << " | "
+         << Pct(m["coverage_first"]) << " / " << Pct(m["coverage_this"]) << " / " << Pct(m["coverage"]) << " | "
+         << Pct(m["coverage_truth_aligned"]) << " | " << Pct(m["coverage_segment_first"]) << " / "
+         << Pct(m["coverage_segment"]) << " | " << m["hole_points"].get<int>() << ", " << Pct(m["hole_coverage_first"])
+         << " / " << Pct(m["hole_coverage"]) << " | " << al << " |\n";
+    }
+  }
+  if (std::any_of(runs.begin(), runs.end(), [](const BirthRun& r) { return r.detail.contains("variants"); })) {
+    md << "\nParameter study on the same frames (--variant; each an accumulator fed every frame beside the "
+          "default one):\n\n| grasp | variant | model | precision | background rejection | coverage, points | "
+          "coverage, segments | gripper residue |\n|---|---|---|---|---|---|---|---|\n";
+    for (const BirthRun& r : runs) {
+      if (!r.detail.contains("variants")) continue;
+      md << "| " << r.grasp << " | (default) | " << r.model << " | " << Pct(r.last.precision) << " | "
+         << Pct(r.last.background_rejection) << " | " << Pct(r.last.coverage) << " | " << Pct(r.last.coverage_segment)
+         << " | " << r.last.gripper_in_model << " |\n";
+      for (const json& v : r.detail["variants"]) {
+        const json& s = v["score"];
+        md << "| " << r.grasp << " | `" << v["spec"].get<std::string>() << "` | " << s["model"].get<int>() << " | "
+           << Pct(s["precision"]) << " | " << Pct(s["background_rejection"]) << " | " << Pct(s["coverage"]) << " | "
+           << Pct(s["coverage_segment"]) << " | " << s["gripper_residue"].get<int>() << " |\n";
+      }
+    }
+  }
   md << "\nPer frame count (with pruning; without in brackets):\n\n"
      << "| grasp | frame | model | precision | background rejection | coverage |\n|---|---|---|---|---|---|\n";
   for (const BirthRun& r : runs) {

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -22,6 +23,7 @@
 #include "algorithms/grasping/outcome.h"
 #include "campaign/campaign_spec.h"
 #include "campaign/trial_runner.h"
+#include "evaluation/birth_coverage.h"
 #include "evaluation/edge_truth.h"
 #include "evaluation/png_output.h"
 #include "evaluation/scoring.h"
@@ -108,6 +110,17 @@ class PointHash {
   std::unordered_map<uint64_t, std::vector<Eigen::Vector3d>> cells_;
 };
 
+// Median, 75th and 90th percentile (and the count) of v, times `scale`.
+json Quantiles(std::vector<double> v, double scale) {
+  std::sort(v.begin(), v.end());
+  auto q = [&](double f) { return v.empty() ? 0.0 : scale * v[static_cast<size_t>(f * (v.size() - 1))]; };
+  return {{"n", v.size()}, {"p50", q(0.5)}, {"p75", q(0.75)}, {"p90", q(0.9)}};
+}
+std::vector<double> Abs(std::vector<double> v) {
+  for (double& x : v) x = std::abs(x);
+  return v;
+}
+
 enum Label : char { kObject = 'o', kGripper = 'g', kBackground = 'b' };
 
 json ToJson(const BirthFrameScore& s) {
@@ -123,7 +136,8 @@ json ToJson(const BirthFrameScore& s) {
           {"truth_edges", s.truth_edges},
           {"round_edges", s.round_edges},
           {"coverage_round", s.coverage_round},
-          {"coverage_rigid", s.coverage_rigid}};
+          {"coverage_rigid", s.coverage_rigid},
+          {"coverage_segment", s.coverage_segment}};
 }
 
 json ToJson(const FrameUpdate& u) {
@@ -145,9 +159,22 @@ json ToJson(const FrameUpdate& u) {
 // after every frame, collects the object's true visible edges, and draws the frame picture.
 class BirthReferee : public objectbirth::BirthObserver {
  public:
+  // segment_half_px: the half-length of a primitive's segment in the segment reading of coverage [px
+  // at the primitive's depth].
   BirthReferee(const ExperimenterView& view, const std::string& target, const Accumulator* baseline,
-               const StereoCalibration& believed, double tolerance, bool images)
-      : view_(view), target_(target), baseline_(baseline), believed_(believed), tol_(tolerance), images_(images) {
+               const StereoCalibration& believed, double tolerance, bool images, double segment_half_px)
+      : view_(view),
+        target_(target),
+        baseline_(baseline),
+        believed_(believed),
+        tol_(tolerance),
+        images_(images),
+        segment_half_px_(segment_half_px),
+        oracle_2d_(tolerance),
+        oracle_2d_segment_(tolerance),
+        oracle_stereo_(tolerance),
+        oracle_reliable_(tolerance),
+        reconstructed_(tolerance) {
     camera_ = view.truth_camera();
     const SimWorld* w = view.world();
     if (camera_ == nullptr || w == nullptr) throw std::runtime_error("birth: the referee needs the simulated camera");
@@ -159,19 +186,28 @@ class BirthReferee : public objectbirth::BirthObserver {
     geometry_ = RectifiedGeometry::FromCalibration(believed);
   }
 
-  void OnFrame(int frame, const StereoFrame& images, const StereoPerception& /*perception*/, const Accumulator& acc,
+  void OnFrame(int frame, const StereoFrame& images, const StereoPerception& perception, const Accumulator& acc,
                const FrameUpdate& /*update*/) override {
     const Eigen::Isometry3d X_WC1 = camera_->calibration().X_WC1;  // truth (the simulated rig)
     Label(acc, &labels_);
     if (baseline_ != nullptr) Label(*baseline_, &labels_base_);
+    labels_var_.resize(variants_.size());
+    for (size_t k = 0; k < variants_.size(); ++k) Label(*variants_[k], &labels_var_[k]);
     const Eigen::Isometry3d X_OW = view_.ObjectPose(target_).inverse();
-    CollectEdges(X_WC1, X_OW);
+    CollectEdges(X_WC1, X_OW, perception, frame);
+    scores_var_.clear();
+    for (size_t k = 0; k < variants_.size(); ++k)
+      scores_var_.push_back(Score(*variants_[k], labels_var_[k], frame, X_WC1, X_OW));
     scores_.push_back(Score(acc, labels_, frame, X_WC1, X_OW));
     if (baseline_ != nullptr) scores_base_.push_back(Score(*baseline_, labels_base_, frame, X_WC1, X_OW));
     if (images_) pictures_.push_back(Draw(images.left, acc, frame, scores_.back()));
   }
 
   const std::vector<BirthFrameScore>& scores() const { return scores_; }
+  // Accumulators of a parameter study fed the same frames (BirthOptions::variants), and their scores
+  // after the last frame, in that order.
+  void set_variants(std::vector<const Accumulator*> v) { variants_ = std::move(v); }
+  const std::vector<BirthFrameScore>& variant_scores() const { return scores_var_; }
   const std::vector<BirthFrameScore>& baseline_scores() const { return scores_base_; }
   const std::vector<cv::Mat>& pictures() const { return pictures_; }
   // Per model primitive of `acc` (in order of Model()): its label at birth ('o', 'g', 'b') and the true
@@ -222,7 +258,8 @@ class BirthReferee : public objectbirth::BirthObserver {
   }
 
   // The object's true visible edges in the left view, in the object frame, 2 mm voxels.
-  void CollectEdges(const Eigen::Isometry3d& X_WC1, const Eigen::Isometry3d& X_OW) {
+  void CollectEdges(const Eigen::Isometry3d& X_WC1, const Eigen::Isometry3d& X_OW, const StereoPerception& s,
+                    int frame) {
     Result<StereoTruth> t = camera_->RenderTruth();
     if (!t.ok()) throw std::runtime_error("birth: ground truth render: " + t.status.ToString());
     const RigIntrinsics rig = CheckIdentityRectification(camera_->calibration());
@@ -233,12 +270,20 @@ class BirthReferee : public objectbirth::BirthObserver {
     in.normal = SurfaceNormals(m_, d_, in.depth, in.geom, rig.K1, X_WC1, &in.surface);
     in.K = rig.K1;
     const EdgeTruth edges(in);
+    const Eigen::Isometry3d X_OC1 = X_OW * X_WC1;
+    std::unordered_set<uint64_t> seen_now;
     for (const EdgeTruth::Crack& c : edges.cracks()) {
       if (c.geom < 0 || m_->geom_bodyid[c.geom] != body_ || !c.X.allFinite()) continue;
-      const Eigen::Vector3d p_O = X_OW * (X_WC1 * c.X.cast<double>());
+      const Eigen::Vector3d p_O = X_OC1 * c.X.cast<double>();
       const uint64_t k = VoxelKey(p_O, 0.002);
-      if (!edge_keys_.insert(k).second) continue;
+      if (seen_now.insert(k).second) {
+        auto known = edge_keys_.find(k);
+        if (known != edge_keys_.end()) ++edge_frames_[known->second];
+      }
+      if (!edge_keys_.emplace(k, edge_points_.size()).second) continue;
       edge_points_.push_back(p_O);
+      edge_frames_.push_back(1);
+      edge_first_.push_back(frame);
       // The paper's stated limitation: an occluding contour of a round surface is not a fixed curve
       // on the object, so it cannot move rigidly. Such a boundary point: an occluding (body or depth)
       // boundary whose nearer side is a curved geom (or, for the polygonal cup, a wall segment: a
@@ -250,6 +295,60 @@ class BirthReferee : public objectbirth::BirthObserver {
                           (type == mjGEOM_BOX && std::min(sz[0], sz[1]) < 0.005 && sz[2] > 0.02);
       edge_round_.push_back(curved && (c.kind & (kEdgeBody | kEdgeDepth)) != 0 && (c.kind & kEdgeCrease) == 0);
     }
+    CollectOracles(edges, rig.K1, X_OC1, s, frame);
+  }
+
+  // The oracle point sets of the coverage decomposition (birth_coverage.h), object frame: each left 2D
+  // primitive within 3 px of a true edge of the object, backprojected at that edge's true depth (all of
+  // them; those with a rank-0 stereo match; those whose match is depth_reliable), and the positions
+  // stereo actually reconstructed for the reliable ones.
+  void CollectOracles(const EdgeTruth& edges, const cv::Matx33d& K, const Eigen::Isometry3d& X_OC1,
+                      const StereoPerception& s, int frame) {
+    std::vector<const Primitive3D*> best(s.left.size(), nullptr);
+    for (const Primitive3D& p : s.primitives) {
+      if (IsBestHypothesis(p) && p.left >= 0 && static_cast<size_t>(p.left) < best.size())
+        best[static_cast<size_t>(p.left)] = &p;
+    }
+    const cv::Matx33d Kinv = K.inv();
+    const double f = K(0, 0);
+    std::vector<cv::Point2d> on_object;
+    for (size_t i = 0; i < s.left.size(); ++i) {
+      const Primitive2D& l = s.left[i];
+      const EdgeTruth::Crack* c = edges.NearestCrack(l.pos, 3.0);
+      if (c == nullptr || c->geom < 0 || m_->geom_bodyid[c->geom] != body_ || !c->X.allFinite()) continue;
+      on_object.push_back(l.pos);
+      const double z = c->X.z();
+      auto back = [&](cv::Point2d q) {
+        const cv::Vec3d r = Kinv * cv::Vec3d(q.x, q.y, 1.0);
+        return Eigen::Vector3d(r[0] * z, r[1] * z, z);
+      };
+      const Eigen::Vector3d X = back(l.pos);
+      const Eigen::Vector3d X_O = X_OC1 * X;
+      oracle_2d_.AddPoint(X_O);
+      // The segment: the 2D primitive's line, fronto-parallel at that depth.
+      const Eigen::Vector3d d = X_OC1.linear() * (back(l.pos + l.tangent()) - X).normalized();
+      oracle_2d_segment_.Add(EdgeSegment{X_O, d, segment_half_px_ * z / f});
+      const Primitive3D* p = best[i];
+      if (p == nullptr) continue;
+      oracle_stereo_.AddPoint(X_O);
+      if (!p->depth_reliable) continue;
+      oracle_reliable_.AddPoint(X_O);
+      reconstructed_.AddPoint(X_OC1 * p->X);
+      // Its stereo error against the true-depth backprojection: 3D, and as a disparity error [px]
+      // (d = f B / z; B from the believed rig).
+      recon_error_m_.push_back((p->X - X).norm());
+      const double fB = -geometry_.P2(0, 3);
+      disparity_error_px_.push_back(fB / p->X.z() - fB / z);
+    }
+    if (frame == 0) {
+      // The sampling: each such primitive's distance to its nearest neighbour among them [px].
+      for (size_t i = 0; i < on_object.size(); ++i) {
+        double best_d = std::numeric_limits<double>::infinity();
+        for (size_t j = 0; j < on_object.size(); ++j)
+          if (j != i) best_d = std::min(best_d, cv::norm(on_object[i] - on_object[j]));
+        if (std::isfinite(best_d)) spacing_px_.push_back(best_d);
+      }
+    }
   }
 
   BirthFrameScore Score(const Accumulator& acc, const std::unordered_map<int64_t, char>& labels, int frame,
@@ -257,6 +356,7 @@ class BirthReferee : public objectbirth::BirthObserver {
     BirthFrameScore s;
     s.frame = frame;
     PointHash model_O(tol_);
+    SegmentIndex segments_O(tol_);
     const int window = acc.params().bayes.window;
     for (const AccumulatedPrimitive& a : acc.primitives()) {
       if (!acc.InModel(a)) continue;
@@ -268,6 +368,7 @@ class BirthReferee : public objectbirth::BirthObserver {
       if (l == kBackground && a.born <= frame - window) ++s.background_in_model;
       if (l == kGripper) ++s.gripper_in_model;
       model_O.Add(X_OW * p_W);
+      segments_O.Add(Segment(a, X_OW * X_WC1));
     }
     for (const auto& [born, n] : background_born_[&acc]) {
       if (born <= frame - window) s.background_decided += n;
@@ -287,9 +388,112 @@ class BirthReferee : public objectbirth::BirthObserver {
     const int rigid = s.truth_edges - round;
     s.coverage_rigid = rigid > 0 ? static_cast<double>(covered - round_covered) / rigid : 0.0;
     s.coverage = edge_points_.empty() ? 0.0 : static_cast<double>(covered) / edge_points_.size();
+    int covered_segment = 0;
+    for (const Eigen::Vector3d& q : edge_points_) covered_segment += segments_O.Covers(q) ? 1 : 0;
+    s.coverage_segment = edge_points_.empty() ? 0.0 : static_cast<double>(covered_segment) / edge_points_.size();
     return s;
   }
 
+ public:
+  // A model primitive as its local line segment in frame O (X_OC1: C1 → O): centre ± the half-length
+  // segment_half_px at its depth along its 3D orientation.
+  EdgeSegment Segment(const AccumulatedPrimitive& a, const Eigen::Isometry3d& X_OC1) const {
+    const double f = geometry_.P1(0, 0);
+    return EdgeSegment{X_OC1 * a.p.X, X_OC1.linear() * a.p.t, segment_half_px_ * std::abs(a.p.X.z()) / f};
+  }
+  // Truth now: C1 → the object's frame.
+  Eigen::Isometry3d TrueObjectFromCamera() const {
+    return view_.ObjectPose(target_).inverse() * camera_->calibration().X_WC1;
+  }
+  // The true distance of an object-frame point to the object's surface now.
+  double ObjectDistance(const Eigen::Vector3d& p_O) const {
+    return BodySurfaceDistance(m_, d_, body_, view_.ObjectPose(target_) * p_O);
+  }
+  // The object's true visible edges of every view so far, object frame (2 mm voxels).
+  const std::vector<Eigen::Vector3d>& edge_points() const { return edge_points_; }
+  // Per true edge point: inside the gripper's boxes where the accumulator last put them.
+  std::vector<bool> GripperHole(const Accumulator& acc) const {
+    const Eigen::Isometry3d X_EO = acc.last_tcp().inverse() * TrueObjectFromCamera().inverse();
+    std::vector<bool> out;
+    for (const Eigen::Vector3d& q : edge_points_)
+      out.push_back(acc.params().gripper.Contains(X_EO * q, acc.last_width()));
+    return out;
+  }
+  // The decomposition of the final coverage (birth_coverage.h) of `acc` with `base` (the no-pruning
+  // accumulation on the same frames), after the last frame.
+  json Diagnose(const Accumulator& acc, const Accumulator& base) const {
+    const Eigen::Isometry3d X_WC1 = camera_->calibration().X_WC1;
+    const Eigen::Isometry3d X_OW = view_.ObjectPose(target_).inverse();
+    const Eigen::Isometry3d X_OC1 = X_OW * X_WC1;
+    const int last = acc.frames() - 1, window = acc.params().bayes.window;
+    PointHash model(tol_), accumulated(tol_), decided(tol_);
+    for (const AccumulatedPrimitive& a : acc.Model()) model.Add(X_OC1 * a.p.X);
+    for (const AccumulatedPrimitive& a : base.primitives()) {
+      accumulated.Add(X_OC1 * a.p.X);
+      if (a.born <= last - window) decided.Add(X_OC1 * a.p.X);
+    }
+    // The gripper boxes where the accumulator last put them (its measured TCP and width, C1 frame).
+    const std::vector<bool> hole = GripperHole(acc);
+    const size_t n = edge_points_.size();
+    CoverageStages st;
+    for (std::vector<bool>* v : {&st.covered, &st.gripper_hole, &st.oracle_2d, &st.oracle_stereo, &st.oracle_reliable,
+                                 &st.reconstructed, &st.accumulated, &st.accumulated_decided})
+      v->resize(n);
+    std::vector<bool> round(n), rigid(n), few(n), late(n);
+    int o2d_segment = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d& q = edge_points_[i];
+      st.covered[i] = model.AnyWithin(q, tol_);
+      st.gripper_hole[i] = hole[i];
+      st.oracle_2d[i] = oracle_2d_.Covers(q);
+      st.oracle_stereo[i] = oracle_stereo_.Covers(q);
+      st.oracle_reliable[i] = oracle_reliable_.Covers(q);
+      st.reconstructed[i] = reconstructed_.Covers(q);
+      st.accumulated[i] = accumulated.AnyWithin(q, tol_);
+      st.accumulated_decided[i] = decided.AnyWithin(q, tol_);
+      o2d_segment += oracle_2d_segment_.Covers(q) ? 1 : 0;
+      round[i] = edge_round_[i];
+      rigid[i] = !edge_round_[i];
+      few[i] = edge_frames_[i] < window;
+      late[i] = edge_first_[i] > last - window;
+    }
+    const std::vector<CoverageCause> causes = ClassifyCoverage(st);
+    auto table = [&](const std::vector<bool>& select) {
+      const CoverageBreakdown b = CountCauses(causes, select);
+      json j = {{"points", b.points}};
+      for (int c = 0; c < static_cast<int>(CoverageCause::kCount); ++c)
+        j[ToString(static_cast<CoverageCause>(c))] = b.Fraction(static_cast<CoverageCause>(c));
+      return j;
+    };
+    auto fraction = [&](const std::vector<bool>& v) {
+      return n > 0 ? static_cast<double>(std::count(v.begin(), v.end(), true)) / static_cast<double>(n) : 0.0;
+    };
+    std::vector<double> sp = spacing_px_;
+    std::sort(sp.begin(), sp.end());
+    return {{"truth_edges", n},
+            {"oracle_2d", fraction(st.oracle_2d)},
+            {"oracle_2d_segment", n > 0 ? static_cast<double>(o2d_segment) / static_cast<double>(n) : 0.0},
+            {"oracle_stereo", fraction(st.oracle_stereo)},
+            {"oracle_reliable", fraction(st.oracle_reliable)},
+            {"reconstructed", fraction(st.reconstructed)},
+            {"accumulated", fraction(st.accumulated)},
+            {"accumulated_decided", fraction(st.accumulated_decided)},
+            {"covered", fraction(st.covered)},
+            {"gripper_hole", fraction(st.gripper_hole)},
+            {"seen_in_fewer_than_window_frames", fraction(few)},
+            {"first_seen_in_last_window_frames", fraction(late)},
+            {"spacing_px_median", sp.empty() ? 0.0 : sp[sp.size() / 2]},
+            {"stereo_error_mm", Quantiles(recon_error_m_, 1000.0)},
+            {"disparity_error_px", Quantiles(disparity_error_px_, 1.0)},
+            {"abs_disparity_error_px", Quantiles(Abs(disparity_error_px_), 1.0)},
+            {"segment_half_px", segment_half_px_},
+            {"causes", table({})},
+            {"causes_round", table(round)},
+            {"causes_rigid", table(rigid)},
+            {"causes_seen_in_fewer_than_window_frames", table(few)}};
+  }
+
+ private:
   // Fig. 13's colours: grey = confidence below the cut, green = confirmed in this frame, red = not.
   cv::Mat Draw(const cv::Mat& left, const Accumulator& acc, int frame, const BirthFrameScore& s) const {
     cv::Mat img = left.clone();
@@ -321,6 +525,11 @@ class BirthReferee : public objectbirth::BirthObserver {
   StereoCalibration believed_;
   double tol_;
   bool images_;
+  double segment_half_px_;
+  SegmentIndex oracle_2d_, oracle_2d_segment_, oracle_stereo_, oracle_reliable_, reconstructed_;
+  std::vector<double> spacing_px_;
+  std::vector<double> recon_error_m_, disparity_error_px_;  // reliable matches on the object's edges
+  std::vector<int> edge_frames_, edge_first_;               // per true edge point: frames it was seen in, first frame
   SimStereoCamera* camera_ = nullptr;
   const mjModel* m_ = nullptr;
   const mjData* d_ = nullptr;
@@ -328,8 +537,11 @@ class BirthReferee : public objectbirth::BirthObserver {
   std::vector<int> gripper_;
   RectifiedGeometry geometry_;
   std::unordered_map<int64_t, char> labels_, labels_base_;
+  std::vector<const Accumulator*> variants_;
+  std::vector<std::unordered_map<int64_t, char>> labels_var_;
+  std::vector<BirthFrameScore> scores_var_;
   std::map<const Accumulator*, std::map<int, int>> background_born_;
-  std::unordered_set<uint64_t> edge_keys_;
+  std::unordered_map<uint64_t, size_t> edge_keys_;
   std::vector<Eigen::Vector3d> edge_points_;
   std::vector<bool> edge_round_;
   std::vector<BirthFrameScore> scores_, scores_base_;
@@ -410,6 +622,18 @@ std::vector<BirthRun> RunBirthGrasps(const BirthOptions& o, const Scenario& scen
   const std::string stem = std::filesystem::path(scenario.scene).stem().string();
   BirthRun* current = nullptr;
   std::string calibration_error;
+  // BirthOptions::merge: the first born model of each object, robot side (its TCP frame at the end of
+  // its run, and the TCP pose at the closure) and truth side (for scoring only).
+  struct MergeBase {
+    std::string grasp;
+    std::vector<EdgeSegment> model_E;                             // the model in the TCP frame (robot side)
+    Eigen::Isometry3d X_W_close = Eigen::Isometry3d::Identity();  // measured-by-the-robot TCP at the closure
+    std::vector<EdgeSegment> model_O;                             // truth: the model in the object frame
+    Eigen::Isometry3d X_OE = Eigen::Isometry3d::Identity();       // truth: TCP frame → object frame
+    std::vector<Eigen::Vector3d> edges_O;
+    std::vector<bool> hole;  // per true edge point: in the first run's gripper boxes
+  };
+  std::map<std::string, MergeBase> merge_bases;
   runner.set_after_grasp([&](const TrialRecord& rec, Robot& robot, const ExperimenterView& view) {
     BirthRun& r = *current;
     r.target = rec.target;
@@ -444,9 +668,19 @@ std::vector<BirthRun> RunBirthGrasps(const BirthOptions& o, const Scenario& scen
     objectbirth::AccumulatorParams base_params = o.params.accumulator;
     base_params.prune = false;
     Accumulator base(geometry, believed.image_size, base_params);
-    BirthReferee referee(view, rec.target, &base, believed, o.surface_tolerance, o.images);
+    BirthReferee referee(view, rec.target, &base, believed, o.surface_tolerance, o.images,
+                         0.5 * o.front_end.primitives.rho);
+    std::vector<BirthVariant> variant_specs;
+    std::vector<std::unique_ptr<Accumulator>> variant_accs;
+    std::vector<Accumulator*> variant_ptrs;
+    for (const std::string& spec : o.variants) {
+      variant_specs.push_back(ParseBirthVariant(spec, o.params.accumulator));
+      variant_accs.push_back(std::make_unique<Accumulator>(geometry, believed.image_size, variant_specs.back().params));
+      variant_ptrs.push_back(variant_accs.back().get());
+    }
+    referee.set_variants(std::vector<const Accumulator*>(variant_ptrs.begin(), variant_ptrs.end()));
     const objectbirth::BirthResult b =
-        objectbirth::RunObjectBirth(robot, believed, o.front_end, o.params, &acc, &base, &referee);
+        objectbirth::RunObjectBirth(robot, believed, o.front_end, o.params, &acc, &base, &referee, variant_ptrs);
     r.ran = !b.updates.empty();
     r.error = b.error;
     r.frames = b.frames;
@@ -485,10 +719,112 @@ std::vector<BirthRun> RunBirthGrasps(const BirthOptions& o, const Scenario& scen
                 {"scores_no_pruning", base_scores},
                 {"model_distance_mm", dist},
                 {"model_gripper_distance_mm", gdist},
-                {"model_labels", referee.ModelLabels(acc)}};
+                {"model_labels", referee.ModelLabels(acc)},
+                {"coverage_diagnosis", referee.Diagnose(acc, base)}};
+    if (!variant_specs.empty()) {
+      json vs = json::array();
+      for (size_t k = 0; k < variant_specs.size(); ++k) {
+        json d = referee.Diagnose(*variant_accs[k], base);
+        vs.push_back({{"name", variant_specs[k].name},
+                      {"spec", variant_specs[k].spec},
+                      {"score", ToJson(referee.variant_scores()[k])},
+                      {"causes", d["causes"]}});
+      }
+      r.detail["variants"] = vs;
+    }
     const std::string dir = (std::filesystem::path(o.out_dir) / (stem + "_" + Slug(r.grasp))).string();
     Result<EndEffectorState> ee = robot.arm->Read();
     const Eigen::Isometry3d X_EC1 = (believed.X_WC1.inverse() * ee.value.X_WE).inverse();
+    if (o.merge) {
+      // Robot side: where its TCP closed on the object (the planned grasp pose, short of it by what the
+      // guarded approach did not travel), and the model in its TCP frame now.
+      Eigen::Isometry3d X_close = Eigen::Isometry3d::Identity();
+      X_close.linear() = Eigen::Quaterniond(rec.grasp_quat[0], rec.grasp_quat[1], rec.grasp_quat[2], rec.grasp_quat[3])
+                             .normalized()
+                             .toRotationMatrix();
+      const Eigen::Vector3d approach = X_close.linear().col(2);
+      X_close.translation() =
+          rec.grasp_position - (scenario.execution.pregrasp_distance - rec.approach_travel) * approach;
+      const Eigen::Isometry3d X_OC1 = referee.TrueObjectFromCamera();
+      std::vector<EdgeSegment> model_E, model_O;
+      for (const AccumulatedPrimitive& a : acc.Model()) {
+        model_E.push_back(referee.Segment(a, X_EC1));
+        model_O.push_back(referee.Segment(a, X_OC1));
+      }
+      auto it = merge_bases.find(rec.target);
+      if (it == merge_bases.end()) {
+        MergeBase& mb = merge_bases[rec.target];
+        mb.grasp = r.grasp;
+        mb.model_E = model_E;
+        mb.X_W_close = X_close;
+        mb.model_O = model_O;
+        mb.X_OE = X_OC1 * X_EC1.inverse();
+        mb.edges_O = referee.edge_points();
+        mb.hole = referee.GripperHole(acc);
+      } else {
+        const MergeBase& first = it->second;
+        // This model in the first grasp's TCP frame: both closures held the object where it stood.
+        const Eigen::Isometry3d X_E1E2 = first.X_W_close.inverse() * X_close;
+        // Truth: how far that is from where this model really belongs in the object frame.
+        const Eigen::Isometry3d err = (X_OC1 * X_EC1.inverse()).inverse() * first.X_OE * X_E1E2;
+        std::vector<EdgeSegment> merged = first.model_O, merged_truth = first.model_O;
+        int on_object = 0;
+        for (const EdgeSegment& e : first.model_O) on_object += referee.ObjectDistance(e.centre) <= o.surface_tolerance;
+        for (size_t k = 0; k < model_E.size(); ++k) {
+          const Eigen::Isometry3d X = first.X_OE * X_E1E2;
+          EdgeSegment e = model_E[k];
+          e.centre = X * e.centre;
+          e.direction = X.linear() * e.direction;
+          on_object += referee.ObjectDistance(e.centre) <= o.surface_tolerance;
+          merged.push_back(e);
+          merged_truth.push_back(model_O[k]);
+        }
+        // The union of both runs' true edges (2 mm voxels, the first run's first).
+        std::vector<Eigen::Vector3d> edges = first.edges_O;
+        std::vector<bool> hole = first.hole;
+        std::unordered_set<uint64_t> keys;
+        for (const Eigen::Vector3d& p : edges) keys.insert(VoxelKey(p, 0.002));
+        for (const Eigen::Vector3d& p : referee.edge_points()) {
+          if (keys.insert(VoxelKey(p, 0.002)).second) {
+            edges.push_back(p);
+            hole.push_back(false);
+          }
+        }
+        auto coverage = [&](const std::vector<EdgeSegment>& model, bool segments, bool hole_only) {
+          SegmentIndex idx(o.surface_tolerance);
+          for (EdgeSegment e : model) {
+            if (!segments) e.half_length = 0;
+            idx.Add(e);
+          }
+          int n = 0, c = 0;
+          for (size_t i = 0; i < edges.size(); ++i) {
+            if (hole_only && !hole[i]) continue;
+            ++n;
+            c += idx.Covers(edges[i]) ? 1 : 0;
+          }
+          return n > 0 ? static_cast<double>(c) / n : 0.0;
+        };
+        const int holes = static_cast<int>(std::count(hole.begin(), hole.end(), true));
+        r.merge = {{"with", first.grasp},
+                   {"model_first", first.model_O.size()},
+                   {"model_this", model_E.size()},
+                   {"model", merged.size()},
+                   {"precision", merged.empty() ? 0.0 : static_cast<double>(on_object) / merged.size()},
+                   {"truth_edges", edges.size()},
+                   {"coverage_first", coverage(first.model_O, false, false)},
+                   {"coverage_this", coverage(model_O, false, false)},
+                   {"coverage", coverage(merged, false, false)},
+                   {"coverage_truth_aligned", coverage(merged_truth, false, false)},
+                   {"coverage_segment_first", coverage(first.model_O, true, false)},
+                   {"coverage_segment", coverage(merged, true, false)},
+                   {"hole_points", holes},
+                   {"hole_coverage_first", coverage(first.model_O, false, true)},
+                   {"hole_coverage", coverage(merged, false, true)},
+                   {"alignment_error_mm", 1000 * err.translation().norm()},
+                   {"alignment_error_deg", Eigen::AngleAxisd(err.linear()).angle() * 180 / M_PI}};
+        r.detail["merge"] = r.merge;
+      }
+    }
     out.Add(dir + "/model.ply", Ply(acc.Model(), X_EC1));
     out.Add(dir + "/birth.json", r.detail.dump(1) + "\n");
     if (o.images) {

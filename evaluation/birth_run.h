@@ -27,6 +27,10 @@ struct BirthFrameScore {
   int truth_edges = 0;
   int round_edges = 0;                            // of truth_edges: occluding contours of round surfaces
   double coverage_round = 0, coverage_rigid = 0;  // coverage of those, and of all other true edges
+  // Coverage in the segment reading (birth_coverage.h): a true edge point is covered iff it lies within
+  // the tolerance of a model primitive's segment, its centre ± ρ/2 px (at its depth) along its 3D
+  // orientation; `coverage` is the point reading (the primitive's centre).
+  double coverage_segment = 0;
 };
 
 // One grasp of the layout and its birth phase (ran = false: no birth phase; outcome and error say why).
@@ -40,6 +44,9 @@ struct BirthRun {
   double turned_deg = 0, front_end_ms = 0, accumulate_ms = 0;
   BirthFrameScore last, last_base;
   nlohmann::json detail;  // birth.json of the grasp (ran only)
+  // BirthOptions::merge, a later grasp of an object already born: the merge with the first one's model
+  // (empty otherwise; its fields in docs/objectbirth.md "Two grasps").
+  nlohmann::json merge;
 };
 
 std::vector<BirthRun> RunBirthGrasps(const BirthOptions& o, const Scenario& scenario, reporting::OutputFiles* files);

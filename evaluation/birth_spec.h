@@ -13,6 +13,18 @@
 
 namespace tb {
 
+// A parameter study on the same frames (`testbed birth --variant`): another accumulator fed every frame
+// of the run beside the default one, scored by the referee like it.
+struct BirthVariant {
+  std::string name, spec;
+  objectbirth::AccumulatorParams params;
+};
+
+// "NAME:key=value,key=value": `base` with the keys changed: r2d [px], t_theta [deg], keep (the
+// confidence cut), margin [m] (the gripper boxes'), keep_unreliable (0/1), explain_nearest (0/1).
+// Throws std::invalid_argument naming the variant and the key on a bad spec.
+BirthVariant ParseBirthVariant(const std::string& spec, const objectbirth::AccumulatorParams& base);
+
 struct BirthOptions {
   std::string scenario;  // scenario YAML
   std::string out_dir = "results/birth";
@@ -27,6 +39,12 @@ struct BirthOptions {
   // calibrates itself first (hand_eye.h) and the accumulation uses its estimate.
   std::string calibration = "model";
   objectbirth::HandEyeParams hand_eye;
+  // Merge the models of two grasps of the same object (docs/objectbirth.md "Two grasps"): each later
+  // grasp's model is brought into the first grasp's TCP frame by the robot's own TCP poses at the two
+  // closures (the object stood still on the table in between) and united with it; scored on the union
+  // of both runs' true edges.
+  bool merge = false;
+  std::vector<std::string> variants;  // ParseBirthVariant specs, on the options' accumulator parameters
 };
 
 // The checks of the options and the scenario file that need no simulator.

@@ -125,6 +125,8 @@ std::vector<AccumulatedPrimitive> Accumulator::Model() const {
 FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry3d& motion_C,
                                 const Eigen::Isometry3d& X_C1E, double width) {
   const auto t0 = std::chrono::steady_clock::now();
+  X_C1E_ = X_C1E;
+  width_ = width;
   FrameUpdate u;
   u.frame = frame_;
   u.extracted = params_.all_hypotheses ? static_cast<int>(s.primitives.size()) : CountBestHypotheses(s.primitives);
@@ -161,20 +163,26 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
       a.confirmed = !hits_l.empty() && !hits_r.empty();
       if (a.confirmed) {
         ++u.confirmed;
-        for (int i : hits_l) explained_l[static_cast<size_t>(i)] = 1;
-        for (int i : hits_r) explained_r[static_cast<size_t>(i)] = 1;
+        // The nearest hit in each image (a neighbour on the same or a parallel contour may lie within
+        // r_2D too).
+        auto nearest = [](const std::vector<Primitive2D>& v, const std::vector<int>& hits, cv::Point2d q) {
+          int best = hits[0];
+          double bd = 1e300;
+          for (int i : hits) {
+            const double d = cv::norm(v[static_cast<size_t>(i)].pos - q);
+            if (d < bd) bd = d, best = i;
+          }
+          return best;
+        };
+        if (params_.explain_nearest_only) {
+          explained_l[static_cast<size_t>(nearest(s.left, hits_l, pl))] = 1;
+          explained_r[static_cast<size_t>(nearest(s.right, hits_r, pr))] = 1;
+        } else {
+          for (int i : hits_l) explained_l[static_cast<size_t>(i)] = 1;
+          for (int i : hits_r) explained_r[static_cast<size_t>(i)] = 1;
+        }
         if (params_.refine_positions) {
-          // Only the nearest hit in each image is this primitive's new observation (a neighbour on
-          // the same or a parallel contour may lie within r_2D too).
-          auto nearest = [](const std::vector<Primitive2D>& v, const std::vector<int>& hits, cv::Point2d q) {
-            int best = hits[0];
-            double bd = 1e300;
-            for (int i : hits) {
-              const double d = cv::norm(v[static_cast<size_t>(i)].pos - q);
-              if (d < bd) bd = d, best = i;
-            }
-            return best;
-          };
+          // Only the nearest hit in each image is this primitive's new observation.
           const int k = static_cast<int>(confirmed_hits.size());
           confirmed_hits.push_back({kept.size(), nearest(s.right, hits_r, pr)});
           left_owner.emplace(nearest(s.left, hits_l, pl), k);

@@ -64,6 +64,11 @@ struct AccumulatorParams {
   // compete: a wrong one is not where the motion predicts it, is not confirmed and is forgotten by the
   // confidence like any other (docs/objectbirth.md).
   bool all_hypotheses = false;
+  // Which new primitives a confirmed prediction explains (and keeps from being added). false (default,
+  // `testbed birth --explain-all`): every 2D primitive within r_2D and t_Θ in each image. true: the
+  // nearest one in each image only, so a second contour within r_2D of a confirmed one (a box's parallel
+  // edges, a rim over the inside, a contour resampled beside the prediction) is added as new.
+  bool explain_nearest_only = false;
   void ValidateOrThrow() const;
 };
 
@@ -112,6 +117,9 @@ class Accumulator {
   const std::vector<int64_t>& born_last() const { return born_last_; }
   int frames() const { return frame_; }
   const AccumulatorParams& params() const { return params_; }
+  // The TCP pose in C1 and the jaw width given to the last Update() (where its gripper boxes were).
+  const Eigen::Isometry3d& last_tcp() const { return X_C1E_; }
+  double last_width() const { return width_; }
 
  private:
   RectifiedGeometry geometry_;
@@ -121,6 +129,8 @@ class Accumulator {
   std::vector<int64_t> born_last_;
   int64_t next_id_ = 0;
   int frame_ = 0;
+  Eigen::Isometry3d X_C1E_ = Eigen::Isometry3d::Identity();
+  double width_ = 0;
 };
 
 // Orientation distance of two image orientations in [0, π): min(|a − b|, π − |a − b|).

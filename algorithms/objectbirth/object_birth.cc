@@ -25,7 +25,7 @@ void BirthParams::ValidateOrThrow() const {
 
 BirthResult RunObjectBirth(Robot& robot, const StereoCalibration& calibration, const StereoFrontEndParams& fe_params,
                            const BirthParams& params, Accumulator* accumulator, Accumulator* baseline,
-                           BirthObserver* observer) {
+                           BirthObserver* observer, const std::vector<Accumulator*>& variants) {
   params.ValidateOrThrow();
   if (accumulator == nullptr) throw std::invalid_argument("RunObjectBirth: no accumulator");
   if (robot.camera == nullptr || robot.arm == nullptr || robot.gripper == nullptr || robot.clock == nullptr)
@@ -114,6 +114,7 @@ BirthResult RunObjectBirth(Robot& robot, const StereoCalibration& calibration, c
     const auto t1 = WallClock::now();
     FrameUpdate u = accumulator->Update(perception, motion_C, X_C1E, gs.value.width);
     if (baseline != nullptr) baseline->Update(perception, motion_C, X_C1E, gs.value.width);
+    for (Accumulator* v : variants) v->Update(perception, motion_C, X_C1E, gs.value.width);
     const auto t2 = WallClock::now();
     out.front_end_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
     out.accumulate_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();

@@ -51,9 +51,10 @@ struct BirthResult {
 };
 
 // Runs the whole sequence. `calibration` is the rig's calibration with the X_WC1 the robot believes;
-// `baseline`, if given, is fed the same frames with its own parameters (e.g. no pruning) for comparison.
+// `baseline`, if given, is fed the same frames with its own parameters (e.g. no pruning) for comparison,
+// and so is every accumulator of `variants` (an evaluation's parameter study on the same frames).
 BirthResult RunObjectBirth(Robot& robot, const StereoCalibration& calibration, const StereoFrontEndParams& front_end,
                            const BirthParams& params, Accumulator* accumulator, Accumulator* baseline = nullptr,
-                           BirthObserver* observer = nullptr);
+                           BirthObserver* observer = nullptr, const std::vector<Accumulator*>& variants = {});
 
 }  // namespace tb::objectbirth

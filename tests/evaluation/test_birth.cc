@@ -172,3 +172,24 @@ TEST_CASE("camera_calibration: estimated in the scenario: the trial runner calib
   CHECK(he["error_deg"].get<double>() < 0.5);
   fs::remove_all(dir);
 }
+
+TEST_CASE("a parameter-study variant changes only the keys it names, bad specs are named errors", "[birth]") {
+  tb::objectbirth::AccumulatorParams base;
+  const tb::BirthVariant v = tb::ParseBirthVariant("wide:r2d=8,t_theta=25,keep=0.3,margin=0.006", base);
+  CHECK(v.name == "wide");
+  CHECK(v.params.confirm.r2d_px == 8.0);
+  CHECK(v.params.confirm.t_theta_deg == 25.0);
+  CHECK(v.params.bayes.keep == 0.3);
+  CHECK(v.params.gripper.margin == 0.006);
+  CHECK(v.params.bayes.alpha == base.bayes.alpha);
+  CHECK(v.params.skip_unreliable_depth == base.skip_unreliable_depth);
+  const tb::BirthVariant u = tb::ParseBirthVariant("u:keep_unreliable=1,explain_nearest=1", base);
+  CHECK_FALSE(u.params.skip_unreliable_depth);
+  CHECK(u.params.explain_nearest_only);
+  CHECK(tb::ParseBirthVariant("same", base).params.confirm.r2d_px == base.confirm.r2d_px);
+  CHECK_THROWS_WITH(tb::ParseBirthVariant(":r2d=3", base), Catch::Contains("NAME"));
+  CHECK_THROWS_WITH(tb::ParseBirthVariant("x:r2d", base), Catch::Contains("key=value"));
+  CHECK_THROWS_WITH(tb::ParseBirthVariant("x:r2d=abc", base), Catch::Contains("r2d"));
+  CHECK_THROWS_WITH(tb::ParseBirthVariant("x:colour=1", base), Catch::Contains("unknown key 'colour'"));
+  CHECK_THROWS_WITH(tb::ParseBirthVariant("x:r2d=-1", base), Catch::Contains("r2d_px"));
+}

@@ -253,3 +253,43 @@ TEST_CASE("averaging positions over confirming views reduces stereo depth noise 
   REQUIRE(plain.model_object > 50);
   CHECK(refined.mean_edge_distance < 0.8 * plain.mean_edge_distance);
 }
+
+TEST_CASE("a confirmed prediction explains only its nearest 2D primitive: a parallel contour beside it is added",
+          "[objectbirth]") {
+  const RectifiedGeometry g = RectifiedGeometry::FromCalibration(Rig());
+  // A vertical contour at 0.5 m on the optical axis, and a second one 3 px to its right at the same depth
+  // (within r_2D = 5.5 px of the first one's prediction, same orientation).
+  const double z = 0.5, dx = 3.0 * z / kF;
+  auto perceive = [&](bool second) {
+    StereoPerception s;
+    for (int k = 0; k < (second ? 2 : 1); ++k) {
+      Primitive3D p;
+      p.X = Eigen::Vector3d(k * dx, 0, z);
+      p.t = Eigen::Vector3d::UnitY();
+      Primitive2D l, r;
+      REQUIRE(ProjectPrimitive(p, g, 0, &l.pos, &l.theta));
+      REQUIRE(ProjectPrimitive(p, g, 1, &r.pos, &r.theta));
+      p.left = static_cast<int>(s.left.size());
+      p.right = static_cast<int>(s.right.size());
+      s.left.push_back(l);
+      s.right.push_back(r);
+      s.primitives.push_back(p);
+    }
+    return s;
+  };
+  for (bool nearest : {true, false}) {
+    AccumulatorParams p;
+    p.remove_gripper = false;
+    p.explain_nearest_only = nearest;
+    Accumulator acc(g, cv::Size(640, 480), p);
+    acc.Update(perceive(false), Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity(), 0.05);
+    const FrameUpdate u =
+        acc.Update(perceive(true), Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity(), 0.05);
+    INFO("explain_nearest_only " << nearest);
+    CHECK(u.confirmed == 1);
+    // The first contour's own observation is explained either way; the second one only if every hit is.
+    CHECK(u.explained == (nearest ? 1 : 2));
+    CHECK(u.added == (nearest ? 1 : 0));
+    CHECK(acc.primitives().size() == (nearest ? 2u : 1u));
+  }
+}
