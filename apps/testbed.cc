@@ -575,6 +575,16 @@ class BirthCommand final : public Command {
     sub->add_option("--variant", birth_opts.variants,
                     "Parameter study: another accumulator on the same frames, NAME:key=value,... (keys r2d, t_theta, "
                     "keep, margin, keep_unreliable, explain_nearest; repeatable)");
+    sub->add_option("--min-disparity", birth_opts.front_end.matching.min_disparity,
+                    "Stereo disparity search range, lower end [px] (the front end's StereoMatchParams)")
+        ->capture_default_str();
+    sub->add_option("--max-disparity", birth_opts.front_end.matching.max_disparity,
+                    "Stereo disparity search range, upper end [px] (widened to reach the held object, --hand-reach)")
+        ->capture_default_str();
+    sub->add_option("--hand-reach", birth_opts.params.hand_reach,
+                    "The held object lies within this of the TCP [m]: the disparity range is widened to reach it; 0: "
+                    "off")
+        ->capture_default_str();
     sub->add_flag("!--explain-all", birth_opts.params.accumulator.explain_nearest_only,
                   "A confirmed prediction explains every 2D primitive within r_2D (the reading before), not only the "
                   "nearest one in each image");

@@ -705,6 +705,7 @@ std::vector<BirthRun> RunBirthGrasps(const BirthOptions& o, const Scenario& scen
                 {"error", r.error},
                 {"frames", r.frames},
                 {"turned_deg", r.turned_deg},
+                {"max_disparity_px", b.max_disparity},
                 {"front_end_ms", r.front_end_ms},
                 {"accumulate_ms", r.accumulate_ms},
                 {"model", r.model},

@@ -64,11 +64,13 @@ struct AccumulatorParams {
   // compete: a wrong one is not where the motion predicts it, is not confirmed and is forgotten by the
   // confidence like any other (docs/objectbirth.md).
   bool all_hypotheses = false;
-  // Which new primitives a confirmed prediction explains (and keeps from being added). false (default,
-  // `testbed birth --explain-all`): every 2D primitive within r_2D and t_Θ in each image. true: the
-  // nearest one in each image only, so a second contour within r_2D of a confirmed one (a box's parallel
-  // edges, a rim over the inside, a contour resampled beside the prediction) is added as new.
-  bool explain_nearest_only = false;
+  // Which new primitives a confirmed prediction explains (and keeps from being added). true (default): the
+  // nearest 2D primitive within r_2D and t_Θ in each image only, so a second contour within r_2D of a
+  // confirmed one (a box's parallel edges, a rim over the inside, a contour resampled beside the
+  // prediction) is added as new. false (the reading before; `testbed birth --explain-all`): every 2D
+  // primitive within r_2D and t_Θ. Measured on every scripted birth grasp: coverage up, precision not
+  // lower (docs/objectbirth.md "Why coverage is low").
+  bool explain_nearest_only = true;
   void ValidateOrThrow() const;
 };
 

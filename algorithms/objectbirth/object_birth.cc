@@ -20,6 +20,8 @@ void BirthParams::ValidateOrThrow() const {
     throw std::invalid_argument("BirthParams.present_position: expected a finite world point");
   if (!(move_speed > 0.0)) throw std::invalid_argument("BirthParams.move_speed: expected > 0 m/s");
   if (!(settle >= 0.0)) throw std::invalid_argument("BirthParams.settle: expected >= 0 s");
+  if (!(hand_reach >= 0.0) || !std::isfinite(hand_reach))
+    throw std::invalid_argument("BirthParams.hand_reach: expected a finite value >= 0 m");
   accumulator.ValidateOrThrow();
 }
 
@@ -66,8 +68,22 @@ BirthResult RunObjectBirth(Robot& robot, const StereoCalibration& calibration, c
       }
     }
   }
-  StereoFrontEnd front_end(calibration, fe_params);
   const Eigen::Isometry3d X_WC1 = calibration.X_WC1, X_C1W = calibration.X_WC1.inverse();
+  StereoFrontEndParams fe = fe_params;
+  if (params.hand_reach > 0) {
+    // The disparity of the nearest point the held object can have, from the robot's own TCP reading.
+    Result<EndEffectorState> at = robot.arm->Read();
+    if (!at.ok()) {
+      out.error = "arm: " + at.status.ToString();
+      return out;
+    }
+    const RectifiedGeometry g = RectifiedGeometry::FromCalibration(calibration);
+    const Eigen::Vector3d tcp = g.R1 * (X_C1W * at.value.X_WE).translation();  // rectified left frame
+    const double fB = -g.P2(0, 3), z = tcp.z() - params.hand_reach;
+    if (fB > 0 && z > 0) fe.matching.max_disparity = std::max(fe.matching.max_disparity, fB / z);
+  }
+  out.max_disparity = fe.matching.max_disparity;
+  StereoFrontEnd front_end(calibration, fe);
   const Eigen::Vector3d axis = params.axis.normalized();
   const Eigen::Matrix3d step = Eigen::AngleAxisd(params.step_deg * M_PI / 180.0, axis).toRotationMatrix();
   Pose X_prev = Pose::Identity(), X_first = Pose::Identity();

@@ -27,6 +27,11 @@ struct BirthParams {
   double move_speed = 0.10;                            // m/s for the presentation move
   double settle = 0.3;                                 // s of stillness before each capture (the object swings)
   double min_held_width = 0.004;                       // m: jaws closed to this or less hold nothing
+  // The held object lies within this of the TCP [m]: after the presentation move the stereo matcher's
+  // disparity range is widened (never narrowed) to reach depth z_TCP − hand_reach, so that the object's
+  // near side can be matched at all (at the presentation point, 0.38 m away, the default 200 px of
+  // StereoMatchParams::max_disparity end at 0.35 m). 0: the front end's range as given.
+  double hand_reach = 0.15;
   AccumulatorParams accumulator;
   // Throws std::invalid_argument naming "BirthParams.<field>" (a zero-length axis among them).
   void ValidateOrThrow() const;
@@ -48,6 +53,7 @@ struct BirthResult {
   double front_end_ms = 0;   // sum over frames, wall time of StereoFrontEnd::Process
   double accumulate_ms = 0;  // sum over frames, wall time of Accumulator::Update (both accumulators)
   double turned_deg = 0;     // measured rotation of the TCP between the first and last frame
+  double max_disparity = 0;  // [px] the stereo matcher's upper disparity bound used (hand_reach)
 };
 
 // Runs the whole sequence. `calibration` is the rig's calibration with the X_WC1 the robot believes;

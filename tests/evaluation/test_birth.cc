@@ -98,6 +98,11 @@ TEST_CASE("turning the grasped cup 160 degrees: the model is the cup, the backgr
   const nlohmann::json r = RunCup(out, "model", 32);
   REQUIRE(r["outcome"] == "success");
   CHECK(r["turned_deg"].get<double>() == Approx(160).margin(1.0));  // measured TCP rotation
+  // The disparity range reaches 15 cm in front of the TCP (BirthParams::hand_reach): f B / d_max is the
+  // nearest depth matched; f = (480 / 2) / tan(22.5°) px, B = 0.12 m (models/common/cameras.xml), the
+  // TCP presented about 0.38 m from the rig.
+  const double fB = 240.0 / std::tan(22.5 * M_PI / 180) * 0.12;
+  CHECK(fB / r["max_disparity_px"].get<double>() == Approx(0.38 - 0.15).margin(0.03));
   const nlohmann::json& last = r["scores"].back();
   const nlohmann::json& base = r["scores_no_pruning"].back();
   INFO(last.dump());

@@ -244,6 +244,10 @@ TEST_CASE("averaging positions over confirming views reduces stereo depth noise 
   AccumulatorParams p;
   p.remove_gripper = false;
   p.refine_positions = false;
+  // Under the integration that lets every hit be explained: with explain_nearest_only the cube's other
+  // samples within r_2D of a confirmed prediction are born anew each frame, with fewer views to average,
+  // and the mean distance no longer falls (refine_positions is off by default either way).
+  p.explain_nearest_only = false;
   const Run plain = Simulate(14, false, p, Eigen::Isometry3d::Identity(), 0.05, 0.002);
   p.refine_positions = true;
   const Run refined = Simulate(14, false, p, Eigen::Isometry3d::Identity(), 0.05, 0.002);
