@@ -20,12 +20,14 @@ void BirthParams::ValidateOrThrow() const {
     throw std::invalid_argument("BirthParams.present_position: expected a finite world point");
   if (!(move_speed > 0.0)) throw std::invalid_argument("BirthParams.move_speed: expected > 0 m/s");
   if (!(settle >= 0.0)) throw std::invalid_argument("BirthParams.settle: expected >= 0 s");
+  if (!(hand_reach >= 0.0) || !std::isfinite(hand_reach))
+    throw std::invalid_argument("BirthParams.hand_reach: expected a finite value >= 0 m");
   accumulator.ValidateOrThrow();
 }
 
 BirthResult RunObjectBirth(Robot& robot, const StereoCalibration& calibration, const StereoFrontEndParams& fe_params,
                            const BirthParams& params, Accumulator* accumulator, Accumulator* baseline,
-                           BirthObserver* observer) {
+                           BirthObserver* observer, const std::vector<Accumulator*>& variants) {
   params.ValidateOrThrow();
   if (accumulator == nullptr) throw std::invalid_argument("RunObjectBirth: no accumulator");
   if (robot.camera == nullptr || robot.arm == nullptr || robot.gripper == nullptr || robot.clock == nullptr)
@@ -66,8 +68,22 @@ BirthResult RunObjectBirth(Robot& robot, const StereoCalibration& calibration, c
       }
     }
   }
-  StereoFrontEnd front_end(calibration, fe_params);
   const Eigen::Isometry3d X_WC1 = calibration.X_WC1, X_C1W = calibration.X_WC1.inverse();
+  StereoFrontEndParams fe = fe_params;
+  if (params.hand_reach > 0) {
+    // The disparity of the nearest point the held object can have, from the robot's own TCP reading.
+    Result<EndEffectorState> at = robot.arm->Read();
+    if (!at.ok()) {
+      out.error = "arm: " + at.status.ToString();
+      return out;
+    }
+    const RectifiedGeometry g = RectifiedGeometry::FromCalibration(calibration);
+    const Eigen::Vector3d tcp = g.R1 * (X_C1W * at.value.X_WE).translation();  // rectified left frame
+    const double fB = -g.P2(0, 3), z = tcp.z() - params.hand_reach;
+    if (fB > 0 && z > 0) fe.matching.max_disparity = std::max(fe.matching.max_disparity, fB / z);
+  }
+  out.max_disparity = fe.matching.max_disparity;
+  StereoFrontEnd front_end(calibration, fe);
   const Eigen::Vector3d axis = params.axis.normalized();
   const Eigen::Matrix3d step = Eigen::AngleAxisd(params.step_deg * M_PI / 180.0, axis).toRotationMatrix();
   Pose X_prev = Pose::Identity(), X_first = Pose::Identity();
@@ -114,6 +130,7 @@ BirthResult RunObjectBirth(Robot& robot, const StereoCalibration& calibration, c
     const auto t1 = WallClock::now();
     FrameUpdate u = accumulator->Update(perception, motion_C, X_C1E, gs.value.width);
     if (baseline != nullptr) baseline->Update(perception, motion_C, X_C1E, gs.value.width);
+    for (Accumulator* v : variants) v->Update(perception, motion_C, X_C1E, gs.value.width);
     const auto t2 = WallClock::now();
     out.front_end_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
     out.accumulate_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();

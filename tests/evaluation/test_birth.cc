@@ -98,6 +98,11 @@ TEST_CASE("turning the grasped cup 160 degrees: the model is the cup, the backgr
   const nlohmann::json r = RunCup(out, "model", 32);
   REQUIRE(r["outcome"] == "success");
   CHECK(r["turned_deg"].get<double>() == Approx(160).margin(1.0));  // measured TCP rotation
+  // The disparity range reaches 15 cm in front of the TCP (BirthParams::hand_reach): f B / d_max is the
+  // nearest depth matched; f = (480 / 2) / tan(22.5°) px, B = 0.12 m (models/common/cameras.xml), the
+  // TCP presented about 0.38 m from the rig.
+  const double fB = 240.0 / std::tan(22.5 * M_PI / 180) * 0.12;
+  CHECK(fB / r["max_disparity_px"].get<double>() == Approx(0.38 - 0.15).margin(0.03));
   const nlohmann::json& last = r["scores"].back();
   const nlohmann::json& base = r["scores_no_pruning"].back();
   INFO(last.dump());
@@ -171,4 +176,25 @@ TEST_CASE("camera_calibration: estimated in the scenario: the trial runner calib
   CHECK(he["error_mm"].get<double>() < 2.0);
   CHECK(he["error_deg"].get<double>() < 0.5);
   fs::remove_all(dir);
+}
+
+TEST_CASE("a parameter-study variant changes only the keys it names, bad specs are named errors", "[birth]") {
+  tb::objectbirth::AccumulatorParams base;
+  const tb::BirthVariant v = tb::ParseBirthVariant("wide:r2d=8,t_theta=25,keep=0.3,margin=0.006", base);
+  CHECK(v.name == "wide");
+  CHECK(v.params.confirm.r2d_px == 8.0);
+  CHECK(v.params.confirm.t_theta_deg == 25.0);
+  CHECK(v.params.bayes.keep == 0.3);
+  CHECK(v.params.gripper.margin == 0.006);
+  CHECK(v.params.bayes.alpha == base.bayes.alpha);
+  CHECK(v.params.skip_unreliable_depth == base.skip_unreliable_depth);
+  const tb::BirthVariant u = tb::ParseBirthVariant("u:keep_unreliable=1,explain_nearest=1", base);
+  CHECK_FALSE(u.params.skip_unreliable_depth);
+  CHECK(u.params.explain_nearest_only);
+  CHECK(tb::ParseBirthVariant("same", base).params.confirm.r2d_px == base.confirm.r2d_px);
+  CHECK_THROWS_WITH(tb::ParseBirthVariant(":r2d=3", base), Catch::Contains("NAME"));
+  CHECK_THROWS_WITH(tb::ParseBirthVariant("x:r2d", base), Catch::Contains("key=value"));
+  CHECK_THROWS_WITH(tb::ParseBirthVariant("x:r2d=abc", base), Catch::Contains("r2d"));
+  CHECK_THROWS_WITH(tb::ParseBirthVariant("x:colour=1", base), Catch::Contains("unknown key 'colour'"));
+  CHECK_THROWS_WITH(tb::ParseBirthVariant("x:r2d=-1", base), Catch::Contains("r2d_px"));
 }
