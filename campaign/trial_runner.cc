@@ -342,13 +342,17 @@ void TrialRunner::CalibrateCamera() {
   if (Status s = bench_->Reset(); !s.ok()) throw std::runtime_error(s.ToString());
   bench_->SetStepBudget(-1);
   EnsureCamera();
-  const objectbirth::HandEyeResult he = objectbirth::CalibrateHandEye(bench_->robot(), objectbirth::HandEyeParams{});
-  if (!he.ok) throw std::runtime_error(scenario_.source_path + ": camera_calibration: estimated: " + he.error);
+  const objectbirth::HandEyeResult he = objectbirth::CalibrateHandEye(bench_->robot(), hand_eye_params_);
+  if (!he.ok) {
+    hand_eye_failure_ = he.error;
+    throw std::runtime_error(scenario_.source_path + ": camera_calibration: estimated: " + he.error);
+  }
   auto cam = std::make_unique<RecalibratedStereoCamera>(camera_, he.X_WC1);
   if (Status s = cam->Configure(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
   if (Status s = cam->Activate(); !s.ok()) throw std::runtime_error("stereo camera: " + s.ToString());
   estimated_camera_ = std::move(cam);
   hand_eye_corners_ = he.corners_seen;
+  hand_eye_rms_mm_ = 1000 * he.rms;
   const Pose truth = camera_->calibration().X_WC1;  // the model's pose: for the report only
   hand_eye_error_mm_ = 1000 * (he.X_WC1.translation() - truth.translation()).norm();
   hand_eye_error_deg_ = Eigen::AngleAxisd(he.X_WC1.linear() * truth.linear().transpose()).angle() * 180 / M_PI;

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "algorithms/objectbirth/hand_eye.h"
 #include "campaign/campaign_spec.h"
 #include "campaign/grasp_source.h"
 #include "campaign/trial_bench.h"
@@ -58,6 +59,9 @@ class TrialRunner {
   double hand_eye_error_mm() const { return hand_eye_error_mm_; }
   double hand_eye_error_deg() const { return hand_eye_error_deg_; }
   int hand_eye_corners() const { return hand_eye_corners_; }
+  double hand_eye_rms_mm() const { return hand_eye_rms_mm_; }  // the rigid fit's residual
+  // Why the last hand-eye calibration failed ("" if none failed); the trial it was for is a sim_error.
+  const std::string& hand_eye_failure() const { return hand_eye_failure_; }
   GraspSource& source() { return *source_; }
   // Explanation images (GraspSource::WantsExplanation) go to this directory ("" = none); it is
   // created when the first image is written. Images are named <scene>_t<trial>_<type>.png.
@@ -73,6 +77,8 @@ class TrialRunner {
   // std::runtime_error if the bench has no camera to give, or is not in-process (the phase scores
   // against the simulator).
   using AfterGrasp = std::function<void(const TrialRecord& record, Robot& robot, const ExperimenterView& view)>;
+  // The hand-eye calibration's cube and waits (camera_calibration: estimated); defaults otherwise.
+  void set_hand_eye_params(const objectbirth::HandEyeParams& p) { hand_eye_params_ = p; }
   void set_after_grasp(AfterGrasp f);
 
  private:
@@ -128,7 +134,9 @@ class TrialRunner {
   bool record_executed_ = false;
   std::string record_grasp_, record_log_;  // JSON of the executed grasp and its verdict
   AfterGrasp after_grasp_;
-  double hand_eye_error_mm_ = -1, hand_eye_error_deg_ = -1;
+  objectbirth::HandEyeParams hand_eye_params_;
+  std::string hand_eye_failure_;
+  double hand_eye_error_mm_ = -1, hand_eye_error_deg_ = -1, hand_eye_rms_mm_ = -1;
   int hand_eye_corners_ = 0;
   int64_t step_limit_ = -1;  // per trial (TrialStepLimit)
   bool interrupted_ = false;

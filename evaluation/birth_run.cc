@@ -607,7 +607,14 @@ double BodySurfaceDistance(const mjModel* m, const mjData* d, int body, const Ei
 }
 
 std::vector<BirthRun> RunBirthGrasps(const BirthOptions& o, const Scenario& scenario, reporting::OutputFiles* files) {
-  TrialRunner runner(scenario);
+  // --calibration estimated: the robot calibrates once, with its hand empty, before the first grasp
+  // (the trial runner's camera_calibration: estimated). Calibrating after each grasp instead, as
+  // before, carried the held object through the cube corners: a bottle held by its side pressed on
+  // the table there (wrist force over the safety limit) and the whole run failed.
+  Scenario calibrated = scenario;
+  if (o.calibration == "estimated") calibrated.camera_calibration = "estimated";
+  TrialRunner runner(calibrated);
+  runner.set_hand_eye_params(o.hand_eye);
   const int slots = runner.slots();
   if (slots <= 0) throw std::runtime_error(o.scenario + ": no grasp to start from: the scenario plans no grasps");
   std::vector<std::string> names;
@@ -621,7 +628,6 @@ std::vector<BirthRun> RunBirthGrasps(const BirthOptions& o, const Scenario& scen
   std::vector<BirthRun> runs;
   const std::string stem = std::filesystem::path(scenario.scene).stem().string();
   BirthRun* current = nullptr;
-  std::string calibration_error;
   // BirthOptions::merge: the first born model of each object, robot side (its TCP frame at the end of
   // its run, and the TCP pose at the closure) and truth side (for scoring only).
   struct MergeBase {
@@ -642,26 +648,14 @@ std::vector<BirthRun> RunBirthGrasps(const BirthOptions& o, const Scenario& scen
     StereoCalibration believed = robot.camera->calibration();
     const StereoCamera* truth_camera = view.truth_camera();  // scoring only
     if (truth_camera == nullptr) throw std::logic_error("birth: the trial runner has no truth camera");
-    if (scenario.camera_calibration == "estimated") {
+    if (calibrated.camera_calibration == "estimated") {
       // The trial runner calibrated already: robot.camera is seen through its estimate.
       const Eigen::Isometry3d truth = truth_camera->calibration().X_WC1;
       r.calibrated = true;
       r.corners_seen = runner.hand_eye_corners();
       r.calib_mm = 1000 * (believed.X_WC1.translation() - truth.translation()).norm();
       r.calib_deg = Eigen::AngleAxisd(believed.X_WC1.linear() * truth.linear().transpose()).angle() * 180 / M_PI;
-    } else if (o.calibration == "estimated") {
-      const objectbirth::HandEyeResult he = objectbirth::CalibrateHandEye(robot, o.hand_eye);
-      r.corners_seen = he.corners_seen;
-      if (!he.ok) {
-        calibration_error = "hand-eye calibration: " + he.error;
-        return;
-      }
-      const Eigen::Isometry3d truth = truth_camera->calibration().X_WC1;
-      r.calibrated = true;
-      r.calib_mm = 1000 * (he.X_WC1.translation() - truth.translation()).norm();
-      r.calib_deg = Eigen::AngleAxisd(he.X_WC1.linear() * truth.linear().transpose()).angle() * 180 / M_PI;
-      r.calib_rms_mm = 1000 * he.rms;
-      believed.X_WC1 = he.X_WC1;
+      r.calib_rms_mm = runner.hand_eye_rms_mm();
     }
     const RectifiedGeometry geometry = RectifiedGeometry::FromCalibration(believed);
     Accumulator acc(geometry, believed.image_size, o.params.accumulator);
@@ -847,7 +841,9 @@ std::vector<BirthRun> RunBirthGrasps(const BirthOptions& o, const Scenario& scen
     runs.back().grasp = name;
     current = &runs.back();
     const TrialRecord rec = runner.Run(o.layout * slots + slot);
-    if (!calibration_error.empty()) throw std::runtime_error(o.scenario + ": " + calibration_error);
+    // A calibration that fails is bad input for the whole run (nothing is written), not one trial's error.
+    if (!runner.hand_eye_failure().empty())
+      throw std::runtime_error(o.scenario + ": hand-eye calibration: " + runner.hand_eye_failure());
     if (runs.back().outcome.empty()) {  // the hook did not run (simulation error, empty slot)
       runs.back().outcome = ToString(rec.outcome);
       runs.back().error = rec.error;
