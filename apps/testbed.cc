@@ -428,6 +428,8 @@ class PerceptionReportCommand final : public Command {
     sub->add_option("--downscale", real.downscale, "Shrink the real images by this factor first (INTER_AREA)")
         ->capture_default_str();
     sub->add_option("--runs", real.runs, "Timing runs on one thread (real pair)")->capture_default_str();
+    sub->add_flag("--own-disparity-range", own_range,
+                  "Real pair: keep the front end's own disparity range instead of BM/SGBM's [0, n)");
     sub->add_option("--param", fe_params, "Front-end parameter KEY=VALUE (repeatable; see real_pair_report.h)");
   }
   int Run() override {
@@ -437,6 +439,7 @@ class PerceptionReportCommand final : public Command {
       real.left_image = real_pair[0];
       real.right_image = real_pair[1];
       real.out_dir = prep.out_dir;
+      real.same_disparity_range = !own_range;
       return tb::RunRealPairReport(real);
     }
     if (!real.calibration_file.empty() || !real.gt_disparity.empty()) {
@@ -468,6 +471,7 @@ class PerceptionReportCommand final : public Command {
   tb::RealPairOptions real;
   std::vector<std::string> real_pair;
   std::vector<std::string> fe_params;
+  bool own_range = false;
 };
 
 class ExperimentCommand final : public Command {

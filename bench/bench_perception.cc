@@ -172,6 +172,7 @@ int main(int argc, char** argv) {
     const double c4 = CpuMs();
     tb::ApplyExternalConfidence(out.left_groups, out.right_groups, params.external, &out.matches);
     tb::FilterMatches(out.left, out.right, params.matching, images, &out.matches);
+    tb::ContourDisparityVote(out.left, out.right, out.left_groups.neighbours, params.matching, images, &out.matches);
     const double c5 = CpuMs();
     out.primitives = tb::ReconstructPrimitives(out.left, out.right, out.matches, calib, params.reconstruction);
     const double c6 = CpuMs();

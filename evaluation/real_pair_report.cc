@@ -98,6 +98,26 @@ void SetFrontEndParam(const std::string& kv, StereoFrontEndParams* p) {
     m.lr_tolerance = v;
   else if (key == "subpixel_refine")
     m.subpixel_refine = v != 0;
+  else if (key == "contour_vote")
+    m.contour_vote = v != 0;
+  else if (key == "vote_tolerance")
+    m.vote_tolerance = v;
+  else if (key == "vote_min_support")
+    m.vote_min_support = static_cast<int>(v);
+  else if (key == "vote_drop")
+    m.vote_drop = v != 0;
+  else if (key == "vote_search")
+    m.vote_search = v != 0;
+  else if (key == "vote_rescue")
+    m.vote_rescue = v != 0;
+  else if (key == "subpixel_reach")
+    m.subpixel_reach = static_cast<int>(v);
+  else if (key == "subpixel_sides")
+    m.subpixel_sides = v != 0;
+  else if (key == "subpixel_max")
+    m.subpixel_max = v;
+  else if (key == "max_disparity")
+    m.max_disparity = v;
   else if (key == "epipolar_tolerance")
     m.epipolar_tolerance = v;
   else if (key == "w_orientation")
@@ -164,9 +184,10 @@ namespace {
 // real_primitives.csv's rows and the "why wrong" counts: per left primitive, every method at its pixel
 // and the candidate nearest the ground truth (hypotheses [first[i], first[i+1]) are sorted by d_m, so
 // the offset is the candidate's rank).
-template <typename GtAt>
+template <typename GtAt, typename GtAround>
 void DiagnosePrimitives(const StereoPerception& res, const std::vector<int>& reliable, double sin_h, const GtAt& gt_at,
-                        const cv::Mat& d_sgbm, const cv::Mat& d_bm, RealPairResult* r) {
+                        const GtAround& gt_around, double jump_px, const cv::Mat& d_sgbm, const cv::Mat& d_bm,
+                        RealPairResult* r) {
   const StereoMatches& m = res.matches;
   int wrong_sgbm_valid = 0;
   for (size_t i = 0; i < res.left.size(); ++i) {
@@ -188,6 +209,7 @@ void DiagnosePrimitives(const StereoPerception& res, const std::vector<int>& rel
     row.bm = DenseAt(d_bm, x, y);
     row.depth_reliable = reliable[i];
     row.candidates = m.CandidateCount(static_cast<int>(i));
+    gt_around(q.pos, &row.gt_spread, &row.gt_unknown_near);
     if (row.gt > 0) {
       double nearest = 1.0;  // within 1 px, or none
       for (int k = m.first[i]; k < m.first[i + 1]; ++k) {
@@ -211,6 +233,47 @@ void DiagnosePrimitives(const StereoPerception& res, const std::vector<int>& rel
   }
   if (r->scored_sgbm_valid > 0)
     r->ours_over_1px_sgbm_valid = static_cast<double>(wrong_sgbm_valid) / r->scored_sgbm_valid;
+
+  // Error analysis (report.md): overlapping classes, then the cascade of the wrong ones.
+  enum { kHoriz, kDisc, kSgbmInvalid, kNoCand, kLost, kClean, kN };
+  const char* names[kN] = {"near-horizontal",
+                           "at a ground-truth discontinuity",
+                           "SGBM invalid",
+                           "no candidate within 1 px",
+                           "a candidate within 1 px (chosen or not)",
+                           "SGBM valid, no discontinuity, not near-horizontal"};
+  r->error_classes.assign(kN, RealErrorClass{});
+  for (int k = 0; k < kN; ++k) r->error_classes[k].name = names[k];
+  const char* cascade[6] = {
+      "near-horizontal",          "at a ground-truth discontinuity",         "SGBM invalid",
+      "error 1-2 px (sub-pixel)", "a candidate within 1 px, another chosen", "no candidate within 1 px"};
+  r->error_cascade.assign(6, RealErrorClass{});
+  for (int k = 0; k < 6; ++k) r->error_cascade[k].name = cascade[k];
+  for (const RealPrimitiveRow& row : r->rows) {
+    if (std::isnan(row.ours) || !(row.gt > 0)) continue;
+    const double e = std::abs(row.ours - row.gt);
+    const bool in[kN] = {!row.non_horizontal,   row.gt_spread > jump_px || row.gt_unknown_near,
+                         std::isnan(row.sgbm),  row.correct_rank < 0,
+                         row.correct_rank >= 0, false};
+    bool clean = !in[kHoriz] && !in[kDisc] && !in[kSgbmInvalid];
+    for (int k = 0; k < kN; ++k) {
+      if (!(k == kClean ? clean : in[k])) continue;
+      RealErrorClass& c = r->error_classes[k];
+      ++c.scored;
+      c.over_1px += e > 1.0;
+      c.over_1px_within_2px += e > 1.0 && e <= 2.0;
+      if (std::isfinite(row.sgbm)) {
+        ++c.sgbm_valid;
+        c.sgbm_over_1px += std::abs(row.sgbm - row.gt) > 1.0;
+        c.ours_over_1px_sgbm_valid += e > 1.0;
+      }
+    }
+    if (!(e > 1.0)) continue;
+    const int k = in[kHoriz] ? 0 : in[kDisc] ? 1 : in[kSgbmInvalid] ? 2 : e <= 2.0 ? 3 : row.correct_rank >= 0 ? 4 : 5;
+    RealErrorClass& c = r->error_cascade[k];
+    ++c.over_1px;
+    c.over_1px_within_2px += e <= 2.0;
+  }
 }
 
 std::string CsvNum(double v, int digits) { return reporting::FixedOr(v, digits, ""); }
@@ -218,12 +281,13 @@ std::string CsvNum(double v, int digits) { return reporting::FixedOr(v, digits, 
 std::string PrimitivesCsv(const RealPairResult& r) {
   std::ostringstream c;
   c << "index,x,y,theta_deg,non_horizontal,gt_disparity,ours,sgbm,bm,depth_reliable,candidates,correct_rank,"
-       "best_distance,correct_distance\n";
+       "best_distance,correct_distance,gt_spread,gt_unknown_near\n";
   for (const RealPrimitiveRow& p : r.rows) {
     c << p.index << "," << F(p.x, 2) << "," << F(p.y, 2) << "," << F(p.theta_deg, 1) << "," << p.non_horizontal << ","
       << (p.gt > 0 ? F(p.gt, 3) : std::string()) << "," << CsvNum(p.ours, 3) << "," << CsvNum(p.sgbm, 3) << ","
       << CsvNum(p.bm, 3) << "," << p.depth_reliable << "," << p.candidates << "," << p.correct_rank << ","
-      << CsvNum(p.best_distance, 4) << "," << CsvNum(p.correct_distance, 4) << "\n";
+      << CsvNum(p.best_distance, 4) << "," << CsvNum(p.correct_distance, 4) << "," << F(p.gt_spread, 2) << ","
+      << p.gt_unknown_near << "\n";
   }
   return c.str();
 }
@@ -323,7 +387,12 @@ RealPairResult ScoreRealPair(const RealPairOptions& o) {
   std::vector<double> t_ours, t_bm, t_sg;
   std::vector<double> st[7];
   try {
-    StereoFrontEnd fe(calib, o.params);
+    StereoFrontEndParams fe_params = o.params;
+    if (o.same_disparity_range) {
+      fe_params.matching.min_disparity = 0;
+      fe_params.matching.max_disparity = ndisp - 1;
+    }
+    StereoFrontEnd fe(calib, fe_params);
     cv::Mat grey_l, grey_r;
     const int b2 = o.sgbm_block * o.sgbm_block;
     cv::Ptr<cv::StereoSGBM> sgbm =
@@ -415,7 +484,27 @@ RealPairResult ScoreRealPair(const RealPairOptions& o) {
       r.scores.push_back(s);
     }
   }
-  DiagnosePrimitives(res, reliable, sin_h, gt_at, d_sgbm, d_bm, &r);
+  // Known ground truth within the radius around a point: its spread, and whether a pixel is unknown.
+  auto gt_around = [&](cv::Point2d p, double* spread, bool* unknown) {
+    const int rad = static_cast<int>(std::lround(scale * o.discontinuity_radius));
+    const int x = static_cast<int>(std::lround(scale * p.x + 0.5 * (scale - 1)));
+    const int y = static_cast<int>(std::lround(scale * p.y + 0.5 * (scale - 1)));
+    double lo = 1e300, hi = -1e300;
+    *unknown = false;
+    for (int v = y - rad; v <= y + rad; ++v)
+      for (int u = x - rad; u <= x + rad; ++u) {
+        if (u < 0 || v < 0 || u >= gt.cols || v >= gt.rows) continue;
+        const double g = gt.at<double>(v, u);
+        if (!(g > 0)) {
+          *unknown = true;
+          continue;
+        }
+        lo = std::min(lo, g);
+        hi = std::max(hi, g);
+      }
+    *spread = hi >= lo ? hi - lo : 0.0;
+  };
+  DiagnosePrimitives(res, reliable, sin_h, gt_at, gt_around, o.discontinuity_px, d_sgbm, d_bm, &r);
   {
     // The alternatives' refined disparities (left_pos.x − right_pos.x of their 3D primitives).
     std::vector<std::vector<double>> alts(res.left.size());
@@ -464,7 +553,11 @@ int RunRealPairReport(const RealPairOptions& o) {
      << (o.downscale > 1 ? ", images downscaled by " + std::to_string(o.downscale) : "") << ". " << r.width << "x"
      << r.height << ", " << r.left << " / " << r.right << " primitives, " << r.hypotheses << " hypotheses, "
      << r.primitives3d << " 3D primitives. BM / SGBM: " << r.num_disparities << " disparities, blocks " << o.bm_block
-     << " / " << o.sgbm_block << ".\n\n"
+     << " / " << o.sgbm_block << "; the front end searches "
+     << (o.same_disparity_range ? "the same range, 0.." + std::to_string(r.num_disparities - 1) + " px"
+                                : "its own range, " + F(o.params.matching.min_disparity, 0) + ".." +
+                                      F(o.params.matching.max_disparity, 0) + " px")
+     << ".\n\n"
      << "Pixels compared: the matched left primitives with a ground-truth disparity (nearest ground-truth pixel); "
         "SGBM and BM read at the rounded pixel, invalid values counted apart and left out of their errors.\n\n"
      << "| population | method | matched / left | scored | invalid | median abs [px] | > 1 px | > 2 px | ms (1 thread) "
@@ -495,6 +588,30 @@ int RunRealPairReport(const RealPairOptions& o) {
      << " had one but chose another (the choice: distances, uniqueness, smoothing). On the " << r.scored_sgbm_valid
      << " scored pixels where SGBM has a value (the pixels of its figure), ours is more than 1 px "
      << "off at " << Pct(r.ours_over_1px_sgbm_valid) << ".\n";
+  {
+    int scored = 0;
+    for (const RealPrimitiveRow& p : r.rows) scored += !std::isnan(p.ours) && p.gt > 0;
+    md << "\n## Error analysis\n\nOurs over the " << scored << " scored primitives (" << r.wrong
+       << " more than 1 px off). A ground-truth discontinuity: the known ground truth within " << o.discontinuity_radius
+       << " px spreads by more than " << F(o.discontinuity_px, 1)
+       << " px, or a ground-truth pixel there is unknown (occluded). Classes overlap.\n\n"
+       << "| class | scored | > 1 px | of which <= 2 px | > 1 px in the class | share of all > 1 px | SGBM valid | "
+          "SGBM "
+          "> 1 px | ours > 1 px at SGBM-valid |\n"
+       << "|---|---|---|---|---|---|---|---|---|\n";
+    const auto frac = [](int a, int b) { return Pct(b ? static_cast<double>(a) / b : std::nan("")); };
+    for (const RealErrorClass& c : r.error_classes) {
+      md << "| " << c.name << " | " << c.scored << " | " << c.over_1px << " | " << c.over_1px_within_2px << " | "
+         << frac(c.over_1px, c.scored) << " | " << frac(c.over_1px, r.wrong) << " | " << c.sgbm_valid << " | "
+         << frac(c.sgbm_over_1px, c.sgbm_valid) << " | " << frac(c.ours_over_1px_sgbm_valid, c.sgbm_valid) << " |\n";
+    }
+    md << "\nEach primitive more than 1 px off in the first class that applies (top to bottom):\n\n"
+       << "| class | > 1 px | share |\n|---|---|---|\n";
+    for (const RealErrorClass& c : r.error_cascade) {
+      md << "| " << c.name << " | " << c.over_1px << " | "
+         << Pct(r.wrong ? static_cast<double>(c.over_1px) / r.wrong : std::nan("")) << " |\n";
+    }
+  }
   reporting::OutputFiles files;
   files.Add((dir / "real.csv").string(), csv.str());
   files.Add((dir / "real_primitives.csv").string(), PrimitivesCsv(r));

@@ -29,9 +29,16 @@ struct RealPairOptions {
   int downscale = 1;        // resize the input images by 1/downscale (INTER_AREA) before use
   int num_disparities = 0;  // BM/SGBM range [0, n); 0 = from the ground truth's maximum, a multiple of 16
   int bm_block = 15, sgbm_block = 5;
+  // The front end searches the disparities BM and SGBM search, [0, num_disparities − 1] (its
+  // StereoMatchParams.min/max_disparity are set so); false = its own range (params.matching).
+  bool same_disparity_range = true;
   int runs = 5;                  // timing runs (after one warm-up)
   double horizontal_deg = 20.0;  // "near-horizontal" primitives: tangent within this of the rows
-  std::string out_dir;           // "" = write nothing (score only)
+  // Error analysis: a primitive is at a depth discontinuity if the known ground truth within this
+  // radius [image px] spreads by more than discontinuity_px, or an unknown ground-truth pixel is there.
+  int discontinuity_radius = 3;
+  double discontinuity_px = 2.0;
+  std::string out_dir;  // "" = write nothing (score only)
   StereoFrontEndParams params;
 };
 
@@ -61,6 +68,20 @@ struct RealPrimitiveRow {
   // without ground truth.
   int correct_rank = -1;
   double best_distance = std::nan(""), correct_distance = std::nan("");  // d_m of the chosen / that one
+  // Ground truth around the primitive (within discontinuity_radius image px): the spread (max − min)
+  // of the known disparities [px] and whether an unknown (occluded) ground-truth pixel is there.
+  double gt_spread = 0;
+  bool gt_unknown_near = false;
+};
+
+// One row of the error analysis of ours (report.md "Error analysis"): the scored primitives of a class
+// and how many of them are more than 1 px off (and of those, how many by at most 2 px).
+struct RealErrorClass {
+  std::string name;
+  int scored = 0, over_1px = 0, over_1px_within_2px = 0;
+  // The same pixels for SGBM: where it has a value, how many of those it is more than 1 px off, and
+  // ours more than 1 px off at those pixels (like for like).
+  int sgbm_valid = 0, sgbm_over_1px = 0, ours_over_1px_sgbm_valid = 0;
 };
 
 struct RealPairResult {
@@ -83,6 +104,12 @@ struct RealPairResult {
   // (occlusions, weak texture) are left out of its error, so this is the like-for-like comparison.
   int scored_sgbm_valid = 0;
   double ours_over_1px_sgbm_valid = std::nan("");
+  // Error analysis of ours over the scored primitives: overlapping classes (near-horizontal, at a
+  // ground-truth discontinuity, SGBM invalid, no correct candidate, correct candidate not chosen,
+  // and SGBM-valid away from discontinuities), then `error_cascade`: every primitive more than 1 px
+  // off assigned to the first class that applies, in that order, with "1-2 px" (sub-pixel) before
+  // the two candidate classes.
+  std::vector<RealErrorClass> error_classes, error_cascade;
   const RealMethodScore* Find(const std::string& method, const std::string& population) const;
 };
 

@@ -117,6 +117,30 @@ class PatchCue {
     }
     return true;
   }
+  // The three distances of Distance separately: parts[0] the whole window, parts[1] / parts[2] the
+  // −n / +n halves with the strip; 2 where a part is undefined. False if the whole is undefined.
+  bool DistanceParts(const std::vector<float>& lw, double lss, double x, double y, const std::vector<uint8_t>& side,
+                     double parts[3]) {
+    parts[0] = parts[1] = parts[2] = 2;
+    if (!Distance(lw, lss, x, y, &parts[0])) return false;
+    double S[2][6] = {{0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0}};
+    for (size_t k = 0; k < lw.size(); ++k) {
+      const double a = lw[k], b = tmp_[k];
+      for (int h = 0; h < 2; ++h) {
+        if (!(side[k] & (1 << h))) continue;
+        double* q = S[h];
+        q[0] += 1, q[1] += a, q[2] += b, q[3] += a * a, q[4] += b * b, q[5] += a * b;
+      }
+    }
+    for (int h = 0; h < 2; ++h) {
+      const double* q = S[h];
+      if (q[0] < 0.35 * lw.size()) continue;
+      const double vl = q[3] - q[1] * q[1] / q[0], vr = q[4] - q[2] * q[2] / q[0];
+      if (vl < flat_ * q[0] || vr < flat_ * q[0]) continue;
+      parts[1 + h] = 0.5 * (1.0 - (q[5] - q[1] * q[2] / q[0]) / std::sqrt(vl * vr));
+    }
+    return true;
+  }
   // The side mask of a left window centred at (x, y) for a primitive with normal n (see Distance).
   void Sides(double x, double y, cv::Point2d n, std::vector<uint8_t>* side) const {
     side->resize(static_cast<size_t>(n_) * n_);
@@ -163,6 +187,9 @@ void StereoMatchParams::ValidateOrThrow() const {
   if (!(patch_search_above >= 0)) Bad("patch_search_above", ">= 0", patch_search_above);
   if (!(max_patch_distance > 0 && max_patch_distance <= 1)) Bad("max_patch_distance", "(0, 1]", max_patch_distance);
   if (!(subpixel_max > 0 && subpixel_max <= 1)) Bad("subpixel_max", "(0, 1] px", subpixel_max);
+  if (subpixel_reach < 1 || subpixel_reach > 8) Bad("subpixel_reach", "1..8 px", subpixel_reach);
+  if (!(vote_tolerance > 0 && std::isfinite(vote_tolerance))) Bad("vote_tolerance", "> 0 px", vote_tolerance);
+  if (vote_min_support < 1 || vote_min_support > 100) Bad("vote_min_support", "1..100", vote_min_support);
 }
 
 void SelectBest(StereoMatches* m) {
@@ -330,6 +357,8 @@ void RefineSubpixel(const std::vector<Primitive2D>& left, const StereoMatchParam
   PatchCue patch(images, p.patch_radius);
   if (!patch.ok()) return;
   std::vector<float> lwin;
+  std::vector<uint8_t> lside;
+  std::vector<double> cost;
   for (int b : which) {
     if (b < 0 || b >= static_cast<int>(m->hypotheses.size())) continue;
     StereoHypothesis& s = m->hypotheses[b];
@@ -337,16 +366,48 @@ void RefineSubpixel(const std::vector<Primitive2D>& left, const StereoMatchParam
     const Primitive2D& l = left[s.left];
     const double lss = patch.Window(false, l.pos.x, l.pos.y, &lwin);
     if (lss <= 0) continue;
-    double c[3];
+    if (p.subpixel_reach <= 1 && !p.subpixel_sides) {
+      double c[3];
+      bool ok = true;
+      for (int k = 0; k < 3 && ok; ++k) ok = patch.Distance(lwin, lss, s.right_point.x + (k - 1), l.pos.y, &c[k]);
+      if (!ok) continue;
+      const double curv = c[0] - 2 * c[1] + c[2];
+      if (!(curv > 1e-9)) continue;
+      const double delta = 0.5 * (c[0] - c[2]) / curv;
+      if (std::abs(delta) > p.subpixel_max) continue;
+      s.right_point.x += delta;
+      s.disparity -= delta;
+      continue;
+    }
+    // The search variant: the patch cost at x* + k, k = −R..R (one part of the window throughout:
+    // with subpixel_sides the part, whole or a half, that is best at x*), the parabola through the
+    // smallest interior sample and its two neighbours.
+    const int R = std::max(1, p.subpixel_reach);
+    if (p.subpixel_sides) patch.Sides(l.pos.x, l.pos.y, l.normal(), &lside);
+    cost.assign(2 * R + 1, 2.0);
+    int part = 0;
+    double parts[3];
+    if (p.subpixel_sides) {
+      if (!patch.DistanceParts(lwin, lss, s.right_point.x, l.pos.y, lside, parts)) continue;
+      part = static_cast<int>(std::min_element(parts, parts + 3) - parts);
+    }
     bool ok = true;
-    for (int k = 0; k < 3 && ok; ++k) ok = patch.Distance(lwin, lss, s.right_point.x + (k - 1), l.pos.y, &c[k]);
+    for (int k = -R; k <= R && ok; ++k) {
+      const double x = s.right_point.x + k;
+      ok = p.subpixel_sides ? patch.DistanceParts(lwin, lss, x, l.pos.y, lside, parts)
+                            : patch.Distance(lwin, lss, x, l.pos.y, &parts[0]);
+      if (ok) cost[k + R] = parts[part];
+    }
     if (!ok) continue;
-    const double curv = c[0] - 2 * c[1] + c[2];
+    const int k0 = static_cast<int>(std::min_element(cost.begin() + 1, cost.end() - 1) - cost.begin());
+    if (cost[k0] > 1 || cost[k0 - 1] > 1 || cost[k0 + 1] > 1) continue;
+    const double curv = cost[k0 - 1] - 2 * cost[k0] + cost[k0 + 1];
     if (!(curv > 1e-9)) continue;
-    const double delta = 0.5 * (c[0] - c[2]) / curv;
+    const double delta = 0.5 * (cost[k0 - 1] - cost[k0 + 1]) / curv;
     if (std::abs(delta) > p.subpixel_max) continue;
-    s.right_point.x += delta;
-    s.disparity -= delta;
+    const double shift = (k0 - R) + delta;
+    s.right_point.x += shift;
+    s.disparity -= shift;
   }
 }
 
@@ -460,6 +521,172 @@ int FilterMatches(const std::vector<Primitive2D>& left, const std::vector<Primit
     RefineSubpixel(left, p, images, which, m);
   }
   return dropped;
+}
+
+namespace {
+
+// The disparity most of `d` agree on: the value with the most others within tol (ties: the first),
+// returned as the median of its supporters; *support = their number (0 if d is empty).
+double Consensus(std::vector<double> d, double tol, int* support) {
+  *support = 0;
+  if (d.empty()) return 0;
+  std::sort(d.begin(), d.end());
+  int best_lo = 0, best_hi = 0;  // supporters [lo, hi)
+  int lo = 0, hi = 0;
+  for (size_t k = 0; k < d.size(); ++k) {
+    while (d[lo] < d[k] - tol) ++lo;
+    while (hi < static_cast<int>(d.size()) && d[hi] <= d[k] + tol) ++hi;
+    if (hi - lo > best_hi - best_lo) best_lo = lo, best_hi = hi;
+  }
+  *support = best_hi - best_lo;
+  const int n = best_hi - best_lo;
+  return n % 2 ? d[best_lo + n / 2] : 0.5 * (d[best_lo + n / 2 - 1] + d[best_lo + n / 2]);
+}
+
+// vote_search: the patch-cost minimum over the columns within vote_tolerance of the consensus c,
+// parabola sub-pixel, as a hypothesis with the nearest right primitive (within 0.5 · reach as the
+// patch search) if it passes the patch gate; false if none.
+bool VoteSearch(const Primitive2D& l, const std::vector<Primitive2D>& right, const StereoMatchParams& p, double c,
+                PatchCue* patch, std::vector<float>* lwin, std::vector<uint8_t>* lside, StereoHypothesis* out) {
+  const double lss = patch->Window(false, l.pos.x, l.pos.y, lwin);
+  if (lss <= 0 || patch->LeftFlat(lss, lwin->size())) return false;
+  if (p.patch_sides) patch->Sides(l.pos.x, l.pos.y, l.normal(), lside);
+  const std::vector<uint8_t>* sides = p.patch_sides ? lside : nullptr;
+  const double x0 = l.pos.x - c;  // right column of the consensus
+  const int k_max = static_cast<int>(std::floor(p.vote_tolerance));
+  double cost[64];
+  const int n = std::min(2 * k_max + 1, 63);
+  int kb = -1;
+  for (int k = 0; k < n; ++k) {
+    const double x = x0 + (k - k_max);
+    const double d = l.pos.x - x;
+    if (d < p.min_disparity || d > p.max_disparity || !patch->Distance(*lwin, lss, x, l.pos.y, &cost[k], sides)) {
+      cost[k] = 2;
+    }
+    if (cost[k] <= 1 && (kb < 0 || cost[k] < cost[kb])) kb = k;
+  }
+  if (kb < 0 || cost[kb] > p.max_patch_distance) return false;
+  double delta = 0;
+  if (kb > 0 && kb < n - 1 && cost[kb - 1] <= 1 && cost[kb + 1] <= 1) {
+    const double curv = cost[kb - 1] - 2 * cost[kb] + cost[kb + 1];
+    if (curv > 1e-12) delta = std::clamp(0.5 * (cost[kb - 1] - cost[kb + 1]) / curv, -0.5, 0.5);
+  }
+  const double xs = x0 + (kb - k_max) + delta;
+  int jn = -1;
+  double best_d2 = 1e300;
+  for (int j = 0; j < static_cast<int>(right.size()); ++j) {
+    const double dx = right[j].pos.x - xs, dy = right[j].pos.y - l.pos.y;
+    if (std::abs(dy) > 8 || std::abs(dx) > 8) continue;
+    if (dx * dx + dy * dy < best_d2) best_d2 = dx * dx + dy * dy, jn = j;
+  }
+  const double reach = p.epipolar_tolerance + p.segment_fraction * l.rho;
+  if (jn < 0 || best_d2 > 0.25 * reach * reach) return false;
+  out->right = jn;
+  out->disparity = l.pos.x - xs;
+  out->right_point = {xs, l.pos.y};
+  out->row_offset = l.pos.y - right[jn].pos.y;
+  out->d = ComputeModalityDistances(l, right[jn], p.flow_epsilon);
+  out->d.has_patch = patch->Distance(*lwin, lss, xs, l.pos.y, &out->d.patch, sides);
+  out->distance = CombinedDistance(out->d, p.weights);
+  out->internal_confidence = 1.0 - out->distance;
+  out->from_patch_search = true;
+  return out->d.has_patch && out->d.patch <= p.max_patch_distance;
+}
+
+}  // namespace
+
+int ContourDisparityVote(const std::vector<Primitive2D>& left, const std::vector<Primitive2D>& right,
+                         const std::vector<std::vector<int>>& neighbours, const StereoMatchParams& p,
+                         const StereoImages& images, StereoMatches* m) {
+  p.ValidateOrThrow();
+  if (!p.contour_vote) return 0;
+  const int nl = static_cast<int>(m->best.size());
+  if (nl != static_cast<int>(left.size()) || nl != static_cast<int>(neighbours.size())) {
+    throw std::invalid_argument("ContourDisparityVote: matches, left primitives and neighbours differ in size");
+  }
+  const std::vector<int> best = m->best;  // the votes, frozen
+  std::vector<int> next = best;
+  std::vector<double> votes;
+  std::vector<int> refine;
+  int changed = 0;
+  PatchCue patch(p.vote_search ? images : StereoImages{}, p.patch_radius);
+  std::vector<float> lwin;
+  std::vector<uint8_t> lside;
+  std::vector<std::pair<int, StereoHypothesis>> added;  // (left, hypothesis) found by vote_search
+  for (int i = 0; i < nl; ++i) {
+    if (best[i] < 0 && !p.vote_rescue) continue;
+    votes.clear();
+    for (int j : neighbours[i]) {
+      if (j < 0 || j >= nl) throw std::invalid_argument("ContourDisparityVote: a neighbour index is out of range");
+      if (best[j] >= 0) votes.push_back(m->hypotheses[best[j]].disparity);
+    }
+    int support = 0;
+    const double c = Consensus(votes, p.vote_tolerance, &support);
+    if (support < p.vote_min_support || 2 * support <= static_cast<int>(votes.size())) continue;
+    if (best[i] >= 0 && std::abs(m->hypotheses[best[i]].disparity - c) <= p.vote_tolerance) continue;
+    // The best hypothesis near the consensus (ascending d_m: the first that qualifies).
+    int pick = -1;
+    for (int h = m->first[i]; h < m->first[i + 1]; ++h) {
+      const StereoHypothesis& s = m->hypotheses[h];
+      if (s.rejected || std::abs(s.disparity - c) > p.vote_tolerance) continue;
+      if (s.d.has_patch && s.d.patch > p.max_patch_distance) continue;
+      pick = h;
+      break;
+    }
+    if (pick >= 0) {
+      next[i] = pick;
+      refine.push_back(pick);
+      ++changed;
+      continue;
+    }
+    StereoHypothesis found;
+    if (patch.ok() && VoteSearch(left[i], right, p, c, &patch, &lwin, &lside, &found)) {
+      found.left = i;
+      added.emplace_back(i, found);
+      next[i] = -1;  // set below, once the hypothesis has its index
+      ++changed;
+    } else if (best[i] >= 0 && p.vote_drop) {
+      next[i] = -1;
+      ++changed;
+    }
+  }
+  m->best = next;
+  if (!added.empty()) {
+    // Insert each found hypothesis into its left primitive's range (kept in ascending d_m) and make
+    // it the best; every other index shifts.
+    std::vector<std::vector<StereoHypothesis>> extra(nl);
+    for (auto& a : added) extra[a.first].push_back(a.second);
+    StereoMatches out;
+    out.first.assign(nl + 1, 0);
+    out.best.assign(nl, -1);
+    std::vector<int> old_to_new(m->hypotheses.size(), -1);
+    std::vector<int> refine_new;
+    for (int i = 0; i < nl; ++i) {
+      int e = 0;
+      const int n_old = m->first[i + 1] - m->first[i];
+      int h = m->first[i];
+      while (h < m->first[i + 1] || e < static_cast<int>(extra[i].size())) {
+        const bool take_extra = e < static_cast<int>(extra[i].size()) &&
+                                (h >= m->first[i + 1] || extra[i][e].distance < m->hypotheses[h].distance);
+        if (take_extra) {
+          out.best[i] = static_cast<int>(out.hypotheses.size());
+          refine_new.push_back(out.best[i]);
+          out.hypotheses.push_back(extra[i][e++]);
+        } else {
+          old_to_new[h] = static_cast<int>(out.hypotheses.size());
+          out.hypotheses.push_back(m->hypotheses[h++]);
+        }
+      }
+      (void)n_old;
+      out.first[i + 1] = static_cast<int>(out.hypotheses.size());
+      if (extra[i].empty() && m->best[i] >= 0) out.best[i] = old_to_new[m->best[i]];
+    }
+    for (int& r : refine) r = old_to_new[r];
+    refine.insert(refine.end(), refine_new.begin(), refine_new.end());
+    *m = std::move(out);
+  }
+  if (p.subpixel_refine && !refine.empty()) RefineSubpixel(left, p, images, refine, m);
+  return changed;
 }
 
 }  // namespace tb

@@ -64,6 +64,27 @@ struct StereoMatchParams {
   // kept only where the parabola's minimum lies within ±subpixel_max px. Applied by FilterMatches.
   bool subpixel_refine = true;
   double subpixel_max = 0.75;
+  // Search variant (either differs from the default): the patch cost at x* + k for k = −reach..reach
+  // and the parabola through the smallest interior sample and its neighbours (x* may move by up to
+  // reach − 1 + subpixel_max px); with subpixel_sides the cost is that of one part of the window
+  // throughout (the whole or a half, as the patch cue's patch_sides: the part best at x*).
+  int subpixel_reach = 1;
+  bool subpixel_sides = false;
+  // Disparity vote along the left contours (ContourDisparityVote; README D36). The consensus of a
+  // left primitive is the disparity that most of its matched linked neighbours agree on (within
+  // vote_tolerance px; at least vote_min_support of them and more than half). A matched primitive
+  // that disagrees takes its best hypothesis within vote_tolerance of the consensus (through the
+  // patch gate), or is dropped (vote_drop); an unmatched one with such a hypothesis is matched
+  // (vote_rescue).
+  bool contour_vote = false;
+  double vote_tolerance = 1.5;  // [px]
+  int vote_min_support = 2;
+  bool vote_drop = true;
+  bool vote_rescue = true;
+  // Before dropping (or leaving unmatched) a primitive without a hypothesis near the consensus: scan
+  // the patch cost over the columns within vote_tolerance of the consensus and add its minimum as a
+  // hypothesis (with the nearest right primitive, as the patch search) if it passes the patch gate.
+  bool vote_search = false;
   void ValidateOrThrow() const;  // throws std::invalid_argument naming StereoMatchParams.<field>
 };
 
@@ -128,6 +149,16 @@ void SelectBest(StereoMatches* matches);
 // disparity and right_point (needs images). Returns the number of left primitives unmatched here.
 int FilterMatches(const std::vector<Primitive2D>& left, const std::vector<Primitive2D>& right,
                   const StereoMatchParams& params, const StereoImages& images, StereoMatches* matches);
+
+// The disparity vote along the left contours (StereoMatchParams.contour_vote, vote_*), after
+// FilterMatches: `neighbours` are the left grouping's links (Grouping::neighbours, grouping.h). Votes
+// come from the matches as they are on entry (Jacobi: the order of the primitives does not matter);
+// a re-selected hypothesis is sub-pixel refined (with images). Nothing when contour_vote is off.
+// Returns the number of left primitives whose match changed (re-selected, dropped or rescued).
+// `right` (the right primitives) is needed by vote_search only (may be empty otherwise).
+int ContourDisparityVote(const std::vector<Primitive2D>& left, const std::vector<Primitive2D>& right,
+                         const std::vector<std::vector<int>>& neighbours, const StereoMatchParams& params,
+                         const StereoImages& images, StereoMatches* matches);
 
 // Per left primitive: its alternatives (hypothesis indices, rank 1 first) by the rule of
 // MultiHypothesisParams; all empty when max_hypotheses = 1. before_filter: `best` as it was before
