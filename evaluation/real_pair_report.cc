@@ -209,7 +209,8 @@ void DiagnosePrimitives(const StereoPerception& res, const std::vector<int>& rel
     row.bm = DenseAt(d_bm, x, y);
     row.depth_reliable = reliable[i];
     row.candidates = m.CandidateCount(static_cast<int>(i));
-    gt_around(q.pos, &row.gt_spread, &row.gt_unknown_near);
+    gt_around(q.pos, &row.gt_lo_near, &row.gt_hi_near, &row.gt_unknown_near);
+    row.gt_spread = row.gt_hi_near - row.gt_lo_near;
     if (row.gt > 0) {
       double nearest = 1.0;  // within 1 px, or none
       for (int k = m.first[i]; k < m.first[i + 1]; ++k) {
@@ -266,6 +267,14 @@ void DiagnosePrimitives(const StereoPerception& res, const std::vector<int>& rel
         ++c.sgbm_valid;
         c.sgbm_over_1px += std::abs(row.sgbm - row.gt) > 1.0;
         c.ours_over_1px_sgbm_valid += e > 1.0;
+      }
+    }
+    if (in[kDisc]) {
+      const auto in_range = [&](double v) { return v >= row.gt_lo_near - 1.0 && v <= row.gt_hi_near + 1.0; };
+      if (e > 1.0 && in_range(row.ours)) ++r->disc_over_1px_in_range;
+      if (std::isfinite(row.sgbm) && std::abs(row.sgbm - row.gt) > 1.0) {
+        ++r->sgbm_disc_over_1px;
+        r->sgbm_disc_over_1px_in_range += in_range(row.sgbm);
       }
     }
     if (!(e > 1.0)) continue;
@@ -385,7 +394,7 @@ RealPairResult ScoreRealPair(const RealPairOptions& o) {
   StereoPerception res;
   cv::Mat d_bm, d_sgbm;
   std::vector<double> t_ours, t_bm, t_sg;
-  std::vector<double> st[7];
+  std::vector<double> st[8];
   try {
     StereoFrontEndParams fe_params = o.params;
     if (o.same_disparity_range) {
@@ -413,8 +422,9 @@ RealPairResult ScoreRealPair(const RealPairOptions& o) {
       t_bm.push_back(c2 - c1);
       t_sg.push_back(c3 - c2);
       const StereoFrontEndTiming& s = p.timing;
-      const double v[7] = {s.extract_left, s.extract_right, s.match, s.group, s.external, s.reconstruct, s.smooth};
-      for (int i = 0; i < 7; ++i) st[i].push_back(v[i]);
+      const double v[8] = {s.extract_left, s.extract_right, s.match,  s.group,
+                           s.external,     s.reconstruct,   s.smooth, s.filter};
+      for (int i = 0; i < 8; ++i) st[i].push_back(v[i]);
       res = std::move(p);
     }
   } catch (const std::exception& e) {
@@ -427,6 +437,7 @@ RealPairResult ScoreRealPair(const RealPairOptions& o) {
   r.sgbm_ms = Median(t_sg);
   r.stages = {Median(st[0]), Median(st[1]), Median(st[2]), Median(st[3]),
               Median(st[4]), Median(st[5]), Median(st[6]), r.ours_ms};
+  r.stages.filter = Median(st[7]);
   r.left = res.left.size();
   r.right = res.right.size();
   r.hypotheses = res.matches.hypotheses.size();
@@ -485,7 +496,7 @@ RealPairResult ScoreRealPair(const RealPairOptions& o) {
     }
   }
   // Known ground truth within the radius around a point: its spread, and whether a pixel is unknown.
-  auto gt_around = [&](cv::Point2d p, double* spread, bool* unknown) {
+  auto gt_around = [&](cv::Point2d p, double* lo_out, double* hi_out, bool* unknown) {
     const int rad = static_cast<int>(std::lround(scale * o.discontinuity_radius));
     const int x = static_cast<int>(std::lround(scale * p.x + 0.5 * (scale - 1)));
     const int y = static_cast<int>(std::lround(scale * p.y + 0.5 * (scale - 1)));
@@ -502,7 +513,8 @@ RealPairResult ScoreRealPair(const RealPairOptions& o) {
         lo = std::min(lo, g);
         hi = std::max(hi, g);
       }
-    *spread = hi >= lo ? hi - lo : 0.0;
+    *lo_out = hi >= lo ? lo : 0.0;
+    *hi_out = hi >= lo ? hi : 0.0;
   };
   DiagnosePrimitives(res, reliable, sin_h, gt_at, gt_around, o.discontinuity_px, d_sgbm, d_bm, &r);
   {
@@ -572,9 +584,10 @@ int RunRealPairReport(const RealPairOptions& o) {
   const StereoFrontEndTiming& t = r.stages;
   md << "\nFront-end stages, one thread, median of " << o.runs << " runs [ms]: extract left " << F(t.extract_left, 1)
      << ", right " << F(t.extract_right, 1) << ", match " << F(t.match, 1) << ", group " << F(t.group, 1)
-     << ", external confidence " << F(t.external, 1) << ", reconstruct " << F(t.reconstruct, 1) << ", smooth "
-     << F(t.smooth, 1) << "; total (thread CPU) " << F(r.ours_ms, 1) << " ms = " << F(r.ours_ms / r.bm_ms, 2)
-     << "x StereoBM, " << F(r.ours_ms / r.sgbm_ms, 2) << "x StereoSGBM.\n";
+     << ", external confidence " << F(t.external, 1) << ", match filters and contour vote " << F(t.filter, 1)
+     << ", reconstruct " << F(t.reconstruct, 1) << ", smooth " << F(t.smooth, 1) << "; total (thread CPU) "
+     << F(r.ours_ms, 1) << " ms = " << F(r.ours_ms / r.bm_ms, 2) << "x StereoBM, " << F(r.ours_ms / r.sgbm_ms, 2)
+     << "x StereoSGBM.\n";
   if (r.max_hypotheses > 1) {
     md << "\nMultiple hypotheses (K = " << r.max_hypotheses << ", docs/primitives_stereo.md §Multiple hypotheses): of "
        << r.kept_scored << " matched left primitives with ground truth, " << Pct(r.rank0_within_1px)
@@ -605,7 +618,11 @@ int RunRealPairReport(const RealPairOptions& o) {
          << frac(c.over_1px, c.scored) << " | " << frac(c.over_1px, r.wrong) << " | " << c.sgbm_valid << " | "
          << frac(c.sgbm_over_1px, c.sgbm_valid) << " | " << frac(c.ours_over_1px_sgbm_valid, c.sgbm_valid) << " |\n";
     }
-    md << "\nEach primitive more than 1 px off in the first class that applies (top to bottom):\n\n"
+    md << "\nAt the discontinuities, " << r.disc_over_1px_in_range << " of our " << r.error_classes[1].over_1px
+       << " primitives more than 1 px off lie within the range of the known ground truth around them (+-1 px): the "
+          "disparity of the other side of the boundary, or between (SGBM: "
+       << r.sgbm_disc_over_1px_in_range << " of its " << r.sgbm_disc_over_1px << ").\n"
+       << "\nEach primitive more than 1 px off in the first class that applies (top to bottom):\n\n"
        << "| class | > 1 px | share |\n|---|---|---|\n";
     for (const RealErrorClass& c : r.error_cascade) {
       md << "| " << c.name << " | " << c.over_1px << " | "

@@ -72,6 +72,7 @@ struct RealPrimitiveRow {
   // of the known disparities [px] and whether an unknown (occluded) ground-truth pixel is there.
   double gt_spread = 0;
   bool gt_unknown_near = false;
+  double gt_lo_near = 0, gt_hi_near = 0;  // the smallest / largest known disparity there (0: none)
 };
 
 // One row of the error analysis of ours (report.md "Error analysis"): the scored primitives of a class
@@ -110,6 +111,10 @@ struct RealPairResult {
   // off assigned to the first class that applies, in that order, with "1-2 px" (sub-pixel) before
   // the two candidate classes.
   std::vector<RealErrorClass> error_classes, error_cascade;
+  // Of the primitives at a discontinuity more than 1 px off: how many lie within the range of the known
+  // ground truth around them, ±1 px (the disparity of the other side of the boundary, or between):
+  // ours, and SGBM at its valid pixels of that class.
+  int disc_over_1px_in_range = 0, sgbm_disc_over_1px = 0, sgbm_disc_over_1px_in_range = 0;
   const RealMethodScore* Find(const std::string& method, const std::string& population) const;
 };
 

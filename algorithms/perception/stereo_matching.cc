@@ -22,11 +22,12 @@ namespace {
 // round(y), which are the same rows in both images).
 class PatchCue {
  public:
-  PatchCue(const StereoImages& im, int radius) : r_(radius), n_(2 * radius + 1) {
+  // with_scan: also the right image's integral images, which only DistanceAtColumn (the row scan) reads.
+  PatchCue(const StereoImages& im, int radius, bool with_scan = true) : r_(radius), n_(2 * radius + 1) {
     if (radius <= 0 || im.left.empty() || im.right.empty()) return;
     im.left.convertTo(l_, CV_32F);
     im.right.convertTo(r32_, CV_32F);
-    cv::integral(r32_, rsum_, rsq_, CV_64F, CV_64F);
+    if (with_scan) cv::integral(r32_, rsum_, rsq_, CV_64F, CV_64F);
     ok_ = true;
   }
   // (1 − ZNCC) / 2 of a left window against the right window centred at the INTEGER column x on row
@@ -354,7 +355,7 @@ StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vecto
 
 void RefineSubpixel(const std::vector<Primitive2D>& left, const StereoMatchParams& p, const StereoImages& images,
                     const std::vector<int>& which, StereoMatches* m) {
-  PatchCue patch(images, p.patch_radius);
+  PatchCue patch(images, p.patch_radius, /*with_scan=*/false);
   if (!patch.ok()) return;
   std::vector<float> lwin;
   std::vector<uint8_t> lside;
@@ -609,7 +610,7 @@ int ContourDisparityVote(const std::vector<Primitive2D>& left, const std::vector
   std::vector<double> votes;
   std::vector<int> refine;
   int changed = 0;
-  PatchCue patch(p.vote_search ? images : StereoImages{}, p.patch_radius);
+  PatchCue patch(p.vote_search ? images : StereoImages{}, p.patch_radius, /*with_scan=*/false);
   std::vector<float> lwin;
   std::vector<uint8_t> lside;
   std::vector<std::pair<int, StereoHypothesis>> added;  // (left, hypothesis) found by vote_search
@@ -652,38 +653,45 @@ int ContourDisparityVote(const std::vector<Primitive2D>& left, const std::vector
   }
   m->best = next;
   if (!added.empty()) {
-    // Insert each found hypothesis into its left primitive's range (kept in ascending d_m) and make
-    // it the best; every other index shifts.
-    std::vector<std::vector<StereoHypothesis>> extra(nl);
-    for (auto& a : added) extra[a.first].push_back(a.second);
-    StereoMatches out;
-    out.first.assign(nl + 1, 0);
-    out.best.assign(nl, -1);
-    std::vector<int> old_to_new(m->hypotheses.size(), -1);
-    std::vector<int> refine_new;
-    for (int i = 0; i < nl; ++i) {
-      int e = 0;
-      const int n_old = m->first[i + 1] - m->first[i];
-      int h = m->first[i];
-      while (h < m->first[i + 1] || e < static_cast<int>(extra[i].size())) {
-        const bool take_extra = e < static_cast<int>(extra[i].size()) &&
-                                (h >= m->first[i + 1] || extra[i][e].distance < m->hypotheses[h].distance);
-        if (take_extra) {
-          out.best[i] = static_cast<int>(out.hypotheses.size());
-          refine_new.push_back(out.best[i]);
-          out.hypotheses.push_back(extra[i][e++]);
-        } else {
-          old_to_new[h] = static_cast<int>(out.hypotheses.size());
-          out.hypotheses.push_back(m->hypotheses[h++]);
+    // Insert each found hypothesis (at most one per left primitive) into its primitive's range, kept
+    // in ascending d_m, and make it the best: in place, merging from the back (a new vector of all
+    // hypotheses per frame made the next frame's matching markedly slower: allocator churn).
+    std::vector<int> extra_of(nl, -1);
+    for (size_t k = 0; k < added.size(); ++k) extra_of[added[k].first] = static_cast<int>(k);
+    std::vector<char> picked(nl, 0);
+    for (int h : refine) picked[m->hypotheses[h].left] = 1;
+    const int H = static_cast<int>(m->hypotheses.size()), E = static_cast<int>(added.size());
+    m->hypotheses.resize(H + E);
+    int shift = E;  // extras at primitives <= i, while walking i downwards
+    for (int i = nl - 1; i >= 0; --i) {
+      const int f0 = m->first[i], f1 = m->first[i + 1];
+      if (extra_of[i] < 0) {
+        if (shift > 0) {
+          for (int h = f1 - 1; h >= f0; --h) m->hypotheses[h + shift] = m->hypotheses[h];
+          if (m->best[i] >= 0) m->best[i] += shift;
         }
+      } else {
+        const StereoHypothesis& x = added[extra_of[i]].second;
+        int w = f1 + shift - 1, h = f1 - 1;
+        bool placed = false;
+        while (w >= f0 + shift - 1 && w >= 0) {
+          if (!placed && (h < f0 || !(x.distance < m->hypotheses[h].distance))) {
+            m->hypotheses[w] = x;
+            m->best[i] = w;
+            placed = true;
+          } else {
+            m->hypotheses[w] = m->hypotheses[h--];
+          }
+          if (h < f0 && placed) break;
+          --w;
+        }
+        --shift;
       }
-      (void)n_old;
-      out.first[i + 1] = static_cast<int>(out.hypotheses.size());
-      if (extra[i].empty() && m->best[i] >= 0) out.best[i] = old_to_new[m->best[i]];
+      m->first[i + 1] = f1 + shift + (extra_of[i] >= 0 ? 1 : 0);
     }
-    for (int& r : refine) r = old_to_new[r];
-    refine.insert(refine.end(), refine_new.begin(), refine_new.end());
-    *m = std::move(out);
+    refine.clear();
+    for (int i = 0; i < nl; ++i)
+      if ((picked[i] || extra_of[i] >= 0) && m->best[i] >= 0) refine.push_back(m->best[i]);
   }
   if (p.subpixel_refine && !refine.empty()) RefineSubpixel(left, p, images, refine, m);
   return changed;

@@ -68,7 +68,7 @@ struct StereoMatchParams {
   // and the parabola through the smallest interior sample and its neighbours (x* may move by up to
   // reach − 1 + subpixel_max px); with subpixel_sides the cost is that of one part of the window
   // throughout (the whole or a half, as the patch cue's patch_sides: the part best at x*).
-  int subpixel_reach = 1;
+  int subpixel_reach = 2;  // README D36: 1 (the parabola through x* ± 1 only) until 2026-12-24
   bool subpixel_sides = false;
   // Disparity vote along the left contours (ContourDisparityVote; README D36). The consensus of a
   // left primitive is the disparity that most of its matched linked neighbours agree on (within
@@ -76,7 +76,7 @@ struct StereoMatchParams {
   // that disagrees takes its best hypothesis within vote_tolerance of the consensus (through the
   // patch gate), or is dropped (vote_drop); an unmatched one with such a hypothesis is matched
   // (vote_rescue).
-  bool contour_vote = false;
+  bool contour_vote = true;
   double vote_tolerance = 1.5;  // [px]
   int vote_min_support = 2;
   bool vote_drop = true;
@@ -84,7 +84,7 @@ struct StereoMatchParams {
   // Before dropping (or leaving unmatched) a primitive without a hypothesis near the consensus: scan
   // the patch cost over the columns within vote_tolerance of the consensus and add its minimum as a
   // hypothesis (with the nearest right primitive, as the patch search) if it passes the patch gate.
-  bool vote_search = false;
+  bool vote_search = true;
   void ValidateOrThrow() const;  // throws std::invalid_argument naming StereoMatchParams.<field>
 };
 

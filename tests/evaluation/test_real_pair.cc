@@ -79,12 +79,14 @@ TEST_CASE("real pair: the opencv-doc Aloe pair scored against its ground-truth d
   INFO("ours: matched " << ours->matched << "/" << ours->left_primitives << ", median " << ours->median_abs
                         << " px, >1 px " << ours->over_1px << ", >2 px " << ours->over_2px << "; SGBM >1 px "
                         << sgbm->over_1px);
-  // Bounds the current front end reaches on this pair (README figures), with some margin.
+  // Bounds the current front end reaches on this pair (README figures: 80.5 % matched, median
+  // 0.252 px, 22.8 % > 1 px, 20.8 % > 2 px, 18.7 % > 1 px at SGBM's valid pixels), with some margin.
   CHECK(ours->scored > 0.7 * ours->left_primitives);
-  CHECK(static_cast<double>(ours->matched) / ours->left_primitives >= 0.78);
-  CHECK(ours->median_abs < 0.4);
-  CHECK(ours->over_1px < 0.34);
-  CHECK(ours->over_2px < 0.28);
+  CHECK(static_cast<double>(ours->matched) / ours->left_primitives >= 0.79);
+  CHECK(ours->median_abs < 0.3);
+  CHECK(ours->over_1px < 0.25);
+  CHECK(ours->over_2px < 0.23);
+  CHECK(r.ours_over_1px_sgbm_valid < 0.21);
   const tb::RealMethodScore* nonh = r.Find("ours", "non-horizontal");
   REQUIRE(nonh);
   CHECK(nonh->over_1px <= ours->over_1px + 0.02);
@@ -115,6 +117,36 @@ TEST_CASE("real pair: the opencv-doc Aloe pair scored against its ground-truth d
   INFO("wrong " << r.wrong << ": no correct candidate " << r.wrong_no_correct_candidate << ", correct not chosen "
                 << r.wrong_correct_not_chosen);
   CHECK(r.wrong_no_correct_candidate > 0);  // the known state of this pair (docs/primitives_stereo.md)
+
+  // The error analysis recounts the same primitives: the cascade assigns every one more than 1 px
+  // off to exactly one class; the two candidate classes split the scored ones; the rows' ground-truth
+  // neighbourhoods give the discontinuity class.
+  REQUIRE(r.error_classes.size() == 6);
+  REQUIRE(r.error_cascade.size() == 6);
+  int cascade = 0;
+  for (const tb::RealErrorClass& c : r.error_cascade) cascade += c.over_1px;
+  CHECK(cascade == r.wrong);
+  CHECK(r.error_classes[3].scored + r.error_classes[4].scored == scored);
+  CHECK(r.error_classes[3].over_1px == r.wrong_no_correct_candidate);
+  CHECK(r.error_classes[2].scored == sgbm->invalid);
+  CHECK(r.error_classes[2].sgbm_valid == 0);
+  int disc = 0, disc_wrong = 0;
+  for (const tb::RealPrimitiveRow& p : r.rows) {
+    if (std::isnan(p.ours) || !(p.gt > 0)) continue;
+    if (p.gt_spread > 2.0 || p.gt_unknown_near) {
+      ++disc;
+      disc_wrong += std::abs(p.ours - p.gt) > 1.0;
+    }
+  }
+  CHECK(disc == r.error_classes[1].scored);
+  CHECK(disc_wrong == r.error_classes[1].over_1px);
+  // Where this pair's errors are (docs/primitives_stereo.md §Real pair: error analysis): most of them
+  // at ground-truth discontinuities, and away from them, from near-horizontal contours and from
+  // SGBM's invalid pixels, ours is within 1 px at >= 93 % of the primitives.
+  CHECK(r.error_classes[1].over_1px > r.wrong / 2);
+  const tb::RealErrorClass& clean = r.error_classes[5];
+  REQUIRE(clean.scored > 1000);
+  CHECK(clean.over_1px < 0.07 * clean.scored);
 }
 
 TEST_CASE("real pair: report files, and bad input names the file and writes nothing", "[real]") {
