@@ -159,7 +159,8 @@ StereoPerception StereoFrontEnd::ProcessScale(ScaleExtractors& ex, const cv::Mat
   std::vector<int> before_filter;
   if (params_.hypotheses.max_hypotheses > 1) before_filter = out.matches.best;
   FilterMatches(out.left, out.right, params_.matching, images, &out.matches);
-  ContourDisparityVote(out.left, out.right, out.left_groups.neighbours, params_.matching, images, &out.matches);
+  ContourDisparityVote(out.left, out.right, out.left_groups.neighbours, params_.matching, images, &out.matches,
+                       params_.hypotheses.max_hypotheses > 1 ? &before_filter : nullptr);
   const auto t5b = Clock::now();
   out.primitives = ReconstructPrimitives(out.left, out.right, out.matches, calibration_, params_.reconstruction);
   const auto t6 = Clock::now();

@@ -598,7 +598,7 @@ bool VoteSearch(const Primitive2D& l, const std::vector<Primitive2D>& right, con
 
 int ContourDisparityVote(const std::vector<Primitive2D>& left, const std::vector<Primitive2D>& right,
                          const std::vector<std::vector<int>>& neighbours, const StereoMatchParams& p,
-                         const StereoImages& images, StereoMatches* m) {
+                         const StereoImages& images, StereoMatches* m, std::vector<int>* indices) {
   p.ValidateOrThrow();
   if (!p.contour_vote) return 0;
   const int nl = static_cast<int>(m->best.size());
@@ -661,6 +661,18 @@ int ContourDisparityVote(const std::vector<Primitive2D>& left, const std::vector
     std::vector<char> picked(nl, 0);
     for (int h : refine) picked[m->hypotheses[h].left] = 1;
     const int H = static_cast<int>(m->hypotheses.size()), E = static_cast<int>(added.size());
+    // The caller's indices as (left primitive, rank in its range), to be placed again below.
+    std::vector<std::pair<int, int>> keep;
+    if (indices) {
+      for (int h : *indices) {
+        if (h < 0 || h >= H) {
+          keep.emplace_back(-1, -1);
+        } else {
+          const int i = m->hypotheses[h].left;
+          keep.emplace_back(i, h - m->first[i]);
+        }
+      }
+    }
     m->hypotheses.resize(H + E);
     int shift = E;  // extras at primitives <= i, while walking i downwards
     for (int i = nl - 1; i >= 0; --i) {
@@ -692,6 +704,15 @@ int ContourDisparityVote(const std::vector<Primitive2D>& left, const std::vector
     refine.clear();
     for (int i = 0; i < nl; ++i)
       if ((picked[i] || extra_of[i] >= 0) && m->best[i] >= 0) refine.push_back(m->best[i]);
+    if (indices) {
+      for (size_t k = 0; k < keep.size(); ++k) {
+        const auto [i, r] = keep[k];
+        if (i < 0) continue;
+        // The added hypothesis (the best of i, if i has one) sits at rank m->best[i] − first[i].
+        const int at = extra_of[i] >= 0 ? m->best[i] - m->first[i] : (1 << 30);
+        (*indices)[k] = m->first[i] + r + (r >= at ? 1 : 0);
+      }
+    }
   }
   if (p.subpixel_refine && !refine.empty()) RefineSubpixel(left, p, images, refine, m);
   return changed;

@@ -155,10 +155,13 @@ int FilterMatches(const std::vector<Primitive2D>& left, const std::vector<Primit
 // come from the matches as they are on entry (Jacobi: the order of the primitives does not matter);
 // a re-selected hypothesis is sub-pixel refined (with images). Nothing when contour_vote is off.
 // Returns the number of left primitives whose match changed (re-selected, dropped or rescued).
-// `right` (the right primitives) is needed by vote_search only (may be empty otherwise).
+// `right` (the right primitives) is needed by vote_search only (may be empty otherwise). A hypothesis
+// vote_search adds is inserted into its primitive's range, which shifts later indices: `indices`
+// (optional, e.g. `best` as it was before FilterMatches) are hypothesis indices (or −1) the caller
+// keeps, remapped to the new ones.
 int ContourDisparityVote(const std::vector<Primitive2D>& left, const std::vector<Primitive2D>& right,
                          const std::vector<std::vector<int>>& neighbours, const StereoMatchParams& params,
-                         const StereoImages& images, StereoMatches* matches);
+                         const StereoImages& images, StereoMatches* matches, std::vector<int>* indices = nullptr);
 
 // Per left primitive: its alternatives (hypothesis indices, rank 1 first) by the rule of
 // MultiHypothesisParams; all empty when max_hypotheses = 1. before_filter: `best` as it was before

@@ -212,8 +212,15 @@ TEST_CASE(
   p.contour_vote = true;
   p.vote_search = true;
   p.vote_tolerance = 1.5;
-  CHECK(ContourDisparityVote(L, R, nb, p, im, &m) == 1);
+  // Indices the caller keeps (as the front end keeps `best` before FilterMatches for the multiple
+  // hypotheses) follow the insertion: the wrong hypothesis of primitive 2 and primitive 3's.
+  std::vector<int> kept = {2, 3, -1};
+  CHECK(ContourDisparityVote(L, R, nb, p, im, &m, &kept) == 1);
   CheckInvariants(m, 5);
+  CHECK(m.hypotheses[kept[0]].disparity == Approx(51.0));
+  CHECK(m.hypotheses[kept[0]].left == 2);
+  CHECK(m.hypotheses[kept[1]].left == 3);
+  CHECK(kept[2] == -1);
   REQUIRE(m.best[2] >= 0);
   const StereoHypothesis& h = m.hypotheses[m.best[2]];
   CHECK(h.from_patch_search);
