@@ -430,6 +430,8 @@ class PerceptionReportCommand final : public Command {
     sub->add_option("--runs", real.runs, "Timing runs on one thread (real pair)")->capture_default_str();
     sub->add_flag("--scale-table", real.scale_table,
                   "Real pair: also score scales 1, 2, 3 and all three, accuracy beside time (real_scales.csv)");
+    sub->add_flag("--own-disparity-range", own_range,
+                  "Real pair: keep the front end's own disparity range instead of BM/SGBM's [0, n)");
     sub->add_option("--param", fe_params, "Front-end parameter KEY=VALUE (repeatable; see real_pair_report.h)");
   }
   int Run() override {
@@ -439,6 +441,7 @@ class PerceptionReportCommand final : public Command {
       real.left_image = real_pair[0];
       real.right_image = real_pair[1];
       real.out_dir = prep.out_dir;
+      real.same_disparity_range = !own_range;
       return tb::RunRealPairReport(real);
     }
     if (!real.calibration_file.empty() || !real.gt_disparity.empty() || real.scale_table) {
@@ -470,6 +473,7 @@ class PerceptionReportCommand final : public Command {
   tb::RealPairOptions real;
   std::vector<std::string> real_pair;
   std::vector<std::string> fe_params;
+  bool own_range = false;
 };
 
 class ExperimentCommand final : public Command {
