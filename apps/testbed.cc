@@ -69,6 +69,7 @@ std::vector<tb::CampaignInfo> DefaultCampaigns(tb::ResultsStore& store) {
     if (it == latest.end() || it->second.id < c.id) latest[c.scenario_hash] = c;
   }
   std::vector<tb::CampaignInfo> out;
+  out.reserve(latest.size());
   for (auto& [h, c] : latest) out.push_back(c);
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
   return out;
@@ -175,6 +176,7 @@ class RunCommand final : public Command {
     if (!no_report) {
       tb::ResultsStore store = tb::ResultsStore::Open(run_opts.db_path);
       std::vector<tb::CampaignInfo> infos;
+      infos.reserve(ids.size());
       for (int64_t id : ids) infos.push_back(*store.FindCampaign(id));
       Report(store, infos, run_report);
     }
@@ -597,9 +599,7 @@ class BirthCommand final : public Command {
   int birth_hypotheses = 1;
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   tb::RegisterOracleGraspSource();  // generator "ega_oracle": the reflex on ground-truth primitives
   CLI::App app{"Headless grasp testbed: scripted grasp campaigns on MuJoCo scenes, success-rate tables."};
   app.require_subcommand(1);
@@ -622,13 +622,22 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
 
-  try {
-    for (const std::unique_ptr<Command>& c : commands) {
-      if (c->parsed()) return c->Run();
-    }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+  for (const std::unique_ptr<Command>& c : commands) {
+    if (c->parsed()) return c->Run();
   }
   return 0;
+}
+
+}  // namespace
+
+// A command's error (and any other exception) is reported, exit status 1.
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "error: unknown exception\n");
+  }
+  return 1;
 }

@@ -6,6 +6,7 @@
 // Usage: bench_tactile_driver [scene.xml] [steps]   (defaults: models/scenes/cup.xml, 20000)
 #include <algorithm>
 #include <chrono>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -58,7 +59,8 @@ Sample RunOnce(const std::string& scene, const std::string& preset, int steps) {
     if (m->jnt_type[j] == mjJNT_FREE && std::string(mj_id2name(m, mjOBJ_BODY, b)) != "gripper_mount") body = b;
   }
   const mjData* d = world->data();
-  const tb::Vec3 p(d->xpos[3 * body], d->xpos[3 * body + 1], d->xpos[3 * body + 2] + 0.05);
+  const mjtNum* xpos = d->xpos + 3 * static_cast<std::ptrdiff_t>(body);
+  const tb::Vec3 p(xpos[0], xpos[1], xpos[2] + 0.05);
   tb::Guard free;
   free.max_force = 0;
   free.max_touch = 0;

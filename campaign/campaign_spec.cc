@@ -115,7 +115,7 @@ class MapView {
     for (auto it = node.begin(); it != node.end(); ++it) {
       const YAML::Node key = it->first;
       if (!key.IsScalar()) r.Expected(key, node, path_, "a plain key");
-      const std::string name = key.Scalar();
+      const std::string& name = key.Scalar();
       if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
         std::string msg = "unknown key '" + name + "'";
         std::string best;

@@ -106,7 +106,10 @@ EgaSourceParams EgaSourceParams::FromParams(const std::map<std::string, std::str
   for (const auto& [key, value] : params) {
     if (!kKeys.count(key)) {
       std::string allowed;
-      for (const std::string& k : kKeys) allowed += (allowed.empty() ? "" : ", ") + k;
+      for (const std::string& k : kKeys) {
+        if (!allowed.empty()) allowed += ", ";
+        allowed += k;
+      }
       throw std::runtime_error(where + ": generator.params." + key +
                                ": unknown parameter of the ega generator; allowed: " + allowed);
     }

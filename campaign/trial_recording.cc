@@ -253,6 +253,7 @@ std::vector<TrialReplay> ReplayRecording(const std::string& dir) {
   std::sort(trials.begin(), trials.end());
   if (trials.empty()) throw std::runtime_error(dir + ": no trial_* folders: not a recording");
   std::vector<TrialReplay> out;
+  out.reserve(trials.size());
   for (const std::string& t : trials) out.push_back(ReplayTrial(t, scenario));
   return out;
 }

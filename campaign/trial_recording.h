@@ -43,6 +43,9 @@ void WriteRecordingHeader(const std::string& dir, const Scenario& scenario);
 // The trial folder of trial `index` under DIR.
 std::string TrialRecordingDir(const std::string& dir, int index);
 
+// bugprone-exception-escape flags its implicit move: the throw the check sees is inside nlohmann::json's
+// own noexcept move (a struct with just a json member gets the same finding).
+// NOLINTNEXTLINE(bugprone-exception-escape): see above
 struct TrialReplay {
   std::string dir;
   int trial_index = -1;

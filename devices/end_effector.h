@@ -24,7 +24,7 @@ struct EndEffectorState {
 
 class EndEffector : public Component {
  public:
-  EndEffector(std::string name, SafetyLimits limits) : Component(std::move(name)), limits_(limits) {}
+  EndEffector(std::string name, SafetyLimits limits) : Component(std::move(name)), limits_(std::move(limits)) {}
 
   Status WriteSetpoint(const Pose& X_WE);
   Result<EndEffectorState> Read();

@@ -35,7 +35,7 @@ struct GripperInfo {
 
 class Gripper : public Component {
  public:
-  Gripper(std::string name, SafetyLimits limits) : Component(std::move(name)), limits_(limits) {}
+  Gripper(std::string name, SafetyLimits limits) : Component(std::move(name)), limits_(std::move(limits)) {}
 
   // Validates against the device range and the safety limits; nothing is sent on failure.
   Status Command(const GripperCommand& cmd);

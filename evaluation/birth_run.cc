@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -244,7 +245,7 @@ class BirthReferee : public objectbirth::BirthObserver {
       // boundary whose nearer side is a curved geom (or, for the polygonal cup, a wall segment: a
       // box less than 1 cm wide in both horizontal axes).
       const int type = m_->geom_type[c.geom];
-      const double* sz = m_->geom_size + 3 * c.geom;
+      const double* sz = m_->geom_size + 3 * static_cast<std::ptrdiff_t>(c.geom);
       const bool curved = type == mjGEOM_CYLINDER || type == mjGEOM_ELLIPSOID || type == mjGEOM_SPHERE ||
                           type == mjGEOM_CAPSULE ||
                           (type == mjGEOM_BOX && std::min(sz[0], sz[1]) < 0.005 && sz[2] > 0.02);
@@ -386,10 +387,12 @@ double BodySurfaceDistance(const mjModel* m, const mjData* d, int body, const Ei
   double best = std::numeric_limits<double>::infinity();
   for (int g = 0; g < m->ngeom; ++g) {
     if (m->geom_bodyid[g] != body || m->geom_group[g] > 2) continue;
-    const Eigen::Vector3d x(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1], d->geom_xpos[3 * g + 2]);
+    const mjtNum* xpos = d->geom_xpos + 3 * static_cast<std::ptrdiff_t>(g);
+    const Eigen::Vector3d x(xpos[0], xpos[1], xpos[2]);
     Eigen::Matrix3d R;
     for (int i = 0; i < 9; ++i) R(i / 3, i % 3) = d->geom_xmat[9 * g + i];
-    best = std::min(best, GeomSurfaceDistance(m->geom_type[g], m->geom_size + 3 * g, R.transpose() * (p_W - x)));
+    best = std::min(best, GeomSurfaceDistance(m->geom_type[g], m->geom_size + 3 * static_cast<std::ptrdiff_t>(g),
+                                              R.transpose() * (p_W - x)));
   }
   return best;
 }

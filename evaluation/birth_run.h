@@ -30,6 +30,7 @@ struct BirthFrameScore {
 };
 
 // One grasp of the layout and its birth phase (ran = false: no birth phase; outcome and error say why).
+// NOLINTNEXTLINE(bugprone-exception-escape): implicit move; the throw is inside nlohmann::json's noexcept move
 struct BirthRun {
   std::string grasp, target, outcome, error;
   bool calibrated = false;  // hand-eye estimated

@@ -181,6 +181,7 @@ EdgeTruth::Match EdgeTruth::Nearest(cv::Point2d p) const {
   });
   auto points = [&](const std::vector<int>& ids) {
     std::vector<Eigen::Vector2d> v;
+    v.reserve(ids.size());
     for (int i : ids) v.emplace_back(cracks_[i].p.x, cracks_[i].p.y);
     return v;
   };

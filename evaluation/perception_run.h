@@ -176,11 +176,13 @@ struct Pool {
       if (population == 0 || nonh[i]) idx.push_back(i);
     auto pick = [&](const std::vector<double>& v) {
       std::vector<double> o;
+      o.reserve(idx.size());
       for (size_t i : idx) o.push_back(v[i]);
       return o;
     };
     auto pickc = [&](const std::vector<char>& v) {
       std::vector<char> o;
+      o.reserve(idx.size());
       for (size_t i : idx) o.push_back(v[i]);
       return o;
     };

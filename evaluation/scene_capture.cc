@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <filesystem>
 #include <stdexcept>
 
@@ -14,7 +15,7 @@ std::string ResolveScenePath(const std::string& scene) {
   if (std::filesystem::is_regular_file(scene)) return scene;
   std::string name = scene;
   if (name.size() < 4 || name.substr(name.size() - 4) != ".xml") name += ".xml";
-  const std::string in_tree = std::string(TB_SOURCE_DIR) + "/models/scenes/" + name;
+  std::string in_tree = std::string(TB_SOURCE_DIR) + "/models/scenes/" + name;
   if (std::filesystem::is_regular_file(in_tree)) return in_tree;
   throw std::runtime_error(scene + ": scene file does not exist (nor " + in_tree + ")");
 }
@@ -25,7 +26,8 @@ SceneCapturer::SceneCapturer(const std::string& scene_path, const SimStereoCamer
   world_ = SimWorld::Load(scene_path);
   randomise_ = randomise.empty() ? DefaultRandomisation(*world_) : std::move(randomise);
   layout_ = std::make_unique<LayoutRandomiser>(world_.get(), randomise_);
-  original_rgba_.assign(world_->model()->geom_rgba, world_->model()->geom_rgba + 4 * world_->model()->ngeom);
+  original_rgba_.assign(world_->model()->geom_rgba,
+                        world_->model()->geom_rgba + 4 * static_cast<std::ptrdiff_t>(world_->model()->ngeom));
   camera_ = std::make_unique<SimStereoCamera>(*world_, camera);
   if (Status s = camera_->Configure(); !s.ok()) throw std::runtime_error(scene_path + ": camera: " + s.ToString());
   if (Status s = camera_->Activate(); !s.ok()) throw std::runtime_error(scene_path + ": camera: " + s.ToString());
@@ -73,14 +75,15 @@ SceneCapture SceneCapturer::Capture(std::optional<uint64_t> layout_seed, double 
   out.layout = nlohmann::json::array();
   for (const ObjectRandomisation& r : randomise_) {
     const int b = mj_name2id(m, mjOBJ_BODY, r.body.c_str());
-    const double* p = d->xpos + 3 * b;
-    const double* q = d->xquat + 4 * b;
+    const double* p = d->xpos + 3 * static_cast<std::ptrdiff_t>(b);
+    const double* q = d->xquat + 4 * static_cast<std::ptrdiff_t>(b);
     // Yaw of the body's x axis about world z.
     const double yaw = std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
     nlohmann::json e = {{"body", r.body}, {"x", p[0]}, {"y", p[1]}, {"z", p[2]}, {"yaw", yaw}};
     for (int g = 0; g < m->ngeom; ++g) {
       if (m->geom_bodyid[g] != b) continue;
-      e["rgb"] = {m->geom_rgba[4 * g], m->geom_rgba[4 * g + 1], m->geom_rgba[4 * g + 2]};
+      const float* rgba = m->geom_rgba + 4 * static_cast<std::ptrdiff_t>(g);
+      e["rgb"] = {rgba[0], rgba[1], rgba[2]};
       break;
     }
     out.layout.push_back(e);

@@ -27,6 +27,7 @@ namespace tb {
 
 class LayoutRandomiser;
 
+// NOLINTNEXTLINE(bugprone-exception-escape): implicit move; the throw is inside nlohmann::json's noexcept move
 struct SceneCapture {
   StereoFrame frame;             // rectified BGR pair (the sim rig is parallel: raw = rectified)
   StereoTruth truth;             // empty Mats unless asked for

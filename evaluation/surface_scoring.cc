@@ -44,7 +44,7 @@ std::vector<MonoTruth> MonoTruths(const surfaces::SurfacePrediction& prediction,
     t.X = X;
     const int x = static_cast<int>(std::lround(p.x)), y = static_cast<int>(std::lround(p.y));
     if (x >= 0 && y >= 0 && x < normals.cols && y < normals.rows) {
-      const cv::Vec3f nv = normals.at<cv::Vec3f>(y, x);
+      const cv::Vec3f& nv = normals.at<cv::Vec3f>(y, x);
       t.n = Eigen::Vector3d(nv[0], nv[1], nv[2]);
       t.body = truth.body_left.at<int>(y, x);
     }

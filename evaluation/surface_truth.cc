@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 namespace tb {
@@ -10,7 +11,7 @@ namespace {
 // Face index of point p (geom frame) on geom g: box → 2·axis + (positive side), cylinder → 0 side,
 // 1 top, 2 bottom; others 0.
 int FaceOf(const mjModel* m, int g, const Eigen::Vector3d& p) {
-  const double* s = m->geom_size + 3 * g;
+  const double* s = m->geom_size + 3 * static_cast<std::ptrdiff_t>(g);
   switch (m->geom_type[g]) {
     case mjGEOM_BOX: {
       int k = 0;
@@ -44,11 +45,12 @@ cv::Mat SurfaceNormals(const mjModel* m, const mjData* d, const cv::Mat& depth, 
       if (!std::isfinite(z) || g < 0 || g >= m->ngeom) continue;
       const cv::Vec3d r = Kinv * cv::Vec3d(u, v, 1.0);
       const Eigen::Vector3d P_W = X_WC * Eigen::Vector3d(r[0] * z, r[1] * z, z);
-      const Eigen::Map<const Eigen::Vector3d> c(d->geom_xpos + 3 * g);
+      const Eigen::Map<const Eigen::Vector3d> c(d->geom_xpos + 3 * static_cast<std::ptrdiff_t>(g));
       // geom_xmat is row-major: columns are the geom's axes in the world.
-      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->geom_xmat + 9 * g);
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->geom_xmat +
+                                                                             9 * static_cast<std::ptrdiff_t>(g));
       const Eigen::Vector3d p = R.transpose() * (P_W - c);
-      const double* s = m->geom_size + 3 * g;
+      const double* s = m->geom_size + 3 * static_cast<std::ptrdiff_t>(g);
       if (surface_class) surface_class->at<int>(v, u) = 8 * g + FaceOf(m, g, p);
       Eigen::Vector3d n = Eigen::Vector3d::Zero();
       switch (m->geom_type[g]) {
@@ -98,10 +100,10 @@ cv::Mat SurfaceNormals(const mjModel* m, const mjData* d, const cv::Mat& depth, 
 std::vector<cv::Vec3f> EffectiveGeomColours(const mjModel* m) {
   std::vector<cv::Vec3f> out(static_cast<size_t>(m->ngeom));
   for (int g = 0; g < m->ngeom; ++g) {
-    const float* rgba = m->geom_rgba + 4 * g;
+    const float* rgba = m->geom_rgba + 4 * static_cast<std::ptrdiff_t>(g);
     const bool default_rgba = rgba[0] == 0.5f && rgba[1] == 0.5f && rgba[2] == 0.5f && rgba[3] == 1.0f;
     const int mat = m->geom_matid[g];
-    const float* c = (mat >= 0 && default_rgba) ? m->mat_rgba + 4 * mat : rgba;
+    const float* c = (mat >= 0 && default_rgba) ? m->mat_rgba + 4 * static_cast<std::ptrdiff_t>(mat) : rgba;
     out[g] = cv::Vec3f(c[0], c[1], c[2]);
   }
   return out;
@@ -123,9 +125,10 @@ int BoundaryRefiner::Class(cv::Point2d px, Eigen::Vector3d* X_C) const {
   if (t < 0 || g < 0) return -1;
   const Eigen::Vector3d P_W = origin + t * dir;
   if (X_C) *X_C = X_WC_.inverse() * P_W;
-  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d_->geom_xmat + 9 * g);
-  const Eigen::Vector3d p =
-      R.transpose() * (P_W - Eigen::Vector3d(d_->geom_xpos[3 * g], d_->geom_xpos[3 * g + 1], d_->geom_xpos[3 * g + 2]));
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d_->geom_xmat +
+                                                                         9 * static_cast<std::ptrdiff_t>(g));
+  const mjtNum* xpos = d_->geom_xpos + 3 * static_cast<std::ptrdiff_t>(g);
+  const Eigen::Vector3d p = R.transpose() * (P_W - Eigen::Vector3d(xpos[0], xpos[1], xpos[2]));
   return 8 * g + FaceOf(m_, g, p);
 }
 

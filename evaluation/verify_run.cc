@@ -39,7 +39,7 @@ Eigen::Isometry3d ProbeTipInTcp() {
 // The probe gripper's collision boxes in the TCP frame (models/gripper/gripper_probe.xml, jaws 30 mm open):
 // the palm, the two fingers with their pads, the stalk and the cap (the last two lead the approach).
 std::vector<surfaces::ToolBox> ProbeToolBoxes() {
-  auto box = [](const char* name, Eigen::Vector3d c, Eigen::Vector3d h, bool sensor) {
+  auto box = [](const char* name, const Eigen::Vector3d& c, const Eigen::Vector3d& h, bool sensor) {
     surfaces::ToolBox b;
     b.name = name;
     b.centre = c;
@@ -155,13 +155,16 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
       // Clearance: grid steps (4-neighbour BFS) from each member to the nearest cell not on this surface.
       std::vector<Eigen::Vector3d> pts;
       std::vector<int> clearance;
-      std::vector<int> dist(static_cast<size_t>(grid.rows * grid.cols), -1);
+      const auto cell = [&grid](int r, int c) {
+        return static_cast<size_t>(r) * static_cast<size_t>(grid.cols) + static_cast<size_t>(c);
+      };
+      std::vector<int> dist(static_cast<size_t>(grid.rows) * static_cast<size_t>(grid.cols), -1);
       std::vector<int> queue;
       for (int r = 0; r < grid.rows; ++r)
         for (int c = 0; c < grid.cols; ++c) {
           const int j = grid.at(r, c);
           if (j < 0 || run.prediction.monos[static_cast<size_t>(j)].surface != id) {
-            dist[static_cast<size_t>(r * grid.cols + c)] = 0;
+            dist[cell(r, c)] = 0;
             queue.push_back(r * grid.cols + c);
           }
         }
@@ -171,7 +174,7 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
         for (const auto& d : nb) {
           const int rr = r + d[0], cc = c + d[1];
           if (rr < 0 || cc < 0 || rr >= grid.rows || cc >= grid.cols) continue;
-          int& v = dist[static_cast<size_t>(rr * grid.cols + cc)];
+          int& v = dist[cell(rr, cc)];
           if (v >= 0) continue;
           v = dist[static_cast<size_t>(queue[q])] + 1;
           queue.push_back(rr * grid.cols + cc);
@@ -180,7 +183,7 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
       for (int m : s.members) {
         const surfaces::Mono3D& o = run.prediction.monos[static_cast<size_t>(m)];
         pts.push_back(X_WC * o.X);
-        clearance.push_back(dist[static_cast<size_t>(o.mono.row * grid.cols + o.mono.col)]);
+        clearance.push_back(dist[cell(o.mono.row, o.mono.col)]);
       }
       surfaces::SurfaceToProbe t;
       t.id = id;

@@ -1,6 +1,7 @@
 #include "experiments/experiment_common.h"
 
 #include <cmath>
+#include <cstddef>
 #include <filesystem>
 #include <iostream>
 #include <numeric>
@@ -22,12 +23,15 @@ PadFrame PadFrameOf(TactileRig& rig, int tip) {
   const mjData* d = w.data();
   const mjModel* m = w.model();
   PadFrame f;
-  f.origin = Eigen::Vector3d(d->site_xpos[3 * site], d->site_xpos[3 * site + 1], d->site_xpos[3 * site + 2]);
-  f.R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
+  const mjtNum* site_xpos = d->site_xpos + 3 * static_cast<std::ptrdiff_t>(site);
+  f.origin = Eigen::Vector3d(site_xpos[0], site_xpos[1], site_xpos[2]);
+  f.R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat +
+                                                                       9 * static_cast<std::ptrdiff_t>(site));
   // The pad box's half sizes along the tip axes: project the box axes onto x_T and y_T.
-  const Eigen::Matrix3d R_geom =
-      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * geom);
-  const Eigen::Vector3d half(m->geom_size[3 * geom], m->geom_size[3 * geom + 1], m->geom_size[3 * geom + 2]);
+  const Eigen::Matrix3d R_geom = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
+      d->geom_xmat + 9 * static_cast<std::ptrdiff_t>(geom));
+  const mjtNum* size = m->geom_size + 3 * static_cast<std::ptrdiff_t>(geom);
+  const Eigen::Vector3d half(size[0], size[1], size[2]);
   f.half_ns = (R_geom.transpose() * f.R.col(0)).cwiseAbs().dot(half);
   f.half_ew = (R_geom.transpose() * f.R.col(1)).cwiseAbs().dot(half);
   return f;

@@ -19,8 +19,8 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 // Reads typed fields from one YAML map, remembering which keys were used so leftovers can be reported.
 class Fields {
  public:
-  Fields(std::string file, YAML::Node map, std::string prefix)
-      : file_(std::move(file)), map_(std::move(map)), prefix_(std::move(prefix)) {}
+  Fields(std::string file, const YAML::Node& map, std::string prefix)
+      : file_(std::move(file)), map_(map), prefix_(std::move(prefix)) {}
 
   [[noreturn]] void Fail(const std::string& key, const YAML::Node& at, const std::string& found,
                          const std::string& expected) const {

@@ -79,6 +79,7 @@ ExperimentReport RunLinearisation(const ExperimentSpec& spec, const std::string&
 
   // Fit as the paper did.
   std::vector<haptics::CalibrationSample> cal;
+  cal.reserve(samples.size());
   for (const LoadSample& s : samples) cal.push_back({s.load_n, s.host.conductance_s});
   const haptics::CalibrationFit fit = haptics::FitSumCalibration(cal);
 

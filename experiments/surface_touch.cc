@@ -3,6 +3,7 @@
 // sample. The plate is tilted (and rolled) by the experimenter through its mocap pose.
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <map>
 #include <sstream>
 
@@ -49,7 +50,7 @@ void PlacePlate(TactileRig& rig, const PadFrame& pad, const Lean& lean, double s
   R.col(1) = n.cross(d);
   R.col(2) = n;
   const int g = rig.world().RequireId(mjOBJ_GEOM, "tactile_surface_plate");
-  const double half = rig.world().model()->geom_size[3 * g];
+  const double half = rig.world().model()->geom_size[3 * static_cast<std::ptrdiff_t>(g)];
   rig.PlaceFixture("tactile_surface", c + (half - 0.005) * d, R);
 }
 
@@ -429,11 +430,13 @@ ExperimentReport ReportTiltRoll(const ExperimentSpec& spec, const std::string& o
   const Eigen::Vector2d p0 = zero.empty() ? Eigen::Vector2d::Zero()
                                           : Eigen::Vector2d(Mean([&] {
                                                               std::vector<double> v;
+                                                              v.reserve(zero.size());
                                                               for (auto& p : zero) v.push_back(p.x());
                                                               return v;
                                                             }()),
                                                             Mean([&] {
                                                               std::vector<double> v;
+                                                              v.reserve(zero.size());
                                                               for (auto& p : zero) v.push_back(p.y());
                                                               return v;
                                                             }()));

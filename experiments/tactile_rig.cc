@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 
 #include "sim/mujoco_errors.h"
@@ -70,7 +71,7 @@ void TactileRig::SetPairFriction(const std::string& geom, double mu) {
   for (int p = 0; p < m->npair; ++p) {
     if (m->pair_geom1[p] != g && m->pair_geom2[p] != g) continue;
     m->pair_dim[p] = mu > 0.0 ? 3 : 1;
-    m->pair_friction[5 * p] = mu;
+    m->pair_friction[5 * static_cast<std::ptrdiff_t>(p)] = mu;
     m->pair_friction[5 * p + 1] = mu;
     ++n;
   }
@@ -137,8 +138,11 @@ Pose TactileRig::BodyPose(const std::string& body) const {
   const int b = world_->RequireId(mjOBJ_BODY, body);
   const mjData* d = world_->data();
   Pose X = Pose::Identity();
-  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * b);
-  X.translation() = Eigen::Vector3d(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
+  X.linear() =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * static_cast<std::ptrdiff_t>(b));
+  X.translation() =
+      Eigen::Vector3d(d->xpos[3 * static_cast<std::ptrdiff_t>(b)], d->xpos[3 * static_cast<std::ptrdiff_t>(b) + 1],
+                      d->xpos[3 * static_cast<std::ptrdiff_t>(b) + 2]);
   return X;
 }
 

@@ -26,7 +26,7 @@ std::string CsvLine(const std::vector<std::string>& fields) {
   return line + "\n";
 }
 
-CsvTable::CsvTable(std::vector<std::string> header) : columns_(header.size()), text_(CsvLine(header)) {}
+CsvTable::CsvTable(const std::vector<std::string>& header) : columns_(header.size()), text_(CsvLine(header)) {}
 
 CsvTable& CsvTable::AddRow(const std::vector<std::string>& fields) {
   if (fields.size() != columns_) {

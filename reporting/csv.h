@@ -18,7 +18,7 @@ std::string CsvLine(const std::vector<std::string>& fields);
 // A CSV table built in memory: the header, then rows of exactly as many fields.
 class CsvTable {
  public:
-  explicit CsvTable(std::vector<std::string> header);
+  explicit CsvTable(const std::vector<std::string>& header);
   // Throws std::logic_error if the row's field count differs from the header's.
   CsvTable& AddRow(const std::vector<std::string>& fields);
   size_t columns() const { return columns_; }

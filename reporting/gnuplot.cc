@@ -85,6 +85,7 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, const ProcessOpti
     return r;
   }
   std::vector<char*> args;
+  args.reserve(argv.size() + 1);
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
 

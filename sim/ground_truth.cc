@@ -4,7 +4,7 @@
 
 namespace tb {
 
-GroundTruth::GroundTruth(const SimWorld* world, GripperNames names) : world_(world) {
+GroundTruth::GroundTruth(const SimWorld* world, const GripperNames& names) : world_(world) {
   gripper_root_ = mj_name2id(world->model(), mjOBJ_BODY, names.mount.c_str());
 }
 
@@ -41,8 +41,10 @@ Pose GroundTruth::BodyPose(const std::string& body) const {
   const int b = world_->RequireId(mjOBJ_BODY, body);
   const mjData* d = world_->data();
   Pose X = Pose::Identity();
-  X.translation() = Vec3(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
-  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * b);
+  X.translation() = Vec3(d->xpos[3 * static_cast<std::ptrdiff_t>(b)], d->xpos[3 * static_cast<std::ptrdiff_t>(b) + 1],
+                         d->xpos[3 * static_cast<std::ptrdiff_t>(b) + 2]);
+  X.linear() =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * static_cast<std::ptrdiff_t>(b));
   return X;
 }
 
@@ -51,8 +53,10 @@ Pose GroundTruth::TcpPose() const {
   const int b = gripper_root_;
   Pose X = Pose::Identity();
   if (b < 0) return X;
-  X.translation() = Vec3(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
-  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * b);
+  X.translation() = Vec3(d->xpos[3 * static_cast<std::ptrdiff_t>(b)], d->xpos[3 * static_cast<std::ptrdiff_t>(b) + 1],
+                         d->xpos[3 * static_cast<std::ptrdiff_t>(b) + 2]);
+  X.linear() =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * static_cast<std::ptrdiff_t>(b));
   return X;
 }
 

@@ -13,7 +13,7 @@ namespace tb {
 
 class GroundTruth {
  public:
-  explicit GroundTruth(const SimWorld* world, GripperNames names = {});
+  explicit GroundTruth(const SimWorld* world, const GripperNames& names = {});
 
   // Bodies with a free joint, except the gripper mount: the movable objects of the scene.
   std::vector<std::string> Objects() const;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -21,7 +22,7 @@ LayoutRandomiser::LayoutRandomiser(SimWorld* world, std::vector<ObjectRandomisat
     t.spec = std::move(s);
     targets_.push_back(std::move(t));
   }
-  original_rgba_.assign(m->geom_rgba, m->geom_rgba + 4 * m->ngeom);
+  original_rgba_.assign(m->geom_rgba, m->geom_rgba + 4 * static_cast<std::ptrdiff_t>(m->ngeom));
 }
 
 bool LayoutRandomiser::Interpenetrating() const {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 #include "sim/mujoco_errors.h"
 
@@ -20,7 +21,8 @@ Status Lookup(F&& f) {
 }
 
 Eigen::Matrix3d XMat(const mjData* d, int body) {
-  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * body);
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat +
+                                                                        9 * static_cast<std::ptrdiff_t>(body));
 }
 
 }  // namespace
@@ -34,7 +36,7 @@ Status SimClock::SleepFor(double seconds) {
 
 // ---------------------------------------------------------------------------------------------
 SimEndEffector::SimEndEffector(SimWorld* world, SafetyLimits limits, GripperNames names)
-    : EndEffector("sim_end_effector", limits), world_(world), names_(std::move(names)) {}
+    : EndEffector("sim_end_effector", std::move(limits)), world_(world), names_(std::move(names)) {}
 
 Status SimEndEffector::OnConfigure() {
   return Lookup([&] {
@@ -63,8 +65,12 @@ Status SimEndEffector::OnActivate() {
   controller_id_ = world_->AddController([this](const mjModel* m, mjData* d) {
     const double mass = m->body_subtreemass[mount_];
     const Vec3 f = -mass * Vec3(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2]);
-    const Vec3 c_all(d->subtree_com[3 * mount_], d->subtree_com[3 * mount_ + 1], d->subtree_com[3 * mount_ + 2]);
-    const Vec3 c_mount(d->xipos[3 * mount_], d->xipos[3 * mount_ + 1], d->xipos[3 * mount_ + 2]);
+    const Vec3 c_all(d->subtree_com[3 * static_cast<std::ptrdiff_t>(mount_)],
+                     d->subtree_com[3 * static_cast<std::ptrdiff_t>(mount_) + 1],
+                     d->subtree_com[3 * static_cast<std::ptrdiff_t>(mount_) + 2]);
+    const Vec3 c_mount(d->xipos[3 * static_cast<std::ptrdiff_t>(mount_)],
+                       d->xipos[3 * static_cast<std::ptrdiff_t>(mount_) + 1],
+                       d->xipos[3 * static_cast<std::ptrdiff_t>(mount_) + 2]);
     const Vec3 t = (c_all - c_mount).cross(f);
     for (int i = 0; i < 3; ++i) {
       d->xfrc_applied[6 * mount_ + i] = f[i];
@@ -104,23 +110,31 @@ Result<EndEffectorState> SimEndEffector::DoRead() {
   s.stamp = d->time;
   s.X_WE.setIdentity();
   s.X_WE.linear() = XMat(d, mount_);
-  s.X_WE.translation() = Vec3(d->xpos[3 * mount_], d->xpos[3 * mount_ + 1], d->xpos[3 * mount_ + 2]);
-  const double* mq = d->mocap_quat + 4 * mocap_;
+  s.X_WE.translation() =
+      Vec3(d->xpos[3 * static_cast<std::ptrdiff_t>(mount_)], d->xpos[3 * static_cast<std::ptrdiff_t>(mount_) + 1],
+           d->xpos[3 * static_cast<std::ptrdiff_t>(mount_) + 2]);
+  const double* mq = d->mocap_quat + 4 * static_cast<std::ptrdiff_t>(mocap_);
   s.setpoint.setIdentity();
   s.setpoint.linear() = Quat(mq[0], mq[1], mq[2], mq[3]).normalized().toRotationMatrix();
-  s.setpoint.translation() = Vec3(d->mocap_pos[3 * mocap_], d->mocap_pos[3 * mocap_ + 1], d->mocap_pos[3 * mocap_ + 2]);
+  s.setpoint.translation() = Vec3(d->mocap_pos[3 * static_cast<std::ptrdiff_t>(mocap_)],
+                                  d->mocap_pos[3 * static_cast<std::ptrdiff_t>(mocap_) + 1],
+                                  d->mocap_pos[3 * static_cast<std::ptrdiff_t>(mocap_) + 2]);
 
   // The sensor gives the force/torque the mount exerts on the tool, in the site frame. Quasi-static
   // balance: F_env = -F_mount - m g (tool compensation, as a real F/T driver does with a known load).
-  const Eigen::Matrix3d R_WS =
-      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * ft_site_);
-  const Vec3 p_site(d->site_xpos[3 * ft_site_], d->site_xpos[3 * ft_site_ + 1], d->site_xpos[3 * ft_site_ + 2]);
+  const Eigen::Matrix3d R_WS = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
+      d->site_xmat + 9 * static_cast<std::ptrdiff_t>(ft_site_));
+  const Vec3 p_site(d->site_xpos[3 * static_cast<std::ptrdiff_t>(ft_site_)],
+                    d->site_xpos[3 * static_cast<std::ptrdiff_t>(ft_site_) + 1],
+                    d->site_xpos[3 * static_cast<std::ptrdiff_t>(ft_site_) + 2]);
   const Vec3 f_mount =
       R_WS * Vec3(d->sensordata[ft_force_adr_], d->sensordata[ft_force_adr_ + 1], d->sensordata[ft_force_adr_ + 2]);
   const Vec3 t_mount =
       R_WS * Vec3(d->sensordata[ft_torque_adr_], d->sensordata[ft_torque_adr_ + 1], d->sensordata[ft_torque_adr_ + 2]);
   const Vec3 g(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2]);
-  const Vec3 com(d->subtree_com[3 * palm_], d->subtree_com[3 * palm_ + 1], d->subtree_com[3 * palm_ + 2]);
+  const Vec3 com(d->subtree_com[3 * static_cast<std::ptrdiff_t>(palm_)],
+                 d->subtree_com[3 * static_cast<std::ptrdiff_t>(palm_) + 1],
+                 d->subtree_com[3 * static_cast<std::ptrdiff_t>(palm_) + 2]);
   const Vec3 weight = tool_mass_ * g;
   s.wrench.force = -f_mount - weight;
   const Vec3 t_env_site = -t_mount - (com - p_site).cross(weight);
@@ -131,7 +145,7 @@ Result<EndEffectorState> SimEndEffector::DoRead() {
 
 // ---------------------------------------------------------------------------------------------
 SimGripper::SimGripper(SimWorld* world, SafetyLimits limits, GripperNames names, SimGripperGains gains)
-    : Gripper("sim_gripper", limits), world_(world), names_(std::move(names)), gains_(gains) {}
+    : Gripper("sim_gripper", std::move(limits)), world_(world), names_(std::move(names)), gains_(gains) {}
 
 SimGripper::~SimGripper() {
   if (controller_id_ >= 0) world_->RemoveController(controller_id_);
@@ -148,12 +162,13 @@ Status SimGripper::OnConfigure() {
       if (m->wrap_type[w] != mjWRAP_JOINT) continue;
       const int j = m->wrap_objid[w];
       const double c = m->wrap_prm[w];
-      lo += c * m->jnt_range[2 * j];
+      lo += c * m->jnt_range[2 * static_cast<std::ptrdiff_t>(j)];
       hi += c * m->jnt_range[2 * j + 1];
     }
     info_.min_width = std::min(lo, hi);
     info_.max_width = std::max(lo, hi);
-    info_.max_force = m->actuator_ctrlrange[2 * actuator_ + 1] * m->actuator_gear[6 * actuator_];
+    info_.max_force =
+        m->actuator_ctrlrange[2 * actuator_ + 1] * m->actuator_gear[6 * static_cast<std::ptrdiff_t>(actuator_)];
     if (!(info_.max_width > info_.min_width)) {
       throw MujocoError(world_->path() + ": tendon '" + names_.width_tendon + "' spans no limited joints");
     }
@@ -247,7 +262,8 @@ Status SimFingertips::OnConfigure() {
       // Cell radius from the north cell site, if the model has one.
       const int n = mj_name2id(m, mjOBJ_SITE, (*pads[k] + "_n").c_str());
       if (n >= 0) {
-        const Eigen::Map<const Vec3> pn(m->site_pos + 3 * n), pc(m->site_pos + 3 * pad_site_[k]);
+        const Eigen::Map<const Vec3> pn(m->site_pos + 3 * static_cast<std::ptrdiff_t>(n)),
+            pc(m->site_pos + 3 * static_cast<std::ptrdiff_t>(pad_site_[k]));
         cell_r_[k] = std::max(1e-4, (pn - pc).norm());
       }
     }
@@ -276,9 +292,12 @@ Result<TactileFrame> SimFingertips::DoRead() {
         continue;
       }
       const int s = pad_site_[k];
-      const Eigen::Matrix3d R_WT = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * s);
+      const Eigen::Matrix3d R_WT = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
+          d->site_xmat + 9 * static_cast<std::ptrdiff_t>(s));
       const Vec3 p_T = R_WT.transpose() * (Vec3(c.pos[0], c.pos[1], c.pos[2]) -
-                                           Vec3(d->site_xpos[3 * s], d->site_xpos[3 * s + 1], d->site_xpos[3 * s + 2]));
+                                           Vec3(d->site_xpos[3 * static_cast<std::ptrdiff_t>(s)],
+                                                d->site_xpos[3 * static_cast<std::ptrdiff_t>(s) + 1],
+                                                d->site_xpos[3 * static_cast<std::ptrdiff_t>(s) + 2]));
       // Lever rule on each axis pair; a contact beyond the cells loads only the nearer one.
       const double r = cell_r_[k];
       const double x = std::clamp(p_T.x() / r, -1.0, 1.0);

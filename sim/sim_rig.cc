@@ -4,7 +4,7 @@
 
 namespace tb {
 
-SimRig::SimRig(const std::string& scene_path, SimRigOptions options) {
+SimRig::SimRig(const std::string& scene_path, const SimRigOptions& options) {
   options.limits.ValidateOrThrow();
   world_ = SimWorld::Load(scene_path, options.timestep);
   clock_ = std::make_unique<SimClock>(world_.get());

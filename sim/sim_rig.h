@@ -25,7 +25,7 @@ struct SimRigOptions {
 class SimRig {
  public:
   // Throws MujocoError (bad MJCF) or std::runtime_error (a device failed to configure), naming the file.
-  explicit SimRig(const std::string& scene_path, SimRigOptions options = {});
+  explicit SimRig(const std::string& scene_path, const SimRigOptions& options = {});
   ~SimRig();
 
   // World back to its initial state, devices re-activated. Fails if a device cannot activate.

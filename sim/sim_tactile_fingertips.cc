@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 
 #include "sim/mujoco_errors.h"
@@ -14,7 +15,8 @@ constexpr const char* kTipName[2] = {"left", "right"};
 std::string TipWhere(int k) { return std::string("SimTactileFingertips ") + kTipName[k] + " tip"; }
 
 Eigen::Matrix3d SiteRotation(const mjData* d, int site) {
-  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat +
+                                                                        9 * static_cast<std::ptrdiff_t>(site));
 }
 
 }  // namespace
@@ -30,7 +32,7 @@ SimTactileOptions MakeSimTactileOptions(const std::string& preset, std::uint64_t
 }
 
 SimTactileFingertips::SimTactileFingertips(SimWorld* world, SimTactileOptions options, GripperNames names)
-    : FingertipSensor("sim_tactile_fingertips"), world_(world), options_(std::move(options)), names_(std::move(names)) {
+    : FingertipSensor("sim_tactile_fingertips"), world_(world), options_(options), names_(std::move(names)) {
   if (world_ == nullptr) throw std::runtime_error("SimTactileFingertips: world must not be null");
   // Fail at construction, naming the tip, rather than at the first configure.
   for (int k = 0; k < 2; ++k) tactile::ValidateOrThrow(options_.tip[k], TipWhere(k));
@@ -76,12 +78,13 @@ Status SimTactileFingertips::OnConfigure() {
       if (options_.geometry_from_model) {
         const int n = mj_name2id(m, mjOBJ_SITE, (*pads[k] + "_n").c_str());
         if (n >= 0) {
-          const Eigen::Map<const Eigen::Vector3d> pn(m->site_pos + 3 * n), pc(m->site_pos + 3 * pad_site_[k]);
+          const Eigen::Map<const Eigen::Vector3d> pn(m->site_pos + 3 * static_cast<std::ptrdiff_t>(n)),
+              pc(m->site_pos + 3 * static_cast<std::ptrdiff_t>(pad_site_[k]));
           c.mechanics.support_radius_m = std::max(1e-4, (pn - pc).norm());
         }
         // Half-diagonal of the pad face (the two largest half-sizes of a box pad) plus a margin.
-        std::array<double, 3> s{m->geom_size[3 * pad_geom_[k]], m->geom_size[3 * pad_geom_[k] + 1],
-                                m->geom_size[3 * pad_geom_[k] + 2]};
+        const mjtNum* pad_size = m->geom_size + 3 * static_cast<std::ptrdiff_t>(pad_geom_[k]);
+        std::array<double, 3> s{pad_size[0], pad_size[1], pad_size[2]};
         std::sort(s.begin(), s.end());
         const double reach = std::hypot(s[1], s[2]) + 0.002;
         c.mechanics.max_contact_offset_m = std::max(c.mechanics.max_contact_offset_m, reach);
@@ -139,7 +142,9 @@ void SimTactileFingertips::UpdateModels() {
       const int s = pad_site_[k];
       const Eigen::Matrix3d R_WT = SiteRotation(d, s);
       const Eigen::Vector3d p_W(c.pos[0], c.pos[1], c.pos[2]);
-      const Eigen::Vector3d o_W(d->site_xpos[3 * s], d->site_xpos[3 * s + 1], d->site_xpos[3 * s + 2]);
+      const Eigen::Vector3d o_W(d->site_xpos[3 * static_cast<std::ptrdiff_t>(s)],
+                                d->site_xpos[3 * static_cast<std::ptrdiff_t>(s) + 1],
+                                d->site_xpos[3 * static_cast<std::ptrdiff_t>(s) + 2]);
       const tactile::PadContact pc =
           tactile::ContactFromForceOnPad(R_WT.transpose() * (p_W - o_W), R_WT.transpose() * f_pad);
       // A contact that does not press on the sensing face (compression <= 0: an edge or side of the pad box

@@ -226,6 +226,7 @@ UnitPrimitives NormaliseDirections(const std::vector<GraspPrimitive>& P, const F
 // The distinct group ids among the eligible primitives.
 std::int64_t CountGroups(const std::vector<GraspPrimitive>& P, const std::vector<int>& eligible) {
   std::vector<int> ids;
+  ids.reserve(eligible.size());
   for (int i : eligible) ids.push_back(P[i].group);
   std::sort(ids.begin(), ids.end());
   return std::unique(ids.begin(), ids.end()) - ids.begin();

@@ -16,11 +16,11 @@ class Grid {
   Grid(const std::vector<Primitive2D>& prims, cv::Size size, double cell) : prims_(prims), cell_(cell) {
     cols_ = std::max(1, static_cast<int>(std::ceil(size.width / cell)));
     rows_ = std::max(1, static_cast<int>(std::ceil(size.height / cell)));
-    start_.assign(static_cast<size_t>(cols_ * rows_ + 1), 0);
+    start_.assign(static_cast<size_t>(cols_) * static_cast<size_t>(rows_) + 1, 0);
     std::vector<int> cell_of(prims.size());
     for (size_t i = 0; i < prims.size(); ++i) {
       cell_of[i] = CellOf(prims[i].pos);
-      ++start_[static_cast<size_t>(cell_of[i] + 1)];
+      ++start_[static_cast<size_t>(cell_of[i]) + 1];
     }
     for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
     index_.resize(prims.size());
@@ -36,7 +36,7 @@ class Grid {
     for (int y = std::max(0, cy - 1); y <= std::min(rows_ - 1, cy + 1); ++y) {
       for (int x = std::max(0, cx - 1); x <= std::min(cols_ - 1, cx + 1); ++x) {
         const int c = y * cols_ + x;
-        for (int k = start_[static_cast<size_t>(c)]; k < start_[static_cast<size_t>(c + 1)]; ++k) {
+        for (int k = start_[static_cast<size_t>(c)]; k < start_[static_cast<size_t>(c) + 1]; ++k) {
           const int i = index_[static_cast<size_t>(k)];
           const Primitive2D& q = prims_[static_cast<size_t>(i)];
           const double dx = q.pos.x - p.x, dy = q.pos.y - p.y;

@@ -314,7 +314,7 @@ void FitContourOrientation(const std::vector<Primitive2D>& left, const Grouping&
   }
   const double cos_max = std::cos(p.max_angle_deg * M_PI / 180.0);
   std::vector<Eigen::Vector3d> t_new(P.size());
-  std::vector<char> fitted(P.size(), 0);
+  std::vector<unsigned char> fitted(P.size(), 0);  // 0, 1 or 2: orientation_source
   std::vector<Eigen::Vector3d> x_new(P.size(), Eigen::Vector3d::Constant(std::nan("")));
   std::vector<Eigen::Vector3d> line_c(P.size());  // a point of the fitted 3D line (C1)
   std::vector<int> seen(left.size(), -1), frontier, next, support;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -21,6 +22,13 @@ namespace {
   throw std::invalid_argument(os.str());
 }
 
+// The nearest pixel index of a coordinate by truncating v + 0.5: the rounding every measured result of
+// this file used. For v >= 0 (our coordinates) it is round-half-up, and differs from std::lround only
+// where v + 0.5 rounds in double (v = 0.5 - 2^-54) and for v < 0, so it stays.
+inline int RoundHalfUp(double v) {
+  return static_cast<int>(v + 0.5);  // NOLINT(bugprone-incorrect-roundings): the measured rounding, see above
+}
+
 // Bilinear sample of a CV_32F map; (x, y) must lie in [0, cols−1] × [0, rows−1].
 inline double Bilinear(const cv::Mat& m, double x, double y) {
   const int x0 = std::min(static_cast<int>(x), m.cols - 2);
@@ -38,7 +46,7 @@ inline bool Inside(const cv::Mat& m, double x, double y) {
 // Unit normal of the structure (direction of the odd response) at the nearest pixel; false if the
 // response vanishes there.
 inline bool NormalAt(const LocalSignal& s, double x, double y, double* nx, double* ny) {
-  const int xi = static_cast<int>(x + 0.5), yi = static_cast<int>(y + 0.5);  // x, y >= 0
+  const int xi = RoundHalfUp(x), yi = RoundHalfUp(y);  // x, y >= 0
   const double ox = s.odd_x.at<float>(yi, xi), oy = s.odd_y.at<float>(yi, xi);
   const double r = std::sqrt(ox * ox + oy * oy);
   if (r < 1e-9) return false;
@@ -211,11 +219,11 @@ class CandidateSearch {
       const double cy = lo_y_ + row * dy;
       if (cy > hi_y_) break;
       const double off = (row % 2) ? 0.5 * dx : 0.0;
-      const uchar* reach_row = reach_.ptr<uchar>(static_cast<int>(cy + 0.5));
+      const uchar* reach_row = reach_.ptr<uchar>(RoundHalfUp(cy));
       for (int col = 0;; ++col) {
         const double cx = lo_x_ + off + col * dx;
         if (cx > hi_x_) break;
-        if (!reach_row[static_cast<int>(cx + 0.5)]) continue;
+        if (!reach_row[RoundHalfUp(cx)]) continue;
         Candidate c;
         if (AtTile(cx, cy, &c)) cands.push_back(c);
       }
@@ -234,7 +242,7 @@ class CandidateSearch {
     if (best <= -R_ || best >= R_ || best_m < a_min_) return false;  // the maximum is not inside the tile
     double qx = cx + best * nx, qy = cy + best * ny;
     // One candidate per pixel: neighbouring tiles often find the same maximum.
-    uchar& mark = seen_.at<uchar>(static_cast<int>(qy + 0.5), static_cast<int>(qx + 0.5));
+    uchar& mark = seen_.at<uchar>(RoundHalfUp(qy), RoundHalfUp(qx));
     if (mark) return false;
     mark = 1;
     if (!RefineSubpixel(nx, ny, &qx, &qy)) return false;
@@ -254,7 +262,7 @@ class CandidateSearch {
     int best = -R_ - 1;
     double best_m = -1;
     for (int t = -R_; t <= R_; ++t) {
-      const int x = static_cast<int>(cx + t * nx + 0.5), y = static_cast<int>(cy + t * ny + 0.5);
+      const int x = RoundHalfUp(cx + t * nx), y = RoundHalfUp(cy + t * ny);
       const double m = (x >= 0 && y >= 0 && x < W_ && y < H_) ? amp_.ptr<float>(y)[x] : -1.0;
       if (m > best_m) {
         best_m = m;
@@ -303,7 +311,7 @@ class CandidateSearch {
   // Line variance: 1 − coherence of the odd responses in the window (structure tensor).
   double LineVariance(double qx, double qy) const {
     const int rc = rc_;
-    const int xi = static_cast<int>(qx + 0.5), yi = static_cast<int>(qy + 0.5);
+    const int xi = RoundHalfUp(qx), yi = RoundHalfUp(qy);
     double sa = 0, sb = 0, sc = 0;
     for (int j = -rc; j <= rc; ++j) {
       const int y = std::clamp(yi + j, 0, H_ - 1);
@@ -435,7 +443,7 @@ void SampleColours(const cv::Mat& bgr, const PrimitiveParams& p, Primitive2D* q)
     const uchar* row = bgr.ptr<uchar>(y);
     double d = (x0 - cx) * n.x + py * n.y;
     for (int x = x0; x <= x1; ++x, d += n.x) {
-      const uchar* v = row + 3 * x;
+      const uchar* v = row + 3 * static_cast<std::ptrdiff_t>(x);
       if (std::abs(d) <= 0.5) {
         sm[0] += v[0], sm[1] += v[1], sm[2] += v[2];
         ++nm;

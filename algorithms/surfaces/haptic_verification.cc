@@ -468,7 +468,8 @@ VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, con
       }
     }
     for (char b : blocked) v.planned_out += b;
-    if (disagree < 0) {
+    // The rules in order (a rejecting no-contact, the majority, any doubt): two of them reject.
+    if (disagree < 0) {  // NOLINT(bugprone-branch-clone): the rules read in order, see above
       v.verdict = SurfaceVerdict::kRejected;
     } else if (agree > disagree + none) {
       v.verdict = SurfaceVerdict::kValidated;

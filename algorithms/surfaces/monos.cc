@@ -36,14 +36,14 @@ MonoGrid ExtractMonos(const cv::Mat& bgr, const std::vector<cv::Point2d>& edges,
   for (const cv::Point2d& e : edges) {
     const int bx = static_cast<int>(std::floor(e.x / bucket)), by = static_cast<int>(std::floor(e.y / bucket));
     if (bx < 0 || by < 0 || bx >= bw || by >= bh) continue;
-    buckets[static_cast<size_t>(by * bw + bx)].push_back(e);
+    buckets[static_cast<size_t>(by) * static_cast<size_t>(bw) + static_cast<size_t>(bx)].push_back(e);
   }
   auto near_edge = [&](double x, double y) {
     const int bx = static_cast<int>(std::floor(x / bucket)), by = static_cast<int>(std::floor(y / bucket));
     for (int j = by - 1; j <= by + 1; ++j)
       for (int i = bx - 1; i <= bx + 1; ++i) {
         if (i < 0 || j < 0 || i >= bw || j >= bh) continue;
-        for (const cv::Point2d& e : buckets[static_cast<size_t>(j * bw + i)])
+        for (const cv::Point2d& e : buckets[static_cast<size_t>(j) * static_cast<size_t>(bw) + static_cast<size_t>(i)])
           if (std::hypot(e.x - x, e.y - y) < reach) return true;
       }
     return false;
@@ -55,7 +55,7 @@ MonoGrid ExtractMonos(const cv::Mat& bgr, const std::vector<cv::Point2d>& edges,
   if (W - 2 * margin <= 0 || H - 2 * margin <= 0) return g;
   g.cols = static_cast<int>(std::floor((W - 1 - 2 * margin) / params.spacing)) + 1;
   g.rows = static_cast<int>(std::floor((H - 1 - 2 * margin) / params.spacing)) + 1;
-  g.cell.assign(static_cast<size_t>(g.rows * g.cols), -1);
+  g.cell.assign(static_cast<size_t>(g.rows) * static_cast<size_t>(g.cols), -1);
   const double n = (2.0 * r + 1) * (2.0 * r + 1);
   const double max_var = params.max_channel_std * params.max_channel_std;
   for (int row = 0; row < g.rows; ++row)
@@ -80,7 +80,8 @@ MonoGrid ExtractMonos(const cv::Mat& bgr, const std::vector<cv::Point2d>& edges,
       m.c = cv::Vec3d(mean_bgr[2], mean_bgr[1], mean_bgr[0]);  // BGR → RGB
       m.row = row;
       m.col = col;
-      g.cell[static_cast<size_t>(row * g.cols + col)] = static_cast<int>(g.monos.size());
+      g.cell[static_cast<size_t>(row) * static_cast<size_t>(g.cols) + static_cast<size_t>(col)] =
+          static_cast<int>(g.monos.size());
       g.monos.push_back(m);
     }
   return g;

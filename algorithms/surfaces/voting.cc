@@ -474,6 +474,7 @@ SurfacePrediction PredictSurfaces(const MonoGrid& grid, const std::vector<Voting
     if (static_cast<int>(members.size()) < params.min_support) continue;
     std::sort(members.begin(), members.end());
     std::vector<Eigen::Vector3d> pts;
+    pts.reserve(members.size());
     for (int m : members) pts.push_back(out.monos[static_cast<size_t>(m)].X_vote);
     PredictedSurface ps;
     ps.id = static_cast<int>(out.surfaces.size());

@@ -41,7 +41,7 @@ int ToByte(double v, double lo, double hi) {
 }  // namespace
 
 RobotiqGripper::RobotiqGripper(RobotiqConfig config, SafetyLimits limits, std::string name)
-    : Gripper(std::move(name), limits), config_(std::move(config)) {}
+    : Gripper(std::move(name), std::move(limits)), config_(std::move(config)) {}
 
 RobotiqGripper::~RobotiqGripper() { Close(); }
 

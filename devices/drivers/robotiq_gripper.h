@@ -27,7 +27,8 @@
 
 #include "devices/gripper.h"
 
-typedef struct _modbus modbus_t;
+// libmodbus's own declaration of its handle type (modbus.h stays out of this header).
+typedef struct _modbus modbus_t;  // NOLINT(bugprone-reserved-identifier): libmodbus's name
 
 namespace tb {
 

@@ -55,8 +55,8 @@ Pose PoseFrom(const Json& j, const char* field) {
   const std::vector<double> v = Numbers(j, field, 12);
   Pose X = Pose::Identity();
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) X.linear()(r, c) = v[static_cast<size_t>(3 * r + c)];
-  for (int r = 0; r < 3; ++r) X.translation()(r) = v[static_cast<size_t>(9 + r)];
+    for (int c = 0; c < 3; ++c) X.linear()(r, c) = v[3 * static_cast<size_t>(r) + static_cast<size_t>(c)];
+  for (int r = 0; r < 3; ++r) X.translation()(r) = v[9 + static_cast<size_t>(r)];
   return X;
 }
 

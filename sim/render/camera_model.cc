@@ -1,6 +1,7 @@
 #include "sim/render/camera_model.h"
 
 #include <cmath>
+#include <cstddef>
 #include <opencv2/calib3d.hpp>
 #include <stdexcept>
 
@@ -50,7 +51,9 @@ Pose CameraOpticalPose(const mjModel* m, const mjData* d, int cam_id) {
     for (int c = 0; c < 3; ++c) R_mj(r, c) = d->cam_xmat[9 * cam_id + 3 * r + c];
   Pose X = Pose::Identity();
   X.linear() = R_mj * Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
-  X.translation() = Vec3(d->cam_xpos[3 * cam_id], d->cam_xpos[3 * cam_id + 1], d->cam_xpos[3 * cam_id + 2]);
+  X.translation() = Vec3(d->cam_xpos[3 * static_cast<std::ptrdiff_t>(cam_id)],
+                         d->cam_xpos[3 * static_cast<std::ptrdiff_t>(cam_id) + 1],
+                         d->cam_xpos[3 * static_cast<std::ptrdiff_t>(cam_id) + 2]);
   return X;
 }
 

@@ -53,7 +53,7 @@ void* Create(char* err, size_t err_size) {
   }
   auto* c = new OsmesaContext;
   c->ctx = ctx;
-  c->window.assign(static_cast<size_t>(4 * kWindowSize * kWindowSize), 0);
+  c->window.assign(4 * static_cast<size_t>(kWindowSize) * static_cast<size_t>(kWindowSize), 0);
   if (!MakeCurrent(c, err, err_size)) {
     OSMesaDestroyContext(ctx);
     delete c;

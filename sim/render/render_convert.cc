@@ -1,5 +1,6 @@
 #include "sim/render/render_convert.h"
 
+#include <cstddef>
 #include <limits>
 
 namespace tb {
@@ -44,7 +45,8 @@ void DecodeSegmentation(const unsigned char* rgb, int width, int height, const s
     int* g = geom_id->ptr<int>(r);
     int* b = body_id->ptr<int>(r);
     for (int c = 0; c < width; ++c) {
-      const int segid = (src[3 * c] | (src[3 * c + 1] << 8) | (src[3 * c + 2] << 16)) - 1;
+      const unsigned char* px = src + 3 * static_cast<std::ptrdiff_t>(c);
+      const int segid = (px[0] | (px[1] << 8) | (px[2] << 16)) - 1;
       const int geom = (segid >= 0 && segid < nseg) ? segid_to_geom[segid] : -1;
       const bool valid = geom >= 0 && geom < ngeom;
       g[c] = valid ? geom : -1;

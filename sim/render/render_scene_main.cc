@@ -62,9 +62,7 @@ void Write(const std::string& path, const cv::Mat& image) {
   std::cout << "wrote " << path << "\n";
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   std::string scene, prefix = "render";
   tb::SimStereoCameraOptions options;
   double settle_s = 0.0;
@@ -172,4 +170,18 @@ int main(int argc, char** argv) {
     return 2;
   }
   return 0;
+}
+
+}  // namespace
+
+// Anything Main does not catch itself is reported too (exit status 2).
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tb_render_scene: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "tb_render_scene: unknown exception\n");
+  }
+  return 2;
 }
