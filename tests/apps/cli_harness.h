@@ -42,6 +42,7 @@ inline pid_t SpawnTestbed(const std::vector<std::string>& args, const std::files
   posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   std::vector<char*> argv;
+  argv.reserve(full.size() + 1);
   for (const std::string& a : full) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   pid_t pid = -1;
@@ -93,7 +94,7 @@ inline std::filesystem::path CupSmallScenario(const std::filesystem::path& dir, 
     added.clear();
   }
   replace("execution: {hold_time: 0.3}\n", "execution: " + execution + "\n" + added);
-  const std::filesystem::path f = dir / name;
+  std::filesystem::path f = dir / name;
   WriteBytes(f, text);
   return f;
 }

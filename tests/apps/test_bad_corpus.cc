@@ -29,7 +29,7 @@ const fs::path kData = fs::path(TB_SOURCE_DIR) / "tests" / "data";
 const fs::path kBad = kData / "bad";
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = tb::testing::ScratchRoot() / "bad_corpus" / name;
+  fs::path dir = tb::testing::ScratchRoot() / "bad_corpus" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -47,7 +47,7 @@ void RawExec(const fs::path& db, const char* sql) {
 const fs::path& GoodDbMaster() {
   static const fs::path master = [] {
     const fs::path dir = FreshDir("good_master");
-    const fs::path db = dir / "good.sqlite";
+    fs::path db = dir / "good.sqlite";
     const CliResult r =
         RunTestbed({"run", (kData / "cup_small.yaml").string(), "--db", db.string(), "--no-report", "-q"}, dir);
     INFO(r.err);
@@ -59,7 +59,7 @@ const fs::path& GoodDbMaster() {
 
 // A fresh copy of the good database in dir/good.sqlite.
 fs::path GoodDb(const fs::path& dir) {
-  const fs::path db = dir / "good.sqlite";
+  fs::path db = dir / "good.sqlite";
   fs::copy_file(GoodDbMaster(), db, fs::copy_options::overwrite_existing);
   return db;
 }
@@ -191,7 +191,7 @@ TEST_CASE("bad databases: run, campaigns and report refuse them, unchanged", "[a
   const fs::path dir = FreshDir("databases");
   const fs::path good = GoodDb(dir);
   const std::string good_bytes = ReadBytes(good);
-  REQUIRE(good_bytes.size() > 3 * 4096);
+  REQUIRE(good_bytes.size() > size_t{3} * 4096);
   // name -> (how to make it from a copy of the good database, what stderr must say)
   struct Case {
     std::string name;

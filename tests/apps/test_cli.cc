@@ -42,7 +42,7 @@ const std::string kExe = TB_TESTBED_EXE;
 const fs::path kData = fs::path(TB_SOURCE_DIR) / "tests" / "data";
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = tb::testing::ScratchRoot() / "cli" / name;
+  fs::path dir = tb::testing::ScratchRoot() / "cli" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -69,6 +69,7 @@ pid_t Spawn(const std::vector<std::string>& args, const fs::path& out, const fs:
   posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   pid_t pid = -1;

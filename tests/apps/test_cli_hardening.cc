@@ -35,7 +35,7 @@ namespace {
 const fs::path kData = fs::path(TB_SOURCE_DIR) / "tests" / "data";
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = tb::testing::ScratchRoot() / "cli_hardening" / name;
+  fs::path dir = tb::testing::ScratchRoot() / "cli_hardening" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -67,7 +67,7 @@ void RawExec(const fs::path& db, const char* sql) {
 
 // A finished 6-trial campaign of cup_small in dir/good.sqlite (no report).
 fs::path GoodDb(const fs::path& dir) {
-  const fs::path db = dir / "good.sqlite";
+  fs::path db = dir / "good.sqlite";
   const CliResult r =
       RunTestbed({"run", CupSmallScenario(dir, "good.yaml").string(), "--db", db.string(), "--no-report", "-q"}, dir);
   INFO(r.err);
@@ -215,7 +215,7 @@ TEST_CASE("a corrupt or damaged database is refused by every command, unchanged"
   // Garbage over every page after the first (the schema page), as a torn write would leave.
   const fs::path corrupt = dir / "corrupt.sqlite";
   std::string bytes = ReadBytes(good);
-  REQUIRE(bytes.size() > 3 * 4096);
+  REQUIRE(bytes.size() > size_t{3} * 4096);
   for (size_t i = 4096; i < bytes.size(); ++i) bytes[i] = static_cast<char>(0x5A ^ (i * 7));
   WriteBytes(corrupt, bytes);
   // The trials table dropped: `run` used to add a campaign row before failing.
@@ -299,7 +299,7 @@ TEST_CASE("messages name the file: deep YAML, calibration files, oversized PNG",
 
 TEST_CASE("a 10 MB name reaches the console shortened", "[apps][cli][issue12]") {
   const fs::path dir = FreshDir("long_name");
-  const std::string huge(10 * 1024 * 1024, 'n');
+  const std::string huge(size_t{10} * 1024 * 1024, 'n');
   fs::path f = CupSmallScenario(dir, "huge.yaml");
   std::string text = ReadBytes(f);
   text.replace(text.find("name: cup_small"), 15, "name: " + huge);
@@ -334,7 +334,7 @@ TEST_CASE("shards merge into exactly the campaign one machine runs", "[apps][cli
   const fs::path dir = FreshDir("shards");
   const std::string file = (kData / "cup_resume.yaml").string();  // 5 layouts x 2 grasps
   auto run = [&](const std::vector<std::string>& args) {
-    const CliResult r = RunTestbed(args, dir);
+    CliResult r = RunTestbed(args, dir);
     INFO("testbed " << args[0] << " stderr: " << r.err);
     REQUIRE(r.code == 0);
     return r;

@@ -77,7 +77,7 @@ inline std::string DiffTrialLists(const std::vector<tb::TrialRecord>& a, const s
     return "trial counts differ: " + std::to_string(a.size()) + " vs " + std::to_string(b.size());
   }
   for (size_t i = 0; i < a.size(); ++i) {
-    const std::string d = DiffTrials(a[i], b[i]);
+    std::string d = DiffTrials(a[i], b[i]);
     if (!d.empty()) return d;
   }
   return "";

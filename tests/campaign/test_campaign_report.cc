@@ -133,7 +133,7 @@ tb::CampaignInfo Info() {
 bool FindGnuplotMissing() { return std::system("command -v gnuplot >/dev/null 2>&1") != 0; }
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = tb::testing::ScratchRoot() / "report" / name;
+  fs::path dir = tb::testing::ScratchRoot() / "report" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -42,7 +42,7 @@ namespace {
 const fs::path kData = fs::path(TB_SOURCE_DIR) / "tests" / "data";
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = tb::testing::ScratchRoot() / "campaign_runner" / name;
+  fs::path dir = tb::testing::ScratchRoot() / "campaign_runner" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -117,7 +117,7 @@ TEST_CASE("1 worker and 2 workers store identical trials and reports", "[campaig
     outcomes.insert(r.outcome);
     CHECK(r.outcome != tb::Outcome::kSimError);
     CHECK(r.layout_json.find("\"cup\":[") != std::string::npos);
-    CHECK(r.layout_json == a.trials[r.layout_index * 3].layout_json);
+    CHECK(r.layout_json == a.trials[static_cast<size_t>(r.layout_index) * 3].layout_json);
   }
   CHECK(outcomes.size() >= 2);
   CHECK(a.trials[0].layout_json != a.trials[3].layout_json);
@@ -531,7 +531,7 @@ TEST_CASE("trial counts are 64-bit and bounded: no wrap-around", "[campaign][run
   CHECK_THROWS_WITH(tb::TrialRunner(big), Contains("3000000000 trials"));
   big.layouts = static_cast<int>(tb::kMaxCampaignTrials / 3);  // at the bound: accepted, and counted right
   const tb::TrialRunner ok(big);
-  CHECK(ok.total_trials() == 3 * big.layouts);
+  CHECK(ok.total_trials() == 3 * static_cast<int64_t>(big.layouts));
 }
 
 TEST_CASE("every execution parameter is a scenario key and reaches the executor", "[campaign][runner]") {

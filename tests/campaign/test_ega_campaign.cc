@@ -36,7 +36,7 @@ using Catch::Matchers::Contains;
 namespace {
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = tb::testing::ScratchRoot() / "ega_campaign" / name;
+  fs::path dir = tb::testing::ScratchRoot() / "ega_campaign" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

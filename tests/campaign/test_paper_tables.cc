@@ -89,6 +89,7 @@ std::vector<tb::TrialRecord> Records() {
   const std::string s0 = Plan(5, {{"gr+col", 8}}, 1, 2, 3);
   std::vector<tb::TrialRecord> v;
   for (int k = 0; k < 8; ++k) {
+    // NOLINTNEXTLINE(performance-inefficient-vector-operation): a fixture filled in blocks of varying size
     v.push_back(Slot(1, "plate", 0, p0, "gr", 0, k, k == 3 ? Outcome::kSuccess : Outcome::kEarlyContact, k == 3));
   }
   for (int k = 0; k < 8; ++k) {

@@ -35,7 +35,7 @@ using Json = nlohmann::json;
 namespace {
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = tb::testing::ScratchRoot() / "record_replay" / name;
+  fs::path dir = tb::testing::ScratchRoot() / "record_replay" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -82,7 +82,7 @@ const char* kPlate =
 // A copy of trial 0's folder to tamper with (Catch runs the case once per section; the campaign
 // runs only the first time).
 fs::path TamperCopy(const fs::path& rec, const std::string& name) {
-  const fs::path to = rec.parent_path() / ("tampered_" + name);
+  fs::path to = rec.parent_path() / ("tampered_" + name);
   fs::remove_all(to);
   fs::copy(tb::TrialRecordingDir(rec.string(), 0), to, fs::copy_options::recursive);
   return to;

@@ -22,7 +22,7 @@ using Catch::Matchers::Contains;
 namespace {
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = tb::testing::ScratchRoot() / "results_store" / name;
+  fs::path dir = tb::testing::ScratchRoot() / "results_store" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -377,7 +377,7 @@ void RawExec(const fs::path& db, const char* sql) {
 
 // A results database with one campaign and `n` trials, closed (WAL checkpointed into the file).
 fs::path GoodDb(const fs::path& dir, int n) {
-  const fs::path db = dir / "good.sqlite";
+  fs::path db = dir / "good.sqlite";
   tb::ResultsStore store = tb::ResultsStore::Open(db.string());
   const int64_t id = store.CreateCampaign(Info("good", "h"));
   for (int i = 0; i < n; ++i) store.InsertTrial(Record(id, i));

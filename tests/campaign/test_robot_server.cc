@@ -62,7 +62,7 @@ class ServerThread {
 };
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = tb::testing::ScratchRoot() / "robot_server" / name;
+  fs::path dir = tb::testing::ScratchRoot() / "robot_server" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

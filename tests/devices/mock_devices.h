@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <utility>
 
 #include "devices/robot.h"
 
@@ -31,7 +32,7 @@ class MockClock : public Clock {
 
 class MockArm : public EndEffector {
  public:
-  explicit MockArm(SafetyLimits lim = {}) : EndEffector("mock_arm", lim) { X_.setIdentity(); }
+  explicit MockArm(SafetyLimits lim = {}) : EndEffector("mock_arm", std::move(lim)) { X_.setIdentity(); }
   double period() const override { return 0.002; }
   double wall_z = -1e9;     // contact plane, m
   double stiffness = 5000;  // N/m
@@ -60,7 +61,7 @@ class MockArm : public EndEffector {
 
 class MockGripper : public Gripper {
  public:
-  explicit MockGripper(SafetyLimits lim = {}) : Gripper("mock_gripper", lim) {}
+  explicit MockGripper(SafetyLimits lim = {}) : Gripper("mock_gripper", std::move(lim)) {}
   GripperInfo info() const override { return {0.0, 0.1, 60.0, 0.15}; }
   double width = 0.05, object_width = 0.0;
   GripperCommand cmd{0.05, 0.05, 20};

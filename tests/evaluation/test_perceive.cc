@@ -214,7 +214,7 @@ TEST_CASE("perceive: the JSON parses and has the documented fields, and the over
   const json& X = cal.at("X_WC1");
   for (const json& p : doc.at("primitives3d")) {
     Eigen::Vector3d xc(p.at("X_C1")[0], p.at("X_C1")[1], p.at("X_C1")[2]);
-    for (int i = 0; i < 3; ++i) {
+    for (size_t i = 0; i < 3; ++i) {
       const double xw = X[4 * i].get<double>() * xc.x() + X[4 * i + 1].get<double>() * xc.y() +
                         X[4 * i + 2].get<double>() * xc.z() + X[4 * i + 3].get<double>();
       CHECK(p.at("X_W")[i].get<double>() == Approx(xw).margin(1e-12));

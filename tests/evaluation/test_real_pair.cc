@@ -34,7 +34,7 @@ bool HaveAloe() {
 }
 
 fs::path Fresh(const std::string& name) {
-  const fs::path d = tb::testing::ScratchRoot() / ("real_" + name);
+  fs::path d = tb::testing::ScratchRoot() / ("real_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -2,6 +2,7 @@
 // normals against a depth image ray-cast with mj_ray (no GL).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <memory>
 
@@ -106,14 +107,17 @@ TEST_CASE("analytic normals: each points out of the face the ray-cast point lies
       const int g = geom.at<int>(v, u);
       const float zc = depth.at<float>(v, u);
       if (g < 0 || !std::isfinite(zc)) continue;
-      const cv::Vec3f nc = n.at<cv::Vec3f>(v, u);
+      const cv::Vec3f& nc = n.at<cv::Vec3f>(v, u);
       const Eigen::Vector3d n_W = X_WC.linear() * Eigen::Vector3d(nc[0], nc[1], nc[2]);
       const Eigen::Vector3d P_W =
           X_WC * Eigen::Vector3d(zc * (u - K(0, 2)) / K(0, 0), zc * (v - K(1, 2)) / K(1, 1), zc);
-      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->geom_xmat + 9 * g);
-      const Eigen::Vector3d c(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1], d->geom_xpos[3 * g + 2]);
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->geom_xmat +
+                                                                             9 * static_cast<std::ptrdiff_t>(g));
+      const Eigen::Vector3d c(d->geom_xpos[3 * static_cast<std::ptrdiff_t>(g)],
+                              d->geom_xpos[3 * static_cast<std::ptrdiff_t>(g) + 1],
+                              d->geom_xpos[3 * static_cast<std::ptrdiff_t>(g) + 2]);
       const Eigen::Vector3d p = R.transpose() * (P_W - c), nl = R.transpose() * n_W;
-      const double* s = m->geom_size + 3 * g;
+      const double* s = m->geom_size + 3 * static_cast<std::ptrdiff_t>(g);
       REQUIRE(n_W.norm() == Approx(1.0).margin(1e-5));
       CHECK(n_W.dot((eye - P_W).normalized()) > -1e-4);  // every visible surface faces the camera
       switch (m->geom_type[g]) {
@@ -182,10 +186,15 @@ TEST_CASE("boundary refinement: refined cracks lie on the analytic silhouettes a
   // The labels are the ray caster's own, so every crack refines.
   CHECK(truth.refined_fraction() == Approx(1.0));
   const int ball = mj_name2id(m, mjOBJ_GEOM, "ball"), box = mj_name2id(m, mjOBJ_GEOM, "box");
-  const Eigen::Vector3d c_ball(d->geom_xpos[3 * ball], d->geom_xpos[3 * ball + 1], d->geom_xpos[3 * ball + 2]);
-  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_box(d->geom_xmat + 9 * box);
-  const Eigen::Vector3d c_box(d->geom_xpos[3 * box], d->geom_xpos[3 * box + 1], d->geom_xpos[3 * box + 2]);
-  const double* s_box = m->geom_size + 3 * box;
+  const Eigen::Vector3d c_ball(d->geom_xpos[3 * static_cast<std::ptrdiff_t>(ball)],
+                               d->geom_xpos[3 * static_cast<std::ptrdiff_t>(ball) + 1],
+                               d->geom_xpos[3 * static_cast<std::ptrdiff_t>(ball) + 2]);
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_box(d->geom_xmat +
+                                                                             9 * static_cast<std::ptrdiff_t>(box));
+  const Eigen::Vector3d c_box(d->geom_xpos[3 * static_cast<std::ptrdiff_t>(box)],
+                              d->geom_xpos[3 * static_cast<std::ptrdiff_t>(box) + 1],
+                              d->geom_xpos[3 * static_cast<std::ptrdiff_t>(box) + 2]);
+  const double* s_box = m->geom_size + 3 * static_cast<std::ptrdiff_t>(box);
   int silhouettes = 0, box_edges = 0;
   for (const tb::EdgeTruth::Crack& c : truth.cracks()) {
     const Eigen::Vector3d X_W = view.X_WC * c.X.cast<double>();

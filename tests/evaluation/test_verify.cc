@@ -1,6 +1,7 @@
 // Haptic verification in the simulator, through the device layer: single probes against the closed-form
 // truth of the scene (the mat top is the plane z = 2 mm), and the paper's white-box experiment end to end.
 #include <catch2/catch.hpp>
+#include <cstddef>
 
 #include <cmath>
 #include <filesystem>
@@ -79,12 +80,14 @@ TEST_CASE("ProbeMono: a mono in the air beyond the overshoot gets no contact, an
   REQUIRE(under.reason.find("transfer") != std::string::npos);
   // And the box was not shoved: it is still where the scene put it (within 3 mm).
   const int b = p.rig.world().RequireId(mjOBJ_BODY, "white_box");
-  REQUIRE(std::hypot(p.rig.world().data()->xpos[3 * b], p.rig.world().data()->xpos[3 * b + 1]) < 0.003);
+  REQUIRE(std::hypot(p.rig.world().data()->xpos[3 * static_cast<std::ptrdiff_t>(b)],
+                     p.rig.world().data()->xpos[3 * static_cast<std::ptrdiff_t>(b) + 1]) < 0.003);
 }
 
 TEST_CASE("ProbeOrder and ProbePose", "[surfaces]") {
   // Points on a line; clearance peaks at index 2: seed there, then the farthest, then the rest.
   std::vector<Eigen::Vector3d> pts;
+  pts.reserve(5);
   for (int i = 0; i < 5; ++i) pts.emplace_back(0.01 * i, 0, 0);
   const std::vector<int> order = tb::surfaces::ProbeOrder(pts, {1, 2, 3, 2, 1});
   REQUIRE(order.size() == 5);
@@ -263,7 +266,7 @@ TEST_CASE(
   namespace s = tb::surfaces;
   s::ProbeParams p;
   p.X_ET.translation() = Eigen::Vector3d(0, 0, 0.065);
-  auto box = [](const char* name, Eigen::Vector3d c, Eigen::Vector3d h, bool sensor) {
+  auto box = [](const char* name, const Eigen::Vector3d& c, const Eigen::Vector3d& h, bool sensor) {
     s::ToolBox b;
     b.name = name;
     b.centre = c;
@@ -360,7 +363,8 @@ TEST_CASE(
   open.monos[0].M = Eigen::Vector3d(0.12, 0.2, kMatTop + 0.005);
   open.monos[0].n = Eigen::Vector3d::UnitZ();
   const int b = p.rig.world().RequireId(mjOBJ_BODY, "white_box");
-  const Eigen::Vector2d box0(p.rig.world().data()->xpos[3 * b], p.rig.world().data()->xpos[3 * b + 1]);
+  const Eigen::Vector2d box0(p.rig.world().data()->xpos[3 * static_cast<std::ptrdiff_t>(b)],
+                             p.rig.world().data()->xpos[3 * static_cast<std::ptrdiff_t>(b) + 1]);
   const tb::surfaces::VerificationResult r =
       tb::surfaces::VerifySurfaces(p.rig.robot(), p.readout, p.tip, {under, open}, p.params, &scene);
   REQUIRE(r.surfaces.size() == 2);
@@ -376,6 +380,7 @@ TEST_CASE(
   CHECK(std::abs(q.ms.tactile->X.z() - kMatTop) < 0.002);
   CHECK(r.surfaces[1].verdict == tb::surfaces::SurfaceVerdict::kValidated);
   // Nothing moved the box.
-  const Eigen::Vector2d box1(p.rig.world().data()->xpos[3 * b], p.rig.world().data()->xpos[3 * b + 1]);
+  const Eigen::Vector2d box1(p.rig.world().data()->xpos[3 * static_cast<std::ptrdiff_t>(b)],
+                             p.rig.world().data()->xpos[3 * static_cast<std::ptrdiff_t>(b) + 1]);
   CHECK((box1 - box0).norm() < 0.001);
 }

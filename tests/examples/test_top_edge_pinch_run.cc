@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = tb::testing::ScratchRoot() / "examples" / name;
+  fs::path dir = tb::testing::ScratchRoot() / "examples" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

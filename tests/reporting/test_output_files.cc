@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 using namespace tb::reporting;
 
 fs::path Fresh(const std::string& name) {
-  const fs::path d = ScratchRoot() / ("output_files_" + name);
+  fs::path d = ScratchRoot() / ("output_files_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -1,5 +1,6 @@
 // The simulated devices against the simulator's own ground truth.
 #include <catch2/catch.hpp>
+#include <cstddef>
 
 #include "devices/motion.h"
 #include "sim/sim_rig.h"
@@ -159,7 +160,8 @@ TEST_CASE("finger width proprioception matches the pad geometry", "[sim]") {
     const mjData* d = rig.world().data();
     const int pl = rig.world().RequireId(mjOBJ_GEOM, "gripper_pad_left");
     const int pr = rig.world().RequireId(mjOBJ_GEOM, "gripper_pad_right");
-    const Eigen::Map<const tb::Vec3> cl(d->geom_xpos + 3 * pl), cr(d->geom_xpos + 3 * pr);
+    const Eigen::Map<const tb::Vec3> cl(d->geom_xpos + 3 * static_cast<std::ptrdiff_t>(pl)),
+        cr(d->geom_xpos + 3 * static_cast<std::ptrdiff_t>(pr));
     const double gap = (cl - cr).norm() - m->geom_size[3 * pl + 1] - m->geom_size[3 * pr + 1];
     CHECK_THAT(g.state.width, WithinAbs(gap, 1e-4));
     CHECK_THAT(g.state.width, WithinAbs(std::min(w, 0.1), 0.0025));

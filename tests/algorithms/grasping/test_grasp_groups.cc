@@ -161,7 +161,8 @@ TEST_CASE("with the defaults a smooth rim is one group and a square's corners cu
   CHECK(s4.num_groups == 4);
   CHECK(s4.links_kept == 36);
   CHECK(s4.unions_refused == 0);
-  for (int side = 0; side < 4; ++side) CHECK(s4.group_size[static_cast<size_t>(s4.group[side * 10])] == 10);
+  for (int side = 0; side < 4; ++side)
+    CHECK(s4.group_size[static_cast<size_t>(s4.group[static_cast<size_t>(side) * 10])] == 10);
   // With the 3D test off, the corner rule (max_link_turn_deg) cuts the same four corners.
   p.min_collinearity = 0.0;
   const GraspGroups c4 = GroupGraspPrimitives(sq.X, sq.t, sq.links, p);

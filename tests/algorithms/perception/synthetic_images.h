@@ -36,13 +36,13 @@ inline double SignedDistance(double x, double y, cv::Point2d p0, double theta) {
 }
 
 // Straight step edge: `left` on the −n side, `right` on the +n side.
-inline cv::Mat RenderEdge(cv::Size size, cv::Point2d p0, double theta, cv::Vec3d left, cv::Vec3d right) {
+inline cv::Mat RenderEdge(cv::Size size, cv::Point2d p0, double theta, const cv::Vec3d& left, const cv::Vec3d& right) {
   return Render(size, [=](double x, double y) { return SignedDistance(x, y, p0, theta) > 0 ? right : left; });
 }
 
 // Straight line (stripe) of the given width [px] on a background.
-inline cv::Mat RenderLine(cv::Size size, cv::Point2d p0, double theta, double width, cv::Vec3d line,
-                          cv::Vec3d background) {
+inline cv::Mat RenderLine(cv::Size size, cv::Point2d p0, double theta, double width, const cv::Vec3d& line,
+                          const cv::Vec3d& background) {
   return Render(size, [=](double x, double y) {
     return std::abs(SignedDistance(x, y, p0, theta)) < 0.5 * width ? line : background;
   });

@@ -10,7 +10,7 @@
 namespace tb {
 namespace {
 
-Primitive2D Edge(double theta, double phase, cv::Vec3d left, cv::Vec3d right) {
+Primitive2D Edge(double theta, double phase, const cv::Vec3d& left, const cv::Vec3d& right) {
   Primitive2D q;
   q.theta = theta;
   q.phase = phase;

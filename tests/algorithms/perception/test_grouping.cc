@@ -140,6 +140,7 @@ TEST_CASE("Isolated primitives get c_ext = 0 and survive τ = −0.3 but not τ 
 TEST_CASE("Smoothing along groups reduces noise and keeps straight lines", "[perception][grouping]") {
   // 2D primitives along a horizontal row of a left image, 4 px apart, all linked.
   std::vector<Primitive2D> L;
+  L.reserve(15);
   for (int k = 0; k < 15; ++k) L.push_back(At(20 + 4 * k, 40, 0.0));
   const Grouping lg = GroupPrimitives(L, {});
   REQUIRE(lg.num_groups == 1);

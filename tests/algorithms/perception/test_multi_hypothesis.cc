@@ -19,7 +19,7 @@ namespace {
 constexpr double kD = 20.0, kP = 24.0, kF = 300.0, kB = 0.12;
 constexpr double kBar0 = 70.0, kWidth = 8.0;
 
-cv::Mat Bars(cv::Size size, double shift, cv::Vec3d bar = {0.15, 0.2, 0.25}) {
+cv::Mat Bars(cv::Size size, double shift, const cv::Vec3d& bar = {0.15, 0.2, 0.25}) {
   return testing::Render(size, [=](double x, double y) {
     if (y < 25 || y > 125) return cv::Vec3d(0.8, 0.8, 0.8);
     for (int k = 0; k < 4; ++k) {

@@ -266,11 +266,11 @@ TEST_CASE("FitContourOrientation recovers a receding 3D line from noisy disparit
   const StereoCalibration c = MakeCalibration({320, 240});
   const RectifiedGeometry g = RectifiedGeometry::FromCalibration(c);
   const Eigen::Vector3d X0(0.02, -0.05, 0.8), D = Eigen::Vector3d(0.2, 1.0, 0.9).normalized();
-  const int n = 11;
+  const int n = 11, mid = n / 2;
   std::vector<Primitive2D> left;
   std::vector<Primitive3D> prims;
   for (int k = 0; k < n; ++k) {
-    const Eigen::Vector3d X = X0 + (k - n / 2) * 0.006 * D;
+    const Eigen::Vector3d X = X0 + (k - mid) * 0.006 * D;
     const Primitive2D l = ImagePrimitive(g.P1, X, D);
     const Eigen::Vector2d xr = ProjectPoint(g.P2, X);
     const double disparity = l.pos.x - xr.x() + ((k % 2) ? 0.1 : -0.1);
@@ -331,9 +331,9 @@ struct Chain {
 Chain MakeChain(const RectifiedGeometry& g, const Eigen::Vector3d& X0, const Eigen::Vector3d& D, double step,
                 const std::vector<double>& disparity_error) {
   Chain c;
-  const int n = static_cast<int>(disparity_error.size());
+  const int n = static_cast<int>(disparity_error.size()), mid = n / 2;
   for (int k = 0; k < n; ++k) {
-    const Eigen::Vector3d X = X0 + (k - n / 2) * step * D;
+    const Eigen::Vector3d X = X0 + (k - mid) * step * D;
     const Primitive2D l = ImagePrimitive(g.P1, X, D);
     const double disparity = l.pos.x - ProjectPoint(g.P2, X).x() + disparity_error[k];
     Primitive3D p;

@@ -153,6 +153,7 @@ TEST_CASE("Co-colority of facing sides", "[relations][cocolority]") {
 
 std::vector<LinePrimitive3D> Segment(const Vector3d& a, const Vector3d& b, int n) {
   std::vector<LinePrimitive3D> out;
+  out.reserve(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) out.push_back({a + (b - a) * (i / (n - 1.0)), b - a});
   return out;
 }

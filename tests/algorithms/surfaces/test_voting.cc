@@ -44,7 +44,8 @@ cv::Point2d Project(const Eigen::Matrix<double, 3, 4>& P, const Eigen::Vector3d&
 // Edge primitives every `step` px along the image segment a→b, lifted onto the plane; inside (the
 // region to the right of a→b... chosen by `inside_point`) coloured `in`, outside `out`.
 void AddSide(std::vector<VotingEdge>* edges, const Eigen::Matrix<double, 3, 4>& P, const TruePlane& pl, cv::Point2d a,
-             cv::Point2d b, cv::Point2d inside_point, cv::Vec3d in, cv::Vec3d out, int group, double step = 4.0) {
+             cv::Point2d b, cv::Point2d inside_point, const cv::Vec3d& in, const cv::Vec3d& out, int group,
+             double step = 4.0) {
   const double len = std::hypot(b.x - a.x, b.y - a.y);
   const int n = static_cast<int>(len / step);
   for (int k = 1; k < n; ++k) {
@@ -68,7 +69,8 @@ void AddSide(std::vector<VotingEdge>* edges, const Eigen::Matrix<double, 3, 4>& 
 
 // A square [x0, x1] × [y0, y1] on the plane, white inside, black outside.
 std::vector<VotingEdge> Square(const Eigen::Matrix<double, 3, 4>& P, const TruePlane& pl, double x0, double y0,
-                               double x1, double y1, cv::Vec3d in = {0.9, 0.9, 0.9}, cv::Vec3d out = {0.1, 0.1, 0.1}) {
+                               double x1, double y1, const cv::Vec3d& in = {0.9, 0.9, 0.9},
+                               const cv::Vec3d& out = {0.1, 0.1, 0.1}) {
   std::vector<VotingEdge> e;
   const cv::Point2d c((x0 + x1) / 2, (y0 + y1) / 2);
   AddSide(&e, P, pl, {x0, y0}, {x1, y0}, c, in, out, 0);
@@ -306,6 +308,7 @@ TEST_CASE("PredictSurfaces: two squares of two colours on two planes give two su
   cv::rectangle(img, cv::Point(60, 100), cv::Point(260, 300), cv::Scalar(230, 230, 230), cv::FILLED);
   cv::rectangle(img, cv::Point(360, 100), cv::Point(560, 300), cv::Scalar(51, 51, 204), cv::FILLED);  // BGR
   std::vector<cv::Point2d> pos;
+  pos.reserve(edges.size());
   for (const VotingEdge& e : edges) pos.push_back(e.x);
   const MonoGrid grid = ExtractMonos(img, pos);
   const SurfacePrediction sp = PredictSurfaces(grid, edges, P);

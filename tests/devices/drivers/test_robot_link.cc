@@ -121,7 +121,7 @@ TEST_CASE("robot link: fields cross bit for bit and malformed payloads are error
   w.F64(nan);
   w.F64(1.0 / 3.0);
   w.I64(-5);
-  w.Str("a\0b");
+  w.Str("a\0b");  // NOLINT(bugprone-string-literal-with-embedded-nul): on purpose, only "a" is written (below)
   tb::Pose X = tb::Pose::Identity();
   X.translation() = tb::Vec3(0.1, -0.2, 0.3);
   X.linear() = Eigen::AngleAxisd(0.7, tb::Vec3(1, 2, 3).normalized()).toRotationMatrix();

@@ -17,7 +17,6 @@
 #include "devices/drivers/stereo_calibration_io.h"
 
 namespace fs = std::filesystem;
-using Catch::Matchers::WithinAbs;
 
 namespace {
 
@@ -31,7 +30,7 @@ std::vector<std::pair<std::string, std::string>> SamplePairs() {
 }
 
 fs::path Scratch(const std::string& name) {
-  const fs::path d = tb::testing::ScratchRoot() / "drivers" / name;
+  fs::path d = tb::testing::ScratchRoot() / "drivers" / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -198,7 +197,7 @@ TEST_CASE("a calibration matrix whose header declares a huge or inconsistent siz
 
   const fs::path dir = Scratch("header");
   const auto with_d1 = [&](const std::string& name, const std::string& d1) {
-    const std::string f = (dir / name).string();
+    std::string f = (dir / name).string();
     std::ofstream(f)
         << "%YAML:1.0\n---\nimage_width: 8\nimage_height: 8\n"
         << "K1: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 8, 0, 4, 0, 8, 4, 0, 0, 1 ]\n"

@@ -24,7 +24,7 @@ using Catch::Matchers::Contains;
 namespace {
 
 fs::path Dir() {
-  const fs::path d = tb::testing::ScratchRoot() / "video_camera";
+  fs::path d = tb::testing::ScratchRoot() / "video_camera";
   fs::create_directories(d);
   return d;
 }

@@ -14,10 +14,10 @@ TEST_CASE("GlRgbToBgr flips rows and swaps channels", "[render]") {
   // 3 wide x 2 high, bottom row first (OpenGL). Pixel (col, gl_row) = (10*col + gl_row, 100 + col, 200 +
   // gl_row).
   const int w = 3, h = 2;
-  std::vector<unsigned char> rgb(3 * w * h);
+  std::vector<unsigned char> rgb(static_cast<size_t>(3) * w * h);
   for (int gl_row = 0; gl_row < h; ++gl_row) {
     for (int col = 0; col < w; ++col) {
-      unsigned char* p = &rgb[3 * (gl_row * w + col)];
+      unsigned char* p = &rgb[3 * (static_cast<size_t>(gl_row) * w + col)];
       p[0] = static_cast<unsigned char>(10 * col + gl_row);
       p[1] = static_cast<unsigned char>(100 + col);
       p[2] = static_cast<unsigned char>(200 + gl_row);
@@ -30,7 +30,7 @@ TEST_CASE("GlRgbToBgr flips rows and swaps channels", "[render]") {
   for (int row = 0; row < h; ++row) {
     const int gl_row = h - 1 - row;  // top row of the output = last row of the GL buffer
     for (int col = 0; col < w; ++col) {
-      const cv::Vec3b px = bgr.at<cv::Vec3b>(row, col);
+      const cv::Vec3b& px = bgr.at<cv::Vec3b>(row, col);
       CHECK(px[0] == 200 + gl_row);       // B <- GL blue
       CHECK(px[1] == 100 + col);          // G
       CHECK(px[2] == 10 * col + gl_row);  // R <- GL red
@@ -43,6 +43,7 @@ TEST_CASE("GlDepthToMetric inverts the perspective depth mapping", "[render]") {
   // The forward mapping of a perspective projection with glDepthRange(0, 1): d(z) = (1 - n/z) / (1 - n/f).
   const std::vector<double> z = {0.02, 0.1, 0.5, 0.849, 1.7, 9.99};
   std::vector<float> d;
+  d.reserve(z.size() + 1);
   for (double zi : z) d.push_back(static_cast<float>((1.0 - n / zi) / (1.0 - n / f)));
   d.push_back(1.0f);  // nothing drawn
   const int w = static_cast<int>(d.size());
@@ -78,7 +79,7 @@ TEST_CASE("DecodeSegmentation maps segid+1 colours to geom and body ids", "[rend
     p[2] = static_cast<unsigned char>((c >> 16) & 0xFF);
   };
   // 5 x 1 image: background, segid 0, segid 1 (decor), segid 2, segid 299; then a colour beyond the scene.
-  std::vector<unsigned char> rgb(3 * 6, 0);
+  std::vector<unsigned char> rgb(static_cast<size_t>(3) * 6, 0);
   colour(0, &rgb[3]);
   colour(1, &rgb[6]);
   colour(2, &rgb[9]);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstddef>
 #include <cstdlib>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
@@ -27,7 +28,7 @@ std::string ThisBackend() { return tb::ResolveGlBackendName(""); }
 std::string OtherBackend() { return ThisBackend() == "osmesa" ? "egl" : "osmesa"; }
 
 // An active camera on `world` (default options unless given).
-std::unique_ptr<tb::SimStereoCamera> ActiveCamera(const tb::SimWorld& world, tb::SimStereoCameraOptions o = {}) {
+std::unique_ptr<tb::SimStereoCamera> ActiveCamera(const tb::SimWorld& world, const tb::SimStereoCameraOptions& o = {}) {
   auto cam = std::make_unique<tb::SimStereoCamera>(world, o);
   const tb::Status configured = cam->Configure();
   INFO(configured.ToString());
@@ -173,7 +174,8 @@ TEST_CASE("Segmentation labels the cup's pixels with the cup body", "[render][gl
   const mjModel* m = world->model();
   // The cup's axis, halfway up (its body frame is at the footprint centre; the cup is 95 mm tall).
   const mjData* d = world->data();
-  const tb::Vec3 base(d->xpos[3 * cup], d->xpos[3 * cup + 1], d->xpos[3 * cup + 2]);
+  const tb::Vec3 base(d->xpos[3 * static_cast<std::ptrdiff_t>(cup)], d->xpos[3 * static_cast<std::ptrdiff_t>(cup) + 1],
+                      d->xpos[3 * static_cast<std::ptrdiff_t>(cup) + 2]);
   const tb::Vec3 mid = base + tb::Vec3(0, 0, 0.0475);
   for (int side = 0; side < 2; ++side) {
     const cv::Mat& body = side == 0 ? truth.value.body_left : truth.value.body_right;
@@ -286,8 +288,11 @@ TEST_CASE("Capture() renders the current state without stepping, stamped with si
   const int cup = world->RequireId(mjOBJ_BODY, "cup");
   const mjData* d = world->data();
   cv::Point2d uv;
-  REQUIRE(tb::ProjectWorldPoint(cam.calibration().K1, cam.calibration().X_WC1,
-                                tb::Vec3(d->xpos[3 * cup], d->xpos[3 * cup + 1], d->xpos[3 * cup + 2] + 0.02), &uv));
+  REQUIRE(tb::ProjectWorldPoint(
+      cam.calibration().K1, cam.calibration().X_WC1,
+      tb::Vec3(d->xpos[3 * static_cast<std::ptrdiff_t>(cup)], d->xpos[3 * static_cast<std::ptrdiff_t>(cup) + 1],
+               d->xpos[3 * static_cast<std::ptrdiff_t>(cup) + 2] + 0.02),
+      &uv));
   const cv::Vec3b px =
       a.value.left.at<cv::Vec3b>(static_cast<int>(std::lround(uv.y)), static_cast<int>(std::lround(uv.x)));
   INFO("cup pixel BGR = " << int(px[0]) << " " << int(px[1]) << " " << int(px[2]));
