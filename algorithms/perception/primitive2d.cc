@@ -203,7 +203,8 @@ class CandidateSearch {
 
     // Gaussian weights of the structure-tensor window.
     rc_ = p.coherence_radius;
-    cw_.resize((2 * rc_ + 1) * (2 * rc_ + 1));
+    const size_t window = 2 * static_cast<size_t>(rc_) + 1;
+    cw_.resize(window * window);
     const double sc = 0.5 * rc_ + 0.5;
     for (int j = -rc_; j <= rc_; ++j)
       for (int i = -rc_; i <= rc_; ++i)
