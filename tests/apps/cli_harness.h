@@ -32,6 +32,7 @@ inline pid_t SpawnProgram(const std::vector<std::string>& args, const std::files
   posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   pid_t pid = -1;
@@ -91,7 +92,7 @@ inline std::filesystem::path CupSmallScenario(const std::filesystem::path& dir, 
     added.clear();
   }
   replace("execution: {hold_time: 0.3}\n", "execution: " + execution + "\n" + added);
-  const std::filesystem::path f = dir / name;
+  std::filesystem::path f = dir / name;
   WriteBytes(f, text);
   return f;
 }

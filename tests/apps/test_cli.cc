@@ -44,7 +44,7 @@ const std::string kExe = TB_TESTBED_EXE;
 const fs::path kData = fs::path(TB_SOURCE_DIR) / "tests" / "data";
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = tb::testing::ScratchRoot() / "cli" / name;
+  fs::path dir = tb::testing::ScratchRoot() / "cli" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
