@@ -10,7 +10,6 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
-#include <utility>
 #include <vector>
 
 namespace tb {
@@ -145,7 +144,7 @@ bool DecodeNumber(const std::string& text, double* v) {
 // (saturating), then to double.
 class YamlFields final : public CalibrationFields {
  public:
-  explicit YamlFields(YAML::Node root) : root_(std::move(root)) {}
+  explicit YamlFields(const YAML::Node& root) : root_(root) {}  // a handle: copying shares the tree
   bool Present(const char* key) const override {
     const YAML::Node n = Get(key);
     return n.IsDefined() && !n.IsNull();
@@ -374,7 +373,7 @@ static StereoCalibration ReadFields(const CalibrationFields& fs, const std::stri
 static StereoCalibration ReadStereoCalibrationChecked(const std::string& path) {
   if (std::optional<YAML::Node> doc = LoadYamlCalibration(path)) {
     try {
-      return ReadFields(YamlFields(std::move(*doc)), path);
+      return ReadFields(YamlFields(*doc), path);
     } catch (const YAML::Exception& e) {  // a node of an unexpected kind that the checks above missed
       throw std::runtime_error(path + ": cannot read the stereo calibration: " + e.msg);
     }

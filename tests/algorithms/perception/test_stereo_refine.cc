@@ -84,6 +84,7 @@ TEST_CASE("Sub-pixel search: recovers a known non-integer shift from a start up 
   const double offset = GENERATE(-2.4, -1.6, 0.3, 1.9, 2.5);
   std::vector<Primitive2D> L = {Prim(80.0, 40.0), Prim(101.6, 31.0)};
   std::vector<StereoHypothesis> hyps;
+  hyps.reserve(2);
   for (int i = 0; i < 2; ++i) hyps.push_back(Hyp(i, 0, L[i].pos.x, L[i].pos.y, d + offset, 0.1));
   StereoMatchParams p;
   // The parabola through costs of linearly interpolated windows is biased towards whole pixels
@@ -117,6 +118,7 @@ TEST_CASE("Contour vote: re-selects, drops and rescues by the neighbours' consen
   // Seven left primitives on one vertical contour at x = 100, y = 40, 43, …, 58, each linked to those
   // up to two places away, plus an isolated one. The contour is at disparity 20.
   std::vector<Primitive2D> L;
+  L.reserve(8);
   for (int k = 0; k < 7; ++k) L.push_back(Prim(100, 40 + 3 * k));
   L.push_back(Prim(200, 40));  // isolated
   const int nl = static_cast<int>(L.size());
@@ -129,7 +131,7 @@ TEST_CASE("Contour vote: re-selects, drops and rescues by the neighbours' consen
   // 20, 20.3, 19.8 (and 41); 4 sees 35, 19.8, 20.1; 5 sees 19.8, 41, 20.1.
   StereoMatches m;
   m.first.push_back(0);
-  const auto add = [&](int i, std::vector<std::pair<double, double>> disp_dist, int best) {
+  const auto add = [&](int i, const std::vector<std::pair<double, double>>& disp_dist, int best) {
     for (auto [dd, dm] : disp_dist) m.hypotheses.push_back(Hyp(i, 0, L[i].pos.x, L[i].pos.y, dd, dm));
     m.first.push_back(static_cast<int>(m.hypotheses.size()));
     m.best.push_back(best < 0 ? -1 : m.first[i] + best);
@@ -206,6 +208,7 @@ TEST_CASE(
     if (k < 4) nb[k].push_back(k + 1);
   }
   std::vector<StereoHypothesis> hyps;
+  hyps.reserve(5);
   for (int k = 0; k < 5; ++k) hyps.push_back(Hyp(k, k, L[k].pos.x, L[k].pos.y, k == 2 ? 51.0 : d + 0.1, 0.2));
   StereoMatches m = OnePerLeft(hyps);
   StereoMatchParams p;
