@@ -196,6 +196,15 @@ int main(int argc, char** argv) {
   // separates two layers, so either side's disparity (±2 px along the normal) counts as correct.
   // Near-horizontal primitives (|sin θ| < 0.34, within 20° of the epipolar lines) are ambiguous
   // along the row by construction and are counted separately.
+  const auto correct = [&](const tb::Primitive2D& q, double disparity) {
+    const cv::Point2d n = q.normal();
+    for (double s : {-2.0, 0.0, 2.0}) {
+      const int x = cvRound(q.pos.x + s * n.x), y = cvRound(q.pos.y + s * n.y);
+      if (x < 0 || y < 0 || x >= size.width || y >= size.height) continue;
+      if (std::abs(disparity - gt.at<float>(y, x)) < 1.0) return true;
+    }
+    return false;
+  };
   tb::StereoImages grey{grey_l, grey_r};
   const tb::StereoMatches wta_only = tb::MatchStereo(res.left, res.right, params.matching, grey);
   int n_all = 0;
@@ -208,13 +217,7 @@ int main(int argc, char** argv) {
       const tb::StereoMatches& m = b ? res.matches : wta_only;
       const int h = m.best[i];
       if (h < 0) continue;
-      const cv::Point2d n = q.normal();
-      bool ok = false;
-      for (double s : {-2.0, 0.0, 2.0}) {
-        const int x = cvRound(q.pos.x + s * n.x), y = cvRound(q.pos.y + s * n.y);
-        if (x < 0 || y < 0 || x >= size.width || y >= size.height) continue;
-        ok |= std::abs(m.hypotheses[h].disparity - gt.at<float>(y, x)) < 1.0;
-      }
+      const bool ok = correct(q, m.hypotheses[h].disparity);
       ++n_best[b][horizontal];
       ok_best[b][horizontal] += ok ? 1 : 0;
     }
@@ -224,13 +227,7 @@ int main(int argc, char** argv) {
   for (const tb::StereoHypothesis& h : res.matches.hypotheses) {
     const tb::Primitive2D& q = res.left[h.left];
     if (std::abs(std::sin(q.theta)) < 0.34) continue;
-    bool ok = false;
-    const cv::Point2d n = q.normal();
-    for (double s : {-2.0, 0.0, 2.0}) {
-      const int x = cvRound(q.pos.x + s * n.x), y = cvRound(q.pos.y + s * n.y);
-      if (x < 0 || y < 0 || x >= size.width || y >= size.height) continue;
-      ok |= std::abs(h.disparity - gt.at<float>(y, x)) < 1.0;
-    }
+    const bool ok = correct(q, h.disparity);
     if (ok) {
       ++n_ok;
       pos_ok += h.external_confidence > 0 ? 1 : 0;
@@ -375,14 +372,7 @@ int main(int argc, char** argv) {
       const tb::Primitive2D& q = sres.left[i];
       if (h < 0 || std::abs(std::sin(q.theta)) < 0.34) continue;
       ++n;
-      const cv::Point2d nrm = q.normal();
-      bool good = false;
-      for (double sh : {-2.0, 0.0, 2.0}) {
-        const int x = cvRound(q.pos.x + sh * nrm.x), y = cvRound(q.pos.y + sh * nrm.y);
-        if (x < 0 || y < 0 || x >= size.width || y >= size.height) continue;
-        good |= std::abs(sres.matches.hypotheses[h].disparity - gt.at<float>(y, x)) < 1.0;
-      }
-      ok += good ? 1 : 0;
+      ok += correct(q, sres.matches.hypotheses[h].disparity) ? 1 : 0;
     }
     std::printf("  %-6s %6zu   %5.1f%% of %5d   %7.2f   %5.2f\n", tb::ScaleSettingName(setting).c_str(),
                 sres.left.size(), pct(ok, n), n, tb::reporting::Median(t_fe),
