@@ -57,21 +57,20 @@ void SetFrontEndParam(const std::string& kv, StereoFrontEndParams* p) {
   if (eq == std::string::npos) throw std::runtime_error("--param " + kv + ": expected KEY=VALUE");
   const std::string key = kv.substr(0, eq), val = kv.substr(eq + 1);
   if (key == "scale" || key == "scales") {
+    const std::string expected =
+        "--param " + kv + ": expected " + (key == "scale" ? "one scale 1, 2 or 3" : "scales such as 1,2,3");
     std::vector<int> scales;
     std::stringstream list(val);
     std::string item;
     while (std::getline(list, item, ',')) {
       if (item.size() != 1 || item[0] < '1' || item[0] > '3')
-        throw std::runtime_error("--param " + kv + ": expected " +
-                                 (key == "scale" ? std::string("one scale 1, 2 or 3") : "scales such as 1,2,3") +
-                                 ", got '" + item + "'");
+        throw std::runtime_error(expected + ", got '" + item + "'");
       if (std::find(scales.begin(), scales.end(), item[0] - '0') != scales.end())
         throw std::runtime_error("--param " + kv + ": scale " + item + " listed twice");
       scales.push_back(item[0] - '0');
     }
     if (scales.empty() || (key == "scale" && scales.size() != 1) || val.back() == ',')
-      throw std::runtime_error("--param " + kv + ": expected " +
-                               (key == "scale" ? std::string("one scale 1, 2 or 3") : "scales such as 1,2,3"));
+      throw std::runtime_error(expected);
     if (key == "scale") {
       p->primitives = PrimitiveParams::ForScale(scales[0]);
       p->scales.clear();
