@@ -18,7 +18,7 @@ PACKAGES=(
   libmodbus-dev                                 # Modbus RTU gripper driver (devices/drivers/robotiq_gripper.h)
   clang-14 libclang-rt-14-dev                   # scripts/fuzz.sh: libFuzzer targets (ASan + UBSan)
   clang-format-14                               # ctest architecture.clang_format: the code style
-  clang-tidy-14                                 # scripts/tidy.sh (CI): clang-tidy-14, run-clang-tidy-14
+  clang-tidy-14                                 # scripts/tidy.sh (CI): clang-tidy-14, and python3 for scripts/tidy.py
   sqlite3                                       # scripts/fuzz.sh corpus, scripts/slurm/bench.sh: shard files
 )
 
