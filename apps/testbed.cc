@@ -509,6 +509,11 @@ class VerifyCommand final : public Command {
     sub->add_flag("--first-no-contact-rejects", ver.run.probe_params.first_no_contact_rejects,
                   "The first probe without contact rejects its surface, even after confirming contacts (the "
                   "paper's rule)");
+    sub->add_option("--min-friction", ver.run.probe_params.min_friction,
+                    "Lower bound of the objects' friction: a no-contact after contacts that pushed within "
+                    "atan(this) of straight down (they cannot have slid anything) rejects the surface (0: off, "
+                    "every later no-contact is one vote)")
+        ->capture_default_str();
     sub->add_option("--max-tilt", ver.run.probe_params.max_tilt_deg,
                     "deg: tilt approaches up to this from the normal where the straight one is blocked (0: never)")
         ->capture_default_str();

@@ -36,6 +36,7 @@ void ProbeParams::ValidateOrThrow() const {
   if (max_candidates < 1) bad("max_candidates", ">= 1");
   if (!(min_probe_spacing >= 0)) bad("min_probe_spacing", ">= 0 m");
   if (!(agree_tolerance >= 0)) bad("agree_tolerance", ">= 0 m");
+  if (!(min_friction >= 0)) bad("min_friction", ">= 0");
   if (!(plan_margin >= 0)) bad("plan_margin", ">= 0 m");
   if (plan_min_points < 1) bad("plan_min_points", ">= 1");
   if (!(max_tilt_deg >= 0 && max_tilt_deg < 90)) bad("max_tilt_deg", "[0, 90) degrees");
@@ -116,6 +117,12 @@ Guard TransferGuard(const ProbeParams& params, const TouchReadout& readout) {
 }
 
 }  // namespace
+
+bool PushCannotSlide(const Eigen::Vector3d& direction, double friction) {
+  if (!(friction > 0) || !(direction.norm() > 0)) return false;
+  const double down = -direction.z();
+  return down > 0 && std::hypot(direction.x(), direction.y()) <= friction * down;
+}
 
 std::vector<Approach> CandidateApproaches(const Eigen::Vector3d& n, const ProbeParams& params) {
   const Eigen::Vector3d a0 = -n.normalized();
@@ -410,6 +417,9 @@ VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, con
     SurfaceVerification v;
     v.surface = s.id;
     int contacts = 0, tried = 0, agree = 0, disagree = 0, none = 0;  // contacts: decisive probes
+    // Whether an earlier probe of this surface can have slid what it touched (min_friction): a contact
+    // pushing sideways enough, or an unreachable probe (its tool body may have shoved something).
+    bool may_have_moved = !(params.min_friction > 0);
     std::vector<Eigen::Vector3d> points;
     // Pass 0: the candidates in order, each straight along −n (the tool turned a quarter if the first roll
     // is blocked); pass 1, only with a plan and only while the surface is undecided: the candidates that had
@@ -452,17 +462,21 @@ VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, con
           done = true;
           break;
         }
-        if (r.outcome == ProbeOutcome::kUnreachable) continue;
+        if (r.outcome == ProbeOutcome::kUnreachable) {
+          may_have_moved = true;
+          continue;
+        }
         points.push_back(s.monos[k].M);
         if (r.outcome == ProbeOutcome::kNoContact) {
           ++none;
-          if (params.first_no_contact_rejects || agree == 0) {
+          if (params.first_no_contact_rejects || agree == 0 || !may_have_moved) {
             disagree = -1;  // the whole group goes, whatever came before
             done = true;
             break;
           }
         } else {
           (r.agrees ? agree : disagree)++;
+          may_have_moved = may_have_moved || !PushCannotSlide(r.approach.direction, params.min_friction);
         }
         if (++contacts >= params.probes_per_surface) done = true;
       }

@@ -57,6 +57,14 @@ struct ProbeParams {
   // 0.6 N, below the 1.2 N touch threshold), so a later no-contact on a surface already touched where
   // vision put it is weaker evidence than the first.
   bool first_no_contact_rejects = false;
+  // A lower bound of the friction coefficient between the objects and what they rest on (wood, cardboard,
+  // plastic: 0.3 to 0.6). A push along a direction a cannot slide a resting object, whatever its weight,
+  // when its sideways part is at most min_friction times its downward part (PushCannotSlide). With
+  // min_friction > 0, a no-contact after confirming contacts rejects the surface (as the paper's rule) when
+  // every earlier probe of that surface was a contact whose approach could not slide it: nothing can have
+  // moved the surface away, so the majority's excuse does not apply. 0: off (every later no-contact is one
+  // vote against, the rule before).
+  double min_friction = 0.3;
   // Probe planning (PlanApproach; docs/haptics_surfaces.md, "Choosing the approach"). With `tool` set and
   // a ProbeScene given, every candidate approach of a mono is checked against what vision saw before the
   // arm moves; the first clear one is used.
@@ -178,14 +186,22 @@ bool CalibrateZeroDirection(Robot& robot, const TouchReadout& readout, const Pro
                             int touches, Eigen::Vector2d* p0);
 
 // The verification loop over surfaces, in order: per surface, candidates in order, skipping those closer
-// than min_probe_spacing to an earlier probe point; stops at the first no-contact (the whole group is
-// rejected) or after probes_per_surface contacts. Then: validated if the agreeing contacts outnumber the
-// disagreeing ones, rejected if not (and there was one), unverified if nothing was reachable.
+// than min_probe_spacing to an earlier probe point; stops at a no-contact that rejects the surface (the
+// whole group goes: before any confirming contact; any, with first_no_contact_rejects; or after contacts
+// none of which can have slid the surface away, min_friction) or after probes_per_surface decisive probes.
+// Then: validated if the confirming contacts outnumber the disagreeing contacts and no-contacts, rejected
+// if not (and there was one), unverified if nothing was reachable.
 // With `scene` (and params.tool), each candidate mono gets the first approach ApproachClear accepts; one
 // with none is planned out (counted, not probed) and the next is taken.
 VerificationResult VerifySurfaces(Robot& robot, const TouchReadout& readout, const ProbeTip& tip,
                                   const std::vector<SurfaceToProbe>& surfaces, const ProbeParams& params,
                                   const ProbeScene* scene = nullptr);
+
+// Whether a push along `direction` (world, any length) cannot slide an object resting on a horizontal
+// support with friction coefficient `friction` or more, whatever its weight: the push points down and its
+// horizontal part is at most friction × its downward part (tilt from straight down ≤ atan(friction)).
+// false for friction ≤ 0 or a zero direction.
+bool PushCannotSlide(const Eigen::Vector3d& direction, double friction);
 
 // The TCP pose that puts the probe tip at `tip_point` with its axis (z_T) along −n, y_T horizontal
 // (world x when n is vertical), then turned by `roll` about z_T.

@@ -384,3 +384,42 @@ TEST_CASE(
                              p.rig.world().data()->xpos[3 * static_cast<std::ptrdiff_t>(b) + 1]);
   CHECK((box1 - box0).norm() < 0.001);
 }
+
+TEST_CASE(
+    "VerifySurfaces min_friction: a no-contact after straight-down contacts rejects, with the rule off it is "
+    "one vote",
+    "[surfaces][sim]") {
+  // One predicted surface on the open mat (the plane z = 2 mm): a mono 5 mm above it (a contact within the
+  // 10 mm agreement tolerance), one 30 mm above it (the line ends 15 mm above the mat: no contact), and a
+  // third 5 mm above it. Every probe goes straight down, which cannot slide anything resting on the mat.
+  tb::surfaces::SurfaceToProbe s;
+  s.id = 0;
+  s.mono_ids = {0, 1, 2};
+  s.monos.resize(3);
+  s.monos[0].M = Eigen::Vector3d(0.12, 0.20, kMatTop + 0.005);
+  s.monos[1].M = Eigen::Vector3d(0.08, 0.18, kMatTop + 0.030);
+  s.monos[2].M = Eigen::Vector3d(0.10, 0.23, kMatTop + 0.005);
+  for (auto& m : s.monos) m.n = Eigen::Vector3d::UnitZ();
+  auto outcomes = [](const tb::surfaces::VerificationResult& r) {
+    std::string o;
+    for (int i : r.surfaces[0].probes)
+      o += tb::surfaces::ToString(r.probes[static_cast<size_t>(i)].outcome) + std::string(" ");
+    return o;
+  };
+  {
+    Probe p;  // the default rule: min_friction 0.3
+    REQUIRE(p.params.min_friction > 0);
+    const tb::surfaces::VerificationResult r =
+        tb::surfaces::VerifySurfaces(p.rig.robot(), p.readout, p.tip, {s}, p.params);
+    CHECK(outcomes(r) == "contact no_contact ");
+    CHECK(r.surfaces[0].verdict == tb::surfaces::SurfaceVerdict::kRejected);
+  }
+  {
+    Probe p;  // off: the no-contact is one vote against, two confirming contacts outvote it
+    p.params.min_friction = 0;
+    const tb::surfaces::VerificationResult r =
+        tb::surfaces::VerifySurfaces(p.rig.robot(), p.readout, p.tip, {s}, p.params);
+    CHECK(outcomes(r) == "contact no_contact contact ");
+    CHECK(r.surfaces[0].verdict == tb::surfaces::SurfaceVerdict::kValidated);
+  }
+}
