@@ -22,7 +22,7 @@ namespace {
 // round(y), which are the same rows in both images).
 class PatchCue {
  public:
-  // with_scan: also the right image's integral images, which only DistanceAtColumn (the row scan) reads.
+  // with_scan: also the right image's integral images, which only DistancesAlongRow (the row scan) reads.
   PatchCue(const StereoImages& im, int radius, bool with_scan = true) : r_(radius), n_(2 * radius + 1) {
     if (radius <= 0 || im.left.empty() || im.right.empty()) return;
     im.left.convertTo(l_, CV_32F);
@@ -30,29 +30,47 @@ class PatchCue {
     if (with_scan) cv::integral(r32_, rsum_, rsq_, CV_64F, CV_64F);
     ok_ = true;
   }
-  // (1 − ZNCC) / 2 of a left window against the right window centred at the INTEGER column x on row
-  // round(y), with the right window's sums from integral images; false where undefined.
-  bool DistanceAtColumn(const std::vector<float>& lw, double lss, int x, double y, double* d) const {
+  // (1 − ZNCC) / 2 of a left window against the right windows centred at every INTEGER column c0..c1 on
+  // row round(y), into (*out)[c − c0] (2 where undefined: the window leaves the image or is flat), with
+  // the right windows' sums from integral images. The cross term is accumulated column-innermost, so
+  // the compiler vectorises it across columns; per column it is the same float sum per window row in
+  // the same order, added in double row by row, so each value is what a per-column loop gives.
+  void DistancesAlongRow(const std::vector<float>& lw, double lss, int c0, int c1, double y, std::vector<double>* out) {
+    out->assign(c1 >= c0 ? static_cast<size_t>(c1) - static_cast<size_t>(c0) + 1 : 0, 2.0);
     const int yc = static_cast<int>(std::lround(y));
-    const int x0 = x - r_, y0 = yc - r_;
-    if (y0 < 0 || y0 + n_ > r32_.rows || x0 < 0 || x0 + n_ > r32_.cols) return false;
-    const double s = rsum_.at<double>(y0 + n_, x0 + n_) - rsum_.at<double>(y0, x0 + n_) -
-                     rsum_.at<double>(y0 + n_, x0) + rsum_.at<double>(y0, x0);
-    const double q = rsq_.at<double>(y0 + n_, x0 + n_) - rsq_.at<double>(y0, x0 + n_) - rsq_.at<double>(y0 + n_, x0) +
-                     rsq_.at<double>(y0, x0);
-    const double rss = q - s * s / (n_ * n_);
-    if (rss < flat_ * n_ * n_) return false;
-    double dot = 0;  // the left window has zero mean, so Σ l·(r − r̄) = Σ l·r
+    const int y0 = yc - r_;
+    if (y0 < 0 || y0 + n_ > r32_.rows) return;
+    const int a = std::max(c0, r_), b = std::min(c1, r32_.cols - n_ + r_);  // windows inside the image
+    if (b < a) return;
+    const size_t m = static_cast<size_t>(b) - static_cast<size_t>(a) + 1;  // b ≥ a ≥ r_ ≥ 0
+    dot_.assign(m, 0.0);
+    acc_.resize(m);
     const float* l = lw.data();
     for (int j = 0; j < n_; ++j) {
-      const float* row = r32_.ptr<float>(y0 + j) + x0;
-      float acc = 0;
-      for (int i = 0; i < n_; ++i) acc += l[i] * row[i];
-      dot += acc;
+      std::fill(acc_.begin(), acc_.end(), 0.0F);
+      const float* row = r32_.ptr<float>(y0 + j) + (a - r_);
+      for (int i = 0; i < n_; ++i) {
+        const float li = l[i];
+        const float* src = row + i;
+        float* acc = acc_.data();
+        for (size_t k = 0; k < m; ++k) acc[k] += li * src[k];
+      }
+      for (size_t k = 0; k < m; ++k) dot_[k] += acc_[k];
       l += n_;
     }
-    *d = 0.5 * (1.0 - dot / std::sqrt(lss * rss));
-    return true;
+    const double nn = static_cast<double>(n_) * n_;
+    const double* top = rsum_.ptr<double>(y0);
+    const double* bottom = rsum_.ptr<double>(y0 + n_);
+    const double* top_q = rsq_.ptr<double>(y0);
+    const double* bottom_q = rsq_.ptr<double>(y0 + n_);
+    for (size_t k = 0; k < m; ++k) {
+      const int x0 = a + static_cast<int>(k) - r_;
+      const double s = bottom[x0 + n_] - top[x0 + n_] - bottom[x0] + top[x0];
+      const double q = bottom_q[x0 + n_] - top_q[x0 + n_] - bottom_q[x0] + top_q[x0];
+      const double rss = q - s * s / nn;
+      if (rss < flat_ * nn) continue;
+      (*out)[static_cast<size_t>(x0 + r_ - c0)] = 0.5 * (1.0 - dot_[k] / std::sqrt(lss * rss));
+    }
   }
   bool ok() const { return ok_; }
   // Samples the window of `m` centred at (x, y) into w (n² values, zero mean) and returns its sum of
@@ -158,7 +176,8 @@ class PatchCue {
   int r_, n_;
   bool ok_ = false;
   cv::Mat l_, r32_, rsum_, rsq_;
-  std::vector<float> tmp_;
+  std::vector<float> tmp_, acc_;  // scratch: a right window; the row scan's per-row sums
+  std::vector<double> dot_;       // the row scan's cross terms
   static constexpr double flat_ = 1.0;
 
  public:
@@ -295,13 +314,11 @@ StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vecto
       const double frac = l.pos.x - xl;  // right column x ⇔ disparity x_l − x
       const int c0 = std::max(0, static_cast<int>(std::ceil(xl + frac - p.max_disparity)));
       const int c1 = std::min(static_cast<int>(std::floor(l.pos.x - p.min_disparity)), 1 << 20);
-      scan.clear();
+      patch.DistancesAlongRow(lwin, lss, c0, c1, l.pos.y, &scan);
       int best_c = -1;
       double best_v = 2;
       for (int c = c0; c <= c1; ++c) {
-        double v;
-        if (!patch.DistanceAtColumn(lwin, lss, c, l.pos.y, &v)) v = 2;
-        scan.push_back(v);
+        const double v = scan[static_cast<size_t>(c - c0)];
         if (v < best_v) best_v = v, best_c = c;
       }
       if (best_c > c0 && best_c < c1 && best_v <= 1) {
