@@ -53,7 +53,8 @@ std::string TrialsTableSql() {
 }
 
 // The tables of `testbed verify` (schema 4; docs/haptics_surfaces.md): one row per run, per predicted
-// surface and per probe. Part of a new file's schema, and the whole 3 -> 4 migration.
+// surface and per probe, as schema 4 made them. Part of a new file's schema (kMigrate4To5 then adds
+// verify_runs.probe_params), and the whole 3 -> 4 migration.
 constexpr const char* kVerifyTables = R"sql(
 CREATE TABLE verify_runs (
   id               INTEGER PRIMARY KEY AUTOINCREMENT,
@@ -166,12 +167,26 @@ ALTER TABLE campaigns ADD COLUMN shard_index INTEGER NOT NULL DEFAULT 0;
 ALTER TABLE campaigns ADD COLUMN shard_count INTEGER NOT NULL DEFAULT 1;
 )sql";
 
+// Schema 4 -> 5: the rule a verify run was verified by (a JSON object of every ProbeParams field and the
+// run options that change the outcome; evaluation/verify_report.h VerifyRuleJson). Runs stored before
+// get '': not recorded. A new file's verify_runs gets it the same way, after kVerifyTables, so a new and a
+// migrated file have the same schema.
+constexpr const char* kMigrate4To5 = R"sql(
+ALTER TABLE verify_runs ADD COLUMN probe_params TEXT NOT NULL DEFAULT '';
+)sql";
+
 // The verify tables' columns, in the order they are bound and read (verify_runs.id first: assigned).
 constexpr const char* kVerifyRunColumns =
     "id, batch, created_at, code_version, scene, scene_path, seed, held_out, fingertips, agree_tolerance, "
     "predicted, predicted_true, accepted, accepted_true, probes, contacts, no_contacts, unreachable, faults, "
     "precision_before, precision_after, front_end_ms, surfaces_ms, probe_wall_ms, probe_device_s, p0_calibrated, "
-    "p0x, p0y";
+    "p0x, p0y, probe_params";
+// The same for a version 4 file read as is (no rule recorded).
+constexpr const char* kVerifyRunColumnsV4 =
+    "id, batch, created_at, code_version, scene, scene_path, seed, held_out, fingertips, agree_tolerance, "
+    "predicted, predicted_true, accepted, accepted_true, probes, contacts, no_contacts, unreachable, faults, "
+    "precision_before, precision_after, front_end_ms, surfaces_ms, probe_wall_ms, probe_device_s, p0_calibrated, "
+    "p0x, p0y, ''";
 constexpr const char* kVerifySurfaceColumns =
     "run_id, surface, monos, is_true, matches, precision, verdict, accepted, probes, contacts, no_contacts, "
     "unreachable, planned_out, visual_normal_deg, tactile_normal_source, tnx, tny, tnz, tactile_normal_deg, "
@@ -349,7 +364,8 @@ void QuickCheck(sqlite3* db, const std::string& path) {
 }
 
 // Every table and column this build reads and writes must be there, before anything is written.
-void ValidateSchema(sqlite3* db, const std::string& path, bool shard_columns = true, bool verify_tables = true) {
+void ValidateSchema(sqlite3* db, const std::string& path, bool shard_columns = true, bool verify_tables = true,
+                    bool probe_params_column = true) {
   auto columns = [&](const std::string& table) {
     std::set<std::string> out;
     sqlite3_stmt* st = nullptr;
@@ -382,7 +398,9 @@ void ValidateSchema(sqlite3* db, const std::string& path, bool shard_columns = t
   require("campaigns", campaign_cols);
   require("trials", TrialColumns());
   if (verify_tables) {
-    require("verify_runs", ColumnList(kVerifyRunColumns));
+    std::vector<std::string> run_cols = ColumnList(kVerifyRunColumns);
+    if (!probe_params_column) run_cols.pop_back();
+    require("verify_runs", run_cols);
     require("verify_surfaces", ColumnList(kVerifySurfaceColumns));
     require("verify_probes", ColumnList(kVerifyProbeColumns));
   }
@@ -424,12 +442,13 @@ ResultsStore ResultsStore::OpenReadOnly(const std::string& path) {
                              ": results database schema version 1; `testbed run` with this database "
                              "migrates it to version " +
                              std::to_string(kSchemaVersion) + " (read-only commands do not)");
-  if (version != kSchemaVersion && version != 2 && version != 3)
+  if (version != kSchemaVersion && version != 2 && version != 3 && version != 4)
     throw std::runtime_error(path + ": results database schema version " + std::to_string(version) +
                              ", this build reads version " + std::to_string(kSchemaVersion));
   store.has_shard_columns_ = version != 2;
   store.has_verify_tables_ = version >= 4;
-  ValidateSchema(db, path, store.has_shard_columns_, store.has_verify_tables_);
+  store.has_probe_params_ = version >= 5;
+  ValidateSchema(db, path, store.has_shard_columns_, store.has_verify_tables_, store.has_probe_params_);
   store.read_only_ = true;
   return store;
 }
@@ -460,16 +479,19 @@ ResultsStore ResultsStore::Open(const std::string& path) {
     if (version == 0 && tables == 0) {
       store.Exec((kSchema + TrialsTableSql()).c_str(), "creating schema");
       store.Exec(kVerifyTables, "creating the verify tables");
+      store.Exec(kMigrate4To5, "adding verify_runs.probe_params");
       store.Exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str(), "setting schema version");
     } else if (version == 0) {
       throw std::runtime_error(path + ": not a results database: it has " + std::to_string(tables) +
                                " table(s) but no schema version (PRAGMA user_version = 0)");
-    } else if (version >= 1 && version <= 3) {
+    } else if (version >= 1 && version <= 4) {
       // Version 1 had no generated-hypothesis columns: add them with the values a scripted trial has.
       if (version == 1) store.Exec(kMigrate1To2, "migrating schema version 1 to 2");
       if (version <= 2) store.Exec(kMigrate2To3, "migrating schema version 2 to 3");
       // 3 -> 4: the verify tables, empty; nothing else changes.
-      store.Exec(kVerifyTables, "migrating schema version 3 to 4");
+      if (version <= 3) store.Exec(kVerifyTables, "migrating schema version 3 to 4");
+      // 4 -> 5: verify_runs.probe_params; the runs already there get '' (not recorded).
+      store.Exec(kMigrate4To5, "migrating schema version 4 to 5");
       store.Exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str(), "setting schema version");
     } else if (version != kSchemaVersion) {
       throw std::runtime_error(path + ": results database schema version " + std::to_string(version) +
@@ -498,7 +520,8 @@ ResultsStore::ResultsStore(ResultsStore&& other) noexcept
       db_(other.db_),
       read_only_(other.read_only_),
       has_shard_columns_(other.has_shard_columns_),
-      has_verify_tables_(other.has_verify_tables_) {
+      has_verify_tables_(other.has_verify_tables_),
+      has_probe_params_(other.has_probe_params_) {
   other.db_ = nullptr;
 }
 
@@ -510,6 +533,7 @@ ResultsStore& ResultsStore::operator=(ResultsStore&& other) noexcept {
     read_only_ = other.read_only_;
     has_shard_columns_ = other.has_shard_columns_;
     has_verify_tables_ = other.has_verify_tables_;
+    has_probe_params_ = other.has_probe_params_;
     other.db_ = nullptr;
   }
   return *this;
@@ -765,6 +789,7 @@ int64_t ResultsStore::InsertVerifyRun(const VerifyRunRow& run, const std::vector
       st.Bind(++c, run.p0_calibrated);
       st.Bind(++c, run.p0x);
       st.Bind(++c, run.p0y);
+      st.Bind(++c, run.probe_params);
       int rc = 0;
       st.Step(&rc);
       if (rc != SQLITE_DONE) Fail("inserting verify run of scene '" + run.scene + "'");
@@ -821,7 +846,10 @@ int64_t ResultsStore::InsertVerifyRun(const VerifyRunRow& run, const std::vector
 std::vector<VerifyRunRow> ResultsStore::VerifyRuns() const {
   std::vector<VerifyRunRow> out;
   if (!has_verify_tables_) return out;
-  Stmt st(db_, std::string("SELECT ") + kVerifyRunColumns + " FROM verify_runs ORDER BY id", path_);
+  Stmt st(db_,
+          std::string("SELECT ") + (has_probe_params_ ? kVerifyRunColumns : kVerifyRunColumnsV4) +
+              " FROM verify_runs ORDER BY id",
+          path_);
   int rc = 0;
   while (st.Step(&rc)) {
     VerifyRunRow r;
@@ -849,6 +877,7 @@ std::vector<VerifyRunRow> ResultsStore::VerifyRuns() const {
     r.p0_calibrated = st.Int(c++) != 0;
     r.p0x = st.Real(c++);
     r.p0y = st.Real(c++);
+    r.probe_params = st.Text(c++);
     out.push_back(std::move(r));
   }
   if (rc != SQLITE_DONE) Fail("reading verify runs");

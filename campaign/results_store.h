@@ -4,10 +4,11 @@
 // Contract
 //   - Open() creates the file (and its parent directories) if missing, sets WAL journalling, a 10 s
 //     busy timeout and foreign keys, and creates or checks the schema (PRAGMA user_version =
-//     kSchemaVersion). A file that is not SQLite, or has a newer schema, is an error. Version 1, 2 and 3
+//     kSchemaVersion). A file that is not SQLite, or has a newer schema, is an error. Version 1 to 4
 //     files are migrated in place (the generated-hypothesis columns are added with scripted
-//     defaults; the shard columns as 0/1; the verify tables, empty). OpenReadOnly reads a version 2
-//     file as is (shard 0/1) and a version 2 or 3 one without verify tables (VerifyRuns() is empty).
+//     defaults; the shard columns as 0/1; the verify tables, empty; verify_runs.probe_params as '',
+//     "not recorded"). OpenReadOnly reads a version 2 file as is (shard 0/1), a version 2 or 3 one
+//     without verify tables (VerifyRuns() is empty) and a version 4 one without probe_params ('').
 //     Before writing anything (schema, WAL switch) it runs PRAGMA quick_check and refuses a corrupt
 //     file; after creating/migrating it checks that every table and column it uses exists, so a
 //     damaged schema fails on open, not half-way through a campaign.
@@ -64,7 +65,8 @@ class ResultsStore {
  public:
   // 2: the generated-hypothesis columns (filter_mode … plan_info). 3: campaigns.shard_index/count.
   // 4: the verify tables (verify_runs, verify_surfaces, verify_probes: `testbed verify`).
-  static constexpr int kSchemaVersion = 4;
+  // 5: verify_runs.probe_params (the verification rule of the run, JSON; '' on runs stored before).
+  static constexpr int kSchemaVersion = 5;
 
   static ResultsStore Open(const std::string& path);
   static ResultsStore OpenReadOnly(const std::string& path);
@@ -128,6 +130,7 @@ class ResultsStore {
   bool read_only_ = false;
   bool has_shard_columns_ = true;  // false: a version 2 file opened read-only
   bool has_verify_tables_ = true;  // false: a version 2 or 3 file opened read-only
+  bool has_probe_params_ = true;   // false: a version 2, 3 or 4 file opened read-only
 };
 
 }  // namespace tb

@@ -28,6 +28,10 @@ struct VerifyRunRow {
   double front_end_ms = 0, surfaces_ms = 0, probe_wall_ms = 0, probe_device_s = 0;
   bool p0_calibrated = false;
   double p0x = 0, p0y = 0;  // zero direction used
+  // The rule the run was verified by: a JSON object of every surfaces::ProbeParams field as probed with,
+  // and the run options that change the outcome (planning, zero calibration, ...;
+  // evaluation/verify_report.h VerifyRuleJson). "": not recorded (a run stored before schema 5).
+  std::string probe_params;
 };
 
 struct VerifySurfaceRow {

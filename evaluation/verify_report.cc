@@ -102,6 +102,15 @@ std::string LaterNoContactRule(const surfaces::ProbeParams& p) {
   return head + "is one vote against";
 }
 
+// VerifyRuleJson's object for the report: the same JSON, one key per line.
+std::string RuleBlock(const std::string& rule) {
+  const nlohmann::json j = nlohmann::json::parse(rule);
+  std::string out = "{";
+  for (const auto& [key, value] : j.items())
+    out += std::string(out.size() > 1 ? "," : "") + "\n " + nlohmann::json(key).dump() + ": " + value.dump();
+  return out + "\n}";
+}
+
 // A ratio for the tables: "–" when nothing was counted (0/0 is no result, not 0).
 std::string R(int a, int b) { return b > 0 ? F(static_cast<double>(a) / b) : std::string("–"); }
 
@@ -230,8 +239,9 @@ nlohmann::json RunJson(const VerifyRow& row) {
   return j;
 }
 
-// The results-store rows of one run (campaign/verify_rows.h).
-void StoreRun(ResultsStore& store, const VerifyRow& row, const VerifyOptions& options, const std::string& batch) {
+// The results-store rows of one run (campaign/verify_rows.h); `rule`: VerifyRuleJson of the run's options.
+void StoreRun(ResultsStore& store, const VerifyRow& row, const VerifyOptions& options, const std::string& batch,
+              const std::string& rule) {
   const SurfaceRun& r = row.run;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   VerifyRunRow run;
@@ -243,6 +253,7 @@ void StoreRun(ResultsStore& store, const VerifyRow& row, const VerifyOptions& op
   run.held_out = row.held_out;
   run.fingertips = options.fingertips;
   run.agree_tolerance = options.run.probe_params.agree_tolerance;
+  run.probe_params = rule;
   run.predicted = r.before.predicted;
   run.predicted_true = r.before.predicted_true;
   run.accepted = r.after.predicted;
@@ -403,10 +414,54 @@ std::string WhiteBoxSection(const SurfaceRun& r) {
 
 }  // namespace
 
+std::string VerifyRuleJson(const SurfaceRunOptions& options) {
+  const surfaces::ProbeParams p = EffectiveProbeParams(options);
+  auto vec = [](const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+  nlohmann::json rotation = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) rotation.push_back(vec(p.X_ET.linear().row(i).transpose()));
+  nlohmann::json tool = nlohmann::json::array();
+  for (const surfaces::ToolBox& b : p.tool)
+    tool.push_back({{"name", b.name}, {"centre", vec(b.centre)}, {"half", vec(b.half)}, {"sensor", b.sensor}});
+  // nlohmann::json keeps object keys sorted: the text is the same for the same rule.
+  const nlohmann::json j = {// surfaces::ProbeParams, every field.
+                            {"start_offset", p.start_offset},
+                            {"overshoot", p.overshoot},
+                            {"approach_speed", p.approach_speed},
+                            {"transfer_speed", p.transfer_speed},
+                            {"clearance", p.clearance},
+                            {"touch_threshold_n", p.touch_threshold_n},
+                            {"max_wrist_force_n", p.max_wrist_force_n},
+                            {"max_transfer_force_n", p.max_transfer_force_n},
+                            {"safe_height", p.safe_height},
+                            {"hold_s", p.hold_s},
+                            {"tip", p.tip},
+                            {"X_ET", {{"translation", vec(p.X_ET.translation())}, {"rotation", rotation}}},
+                            {"probes_per_surface", p.probes_per_surface},
+                            {"max_candidates", p.max_candidates},
+                            {"min_probe_spacing", p.min_probe_spacing},
+                            {"agree_tolerance", p.agree_tolerance},
+                            {"first_no_contact_rejects", p.first_no_contact_rejects},
+                            {"min_friction", p.min_friction},
+                            {"tool", tool},
+                            {"plan_margin", p.plan_margin},
+                            {"plan_min_points", p.plan_min_points},
+                            {"max_tilt_deg", p.max_tilt_deg},
+                            // The run options that change the outcome (SurfaceRunOptions).
+                            {"probe", options.probe},
+                            {"max_surfaces", options.max_surfaces},
+                            {"plan_probes", options.plan_probes},
+                            {"plan_with_monos", options.plan_with_monos},
+                            {"zero_calibration", options.zero_calibration},
+                            {"calibration_point", vec(options.calibration_point)},
+                            {"settle_time", options.settle_time}};
+  return j.dump();
+}
+
 int RunVerify(const VerifyOptions& options) {
   const std::vector<std::string> all = ValidateVerifyOptions(options);
 
   const std::string batch = NowIso8601Utc();
+  const std::string rule = VerifyRuleJson(options.run);  // the same for every run (RunVerifyRows)
   const std::vector<VerifyRow> rows = RunVerifyRows(options, all);
 
   reporting::OutputFiles out;
@@ -415,7 +470,11 @@ int RunVerify(const VerifyOptions& options) {
      << "Generated by `testbed verify` (docs/haptics_surfaces.md explains every column). Fingertip: "
      << options.fingertips << "; layouts per scene: " << options.layouts << " (0 = as modelled), first seed "
      << options.seed << "; a contact confirms its mono within " << F(1000 * options.run.probe_params.agree_tolerance, 0)
-     << " mm (0 = any contact, the paper's rule); " << LaterNoContactRule(options.run.probe_params) << ".\n\n";
+     << " mm (0 = any contact, the paper's rule); " << LaterNoContactRule(options.run.probe_params)
+     << "; probe planning " << (options.run.plan_probes ? "on" : "off (--no-plan)")
+     << ".\n\nEvery rule parameter (ProbeParams and the run options; verify.json and the results store's "
+        "verify_runs.probe_params hold the same):\n\n```json\n"
+     << RuleBlock(rule) << "\n```\n\n";
   for (const VerifyRow& r : rows)
     if (r.scene == "white_box_mat" && !r.seed) md << WhiteBoxSection(r.run);
   md << "## Summary\n\n" << kPoolHeader;
@@ -437,8 +496,10 @@ int RunVerify(const VerifyOptions& options) {
   md << "## Runs\n\n| scene | seed | monos | predicted | true | accepted | accepted true | depth error median / "
         "p90, mm | normal error median, ° | monos+voting, ms | front end, ms "
         "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
-  nlohmann::json doc = {
-      {"schema", "tb.verify/1"}, {"fingertips", options.fingertips}, {"runs", nlohmann::json::array()}};
+  nlohmann::json doc = {{"schema", "tb.verify/1"},
+                        {"fingertips", options.fingertips},
+                        {"probe_params", nlohmann::json::parse(rule)},
+                        {"runs", nlohmann::json::array()}};
   for (const VerifyRow& r : rows) {
     md << "| " << r.scene << (r.held_out ? " (held out)" : "") << " | " << (r.seed ? std::to_string(*r.seed) : "–")
        << " | " << r.run.prediction.monos.size() << " | " << r.run.before.predicted << " | "
@@ -460,7 +521,7 @@ int RunVerify(const VerifyOptions& options) {
   std::fprintf(stderr, "verify: wrote %s/verify.md\n", options.out_dir.c_str());
   if (!options.db.empty()) {
     ResultsStore store = ResultsStore::Open(options.db);
-    for (const VerifyRow& r : rows) StoreRun(store, r, options, batch);
+    for (const VerifyRow& r : rows) StoreRun(store, r, options, batch, rule);
     std::fprintf(stderr, "verify: stored %zu runs (batch %s) in %s\n", rows.size(), batch.c_str(), options.db.c_str());
   }
   return 0;

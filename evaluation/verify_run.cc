@@ -60,6 +60,13 @@ void Check(const Status& s, const std::string& what) {
 
 }  // namespace
 
+surfaces::ProbeParams EffectiveProbeParams(const SurfaceRunOptions& options) {
+  surfaces::ProbeParams pp = options.probe_params;
+  pp.X_ET = ProbeTipInTcp();
+  if (options.plan_probes) pp.tool = ProbeToolBoxes();
+  return pp;
+}
+
 SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
   SurfaceRun run;
   run.scene_path = ResolveScenePath(options.scene);
@@ -198,13 +205,11 @@ SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options) {
       }
       todo.push_back(std::move(t));
     }
-    surfaces::ProbeParams pp = options.probe_params;
-    pp.X_ET = ProbeTipInTcp();
+    const surfaces::ProbeParams pp = EffectiveProbeParams(options);
     // Planning: what vision saw — the stereo 3D edges, world frame — and the table top the robot stands on
     // (the zero calibration's reference surface).
     surfaces::ProbeScene scene;
     if (options.plan_probes) {
-      pp.tool = ProbeToolBoxes();
       scene.floor_z = options.calibration_point.z();
       for (const surfaces::VotingEdge& e : edges)
         if (e.has_3d) {

@@ -70,6 +70,10 @@ struct SurfaceRun {
 // Throws std::runtime_error naming the scene, body or device on bad input.
 SurfaceRun RunSurfaceVerification(const SurfaceRunOptions& options);
 
+// The ProbeParams RunSurfaceVerification probes with: options.probe_params with X_ET set to the probe
+// cap of the probe gripper, and (with options.plan_probes) its collision boxes as the tool.
+surfaces::ProbeParams EffectiveProbeParams(const SurfaceRunOptions& options);
+
 // Overlay on the left image: monos coloured by surface (grey: none), probe lines (green contact, red no
 // contact, yellow unreachable), haptic monos as red squares with green normals, surface labels.
 cv::Mat DrawSurfaceOverlay(const SurfaceRun& run);

@@ -517,7 +517,39 @@ tb::VerifyRunRow VerifyRun(std::optional<uint64_t> seed) {
   r.p0_calibrated = true;
   r.p0x = 0.012;
   r.p0y = -0.034;
+  r.probe_params = R"({"first_no_contact_rejects":true,"min_friction":0.0,"plan_probes":false})";
   return r;
+}
+
+// PRAGMA user_version of the file, read with a raw handle.
+int UserVersion(const fs::path& db) {
+  sqlite3* h = nullptr;
+  REQUIRE(sqlite3_open(db.c_str(), &h) == SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  REQUIRE(sqlite3_prepare_v2(h, "PRAGMA user_version", -1, &st, nullptr) == SQLITE_OK);
+  REQUIRE(sqlite3_step(st) == SQLITE_ROW);
+  const int v = sqlite3_column_int(st, 0);
+  sqlite3_finalize(st);
+  sqlite3_close(h);
+  return v;
+}
+
+// PRAGMA table_info of `table`: one "name type notnull default" line per column, in order.
+std::string TableInfo(const fs::path& db, const std::string& table) {
+  sqlite3* h = nullptr;
+  REQUIRE(sqlite3_open(db.c_str(), &h) == SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  REQUIRE(sqlite3_prepare_v2(h, ("PRAGMA table_info(" + table + ")").c_str(), -1, &st, nullptr) == SQLITE_OK);
+  std::string out;
+  while (sqlite3_step(st) == SQLITE_ROW) {
+    for (int c = 1; c <= 4; ++c) {
+      const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(st, c));
+      out += std::string(t ? t : "NULL") + (c < 4 ? " " : "\n");
+    }
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(h);
+  return out;
 }
 
 }  // namespace
@@ -626,6 +658,7 @@ TEST_CASE("verify runs, surfaces and probes round-trip, NaN as NULL, a missing s
   CHECK(runs[0].p0_calibrated == want.p0_calibrated);
   CHECK(runs[0].p0x == want.p0x);
   CHECK(runs[0].p0y == want.p0y);
+  CHECK(runs[0].probe_params == want.probe_params);
   const std::vector<tb::VerifySurfaceRow> ss = ro.VerifySurfaces(a);
   REQUIRE(ss.size() == 2);
   CHECK(ss[0].run_id == a);
@@ -701,16 +734,92 @@ TEST_CASE("a version 3 file is read as is (no verify rows) and migrated to the v
     const int64_t id = rw.InsertVerifyRun(VerifyRun(7), {}, {});
     REQUIRE(rw.VerifyRuns().size() == 1);
     CHECK(rw.VerifyRuns()[0].id == id);
+    CHECK(rw.VerifyRuns()[0].probe_params == VerifyRun(7).probe_params);  // 3 -> 4 -> 5 in one open
   }
-  sqlite3* h = nullptr;
-  REQUIRE(sqlite3_open(db.c_str(), &h) == SQLITE_OK);
-  sqlite3_stmt* st = nullptr;
-  REQUIRE(sqlite3_prepare_v2(h, "PRAGMA user_version", -1, &st, nullptr) == SQLITE_OK);
-  REQUIRE(sqlite3_step(st) == SQLITE_ROW);
-  CHECK(sqlite3_column_int(st, 0) == tb::ResultsStore::kSchemaVersion);
-  sqlite3_finalize(st);
-  sqlite3_close(h);
+  CHECK(UserVersion(db) == tb::ResultsStore::kSchemaVersion);
   // A damaged verify table is refused like any other.
   RawExec(db, "DROP TABLE verify_probes");
   CHECK_THROWS_WITH(tb::ResultsStore::Open(db.string()), Contains("table 'verify_probes' is missing"));
+}
+
+TEST_CASE("a version 4 file keeps its verify runs with probe_params '' and is migrated to version 5 by writers",
+          "[campaign][store]") {
+  CHECK(tb::ResultsStore::kSchemaVersion == 5);
+  const fs::path dir = FreshDir("v4");
+  // A fresh file's verify_runs, for the migrated one to match.
+  const fs::path fresh = dir / "fresh.sqlite";
+  { const tb::ResultsStore created = tb::ResultsStore::Open(fresh.string()); }
+  const std::string fresh_runs = TableInfo(fresh, "verify_runs");
+  REQUIRE(fresh_runs.find("probe_params TEXT 1 ''") != std::string::npos);
+  // A version 4 file with a campaign and one verify run with a surface and a probe: the version 5 file
+  // less its probe_params column (what 3 -> 4 created), user_version 4.
+  const fs::path db = GoodDb(dir, 2);
+  tb::VerifySurfaceRow s;
+  s.surface = 0;
+  s.monos = 12;
+  s.verdict = "validated";
+  s.matches = "box/+z";
+  tb::VerifyProbeRow p;
+  p.outcome = "contact";
+  p.surface = 0;
+  p.mono = 3;
+  {
+    tb::ResultsStore store = tb::ResultsStore::Open(db.string());
+    store.InsertVerifyRun(VerifyRun(42), {s}, {p});
+  }
+  RawExec(db, "ALTER TABLE verify_runs DROP COLUMN probe_params; PRAGMA user_version=4;");
+  REQUIRE(UserVersion(db) == 4);
+  REQUIRE(TableInfo(db, "verify_runs").find("probe_params") == std::string::npos);
+  const std::string before = Bytes(db);
+  {
+    // A reader takes it as is: the run, its rule not recorded; the file is not touched.
+    const tb::ResultsStore ro = tb::ResultsStore::OpenReadOnly(db.string());
+    const std::vector<tb::VerifyRunRow> runs = ro.VerifyRuns();
+    REQUIRE(runs.size() == 1);
+    CHECK(runs[0].scene == VerifyRun(42).scene);
+    CHECK(runs[0].seed == std::optional<uint64_t>(42));
+    CHECK(runs[0].probe_params.empty());
+    CHECK(ro.VerifySurfaces(runs[0].id).size() == 1);
+  }
+  CHECK(Bytes(db) == before);
+  CHECK(UserVersion(db) == 4);
+  int64_t old_id = 0, new_id = 0;
+  {
+    // A writer migrates it: the old run keeps every value and gets probe_params '' (not recorded).
+    tb::ResultsStore rw = tb::ResultsStore::Open(db.string());
+    const std::vector<tb::VerifyRunRow> runs = rw.VerifyRuns();
+    REQUIRE(runs.size() == 1);
+    old_id = runs[0].id;
+    const tb::VerifyRunRow want = VerifyRun(42);
+    CHECK(runs[0].batch == want.batch);
+    CHECK(runs[0].scene == want.scene);
+    CHECK(runs[0].seed == want.seed);
+    CHECK(runs[0].agree_tolerance == want.agree_tolerance);
+    CHECK(runs[0].predicted == want.predicted);
+    CHECK(runs[0].probe_device_s == want.probe_device_s);
+    CHECK(runs[0].p0y == want.p0y);
+    CHECK(runs[0].probe_params.empty());
+    const std::vector<tb::VerifySurfaceRow> ss = rw.VerifySurfaces(old_id);
+    REQUIRE(ss.size() == 1);
+    CHECK(ss[0].matches == "box/+z");
+    const std::vector<tb::VerifyProbeRow> ps = rw.VerifyProbes(old_id);
+    REQUIRE(ps.size() == 1);
+    CHECK(ps[0].mono == 3);
+    CHECK(rw.Trials(rw.Campaigns()[0].id).size() == 2);  // the campaigns are untouched
+    // A new run records its rule.
+    new_id = rw.InsertVerifyRun(VerifyRun(43), {}, {});
+  }
+  CHECK(UserVersion(db) == 5);
+  CHECK(TableInfo(db, "verify_runs") == fresh_runs);  // the same columns as a new file's
+  const tb::ResultsStore ro = tb::ResultsStore::OpenReadOnly(db.string());
+  const std::vector<tb::VerifyRunRow> runs = ro.VerifyRuns();
+  REQUIRE(runs.size() == 2);
+  CHECK(runs[0].id == old_id);
+  CHECK(runs[0].probe_params.empty());
+  CHECK(runs[1].id == new_id);
+  CHECK(runs[1].probe_params == VerifyRun(43).probe_params);
+  // Reopening a version 5 file migrates nothing again.
+  { const tb::ResultsStore again = tb::ResultsStore::Open(db.string()); }
+  CHECK(UserVersion(db) == 5);
+  CHECK(TableInfo(db, "verify_runs") == fresh_runs);
 }

@@ -3,9 +3,13 @@
 #include <catch2/catch.hpp>
 #include <cstddef>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -193,6 +197,21 @@ TEST_CASE("testbed verify --db: the rows in the results store are the report's r
   CHECK(run.code_version == tb::CodeVersion());
   CHECK(run.fingertips == "microjoystick");
   CHECK(run.agree_tolerance == o.run.probe_params.agree_tolerance);
+  // The whole rule: the stored JSON is the report's, and its fields are the parameters the run used.
+  CHECK(run.probe_params == tb::VerifyRuleJson(o.run));
+  const nlohmann::json rule = nlohmann::json::parse(run.probe_params);
+  CHECK(rule == doc["probe_params"]);
+  CHECK(rule["min_friction"].get<double>() == o.run.probe_params.min_friction);
+  CHECK(rule["first_no_contact_rejects"].get<bool>() == o.run.probe_params.first_no_contact_rejects);
+  CHECK(rule["plan_probes"].get<bool>());
+  CHECK(rule["tool"].size() == 5);  // planned: the probe gripper's boxes
+  {
+    std::ifstream in(dir / "out" / "verify.md");
+    std::stringstream md;
+    md << in.rdbuf();
+    CHECK(md.str().find("\"min_friction\": " + nlohmann::json(o.run.probe_params.min_friction).dump()) !=
+          std::string::npos);
+  }
   CHECK(std::filesystem::path(run.scene_path).filename() == "white_box_mat.xml");
   // The run's counts are the report's.
   CHECK(run.predicted == jr["before_touch"]["predicted"].get<int>());
@@ -257,6 +276,142 @@ TEST_CASE("testbed verify --db: the rows in the results store are the report's r
   }
   CHECK(saw_top);
   CHECK(saw_false);
+  // A second invocation under another rule (--min-friction 0 --first-no-contact-rejects --no-plan, no
+  // probing, to keep it short) adds its run with that rule; the first run's is unchanged.
+  tb::VerifyOptions o2 = o;
+  o2.out_dir = (dir / "out2").string();
+  o2.run.probe_params.min_friction = 0;
+  o2.run.probe_params.first_no_contact_rejects = true;
+  o2.run.plan_probes = false;
+  o2.run.probe = false;
+  REQUIRE(tb::RunVerify(o2) == 0);
+  const std::vector<tb::VerifyRunRow> both = tb::ResultsStore::OpenReadOnly(o.db).VerifyRuns();
+  REQUIRE(both.size() == 2);
+  CHECK(both[0].probe_params == run.probe_params);
+  const nlohmann::json rule2 = nlohmann::json::parse(both[1].probe_params);
+  CHECK(rule2["min_friction"].get<double>() == 0);
+  CHECK(rule2["first_no_contact_rejects"].get<bool>());
+  CHECK_FALSE(rule2["plan_probes"].get<bool>());
+  CHECK_FALSE(rule2["probe"].get<bool>());
+  CHECK(rule2["tool"].empty());
+  CHECK(both[1].probes == 0);
+}
+
+TEST_CASE("VerifyRuleJson: every ProbeParams field and the run options that change the outcome", "[surfaces]") {
+  tb::SurfaceRunOptions o;
+  tb::surfaces::ProbeParams& p = o.probe_params;
+  // Every field off its default (X_ET and tool are the probe gripper's: EffectiveProbeParams).
+  p.start_offset = 0.031;
+  p.overshoot = 0.017;
+  p.approach_speed = 0.0045;
+  p.transfer_speed = 0.12;
+  p.clearance = 0.085;
+  p.touch_threshold_n = 1.3;
+  p.max_wrist_force_n = 7.5;
+  p.max_transfer_force_n = 2.5;
+  p.safe_height = 0.36;
+  p.hold_s = 0.25;
+  p.tip = 1;
+  p.probes_per_surface = 4;
+  p.max_candidates = 9;
+  p.min_probe_spacing = 0.021;
+  p.agree_tolerance = 0.012;
+  p.first_no_contact_rejects = true;
+  p.min_friction = 0;
+  p.plan_margin = 0.006;
+  p.plan_min_points = 3;
+  p.max_tilt_deg = 15;
+  o.max_surfaces = 5;
+  o.plan_with_monos = false;
+  o.zero_calibration = false;
+  o.calibration_point = Eigen::Vector3d(0.31, -0.24, 0.001);
+  o.settle_time = 0.4;
+  const tb::surfaces::ProbeParams used = tb::EffectiveProbeParams(o);
+  const nlohmann::json j = nlohmann::json::parse(tb::VerifyRuleJson(o));
+  // Exactly these keys: the 22 fields of ProbeParams, then the run options.
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : j.items()) keys.push_back(k);
+  std::vector<std::string> want = {"start_offset",
+                                   "overshoot",
+                                   "approach_speed",
+                                   "transfer_speed",
+                                   "clearance",
+                                   "touch_threshold_n",
+                                   "max_wrist_force_n",
+                                   "max_transfer_force_n",
+                                   "safe_height",
+                                   "hold_s",
+                                   "tip",
+                                   "X_ET",
+                                   "probes_per_surface",
+                                   "max_candidates",
+                                   "min_probe_spacing",
+                                   "agree_tolerance",
+                                   "first_no_contact_rejects",
+                                   "min_friction",
+                                   "tool",
+                                   "plan_margin",
+                                   "plan_min_points",
+                                   "max_tilt_deg",
+                                   "probe",
+                                   "max_surfaces",
+                                   "plan_probes",
+                                   "plan_with_monos",
+                                   "zero_calibration",
+                                   "calibration_point",
+                                   "settle_time"};
+  std::sort(want.begin(), want.end());
+  CHECK(keys == want);  // nlohmann::json iterates in key order
+  CHECK(j["start_offset"].get<double>() == p.start_offset);
+  CHECK(j["overshoot"].get<double>() == p.overshoot);
+  CHECK(j["approach_speed"].get<double>() == p.approach_speed);
+  CHECK(j["transfer_speed"].get<double>() == p.transfer_speed);
+  CHECK(j["clearance"].get<double>() == p.clearance);
+  CHECK(j["touch_threshold_n"].get<double>() == p.touch_threshold_n);
+  CHECK(j["max_wrist_force_n"].get<double>() == p.max_wrist_force_n);
+  CHECK(j["max_transfer_force_n"].get<double>() == p.max_transfer_force_n);
+  CHECK(j["safe_height"].get<double>() == p.safe_height);
+  CHECK(j["hold_s"].get<double>() == p.hold_s);
+  CHECK(j["tip"].get<int>() == p.tip);
+  for (int r = 0; r < 3; ++r) {
+    CHECK(j["X_ET"]["translation"][r].get<double>() == used.X_ET.translation()[r]);
+    for (int c = 0; c < 3; ++c) CHECK(j["X_ET"]["rotation"][r][c].get<double>() == used.X_ET.linear()(r, c));
+  }
+  CHECK(used.X_ET.translation().z() > 0);  // the probe cap, not the default identity
+  CHECK(j["probes_per_surface"].get<int>() == p.probes_per_surface);
+  CHECK(j["max_candidates"].get<int>() == p.max_candidates);
+  CHECK(j["min_probe_spacing"].get<double>() == p.min_probe_spacing);
+  CHECK(j["agree_tolerance"].get<double>() == p.agree_tolerance);
+  CHECK(j["first_no_contact_rejects"].get<bool>() == true);
+  CHECK(j["min_friction"].get<double>() == 0);
+  REQUIRE(j["tool"].size() == used.tool.size());
+  REQUIRE_FALSE(used.tool.empty());
+  for (size_t i = 0; i < used.tool.size(); ++i) {
+    const nlohmann::json& b = j["tool"][i];
+    CHECK(b["name"].get<std::string>() == used.tool[i].name);
+    CHECK(b["sensor"].get<bool>() == used.tool[i].sensor);
+    for (int k = 0; k < 3; ++k) {
+      CHECK(b["centre"][k].get<double>() == used.tool[i].centre[k]);
+      CHECK(b["half"][k].get<double>() == used.tool[i].half[k]);
+    }
+  }
+  CHECK(j["plan_margin"].get<double>() == p.plan_margin);
+  CHECK(j["plan_min_points"].get<int>() == p.plan_min_points);
+  CHECK(j["max_tilt_deg"].get<double>() == p.max_tilt_deg);
+  CHECK(j["probe"].get<bool>());
+  CHECK(j["max_surfaces"].get<int>() == 5);
+  CHECK(j["plan_probes"].get<bool>());
+  CHECK_FALSE(j["plan_with_monos"].get<bool>());
+  CHECK_FALSE(j["zero_calibration"].get<bool>());
+  for (int k = 0; k < 3; ++k) CHECK(j["calibration_point"][k].get<double>() == o.calibration_point[k]);
+  CHECK(j["settle_time"].get<double>() == o.settle_time);
+  // --no-plan: no tool to check, recorded as such.
+  o.plan_probes = false;
+  const nlohmann::json unplanned = nlohmann::json::parse(tb::VerifyRuleJson(o));
+  CHECK_FALSE(unplanned["plan_probes"].get<bool>());
+  CHECK(unplanned["tool"].empty());
+  // The same options give the same text.
+  CHECK(tb::VerifyRuleJson(o) == tb::VerifyRuleJson(o));
 }
 
 TEST_CASE(
