@@ -579,10 +579,26 @@ class BirthCommand final : public Command {
         ->capture_default_str();
     sub->add_option("--t-theta", birth_opts.params.accumulator.confirm.t_theta_deg, "Confirmation angle t_theta [deg]")
         ->capture_default_str();
+    sub->add_option("--confirm-disparity", birth_opts.params.accumulator.confirm.disparity_px,
+                    "Depth test of a confirmation [px]: the two 2D hits must be a stereo candidate pair of the frame "
+                    "within this of the prediction's disparity; 0: off (the 2D test alone)")
+        ->capture_default_str();
+    sub->add_option("--keep", birth_opts.params.accumulator.bayes.keep,
+                    "Confidence cut of eq. 12 after the first 5 predictions (0.5: 4 of 5 confirmations survive; "
+                    "0.3: 3 of 5)")
+        ->capture_default_str();
+    sub->add_option("--depth-rescue", birth_opts.params.accumulator.depth_rescue,
+                    "A frozen primitive below the cut survives with at least this many depth-consistent "
+                    "confirmations; 0: off")
+        ->capture_default_str();
+    sub->add_flag("--compete-hypotheses", birth_opts.params.accumulator.compete_hypotheses,
+                  "With --hypotheses K > 1: the hypotheses of one 2D primitive compete, only the best-confirmed one "
+                  "survives once one is in the model");
     sub->add_flag("!--no-images", birth_opts.images, "No per-frame PNGs and no video");
     sub->add_option("--variant", birth_opts.variants,
                     "Parameter study: another accumulator on the same frames, NAME:key=value,... (keys r2d, t_theta, "
-                    "keep, margin, keep_unreliable, explain_nearest; repeatable)");
+                    "keep, margin, keep_unreliable, explain_nearest, disparity, compete, all_hypotheses; repeatable; "
+                    "all_hypotheses=1 needs --hypotheses K > 1 to have alternatives to read)");
     sub->add_option("--min-disparity", birth_opts.front_end.matching.min_disparity,
                     "Stereo disparity search range, lower end [px] (the front end's StereoMatchParams)")
         ->capture_default_str();
@@ -606,6 +622,10 @@ class BirthCommand final : public Command {
     sub->add_option("--hypotheses", birth_hypotheses,
                     "Stereo hypotheses kept per primitive (K); K > 1 lets all of them compete in the accumulator "
                     "(docs/primitives_stereo.md, Multiple hypotheses)")
+        ->capture_default_str();
+    sub->add_option("--hypothesis-margin", birth_opts.front_end.hypotheses.margin,
+                    "With --hypotheses K > 1: how much worse (combined distance d_m) than the best an alternative may "
+                    "be (MultiHypothesisParams.margin)")
         ->capture_default_str();
     sub->add_option("--calibration", birth_opts.calibration,
                     "Camera pose: 'model' (the scene's) or 'estimated' (hand-eye calibration by the robot first)")

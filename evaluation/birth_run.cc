@@ -221,6 +221,24 @@ class BirthReferee : public objectbirth::BirthObserver {
     }
     return out;
   }
+  // The confirmation rates of eq. 12 as the referee sees them: of `acc`'s primitives frozen now (every
+  // decided one if its pruning is off), how many had m = 0 … window confirmations, by label at birth
+  // (object, or anything else: background, gripper, a wrong depth off the object); and the births by
+  // label. variant: index into the variants, −1 for `acc` = the main accumulator.
+  json FrozenConfirmations(const Accumulator& acc, int variant) const {
+    const std::unordered_map<int64_t, char>& labels = variant < 0 ? labels_ : labels_var_[static_cast<size_t>(variant)];
+    const int w = acc.params().bayes.window;
+    std::vector<int> obj(static_cast<size_t>(w) + 1, 0), other(static_cast<size_t>(w) + 1, 0);
+    for (const AccumulatedPrimitive& a : acc.primitives()) {
+      if (!a.frozen || a.m < 0 || a.m > w) continue;
+      auto it = labels.find(a.id);
+      if (it == labels.end()) continue;
+      (it->second == kObject ? obj : other)[static_cast<size_t>(a.m)]++;
+    }
+    int born_obj = 0, born_other = 0;
+    for (const auto& [id, l] : labels) (l == kObject ? born_obj : born_other)++;
+    return {{"frozen_m_object", obj}, {"frozen_m_other", other}, {"born_object", born_obj}, {"born_other", born_other}};
+  }
   std::vector<double> ModelGripperDistances(const Accumulator& acc) const {
     const Eigen::Isometry3d X_WC1 = camera_->calibration().X_WC1;
     std::vector<double> out;
@@ -726,7 +744,8 @@ std::vector<BirthRun> RunBirthGrasps(const BirthOptions& o, const Scenario& scen
         vs.push_back({{"name", variant_specs[k].name},
                       {"spec", variant_specs[k].spec},
                       {"score", ToJson(referee.variant_scores()[k])},
-                      {"causes", d["causes"]}});
+                      {"causes", d["causes"]},
+                      {"confirmations", referee.FrozenConfirmations(*variant_accs[k], static_cast<int>(k))}});
       }
       r.detail["variants"] = vs;
     }

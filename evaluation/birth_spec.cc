@@ -44,6 +44,20 @@ BirthVariant ParseBirthVariant(const std::string& spec, const objectbirth::Accum
       v.params.skip_unreliable_depth = x == 0;
     else if (key == "explain_nearest")
       v.params.explain_nearest_only = x != 0;
+    else if (key == "disparity")
+      v.params.confirm.disparity_px = x;
+    else if (key == "compete")
+      v.params.compete_hypotheses = x != 0;
+    else if (key == "depth_agree")
+      v.params.depth_agree_px = x;
+    else if (key == "rescue")
+      v.params.depth_rescue = static_cast<int>(x);
+    else if (key == "prune")
+      v.params.prune = x != 0;
+    else if (key == "siblings")
+      v.params.explain_siblings = x != 0;
+    else if (key == "all_hypotheses")
+      v.params.all_hypotheses = x != 0;
     else
       throw std::invalid_argument("birth: --variant " + v.name + ": unknown key '" + key + "'");
   }

@@ -21,7 +21,8 @@ struct BirthVariant {
 };
 
 // "NAME:key=value,key=value": `base` with the keys changed: r2d [px], t_theta [deg], keep (the
-// confidence cut), margin [m] (the gripper boxes'), keep_unreliable (0/1), explain_nearest (0/1).
+// confidence cut), margin [m] (the gripper boxes'), keep_unreliable (0/1), explain_nearest (0/1), disparity
+// [px] (ConfirmationParams::disparity_px), compete (0/1), all_hypotheses (0/1).
 // Throws std::invalid_argument naming the variant and the key on a bad spec.
 BirthVariant ParseBirthVariant(const std::string& spec, const objectbirth::AccumulatorParams& base);
 

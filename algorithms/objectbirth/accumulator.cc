@@ -60,6 +60,32 @@ class Grid {
 
 bool InImage(cv::Point2d p, cv::Size s) { return p.x >= 0 && p.y >= 0 && p.x <= s.width - 1 && p.y <= s.height - 1; }
 
+struct Candidate {
+  int right;
+  double disparity;
+};
+
+// Every stereo candidate of each left primitive: all the matcher's hypotheses, those the c_ext filter
+// rejected too (when `matches` indexes these left primitives), and every 3D primitive's own (sub-pixel)
+// pair.
+std::vector<std::vector<Candidate>> StereoCandidates(const StereoPerception& s) {
+  std::vector<std::vector<Candidate>> out(s.left.size());
+  const StereoMatches& m = s.matches;
+  if (m.first.size() == s.left.size() + 1) {
+    for (size_t i = 0; i < s.left.size(); ++i) {
+      for (int h = m.first[i]; h < m.first[i + 1]; ++h) {
+        const StereoHypothesis& H = m.hypotheses[static_cast<size_t>(h)];
+        if (H.right >= 0) out[i].push_back({H.right, H.disparity});
+      }
+    }
+  }
+  for (const Primitive3D& p : s.primitives) {
+    if (p.left >= 0 && static_cast<size_t>(p.left) < out.size() && p.right >= 0)
+      out[static_cast<size_t>(p.left)].push_back({p.right, p.left_pos.x - p.right_pos.x});
+  }
+  return out;
+}
+
 }  // namespace
 
 double OrientationDistance(double a, double b) {
@@ -73,11 +99,20 @@ void ConfirmationParams::ValidateOrThrow() const {
   if (!(t_theta_deg > 0.0 && t_theta_deg <= 90.0))
     throw std::invalid_argument("ConfirmationParams.t_theta_deg: expected a value in (0, 90] degrees, got " +
                                 std::to_string(t_theta_deg));
+  if (!(disparity_px >= 0.0) || !std::isfinite(disparity_px))
+    throw std::invalid_argument("ConfirmationParams.disparity_px: expected a tolerance >= 0 px (0: off), got " +
+                                std::to_string(disparity_px));
 }
 
 void AccumulatorParams::ValidateOrThrow() const {
   bayes.ValidateOrThrow();
   confirm.ValidateOrThrow();
+  if (depth_rescue < 0 || depth_rescue > bayes.window)
+    throw std::invalid_argument("AccumulatorParams.depth_rescue: expected 0 (off) .. BayesParams.window = " +
+                                std::to_string(bayes.window) + ", got " + std::to_string(depth_rescue));
+  if (!(depth_agree_px >= 0.0) || !std::isfinite(depth_agree_px))
+    throw std::invalid_argument("AccumulatorParams.depth_agree_px: expected a tolerance >= 0 px, got " +
+                                std::to_string(depth_agree_px));
   if (!(gripper.margin >= 0.0)) throw std::invalid_argument("GripperBoxes.margin: expected >= 0 m");
 }
 
@@ -111,7 +146,11 @@ Accumulator::Accumulator(const RectifiedGeometry& geometry, cv::Size image_size,
 
 bool Accumulator::InModel(const AccumulatedPrimitive& a) const {
   if (!params_.prune) return true;
-  return a.frozen && a.confidence >= params_.bayes.keep;
+  return a.frozen && Survives(a);
+}
+
+bool Accumulator::Survives(const AccumulatedPrimitive& a) const {
+  return a.confidence >= params_.bayes.keep || (params_.depth_rescue > 0 && a.m_depth >= params_.depth_rescue);
 }
 
 std::vector<AccumulatedPrimitive> Accumulator::Model() const {
@@ -120,6 +159,38 @@ std::vector<AccumulatedPrimitive> Accumulator::Model() const {
     if (InModel(a)) out.push_back(a);
   }
   return out;
+}
+
+int Accumulator::Compete(std::vector<AccumulatedPrimitive>* prims) const {
+  // Per source: the best member frozen in the model (most confirmations, then lower rank, then older).
+  std::unordered_map<int64_t, size_t> best;
+  auto better = [](const AccumulatedPrimitive& a, const AccumulatedPrimitive& b) {
+    if (a.m_depth != b.m_depth) return a.m_depth > b.m_depth;
+    if (a.m != b.m) return a.m > b.m;
+    if (a.p.hypothesis_rank != b.p.hypothesis_rank) return a.p.hypothesis_rank < b.p.hypothesis_rank;
+    return a.id < b.id;
+  };
+  for (size_t k = 0; k < prims->size(); ++k) {
+    const AccumulatedPrimitive& a = (*prims)[k];
+    if (a.source < 0 || !a.frozen || !Survives(a)) continue;
+    auto [it, fresh] = best.try_emplace(a.source, k);
+    if (!fresh && better(a, (*prims)[it->second])) it->second = k;
+  }
+  if (best.empty()) return 0;
+  std::vector<AccumulatedPrimitive> out;
+  out.reserve(prims->size());
+  int removed = 0;
+  for (size_t k = 0; k < prims->size(); ++k) {
+    AccumulatedPrimitive& a = (*prims)[k];
+    auto it = a.source >= 0 ? best.find(a.source) : best.end();
+    if (it != best.end() && it->second != k) {
+      ++removed;
+      continue;
+    }
+    out.push_back(std::move(a));
+  }
+  prims->swap(out);
+  return removed;
 }
 
 FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry3d& motion_C,
@@ -135,6 +206,11 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
   // 2D primitives of this frame that some confirmed prediction matched (in its image).
   std::vector<uint8_t> explained_l(s.left.size(), 0), explained_r(s.right.size(), 0);
   std::vector<int> hits_l, hits_r;
+  const double tol_d = params_.confirm.disparity_px;
+  const bool need_depth =
+      tol_d > 0 || ((params_.compete_hypotheses || params_.depth_rescue > 0) && params_.depth_agree_px > 0);
+  const std::vector<std::vector<Candidate>> candidates =
+      need_depth ? StereoCandidates(s) : std::vector<std::vector<Candidate>>();
 
   std::vector<AccumulatedPrimitive> kept;
   kept.reserve(prims_.size() + s.primitives.size());
@@ -161,6 +237,26 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
       left.ForMatches(pl, tl, r, t, [&](int i) { hits_l.push_back(i); });
       if (!hits_l.empty()) right.ForMatches(pr, tr, r, t, [&](int i) { hits_r.push_back(i); });
       a.confirmed = !hits_l.empty() && !hits_r.empty();
+      // The depth test (ConfirmationParams::disparity_px) and the depth-consistent confirmations
+      // (m_depth, within AccumulatorParams::depth_agree_px): the smallest difference between the
+      // prediction's disparity and a stereo candidate of one of the left hits.
+      if (a.confirmed && need_depth) {
+        const double d_pred = pl.x - pr.x;
+        double best = 1e300;
+        int bl = -1;
+        for (int i : hits_l) {
+          for (const Candidate& c : candidates[static_cast<size_t>(i)]) {
+            const double e = std::abs(c.disparity - d_pred);
+            if (e < best) best = e, bl = i;
+          }
+        }
+        const bool depth_ok = bl >= 0 && best < params_.depth_agree_px;
+        if (tol_d > 0) {
+          a.confirmed = bl >= 0 && best < tol_d;
+          if (a.confirmed) hits_l.assign(1, bl);  // the left hit whose stereo agrees is the observation
+        }
+        if (a.confirmed && depth_ok && !a.frozen) ++a.m_depth;
+      }
       if (a.confirmed) {
         ++u.confirmed;
         // The nearest hit in each image (a neighbour on the same or a parallel contour may lie within
@@ -196,20 +292,25 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
         if (a.n >= params_.bayes.window) a.frozen = true;
       }
     }
-    if (params_.prune && a.frozen && a.confidence < params_.bayes.keep) {
+    if (params_.prune && a.frozen && !Survives(a)) {
       ++u.forgotten;
       continue;
     }
     kept.push_back(a);
   }
 
+  const bool compete = params_.all_hypotheses && params_.compete_hypotheses;
+
   born_last_.clear();
   std::unordered_map<size_t, std::pair<Eigen::Vector3d, int>> obs_sum;  // kept index -> sum, count
+  std::unordered_map<int, int64_t> source_of_left;                      // this frame's births
   for (const Primitive3D& p : s.primitives) {
     if (!params_.all_hypotheses && !IsBestHypothesis(p)) continue;
-    const bool explained = p.left >= 0 && p.right >= 0 && static_cast<size_t>(p.left) < explained_l.size() &&
-                           static_cast<size_t>(p.right) < explained_r.size() &&
-                           explained_l[static_cast<size_t>(p.left)] && explained_r[static_cast<size_t>(p.right)];
+    const bool left_explained =
+        p.left >= 0 && static_cast<size_t>(p.left) < explained_l.size() && explained_l[static_cast<size_t>(p.left)];
+    const bool explained = (left_explained && p.right >= 0 && static_cast<size_t>(p.right) < explained_r.size() &&
+                            explained_r[static_cast<size_t>(p.right)]) ||
+                           (compete && params_.explain_siblings && left_explained);
     if (explained) {
       ++u.explained;
       if (params_.refine_positions && p.depth_reliable) {
@@ -230,6 +331,8 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
     a.id = next_id_++;
     a.born = frame_;
     a.confidence = params_.bayes.alpha;
+    a.source = source_of_left.try_emplace(p.left, next_source_).first->second;
+    if (a.source == next_source_) ++next_source_;
     kept.push_back(a);
     born_last_.push_back(a.id);
     ++u.added;
@@ -243,6 +346,7 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
     a.p.X = (w * a.p.X + mean) / (w + 1.0);
     ++a.observations;
   }
+  if (compete) u.forgotten += Compete(&kept);  // after the refinement, which indexes `kept`
   if (params_.remove_gripper) {
     const Eigen::Isometry3d X_EC1 = X_C1E.inverse();
     std::vector<AccumulatedPrimitive> out;

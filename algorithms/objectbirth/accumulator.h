@@ -27,6 +27,13 @@ struct ConfirmationParams {
   // 11 px patch (docs/objectbirth.md, "Decisions").
   double r2d_px = 5.5;
   double t_theta_deg = 15.0;  // t_Θ
+  // Beyond the paper (0, the default: the 2D test alone). > 0 [px]: the prediction must also agree in
+  // depth with this frame's stereo: one of its left hits must have a stereo candidate of this frame
+  // (StereoPerception::matches, every candidate, those the c_ext filter rejected too; or a 3D
+  // primitive's pair) whose disparity is within this of the prediction's own (x_left − x_right of its
+  // two projections). The 2D test alone accepts two unrelated hits, one per image, up to 2 r_2D apart
+  // in disparity (docs/objectbirth.md, "Motion against stereo").
+  double disparity_px = 0.0;
   void ValidateOrThrow() const;
 };
 
@@ -71,6 +78,25 @@ struct AccumulatorParams {
   // primitive within r_2D and t_Θ. Measured on every scripted birth grasp: coverage up, precision not
   // lower (docs/objectbirth.md "Why coverage is low").
   bool explain_nearest_only = true;
+  // Beyond the paper (off by default), for all_hypotheses: the hypotheses born from one left 2D
+  // primitive in one frame (its "source") compete. Once one of them is frozen in the model, the best of
+  // those frozen in the model is kept and every other one of that source is deleted. Best: the most
+  // confirmations whose prediction's disparity agreed within depth_agree_px with a stereo
+  // candidate of a left hit (m_depth; the motion's verdict on the depth), then the most confirmations,
+  // then the lower stereo rank, then the older. false: every hypothesis lives or dies on its own
+  // confidence.
+  bool compete_hypotheses = false;
+  // A confirmation is depth-consistent (counted in m_depth) if one of the prediction's left hits has a
+  // stereo candidate of this frame within this of the prediction's disparity (the test of
+  // ConfirmationParams::disparity_px, here only counted) [px]; 0: none is.
+  double depth_agree_px = 1.5;
+  // Beyond the paper (0, the default: off). k > 0: a frozen primitive below the cut still survives if
+  // at least k of its first `window` confirmations (the 2D test) were depth-consistent: the motion moved
+  // it to where this frame's stereo finds that depth. The paper's survivors (eq. 12 >= keep) all stay.
+  int depth_rescue = 0;
+  // With compete_hypotheses: a left 2D primitive whose hypothesis a confirmed prediction explained gets
+  // none of its other hypotheses born this frame (its depth is already in the model).
+  bool explain_siblings = true;
   void ValidateOrThrow() const;
 };
 
@@ -79,11 +105,13 @@ struct AccumulatedPrimitive {
   int64_t id = -1;           // unique, in order of birth
   int born = 0;              // frame of birth
   int n = 0, m = 0;          // predictions counted / confirmed, first `window` only
+  int m_depth = 0;           // of the m, the depth-consistent ones (depth_agree_px)
   double confidence = 0.46;  // eq. 12 with (n, m)
   bool frozen = false;
   bool predicted = false;  // this frame: projected into both images (an update took place)
   bool confirmed = false;  // this frame: confirmed in both images
   int observations = 1;    // 3D positions averaged into p.X (refine_positions)
+  int64_t source = -1;     // the hypotheses of one left 2D primitive born in one frame share it
 };
 
 struct FrameUpdate {
@@ -124,12 +152,19 @@ class Accumulator {
   double last_width() const { return width_; }
 
  private:
+  // compete_hypotheses: deletes every member of a source other than its best one frozen in the model;
+  // returns how many.
+  int Compete(std::vector<AccumulatedPrimitive>* prims) const;
+  // A frozen primitive stays: eq. 12 >= keep, or the depth rescue (depth_rescue).
+  bool Survives(const AccumulatedPrimitive& a) const;
+
   RectifiedGeometry geometry_;
   cv::Size size_;
   AccumulatorParams params_;
   std::vector<AccumulatedPrimitive> prims_;
   std::vector<int64_t> born_last_;
   int64_t next_id_ = 0;
+  int64_t next_source_ = 0;
   int frame_ = 0;
   Eigen::Isometry3d X_C1E_ = Eigen::Isometry3d::Identity();
   double width_ = 0;

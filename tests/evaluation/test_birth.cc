@@ -191,6 +191,17 @@ TEST_CASE("a parameter-study variant changes only the keys it names, bad specs a
   const tb::BirthVariant u = tb::ParseBirthVariant("u:keep_unreliable=1,explain_nearest=1", base);
   CHECK_FALSE(u.params.skip_unreliable_depth);
   CHECK(u.params.explain_nearest_only);
+  const tb::BirthVariant d =
+      tb::ParseBirthVariant("d:disparity=4,compete=1,depth_agree=2,siblings=0,rescue=3,all_hypotheses=1,prune=0", base);
+  CHECK(d.params.confirm.disparity_px == 4.0);
+  CHECK(d.params.compete_hypotheses);
+  CHECK(d.params.depth_agree_px == 2.0);
+  CHECK_FALSE(d.params.explain_siblings);
+  CHECK(d.params.depth_rescue == 3);
+  CHECK(d.params.all_hypotheses);
+  CHECK_FALSE(d.params.prune);
+  CHECK_THROWS_WITH(tb::ParseBirthVariant("x:disparity=-1", base), Catch::Contains("disparity_px"));
+  CHECK_THROWS_WITH(tb::ParseBirthVariant("x:rescue=6", base), Catch::Contains("depth_rescue"));
   CHECK(tb::ParseBirthVariant("same", base).params.confirm.r2d_px == base.confirm.r2d_px);
   CHECK_THROWS_WITH(tb::ParseBirthVariant(":r2d=3", base), Catch::Contains("NAME"));
   CHECK_THROWS_WITH(tb::ParseBirthVariant("x:r2d", base), Catch::Contains("key=value"));

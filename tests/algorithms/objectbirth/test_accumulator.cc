@@ -297,3 +297,207 @@ TEST_CASE("a confirmed prediction explains only its nearest 2D primitive: a para
     CHECK(acc.primitives().size() == (nearest ? 2u : 1u));
   }
 }
+
+namespace {
+
+// One vertical contour A at depth z on the optical axis, seen without motion. Its true right image is at
+// disparity d = f B / z. A second right-image primitive C lies `gap_px` further left on the same rows
+// (some other contour's right image). Frame 0 offers A twice: the true pair (rank 0) and a wrong
+// hypothesis (rank 1) pairing A with C, triangulated in closed form at z' = f B / (d + gap). The
+// candidates of A in every frame are the matcher's list: the true pair only from frame 1 on, so the
+// wrong hypothesis's prediction lands on A in the left image and on C in the right one (both within
+// r_2D) while its disparity d + gap is no candidate of A.
+// wrong_first: the wrong hypothesis is the rank-0 one (the matcher preferred it) and the true one rank 1.
+StereoPerception ContourWithDistractor(const RectifiedGeometry& g, double z, double gap_px, bool first,
+                                       bool wrong_first = false) {
+  StereoPerception s;
+  Primitive3D p;
+  p.X = Eigen::Vector3d(0, 0, z);
+  p.t = Eigen::Vector3d::UnitY();
+  Primitive2D l, r, c;
+  REQUIRE(ProjectPrimitive(p, g, 0, &l.pos, &l.theta));
+  REQUIRE(ProjectPrimitive(p, g, 1, &r.pos, &r.theta));
+  c = r;
+  c.pos.x -= gap_px;
+  s.left = {l};
+  s.right = {r, c};
+  p.left = 0;
+  p.right = 0;
+  p.left_pos = l.pos;
+  p.right_pos = r.pos;
+  s.primitives.push_back(p);
+  StereoHypothesis h;
+  h.left = 0;
+  h.right = 0;
+  h.disparity = l.pos.x - r.pos.x;
+  h.right_point = r.pos;
+  s.matches.hypotheses.push_back(h);
+  if (first) {
+    const double d = l.pos.x - c.pos.x, zw = kF * kB / d;
+    Primitive3D q = p;
+    q.X = Eigen::Vector3d((l.pos.x - kCx) * zw / kF, (l.pos.y - kCy) * zw / kF, zw);
+    q.right = 1;
+    q.right_pos = c.pos;
+    q.hypothesis_rank = 1;
+    s.primitives.push_back(q);
+    h.right = 1;
+    h.disparity = d;
+    h.right_point = c.pos;
+    s.matches.hypotheses.push_back(h);
+    if (wrong_first) {
+      std::swap(s.primitives[0].hypothesis_rank, s.primitives[1].hypothesis_rank);
+      std::swap(s.primitives[0], s.primitives[1]);  // rank 0 first, as the front end orders them
+      std::swap(s.matches.hypotheses[0], s.matches.hypotheses[1]);
+    }
+  }
+  s.matches.first = {0, static_cast<int>(s.matches.hypotheses.size())};
+  s.matches.best = {0};
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("the depth test rejects a wrong hypothesis whose two projections each land on an unrelated contour",
+          "[objectbirth][hypotheses]") {
+  const RectifiedGeometry g = RectifiedGeometry::FromCalibration(Rig());
+  const double z = 0.5, gap = 4.0;  // d = 580 · 0.12 / 0.5 = 139.2 px; the wrong one at 143.2 px, z' = 0.486 m
+  for (double tol : {0.0, 1.5}) {
+    AccumulatorParams p;
+    p.remove_gripper = false;
+    p.all_hypotheses = true;
+    p.confirm.disparity_px = tol;
+    Accumulator acc(g, cv::Size(640, 480), p);
+    const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+    for (int f = 0; f < 6; ++f) acc.Update(ContourWithDistractor(g, z, gap, f == 0), I, I, 0.05);
+    INFO("disparity_px " << tol);
+    std::vector<double> depths;
+    for (const AccumulatedPrimitive& a : acc.Model()) depths.push_back(a.p.X.z());
+    std::sort(depths.begin(), depths.end());
+    if (tol == 0.0) {
+      // The 2D test alone: A in the left image and C (4 px < r_2D) in the right one confirm the wrong
+      // depth every frame, and it joins the model beside the right one.
+      REQUIRE(depths.size() == 2u);
+      CHECK(depths[0] == Approx(kF * kB / (kF * kB / z + gap)).margin(1e-9));
+      CHECK(depths[1] == Approx(z).margin(1e-9));
+    } else {
+      // With the depth test the wrong one (disparity off by 4 px > 1.5 px) is never confirmed, m = 0 of 5.
+      REQUIRE(depths.size() == 1u);
+      CHECK(depths[0] == Approx(z).margin(1e-9));
+    }
+  }
+}
+
+TEST_CASE("competing hypotheses of one 2D primitive: only the best-confirmed survives, no sibling is reborn",
+          "[objectbirth][hypotheses]") {
+  const RectifiedGeometry g = RectifiedGeometry::FromCalibration(Rig());
+  // Without motion both hypotheses are genuinely ambiguous: both are confirmed 5 of 5 times (the 2D
+  // test). Competing, the tie goes to rank 0, and the sibling is deleted once it is decided.
+  for (bool compete : {false, true}) {
+    AccumulatorParams p;
+    p.remove_gripper = false;
+    p.all_hypotheses = true;
+    p.compete_hypotheses = compete;
+    Accumulator acc(g, cv::Size(640, 480), p);
+    const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+    std::vector<FrameUpdate> us;
+    // The wrong pair stays a candidate (and a 3D primitive) in every frame here.
+    for (int f = 0; f < 7; ++f) {
+      StereoPerception s = ContourWithDistractor(g, 0.5, 4.0, true);
+      us.push_back(acc.Update(s, I, I, 0.05));
+    }
+    INFO("compete " << compete);
+    // Frames 1 to 6: both predictions confirmed; each explains its own pair, nothing is added.
+    for (size_t f = 1; f < us.size(); ++f) CHECK(us[f].added == 0);
+    const std::vector<AccumulatedPrimitive> model = acc.Model();
+    if (!compete) {
+      CHECK(model.size() == 2u);
+    } else {
+      REQUIRE(model.size() == 1u);
+      CHECK(model[0].p.hypothesis_rank == 0);
+      CHECK(model[0].p.X.z() == Approx(0.5).margin(1e-9));
+      CHECK(us[5].forgotten == 1);  // decided at its 5th prediction (frame 5)
+    }
+  }
+  // The sibling rule: once the true pair's prediction is confirmed and explains A, a new wrong
+  // hypothesis of A (a third right primitive, never seen before) is not born when competing.
+  for (bool compete : {false, true}) {
+    AccumulatorParams p;
+    p.remove_gripper = false;
+    p.all_hypotheses = true;
+    p.compete_hypotheses = compete;
+    Accumulator acc(g, cv::Size(640, 480), p);
+    const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+    acc.Update(ContourWithDistractor(g, 0.5, 4.0, false), I, I, 0.05);
+    StereoPerception s = ContourWithDistractor(g, 0.5, 20.0, true);  // the new alternative 20 px off
+    const FrameUpdate u = acc.Update(s, I, I, 0.05);
+    INFO("compete " << compete);
+    CHECK(u.confirmed == 1);
+    CHECK(u.added == (compete ? 0 : 1));
+  }
+}
+
+TEST_CASE("competing hypotheses: the motion's depth verdict beats the stereo rank", "[objectbirth][hypotheses]") {
+  const RectifiedGeometry g = RectifiedGeometry::FromCalibration(Rig());
+  // Frame 0: the matcher ranks the wrong pair (A with C, 4 px off) first and the true pair second. From
+  // frame 1 on, A's only stereo candidate is the true pair, while C stays in the right image within
+  // r_2D of the wrong hypothesis's prediction. The 2D test confirms both 5 of 5 times; only the true
+  // one's predicted disparity agrees with a candidate of A, so it wins on depth-consistent confirmations
+  // (m_depth 5 against 0). Ranked by confirmations alone (depth_agree_px = 0) the tie goes to the
+  // stereo rank: the wrong one.
+  for (double tol : {1.5, 0.0}) {
+    AccumulatorParams p;
+    p.remove_gripper = false;
+    p.all_hypotheses = true;
+    p.compete_hypotheses = true;
+    p.depth_agree_px = tol;
+    Accumulator acc(g, cv::Size(640, 480), p);
+    const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+    for (int f = 0; f < 6; ++f) acc.Update(ContourWithDistractor(g, 0.5, 4.0, f == 0, true), I, I, 0.05);
+    INFO("depth_agree_px " << tol);
+    const std::vector<AccumulatedPrimitive> model = acc.Model();
+    REQUIRE(model.size() == 1u);
+    CHECK(model[0].m == 5);
+    const double z_wrong = kF * kB / (kF * kB / 0.5 + 4.0);
+    if (tol > 0) {
+      CHECK(model[0].m_depth == 5);
+      CHECK(model[0].p.hypothesis_rank == 1);
+      CHECK(model[0].p.X.z() == Approx(0.5).margin(1e-9));
+    } else {
+      CHECK(model[0].p.hypothesis_rank == 0);
+      CHECK(model[0].p.X.z() == Approx(z_wrong).margin(1e-9));
+    }
+  }
+}
+
+TEST_CASE("the depth rescue keeps a 3-of-5 primitive whose confirmations agree in depth, not a wrong one",
+          "[objectbirth][hypotheses]") {
+  const RectifiedGeometry g = RectifiedGeometry::FromCalibration(Rig());
+  // Frames 1 to 5: the contour is extracted in frames 1, 3 and 5 only (m = 3 of 5: eq. 12 gives 0.37 <
+  // 0.5, forgotten by the paper's rule). The true hypothesis's three confirmations agree with A's stereo
+  // candidate (m_depth 3); the wrong one (A with C, 4 px off, a candidate in frame 0 only) is confirmed
+  // by the 2D test in the same frames with m_depth 0.
+  REQUIRE(BayesPosterior(5, 3) < 0.5);
+  for (int rescue : {0, 3}) {
+    AccumulatorParams p;
+    p.remove_gripper = false;
+    p.all_hypotheses = true;
+    p.depth_rescue = rescue;
+    p.depth_agree_px = 1.5;
+    Accumulator acc(g, cv::Size(640, 480), p);
+    const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+    for (int f = 0; f < 6; ++f) {
+      const bool seen = f == 0 || f % 2 == 1;
+      acc.Update(seen ? ContourWithDistractor(g, 0.5, 4.0, f == 0) : StereoPerception(), I, I, 0.05);
+    }
+    INFO("depth_rescue " << rescue);
+    const std::vector<AccumulatedPrimitive> model = acc.Model();
+    if (rescue == 0) {
+      CHECK(model.empty());
+    } else {
+      REQUIRE(model.size() == 1u);
+      CHECK(model[0].m == 3);
+      CHECK(model[0].m_depth == 3);
+      CHECK(model[0].p.X.z() == Approx(0.5).margin(1e-9));
+    }
+  }
+}
