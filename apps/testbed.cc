@@ -591,6 +591,9 @@ class BirthCommand final : public Command {
                     "A frozen primitive below the cut survives with at least this many depth-consistent "
                     "confirmations; 0: off")
         ->capture_default_str();
+    sub->add_flag("--paper-rules", birth_paper_rules,
+                  "The confirmation and cut before the depth test: t_theta 15 deg, no depth test, 4 of 5 "
+                  "confirmations (keep 0.5); overrides --t-theta, --confirm-disparity and --keep");
     sub->add_flag("--compete-hypotheses", birth_opts.params.accumulator.compete_hypotheses,
                   "With --hypotheses K > 1: the hypotheses of one 2D primitive compete, only the best-confirmed one "
                   "survives once one is in the model");
@@ -634,6 +637,12 @@ class BirthCommand final : public Command {
   int Run() override {
     birth_opts.front_end.hypotheses.max_hypotheses = birth_hypotheses;  // validated by RunBirth
     birth_opts.params.accumulator.all_hypotheses = birth_hypotheses > 1;
+    if (birth_paper_rules) {
+      const tb::objectbirth::AccumulatorParams paper = tb::objectbirth::AccumulatorParams::Paper();
+      birth_opts.params.accumulator.confirm.t_theta_deg = paper.confirm.t_theta_deg;
+      birth_opts.params.accumulator.confirm.disparity_px = paper.confirm.disparity_px;
+      birth_opts.params.accumulator.bayes.keep = paper.bayes.keep;
+    }
     if (!birth_axis.empty()) birth_opts.params.axis = Eigen::Vector3d(birth_axis[0], birth_axis[1], birth_axis[2]);
     return tb::RunBirth(birth_opts);
   }
@@ -642,6 +651,7 @@ class BirthCommand final : public Command {
   tb::BirthOptions birth_opts;
   std::vector<double> birth_axis;
   int birth_hypotheses = 1;
+  bool birth_paper_rules = false;
 };
 
 int Main(int argc, char** argv) {

@@ -95,14 +95,19 @@ std::string Pct(double v) {
 
 std::string Markdown(const std::string& scenario, const BirthOptions& o, const std::vector<BirthRun>& runs) {
   std::ostringstream md;
+  std::ostringstream depth_test;
+  if (o.params.accumulator.confirm.disparity_px > 0)
+    depth_test << o.params.accumulator.confirm.disparity_px << " px";
+  else
+    depth_test << "off";
   md << "## Birth of an object\n\n"
      << "Scenario `" << scenario << "`, layout " << o.layout << "; " << o.params.frames << " frames of "
      << o.params.step_deg << "° about (" << o.params.axis.transpose()
      << ") (world, through the TCP); confirmation r_2D " << o.params.accumulator.confirm.r2d_px << " px, t_Θ "
-     << o.params.accumulator.confirm.t_theta_deg << "°; eq. 12 with α " << o.params.accumulator.bayes.alpha << ", β "
-     << o.params.accumulator.bayes.beta << ", γ " << o.params.accumulator.bayes.gamma << " over "
-     << o.params.accumulator.bayes.window << " frames, cut " << o.params.accumulator.bayes.keep
-     << ". Scores against ground truth within " << 1000 * o.surface_tolerance
+     << o.params.accumulator.confirm.t_theta_deg << "°, depth agreement " << depth_test.str() << "; eq. 12 with α "
+     << o.params.accumulator.bayes.alpha << ", β " << o.params.accumulator.bayes.beta << ", γ "
+     << o.params.accumulator.bayes.gamma << " over " << o.params.accumulator.bayes.window << " frames, cut "
+     << o.params.accumulator.bayes.keep << ". Scores against ground truth within " << 1000 * o.surface_tolerance
      << " mm (docs/objectbirth.md). Camera calibration: " << o.calibration << ".\n\n"
      << "| grasp | object | outcome | turned | model | precision | background rejection | coverage | gripper residue "
         "| precision / rejection / coverage without pruning | accumulation / front end |\n"

@@ -104,6 +104,20 @@ void ConfirmationParams::ValidateOrThrow() const {
                                 std::to_string(disparity_px));
 }
 
+BayesParams BirthBayesParams() {
+  BayesParams b;
+  b.keep = 0.3;
+  return b;
+}
+
+AccumulatorParams AccumulatorParams::Paper() {
+  AccumulatorParams p;
+  p.confirm.t_theta_deg = 15.0;
+  p.confirm.disparity_px = 0.0;
+  p.bayes = BayesParams();
+  return p;
+}
+
 void AccumulatorParams::ValidateOrThrow() const {
   bayes.ValidateOrThrow();
   confirm.ValidateOrThrow();
@@ -205,7 +219,7 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
   const Grid left(s.left, size_, r), right(s.right, size_, r);
   // 2D primitives of this frame that some confirmed prediction matched (in its image).
   std::vector<uint8_t> explained_l(s.left.size(), 0), explained_r(s.right.size(), 0);
-  std::vector<int> hits_l, hits_r;
+  std::vector<int> hits_l, hits_r, agreeing;
   const double tol_d = params_.confirm.disparity_px;
   const bool need_depth =
       tol_d > 0 || ((params_.compete_hypotheses || params_.depth_rescue > 0) && params_.depth_agree_px > 0);
@@ -242,20 +256,24 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
       // prediction's disparity and a stereo candidate of one of the left hits.
       if (a.confirmed && need_depth) {
         const double d_pred = pl.x - pr.x;
-        double best = 1e300;
-        int bl = -1;
+        double best = 1e300, best_dist = 1e300;
+        int best_hit = -1;
+        agreeing.clear();
         for (int i : hits_l) {
-          for (const Candidate& c : candidates[static_cast<size_t>(i)]) {
-            const double e = std::abs(c.disparity - d_pred);
-            if (e < best) best = e, bl = i;
-          }
+          double e = 1e300;
+          for (const Candidate& c : candidates[static_cast<size_t>(i)]) e = std::min(e, std::abs(c.disparity - d_pred));
+          const double dist = cv::norm(s.left[static_cast<size_t>(i)].pos - pl);
+          if (e < best || (e == best && dist < best_dist)) best = e, best_dist = dist, best_hit = i;
+          if (e < tol_d) agreeing.push_back(i);
         }
-        const bool depth_ok = bl >= 0 && best < params_.depth_agree_px;
         if (tol_d > 0) {
-          a.confirmed = bl >= 0 && best < tol_d;
-          if (a.confirmed) hits_l.assign(1, bl);  // the left hit whose stereo agrees is the observation
+          // Only the left hits whose stereo agrees count; the one that agrees best (then the nearest)
+          // is this prediction's observation.
+          if (params_.explain_nearest_only && !agreeing.empty()) agreeing.assign(1, best_hit);
+          hits_l.swap(agreeing);
+          a.confirmed = !hits_l.empty();
         }
-        if (a.confirmed && depth_ok && !a.frozen) ++a.m_depth;
+        if (a.confirmed && best < params_.depth_agree_px && !a.frozen) ++a.m_depth;
       }
       if (a.confirmed) {
         ++u.confirmed;

@@ -1,7 +1,8 @@
 // Accumulation of a held object's 3D primitives under a known motion (docs/objectbirth.md).
 // Each frame: every accumulated primitive is moved by the object's motion since the previous frame
 // (given in the left camera frame C1), projected into both rectified images and confirmed iff each
-// image holds an extracted 2D primitive within r_2d px and t_theta of the prediction; its Bayes
+// image holds an extracted 2D primitive within r_2d px and t_theta of the prediction, and (by default;
+// ConfirmationParams::disparity_px) a left one has a stereo candidate at the prediction's disparity; its Bayes
 // confidence (bayes_confidence.h) counts the first `window` frames it was predicted in view, then
 // freezes, and a frozen primitive below `keep` is forgotten. The newly extracted 3D primitives whose
 // left AND right 2D sources no confirmed prediction explained are added. Finally every primitive inside
@@ -26,14 +27,16 @@ struct ConfirmationParams {
   // r_2D: "the size of the primitive itself"; we read it as the patch radius ρ/2 of the default
   // 11 px patch (docs/objectbirth.md, "Decisions").
   double r2d_px = 5.5;
-  double t_theta_deg = 15.0;  // t_Θ
-  // Beyond the paper (0, the default: the 2D test alone). > 0 [px]: the prediction must also agree in
+  // t_Θ. Default 8° with the depth test below (docs/objectbirth.md, "Motion against stereo"); the
+  // paper's rules as we read them used 15° (AccumulatorParams::Paper()).
+  double t_theta_deg = 8.0;
+  // Beyond the paper. > 0 [px] (default 4): a prediction confirmed by the 2D test must also agree in
   // depth with this frame's stereo: one of its left hits must have a stereo candidate of this frame
   // (StereoPerception::matches, every candidate, those the c_ext filter rejected too; or a 3D
   // primitive's pair) whose disparity is within this of the prediction's own (x_left − x_right of its
   // two projections). The 2D test alone accepts two unrelated hits, one per image, up to 2 r_2D apart
-  // in disparity (docs/objectbirth.md, "Motion against stereo").
-  double disparity_px = 0.0;
+  // in disparity (docs/objectbirth.md, "Motion against stereo"). 0: the 2D test alone (the paper).
+  double disparity_px = 4.0;
   void ValidateOrThrow() const;
 };
 
@@ -51,8 +54,13 @@ struct GripperBoxes {
   bool Contains(const Eigen::Vector3d& p_E, double width) const;
 };
 
+// eq. 12 with the paper's α, β, γ and n = 5, and the cut at 0.3: a primitive survives with 3 of its
+// first 5 predictions confirmed (by the 2D and depth tests), where the paper's 4 of 5 is keep = 0.5
+// (BayesParams' default).
+BayesParams BirthBayesParams();
+
 struct AccumulatorParams {
-  BayesParams bayes;
+  BayesParams bayes = BirthBayesParams();
   ConfirmationParams confirm;
   GripperBoxes gripper;
   bool prune = true;  // false: nothing is forgotten (the "without Bayes pruning" baseline)
@@ -98,6 +106,9 @@ struct AccumulatorParams {
   // none of its other hypotheses born this frame (its depth is already in the model).
   bool explain_siblings = true;
   void ValidateOrThrow() const;
+  // The defaults with the confirmation and the cut of the paper as read before the depth test:
+  // t_Θ = 15°, no depth test, 4 of 5 confirmations (keep 0.5). `testbed birth --paper-rules`.
+  static AccumulatorParams Paper();
 };
 
 struct AccumulatedPrimitive {

@@ -85,6 +85,8 @@ StereoPerception Perceive(const std::vector<Feature>& feats, const RectifiedGeom
     if (depth_noise > 0) p.X += depth_noise * along_ray(*rng) * p.X.normalized();
     p.left = static_cast<int>(s.left.size());
     p.right = static_cast<int>(s.right.size());
+    p.left_pos = pl;  // the stereo pair (the depth test reads its disparity)
+    p.right_pos = pr;
     s.left.push_back(l);
     s.right.push_back(r);
     s.primitives.push_back(p);
@@ -101,6 +103,7 @@ StereoPerception Perceive(const std::vector<Feature>& feats, const RectifiedGeom
     Primitive3D q = s.primitives[k];
     q.X = Eigen::Vector3d((l.pos.x - kCx) * z / kF, (l.pos.y - kCy) * z / kF, z);
     q.right = static_cast<int>(s.right.size());
+    q.right_pos = r.pos;
     q.hypothesis_rank = 1;
     s.right.push_back(r);
     s.primitives.push_back(q);
@@ -241,7 +244,7 @@ TEST_CASE("gripper boxes follow the jaw width, orientation distance wraps at pi"
 }
 
 TEST_CASE("averaging positions over confirming views reduces stereo depth noise on a rigid object", "[objectbirth]") {
-  AccumulatorParams p;
+  AccumulatorParams p = AccumulatorParams::Paper();  // measured under the paper's confirmation
   p.remove_gripper = false;
   p.refine_positions = false;
   // Under the integration that lets every hit be explained: with explain_nearest_only the cube's other
@@ -273,6 +276,8 @@ TEST_CASE("a confirmed prediction explains only its nearest 2D primitive: a para
       Primitive2D l, r;
       REQUIRE(ProjectPrimitive(p, g, 0, &l.pos, &l.theta));
       REQUIRE(ProjectPrimitive(p, g, 1, &r.pos, &r.theta));
+      p.left_pos = l.pos;
+      p.right_pos = r.pos;
       p.left = static_cast<int>(s.left.size());
       p.right = static_cast<int>(s.right.size());
       s.left.push_back(l);
@@ -445,7 +450,7 @@ TEST_CASE("competing hypotheses: the motion's depth verdict beats the stereo ran
   // (m_depth 5 against 0). Ranked by confirmations alone (depth_agree_px = 0) the tie goes to the
   // stereo rank: the wrong one.
   for (double tol : {1.5, 0.0}) {
-    AccumulatorParams p;
+    AccumulatorParams p = AccumulatorParams::Paper();  // the 2D test confirms both
     p.remove_gripper = false;
     p.all_hypotheses = true;
     p.compete_hypotheses = true;
@@ -476,9 +481,9 @@ TEST_CASE("the depth rescue keeps a 3-of-5 primitive whose confirmations agree i
   // 0.5, forgotten by the paper's rule). The true hypothesis's three confirmations agree with A's stereo
   // candidate (m_depth 3); the wrong one (A with C, 4 px off, a candidate in frame 0 only) is confirmed
   // by the 2D test in the same frames with m_depth 0.
-  REQUIRE(BayesPosterior(5, 3) < 0.5);
+  REQUIRE(BayesPosterior(5, 3, AccumulatorParams::Paper().bayes) < AccumulatorParams::Paper().bayes.keep);
   for (int rescue : {0, 3}) {
-    AccumulatorParams p;
+    AccumulatorParams p = AccumulatorParams::Paper();  // the 2D test, 4 of 5
     p.remove_gripper = false;
     p.all_hypotheses = true;
     p.depth_rescue = rescue;
@@ -499,5 +504,26 @@ TEST_CASE("the depth rescue keeps a 3-of-5 primitive whose confirmations agree i
       CHECK(model[0].m_depth == 3);
       CHECK(model[0].p.X.z() == Approx(0.5).margin(1e-9));
     }
+  }
+}
+
+TEST_CASE("the default confirmation: depth test and 3 of 5, the paper's rules reachable", "[objectbirth]") {
+  const AccumulatorParams d, paper = AccumulatorParams::Paper();
+  CHECK(d.confirm.disparity_px == 4.0);
+  CHECK(d.confirm.t_theta_deg == 8.0);
+  CHECK(paper.confirm.disparity_px == 0.0);
+  CHECK(paper.confirm.t_theta_deg == 15.0);
+  CHECK(d.confirm.r2d_px == paper.confirm.r2d_px);
+  // eq. 12 in closed form with alpha 0.46, beta 0.83, gamma 0.41 at n = 5: m = 2 gives 0.077, m = 3
+  // 0.370, m = 4 0.805; the default cut 0.3 keeps m >= 3, the paper's 0.5 m >= 4.
+  auto post = [](int m) {
+    const double a = 0.46, b = 0.83, g = 0.41;
+    const double r = std::pow(b, m) * std::pow(1 - b, 5 - m) * a, w = std::pow(g, m) * std::pow(1 - g, 5 - m) * (1 - a);
+    return r / (r + w);
+  };
+  for (int m = 0; m <= 5; ++m) {
+    CHECK(BayesPosterior(5, m, d.bayes) == Approx(post(m)));
+    CHECK((BayesPosterior(5, m, d.bayes) >= d.bayes.keep) == (m >= 3));
+    CHECK((BayesPosterior(5, m, paper.bayes) >= paper.bayes.keep) == (m >= 4));
   }
 }
