@@ -77,9 +77,9 @@ BirthResult RunObjectBirth(Robot& robot, const StereoCalibration& calibration, c
       out.error = "arm: " + at.status.ToString();
       return out;
     }
-    const RectifiedGeometry g = RectifiedGeometry::FromCalibration(calibration);
-    const Eigen::Vector3d tcp = g.R1 * (X_C1W * at.value.X_WE).translation();  // rectified left frame
-    const double fB = -g.P2(0, 3), z = tcp.z() - params.hand_reach;
+    const RectifiedGeometry rect = RectifiedGeometry::FromCalibration(calibration);
+    const Eigen::Vector3d tcp = rect.R1 * (X_C1W * at.value.X_WE).translation();  // rectified left frame
+    const double fB = -rect.P2(0, 3), z = tcp.z() - params.hand_reach;
     if (fB > 0 && z > 0) fe.matching.max_disparity = std::max(fe.matching.max_disparity, fB / z);
   }
   out.max_disparity = fe.matching.max_disparity;
