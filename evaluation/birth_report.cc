@@ -93,6 +93,17 @@ std::string Pct(double v) {
   return b;
 }
 
+// The merge refined by the two models' own primitives: its scores, or why the robot's estimate was kept.
+std::string IcpCell(const json& m) {
+  if (!m.contains("icp")) return "–";
+  const json& icp = m["icp"];
+  char al[64];
+  std::snprintf(al, sizeof al, "%.1f mm, %.2f°", icp["alignment_error_mm"].get<double>(),
+                icp["alignment_error_deg"].get<double>());
+  if (!icp["refined"].get<bool>()) return "kept the estimate: " + icp["reason"].get<std::string>();
+  return Pct(icp["precision"]) + " / " + Pct(icp["coverage"]) + " / " + Pct(icp["hole_coverage"]) + " / " + al;
+}
+
 std::string Markdown(const std::string& scenario, const BirthOptions& o, const std::vector<BirthRun>& runs) {
   std::ostringstream md;
   std::ostringstream depth_test;
@@ -174,7 +185,8 @@ std::string Markdown(const std::string& scenario, const BirthOptions& o, const s
           "(docs/objectbirth.md \"Two grasps\"):\n\n"
           "| grasp | merged with | model (first + this) | precision | coverage first / this / merged | merged, "
           "truth-aligned | segments first / merged | first grasp's gripper hole: points, coverage first / merged "
-          "| alignment error |\n|---|---|---|---|---|---|---|---|---|\n";
+          "| alignment error | refined by the models (ICP): precision / coverage / hole / alignment error |\n"
+          "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const BirthRun& r : runs) {
       if (r.merge.is_null()) continue;
       const json& m = r.merge;
@@ -186,7 +198,7 @@ std::string Markdown(const std::string& scenario, const BirthOptions& o, const s
          << Pct(m["coverage_first"]) << " / " << Pct(m["coverage_this"]) << " / " << Pct(m["coverage"]) << " | "
          << Pct(m["coverage_truth_aligned"]) << " | " << Pct(m["coverage_segment_first"]) << " / "
          << Pct(m["coverage_segment"]) << " | " << m["hole_points"].get<int>() << ", " << Pct(m["hole_coverage_first"])
-         << " / " << Pct(m["hole_coverage"]) << " | " << al << " |\n";
+         << " / " << Pct(m["hole_coverage"]) << " | " << al << " | " << IcpCell(m) << " |\n";
     }
   }
   if (std::any_of(runs.begin(), runs.end(), [](const BirthRun& r) { return r.detail.contains("variants"); })) {

@@ -22,6 +22,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "algorithms/grasping/outcome.h"
+#include "algorithms/objectbirth/model_alignment.h"
 #include "campaign/campaign_spec.h"
 #include "campaign/trial_runner.h"
 #include "evaluation/birth_coverage.h"
@@ -784,16 +785,28 @@ std::vector<BirthRun> RunBirthGrasps(const BirthOptions& o, const Scenario& scen
         const Eigen::Isometry3d X_E1E2 = first.X_W_close.inverse() * X_close;
         // Truth: how far that is from where this model really belongs in the object frame.
         const Eigen::Isometry3d err = (X_OC1 * X_EC1.inverse()).inverse() * first.X_OE * X_E1E2;
-        std::vector<EdgeSegment> merged = first.model_O, merged_truth = first.model_O;
-        int on_object = 0;
-        for (const EdgeSegment& e : first.model_O) on_object += referee.ObjectDistance(e.centre) <= o.surface_tolerance;
+        // Robot side too: the same transform refined by the two models' own primitives (ICP).
+        std::vector<objectbirth::OrientedPoint> ref_pts, mov_pts;
+        for (const EdgeSegment& e : first.model_E) ref_pts.push_back({e.centre, e.direction});
+        for (const EdgeSegment& e : model_E) mov_pts.push_back({e.centre, e.direction});
+        const objectbirth::AlignmentResult icp = objectbirth::AlignModels(ref_pts, mov_pts, X_E1E2);
+        const Eigen::Isometry3d err_icp = (X_OC1 * X_EC1.inverse()).inverse() * first.X_OE * icp.X;
+        std::vector<EdgeSegment> merged = first.model_O, merged_icp = first.model_O, merged_truth = first.model_O;
+        int on_object = 0, on_object_icp = 0;
+        for (const EdgeSegment& e : first.model_O) {
+          const bool on = referee.ObjectDistance(e.centre) <= o.surface_tolerance;
+          on_object += on;
+          on_object_icp += on;
+        }
         for (size_t k = 0; k < model_E.size(); ++k) {
-          const Eigen::Isometry3d X = first.X_OE * X_E1E2;
-          EdgeSegment e = model_E[k];
-          e.centre = X * e.centre;
-          e.direction = X.linear() * e.direction;
-          on_object += referee.ObjectDistance(e.centre) <= o.surface_tolerance;
-          merged.push_back(e);
+          for (const bool refined : {false, true}) {
+            const Eigen::Isometry3d X = first.X_OE * (refined ? icp.X : X_E1E2);
+            EdgeSegment e = model_E[k];
+            e.centre = X * e.centre;
+            e.direction = X.linear() * e.direction;
+            (refined ? on_object_icp : on_object) += referee.ObjectDistance(e.centre) <= o.surface_tolerance;
+            (refined ? merged_icp : merged).push_back(e);
+          }
           merged_truth.push_back(model_O[k]);
         }
         // The union of both runs' true edges (2 mm voxels, the first run's first).
@@ -838,7 +851,20 @@ std::vector<BirthRun> RunBirthGrasps(const BirthOptions& o, const Scenario& scen
                    {"hole_coverage_first", coverage(first.model_O, false, true)},
                    {"hole_coverage", coverage(merged, false, true)},
                    {"alignment_error_mm", 1000 * err.translation().norm()},
-                   {"alignment_error_deg", Eigen::AngleAxisd(err.linear()).angle() * 180 / M_PI}};
+                   {"alignment_error_deg", Eigen::AngleAxisd(err.linear()).angle() * 180 / M_PI},
+                   {"icp",
+                    {{"refined", icp.refined},
+                     {"reason", icp.reason},
+                     {"pairs", icp.pairs},
+                     {"rms_before_mm", 1000 * icp.rms_before},
+                     {"rms_after_mm", 1000 * icp.rms_after},
+                     {"correction_mm", 1000 * icp.shift},
+                     {"correction_deg", icp.turn_deg},
+                     {"precision", merged_icp.empty() ? 0.0 : static_cast<double>(on_object_icp) / merged_icp.size()},
+                     {"coverage", coverage(merged_icp, false, false)},
+                     {"hole_coverage", coverage(merged_icp, false, true)},
+                     {"alignment_error_mm", 1000 * err_icp.translation().norm()},
+                     {"alignment_error_deg", Eigen::AngleAxisd(err_icp.linear()).angle() * 180 / M_PI}}}};
         r.detail["merge"] = r.merge;
       }
     }
