@@ -83,8 +83,10 @@ def tu_key(root, entry, common, hasher):
     h.update(rel(entry["directory"]).encode() + b"\0")
     h.update(entry["command"].replace(root, "@").encode() + b"\0")
     h.update(rel(entry["file"]).encode() + b"\0")
-    for p in sorted(set(inputs)):
-        h.update(rel(p).encode() + b"\0" + hasher.file(p).encode() + b"\0")
+    # Sorted by the checkout-relative name: sorting absolute paths would order the project's files
+    # before or after /usr depending on where the checkout lies, and change the key with it.
+    for name, p in sorted((rel(p), p) for p in set(inputs)):
+        h.update(name.encode() + b"\0" + hasher.file(p).encode() + b"\0")
     return h.hexdigest()
 
 

@@ -124,6 +124,46 @@ TEST_CASE("turning the grasped cup 160 degrees: the model is the cup, the backgr
   fs::remove_all(out);
 }
 
+TEST_CASE("two grasps of the cup merged: the union covers more, the gripper hole fills in, ICP stays aligned",
+          "[birth][gl]") {
+  const fs::path out = tb::testing::ScratchRoot() / "tb_birth_merge";
+  tb::BirthOptions o;
+  o.scenario = CupScenario();
+  o.out_dir = out.string();
+  o.grasps = {"top_across_rim", "side_wall"};
+  o.images = false;
+  o.merge = true;
+  REQUIRE(tb::RunBirth(o) == 0);
+  std::ifstream in(out / "birth.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  REQUIRE(j.size() == 2);
+  REQUIRE(j[0]["outcome"] == "success");
+  REQUIRE(j[1]["outcome"] == "success");
+  CHECK_FALSE(j[0].contains("merge"));  // the first grasp of an object is the base
+  REQUIRE(j[1].contains("merge"));
+  const nlohmann::json& m = j[1]["merge"];
+  INFO(m.dump());
+  CHECK(m["with"] == "top_across_rim");
+  CHECK(m["model"].get<int>() == m["model_first"].get<int>() + m["model_this"].get<int>());
+  // The cup sits still in the jaws: the robot's TCP poses place the second model within a few mm of
+  // where the truth puts it.
+  CHECK(m["alignment_error_mm"].get<double>() < 3.0);
+  CHECK(m["alignment_error_deg"].get<double>() < 0.5);
+  // The union covers more of the union of true edges than either model, and the side grasp's fingers
+  // sit elsewhere, so the first grasp's gripper hole fills in.
+  CHECK(m["coverage"].get<double>() > m["coverage_first"].get<double>() + 0.05);
+  CHECK(m["coverage"].get<double>() > m["coverage_this"].get<double>() + 0.05);
+  CHECK(m["hole_coverage"].get<double>() > m["hole_coverage_first"].get<double>() + 0.1);
+  CHECK(m["precision"].get<double>() >= 0.9);
+  // The refinement by the models' own primitives keeps the alignment (truth: within 2 mm, 1.5°).
+  const nlohmann::json& icp = m["icp"];
+  CHECK(icp["pairs"].get<int>() >= 30);
+  CHECK(icp["alignment_error_mm"].get<double>() < 2.0);
+  CHECK(icp["alignment_error_deg"].get<double>() < 1.5);
+  CHECK(icp["precision"].get<double>() >= 0.9);
+  fs::remove_all(out);
+}
+
 TEST_CASE("the robot's own hand-eye calibration is within 2 mm and 0.5 degrees of the truth", "[birth][gl]") {
   const fs::path out = tb::testing::ScratchRoot() / "tb_birth_he";
   const nlohmann::json r = RunCup(out, "estimated", 2);
