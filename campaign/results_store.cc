@@ -181,12 +181,12 @@ constexpr const char* kVerifyRunColumns =
     "predicted, predicted_true, accepted, accepted_true, probes, contacts, no_contacts, unreachable, faults, "
     "precision_before, precision_after, front_end_ms, surfaces_ms, probe_wall_ms, probe_device_s, p0_calibrated, "
     "p0x, p0y, probe_params";
-// The same for a version 4 file read as is (no rule recorded).
-constexpr const char* kVerifyRunColumnsV4 =
-    "id, batch, created_at, code_version, scene, scene_path, seed, held_out, fingertips, agree_tolerance, "
-    "predicted, predicted_true, accepted, accepted_true, probes, contacts, no_contacts, unreachable, faults, "
-    "precision_before, precision_after, front_end_ms, surfaces_ms, probe_wall_ms, probe_device_s, p0_calibrated, "
-    "p0x, p0y, ''";
+// What VerifyRuns selects: kVerifyRunColumns, or for a version 4 file read as is (no rule recorded) the
+// same with '' in place of its last column, probe_params.
+std::string VerifyRunSelectColumns(bool has_probe_params) {
+  const std::string all = kVerifyRunColumns;
+  return has_probe_params ? all : all.substr(0, all.rfind(", ")) + ", ''";
+}
 constexpr const char* kVerifySurfaceColumns =
     "run_id, surface, monos, is_true, matches, precision, verdict, accepted, probes, contacts, no_contacts, "
     "unreachable, planned_out, visual_normal_deg, tactile_normal_source, tnx, tny, tnz, tactile_normal_deg, "
@@ -846,10 +846,7 @@ int64_t ResultsStore::InsertVerifyRun(const VerifyRunRow& run, const std::vector
 std::vector<VerifyRunRow> ResultsStore::VerifyRuns() const {
   std::vector<VerifyRunRow> out;
   if (!has_verify_tables_) return out;
-  Stmt st(db_,
-          std::string("SELECT ") + (has_probe_params_ ? kVerifyRunColumns : kVerifyRunColumnsV4) +
-              " FROM verify_runs ORDER BY id",
-          path_);
+  Stmt st(db_, "SELECT " + VerifyRunSelectColumns(has_probe_params_) + " FROM verify_runs ORDER BY id", path_);
   int rc = 0;
   while (st.Step(&rc)) {
     VerifyRunRow r;

@@ -783,32 +783,35 @@ std::vector<BirthRun> RunBirthGrasps(const BirthOptions& o, const Scenario& scen
         const MergeBase& first = it->second;
         // This model in the first grasp's TCP frame: both closures held the object where it stood.
         const Eigen::Isometry3d X_E1E2 = first.X_W_close.inverse() * X_close;
-        // Truth: how far that is from where this model really belongs in the object frame.
-        const Eigen::Isometry3d err = (X_OC1 * X_EC1.inverse()).inverse() * first.X_OE * X_E1E2;
         // Robot side too: the same transform refined by the two models' own primitives (ICP).
         std::vector<objectbirth::OrientedPoint> ref_pts, mov_pts;
         for (const EdgeSegment& e : first.model_E) ref_pts.push_back({e.centre, e.direction});
         for (const EdgeSegment& e : model_E) mov_pts.push_back({e.centre, e.direction});
         const objectbirth::AlignmentResult icp = objectbirth::AlignModels(ref_pts, mov_pts, X_E1E2);
-        const Eigen::Isometry3d err_icp = (X_OC1 * X_EC1.inverse()).inverse() * first.X_OE * icp.X;
-        std::vector<EdgeSegment> merged = first.model_O, merged_icp = first.model_O, merged_truth = first.model_O;
-        int on_object = 0, on_object_icp = 0;
-        for (const EdgeSegment& e : first.model_O) {
-          const bool on = referee.ObjectDistance(e.centre) <= o.surface_tolerance;
-          on_object += on;
-          on_object_icp += on;
-        }
-        for (size_t k = 0; k < model_E.size(); ++k) {
-          for (const bool refined : {false, true}) {
-            const Eigen::Isometry3d X = first.X_OE * (refined ? icp.X : X_E1E2);
-            EdgeSegment e = model_E[k];
+        // Truth: how far a transform puts this model from where it really belongs in the object frame.
+        const Eigen::Isometry3d X_OE_true = X_OC1 * X_EC1.inverse();
+        const Eigen::Isometry3d err = X_OE_true.inverse() * first.X_OE * X_E1E2;
+        const Eigen::Isometry3d err_icp = X_OE_true.inverse() * first.X_OE * icp.X;
+        int on_first = 0;
+        for (const EdgeSegment& e : first.model_O) on_first += referee.ObjectDistance(e.centre) <= o.surface_tolerance;
+        // The first model and this one placed by X (first TCP frame <- this one), and how many of the
+        // union lie on the object.
+        auto place = [&](const Eigen::Isometry3d& X_E1E2_used, int* on_object) {
+          std::vector<EdgeSegment> placed = first.model_O;
+          *on_object = on_first;
+          const Eigen::Isometry3d X = first.X_OE * X_E1E2_used;
+          for (EdgeSegment e : model_E) {
             e.centre = X * e.centre;
             e.direction = X.linear() * e.direction;
-            (refined ? on_object_icp : on_object) += referee.ObjectDistance(e.centre) <= o.surface_tolerance;
-            (refined ? merged_icp : merged).push_back(e);
+            *on_object += referee.ObjectDistance(e.centre) <= o.surface_tolerance;
+            placed.push_back(e);
           }
-          merged_truth.push_back(model_O[k]);
-        }
+          return placed;
+        };
+        int on_object = 0, on_object_icp = 0;
+        const std::vector<EdgeSegment> merged = place(X_E1E2, &on_object), merged_icp = place(icp.X, &on_object_icp);
+        std::vector<EdgeSegment> merged_truth = first.model_O;
+        merged_truth.insert(merged_truth.end(), model_O.begin(), model_O.end());
         // The union of both runs' true edges (2 mm voxels, the first run's first).
         std::vector<Eigen::Vector3d> edges = first.edges_O;
         std::vector<bool> hole = first.hole;

@@ -92,6 +92,7 @@ struct Pool {
 };
 
 double Ratio(int a, int b) { return b > 0 ? static_cast<double>(a) / b : 0.0; }
+nlohmann::json JsonXyz(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
 // What a no-contact after a confirming contact does under `p` (docs/haptics_surfaces.md, "Verdict per surface").
 std::string LaterNoContactRule(const surfaces::ProbeParams& p) {
   const std::string head = "after a confirming contact a no-contact ";
@@ -194,7 +195,7 @@ nlohmann::json RunJson(const VerifyRow& row) {
                         {"travelled_m", p.travelled},
                         {"approach_peak_wrist_n", p.approach_peak_wrist_n},
                         {"approach",
-                         {{"direction", {p.approach.direction.x(), p.approach.direction.y(), p.approach.direction.z()}},
+                         {{"direction", JsonXyz(p.approach.direction)},
                           {"roll_rad", p.approach.roll},
                           {"tilt_deg", p.approach.tilt_deg}}},
                         {"stop_force_n", p.stop_force_n},
@@ -202,21 +203,21 @@ nlohmann::json RunJson(const VerifyRow& row) {
                         {"offset_m", p.offset},
                         {"agrees", p.agrees},
                         {"p_raw", {p.p_raw.x(), p.p_raw.y()}},
-                        {"mono_M", {p.visual.M.x(), p.visual.M.y(), p.visual.M.z()}},
-                        {"mono_n", {p.visual.n.x(), p.visual.n.y(), p.visual.n.z()}},
-                        {"start", {p.start.x(), p.start.y(), p.start.z()}},
-                        {"end", {p.end.x(), p.end.y(), p.end.z()}}};
+                        {"mono_M", JsonXyz(p.visual.M)},
+                        {"mono_n", JsonXyz(p.visual.n)},
+                        {"start", JsonXyz(p.start)},
+                        {"end", JsonXyz(p.end)}};
     if (p.mono >= 0 && static_cast<size_t>(p.mono) < r.truths.size() && r.truths[static_cast<size_t>(p.mono)].valid) {
       // The ray-cast truth under the mono's pixel: what the probe should have met.
       const MonoTruth& t = r.truths[static_cast<size_t>(p.mono)];
       const Eigen::Vector3d X = r.calibration.X_WC1 * t.X;
       auto it = r.class_names.find(t.surface_class);
       e["truth"] = {{"class", it == r.class_names.end() ? std::to_string(t.surface_class) : it->second},
-                    {"X", {X.x(), X.y(), X.z()}}};
+                    {"X", JsonXyz(X)}};
     }
     if (p.ms.tactile) {
-      e["contact"] = {p.ms.tactile->X.x(), p.ms.tactile->X.y(), p.ms.tactile->X.z()};
-      e["tactile_normal"] = {p.ms.tactile->n.x(), p.ms.tactile->n.y(), p.ms.tactile->n.z()};
+      e["contact"] = JsonXyz(p.ms.tactile->X);
+      e["tactile_normal"] = JsonXyz(p.ms.tactile->n);
       e["dead_zone"] = p.ms.tactile->normal_from_dead_zone;
     }
     ps.push_back(e);
@@ -416,12 +417,11 @@ std::string WhiteBoxSection(const SurfaceRun& r) {
 
 std::string VerifyRuleJson(const SurfaceRunOptions& options) {
   const surfaces::ProbeParams p = EffectiveProbeParams(options);
-  auto vec = [](const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
   nlohmann::json rotation = nlohmann::json::array();
-  for (int i = 0; i < 3; ++i) rotation.push_back(vec(p.X_ET.linear().row(i).transpose()));
+  for (int i = 0; i < 3; ++i) rotation.push_back(JsonXyz(p.X_ET.linear().row(i).transpose()));
   nlohmann::json tool = nlohmann::json::array();
   for (const surfaces::ToolBox& b : p.tool)
-    tool.push_back({{"name", b.name}, {"centre", vec(b.centre)}, {"half", vec(b.half)}, {"sensor", b.sensor}});
+    tool.push_back({{"name", b.name}, {"centre", JsonXyz(b.centre)}, {"half", JsonXyz(b.half)}, {"sensor", b.sensor}});
   // nlohmann::json keeps object keys sorted: the text is the same for the same rule.
   const nlohmann::json j = {// surfaces::ProbeParams, every field.
                             {"start_offset", p.start_offset},
@@ -435,7 +435,7 @@ std::string VerifyRuleJson(const SurfaceRunOptions& options) {
                             {"safe_height", p.safe_height},
                             {"hold_s", p.hold_s},
                             {"tip", p.tip},
-                            {"X_ET", {{"translation", vec(p.X_ET.translation())}, {"rotation", rotation}}},
+                            {"X_ET", {{"translation", JsonXyz(p.X_ET.translation())}, {"rotation", rotation}}},
                             {"probes_per_surface", p.probes_per_surface},
                             {"max_candidates", p.max_candidates},
                             {"min_probe_spacing", p.min_probe_spacing},
@@ -452,7 +452,7 @@ std::string VerifyRuleJson(const SurfaceRunOptions& options) {
                             {"plan_probes", options.plan_probes},
                             {"plan_with_monos", options.plan_with_monos},
                             {"zero_calibration", options.zero_calibration},
-                            {"calibration_point", vec(options.calibration_point)},
+                            {"calibration_point", JsonXyz(options.calibration_point)},
                             {"settle_time", options.settle_time}};
   return j.dump();
 }

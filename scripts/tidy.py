@@ -50,15 +50,15 @@ class Hasher:
 def depfile_inputs(directory, command):
     """The files the compiler read for this TU, from the depfile next to its object file.
 
-    Returns (object path, [absolute input paths]) or (object path, None) without a usable depfile.
+    Returns [absolute input paths], or None without a usable depfile.
     """
     args = shlex.split(command)
     if "-o" not in args:
-        return None, None
+        return None
     obj = os.path.normpath(os.path.join(directory, args[args.index("-o") + 1]))
     dep = obj + ".d"
     if not os.path.isfile(dep) or not os.path.isfile(obj):
-        return obj, None
+        return None
     with open(dep, encoding="utf-8", errors="replace") as f:
         text = f.read().replace("\\\n", " ")
     _, _, rest = text.partition(":")
@@ -66,13 +66,13 @@ def depfile_inputs(directory, command):
     obj_mtime = os.path.getmtime(obj)
     for p in inputs:
         if not os.path.isfile(p) or os.path.getmtime(p) > obj_mtime:
-            return obj, None  # stale or moved: the depfile does not describe what tidy would read
-    return obj, inputs
+            return None  # stale or moved: the depfile does not describe what tidy would read
+    return inputs
 
 
 def tu_key(root, entry, common, hasher):
     """The TU's key, or None when its inputs are not known exactly."""
-    _, inputs = depfile_inputs(entry["directory"], entry["command"])
+    inputs = depfile_inputs(entry["directory"], entry["command"])
     if inputs is None:
         return None
 

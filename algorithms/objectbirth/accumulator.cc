@@ -176,7 +176,8 @@ std::vector<AccumulatedPrimitive> Accumulator::Model() const {
 }
 
 int Accumulator::Compete(std::vector<AccumulatedPrimitive>* prims) const {
-  // Per source: the best member frozen in the model (most confirmations, then lower rank, then older).
+  // Per source: the best member frozen in the model (most depth-consistent confirmations, then most
+  // confirmations, then lower rank, then older).
   std::unordered_map<int64_t, size_t> best;
   auto better = [](const AccumulatedPrimitive& a, const AccumulatedPrimitive& b) {
     if (a.m_depth != b.m_depth) return a.m_depth > b.m_depth;
