@@ -638,6 +638,9 @@ class BirthCommand final : public Command {
     sub->add_option("--calibration", birth_opts.calibration,
                     "Camera pose: 'model' (the scene's) or 'estimated' (hand-eye calibration by the robot first)")
         ->capture_default_str();
+    sub->add_flag("--pixel-truth-edges", birth_opts.pixel_truth_edges,
+                  "Score against pixel-centre true edges at their pixel's depth, the gripper's contact outline "
+                  "included (the referee before 2026-12-25), instead of edges refined onto the exact geometry");
   }
   int Run() override {
     birth_opts.front_end.hypotheses.max_hypotheses = birth_hypotheses;  // validated by RunBirth

@@ -156,6 +156,24 @@ json ToJson(const FrameUpdate& u) {
           {"ms", u.ms}};
 }
 
+// Per geom: a segment of a polygonal wall standing in for a round one (the cup's): a box less than 1 cm
+// wide in both horizontal axes and over 4 cm tall, one of at least 8 of the same size in its body. (Size
+// alone also took the cup's handle grip, a single 8 x 10 x 58 mm bar with fixed edges.)
+std::vector<bool> WallSegments(const mjModel* m) {
+  std::vector<bool> out(static_cast<size_t>(m->ngeom), false);
+  auto size_of = [m](int g) { return Eigen::Map<const Eigen::Vector3d>(m->geom_size + 3 * static_cast<std::ptrdiff_t>(g)); };
+  for (int g = 0; g < m->ngeom; ++g) {
+    const Eigen::Vector3d sz = size_of(g);
+    if (m->geom_type[g] != mjGEOM_BOX || std::min(sz[0], sz[1]) >= 0.005 || sz[2] <= 0.02) continue;
+    int same = 0;
+    for (int h = 0; h < m->ngeom; ++h)
+      same += m->geom_bodyid[h] == m->geom_bodyid[g] && m->geom_type[h] == mjGEOM_BOX &&
+              (size_of(h) - sz).cwiseAbs().maxCoeff() < 1e-6;
+    out[static_cast<size_t>(g)] = same >= 8;
+  }
+  return out;
+}
+
 // The referee of one birth run: labels each primitive at its birth by ground truth (object surface
 // within tolerance, gripper surface within tolerance, else background), scores both accumulators
 // after every frame, collects the object's true visible edges, and draws the frame picture.
@@ -164,7 +182,8 @@ class BirthReferee : public objectbirth::BirthObserver {
   // segment_half_px: the half-length of a primitive's segment in the segment reading of coverage [px
   // at the primitive's depth].
   BirthReferee(const ExperimenterView& view, const std::string& target, const Accumulator* baseline,
-               const StereoCalibration& believed, double tolerance, bool images, double segment_half_px)
+               const StereoCalibration& believed, double tolerance, bool images, double segment_half_px,
+               bool pixel_truth_edges)
       : view_(view),
         target_(target),
         baseline_(baseline),
@@ -172,6 +191,7 @@ class BirthReferee : public objectbirth::BirthObserver {
         tol_(tolerance),
         images_(images),
         segment_half_px_(segment_half_px),
+        pixel_truth_edges_(pixel_truth_edges),
         oracle_2d_(tolerance),
         oracle_2d_segment_(tolerance),
         oracle_stereo_(tolerance),
@@ -185,6 +205,7 @@ class BirthReferee : public objectbirth::BirthObserver {
     body_ = mj_name2id(m_, mjOBJ_BODY, target.c_str());
     if (body_ < 0) throw std::runtime_error("birth: no body '" + target + "' to score against");
     gripper_ = GripperBodies(m_);
+    wall_segment_ = WallSegments(m_);
     geometry_ = RectifiedGeometry::FromCalibration(believed);
   }
 
@@ -289,11 +310,36 @@ class BirthReferee : public objectbirth::BirthObserver {
     in.geom = t.value.geom_left;
     in.normal = SurfaceNormals(m_, d_, in.depth, in.geom, rig.K1, X_WC1, &in.surface);
     in.K = rig.K1;
+    // Each boundary point is refined onto the exact geometry by ray casting, as the perception report's
+    // referee does: a pixel-centre point, backprojected at its pixel's depth, lies up to a pixel's
+    // footprint off the edge (on a face seen at a grazing angle, several mm), so it lands in a new voxel
+    // in each view and no model primitive on the edge covers it (docs/objectbirth.md "Scoring").
+    const BoundaryRefiner refiner(m_, d_, rig.K1, X_WC1);
+    if (!pixel_truth_edges_)
+      in.refine = [&refiner](cv::Point2d a, cv::Point2d b, cv::Point2d* q, Eigen::Vector3d* X) {
+        return refiner.Refine(a, b, q, X);
+      };
     const EdgeTruth edges(in);
     const Eigen::Isometry3d X_OC1 = X_OW * X_WC1;
     std::unordered_set<uint64_t> seen_now;
     for (const EdgeTruth::Crack& c : edges.cracks()) {
       if (c.geom < 0 || m_->geom_bodyid[c.geom] != body_ || !c.X.allFinite()) continue;
+      if (!pixel_truth_edges_) {
+        const Eigen::Vector3d p_W = X_WC1 * c.X.cast<double>();
+        // Where a finger touches the object, the boundary between them is the finger's outline on the
+        // object's face, not an edge of the object: left out. So is a refined point that is not on the
+        // object's surface (the ray met another geom first: a referee artefact, counted).
+        if (GripperDistance(p_W) <= kContactMm * 1e-3) {
+          ++truth_contact_;
+          continue;
+        }
+        if (BodySurfaceDistance(m_, d_, body_, p_W) > kContactMm * 1e-3) {
+          ++truth_off_surface_;
+          continue;
+        }
+      }
+      ++truth_cracks_;
+      if (c.refined) ++truth_refined_;
       const Eigen::Vector3d p_O = X_OC1 * c.X.cast<double>();
       const uint64_t k = VoxelKey(p_O, 0.002);
       if (seen_now.insert(k).second) {
@@ -304,18 +350,49 @@ class BirthReferee : public objectbirth::BirthObserver {
       edge_points_.push_back(p_O);
       edge_frames_.push_back(1);
       edge_first_.push_back(frame);
-      // The paper's stated limitation: an occluding contour of a round surface is not a fixed curve
-      // on the object, so it cannot move rigidly. Such a boundary point: an occluding (body or depth)
-      // boundary whose nearer side is a curved geom (or, for the polygonal cup, a wall segment: a
-      // box less than 1 cm wide in both horizontal axes).
-      const int type = m_->geom_type[c.geom];
-      const double* sz = m_->geom_size + 3 * static_cast<std::ptrdiff_t>(c.geom);
-      const bool curved = type == mjGEOM_CYLINDER || type == mjGEOM_ELLIPSOID || type == mjGEOM_SPHERE ||
-                          type == mjGEOM_CAPSULE ||
-                          (type == mjGEOM_BOX && std::min(sz[0], sz[1]) < 0.005 && sz[2] > 0.02);
-      edge_round_.push_back(curved && (c.kind & (kEdgeBody | kEdgeDepth)) != 0 && (c.kind & kEdgeCrease) == 0);
+      edge_round_.push_back(pixel_truth_edges_ ? RoundContourBefore(c) : RoundContour(c, X_WC1 * c.X.cast<double>()));
     }
     CollectOracles(edges, rig.K1, X_OC1, s, frame);
+  }
+
+  // The paper's stated limitation: an occluding contour of a round surface is not a fixed curve on the
+  // object, so it cannot move rigidly. Such a boundary point: an occluding (body or depth) boundary
+  // whose nearer side is a curved geom (or, for the polygonal cup, a wall segment: one of at least 8
+  // identical thin boxes of the body, WallSegments()), away from that geom's fixed edges (a cylinder's or wall segment's
+  // end faces: more than 0.5 mm from them along its axis). The crease bit does not exclude it where the
+  // far side is another body: the normals differ there because the surfaces do, not because the object
+  // has a crease.
+  bool RoundContour(const EdgeTruth::Crack& c, const Eigen::Vector3d& p_W) const {
+    if ((c.kind & (kEdgeBody | kEdgeDepth)) == 0) return false;
+    if ((c.kind & kEdgeCrease) != 0 && (c.kind & kEdgeBody) == 0) return false;  // a crease of the object
+    const int type = m_->geom_type[c.geom];
+    const double* sz = m_->geom_size + 3 * static_cast<std::ptrdiff_t>(c.geom);
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d_->geom_xmat + 9 * c.geom);
+    const Eigen::Map<const Eigen::Vector3d> pos(d_->geom_xpos + 3 * c.geom);
+    const double z_local = std::abs((R.transpose() * (p_W - pos)).z());
+    constexpr double kEnd = 0.0005;
+    switch (type) {
+      case mjGEOM_ELLIPSOID:
+      case mjGEOM_SPHERE:
+      case mjGEOM_CAPSULE:
+        return true;
+      case mjGEOM_CYLINDER:
+        return z_local < sz[1] - kEnd;
+      case mjGEOM_BOX:
+        return wall_segment_[static_cast<size_t>(c.geom)] && z_local < sz[2] - kEnd;
+      default:
+        return false;
+    }
+  }
+  // The classification of the pixel-centre reading (BirthOptions::pixel_truth_edges), as it was: any
+  // crease bit excluded the point, so silhouettes against a background with normals were not counted.
+  bool RoundContourBefore(const EdgeTruth::Crack& c) const {
+    const int type = m_->geom_type[c.geom];
+    const double* sz = m_->geom_size + 3 * static_cast<std::ptrdiff_t>(c.geom);
+    const bool curved = type == mjGEOM_CYLINDER || type == mjGEOM_ELLIPSOID || type == mjGEOM_SPHERE ||
+                        type == mjGEOM_CAPSULE ||
+                        (type == mjGEOM_BOX && std::min(sz[0], sz[1]) < 0.005 && sz[2] > 0.02);
+    return curved && (c.kind & (kEdgeBody | kEdgeDepth)) != 0 && (c.kind & kEdgeCrease) == 0;
   }
 
   // The oracle point sets of the coverage decomposition (birth_coverage.h), object frame: each left 2D
@@ -431,6 +508,18 @@ class BirthReferee : public objectbirth::BirthObserver {
   }
   // The object's true visible edges of every view so far, object frame (2 mm voxels).
   const std::vector<Eigen::Vector3d>& edge_points() const { return edge_points_; }
+  const std::vector<int>& edge_frames() const { return edge_frames_; }  // per point: frames it was seen in
+  const std::vector<bool>& edge_round() const { return edge_round_; }   // per point: RoundContour()
+  // How the true edges were taken (birth.json "truth_edges"): refined or pixel-centre points, and the
+  // boundary points of all frames left out as the gripper's contact outline or as off the surface.
+  json TruthSummary() const {
+    return {{"points", edge_points_.size()},
+            {"method", pixel_truth_edges_ ? "pixel-centre" : "refined"},
+            {"boundary_points", truth_cracks_},
+            {"refined_fraction", truth_cracks_ > 0 ? static_cast<double>(truth_refined_) / truth_cracks_ : 0.0},
+            {"left_out_gripper_contact", truth_contact_},
+            {"left_out_off_surface", truth_off_surface_}};
+  }
   // Per true edge point: inside the gripper's boxes where the accumulator last put them.
   std::vector<bool> GripperHole(const Accumulator& acc) const {
     const Eigen::Isometry3d X_EO = acc.last_tcp().inverse() * TrueObjectFromCamera().inverse();
@@ -546,6 +635,10 @@ class BirthReferee : public objectbirth::BirthObserver {
   double tol_;
   bool images_;
   double segment_half_px_;
+  bool pixel_truth_edges_;  // BirthOptions::pixel_truth_edges
+  std::vector<bool> wall_segment_;  // per geom: WallSegments()
+  static constexpr double kContactMm = 1.0;
+  long truth_cracks_ = 0, truth_refined_ = 0, truth_contact_ = 0, truth_off_surface_ = 0;
   SegmentIndex oracle_2d_, oracle_2d_segment_, oracle_stereo_, oracle_reliable_, reconstructed_;
   std::vector<double> spacing_px_;
   std::vector<double> recon_error_m_, disparity_error_px_;  // reliable matches on the object's edges
@@ -582,6 +675,23 @@ std::string Ply(const std::vector<AccumulatedPrimitive>& model, const Eigen::Iso
     o << X.x() << " " << X.y() << " " << X.z() << " " << t.x() << " " << t.y() << " " << t.z() << " " << c(m[0]) << " "
       << c(m[1]) << " " << c(m[2]) << " " << a.confidence << "\n";
   }
+  return o.str();
+}
+
+// The referee's true edge points (object frame, one per 2 mm voxel, ground truth), for viewing beside
+// model.ply: x y z, the number of frames each was seen in, and 1 for an occluding contour of a round
+// surface (the paper's limitation: not a fixed curve on the object).
+std::string TruthPly(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& frames_seen,
+                     const std::vector<bool>& round) {
+  std::ostringstream o;
+  o << "ply\nformat ascii 1.0\ncomment graspbed birth of an object: the referee's true visible edges, object frame "
+       "[m] (ground truth)\n"
+    << "element vertex " << points.size() << "\nproperty float x\nproperty float y\nproperty float z\n"
+    << "property int frames\nproperty uchar round\nend_header\n";
+  o.precision(6);
+  for (size_t i = 0; i < points.size(); ++i)
+    o << points[i].x() << " " << points[i].y() << " " << points[i].z() << " " << frames_seen[i] << " "
+      << (round[i] ? 1 : 0) << "\n";
   return o.str();
 }
 
@@ -685,7 +795,7 @@ std::vector<BirthRun> RunBirthGrasps(const BirthOptions& o, const Scenario& scen
     base_params.prune = false;
     Accumulator base(geometry, believed.image_size, base_params);
     BirthReferee referee(view, rec.target, &base, believed, o.surface_tolerance, o.images,
-                         0.5 * o.front_end.primitives.rho);
+                         0.5 * o.front_end.primitives.rho, o.pixel_truth_edges);
     std::vector<BirthVariant> variant_specs;
     std::vector<std::unique_ptr<Accumulator>> variant_accs;
     std::vector<Accumulator*> variant_ptrs;
@@ -737,7 +847,8 @@ std::vector<BirthRun> RunBirthGrasps(const BirthOptions& o, const Scenario& scen
                 {"model_distance_mm", dist},
                 {"model_gripper_distance_mm", gdist},
                 {"model_labels", referee.ModelLabels(acc)},
-                {"coverage_diagnosis", referee.Diagnose(acc, base)}};
+                {"coverage_diagnosis", referee.Diagnose(acc, base)},
+                {"truth_edges", referee.TruthSummary()}};
     if (!variant_specs.empty()) {
       json vs = json::array();
       for (size_t k = 0; k < variant_specs.size(); ++k) {
@@ -872,6 +983,7 @@ std::vector<BirthRun> RunBirthGrasps(const BirthOptions& o, const Scenario& scen
       }
     }
     out.Add(dir + "/model.ply", Ply(acc.Model(), X_EC1));
+    out.Add(dir + "/truth_edges.ply", TruthPly(referee.edge_points(), referee.edge_frames(), referee.edge_round()));
     out.Add(dir + "/birth.json", r.detail.dump(1) + "\n");
     if (o.images) {
       const std::vector<cv::Mat>& pics = referee.pictures();

@@ -46,6 +46,10 @@ struct BirthOptions {
   // of both runs' true edges.
   bool merge = false;
   std::vector<std::string> variants;  // ParseBirthVariant specs, on the options' accumulator parameters
+  // The referee's true edges as pixel-centre points at their pixel's depth, every boundary of the object
+  // kept: the reading before 2026-12-25 (docs/objectbirth.md "Scoring"). Default: refined onto the exact
+  // geometry, the gripper's contact outline left out.
+  bool pixel_truth_edges = false;
 };
 
 // The checks of the options and the scenario file that need no simulator.

@@ -1,11 +1,16 @@
 // The birth-of-an-object evaluation: the analytic surface distance against closed forms, and the
-// `testbed birth` run end to end on the scripted cup (a short turn), with its bad inputs.
+// `testbed birth` run end to end on the scripted cup (a short turn), with its bad inputs, and the referee's
+// true edges against the box's closed-form edges.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -121,6 +126,33 @@ TEST_CASE("turning the grasped cup 160 degrees: the model is the cup, the backgr
   std::string line;
   std::getline(ply, line);
   CHECK(line == "ply");
+  // The paper's limitation, as the referee counts it: the silhouettes of the cup's 32-segment wall sweep
+  // over it as it turns about its axis (round contours); its rim and its handle are fixed
+  // edges. The cup (models/objects/cup/cup.xml): wall between the 36 mm inner and the 40 mm outer
+  // apothem (41 mm at the segments' corners), 95 mm tall; the handle beyond x = 46 mm.
+  const nlohmann::json& truth = r["truth_edges"];
+  INFO(truth.dump());
+  CHECK(truth["method"] == "refined");
+  int round = 0, round_off_wall = 0, round_at_rim = 0, round_on_handle = 0;
+  {
+    std::ifstream t(dir / "truth_edges.ply");
+    while (std::getline(t, line) && line != "end_header") {
+    }
+    double x = 0, y = 0, z = 0;
+    int frames = 0, is_round = 0;
+    while (t >> x >> y >> z >> frames >> is_round) {
+      if (is_round == 0) continue;
+      ++round;
+      const double radius = std::hypot(x, y);
+      if (z > 0.006 && (radius < 0.0355 || radius > 0.0415)) ++round_off_wall;  // above the foot ring
+      if (z > 0.0945) ++round_at_rim;
+      if (x > 0.046) ++round_on_handle;
+    }
+  }
+  CHECK(round > 0.2 * truth["points"].get<double>());
+  CHECK(round_off_wall == 0);
+  CHECK(round_at_rim == 0);
+  CHECK(round_on_handle == 0);
   fs::remove_all(out);
 }
 
@@ -248,4 +280,81 @@ TEST_CASE("a parameter-study variant changes only the keys it names, bad specs a
   CHECK_THROWS_WITH(tb::ParseBirthVariant("x:r2d=abc", base), Catch::Contains("r2d"));
   CHECK_THROWS_WITH(tb::ParseBirthVariant("x:colour=1", base), Catch::Contains("unknown key 'colour'"));
   CHECK_THROWS_WITH(tb::ParseBirthVariant("x:r2d=-1", base), Catch::Contains("r2d_px"));
+}
+
+namespace {
+// The referee's true edge points of one run (truth_edges.ply: x y z frames round, object frame).
+std::vector<Eigen::Vector3d> ReadTruthPly(const fs::path& file) {
+  std::ifstream in(file);
+  REQUIRE(in.good());
+  std::string line;
+  size_t n = 0;
+  while (std::getline(in, line) && line != "end_header")
+    if (line.rfind("element vertex ", 0) == 0) n = std::stoul(line.substr(15));
+  std::vector<Eigen::Vector3d> out;
+  double x = 0, y = 0, z = 0;
+  int frames = 0, round = 0;
+  while (in >> x >> y >> z >> frames >> round) out.emplace_back(x, y, z);
+  REQUIRE(out.size() == n);
+  return out;
+}
+
+// Distance [m] from p (on or near the surface) to the nearest of the 12 edges of the box of half sizes h
+// centred at c: the distance to the line where two of its face planes meet, the third coordinate clamped.
+double BoxEdgeDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Vector3d& h) {
+  const Eigen::Vector3d q = (p - c).cwiseAbs();
+  double best = std::numeric_limits<double>::infinity();
+  for (int free_axis = 0; free_axis < 3; ++free_axis) {
+    const int a = (free_axis + 1) % 3, b = (free_axis + 2) % 3;
+    const double along = std::max(q[free_axis] - h[free_axis], 0.0);
+    best = std::min(best, std::sqrt(std::pow(q[a] - h[a], 2) + std::pow(q[b] - h[b], 2) + along * along));
+  }
+  return best;
+}
+}  // namespace
+
+TEST_CASE("the referee's true edges of the held box lie on the box's edges, not on its faces", "[birth][gl]") {
+  // The tea box (models/objects/box/box.xml): one box geom, 60 x 90 x 120 mm, its bottom face centred
+  // on the body origin. Every true visible edge of it is one of its 12 edges.
+  const Eigen::Vector3d centre(0, 0, 0.060), half(0.030, 0.045, 0.060);
+  auto run = [&](bool pixel_truth) {
+    const fs::path out = tb::testing::ScratchRoot() / (pixel_truth ? "tb_birth_truth_px" : "tb_birth_truth");
+    tb::BirthOptions o;
+    o.scenario = std::string(TB_SOURCE_DIR) + "/scenarios/scripted/box_cup_bottle.yaml";
+    o.out_dir = out.string();
+    o.grasps = {"box_top"};
+    o.params.frames = 4;
+    o.images = false;
+    o.pixel_truth_edges = pixel_truth;
+    REQUIRE(tb::RunBirth(o) == 0);
+    std::ifstream in(out / "birth.json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    REQUIRE(j.size() == 1);
+    REQUIRE(j[0]["outcome"] == "success");
+    const std::vector<Eigen::Vector3d> pts = ReadTruthPly(out / "box_cup_bottle_box_top" / "truth_edges.ply");
+    size_t on_edge = 0, far = 0;
+    for (const Eigen::Vector3d& p : pts) {
+      const double e = BoxEdgeDistance(p, centre, half);
+      on_edge += e <= 0.0005 ? 1 : 0;
+      far += e > 0.003 ? 1 : 0;
+    }
+    fs::remove_all(out);
+    return std::make_tuple(j[0]["truth_edges"], pts.size(), on_edge, far);
+  };
+  const auto [summary, n, on_edge, far] = run(false);
+  INFO(summary.dump());
+  REQUIRE(n >= 100);
+  CHECK(summary["method"] == "refined");
+  CHECK(summary["refined_fraction"].get<double>() >= 0.95);
+  // The fingers' outline on the box's side faces is not an edge of the box.
+  CHECK(summary["left_out_gripper_contact"].get<int>() > 0);
+  CHECK(static_cast<double>(on_edge) / n >= 0.97);
+  CHECK(static_cast<double>(far) / n <= 0.01);
+  // The reading before: pixel-centre points at their pixel's depth, the contact outline kept. A large
+  // share lies more than the 3 mm tolerance off every edge of the box, where no model primitive can be.
+  const auto [summary_px, n_px, on_edge_px, far_px] = run(true);
+  INFO(summary_px.dump());
+  CHECK(summary_px["method"] == "pixel-centre");
+  CHECK(static_cast<double>(far_px) / n_px >= 0.1);
+  CHECK(n_px > n);
 }
