@@ -161,7 +161,9 @@ json ToJson(const FrameUpdate& u) {
 // alone also took the cup's handle grip, a single 8 x 10 x 58 mm bar with fixed edges.)
 std::vector<bool> WallSegments(const mjModel* m) {
   std::vector<bool> out(static_cast<size_t>(m->ngeom), false);
-  auto size_of = [m](int g) { return Eigen::Map<const Eigen::Vector3d>(m->geom_size + 3 * static_cast<std::ptrdiff_t>(g)); };
+  auto size_of = [m](int g) {
+    return Eigen::Map<const Eigen::Vector3d>(m->geom_size + 3 * static_cast<std::ptrdiff_t>(g));
+  };
   for (int g = 0; g < m->ngeom; ++g) {
     const Eigen::Vector3d sz = size_of(g);
     if (m->geom_type[g] != mjGEOM_BOX || std::min(sz[0], sz[1]) >= 0.005 || sz[2] <= 0.02) continue;
@@ -358,17 +360,17 @@ class BirthReferee : public objectbirth::BirthObserver {
   // The paper's stated limitation: an occluding contour of a round surface is not a fixed curve on the
   // object, so it cannot move rigidly. Such a boundary point: an occluding (body or depth) boundary
   // whose nearer side is a curved geom (or, for the polygonal cup, a wall segment: one of at least 8
-  // identical thin boxes of the body, WallSegments()), away from that geom's fixed edges (a cylinder's or wall segment's
-  // end faces: more than 0.5 mm from them along its axis). The crease bit does not exclude it where the
-  // far side is another body: the normals differ there because the surfaces do, not because the object
-  // has a crease.
+  // identical thin boxes of the body, WallSegments()), away from that geom's fixed edges (a cylinder's or wall
+  // segment's end faces: more than 0.5 mm from them along its axis). The crease bit does not exclude it where the far
+  // side is another body: the normals differ there because the surfaces do, not because the object has a crease.
   bool RoundContour(const EdgeTruth::Crack& c, const Eigen::Vector3d& p_W) const {
     if ((c.kind & (kEdgeBody | kEdgeDepth)) == 0) return false;
     if ((c.kind & kEdgeCrease) != 0 && (c.kind & kEdgeBody) == 0) return false;  // a crease of the object
     const int type = m_->geom_type[c.geom];
     const double* sz = m_->geom_size + 3 * static_cast<std::ptrdiff_t>(c.geom);
-    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d_->geom_xmat + 9 * c.geom);
-    const Eigen::Map<const Eigen::Vector3d> pos(d_->geom_xpos + 3 * c.geom);
+    const std::ptrdiff_t g = c.geom;
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d_->geom_xmat + 9 * g);
+    const Eigen::Map<const Eigen::Vector3d> pos(d_->geom_xpos + 3 * g);
     const double z_local = std::abs((R.transpose() * (p_W - pos)).z());
     constexpr double kEnd = 0.0005;
     switch (type) {
@@ -635,7 +637,7 @@ class BirthReferee : public objectbirth::BirthObserver {
   double tol_;
   bool images_;
   double segment_half_px_;
-  bool pixel_truth_edges_;  // BirthOptions::pixel_truth_edges
+  bool pixel_truth_edges_;          // BirthOptions::pixel_truth_edges
   std::vector<bool> wall_segment_;  // per geom: WallSegments()
   static constexpr double kContactMm = 1.0;
   long truth_cracks_ = 0, truth_refined_ = 0, truth_contact_ = 0, truth_off_surface_ = 0;
