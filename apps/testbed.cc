@@ -598,7 +598,14 @@ class BirthCommand final : public Command {
         ->capture_default_str();
     sub->add_flag("--paper-rules", birth_paper_rules,
                   "The confirmation and cut before the depth test: t_theta 15 deg, no depth test, 4 of 5 "
-                  "confirmations (keep 0.5); overrides --t-theta, --confirm-disparity and --keep");
+                  "confirmations (keep 0.5), no contour generators; overrides --t-theta, --confirm-disparity, --keep "
+                  "and --contour-generators");
+    sub->add_option("--contour-generators", birth_opts.params.accumulator.generator_min,
+                    "Keep a primitive that stays where it was born in both images in at least this many of its "
+                    "first 5 frames and lies inside the model: an occluding contour of a surface turning about its "
+                    "axis, whose view rays are tangent to a circle about the turn axis: a true surface point at its "
+                    "birth (beyond the paper); 0: off")
+        ->capture_default_str();
     sub->add_flag("--compete-hypotheses", birth_opts.params.accumulator.compete_hypotheses,
                   "With --hypotheses K > 1: the hypotheses of one 2D primitive compete, only the best-confirmed one "
                   "survives once one is in the model");
@@ -650,6 +657,7 @@ class BirthCommand final : public Command {
       birth_opts.params.accumulator.confirm.t_theta_deg = paper.confirm.t_theta_deg;
       birth_opts.params.accumulator.confirm.disparity_px = paper.confirm.disparity_px;
       birth_opts.params.accumulator.bayes.keep = paper.bayes.keep;
+      birth_opts.params.accumulator.generator_min = paper.generator_min;
     }
     if (!birth_axis.empty()) birth_opts.params.axis = Eigen::Vector3d(birth_axis[0], birth_axis[1], birth_axis[2]);
     return tb::RunBirth(birth_opts);

@@ -143,17 +143,10 @@ json ToJson(const BirthFrameScore& s) {
 }
 
 json ToJson(const FrameUpdate& u) {
-  return {{"frame", u.frame},
-          {"extracted", u.extracted},
-          {"predicted", u.predicted},
-          {"confirmed", u.confirmed},
-          {"explained", u.explained},
-          {"added", u.added},
-          {"forgotten", u.forgotten},
-          {"gripper_removed", u.gripper_removed},
-          {"size", u.size},
-          {"model", u.model},
-          {"ms", u.ms}};
+  return {{"frame", u.frame},         {"extracted", u.extracted},   {"predicted", u.predicted},
+          {"confirmed", u.confirmed}, {"explained", u.explained},   {"added", u.added},
+          {"forgotten", u.forgotten}, {"generators", u.generators}, {"gripper_removed", u.gripper_removed},
+          {"size", u.size},           {"model", u.model},           {"ms", u.ms}};
 }
 
 // Per geom: a segment of a polygonal wall standing in for a round one (the cup's): a box less than 1 cm

@@ -58,6 +58,10 @@ BirthVariant ParseBirthVariant(const std::string& spec, const objectbirth::Accum
       v.params.explain_siblings = x != 0;
     else if (key == "all_hypotheses")
       v.params.all_hypotheses = x != 0;
+    else if (key == "generator")
+      v.params.generator_min = static_cast<int>(x);
+    else if (key == "generator_ray_tol")
+      v.params.generator_ray_tol = x;
     else
       throw std::invalid_argument("birth: --variant " + v.name + ": unknown key '" + key + "'");
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -88,6 +89,49 @@ std::vector<std::vector<Candidate>> StereoCandidates(const StereoPerception& s) 
 
 }  // namespace
 
+bool MotionAxis(const Eigen::Isometry3d& motion, Eigen::Vector3d* direction, Eigen::Vector3d* point) {
+  const Eigen::AngleAxisd aa(motion.linear());
+  if (std::abs(aa.angle()) < 1e-6) return false;
+  const Eigen::Vector3d u = aa.axis();
+  // x = R x + t on the axis: (I - R) x = t, rank 2; the solution nearest the origin (x ⟂ u).
+  const Eigen::Matrix3d A = Eigen::Matrix3d::Identity() - motion.linear();
+  Eigen::Matrix<double, 4, 3> M;
+  M.topRows<3>() = A;
+  M.row(3) = u.transpose();
+  Eigen::Vector4d b;
+  b << motion.translation(), 0.0;
+  *point = M.colPivHouseholderQr().solve(b);
+  *direction = u;
+  return true;
+}
+
+double OffTangency(const Eigen::Vector3d& X, const Eigen::Vector3d& c_left, const Eigen::Vector3d& c_right,
+                   const Eigen::Vector3d& axis_dir, const Eigen::Vector3d& axis_point) {
+  // In the plane across the axis (the axis there is the point O = 0), each view ray is a line; the
+  // contour of a surface of revolution about the axis is, in each view, a ray tangent to the circle
+  // through its point: both rays' distances to O equal that radius. Moving X along the left ray by δ
+  // changes the right ray's distance by about δ sin β (β the angle between the rays), so the offset is
+  // (d_right − d_left) / sin β.
+  const Eigen::Vector3d u = axis_dir.normalized();
+  auto across = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d q = p - axis_point;
+    return Eigen::Vector3d(q - q.dot(u) * u);
+  };
+  const Eigen::Vector3d x = across(X), l = across(c_left), r = across(c_right);
+  const Eigen::Vector3d vl = x - l, vr = x - r;
+  if (vl.norm() < 1e-9 || vr.norm() < 1e-9) return std::numeric_limits<double>::infinity();
+  auto distance = [](const Eigen::Vector3d& p, const Eigen::Vector3d& v) { return p.cross(v.normalized()).norm(); };
+  const double sin_beta = vl.normalized().cross(vr.normalized()).norm();
+  if (sin_beta < 1e-6) return std::numeric_limits<double>::infinity();  // parallel rays: no depth
+  const double d_left = distance(x, vl), d_right = distance(x, vr);
+  const double along = (d_right - d_left) / sin_beta;
+  // Equal distances alone hold on a whole surface (the rays symmetric about O); the two tangents of one
+  // circle of radius r meet at r / cos(β/2) from its centre.
+  const double cos_half = std::cos(0.5 * std::asin(std::min(1.0, sin_beta)));
+  const double radial = x.norm() - 0.5 * (d_left + d_right) / cos_half;
+  return std::abs(radial) > std::abs(along) ? radial : along;
+}
+
 double OrientationDistance(double a, double b) {
   double d = std::fmod(std::abs(a - b), M_PI);
   return std::min(d, M_PI - d);
@@ -115,12 +159,19 @@ AccumulatorParams AccumulatorParams::Paper() {
   p.confirm.t_theta_deg = 15.0;
   p.confirm.disparity_px = 0.0;
   p.bayes = BayesParams();
+  p.generator_min = 0;
   return p;
 }
 
 void AccumulatorParams::ValidateOrThrow() const {
   bayes.ValidateOrThrow();
   confirm.ValidateOrThrow();
+  if (generator_min < 0 || generator_min > bayes.window)
+    throw std::invalid_argument("AccumulatorParams.generator_min: expected 0 (off) .. BayesParams.window = " +
+                                std::to_string(bayes.window) + ", got " + std::to_string(generator_min));
+  if (!(generator_ray_tol > 0.0) || !std::isfinite(generator_ray_tol))
+    throw std::invalid_argument("AccumulatorParams.generator_ray_tol: expected > 0 m, got " +
+                                std::to_string(generator_ray_tol));
   if (depth_rescue < 0 || depth_rescue > bayes.window)
     throw std::invalid_argument("AccumulatorParams.depth_rescue: expected 0 (off) .. BayesParams.window = " +
                                 std::to_string(bayes.window) + ", got " + std::to_string(depth_rescue));
@@ -164,7 +215,8 @@ bool Accumulator::InModel(const AccumulatedPrimitive& a) const {
 }
 
 bool Accumulator::Survives(const AccumulatedPrimitive& a) const {
-  return a.confidence >= params_.bayes.keep || (params_.depth_rescue > 0 && a.m_depth >= params_.depth_rescue);
+  return a.confidence >= params_.bayes.keep || (params_.depth_rescue > 0 && a.m_depth >= params_.depth_rescue) ||
+         a.generator;
 }
 
 std::vector<AccumulatedPrimitive> Accumulator::Model() const {
@@ -211,6 +263,12 @@ int Accumulator::Compete(std::vector<AccumulatedPrimitive>* prims) const {
 FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry3d& motion_C,
                                 const Eigen::Isometry3d& X_C1E, double width) {
   const auto t0 = std::chrono::steady_clock::now();
+  // generator_min: the axis of the robot's motion since the last frame (C1), for the tangency test.
+  Eigen::Vector3d axis_dir = Eigen::Vector3d::Zero(), axis_point = Eigen::Vector3d::Zero();
+  const bool axis_known = params_.generator_min > 0 && frame_ > 0 && MotionAxis(motion_C, &axis_dir, &axis_point);
+  // The camera centres in C1 (the geometry gives them in the rectified left frame).
+  const Eigen::Vector3d c_left = geometry_.R1.transpose() * geometry_.C1,
+                        c_right = geometry_.R1.transpose() * geometry_.C2;
   X_C1E_ = X_C1E;
   width_ = width;
   FrameUpdate u;
@@ -255,6 +313,27 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
       // The depth test (ConfirmationParams::disparity_px) and the depth-consistent confirmations
       // (m_depth, within AccumulatorParams::depth_agree_px): the smallest difference between the
       // prediction's disparity and a stereo candidate of one of the left hits.
+      // Contour generators (generator_min): is there still a 2D primitive at its birth position in both
+      // images, at its birth disparity?
+      if (params_.generator_min > 0 && !a.frozen) {
+        bool still = false;
+        left.ForMatches(a.birth_left, a.birth_theta_left, r, t, [&](int i) {
+          if (still) return;
+          if (tol_d <= 0) {
+            still = true;
+            return;
+          }
+          const double d_birth = a.birth_left.x - a.birth_right.x;
+          for (const Candidate& c : candidates[static_cast<size_t>(i)])
+            still = still || std::abs(c.disparity - d_birth) < tol_d;
+        });
+        if (still) {
+          bool right_still = false;
+          right.ForMatches(a.birth_right, a.birth_theta_right, r, t, [&](int) { right_still = true; });
+          still = right_still;
+        }
+        a.m_static += still ? 1 : 0;
+      }
       if (a.confirmed && need_depth) {
         const double d_pred = pl.x - pr.x;
         double best = 1e300, best_dist = 1e300;
@@ -308,7 +387,15 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
         ++a.n;
         a.m += a.confirmed ? 1 : 0;
         a.confidence = BayesPosterior(a.n, a.m, params_.bayes);
-        if (a.n >= params_.bayes.window) a.frozen = true;
+        if (a.n >= params_.bayes.window) {
+          a.frozen = true;
+          if (params_.generator_min > 0 && a.confidence < params_.bayes.keep && a.m_static >= params_.generator_min &&
+              axis_known &&
+              std::abs(OffTangency(a.birth_X, c_left, c_right, axis_dir, axis_point)) <= params_.generator_ray_tol) {
+            a.generator = true;
+            ++u.generators;
+          }
+        }
       }
     }
     if (params_.prune && a.frozen && !Survives(a)) {
@@ -351,6 +438,13 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
     a.born = frame_;
     a.confidence = params_.bayes.alpha;
     a.source = source_of_left.try_emplace(p.left, next_source_).first->second;
+    a.birth_left = p.left_pos;
+    a.birth_X = p.X;
+    a.birth_right = p.right_pos;
+    if (p.left >= 0 && static_cast<size_t>(p.left) < s.left.size())
+      a.birth_theta_left = s.left[static_cast<size_t>(p.left)].theta;
+    if (p.right >= 0 && static_cast<size_t>(p.right) < s.right.size())
+      a.birth_theta_right = s.right[static_cast<size_t>(p.right)].theta;
     if (a.source == next_source_) ++next_source_;
     kept.push_back(a);
     born_last_.push_back(a.id);

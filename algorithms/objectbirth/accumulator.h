@@ -105,9 +105,22 @@ struct AccumulatorParams {
   // With compete_hypotheses: a left 2D primitive whose hypothesis a confirmed prediction explained gets
   // none of its other hypotheses born this frame (its depth is already in the model).
   bool explain_siblings = true;
+  // Beyond the paper (default 3 since 2026-12-25; docs/objectbirth.md "Contour generators"): the occluding contour
+  // of a surface turning about its own axis stays where it is in the images while the surface slides
+  // through it, so its primitives are never confirmed where the motion predicts them, and the paper
+  // forgets them. Yet each was, at its birth, a true point of the surface: a "contour generator". A
+  // primitive whose birth position still holds a 2D primitive in both images (r_2D, t_Θ, and the depth
+  // test at its birth disparity) in at least `generator_min` of its first `window` frames is kept as such
+  // a point if both its view rays are tangent to one circle about the turn axis (the axis of the robot's
+  // own motion): its birth position within generator_ray_tol, along its left ray, of that point
+  // (OffTangency). A static background edge, or a wrong stereo depth of the contour, lies elsewhere on
+  // its ray. 0: off (the paper, AccumulatorParams::Paper()).
+  int generator_min = 3;
+  double generator_ray_tol = 0.004;  // [m]
   void ValidateOrThrow() const;
   // The defaults with the confirmation and the cut of the paper as read before the depth test:
-  // t_Θ = 15°, no depth test, 4 of 5 confirmations (keep 0.5). `testbed birth --paper-rules`.
+  // t_Θ = 15°, no depth test, 4 of 5 confirmations (keep 0.5), no contour generators. `testbed birth
+  // --paper-rules`.
   static AccumulatorParams Paper();
 };
 
@@ -123,6 +136,13 @@ struct AccumulatedPrimitive {
   bool confirmed = false;  // this frame: confirmed in both images
   int observations = 1;    // 3D positions averaged into p.X (refine_positions)
   int64_t source = -1;     // the hypotheses of one left 2D primitive born in one frame share it
+  // Its birth view (generator_min): projections, image orientations and disparity, and how many of its
+  // first `window` predictions found a 2D primitive still there in both images (m_static).
+  cv::Point2d birth_left, birth_right;
+  Eigen::Vector3d birth_X = Eigen::Vector3d::Zero();  // C1 of its birth frame (the camera is static)
+  double birth_theta_left = 0, birth_theta_right = 0;
+  int m_static = 0;
+  bool generator = false;  // kept as a contour generator (set when it freezes)
 };
 
 struct FrameUpdate {
@@ -132,7 +152,8 @@ struct FrameUpdate {
   int confirmed = 0;  // of those, confirmed
   int explained = 0;  // extracted primitives explained by a confirmed prediction (not added)
   int added = 0;
-  int forgotten = 0;  // frozen below keep, deleted
+  int forgotten = 0;   // frozen below keep, deleted
+  int generators = 0;  // frozen this frame below keep, kept as contour generators (generator_min)
   int gripper_removed = 0;
   int size = 0;   // accumulated primitives after the update
   int model = 0;  // of those, frozen with confidence >= keep
@@ -183,5 +204,18 @@ class Accumulator {
 
 // Orientation distance of two image orientations in [0, π): min(|a − b|, π − |a − b|).
 double OrientationDistance(double a, double b);
+
+// The rotation axis of a rigid motion: its unit direction and its point nearest the origin. False for a
+// motion without rotation (no axis).
+bool MotionAxis(const Eigen::Isometry3d& motion, Eigen::Vector3d* direction, Eigen::Vector3d* point);
+
+// How far [m] X lies from where stereo puts an occluding contour of a surface of revolution about the
+// axis line (axis_point + w axis_dir): the point whose two view rays (from the camera centres c_left,
+// c_right) are both tangent to one circle about the axis, which lies at r / cos(β/2) from it (β the
+// angle between the rays). The larger in magnitude of the offset along the left ray (first order) and
+// the excess of X's distance from the axis over r / cos(β/2). 0 for such a contour; +inf for parallel
+// rays or X at a camera centre.
+double OffTangency(const Eigen::Vector3d& X, const Eigen::Vector3d& c_left, const Eigen::Vector3d& c_right,
+                   const Eigen::Vector3d& axis_dir, const Eigen::Vector3d& axis_point);
 
 }  // namespace tb::objectbirth

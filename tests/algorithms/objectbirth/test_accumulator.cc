@@ -514,6 +514,8 @@ TEST_CASE("the default confirmation: depth test and 3 of 5, the paper's rules re
   CHECK(paper.confirm.disparity_px == 0.0);
   CHECK(paper.confirm.t_theta_deg == 15.0);
   CHECK(d.confirm.r2d_px == paper.confirm.r2d_px);
+  CHECK(d.generator_min == 3);  // contour generators, beyond the paper
+  CHECK(paper.generator_min == 0);
   // eq. 12 in closed form with alpha 0.46, beta 0.83, gamma 0.41 at n = 5: m = 2 gives 0.077, m = 3
   // 0.370, m = 4 0.805; the default cut 0.3 keeps m >= 3, the paper's 0.5 m >= 4.
   auto post = [](int m) {
@@ -526,4 +528,153 @@ TEST_CASE("the default confirmation: depth test and 3 of 5, the paper's rules re
     CHECK((BayesPosterior(5, m, d.bayes) >= d.bayes.keep) == (m >= 3));
     CHECK((BayesPosterior(5, m, paper.bayes) >= paper.bayes.keep) == (m >= 4));
   }
+}
+
+namespace {
+// The 2D (x, z) intersection of the two lines from cameras at (cl, 0) and (cr, 0) tangent to the
+// circle of radius R about (ox, oz), on the side of larger x of each camera's view of it.
+Eigen::Vector3d StereoContourPoint(double cl, double cr, double ox, double oz, double R) {
+  auto tangent_dir = [&](double cx) {
+    const double phi = std::atan2(ox - cx, oz) + std::asin(R / std::hypot(ox - cx, oz));
+    return Eigen::Vector2d(std::sin(phi), std::cos(phi));  // (x, z)
+  };
+  const Eigen::Vector2d dl = tangent_dir(cl), dr = tangent_dir(cr);
+  // cl + s dl = cr + t dr
+  Eigen::Matrix2d A;
+  A << dl, -dr;
+  const Eigen::Vector2d st = A.colPivHouseholderQr().solve(Eigen::Vector2d(cr - cl, 0));
+  const Eigen::Vector2d p = Eigen::Vector2d(cl, 0) + st(0) * dl;
+  return Eigen::Vector3d(p(0), 0, p(1));
+}
+}  // namespace
+
+namespace {
+// A cylinder (the bottle's radius 32.5 mm, 8 cm tall, axis along camera y through (0, 0, 0.38), where
+// the birth presents a held object) turning 5° per frame about its own axis, in front of a static plane
+// of random short edges 0.35 m behind it. Its two rims
+// are fixed curves on it (sampled every 10°, resampled at a random phase each frame, as views resample
+// contours); its occluding contours are not: as it turns about its axis they stay where they are in
+// the camera frame (sampled every 5 mm where stereo puts them, the two cameras' tangents meeting),
+// while the surface slides through them. Returns the model after `frames` frames, sorted by kind:
+// on a rim, on the side wall away from the rims (contour generators), elsewhere.
+struct CylinderModel {
+  int rim = 0, wall = 0, other = 0, generators = 0;
+};
+CylinderModel TurnCylinder(const AccumulatorParams& params, int frames) {
+  const RectifiedGeometry g = RectifiedGeometry::FromCalibration(Rig());
+  Accumulator acc(g, cv::Size(640, 480), params);
+  const Eigen::Vector3d c(0, 0, 0.38);
+  const double R = 0.0325, h = 0.04;
+  const Eigen::Isometry3d step =
+      Eigen::Translation3d(c) * Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitY()) * Eigen::Translation3d(-c);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> phase(0, 10 * M_PI / 180), ux(-0.25, 0.25), uy(-0.18, 0.18), ang(0, M_PI);
+  std::vector<Feature> background;
+  for (int i = 0; i < 300; ++i) {
+    const double a = ang(rng);
+    background.push_back(
+        {Eigen::Vector3d(ux(rng), uy(rng), c.z() + 0.35), Eigen::Vector3d(std::cos(a), std::sin(a), 0), false});
+  }
+  CylinderModel out;
+  for (int f = 0; f < frames; ++f) {
+    std::vector<Feature> feats = background;
+    const double ph = phase(rng);
+    for (double y : {-h, h}) {
+      for (double a = ph; a < 2 * M_PI; a += 10 * M_PI / 180) {
+        feats.push_back({c + Eigen::Vector3d(R * std::cos(a), y, R * std::sin(a)),
+                         Eigen::Vector3d(-std::sin(a), 0, std::cos(a)), true});
+      }
+    }
+    for (double sx : {1.0, -1.0}) {
+      // Where stereo puts the contour: the two cameras' tangents meet (mirrored for the other side).
+      Eigen::Vector3d foot = StereoContourPoint(sx > 0 ? 0 : -kB, sx > 0 ? kB : 0, sx * c.x(), c.z(), R);
+      foot.x() *= sx;
+      for (double y = -h + 0.005; y < h - 0.004; y += 0.005)
+        feats.push_back({foot + Eigen::Vector3d(0, y, 0), Eigen::Vector3d::UnitY(), true});
+    }
+    std::vector<bool> is_object;
+    const StereoPerception s = Perceive(feats, g, &rng, &is_object);
+    out.generators += acc.Update(s, step, Eigen::Isometry3d::Identity(), 0.05).generators;
+  }
+  // The model in the cylinder's frame now (undo the turn so far).
+  const Eigen::Isometry3d back = Eigen::Translation3d(c) *
+                                 Eigen::AngleAxisd(-5 * M_PI / 180 * (frames - 1), Eigen::Vector3d::UnitY()) *
+                                 Eigen::Translation3d(-c);
+  for (const AccumulatedPrimitive& a : acc.Model()) {
+    const Eigen::Vector3d q = back * a.p.X - c;
+    const double radial = std::hypot(q.x(), q.z());
+    if (std::abs(radial - R) > 0.002 || std::abs(q.y()) > h + 0.002)
+      ++out.other;
+    else if (std::abs(q.y()) > h - 0.003)
+      ++out.rim;
+    else
+      ++out.wall;
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE(
+    "contour generators: a turning cylinder's occluding contours are kept as surface points, the background "
+    "is not",
+    "[objectbirth]") {
+  AccumulatorParams p;
+  p.remove_gripper = false;
+  p.generator_min = 0;
+  const CylinderModel paper = TurnCylinder(p, 16);
+  p.generator_min = 3;
+  const CylinderModel gen = TurnCylinder(p, 16);
+  INFO("without: rim " << paper.rim << " wall " << paper.wall << " other " << paper.other << "; with: rim " << gen.rim
+                       << " wall " << gen.wall << " other " << gen.other << " generators " << gen.generators);
+  // The rims move as predicted and are kept either way; the static background is forgotten either way.
+  CHECK(paper.rim > 40);
+  CHECK(gen.rim >= paper.rim);
+  CHECK(paper.other == 0);
+  CHECK(gen.other == 0);
+  // The paper's rule forgets the occluding contours: a prediction slides along the view ray, about
+  // 1.4 px of disparity per frame here, and fails the 4 px depth test from the third frame on. As contour
+  // generators they stay, on the wall: the 2 lines x 15 samples of frame 0, and again whenever no
+  // confirmed prediction explains the contour (every third frame or so; 11 of the 16 frames can freeze).
+  CHECK(paper.wall <= 5);
+  CHECK(gen.wall >= 2 * 15 * 2);
+  CHECK(gen.generators >= gen.wall - paper.wall);
+}
+
+TEST_CASE("contour generator parameters are validated", "[objectbirth]") {
+  AccumulatorParams p;
+  p.generator_min = 6;
+  CHECK_THROWS_WITH(p.ValidateOrThrow(), Catch::Contains("generator_min"));
+  p.generator_min = 3;
+  p.generator_ray_tol = 0;
+  CHECK_THROWS_WITH(p.ValidateOrThrow(), Catch::Contains("generator_ray_tol"));
+}
+
+TEST_CASE("the motion's axis and the stereo tangency of an occluding contour, in closed form", "[objectbirth]") {
+  // A turn of 5° about the vertical line through (0.02, 0, 0.4).
+  const Eigen::Vector3d q(0.02, 0, 0.4);
+  const Eigen::Isometry3d m =
+      Eigen::Translation3d(q) * Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitY()) * Eigen::Translation3d(-q);
+  Eigen::Vector3d u, a;
+  REQUIRE(MotionAxis(m, &u, &a));
+  CHECK(std::abs(u.dot(Eigen::Vector3d::UnitY())) == Approx(1.0));
+  CHECK((a - Eigen::Vector3d(0.02, 0, 0.4)).norm() < 1e-9);  // the axis point nearest the origin
+  CHECK_FALSE(MotionAxis(Eigen::Isometry3d(Eigen::Translation3d(0.01, 0, 0)), &u, &a));
+  // Both cameras' tangents to the circle of radius R about the axis meet at X: where stereo puts the
+  // contour (outside the circle by R (1 / cos(β/2) − 1)).
+  const double R = 0.0325;
+  const Eigen::Vector3d cl(0, 0, 0), cr(kB, 0, 0);
+  const Eigen::Vector3d X = StereoContourPoint(0, kB, q.x(), q.z(), R);
+  const Eigen::Vector3d vl = X.normalized(), vr = (X - cr).normalized();
+  const double beta = std::acos(vl.dot(vr));
+  CHECK((X - q).norm() == Approx(R / std::cos(beta / 2)).epsilon(1e-9));
+  CHECK(OffTangency(X, cl, cr, u, a) == Approx(0.0).margin(1e-9));
+  // Along the left ray: first order in the offset.
+  CHECK(OffTangency(X + 0.002 * vl, cl, cr, u, a) == Approx(0.002).epsilon(0.1));
+  CHECK(OffTangency(X - 0.002 * vl, cl, cr, u, a) == Approx(-0.002).epsilon(0.1));
+  // The axis is vertical and so is a silhouette line: a point above X on it is a contour point too.
+  const Eigen::Vector3d above = X + Eigen::Vector3d(0, 0.05, 0);
+  CHECK(OffTangency(above, cl, cr, u, a) == Approx(0.0).margin(1e-9));
+  // A static background point 0.3 m behind the axis on the same left ray is far off.
+  CHECK(std::abs(OffTangency(X + 0.3 * vl, cl, cr, u, a)) > 0.1);
+  CHECK(std::isinf(OffTangency(cl, cl, cr, u, a)));
 }
