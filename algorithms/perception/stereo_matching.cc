@@ -186,6 +186,30 @@ class PatchCue {
   }  // variance per pixel below 1 grey level²: a flat window
 };
 
+// Right primitives of each row bucket sorted by x, so that a left primitive visits only those whose
+// centre can give a disparity in range instead of the whole row (most of a row is out of range).
+class RowsByX {
+ public:
+  RowsByX(const std::vector<Primitive2D>& right, const std::vector<std::vector<int>>& rows) : rows_(rows.size()) {
+    for (size_t r = 0; r < rows.size(); ++r) {
+      for (int j : rows[r]) rows_[r].push_back({right[static_cast<size_t>(j)].pos.x, j});
+      std::sort(rows_[r].begin(), rows_[r].end());
+    }
+  }
+  // The right primitives of `row` with centre x in [x0, x1], in ascending index: the order of the row
+  // bucket, which the hypotheses keep.
+  void Collect(int row, double x0, double x1, std::vector<int>* js) const {
+    js->clear();
+    const std::vector<std::pair<double, int>>& v = rows_[static_cast<size_t>(row)];
+    auto it = std::lower_bound(v.begin(), v.end(), std::make_pair(x0, -1));
+    for (; it != v.end() && it->first <= x1; ++it) js->push_back(it->second);
+    std::sort(js->begin(), js->end());
+  }
+
+ private:
+  std::vector<std::vector<std::pair<double, int>>> rows_;
+};
+
 }  // namespace
 
 void StereoMatchParams::ValidateOrThrow() const {
@@ -266,6 +290,13 @@ StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vecto
   }
   const double sin_min = std::sin(p.min_crossing_angle);
   const double reach = p.epipolar_tolerance + max_half;
+  // A candidate's x* lies within tolerance / sin_min + max_half of its centre (|dy| <= tolerance +
+  // h sin θ, x* − x = dy cos θ / sin θ), so centres outside the disparity range widened by that (and
+  // 1 px against rounding) cannot pass; an unbounded width (sin_min = 0) visits whole rows.
+  const RowsByX rows_by_x(right, rows);
+  const double slack = p.epipolar_tolerance / sin_min + max_half + 1.0;
+  const bool windowed = std::isfinite(slack);
+  std::vector<int> row_js;
 
   std::vector<StereoHypothesis> cands;
   for (int i = 0; i < static_cast<int>(left.size()); ++i) {
@@ -277,7 +308,12 @@ StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vecto
     const int r0 = std::max(0, static_cast<int>(std::floor(l.pos.y - reach)));
     const int r1 = std::min(max_row, static_cast<int>(std::floor(l.pos.y + reach)));
     for (int row = r0; row <= r1; ++row) {
-      for (int j : rows[row]) {
+      if (windowed) {
+        rows_by_x.Collect(row, l.pos.x - p.max_disparity - slack, l.pos.x - p.min_disparity + slack, &row_js);
+      } else {
+        row_js = rows[row];
+      }
+      for (int j : row_js) {
         const Primitive2D& r = right[j];
         const double h = p.segment_fraction * r.rho;
         const double st = sin_r[j], ct = cos_r[j];  // st >= 0 for θ in [0, π)
