@@ -17,6 +17,15 @@ namespace {
   throw std::invalid_argument(os.str());
 }
 
+// The two halves of a left window for the patch cue's side distances (PatchCue::Sides): per half its
+// pixels in window order, and the left window's count, sum and centred sum of squares over them,
+// which do not depend on the right window and so are summed once per left primitive.
+struct WindowSides {
+  std::vector<int> pixels[2];
+  double n[2] = {0, 0}, sum[2] = {0, 0}, var[2] = {0, 0};
+  bool usable[2] = {false, false};  // enough pixels and texture on the left
+};
+
 // Grey-level windows on one row band of a rectified pair: ZNCC between a left window at (x, y) and a
 // right one at (x', y), interpolated linearly along the row only (both windows use the rows around
 // round(y), which are the same rows in both images).
@@ -103,80 +112,180 @@ class PatchCue {
   }
   // (1 − ZNCC) / 2 ∈ [0, 1] between a left window (from Window) and the right window at (x, y); false
   // if undefined (outside the image, or either window flat: no texture to compare).
-  // With `side` (per window pixel: 1 on the −n side of the left primitive, 2 on the +n side, 3 on the
-  // edge strip), the smallest of the distances over the whole window and over each side's half (with
-  // the strip): at an occluding contour only the occluder's side moves with the contour's disparity.
+  // With `sides` (from Sides: the −n side of the left primitive and the +n side, each with the edge
+  // strip), the smallest of the distances over the whole window and over each side's half: at an
+  // occluding contour only the occluder's side moves with the contour's disparity.
   bool Distance(const std::vector<float>& lw, double lss, double x, double y, double* d,
-                const std::vector<uint8_t>* side = nullptr) {
+                const WindowSides* sides = nullptr) {
     if (lss < flat_ * lw.size()) return false;
     const double rss = Window(true, x, y, &tmp_);
     if (rss < flat_ * tmp_.size()) return false;
     double dot = 0;
     for (size_t k = 0; k < lw.size(); ++k) dot += static_cast<double>(lw[k]) * tmp_[k];
     *d = 0.5 * (1.0 - dot / std::sqrt(lss * rss));
-    if (side) {
-      // Per half: n, Σl, Σr, Σll, Σrr, Σlr of the (zero-mean-shifted) values; ZNCC is shift-invariant.
-      double S[2][6] = {{0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0}};
-      for (size_t k = 0; k < lw.size(); ++k) {
-        const double a = lw[k], b = tmp_[k];
-        for (int h = 0; h < 2; ++h) {
-          if (!((*side)[k] & (1 << h))) continue;
-          double* s = S[h];
-          s[0] += 1, s[1] += a, s[2] += b, s[3] += a * a, s[4] += b * b, s[5] += a * b;
-        }
-      }
+    if (sides) {
       for (int h = 0; h < 2; ++h) {
-        const double* s = S[h];
-        if (s[0] < 0.35 * lw.size()) continue;
-        const double vl = s[3] - s[1] * s[1] / s[0], vr = s[4] - s[2] * s[2] / s[0];
-        if (vl < flat_ * s[0] || vr < flat_ * s[0]) continue;
-        const double cov = s[5] - s[1] * s[2] / s[0];
-        *d = std::min(*d, 0.5 * (1.0 - cov / std::sqrt(vl * vr)));
+        double part = 2;
+        if (HalfDistance(lw, *sides, h, &part)) *d = std::min(*d, part);
       }
     }
     return true;
+  }
+  // Distance for several right windows on one row at once: d[c], ok[c] for the window at (xs[c], y),
+  // c < count, the same values as Distance gives for each. A single window's sums are chains of
+  // dependent additions that leave the core mostly idle; kLanes windows summed side by side (each in
+  // its own order, so nothing is reassociated) overlap those chains.
+  void DistancesAt(const std::vector<float>& lw, double lss, const double* xs, int count, double y,
+                   const WindowSides* sides, double* d, char* ok) {
+    std::fill(ok, ok + count, 0);
+    if (lss < flat_ * lw.size()) return;
+    const int yc = static_cast<int>(std::lround(y));
+    if (yc - r_ < 0 || yc + r_ >= r32_.rows) return;
+    int lane_of[kLanes];
+    int lanes = 0;
+    for (int c = 0; c < count; ++c) {
+      const int x0 = static_cast<int>(std::floor(xs[c])) - r_;
+      if (x0 < 0 || x0 + n_ >= r32_.cols) continue;  // as Window: the window leaves the image
+      lane_of[lanes++] = c;
+      if (lanes == kLanes) {
+        LanesDistances(lw, lss, xs, lane_of, lanes, yc, sides, d, ok);
+        lanes = 0;
+      }
+    }
+    if (lanes > 0) LanesDistances(lw, lss, xs, lane_of, lanes, yc, sides, d, ok);
   }
   // The three distances of Distance separately: parts[0] the whole window, parts[1] / parts[2] the
   // −n / +n halves with the strip; 2 where a part is undefined. False if the whole is undefined.
-  bool DistanceParts(const std::vector<float>& lw, double lss, double x, double y, const std::vector<uint8_t>& side,
+  bool DistanceParts(const std::vector<float>& lw, double lss, double x, double y, const WindowSides& sides,
                      double parts[3]) {
     parts[0] = parts[1] = parts[2] = 2;
     if (!Distance(lw, lss, x, y, &parts[0])) return false;
-    double S[2][6] = {{0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0}};
-    for (size_t k = 0; k < lw.size(); ++k) {
-      const double a = lw[k], b = tmp_[k];
-      for (int h = 0; h < 2; ++h) {
-        if (!(side[k] & (1 << h))) continue;
-        double* q = S[h];
-        q[0] += 1, q[1] += a, q[2] += b, q[3] += a * a, q[4] += b * b, q[5] += a * b;
-      }
-    }
-    for (int h = 0; h < 2; ++h) {
-      const double* q = S[h];
-      if (q[0] < 0.35 * lw.size()) continue;
-      const double vl = q[3] - q[1] * q[1] / q[0], vr = q[4] - q[2] * q[2] / q[0];
-      if (vl < flat_ * q[0] || vr < flat_ * q[0]) continue;
-      parts[1 + h] = 0.5 * (1.0 - (q[5] - q[1] * q[2] / q[0]) / std::sqrt(vl * vr));
-    }
+    for (int h = 0; h < 2; ++h) HalfDistance(lw, sides, h, &parts[1 + h]);
     return true;
   }
-  // The side mask of a left window centred at (x, y) for a primitive with normal n (see Distance).
-  void Sides(double x, double y, cv::Point2d n, std::vector<uint8_t>* side) const {
-    side->resize(static_cast<size_t>(n_) * n_);
+  // The halves of a left window (lw, from Window) centred at (x, y) for a primitive with normal n:
+  // window pixel k is on the −n side if its offset along n is <= 0.75 px, on the +n side if >= −0.75
+  // (the strip between is on both).
+  void Sides(double x, double y, cv::Point2d n, const std::vector<float>& lw, WindowSides* sides) const {
     const double fx = x - std::floor(x), fy = std::lround(y) - y;
-    size_t k = 0;
+    for (std::vector<int>& v : sides->pixels) v.clear();
+    int k = 0;
     for (int j = -r_; j <= r_; ++j)
-      for (int i = -r_; i <= r_; ++i) {
+      for (int i = -r_; i <= r_; ++i, ++k) {
         const double d = (i - fx) * n.x + (j + fy) * n.y;
-        (*side)[k++] = static_cast<uint8_t>((d <= 0.75 ? 1 : 0) | (d >= -0.75 ? 2 : 0));
+        if (d <= 0.75) sides->pixels[0].push_back(k);
+        if (d >= -0.75) sides->pixels[1].push_back(k);
       }
+    for (int h = 0; h < 2; ++h) {
+      double cnt = 0, sum = 0, sq = 0;
+      for (int q : sides->pixels[h]) {
+        const double a = lw[static_cast<size_t>(q)];
+        cnt += 1, sum += a, sq += a * a;
+      }
+      sides->n[h] = cnt;
+      sides->sum[h] = sum;
+      sides->var[h] = sq - sum * sum / cnt;
+      sides->usable[h] = !(cnt < 0.35 * lw.size()) && !(sides->var[h] < flat_ * cnt);
+    }
   }
 
  private:
+  // (1 − ZNCC) / 2 over half h of the window (the left window lw against the right one in tmp_), into
+  // *d; false (and *d untouched) if either side of that half is flat or the half is too small. The
+  // left half's sums come from Sides; the right one's are summed here in window order.
+  bool HalfDistance(const std::vector<float>& lw, const WindowSides& sides, int h, double* d) const {
+    if (!sides.usable[h]) return false;
+    double sr = 0, srr = 0, slr = 0;
+    for (int q : sides.pixels[h]) {
+      const double a = lw[static_cast<size_t>(q)], b = tmp_[static_cast<size_t>(q)];
+      sr += b, srr += b * b, slr += a * b;
+    }
+    const double n = sides.n[h];
+    const double vr = srr - sr * sr / n;
+    if (vr < flat_ * n) return false;
+    *d = 0.5 * (1.0 - (slr - sides.sum[h] * sr / n) / std::sqrt(sides.var[h] * vr));
+    return true;
+  }
+
+  static constexpr int kLanes = 4;
+  // DistancesAt for the windows xs[lane_of[c]], c < lanes (all inside the image, on row band yc):
+  // Window's, Distance's and HalfDistance's arithmetic per lane, lane-innermost.
+  void LanesDistances(const std::vector<float>& lw, double lss, const double* xs, const int* lane_of, int lanes,
+                      int yc, const WindowSides* sides, double* d, char* ok) {
+    const size_t nn = static_cast<size_t>(n_) * n_;
+    lanes_.resize(nn * kLanes);
+    int x0[kLanes];
+    float wa[kLanes], wb[kLanes];
+    double sum[kLanes], ss[kLanes], dot[kLanes];
+    for (int c = 0; c < kLanes; ++c) {
+      const double x = xs[lane_of[std::min(c, lanes - 1)]];  // unused lanes repeat the last one
+      x0[c] = static_cast<int>(std::floor(x)) - r_;
+      const double f = x - std::floor(x);
+      wa[c] = static_cast<float>(1 - f), wb[c] = static_cast<float>(f);
+      sum[c] = ss[c] = dot[c] = 0;
+    }
+    float* w = lanes_.data();  // w[k * kLanes + c]: pixel k of lane c's window
+    for (int j = 0; j < n_; ++j) {
+      const float* row = r32_.ptr<float>(yc - r_ + j);
+      for (int i = 0; i < n_; ++i, w += kLanes) {
+        for (int c = 0; c < kLanes; ++c) {
+          const float v = wa[c] * row[x0[c] + i] + wb[c] * row[x0[c] + i + 1];
+          w[c] = v;
+          sum[c] += v;
+        }
+      }
+    }
+    float mean[kLanes];
+    for (int c = 0; c < kLanes; ++c) mean[c] = static_cast<float>(sum[c] / (n_ * n_));
+    w = lanes_.data();
+    for (size_t k = 0; k < nn; ++k, w += kLanes) {
+      const double a = lw[k];
+      for (int c = 0; c < kLanes; ++c) {
+        const float v = w[c] - mean[c];
+        w[c] = v;
+        ss[c] += static_cast<double>(v) * v;
+        dot[c] += a * v;
+      }
+    }
+    double part[2][kLanes];
+    bool has_part[2][kLanes] = {};
+    for (int h = 0; sides != nullptr && h < 2; ++h) LanesHalfDistances(lw, *sides, h, part[h], has_part[h]);
+    for (int c = 0; c < lanes; ++c) {
+      if (ss[c] < flat_ * nn) continue;
+      const int out = lane_of[c];
+      d[out] = 0.5 * (1.0 - dot[c] / std::sqrt(lss * ss[c]));
+      for (int h = 0; sides != nullptr && h < 2; ++h)
+        if (has_part[h][c]) d[out] = std::min(d[out], part[h][c]);
+      ok[out] = 1;
+    }
+  }
+  // HalfDistance for the kLanes windows in lanes_.
+  void LanesHalfDistances(const std::vector<float>& lw, const WindowSides& sides, int h, double* part,
+                          bool* has) const {
+    if (!sides.usable[h]) return;
+    double sr[kLanes] = {}, srr[kLanes] = {}, slr[kLanes] = {};
+    for (int q : sides.pixels[h]) {
+      const double a = lw[static_cast<size_t>(q)];
+      const float* w = lanes_.data() + static_cast<size_t>(q) * kLanes;
+      for (int c = 0; c < kLanes; ++c) {
+        const double b = w[c];
+        sr[c] += b, srr[c] += b * b, slr[c] += a * b;
+      }
+    }
+    const double n = sides.n[h];
+    for (int c = 0; c < kLanes; ++c) {
+      const double vr = srr[c] - sr[c] * sr[c] / n;
+      if (vr < flat_ * n) continue;
+      part[c] = 0.5 * (1.0 - (slr[c] - sides.sum[h] * sr[c] / n) / std::sqrt(sides.var[h] * vr));
+      has[c] = true;
+    }
+  }
+
   int r_, n_;
   bool ok_ = false;
   cv::Mat l_, r32_, rsum_, rsq_;
   std::vector<float> tmp_, acc_;  // scratch: a right window; the row scan's per-row sums
+  std::vector<float> lanes_;      // scratch: DistancesAt's right windows, interleaved
   std::vector<double> dot_;       // the row scan's cross terms
   static constexpr double flat_ = 1.0;
 
@@ -266,7 +375,7 @@ StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vecto
   PatchCue patch(images, p.patch_radius);
   std::vector<float> lwin;
   std::vector<double> scan;
-  std::vector<uint8_t> lside;
+  WindowSides lside;
   StereoMatches out;
   out.first.assign(left.size() + 1, 0);
   if (left.empty()) return out;
@@ -298,13 +407,18 @@ StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vecto
   const bool windowed = std::isfinite(slack);
   std::vector<int> row_js;
 
-  std::vector<StereoHypothesis> cands;
-  for (int i = 0; i < static_cast<int>(left.size()); ++i) {
+  // The right primitives whose patch crosses a left primitive's row with a disparity in range
+  // (j, x*, dy), in row-bucket order, for all left primitives first: their number bounds the
+  // hypotheses, which are then written into storage reserved once (growing it by doubling copied
+  // every hypothesis again and touched fresh pages at each step: a fifth of the match time on Aloe).
+  struct Crossing {
+    int j;
+    double xs, dy;
+  };
+  std::vector<Crossing> crossings;
+  std::vector<int> crossings_first(left.size() + 1, 0);
+  for (size_t i = 0; i < left.size(); ++i) {
     const Primitive2D& l = left[i];
-    cands.clear();
-    const double lss = patch.ok() ? patch.Window(false, l.pos.x, l.pos.y, &lwin) : -1;
-    if (lss > 0 && p.patch_sides) patch.Sides(l.pos.x, l.pos.y, l.normal(), &lside);
-    const std::vector<uint8_t>* sides = p.patch_sides ? &lside : nullptr;
     const int r0 = std::max(0, static_cast<int>(std::floor(l.pos.y - reach)));
     const int r1 = std::min(max_row, static_cast<int>(std::floor(l.pos.y + reach)));
     for (int row = r0; row <= r1; ++row) {
@@ -325,19 +439,53 @@ StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vecto
         if (st >= sin_min) xs = r.pos.x + dy / st * ct;
         const double disparity = l.pos.x - xs;
         if (disparity < p.min_disparity || disparity > p.max_disparity) continue;
-        StereoHypothesis hyp;
-        hyp.left = i;
-        hyp.right = j;
-        hyp.disparity = disparity;
-        hyp.right_point = {xs, l.pos.y};
-        hyp.row_offset = dy;
-        hyp.d = ComputeModalityDistances(l, r, p.flow_epsilon);
-        if (lss > 0) hyp.d.has_patch = patch.Distance(lwin, lss, xs, l.pos.y, &hyp.d.patch, sides);
-        hyp.distance = CombinedDistance(hyp.d, p.weights);
-        hyp.internal_confidence = 1.0 - hyp.distance;
-        if (hyp.distance <= p.max_distance) cands.push_back(hyp);
+        crossings.push_back({j, xs, dy});
       }
     }
+    crossings_first[i + 1] = static_cast<int>(crossings.size());
+  }
+  out.hypotheses.reserve(crossings.size() + left.size());  // + at most one patch-search hypothesis each
+
+  std::vector<StereoHypothesis> cands;
+  std::vector<double> cand_x, cand_patch;
+  std::vector<char> cand_has;
+  for (int i = 0; i < static_cast<int>(left.size()); ++i) {
+    const Primitive2D& l = left[i];
+    cands.clear();
+    const double lss = patch.ok() ? patch.Window(false, l.pos.x, l.pos.y, &lwin) : -1;
+    if (lss > 0 && p.patch_sides) patch.Sides(l.pos.x, l.pos.y, l.normal(), lwin, &lside);
+    const WindowSides* sides = p.patch_sides ? &lside : nullptr;
+    for (int k = crossings_first[i]; k < crossings_first[i + 1]; ++k) {
+      const Crossing& x = crossings[static_cast<size_t>(k)];
+      StereoHypothesis hyp;
+      hyp.left = i;
+      hyp.right = x.j;
+      hyp.disparity = l.pos.x - x.xs;
+      hyp.right_point = {x.xs, l.pos.y};
+      hyp.row_offset = x.dy;
+      hyp.d = ComputeModalityDistances(l, right[x.j], p.flow_epsilon);
+      cands.push_back(hyp);
+    }
+    // The patch cue of all candidates at once (PatchCue::DistancesAt), then their combined distance.
+    if (lss > 0) {
+      cand_x.clear();
+      for (const StereoHypothesis& h : cands) cand_x.push_back(h.right_point.x);
+      cand_patch.resize(cands.size());
+      cand_has.resize(cands.size());
+      patch.DistancesAt(lwin, lss, cand_x.data(), static_cast<int>(cands.size()), l.pos.y, sides, cand_patch.data(),
+                        cand_has.data());
+      for (size_t c = 0; c < cands.size(); ++c) {
+        cands[c].d.has_patch = cand_has[c] != 0;
+        if (cand_has[c]) cands[c].d.patch = cand_patch[c];
+      }
+    }
+    for (StereoHypothesis& h : cands) {
+      h.distance = CombinedDistance(h.d, p.weights);
+      h.internal_confidence = 1.0 - h.distance;
+    }
+    cands.erase(std::remove_if(cands.begin(), cands.end(),
+                               [&p](const StereoHypothesis& h) { return !(h.distance <= p.max_distance); }),
+                cands.end());
     // Patch search along the row: the best patch position over the whole disparity range, added as a
     // hypothesis when no primitive hypothesis lies within 1 px of it (the right image's primitives do
     // not always sample the corresponding contour point). Its right primitive is the nearest one to
@@ -411,8 +559,9 @@ void RefineSubpixel(const std::vector<Primitive2D>& left, const StereoMatchParam
   PatchCue patch(images, p.patch_radius, /*with_scan=*/false);
   if (!patch.ok()) return;
   std::vector<float> lwin;
-  std::vector<uint8_t> lside;
-  std::vector<double> cost;
+  WindowSides lside;
+  std::vector<double> cost, xs;
+  std::vector<char> cost_ok;
   for (int b : which) {
     if (b < 0 || b >= static_cast<int>(m->hypotheses.size())) continue;
     StereoHypothesis& s = m->hypotheses[b];
@@ -437,7 +586,7 @@ void RefineSubpixel(const std::vector<Primitive2D>& left, const StereoMatchParam
     // with subpixel_sides the part, whole or a half, that is best at x*), the parabola through the
     // smallest interior sample and its two neighbours.
     const int R = std::max(1, p.subpixel_reach);
-    if (p.subpixel_sides) patch.Sides(l.pos.x, l.pos.y, l.normal(), &lside);
+    if (p.subpixel_sides) patch.Sides(l.pos.x, l.pos.y, l.normal(), lwin, &lside);
     cost.assign(2 * R + 1, 2.0);
     int part = 0;
     double parts[3];
@@ -446,11 +595,17 @@ void RefineSubpixel(const std::vector<Primitive2D>& left, const StereoMatchParam
       part = static_cast<int>(std::min_element(parts, parts + 3) - parts);
     }
     bool ok = true;
-    for (int k = -R; k <= R && ok; ++k) {
-      const double x = s.right_point.x + k;
-      ok = p.subpixel_sides ? patch.DistanceParts(lwin, lss, x, l.pos.y, lside, parts)
-                            : patch.Distance(lwin, lss, x, l.pos.y, &parts[0]);
-      if (ok) cost[k + R] = parts[part];
+    if (p.subpixel_sides) {
+      for (int k = -R; k <= R && ok; ++k) {
+        ok = patch.DistanceParts(lwin, lss, s.right_point.x + k, l.pos.y, lside, parts);
+        if (ok) cost[k + R] = parts[part];
+      }
+    } else {
+      xs.resize(cost.size());
+      for (int k = -R; k <= R; ++k) xs[k + R] = s.right_point.x + k;
+      cost_ok.resize(cost.size());
+      patch.DistancesAt(lwin, lss, xs.data(), 2 * R + 1, l.pos.y, nullptr, cost.data(), cost_ok.data());
+      ok = std::all_of(cost_ok.begin(), cost_ok.end(), [](char c) { return c != 0; });
     }
     if (!ok) continue;
     const int k0 = static_cast<int>(std::min_element(cost.begin() + 1, cost.end() - 1) - cost.begin());
@@ -601,11 +756,11 @@ double Consensus(std::vector<double> d, double tol, int* support) {
 // parabola sub-pixel, as a hypothesis with the nearest right primitive (within 0.5 · reach as the
 // patch search) if it passes the patch gate; false if none.
 bool VoteSearch(const Primitive2D& l, const std::vector<Primitive2D>& right, const StereoMatchParams& p, double c,
-                PatchCue* patch, std::vector<float>* lwin, std::vector<uint8_t>* lside, StereoHypothesis* out) {
+                PatchCue* patch, std::vector<float>* lwin, WindowSides* lside, StereoHypothesis* out) {
   const double lss = patch->Window(false, l.pos.x, l.pos.y, lwin);
   if (lss <= 0 || patch->LeftFlat(lss, lwin->size())) return false;
-  if (p.patch_sides) patch->Sides(l.pos.x, l.pos.y, l.normal(), lside);
-  const std::vector<uint8_t>* sides = p.patch_sides ? lside : nullptr;
+  if (p.patch_sides) patch->Sides(l.pos.x, l.pos.y, l.normal(), *lwin, lside);
+  const WindowSides* sides = p.patch_sides ? lside : nullptr;
   const double x0 = l.pos.x - c;  // right column of the consensus
   const int k_max = static_cast<int>(std::floor(p.vote_tolerance));
   double cost[64];
@@ -665,7 +820,7 @@ int ContourDisparityVote(const std::vector<Primitive2D>& left, const std::vector
   int changed = 0;
   PatchCue patch(p.vote_search ? images : StereoImages{}, p.patch_radius, /*with_scan=*/false);
   std::vector<float> lwin;
-  std::vector<uint8_t> lside;
+  WindowSides lside;
   std::vector<std::pair<int, StereoHypothesis>> added;  // (left, hypothesis) found by vote_search
   for (int i = 0; i < nl; ++i) {
     if (best[i] < 0 && !p.vote_rescue) continue;
