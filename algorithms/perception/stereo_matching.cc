@@ -68,17 +68,22 @@ class PatchCue {
       l += n_;
     }
     const double nn = static_cast<double>(n_) * n_;
-    const double* top = rsum_.ptr<double>(y0);
-    const double* bottom = rsum_.ptr<double>(y0 + n_);
-    const double* top_q = rsq_.ptr<double>(y0);
-    const double* bottom_q = rsq_.ptr<double>(y0 + n_);
+    // Window k spans the integral-image columns a − r + k .. a − r + k + n: its centred sum of
+    // squares first, for all k in a loop without branches (which the compiler vectorises), then the
+    // distance where the window is textured.
+    const double* top = rsum_.ptr<double>(y0) + (a - r_);
+    const double* bottom = rsum_.ptr<double>(y0 + n_) + (a - r_);
+    const double* top_q = rsq_.ptr<double>(y0) + (a - r_);
+    const double* bottom_q = rsq_.ptr<double>(y0 + n_) + (a - r_);
+    rss_.resize(m);
     for (size_t k = 0; k < m; ++k) {
-      const int x0 = a + static_cast<int>(k) - r_;
-      const double s = bottom[x0 + n_] - top[x0 + n_] - bottom[x0] + top[x0];
-      const double q = bottom_q[x0 + n_] - top_q[x0 + n_] - bottom_q[x0] + top_q[x0];
-      const double rss = q - s * s / nn;
-      if (rss < flat_ * nn) continue;
-      (*out)[static_cast<size_t>(x0 + r_ - c0)] = 0.5 * (1.0 - dot_[k] / std::sqrt(lss * rss));
+      const double s = bottom[k + n_] - top[k + n_] - bottom[k] + top[k];
+      const double q = bottom_q[k + n_] - top_q[k + n_] - bottom_q[k] + top_q[k];
+      rss_[k] = q - s * s / nn;
+    }
+    double* dst = out->data() + (a - c0);
+    for (size_t k = 0; k < m; ++k) {
+      if (!(rss_[k] < flat_ * nn)) dst[k] = 0.5 * (1.0 - dot_[k] / std::sqrt(lss * rss_[k]));
     }
   }
   bool ok() const { return ok_; }
@@ -286,7 +291,7 @@ class PatchCue {
   cv::Mat l_, r32_, rsum_, rsq_;
   std::vector<float> tmp_, acc_;  // scratch: a right window; the row scan's per-row sums
   std::vector<float> lanes_;      // scratch: DistancesAt's right windows, interleaved
-  std::vector<double> dot_;       // the row scan's cross terms
+  std::vector<double> dot_, rss_;  // the row scan's cross terms and right windows' sums of squares
   static constexpr double flat_ = 1.0;
 
  public:
