@@ -215,6 +215,8 @@ class CandidateSearch {
   std::vector<Candidate> Run() {
     std::vector<Candidate> cands;
     cands.reserve(4096);
+    Candidate pending[kLanes];  // found, line variance not yet computed
+    size_t np = 0;
     const double dx = p_.grid_dx, dy = std::sqrt(3.0) / 2.0 * dx;
     for (int row = 0;; ++row) {
       const double cy = lo_y_ + row * dy;
@@ -225,10 +227,10 @@ class CandidateSearch {
         const double cx = lo_x_ + off + col * dx;
         if (cx > hi_x_) break;
         if (!reach_row[RoundHalfUp(cx)]) continue;
-        Candidate c;
-        if (AtTile(cx, cy, &c)) cands.push_back(c);
+        if (AtTile(cx, cy, &pending[np]) && ++np == kLanes) KeepLowLineVariance(pending, &np, &cands);
       }
     }
+    KeepLowLineVariance(pending, &np, &cands);
     return cands;
   }
 
@@ -251,10 +253,20 @@ class CandidateSearch {
     const double a = Bilinear(amp_, qx, qy);
     const double ov = a / (a + k_);
     if (ov <= p_.min_origin_variance) return false;
-    const double lv = LineVariance(qx, qy);
-    if (lv >= p_.max_line_variance) return false;
-    *c = {qx, qy, a, ov, lv};
+    *c = {qx, qy, a, ov, 0.0};  // line variance: KeepLowLineVariance
     return true;
+  }
+
+  // The line variance of the *np pending candidates; those below max_line_variance go to *cands, in
+  // order. The tile scan collects kLanes candidates before this test: one window's three sums are
+  // chains of dependent additions, and several windows side by side (each summed in its own order)
+  // overlap them. Deferring it changes nothing else: a tile claims its pixel before the test.
+  void KeepLowLineVariance(Candidate* pending, size_t* np, std::vector<Candidate>* cands) const {
+    if (*np == 0) return;
+    LineVariances(pending, *np);
+    for (size_t l = 0; l < *np; ++l)
+      if (!(pending[l].line_variance >= p_.max_line_variance)) cands->push_back(pending[l]);
+    *np = 0;
   }
 
   // i1D hypothesis: argmax of m along the line through the tile centre, normal to the structure
@@ -309,25 +321,39 @@ class CandidateSearch {
     return ok;
   }
 
-  // Line variance: 1 − coherence of the odd responses in the window (structure tensor).
-  double LineVariance(double qx, double qy) const {
+  // Line variance of c[0..lanes): 1 − coherence of the odd responses in the window around each
+  // (structure tensor), into c[l].line_variance.
+  void LineVariances(Candidate* c, size_t lanes) const {
     const int rc = rc_;
-    const int xi = RoundHalfUp(qx), yi = RoundHalfUp(qy);
-    double sa = 0, sb = 0, sc = 0;
+    int xi[kLanes], yi[kLanes];
+    double sa[kLanes] = {}, sb[kLanes] = {}, sc[kLanes] = {};
+    for (size_t l = 0; l < kLanes; ++l) {
+      const Candidate& q = c[std::min(l, lanes - 1)];  // unused lanes repeat the last one
+      xi[l] = RoundHalfUp(q.x), yi[l] = RoundHalfUp(q.y);
+    }
     for (int j = -rc; j <= rc; ++j) {
-      const int y = std::clamp(yi + j, 0, H_ - 1);
-      const float* ox = s_.odd_x.ptr<float>(y);
-      const float* oy = s_.odd_y.ptr<float>(y);
+      const float* ox[kLanes];
+      const float* oy[kLanes];
+      for (size_t l = 0; l < kLanes; ++l) {
+        const int y = std::clamp(yi[l] + j, 0, H_ - 1);
+        ox[l] = s_.odd_x.ptr<float>(y);
+        oy[l] = s_.odd_y.ptr<float>(y);
+      }
       for (int i = -rc; i <= rc; ++i) {
-        const int x = std::clamp(xi + i, 0, W_ - 1);
         const double w = cw_[(j + rc) * (2 * rc + 1) + i + rc];
-        sa += w * (ox[x] * ox[x] - oy[x] * oy[x]);
-        sb += w * 2.0 * ox[x] * oy[x];
-        sc += w * (ox[x] * ox[x] + oy[x] * oy[x]);
+        for (size_t l = 0; l < kLanes; ++l) {
+          const int x = std::clamp(xi[l] + i, 0, W_ - 1);
+          const float gx = ox[l][x], gy = oy[l][x];
+          sa[l] += w * (gx * gx - gy * gy);
+          sb[l] += w * 2.0 * gx * gy;
+          sc[l] += w * (gx * gx + gy * gy);
+        }
       }
     }
-    return sc > 0 ? 1.0 - std::hypot(sa, sb) / sc : 1.0;
+    for (size_t l = 0; l < lanes; ++l) c[l].line_variance = sc[l] > 0 ? 1.0 - std::hypot(sa[l], sb[l]) / sc[l] : 1.0;
   }
+
+  static constexpr size_t kLanes = 4;
 
   const LocalSignal& s_;
   const PrimitiveParams& p_;
