@@ -31,33 +31,52 @@ struct WindowSides {
 // round(y), which are the same rows in both images).
 class PatchCue {
  public:
-  // with_scan: also the right image's integral images, which only DistancesAlongRow (the row scan) reads.
-  PatchCue(const StereoImages& im, int radius, bool with_scan = true) : r_(radius), n_(2 * radius + 1) {
+  // The images are read in place as 8-bit grey levels (converted value by value, exactly): no
+  // per-call copies, whose fresh pages cost more than the matching on the project's VMs.
+  PatchCue(const StereoImages& im, int radius) : r_(radius), n_(2 * radius + 1) {
     if (radius <= 0 || im.left.empty() || im.right.empty()) return;
-    im.left.convertTo(l_, CV_32F);
-    im.right.convertTo(r32_, CV_32F);
-    if (with_scan) cv::integral(r32_, rsum_, rsq_, CV_64F, CV_64F);
+    if (im.left.type() != CV_8UC1 || im.right.type() != CV_8UC1 || im.left.size() != im.right.size()) {
+      throw std::invalid_argument("StereoImages: expected two CV_8UC1 grey images of one size");
+    }
+    l8_ = im.left;
+    r8_ = im.right;
     ok_ = true;
   }
   // (1 − ZNCC) / 2 of a left window against the right windows centred at every INTEGER column c0..c1 on
-  // row round(y), into (*out)[c − c0] (2 where undefined: the window leaves the image or is flat), with
-  // the right windows' sums from integral images. The cross term is accumulated column-innermost, so
-  // the compiler vectorises it across columns; per column it is the same float sum per window row in
-  // the same order, added in double row by row, so each value is what a per-column loop gives.
+  // row round(y), into (*out)[c − c0] (2 where undefined: the window leaves the image or is flat). The
+  // cross term is accumulated column-innermost, so the compiler vectorises it across columns; per
+  // column it is the same float sum per window row in the same order, added in double row by row, so
+  // each value is what a per-column loop gives. The right windows' sums and sums of squares are
+  // integers, summed exactly (as integral images in double gave them).
   void DistancesAlongRow(const std::vector<float>& lw, double lss, int c0, int c1, double y, std::vector<double>* out) {
     out->assign(c1 >= c0 ? static_cast<size_t>(c1) - static_cast<size_t>(c0) + 1 : 0, 2.0);
     const int yc = static_cast<int>(std::lround(y));
     const int y0 = yc - r_;
-    if (y0 < 0 || y0 + n_ > r32_.rows) return;
-    const int a = std::max(c0, r_), b = std::min(c1, r32_.cols - n_ + r_);  // windows inside the image
+    if (y0 < 0 || y0 + n_ > r8_.rows) return;
+    const int a = std::max(c0, r_), b = std::min(c1, r8_.cols - n_ + r_);  // windows inside the image
     if (b < a) return;
     const size_t m = static_cast<size_t>(b) - static_cast<size_t>(a) + 1;  // b ≥ a ≥ r_ ≥ 0
+    const size_t w = m + static_cast<size_t>(n_) - 1;                       // columns a − r .. b + r
+    // The band's grey levels as floats, and its column sums and sums of squares.
+    band_.resize(w * static_cast<size_t>(n_));
+    col_sum_.assign(w, 0);
+    col_sq_.assign(w, 0);
+    for (int j = 0; j < n_; ++j) {
+      const uchar* src = r8_.ptr<uchar>(y0 + j) + (a - r_);
+      float* dst = band_.data() + static_cast<size_t>(j) * w;
+      for (size_t x = 0; x < w; ++x) {
+        const int v = src[x];
+        dst[x] = static_cast<float>(v);
+        col_sum_[x] += v;
+        col_sq_[x] += v * v;
+      }
+    }
     dot_.assign(m, 0.0);
     acc_.resize(m);
     const float* l = lw.data();
     for (int j = 0; j < n_; ++j) {
       std::fill(acc_.begin(), acc_.end(), 0.0F);
-      const float* row = r32_.ptr<float>(y0 + j) + (a - r_);
+      const float* row = band_.data() + static_cast<size_t>(j) * w;
       for (int i = 0; i < n_; ++i) {
         const float li = l[i];
         const float* src = row + i;
@@ -68,17 +87,13 @@ class PatchCue {
       l += n_;
     }
     const double nn = static_cast<double>(n_) * n_;
-    // Window k spans the integral-image columns a − r + k .. a − r + k + n: its centred sum of
-    // squares first, for all k in a loop without branches (which the compiler vectorises), then the
-    // distance where the window is textured.
-    const double* top = rsum_.ptr<double>(y0) + (a - r_);
-    const double* bottom = rsum_.ptr<double>(y0 + n_) + (a - r_);
-    const double* top_q = rsq_.ptr<double>(y0) + (a - r_);
-    const double* bottom_q = rsq_.ptr<double>(y0 + n_) + (a - r_);
+    // Window k covers band columns k .. k + n − 1: its centred sum of squares first, for all k in a
+    // loop without branches (which the compiler vectorises), then the distance where it is textured.
     rss_.resize(m);
     for (size_t k = 0; k < m; ++k) {
-      const double s = bottom[k + n_] - top[k + n_] - bottom[k] + top[k];
-      const double q = bottom_q[k + n_] - top_q[k + n_] - bottom_q[k] + top_q[k];
+      int si = 0, qi = 0;
+      for (int i = 0; i < n_; ++i) si += col_sum_[k + static_cast<size_t>(i)], qi += col_sq_[k + static_cast<size_t>(i)];
+      const double s = si, q = qi;
       rss_[k] = q - s * s / nn;
     }
     double* dst = out->data() + (a - c0);
@@ -90,7 +105,7 @@ class PatchCue {
   // Samples the window of `m` centred at (x, y) into w (n² values, zero mean) and returns its sum of
   // squares; −1 if the window leaves the image.
   double Window(bool right, double x, double y, std::vector<float>* w) const {
-    const cv::Mat& m = right ? r32_ : l_;
+    const cv::Mat& m = right ? r8_ : l8_;
     const int yc = static_cast<int>(std::lround(y));
     const int x0 = static_cast<int>(std::floor(x)) - r_;
     const double f = x - std::floor(x);
@@ -100,9 +115,9 @@ class PatchCue {
     float* out = w->data();
     const float a = static_cast<float>(1 - f), b = static_cast<float>(f);
     for (int j = 0; j < n_; ++j) {
-      const float* row = m.ptr<float>(yc - r_ + j) + x0;
+      const uchar* row = m.ptr<uchar>(yc - r_ + j) + x0;
       for (int i = 0; i < n_; ++i) {
-        const float v = a * row[i] + b * row[i + 1];
+        const float v = a * static_cast<float>(row[i]) + b * static_cast<float>(row[i + 1]);
         *out++ = v;
         sum += v;
       }
@@ -145,12 +160,12 @@ class PatchCue {
     std::fill(ok, ok + count, 0);
     if (lss < flat_ * lw.size()) return;
     const int yc = static_cast<int>(std::lround(y));
-    if (yc - r_ < 0 || yc + r_ >= r32_.rows) return;
+    if (yc - r_ < 0 || yc + r_ >= r8_.rows) return;
     int lane_of[kLanes];
     int lanes = 0;
     for (int c = 0; c < count; ++c) {
       const int x0 = static_cast<int>(std::floor(xs[c])) - r_;
-      if (x0 < 0 || x0 + n_ >= r32_.cols) continue;  // as Window: the window leaves the image
+      if (x0 < 0 || x0 + n_ >= r8_.cols) continue;  // as Window: the window leaves the image
       lane_of[lanes++] = c;
       if (lanes == kLanes) {
         LanesDistances(lw, lss, xs, lane_of, lanes, yc, sides, d, ok);
@@ -231,10 +246,10 @@ class PatchCue {
     }
     float* w = lanes_.data();  // w[k * kLanes + c]: pixel k of lane c's window
     for (int j = 0; j < n_; ++j) {
-      const float* row = r32_.ptr<float>(yc - r_ + j);
+      const uchar* row = r8_.ptr<uchar>(yc - r_ + j);
       for (int i = 0; i < n_; ++i, w += kLanes) {
         for (int c = 0; c < kLanes; ++c) {
-          const float v = wa[c] * row[x0[c] + i] + wb[c] * row[x0[c] + i + 1];
+          const float v = wa[c] * static_cast<float>(row[x0[c] + i]) + wb[c] * static_cast<float>(row[x0[c] + i + 1]);
           w[c] = v;
           sum[c] += v;
         }
@@ -288,9 +303,11 @@ class PatchCue {
 
   int r_, n_;
   bool ok_ = false;
-  cv::Mat l_, r32_, rsum_, rsq_;
+  cv::Mat l8_, r8_;  // the grey images (CV_8UC1), shared with the caller
   std::vector<float> tmp_, acc_;  // scratch: a right window; the row scan's per-row sums
   std::vector<float> lanes_;      // scratch: DistancesAt's right windows, interleaved
+  std::vector<float> band_;       // scratch: the row scan's band of the right image
+  std::vector<int> col_sum_, col_sq_;  // scratch: its column sums and sums of squares
   std::vector<double> dot_, rss_;  // the row scan's cross terms and right windows' sums of squares
   static constexpr double flat_ = 1.0;
 
@@ -561,7 +578,7 @@ StereoMatches MatchStereo(const std::vector<Primitive2D>& left, const std::vecto
 
 void RefineSubpixel(const std::vector<Primitive2D>& left, const StereoMatchParams& p, const StereoImages& images,
                     const std::vector<int>& which, StereoMatches* m) {
-  PatchCue patch(images, p.patch_radius, /*with_scan=*/false);
+  PatchCue patch(images, p.patch_radius);
   if (!patch.ok()) return;
   std::vector<float> lwin;
   WindowSides lside;
@@ -823,7 +840,7 @@ int ContourDisparityVote(const std::vector<Primitive2D>& left, const std::vector
   std::vector<double> votes;
   std::vector<int> refine;
   int changed = 0;
-  PatchCue patch(p.vote_search ? images : StereoImages{}, p.patch_radius, /*with_scan=*/false);
+  PatchCue patch(p.vote_search ? images : StereoImages{}, p.patch_radius);
   std::vector<float> lwin;
   WindowSides lside;
   std::vector<std::pair<int, StereoHypothesis>> added;  // (left, hypothesis) found by vote_search
