@@ -123,8 +123,9 @@ Grouping GroupPrimitives(const std::vector<Primitive2D>& prims, const GroupingPa
     cell_of(prims[i], &cx, &cy);
     for (int y = std::max(0, cy - 1); y <= std::min(rows - 1, cy + 1); ++y) {
       for (int x = std::max(0, cx - 1); x <= std::min(cols - 1, cx + 1); ++x) {
-        for (int j = head[y * cols + x]; j >= 0; j = next[j]) {
-          if (j <= i) continue;  // each unordered pair once
+        // A cell's list holds descending indices (each primitive was put at its head): stop at the
+        // first j <= i, so that each unordered pair is visited once.
+        for (int j = head[y * cols + x]; j > i; j = next[j]) {
           const double a = AffinityAbove(prims[i], prims[j], p, p.link_threshold);
           if (a > p.link_threshold) {
             g.neighbours[i].push_back(j);
