@@ -92,7 +92,7 @@ std::vector<std::vector<Candidate>> StereoCandidates(const StereoPerception& s) 
 bool MotionAxis(const Eigen::Isometry3d& motion, Eigen::Vector3d* direction, Eigen::Vector3d* point) {
   const Eigen::AngleAxisd aa(motion.linear());
   if (std::abs(aa.angle()) < 1e-6) return false;
-  const Eigen::Vector3d u = aa.axis();
+  const Eigen::Vector3d& u = aa.axis();
   // x = R x + t on the axis: (I - R) x = t, rank 2; the solution nearest the origin (x ⟂ u).
   const Eigen::Matrix3d A = Eigen::Matrix3d::Identity() - motion.linear();
   Eigen::Matrix<double, 4, 3> M;
