@@ -56,7 +56,7 @@ class PatchCue {
     const int a = std::max(c0, r_), b = std::min(c1, r8_.cols - n_ + r_);  // windows inside the image
     if (b < a) return;
     const size_t m = static_cast<size_t>(b) - static_cast<size_t>(a) + 1;  // b ≥ a ≥ r_ ≥ 0
-    const size_t w = m + static_cast<size_t>(n_) - 1;                       // columns a − r .. b + r
+    const size_t w = m + static_cast<size_t>(n_) - 1;                      // columns a − r .. b + r
     // The band's grey levels as floats, and its column sums and sums of squares.
     band_.resize(w * static_cast<size_t>(n_));
     col_sum_.assign(w, 0);
@@ -92,7 +92,8 @@ class PatchCue {
     rss_.resize(m);
     for (size_t k = 0; k < m; ++k) {
       int si = 0, qi = 0;
-      for (int i = 0; i < n_; ++i) si += col_sum_[k + static_cast<size_t>(i)], qi += col_sq_[k + static_cast<size_t>(i)];
+      for (int i = 0; i < n_; ++i)
+        si += col_sum_[k + static_cast<size_t>(i)], qi += col_sq_[k + static_cast<size_t>(i)];
       const double s = si, q = qi;
       rss_[k] = q - s * s / nn;
     }
@@ -230,8 +231,8 @@ class PatchCue {
   static constexpr int kLanes = 4;
   // DistancesAt for the windows xs[lane_of[c]], c < lanes (all inside the image, on row band yc):
   // Window's, Distance's and HalfDistance's arithmetic per lane, lane-innermost.
-  void LanesDistances(const std::vector<float>& lw, double lss, const double* xs, const int* lane_of, int lanes,
-                      int yc, const WindowSides* sides, double* d, char* ok) {
+  void LanesDistances(const std::vector<float>& lw, double lss, const double* xs, const int* lane_of, int lanes, int yc,
+                      const WindowSides* sides, double* d, char* ok) {
     const size_t nn = static_cast<size_t>(n_) * n_;
     lanes_.resize(nn * kLanes);
     int x0[kLanes];
@@ -303,12 +304,12 @@ class PatchCue {
 
   int r_, n_;
   bool ok_ = false;
-  cv::Mat l8_, r8_;  // the grey images (CV_8UC1), shared with the caller
-  std::vector<float> tmp_, acc_;  // scratch: a right window; the row scan's per-row sums
-  std::vector<float> lanes_;      // scratch: DistancesAt's right windows, interleaved
-  std::vector<float> band_;       // scratch: the row scan's band of the right image
+  cv::Mat l8_, r8_;                    // the grey images (CV_8UC1), shared with the caller
+  std::vector<float> tmp_, acc_;       // scratch: a right window; the row scan's per-row sums
+  std::vector<float> lanes_;           // scratch: DistancesAt's right windows, interleaved
+  std::vector<float> band_;            // scratch: the row scan's band of the right image
   std::vector<int> col_sum_, col_sq_;  // scratch: its column sums and sums of squares
-  std::vector<double> dot_, rss_;  // the row scan's cross terms and right windows' sums of squares
+  std::vector<double> dot_, rss_;      // the row scan's cross terms and right windows' sums of squares
   static constexpr double flat_ = 1.0;
 
  public:
