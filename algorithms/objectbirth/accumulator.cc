@@ -310,9 +310,6 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
       left.ForMatches(pl, tl, r, t, [&](int i) { hits_l.push_back(i); });
       if (!hits_l.empty()) right.ForMatches(pr, tr, r, t, [&](int i) { hits_r.push_back(i); });
       a.confirmed = !hits_l.empty() && !hits_r.empty();
-      // The depth test (ConfirmationParams::disparity_px) and the depth-consistent confirmations
-      // (m_depth, within AccumulatorParams::depth_agree_px): the smallest difference between the
-      // prediction's disparity and a stereo candidate of one of the left hits.
       // Contour generators (generator_min): is there still a 2D primitive at its birth position in both
       // images, at its birth disparity?
       if (params_.generator_min > 0 && !a.frozen) {
@@ -334,6 +331,9 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
         }
         a.m_static += still ? 1 : 0;
       }
+      // The depth test (ConfirmationParams::disparity_px) and the depth-consistent confirmations
+      // (m_depth, within AccumulatorParams::depth_agree_px): the smallest difference between the
+      // prediction's disparity and a stereo candidate of one of the left hits.
       if (a.confirmed && need_depth) {
         const double d_pred = pl.x - pr.x;
         double best = 1e300, best_dist = 1e300;
@@ -439,8 +439,8 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
     a.confidence = params_.bayes.alpha;
     a.source = source_of_left.try_emplace(p.left, next_source_).first->second;
     a.birth_left = p.left_pos;
-    a.birth_X = p.X;
     a.birth_right = p.right_pos;
+    a.birth_X = p.X;
     if (p.left >= 0 && static_cast<size_t>(p.left) < s.left.size())
       a.birth_theta_left = s.left[static_cast<size_t>(p.left)].theta;
     if (p.right >= 0 && static_cast<size_t>(p.right) < s.right.size())

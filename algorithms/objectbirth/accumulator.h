@@ -6,7 +6,9 @@
 // confidence (bayes_confidence.h) counts the first `window` frames it was predicted in view, then
 // freezes, and a frozen primitive below `keep` is forgotten. The newly extracted 3D primitives whose
 // left AND right 2D sources no confirmed prediction explained are added. Finally every primitive inside
-// the gripper's three boxes (body, two fingers; TCP frame) is removed.
+// the gripper's three boxes (body, two fingers; TCP frame) is removed. Beyond the paper (default), a
+// primitive that stays where it was born in both images while the object turns, and whose view rays
+// are tangent to a circle about the turn axis, is kept as a contour generator (generator_min).
 // Contract: the accumulator sees perception output and poses only (the caller derives the motion from
 // the robot's own TCP readings); it never reads ground truth. Frames: everything in C1, metres.
 #pragma once
