@@ -612,7 +612,8 @@ class BirthCommand final : public Command {
     sub->add_flag("!--no-images", birth_opts.images, "No per-frame PNGs and no video");
     sub->add_option("--variant", birth_opts.variants,
                     "Parameter study: another accumulator on the same frames, NAME:key=value,... (keys r2d, t_theta, "
-                    "keep, margin, keep_unreliable, explain_nearest, disparity, compete, all_hypotheses; repeatable; "
+                    "keep, margin, keep_unreliable, explain_nearest, disparity, compete, all_hypotheses, generator, "
+                    "generator_ray_tol, sweep; repeatable; "
                     "all_hypotheses=1 needs --hypotheses K > 1 to have alternatives to read)");
     sub->add_option("--min-disparity", birth_opts.front_end.matching.min_disparity,
                     "Stereo disparity search range, lower end [px] (the front end's StereoMatchParams)")

@@ -60,6 +60,8 @@ BirthVariant ParseBirthVariant(const std::string& spec, const objectbirth::Accum
       v.params.all_hypotheses = x != 0;
     else if (key == "generator")
       v.params.generator_min = static_cast<int>(x);
+    else if (key == "sweep")
+      v.params.generator_sweep = x != 0;
     else if (key == "generator_ray_tol")
       v.params.generator_ray_tol = x;
     else

@@ -22,7 +22,8 @@ struct BirthVariant {
 
 // "NAME:key=value,key=value": `base` with the keys changed: r2d [px], t_theta [deg], keep (the
 // confidence cut), margin [m] (the gripper boxes'), keep_unreliable (0/1), explain_nearest (0/1), disparity
-// [px] (ConfirmationParams::disparity_px), compete (0/1), all_hypotheses (0/1).
+// [px] (ConfirmationParams::disparity_px), compete (0/1), all_hypotheses (0/1), depth_agree [px], rescue,
+// prune (0/1), siblings (0/1), generator (generator_min), generator_ray_tol [m], sweep (0/1).
 // Throws std::invalid_argument naming the variant and the key on a bad spec.
 BirthVariant ParseBirthVariant(const std::string& spec, const objectbirth::AccumulatorParams& base);
 

@@ -312,6 +312,7 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
       a.confirmed = !hits_l.empty() && !hits_r.empty();
       // Contour generators (generator_min): is there still a 2D primitive at its birth position in both
       // images, at its birth disparity?
+      bool still_here = false;
       if (params_.generator_min > 0 && !a.frozen) {
         bool still = false;
         left.ForMatches(a.birth_left, a.birth_theta_left, r, t, [&](int i) {
@@ -330,6 +331,7 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
           still = right_still;
         }
         a.m_static += still ? 1 : 0;
+        still_here = still;
       }
       // The depth test (ConfirmationParams::disparity_px) and the depth-consistent confirmations
       // (m_depth, within AccumulatorParams::depth_agree_px): the smallest difference between the
@@ -368,7 +370,9 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
           }
           return best;
         };
-        if (params_.explain_nearest_only) {
+        if (params_.generator_sweep && still_here && axis_known) {
+          // leaves the contour to a new birth
+        } else if (params_.explain_nearest_only) {
           explained_l[static_cast<size_t>(nearest(s.left, hits_l, pl))] = 1;
           explained_r[static_cast<size_t>(nearest(s.right, hits_r, pr))] = 1;
         } else {

@@ -119,6 +119,13 @@ struct AccumulatorParams {
   // its ray. 0: off (the paper, AccumulatorParams::Paper()).
   int generator_min = 3;
   double generator_ray_tol = 0.004;  // [m]
+  // With generator_min, in a frame whose motion turns (it has an axis): a confirmed prediction that is
+  // still at its birth position in both images (it has not left the contour yet) does not explain the
+  // 2D primitives there, so the contour gets a new
+  // primitive in every frame, a new point of the surface, instead of every second or third frame. It
+  // also re-adds fixed contours that look the same after the turn (a rim about its axis): more
+  // primitives, the same edges. false: it explains them, as any confirmed prediction.
+  bool generator_sweep = true;
   void ValidateOrThrow() const;
   // The defaults with the confirmation and the cut of the paper as read before the depth test:
   // t_Θ = 15°, no depth test, 4 of 5 confirmations (keep 0.5), no contour generators. `testbed birth

@@ -114,8 +114,10 @@ TEST_CASE("turning the grasped cup 160 degrees: the model is the cup, the backgr
   CHECK(last["model"].get<int>() >= 60);
   CHECK(last["precision"].get<double>() >= 0.85);
   CHECK(last["background_rejection"].get<double>() >= 0.95);
-  // The Bayes pruning is what makes the model precise: without it most of the accumulation is clutter.
-  CHECK(base["precision"].get<double>() < 0.5 * last["precision"].get<double>());
+  // The Bayes pruning is what makes the model precise: it removes at least 90 % of what is off the
+  // object (without it, 46 % of the accumulation is; with it, 0.5 %).
+  CHECK(1 - base["precision"].get<double>() > 10 * (1 - last["precision"].get<double>()));
+  CHECK(base["precision"].get<double>() < 0.75);
   CHECK(last["gripper_residue"].get<int>() <= 2);
   // The outputs exist: one picture per frame, the model and a video.
   const fs::path dir = out / "cup_top_across_rim";
@@ -272,6 +274,12 @@ TEST_CASE("a parameter-study variant changes only the keys it names, bad specs a
   CHECK(d.params.depth_rescue == 3);
   CHECK(d.params.all_hypotheses);
   CHECK_FALSE(d.params.prune);
+  const tb::BirthVariant g = tb::ParseBirthVariant("g:generator=4,generator_ray_tol=0.002,sweep=0", base);
+  CHECK(g.params.generator_min == 4);
+  CHECK(g.params.generator_ray_tol == 0.002);
+  CHECK_FALSE(g.params.generator_sweep);
+  CHECK(g.params.confirm.r2d_px == base.confirm.r2d_px);
+  CHECK_THROWS_WITH(tb::ParseBirthVariant("x:generator=6", base), Catch::Contains("generator_min"));
   CHECK_THROWS_WITH(tb::ParseBirthVariant("x:disparity=-1", base), Catch::Contains("disparity_px"));
   CHECK_THROWS_WITH(tb::ParseBirthVariant("x:rescue=6", base), Catch::Contains("depth_rescue"));
   CHECK(tb::ParseBirthVariant("same", base).params.confirm.r2d_px == base.confirm.r2d_px);

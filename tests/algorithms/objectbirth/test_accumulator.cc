@@ -623,9 +623,13 @@ TEST_CASE(
   p.generator_min = 0;
   const CylinderModel paper = TurnCylinder(p, 16);
   p.generator_min = 3;
+  p.generator_sweep = false;
   const CylinderModel gen = TurnCylinder(p, 16);
+  p.generator_sweep = true;  // the default
+  const CylinderModel sweep = TurnCylinder(p, 16);
   INFO("without: rim " << paper.rim << " wall " << paper.wall << " other " << paper.other << "; with: rim " << gen.rim
-                       << " wall " << gen.wall << " other " << gen.other << " generators " << gen.generators);
+                       << " wall " << gen.wall << " other " << gen.other << " generators " << gen.generators
+                       << "; sweeping: rim " << sweep.rim << " wall " << sweep.wall << " other " << sweep.other);
   // The rims move as predicted and are kept either way; the static background is forgotten either way.
   CHECK(paper.rim > 40);
   CHECK(gen.rim >= paper.rim);
@@ -638,6 +642,10 @@ TEST_CASE(
   CHECK(paper.wall <= 5);
   CHECK(gen.wall >= 2 * 15 * 2);
   CHECK(gen.generators >= gen.wall - paper.wall);
+  // Sweeping: a new primitive on each contour in every frame that can still freeze (frames 0-10 of 16),
+  // up to 2 x 15 per frame, and still no background.
+  CHECK(sweep.wall >= 2 * 15 * 8);
+  CHECK(sweep.other == 0);
 }
 
 TEST_CASE("contour generator parameters are validated", "[objectbirth]") {
