@@ -598,7 +598,8 @@ class BirthReferee : public objectbirth::BirthObserver {
   }
 
  private:
-  // Fig. 13's colours: grey = confidence below the cut, green = confirmed in this frame, red = not.
+  // Fig. 13's colours: grey = confidence below the cut, green = confirmed in this frame, red = not; and
+  // yellow = kept as a contour generator (beyond the paper).
   cv::Mat Draw(const cv::Mat& left, const Accumulator& acc, int frame, const BirthFrameScore& s) const {
     cv::Mat img = left.clone();
     cv::Mat dim;
@@ -609,17 +610,18 @@ class BirthReferee : public objectbirth::BirthObserver {
       double th = 0;
       if (!ProjectPrimitive(a.p, geometry_, 0, &p, &th)) continue;
       const cv::Point2d dir(4 * std::cos(th), 4 * std::sin(th));
-      cv::Scalar col = a.confidence < acc.params().bayes.keep ? cv::Scalar(150, 150, 150)
-                       : a.confirmed                          ? cv::Scalar(0, 230, 0)
-                                                              : cv::Scalar(0, 0, 255);
+      cv::Scalar col = a.generator                              ? cv::Scalar(0, 220, 255)
+                       : a.confidence < acc.params().bayes.keep ? cv::Scalar(150, 150, 150)
+                       : a.confirmed                            ? cv::Scalar(0, 230, 0)
+                                                                : cv::Scalar(0, 0, 255);
       cv::line(img, p - dir, p + dir, col, 1, cv::LINE_AA);
     }
     char buf[200];
     std::snprintf(buf, sizeof buf, "frame %d  model %d  precision %.0f%%  coverage %.0f%%", frame, s.model,
                   100 * s.precision, 100 * s.coverage);
     cv::putText(img, buf, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-    cv::putText(img, "green confirmed  red not confirmed  grey low confidence", {8, img.rows - 10},
-                cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    cv::putText(img, "green confirmed  red not confirmed  grey low confidence  yellow contour generator",
+                {8, img.rows - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
     return img;
   }
 
