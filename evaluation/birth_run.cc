@@ -149,8 +149,11 @@ json ToJson(const FrameUpdate& u) {
           {"size", u.size},           {"model", u.model},           {"ms", u.ms}};
 }
 
-// Per geom: a segment of a polygonal wall standing in for a round one (the cup's): a box less than 1 cm
-// wide in both horizontal axes and over 4 cm tall, one of at least 8 of the same size in its body. (Size
+// A box geom's half sizes: less than 1 cm wide in both horizontal axes and over 4 cm tall.
+bool ThinTallBox(const double* size) { return std::min(size[0], size[1]) < 0.005 && size[2] > 0.02; }
+
+// Per geom: a segment of a polygonal wall standing in for a round one (the cup's): a ThinTallBox, one of
+// at least 8 of the same size in its body. (Size
 // alone also took the cup's handle grip, a single 8 x 10 x 58 mm bar with fixed edges.)
 std::vector<bool> WallSegments(const mjModel* m) {
   std::vector<bool> out(static_cast<size_t>(m->ngeom), false);
@@ -159,7 +162,7 @@ std::vector<bool> WallSegments(const mjModel* m) {
   };
   for (int g = 0; g < m->ngeom; ++g) {
     const Eigen::Vector3d sz = size_of(g);
-    if (m->geom_type[g] != mjGEOM_BOX || std::min(sz[0], sz[1]) >= 0.005 || sz[2] <= 0.02) continue;
+    if (m->geom_type[g] != mjGEOM_BOX || !ThinTallBox(sz.data())) continue;
     int same = 0;
     for (int h = 0; h < m->ngeom; ++h)
       same += m->geom_bodyid[h] == m->geom_bodyid[g] && m->geom_type[h] == mjGEOM_BOX &&
@@ -385,8 +388,7 @@ class BirthReferee : public objectbirth::BirthObserver {
     const int type = m_->geom_type[c.geom];
     const double* sz = m_->geom_size + 3 * static_cast<std::ptrdiff_t>(c.geom);
     const bool curved = type == mjGEOM_CYLINDER || type == mjGEOM_ELLIPSOID || type == mjGEOM_SPHERE ||
-                        type == mjGEOM_CAPSULE ||
-                        (type == mjGEOM_BOX && std::min(sz[0], sz[1]) < 0.005 && sz[2] > 0.02);
+                        type == mjGEOM_CAPSULE || (type == mjGEOM_BOX && ThinTallBox(sz));
     return curved && (c.kind & (kEdgeBody | kEdgeDepth)) != 0 && (c.kind & kEdgeCrease) == 0;
   }
 

@@ -87,6 +87,13 @@ std::vector<std::vector<Candidate>> StereoCandidates(const StereoPerception& s) 
   return out;
 }
 
+// The smallest |disparity − d| over a left primitive's stereo candidates (1e300 if it has none).
+double DisparityGap(const std::vector<Candidate>& candidates, double d) {
+  double e = 1e300;
+  for (const Candidate& c : candidates) e = std::min(e, std::abs(c.disparity - d));
+  return e;
+}
+
 }  // namespace
 
 bool MotionAxis(const Eigen::Isometry3d& motion, Eigen::Vector3d* direction, Eigen::Vector3d* point) {
@@ -315,15 +322,9 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
       bool still_here = false;
       if (params_.generator_min > 0 && !a.frozen) {
         bool still = false;
+        const double d_birth = a.birth_left.x - a.birth_right.x;
         left.ForMatches(a.birth_left, a.birth_theta_left, r, t, [&](int i) {
-          if (still) return;
-          if (tol_d <= 0) {
-            still = true;
-            return;
-          }
-          const double d_birth = a.birth_left.x - a.birth_right.x;
-          for (const Candidate& c : candidates[static_cast<size_t>(i)])
-            still = still || std::abs(c.disparity - d_birth) < tol_d;
+          still = still || tol_d <= 0 || DisparityGap(candidates[static_cast<size_t>(i)], d_birth) < tol_d;
         });
         if (still) {
           bool right_still = false;
@@ -342,8 +343,7 @@ FrameUpdate Accumulator::Update(const StereoPerception& s, const Eigen::Isometry
         int best_hit = -1;
         agreeing.clear();
         for (int i : hits_l) {
-          double e = 1e300;
-          for (const Candidate& c : candidates[static_cast<size_t>(i)]) e = std::min(e, std::abs(c.disparity - d_pred));
+          const double e = DisparityGap(candidates[static_cast<size_t>(i)], d_pred);
           const double dist = cv::norm(s.left[static_cast<size_t>(i)].pos - pl);
           if (e < best || (e == best && dist < best_dist)) best = e, best_dist = dist, best_hit = i;
           if (e < tol_d) agreeing.push_back(i);

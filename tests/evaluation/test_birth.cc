@@ -51,6 +51,29 @@ TEST_CASE("body surface distance matches the closed forms of box, cylinder, caps
 
 namespace {
 std::string CupScenario() { return std::string(TB_SOURCE_DIR) + "/scenarios/scripted/cup.yaml"; }
+// The referee's true edge points of one run (truth_edges.ply: x y z frames round, object frame) and
+// their round flags.
+struct TruthEdges {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<bool> round;
+};
+TruthEdges ReadTruthPly(const fs::path& file) {
+  std::ifstream in(file);
+  REQUIRE(in.good());
+  std::string line;
+  size_t n = 0;
+  while (std::getline(in, line) && line != "end_header")
+    if (line.rfind("element vertex ", 0) == 0) n = std::stoul(line.substr(15));
+  TruthEdges out;
+  double x = 0, y = 0, z = 0;
+  int frames = 0, round = 0;
+  while (in >> x >> y >> z >> frames >> round) {
+    out.points.emplace_back(x, y, z);
+    out.round.push_back(round != 0);
+  }
+  REQUIRE(out.points.size() == n);
+  return out;
+}
 }  // namespace
 
 TEST_CASE("bad birth options are named errors and write nothing", "[birth]") {
@@ -136,20 +159,15 @@ TEST_CASE("turning the grasped cup 160 degrees: the model is the cup, the backgr
   INFO(truth.dump());
   CHECK(truth["method"] == "refined");
   int round = 0, round_off_wall = 0, round_at_rim = 0, round_on_handle = 0;
-  {
-    std::ifstream t(dir / "truth_edges.ply");
-    while (std::getline(t, line) && line != "end_header") {
-    }
-    double x = 0, y = 0, z = 0;
-    int frames = 0, is_round = 0;
-    while (t >> x >> y >> z >> frames >> is_round) {
-      if (is_round == 0) continue;
-      ++round;
-      const double radius = std::hypot(x, y);
-      if (z > 0.006 && (radius < 0.0355 || radius > 0.0415)) ++round_off_wall;  // above the foot ring
-      if (z > 0.0945) ++round_at_rim;
-      if (x > 0.046) ++round_on_handle;
-    }
+  const TruthEdges t = ReadTruthPly(dir / "truth_edges.ply");
+  for (size_t i = 0; i < t.points.size(); ++i) {
+    if (!t.round[i]) continue;
+    ++round;
+    const double x = t.points[i].x(), y = t.points[i].y(), z = t.points[i].z();
+    const double radius = std::hypot(x, y);
+    if (z > 0.006 && (radius < 0.0355 || radius > 0.0415)) ++round_off_wall;  // above the foot ring
+    if (z > 0.0945) ++round_at_rim;
+    if (x > 0.046) ++round_on_handle;
   }
   CHECK(round > 0.2 * truth["points"].get<double>());
   CHECK(round_off_wall == 0);
@@ -291,22 +309,6 @@ TEST_CASE("a parameter-study variant changes only the keys it names, bad specs a
 }
 
 namespace {
-// The referee's true edge points of one run (truth_edges.ply: x y z frames round, object frame).
-std::vector<Eigen::Vector3d> ReadTruthPly(const fs::path& file) {
-  std::ifstream in(file);
-  REQUIRE(in.good());
-  std::string line;
-  size_t n = 0;
-  while (std::getline(in, line) && line != "end_header")
-    if (line.rfind("element vertex ", 0) == 0) n = std::stoul(line.substr(15));
-  std::vector<Eigen::Vector3d> out;
-  double x = 0, y = 0, z = 0;
-  int frames = 0, round = 0;
-  while (in >> x >> y >> z >> frames >> round) out.emplace_back(x, y, z);
-  REQUIRE(out.size() == n);
-  return out;
-}
-
 // Distance [m] from p (on or near the surface) to the nearest of the 12 edges of the box of half sizes h
 // centred at c: the distance to the line where two of its face planes meet, the third coordinate clamped.
 double BoxEdgeDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Vector3d& h) {
@@ -339,7 +341,7 @@ TEST_CASE("the referee's true edges of the held box lie on the box's edges, not 
     const nlohmann::json j = nlohmann::json::parse(in);
     REQUIRE(j.size() == 1);
     REQUIRE(j[0]["outcome"] == "success");
-    const std::vector<Eigen::Vector3d> pts = ReadTruthPly(out / "box_cup_bottle_box_top" / "truth_edges.ply");
+    const std::vector<Eigen::Vector3d> pts = ReadTruthPly(out / "box_cup_bottle_box_top" / "truth_edges.ply").points;
     size_t on_edge = 0, far = 0;
     for (const Eigen::Vector3d& p : pts) {
       const double e = BoxEdgeDistance(p, centre, half);
